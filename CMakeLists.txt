@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.22)
+project(proclod VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PROCLOD_BUILD_TESTS "Build the test suite" ON)
+option(PROCLOD_BUILD_BENCH "Build the benchmarks" ON)
+option(PROCLOD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(PROCLOD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
+
+set(PROCLOD_WARNINGS -Wall -Wextra)
+
+file(GLOB_RECURSE PROCLOD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(proclod STATIC ${PROCLOD_SOURCES})
+target_include_directories(proclod PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(proclod PRIVATE ${PROCLOD_WARNINGS})
+target_compile_definitions(proclod PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
+                              PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
+                                      PkgConfig::POLYCLIPPING)
+
+add_executable(proclod_cli apps/proclod/main.cpp)
+set_target_properties(proclod_cli PROPERTIES OUTPUT_NAME proclod RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_options(proclod_cli PRIVATE ${PROCLOD_WARNINGS})
+target_link_libraries(proclod_cli PRIVATE proclod CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+
+add_executable(gen_assets tools/gen_assets.cpp)
+target_compile_options(gen_assets PRIVATE ${PROCLOD_WARNINGS})
+target_link_libraries(gen_assets PRIVATE glm::glm)
+
+if(PROCLOD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB PROCLOD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(proclod_tests ${PROCLOD_TEST_SOURCES})
+  target_include_directories(proclod_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(proclod_tests PRIVATE ${PROCLOD_WARNINGS})
+  target_compile_definitions(proclod_tests PRIVATE
+      PROCLOD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      PROCLOD_CLI="$<TARGET_FILE:proclod_cli>")
+  target_link_libraries(proclod_tests PRIVATE proclod GTest::gtest_main nlohmann_json::nlohmann_json)
+  add_dependencies(proclod_tests proclod_cli)
+  include(GoogleTest)
+  gtest_discover_tests(proclod_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+endif()
+
+if(PROCLOD_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB PROCLOD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(PROCLOD_BENCH_SOURCES)
+    add_executable(proclod_bench ${PROCLOD_BENCH_SOURCES})
+    target_compile_options(proclod_bench PRIVATE ${PROCLOD_WARNINGS})
+    target_compile_definitions(proclod_bench PRIVATE PROCLOD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_link_libraries(proclod_bench PRIVATE proclod benchmark::benchmark)
+  endif()
+endif()

@@ -1,0 +1,63 @@
+// User-facing diagnostics: collected, printed like a compiler, never an abort.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+#include <iosfwd>
+#include <mutex>
+
+namespace proclod {
+
+/// A position in a source file. `file` points to an interned path that lives
+/// as long as the program (see intern_path), so locations are cheap to copy.
+struct SourceLoc {
+    const std::string* file = nullptr;
+    int line = 0;    ///< 1-based; 0 = unknown
+    int column = 0;  ///< 1-based, in characters; 0 = unknown
+
+    std::string str() const;  ///< "file:line:col", or what of it is known
+};
+
+/// Returns a stable pointer to a copy of `path` (same pointer for equal paths).
+const std::string* intern_path(std::string_view path);
+
+enum class Severity { Note, Warning, Error };
+
+struct Diagnostic {
+    Severity severity = Severity::Error;
+    SourceLoc loc;
+    std::string message;
+
+    std::string str() const;  ///< "file:line:col: error: message"
+};
+
+/// Collects diagnostics; thread safe. Duplicate diagnostics (same severity,
+/// location and text) are kept once, so a problem hit by every shape of a
+/// derivation is reported once.
+class Diagnostics {
+public:
+    void report(Severity s, SourceLoc loc, std::string message);
+    void error(SourceLoc loc, std::string message) { report(Severity::Error, loc, std::move(message)); }
+    void warning(SourceLoc loc, std::string message) { report(Severity::Warning, loc, std::move(message)); }
+    void note(SourceLoc loc, std::string message) { report(Severity::Note, loc, std::move(message)); }
+
+    int error_count() const;
+    int warning_count() const;
+    bool has_errors() const { return error_count() > 0; }
+    std::vector<Diagnostic> all() const;
+
+    /// With strict set, warnings are reported as errors.
+    void set_strict(bool strict) { strict_ = strict; }
+    /// Echo each new diagnostic to `os` as it is reported (nullptr: off).
+    void set_echo(std::ostream* os) { echo_ = os; }
+    void print(std::ostream& os) const;
+
+private:
+    mutable std::mutex mutex_;
+    std::vector<Diagnostic> items_;
+    bool strict_ = false;
+    std::ostream* echo_ = nullptr;
+};
+
+}  // namespace proclod

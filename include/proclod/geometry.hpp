@@ -1,0 +1,60 @@
+// Geometry types shared by the interpreter, the geometry kernel and the writers.
+//
+// Units are metres and y is up, as in CGA. Shape geometry is kept in double
+// precision in the shape's scope frame; meshes handed to writers are single
+// precision triangle lists.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace proclod {
+
+using vec2 = glm::dvec2;
+using vec3 = glm::dvec3;
+using mat3 = glm::dmat3;
+using mat4 = glm::dmat4;
+
+/// A planar polygon: an outer loop, counter-clockwise seen from the side its
+/// normal points to, and zero or more holes, clockwise seen from the same side.
+/// Loops are open (the last vertex is not a copy of the first).
+struct Face {
+    std::vector<vec3> outer;
+    std::vector<std::vector<vec3>> holes;
+};
+
+/// Polygonal shape geometry: a list of faces (a polygon soup; closed when it
+/// bounds a volume, as after extrude).
+struct PolyMesh {
+    std::vector<Face> faces;
+};
+
+/// An indexed triangle mesh, single precision, as stored in assets and output.
+struct TriMesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  ///< per vertex; empty or positions.size()
+    std::vector<glm::vec2> uvs;      ///< per vertex; empty or positions.size()
+    std::vector<std::uint32_t> indices;  ///< three per triangle
+
+    std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+/// Axis-aligned bounding box; empty when min > max.
+struct Box3 {
+    vec3 min{1e300, 1e300, 1e300};
+    vec3 max{-1e300, -1e300, -1e300};
+
+    bool empty() const { return min.x > max.x; }
+    void extend(const vec3& p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+    void extend(const Box3& b) {
+        if (!b.empty()) { extend(b.min); extend(b.max); }
+    }
+    vec3 size() const { return empty() ? vec3(0.0) : max - min; }
+};
+
+}  // namespace proclod

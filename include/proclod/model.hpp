@@ -1,0 +1,56 @@
+// The derived model: leaf products with their geometry, material and tags,
+// ready for the writers.
+#pragma once
+
+#include "proclod/geometry.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace proclod {
+
+struct Material {
+    glm::vec4 color{1.0f, 1.0f, 1.0f, 1.0f};  ///< linear RGBA, alpha = opacity
+    float metallic = 0.0f;
+    float roughness = 0.8f;
+    std::string texture;  ///< colormap path as written in the rules, may be empty
+
+    bool operator==(const Material&) const = default;
+};
+
+/// One leaf product of the derivation (a node in the glTF output).
+struct Leaf {
+    std::uint32_t rule = 0;     ///< index into Model::names: the rule (shape symbol) that made it
+    std::uint32_t tags = 0;     ///< index into Model::tag_sets
+    std::int32_t mesh = -1;     ///< index into Model::meshes; -1 = no geometry
+    std::uint32_t material = 0; ///< index into Model::materials
+    std::int32_t asset = -1;    ///< index into Model::assets when the mesh is an inserted asset
+    glm::mat4 transform{1.0f};  ///< mesh frame -> world (identity for geometry stored in world space)
+    float keep = -1.0f;         ///< LoD keep factor, -1 when no LoD was applied
+    std::int32_t level = -1;    ///< LoD level, -1 when no LoD was applied
+};
+
+/// Counters reported in the stats JSON.
+struct ModelStats {
+    std::uint64_t shapes = 0;        ///< every shape the derivation created
+    double seconds = 0.0;            ///< wall time of the derivation
+};
+
+struct Model {
+    std::vector<std::string> names;                    ///< rule and tag names
+    std::vector<std::vector<std::uint32_t>> tag_sets;  ///< sorted indices into names
+    std::vector<TriMesh> meshes;        ///< asset meshes appear once, shared by instances
+    std::vector<Material> materials;    ///< deduplicated
+    std::vector<std::string> assets;    ///< asset paths as written in the rules
+    std::vector<Leaf> leaves;
+    ModelStats stats;
+
+    /// Triangles of all leaves (an instanced mesh counts once per instance).
+    std::uint64_t triangle_count() const;
+    /// World-space bounding box of all leaves.
+    Box3 bounds() const;
+};
+
+}  // namespace proclod

@@ -1,0 +1,45 @@
+// The geometry kernel: planar polygon utilities used by the operations.
+//
+// Stateless functions over plain data, safe to call from many threads.
+#pragma once
+
+#include "proclod/geometry.hpp"
+
+#include <vector>
+
+namespace proclod::poly {
+
+/// Newell normal of a loop (unit length; zero vector for degenerate loops).
+vec3 normal(const std::vector<vec3>& loop);
+/// Area of a face (outer minus holes), >= 0.
+double area(const Face& face);
+/// Signed area of a 2D loop (> 0 when counter-clockwise).
+double signed_area(const std::vector<vec2>& loop);
+
+/// Removes consecutive duplicate vertices (within eps) and collinear
+/// vertices; returns false if fewer than 3 vertices remain.
+bool clean_loop(std::vector<vec3>& loop, double eps = 1e-9);
+
+/// Triangulates a planar face with holes (ear clipping with hole bridging).
+/// Appends to `out` indices into `verts_out` (which receives the face's
+/// vertices). Output triangles are counter-clockwise seen from the face's
+/// normal side. Degenerate faces produce no triangles.
+void triangulate(const Face& face, std::vector<vec3>& verts_out, std::vector<std::uint32_t>& out);
+
+/// Clips a polyhedral mesh to the slab lo <= p[axis] <= hi (axis 0,1,2).
+/// Faces are cut; when `cap` is true, the openings the cut leaves in a closed
+/// mesh are closed with planar faces on the cutting planes (with holes where
+/// the section has them). Faces lying in a cutting plane are kept on one side
+/// only (the side of lower coordinate gets faces at hi, the upper gets faces at lo).
+PolyMesh clip_slab(const PolyMesh& mesh, int axis, double lo, double hi, bool cap);
+
+/// Extrudes each face by `dir * distance` (dir unit): returns the closed
+/// prism: bottom (reversed original), side quads (one per edge, in loop order,
+/// first edge first, x along the edge and up along dir), then the top.
+PolyMesh extrude(const PolyMesh& mesh, const vec3& dir, double distance);
+
+/// Insets a 2D polygon (with holes) by `d` (> 0 shrinks, < 0 grows) using
+/// mitred joins. Returns the resulting polygons (may be several or none).
+std::vector<std::vector<std::vector<vec2>>> offset(const std::vector<std::vector<vec2>>& loops, double d);
+
+}  // namespace proclod::poly

@@ -1,0 +1,689 @@
+// Recursive-descent parser for the CGA dialect (DESIGN.md §3).
+//
+// Grammar sketch (CityEngine CGA):
+//   file     := { annotation* decl }
+//   decl     := 'version' STRING | 'import' id ['(' ids ')'] ':' STRING ['(' overrides ')']
+//             | 'attr' id '=' value | 'const' id ['(' params ')'] '=' value
+//             | id ['(' params ')'] '=' value              (function)
+//             | id ['(' params ')'] '-->' body             (rule)
+//   body     := seq | case-chain | stochastic-chain
+//   seq      := { stmt }
+//   stmt     := 'NIL' | '[' seq ']' | id ['(' args ')'] ['{' parts '}' ['*']] ['.']
+//   parts    := part { '|' part };  part := key (':' | '=') seq | '{' parts '}' ['*']
+//   value    := 'case' expr ':' value {'case' ...} 'else' ':' value
+//             | NUMBER '%' ':' value {...} ['else' ':' value] | expr
+// Expressions use C-like precedence: || && (== !=) (< > <= >=) (+ -) (* / %) unary.
+// Errors throw an internal ParseError caught per declaration; the parser then
+// skips to the next declaration so one run reports several errors.
+#include "proclod/parser.hpp"
+
+#include "lexer.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace proclod {
+
+using namespace ast;
+using grammar::Tok;
+using grammar::Token;
+
+namespace {
+
+struct ParseError {
+    SourceLoc loc;
+    std::string message;
+};
+
+class Parser {
+public:
+    Parser(std::vector<Token> toks, std::string_view text, Diagnostics& diags)
+        : t_(std::move(toks)), text_(text), diags_(diags) {}
+
+    void parse_file(File& f) {
+        while (!at(Tok::End)) {
+            std::size_t start = p_;
+            try {
+                parse_decl(f);
+            } catch (const ParseError& e) {
+                diags_.error(e.loc, e.message);
+                recover(start);
+            }
+        }
+    }
+
+private:
+    // ---- token helpers -------------------------------------------------
+    const Token& cur() const { return t_[p_]; }
+    const Token& ahead(std::size_t k) const { return t_[std::min(p_ + k, t_.size() - 1)]; }
+    bool at(Tok k) const { return cur().kind == k; }
+    bool at_ident(std::string_view s) const { return at(Tok::Ident) && cur().text == s; }
+    const Token& take() {
+        const Token& t = t_[p_];
+        if (p_ + 1 < t_.size()) ++p_;
+        return t;
+    }
+    bool accept(Tok k) {
+        if (!at(k)) return false;
+        take();
+        return true;
+    }
+    [[noreturn]] void fail(const std::string& what) const {
+        std::string found = at(Tok::End) ? "end of file"
+                            : at(Tok::Error) ? "invalid character"
+                                             : "'" + cur().text + "'";
+        throw ParseError{cur().loc, "expected " + what + ", found " + found};
+    }
+    const Token& expect(Tok k, const char* what) {
+        if (!at(k)) fail(what);
+        return take();
+    }
+    std::string expect_ident(const char* what) { return expect(Tok::Ident, what).text; }
+
+    static bool is_keyword(std::string_view s) {
+        return s == "attr" || s == "const" || s == "import" || s == "version" || s == "style" ||
+               s == "case" || s == "else";
+    }
+
+    /// Index just past the parenthesised group starting at `i` (t_[i] is '(').
+    std::size_t skip_parens(std::size_t i) const {
+        int depth = 0;
+        for (; i < t_.size(); ++i) {
+            Tok k = t_[i].kind;
+            if (k == Tok::LParen) ++depth;
+            else if (k == Tok::RParen && --depth == 0) return i + 1;
+            else if (k == Tok::End || k == Tok::Arrow) return i;
+        }
+        return i;
+    }
+
+    /// True when a declaration starts at token index i.
+    bool decl_start(std::size_t i) const {
+        const Token& t = t_[i];
+        if (t.kind == Tok::At) return true;
+        if (t.kind != Tok::Ident) return false;
+        if (t.text == "attr" || t.text == "const" || t.text == "import" || t.text == "version" ||
+            t.text == "style")
+            return true;
+        if (t.text == "start" && i + 1 < t_.size() && t_[i + 1].kind == Tok::Ident && decl_start(i + 1))
+            return true;
+        if (t.text == "case" || t.text == "else" || t.text == "NIL") return false;
+        std::size_t j = i + 1;
+        if (j < t_.size() && t_[j].kind == Tok::LParen) j = skip_parens(j);
+        if (j >= t_.size()) return false;
+        return t_[j].kind == Tok::Arrow || t_[j].kind == Tok::Assign;
+    }
+
+    void recover(std::size_t start) {
+        if (p_ == start) take();
+        int depth = 0;
+        while (!at(Tok::End)) {
+            if (at(Tok::LBrace) || at(Tok::LParen) || at(Tok::LBracket)) ++depth;
+            if (at(Tok::RBrace) || at(Tok::RParen) || at(Tok::RBracket)) depth = std::max(0, depth - 1);
+            if ((depth == 0 || cur().loc.column == 1) && decl_start(p_)) return;
+            take();
+        }
+    }
+
+    // ---- declarations --------------------------------------------------
+    std::vector<Annotation> parse_annotations() {
+        std::vector<Annotation> out;
+        while (at(Tok::At)) {
+            Annotation a;
+            a.loc = take().loc;
+            a.name = expect_ident("annotation name");
+            if (at(Tok::LParen)) {
+                a.has_parens = true;
+                std::size_t open = p_;
+                std::size_t close = skip_parens(open);
+                if (close == open || t_[close - 1].kind != Tok::RParen)
+                    throw ParseError{t_[open].loc, "unbalanced parentheses in annotation @" + a.name};
+                a.raw = std::string(text_.substr(t_[open].end, t_[close - 1].offset - t_[open].end));
+                p_ = close;
+            }
+            out.push_back(std::move(a));
+        }
+        return out;
+    }
+
+    void parse_decl(File& f) { parse_decl_with(f, parse_annotations()); }
+
+    void parse_decl_with(File& f, std::vector<Annotation> annotations) {
+        if (at(Tok::End)) {
+            if (!annotations.empty())
+                throw ParseError{annotations.back().loc, "annotation without a declaration"};
+            return;
+        }
+        if (!at(Tok::Ident)) fail("a declaration (rule, attr, const, function or import)");
+        const std::string& kw = cur().text;
+        if (kw == "version") {
+            take();
+            f.version = expect(Tok::String, "version string").text;
+            f.order.emplace_back(ItemKind::Version, 0);
+        } else if (kw == "import") {
+            f.imports.push_back(parse_import(std::move(annotations)));
+            f.order.emplace_back(ItemKind::Import, int(f.imports.size()) - 1);
+        } else if (kw == "style") {
+            take();
+            f.styles.push_back(expect_ident("style name"));
+            f.order.emplace_back(ItemKind::Style, int(f.styles.size()) - 1);
+        } else if (kw == "attr") {
+            Attr a;
+            a.loc = take().loc;
+            a.annotations = std::move(annotations);
+            a.name = expect_ident("attribute name");
+            expect(Tok::Assign, "'=' after the attribute name");
+            a.value = parse_value();
+            f.attrs.push_back(std::move(a));
+            f.order.emplace_back(ItemKind::Attr, int(f.attrs.size()) - 1);
+        } else if (kw == "const") {
+            SourceLoc loc = take().loc;
+            std::string name = expect_ident("constant name");
+            if (at(Tok::LParen)) {
+                Function fn;
+                fn.loc = loc;
+                fn.annotations = std::move(annotations);
+                fn.is_const = true;
+                fn.name = std::move(name);
+                fn.has_parens = true;
+                fn.params = parse_params();
+                expect(Tok::Assign, "'=' after the function parameters");
+                fn.body = parse_value();
+                f.functions.push_back(std::move(fn));
+                f.order.emplace_back(ItemKind::Function, int(f.functions.size()) - 1);
+            } else {
+                Attr a;
+                a.loc = loc;
+                a.annotations = std::move(annotations);
+                a.is_const = true;
+                a.name = std::move(name);
+                expect(Tok::Assign, "'=' after the constant name");
+                a.value = parse_value();
+                f.attrs.push_back(std::move(a));
+                f.order.emplace_back(ItemKind::Attr, int(f.attrs.size()) - 1);
+            }
+        } else if (kw == "start" && ahead(1).kind == Tok::Ident && decl_start(p_ + 1)) {
+            // Old CGA marks the start rule with a 'start' modifier: `start Lot -->`.
+            take();
+            Annotation a;
+            a.loc = cur().loc;
+            a.name = "StartRule";
+            annotations.push_back(std::move(a));
+            parse_decl_with(f, std::move(annotations));
+        } else {
+            if (is_keyword(kw)) fail("a declaration");
+            SourceLoc loc = cur().loc;
+            std::string name = take().text;
+            bool parens = false;
+            std::vector<Param> params;
+            if (at(Tok::LParen)) {
+                parens = true;
+                params = parse_params();
+            }
+            if (accept(Tok::Arrow)) {
+                Rule r;
+                r.loc = loc;
+                r.annotations = std::move(annotations);
+                r.name = std::move(name);
+                r.has_parens = parens;
+                r.params = std::move(params);
+                r.body = parse_body();
+                if (!at(Tok::End) && !decl_start(p_)) fail("an operation, a successor or the next declaration");
+                f.rules.push_back(std::move(r));
+                f.order.emplace_back(ItemKind::Rule, int(f.rules.size()) - 1);
+            } else if (accept(Tok::Assign)) {
+                Function fn;
+                fn.loc = loc;
+                fn.annotations = std::move(annotations);
+                fn.name = std::move(name);
+                fn.has_parens = parens;
+                fn.params = std::move(params);
+                fn.body = parse_value();
+                f.functions.push_back(std::move(fn));
+                f.order.emplace_back(ItemKind::Function, int(f.functions.size()) - 1);
+            } else {
+                fail("'-->' (rule) or '=' (function) after '" + name + "'");
+            }
+        }
+    }
+
+    std::vector<Param> parse_params() {
+        std::vector<Param> out;
+        expect(Tok::LParen, "'('");
+        if (accept(Tok::RParen)) return out;
+        for (;;) {
+            Param prm;
+            prm.loc = cur().loc;
+            std::string first = expect_ident("parameter name");
+            if (at(Tok::LBracket) && ahead(1).kind == Tok::RBracket) {  // float[] x
+                take();
+                take();
+                first += "[]";
+            }
+            if (at(Tok::Ident)) {
+                prm.type = std::move(first);
+                prm.name = take().text;
+            } else {
+                prm.name = std::move(first);
+            }
+            out.push_back(std::move(prm));
+            if (accept(Tok::RParen)) return out;
+            expect(Tok::Comma, "',' or ')' in the parameter list");
+        }
+    }
+
+    Import parse_import(std::vector<Annotation> annotations) {
+        Import im;
+        im.loc = take().loc;
+        im.annotations = std::move(annotations);
+        im.alias = expect_ident("import prefix");
+        if (accept(Tok::LParen)) {
+            if (!accept(Tok::RParen)) {
+                for (;;) {
+                    im.styles.push_back(expect_ident("style name"));
+                    if (accept(Tok::RParen)) break;
+                    expect(Tok::Comma, "',' or ')'");
+                }
+            }
+        }
+        expect(Tok::Colon, "':' after the import prefix");
+        im.path = expect(Tok::String, "the imported file's path (a string)").text;
+        if (accept(Tok::LParen)) {
+            im.has_overrides = true;
+            if (accept(Tok::RParen)) return im;
+            for (;;) {
+                ImportOverride o;
+                o.loc = cur().loc;
+                o.name = expect_ident("attribute or rule name");
+                if (accept(Tok::Assign)) {
+                    o.value = parse_value();
+                } else if (accept(Tok::Arrow)) {
+                    o.is_rule = true;
+                    o.seq = parse_seq();
+                }
+                im.overrides.push_back(std::move(o));
+                if (accept(Tok::RParen)) break;
+                expect(Tok::Comma, "',' or ')' in the import list");
+            }
+        }
+        return im;
+    }
+
+    // ---- rule bodies -----------------------------------------------------
+    bool at_stochastic() const {
+        return at(Tok::Number) && ahead(1).kind == Tok::Percent && ahead(2).kind == Tok::Colon;
+    }
+
+    Seq parse_body() { return parse_seq(); }
+
+    Seq parse_seq() {
+        Seq seq;
+        for (;;) {
+            // A chain nests only at the start of a sequence; after other
+            // statements, 'case' continues the enclosing chain.
+            if (at_ident("case")) {
+                if (seq.empty()) seq.push_back(parse_case_stmt());
+                return seq;
+            }
+            if (at_stochastic()) {
+                if (seq.empty()) seq.push_back(parse_stochastic_stmt());
+                return seq;
+            }
+            if (at(Tok::Ident)) {
+                if (cur().text == "else") return seq;
+                if (decl_start(p_)) return seq;
+                seq.push_back(parse_call_stmt());
+                continue;
+            }
+            if (at(Tok::LBracket)) {
+                Stmt s;
+                s.kind = StmtKind::Push;
+                s.loc = take().loc;
+                s.body = parse_seq();
+                expect(Tok::RBracket, "']' closing '['");
+                seq.push_back(std::move(s));
+                continue;
+            }
+            if (at(Tok::Error)) {
+                take();
+                continue;
+            }
+            return seq;
+        }
+    }
+
+    Stmt parse_case_stmt() {
+        Stmt s;
+        s.kind = StmtKind::Case;
+        s.loc = cur().loc;
+        while (at_ident("case")) {
+            take();
+            Branch b;
+            b.cond = parse_expr();
+            expect(Tok::Colon, "':' after the case condition");
+            b.seq = parse_seq();
+            s.branches.push_back(std::move(b));
+        }
+        if (!at_ident("else")) fail("'case' or 'else' (a conditional rule needs an else branch)");
+        take();
+        expect(Tok::Colon, "':' after else");
+        Branch b;
+        b.seq = parse_seq();
+        s.branches.push_back(std::move(b));
+        s.has_else = true;
+        return s;
+    }
+
+    Stmt parse_stochastic_stmt() {
+        Stmt s;
+        s.kind = StmtKind::Stochastic;
+        s.loc = cur().loc;
+        while (at_stochastic()) {
+            Branch b;
+            b.cond = number_expr(take());
+            take();  // %
+            take();  // :
+            b.seq = parse_seq();
+            s.branches.push_back(std::move(b));
+        }
+        if (at_ident("else")) {
+            take();
+            expect(Tok::Colon, "':' after else");
+            Branch b;
+            b.seq = parse_seq();
+            s.branches.push_back(std::move(b));
+            s.has_else = true;
+        }
+        return s;
+    }
+
+    Stmt parse_call_stmt() {
+        Stmt s;
+        s.kind = StmtKind::Call;
+        s.loc = cur().loc;
+        s.name = take().text;
+        if (s.name == "NIL") {
+            s.kind = StmtKind::Nil;
+            return s;
+        }
+        if (at(Tok::LParen)) {
+            s.has_parens = true;
+            s.args = parse_args();
+        }
+        if (at(Tok::LBrace)) {
+            s.has_block = true;
+            take();
+            s.parts = parse_parts();
+            expect(Tok::RBrace, "'}' closing the operation block");
+            if (accept(Tok::Star)) s.repeat = true;
+        }
+        if (at(Tok::Dot)) {
+            take();
+            s.dot = true;
+        }
+        return s;
+    }
+
+    std::vector<Part> parse_parts() {
+        std::vector<Part> parts;
+        if (at(Tok::RBrace)) return parts;
+        for (;;) {
+            parts.push_back(parse_part());
+            if (!accept(Tok::Pipe)) return parts;
+        }
+    }
+
+    Part parse_part() {
+        Part part;
+        part.loc = cur().loc;
+        if (accept(Tok::LBrace)) {
+            part.group = true;
+            part.parts = parse_parts();
+            expect(Tok::RBrace, "'}' closing the repeat group");
+            if (accept(Tok::Star)) part.group_repeat = true;
+            return part;
+        }
+        if (at(Tok::Ident)) {
+            // A part without a key: `scatter(...) { Rule }`.
+            std::size_t j = p_ + 1;
+            if (t_[j].kind == Tok::LParen) j = skip_parens(j);
+            Tok k = t_[j].kind;
+            if (k == Tok::Pipe || k == Tok::RBrace || k == Tok::Ident || k == Tok::LBracket || k == Tok::Dot) {
+                part.seq = parse_seq();
+                return part;
+            }
+        }
+        part.key = parse_expr();
+        if (accept(Tok::Assign)) {
+            part.merge = true;
+        } else {
+            expect(Tok::Colon, "':' after the split size or component selector");
+        }
+        part.seq = parse_seq();
+        return part;
+    }
+
+    std::vector<ExprPtr> parse_args() {
+        std::vector<ExprPtr> args;
+        expect(Tok::LParen, "'('");
+        if (accept(Tok::RParen)) return args;
+        for (;;) {
+            args.push_back(parse_value());
+            if (accept(Tok::RParen)) return args;
+            expect(Tok::Comma, "',' or ')' in the argument list");
+        }
+    }
+
+    // ---- expressions -----------------------------------------------------
+    static ExprPtr make(ExprKind k, SourceLoc loc) {
+        auto e = std::make_unique<Expr>();
+        e->kind = k;
+        e->loc = loc;
+        return e;
+    }
+    static ExprPtr number_expr(const Token& t) {
+        ExprPtr e = make(ExprKind::Number, t.loc);
+        e->number = t.number;
+        e->text = t.text;
+        return e;
+    }
+
+    /// A value: a case chain, a stochastic chain, or an expression.
+    ExprPtr parse_value() {
+        if (at_ident("case")) {
+            ExprPtr e = make(ExprKind::Case, cur().loc);
+            while (at_ident("case")) {
+                take();
+                e->kids.push_back(parse_expr());
+                expect(Tok::Colon, "':' after the case condition");
+                e->kids.push_back(parse_value());
+            }
+            if (!at_ident("else")) fail("'case' or 'else'");
+            take();
+            expect(Tok::Colon, "':' after else");
+            e->kids.push_back(parse_value());
+            e->has_else = true;
+            return e;
+        }
+        if (at_stochastic()) {
+            ExprPtr e = make(ExprKind::Stochastic, cur().loc);
+            while (at_stochastic()) {
+                e->kids.push_back(number_expr(take()));
+                take();
+                take();
+                e->kids.push_back(parse_value());
+            }
+            if (at_ident("else")) {
+                take();
+                expect(Tok::Colon, "':' after else");
+                e->kids.push_back(parse_value());
+                e->has_else = true;
+            }
+            return e;
+        }
+        return parse_expr();
+    }
+
+    ExprPtr parse_expr() { return parse_binary(0); }
+
+    static int precedence(Tok k) {
+        switch (k) {
+        case Tok::Or: return 1;
+        case Tok::And: return 2;
+        case Tok::Eq: case Tok::Ne: return 3;
+        case Tok::Lt: case Tok::Gt: case Tok::Le: case Tok::Ge: return 4;
+        case Tok::Plus: case Tok::Minus: return 5;
+        case Tok::Star: case Tok::Slash: case Tok::Percent: return 6;
+        default: return -1;
+        }
+    }
+
+    ExprPtr parse_binary(int min_prec) {
+        ExprPtr lhs = parse_unary();
+        for (;;) {
+            // '.==', '.*' ...: element-wise array operators.
+            bool elementwise = at(Tok::Dot) && precedence(ahead(1).kind) > 0;
+            int prec = precedence(elementwise ? ahead(1).kind : cur().kind);
+            if (prec < 0 || prec < min_prec) return lhs;
+            // '%' directly followed by ':' ends a stochastic percentage, not a modulo.
+            if (at(Tok::Percent) && ahead(1).kind == Tok::Colon) return lhs;
+            if (elementwise) take();
+            const Token& op = take();
+            ExprPtr e = make(ExprKind::Binary, op.loc);
+            e->text = elementwise ? "." + op.text : op.text;
+            e->kids.push_back(std::move(lhs));
+            e->kids.push_back(parse_binary(prec + 1));
+            lhs = std::move(e);
+        }
+    }
+
+    ExprPtr parse_unary() {
+        if (at(Tok::Minus) || at(Tok::Plus) || at(Tok::Bang)) {
+            const Token& op = take();
+            ExprPtr e = make(ExprKind::Unary, op.loc);
+            e->text = op.text;
+            e->kids.push_back(parse_unary());
+            return e;
+        }
+        if (at(Tok::Quote) || at(Tok::Tilde)) {
+            const Token& op = take();
+            ExprPtr e = make(op.kind == Tok::Quote ? ExprKind::Relative : ExprKind::Floating, op.loc);
+            e->kids.push_back(parse_unary());
+            return e;
+        }
+        return parse_postfix(parse_primary());
+    }
+
+    ExprPtr parse_postfix(ExprPtr e) {
+        while (at(Tok::LBracket)) {
+            ExprPtr ix = make(ExprKind::Index, take().loc);
+            ix->kids.push_back(std::move(e));
+            ix->kids.push_back(parse_index_item());
+            if (accept(Tok::Comma)) ix->kids.push_back(parse_index_item());
+            expect(Tok::RBracket, "']' closing the index");
+            e = std::move(ix);
+        }
+        return e;
+    }
+
+    /// An index or a slice `a:b` (the slice is a Binary ':').
+    ExprPtr parse_index_item() {
+        ExprPtr e = parse_expr();
+        if (at(Tok::Colon)) {
+            ExprPtr r = make(ExprKind::Binary, take().loc);
+            r->text = ":";
+            r->kids.push_back(std::move(e));
+            r->kids.push_back(parse_expr());
+            return r;
+        }
+        return e;
+    }
+
+    ExprPtr parse_primary() {
+        const Token& t = cur();
+        switch (t.kind) {
+        case Tok::Number: return number_expr(take());
+        case Tok::String: {
+            ExprPtr e = make(ExprKind::String, t.loc);
+            e->text = take().text;
+            return e;
+        }
+        case Tok::LParen: {
+            take();
+            ExprPtr e = parse_value();
+            expect(Tok::RParen, "')'");
+            return e;
+        }
+        case Tok::LBracket: return parse_array();
+        case Tok::Ident: {
+            if (t.text == "true" || t.text == "false") {
+                ExprPtr e = make(ExprKind::Bool, t.loc);
+                e->boolean = t.text == "true";
+                take();
+                return e;
+            }
+            if (t.text == "case" || t.text == "else") fail("an expression");
+            SourceLoc loc = t.loc;
+            std::string name = take().text;
+            if (at(Tok::LParen)) {
+                ExprPtr e = make(ExprKind::Call, loc);
+                e->text = std::move(name);
+                e->kids = parse_args();
+                return e;
+            }
+            ExprPtr e = make(ExprKind::Ident, loc);
+            e->text = std::move(name);
+            return e;
+        }
+        default: fail("an expression");
+        }
+    }
+
+    ExprPtr parse_array() {
+        ExprPtr e = make(ExprKind::Array, take().loc);
+        if (accept(Tok::RBracket)) return e;
+        int rows = 0;
+        for (;;) {
+            e->kids.push_back(parse_expr());
+            if (accept(Tok::Comma)) continue;
+            if (accept(Tok::Semicolon)) {
+                ++rows;
+                continue;
+            }
+            expect(Tok::RBracket, "',' or ']' in the array");
+            break;
+        }
+        e->rows = rows > 0 ? rows + 1 : 0;
+        return e;
+    }
+
+    std::vector<Token> t_;
+    std::string_view text_;
+    Diagnostics& diags_;
+    std::size_t p_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<File> parse_source(std::string_view text, const std::string& path, Diagnostics& diags) {
+    auto file = std::make_unique<File>();
+    file->path = path;
+    std::string utf8 = grammar::to_utf8(text);
+    const std::string* interned = intern_path(path);
+    std::vector<Token> toks = grammar::tokenize(utf8, interned, diags);
+    Parser(std::move(toks), utf8, diags).parse_file(*file);
+    return file;
+}
+
+std::unique_ptr<File> parse_file(const std::string& path, Diagnostics& diags) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        diags.error(SourceLoc{intern_path(path), 0, 0}, "cannot open rule file");
+        return nullptr;
+    }
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return parse_source(ss.str(), path, diags);
+}
+
+}  // namespace proclod

@@ -1,0 +1,596 @@
+// glTF 2.0 writer: binary GLB, or .gltf JSON with the buffer embedded as a
+// base64 data URI (Khronos glTF 2.0 specification: 3.6 binary data, 3.7
+// geometry, 3.9 materials, 4.4 GLB file format).
+//
+// Layout: node 0 is a root named "proclod" whose children are one node per
+// Leaf (leaf i is node i + 1). Each (mesh, material) pair in use becomes one
+// glTF mesh, so a mesh used by many leaves is stored once and referenced by
+// many nodes (instancing). A mesh used with several materials is still stored
+// once in the buffer: its glTF meshes share the accessors.
+//
+// The JSON text is assembled by hand, with nlohmann-json escaping the strings:
+// a city has ~1M nodes and a JSON DOM of that size would cost gigabytes and
+// seconds. Repeated pieces (rule names, tag lists, asset paths) are escaped
+// once and reused. Every leaf costs O(1) apart from the mesh it first uses.
+#include "proclod/io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <bit>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <new>
+#include <unordered_map>
+
+namespace proclod {
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "glTF buffers are little endian and are written in host byte order");
+
+constexpr int kComponentFloat = 5126;
+constexpr int kComponentUnsignedShort = 5123;
+constexpr int kComponentUnsignedInt = 5125;
+constexpr int kTargetArrayBuffer = 34962;
+constexpr int kTargetElementArrayBuffer = 34963;
+constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr std::uint32_t kGlbVersion = 2;
+constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
+constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
+
+// ---------------------------------------------------------------- JSON text
+
+void append_uint(std::string& out, std::uint64_t v) {
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, r.ptr);
+}
+
+// Shortest text that reads back as the same value; JSON has no NaN or
+// infinity, so those (which a valid model never has) are written as 0.
+template <class Real>
+void append_real(std::string& out, Real v) {
+    if (!std::isfinite(v)) v = 0;
+    char buf[40];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, r.ptr);
+}
+
+std::string json_quoted(std::string_view s) {
+    // `replace` turns invalid UTF-8 (e.g. a Latin-1 rule file) into U+FFFD
+    // instead of throwing.
+    return nlohmann::json(std::string(s)).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// A JSON array assembled item by item: next() opens an item.
+struct JsonArray {
+    std::string text;
+    std::size_t size = 0;
+    std::string& next() {
+        if (size++ > 0) text += ',';
+        return text;
+    }
+};
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+void append_base64(std::string& out, std::string_view bytes) {
+    static constexpr char kDigits[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    out.reserve(out.size() + (bytes.size() + 2) / 3 * 4);
+    std::size_t i = 0;
+    for (; i + 3 <= bytes.size(); i += 3) {
+        const std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16 |
+                                static_cast<std::uint8_t>(bytes[i + 1]) << 8 |
+                                static_cast<std::uint8_t>(bytes[i + 2]);
+        const char quad[4] = {kDigits[v >> 18], kDigits[(v >> 12) & 63], kDigits[(v >> 6) & 63],
+                              kDigits[v & 63]};
+        out.append(quad, 4);
+    }
+    const std::size_t rest = bytes.size() - i;
+    if (rest == 0) return;
+    std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16;
+    if (rest == 2) v |= static_cast<std::uint8_t>(bytes[i + 1]) << 8;
+    out += kDigits[v >> 18];
+    out += kDigits[(v >> 12) & 63];
+    out += rest == 2 ? kDigits[(v >> 6) & 63] : '=';
+    out += '=';
+}
+
+// ---------------------------------------------------------------- geometry
+
+bool is_identity(const glm::mat4& m) { return m == glm::mat4(1.0f); }
+
+// glTF requires a node matrix to be decomposable into translation, rotation
+// and scale: an affine matrix whose linear columns are orthogonal and non-zero.
+bool is_trs(const glm::mat4& m) {
+    if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1) return false;
+    const glm::vec3 c[3] = {glm::vec3(m[0]), glm::vec3(m[1]), glm::vec3(m[2])};
+    float len[3];
+    for (int i = 0; i < 3; ++i) {
+        len[i] = glm::length(c[i]);
+        if (!(len[i] > 0) || !std::isfinite(len[i])) return false;
+    }
+    constexpr float kTolerance = 1e-5f;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        if (std::abs(glm::dot(c[i], c[j])) > kTolerance * len[i] * len[j]) return false;
+    }
+    return true;
+}
+
+glm::vec3 unit_or_up(glm::vec3 n) {
+    const float len = glm::length(n);
+    if (!(len > 0) || !std::isfinite(len)) return {0.0f, 1.0f, 0.0f};
+    return n / len;
+}
+
+// Normals as glTF wants them, unit length: the mesh's own, normalized, or,
+// when it has none, area-weighted vertex normals (each triangle adds its
+// unnormalized cross product, whose length is twice its area).
+std::vector<glm::vec3> output_normals(const TriMesh& mesh, std::size_t index_count) {
+    std::vector<glm::vec3> normals;
+    if (mesh.normals.size() == mesh.positions.size()) {
+        normals.reserve(mesh.normals.size());
+        for (const glm::vec3& n : mesh.normals) normals.push_back(unit_or_up(n));
+        return normals;
+    }
+    normals.assign(mesh.positions.size(), glm::vec3(0.0f));
+    for (std::size_t i = 0; i < index_count; i += 3) {
+        const std::uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
+        const glm::vec3 n = glm::cross(mesh.positions[b] - mesh.positions[a],
+                                       mesh.positions[c] - mesh.positions[a]);
+        normals[a] += n;
+        normals[b] += n;
+        normals[c] += n;
+    }
+    for (glm::vec3& n : normals) n = unit_or_up(n);
+    return normals;
+}
+
+// A copy of `mesh` with `m` applied, for the rare leaf whose transform glTF
+// cannot store (shear, projection, zero scale).
+TriMesh bake(const TriMesh& mesh, const glm::mat4& m) {
+    TriMesh out;
+    out.positions.reserve(mesh.positions.size());
+    for (const glm::vec3& p : mesh.positions) {
+        const glm::vec4 q = m * glm::vec4(p, 1.0f);
+        out.positions.push_back(q.w != 0.0f && q.w != 1.0f ? glm::vec3(q) / q.w : glm::vec3(q));
+    }
+    const glm::mat3 linear(m);
+    const float det = glm::determinant(linear);
+    if (mesh.normals.size() == mesh.positions.size() && det != 0.0f && std::isfinite(det)) {
+        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
+        out.normals.reserve(mesh.normals.size());
+        for (const glm::vec3& n : mesh.normals) out.normals.push_back(normal_matrix * n);
+    }
+    out.uvs = mesh.uvs;
+    out.indices = mesh.indices;
+    return out;
+}
+
+// ---------------------------------------------------------------- builder
+
+// Accessor indices of one stored mesh; -1 = attribute absent.
+struct Geometry {
+    int position = -1;
+    int normal = -1;
+    int texcoord = -1;
+    int indices = -1;
+};
+
+class GltfBuilder {
+public:
+    GltfBuilder(const Model& model, Diagnostics& diags);
+    void add_leaves();
+    /// The glTF JSON; with `embed`, the buffer is a base64 data URI inside it.
+    std::string document(bool embed) const;
+    const std::string& bin() const { return bin_; }
+
+private:
+    void reserve_buffers();
+    void add_leaf(std::size_t index, const Leaf& leaf);
+    int mesh_for_leaf(std::size_t index, const Leaf& leaf, bool& baked);
+    int geometry_for_mesh(std::size_t mesh);
+    int add_geometry(const TriMesh& mesh, const std::string& label);
+    int add_view(const void* data, std::size_t bytes, int target);
+    int add_accessor(int view, int component, std::size_t count, const char* type,
+                     const std::string& min_max = {});
+    int material_for(std::uint32_t material);
+    int gltf_mesh(int geometry, int material, const std::string& name);
+    std::string mesh_name(std::size_t index, const Leaf& leaf, bool baked) const;
+    void append_extras(std::string& out, const Leaf& leaf) const;
+
+    const Model& model_;
+    Diagnostics& diags_;
+    std::string bin_;
+    JsonArray nodes_, meshes_, materials_, accessors_, views_;
+    std::vector<Geometry> geometries_;
+    std::vector<int> geometry_of_mesh_;                 ///< model mesh -> geometry; -1 none yet, -2 unusable
+    std::vector<int> material_of_slot_;                 ///< model material (+ default) -> glTF material
+    std::unordered_map<std::uint64_t, int> mesh_of_pair_;  ///< (geometry, glTF material) -> glTF mesh
+    std::vector<std::string> quoted_names_, quoted_tag_sets_, quoted_assets_;
+};
+
+GltfBuilder::GltfBuilder(const Model& model, Diagnostics& diags)
+    : model_(model),
+      diags_(diags),
+      geometry_of_mesh_(model.meshes.size(), -1),
+      material_of_slot_(model.materials.size() + 1, -1) {
+    quoted_names_.reserve(model.names.size());
+    for (const std::string& name : model.names) quoted_names_.push_back(json_quoted(name));
+    quoted_assets_.reserve(model.assets.size());
+    for (const std::string& asset : model.assets) quoted_assets_.push_back(json_quoted(asset));
+    quoted_tag_sets_.reserve(model.tag_sets.size());
+    for (const auto& tags : model.tag_sets) {
+        std::string text = "[";
+        for (std::uint32_t tag : tags) {
+            if (tag >= model.names.size()) continue;
+            if (text.size() > 1) text += ',';
+            text += quoted_names_[tag];
+        }
+        quoted_tag_sets_.push_back(text + "]");
+    }
+}
+
+// One pass over the leaves to size the buffer, so it grows once, not by
+// doubling through hundreds of megabytes.
+void GltfBuilder::reserve_buffers() {
+    std::vector<bool> used(model_.meshes.size(), false);
+    std::size_t bytes = 0;
+    for (const Leaf& leaf : model_.leaves) {
+        if (leaf.mesh < 0 || static_cast<std::size_t>(leaf.mesh) >= used.size()) continue;
+        if (used[static_cast<std::size_t>(leaf.mesh)]) continue;
+        used[static_cast<std::size_t>(leaf.mesh)] = true;
+        const TriMesh& mesh = model_.meshes[static_cast<std::size_t>(leaf.mesh)];
+        bytes += mesh.positions.size() * (2 * sizeof(glm::vec3) + sizeof(glm::vec2)) +
+                 mesh.indices.size() * sizeof(std::uint32_t) + 16;
+    }
+    bin_.reserve(bytes);
+    nodes_.text.reserve(model_.leaves.size() * 160);
+}
+
+void GltfBuilder::add_leaves() {
+    reserve_buffers();
+    for (std::size_t i = 0; i < model_.leaves.size(); ++i) add_leaf(i, model_.leaves[i]);
+    bin_.resize((bin_.size() + 3) & ~std::size_t{3}, '\0');
+}
+
+void GltfBuilder::add_leaf(std::size_t index, const Leaf& leaf) {
+    bool baked = false;
+    const int mesh = mesh_for_leaf(index, leaf, baked);
+
+    std::string& out = nodes_.next();
+    // Name "Rule_index": the quoted rule name without its closing quote.
+    out += "{\"name\":";
+    if (leaf.rule < quoted_names_.size()) out.append(quoted_names_[leaf.rule], 0, quoted_names_[leaf.rule].size() - 1);
+    else out += "\"leaf";
+    out += '_';
+    append_uint(out, index);
+    out += '"';
+    if (mesh >= 0) {
+        out += ",\"mesh\":";
+        append_uint(out, static_cast<std::uint64_t>(mesh));
+    }
+    if (!baked && !is_identity(leaf.transform)) {
+        out += ",\"matrix\":[";
+        for (int c = 0; c < 4; ++c)  // glm and glTF are both column major
+            for (int r = 0; r < 4; ++r) {
+                if (c + r > 0) out += ',';
+                append_real(out, leaf.transform[c][r]);
+            }
+        out += ']';
+    }
+    append_extras(out, leaf);
+    out += '}';
+}
+
+void GltfBuilder::append_extras(std::string& out, const Leaf& leaf) const {
+    out += ",\"extras\":{\"rule\":";
+    out += leaf.rule < quoted_names_.size() ? quoted_names_[leaf.rule] : std::string("null");
+    out += ",\"tags\":";
+    out += leaf.tags < quoted_tag_sets_.size() ? quoted_tag_sets_[leaf.tags] : std::string("[]");
+    out += ",\"asset\":";
+    const bool has_asset = leaf.asset >= 0 && static_cast<std::size_t>(leaf.asset) < quoted_assets_.size();
+    out += has_asset ? quoted_assets_[static_cast<std::size_t>(leaf.asset)] : std::string("null");
+    if (leaf.keep >= 0) {
+        out += ",\"keep\":";
+        append_real(out, leaf.keep);
+        out += ",\"level\":";
+        out += std::to_string(leaf.level);
+    }
+    out += '}';
+}
+
+// The glTF mesh of a leaf, or -1 when it has no (usable) geometry. Sets
+// `baked` when the transform had to be applied to the vertices.
+int GltfBuilder::mesh_for_leaf(std::size_t index, const Leaf& leaf, bool& baked) {
+    if (leaf.mesh < 0) return -1;
+    const auto mesh = static_cast<std::size_t>(leaf.mesh);
+    if (mesh >= model_.meshes.size()) {
+        diags_.error({}, "internal: leaf " + std::to_string(index) + " refers to mesh " +
+                             std::to_string(mesh) + " of " + std::to_string(model_.meshes.size()) +
+                             "; written without geometry");
+        return -1;
+    }
+    int geometry;
+    if (is_identity(leaf.transform) || is_trs(leaf.transform)) {
+        geometry = geometry_for_mesh(mesh);
+    } else {
+        baked = true;
+        geometry = add_geometry(bake(model_.meshes[mesh], leaf.transform),
+                                "mesh " + std::to_string(mesh) + " of leaf " + std::to_string(index));
+    }
+    if (geometry < 0) return -1;
+    return gltf_mesh(geometry, material_for(leaf.material), mesh_name(index, leaf, baked));
+}
+
+std::string GltfBuilder::mesh_name(std::size_t index, const Leaf& leaf, bool baked) const {
+    std::string name = leaf.asset >= 0 && static_cast<std::size_t>(leaf.asset) < model_.assets.size()
+                           ? model_.assets[static_cast<std::size_t>(leaf.asset)]
+                           : "mesh_" + std::to_string(leaf.mesh);
+    if (baked) name += "_leaf_" + std::to_string(index);
+    return name;
+}
+
+int GltfBuilder::geometry_for_mesh(std::size_t mesh) {
+    int& geometry = geometry_of_mesh_[mesh];
+    if (geometry == -1) {
+        geometry = add_geometry(model_.meshes[mesh], "mesh " + std::to_string(mesh));
+        if (geometry < 0) geometry = -2;
+    }
+    return geometry;
+}
+
+// Stores one mesh's vertex and index data; returns its Geometry index, or -1
+// when there is nothing valid to store (reported unless simply empty).
+int GltfBuilder::add_geometry(const TriMesh& mesh, const std::string& label) {
+    const std::size_t vertex_count = mesh.positions.size();
+    const std::size_t index_count = mesh.indices.size() / 3 * 3;
+    if (vertex_count == 0 || index_count == 0) return -1;
+    if (vertex_count > std::numeric_limits<std::uint32_t>::max()) {
+        diags_.error({}, label + " has too many vertices for glTF; written without geometry");
+        return -1;
+    }
+    std::uint32_t max_index = 0;
+    for (std::size_t i = 0; i < index_count; ++i) max_index = std::max(max_index, mesh.indices[i]);
+    if (max_index >= vertex_count) {
+        diags_.error({}, "internal: " + label + " has vertex index " + std::to_string(max_index) +
+                             " but " + std::to_string(vertex_count) + " vertices; written without geometry");
+        return -1;
+    }
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    bool finite = true;
+    for (const glm::vec3& p : mesh.positions) {
+        finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    if (!finite) {
+        diags_.error({}, label + " has a NaN or infinite vertex position; written without geometry");
+        return -1;
+    }
+
+    // min/max must equal the stored float32 values exactly (the validator
+    // checks): write each float widened to double, whose shortest text reads
+    // back as exactly that float in any JSON reader.
+    std::string bounds = ",\"min\":[";
+    for (int k = 0; k < 3; ++k) {
+        if (k) bounds += ',';
+        append_real(bounds, static_cast<double>(lo[k]));
+    }
+    bounds += "],\"max\":[";
+    for (int k = 0; k < 3; ++k) {
+        if (k) bounds += ',';
+        append_real(bounds, static_cast<double>(hi[k]));
+    }
+    bounds += ']';
+
+    Geometry g;
+    g.position = add_accessor(add_view(mesh.positions.data(), vertex_count * sizeof(glm::vec3), kTargetArrayBuffer),
+                              kComponentFloat, vertex_count, "VEC3", bounds);
+    const std::vector<glm::vec3> normals = output_normals(mesh, index_count);
+    g.normal = add_accessor(add_view(normals.data(), vertex_count * sizeof(glm::vec3), kTargetArrayBuffer),
+                            kComponentFloat, vertex_count, "VEC3");
+    if (mesh.uvs.size() == vertex_count) {
+        g.texcoord = add_accessor(add_view(mesh.uvs.data(), vertex_count * sizeof(glm::vec2), kTargetArrayBuffer),
+                                  kComponentFloat, vertex_count, "VEC2");
+    }
+    // 16-bit indices halve the index data of small meshes; 65535 is the
+    // primitive restart value and must not occur, hence the strict bound.
+    if (vertex_count <= 65535) {
+        std::vector<std::uint16_t> small(mesh.indices.begin(), mesh.indices.begin() + static_cast<std::ptrdiff_t>(index_count));
+        g.indices = add_accessor(add_view(small.data(), index_count * sizeof(std::uint16_t), kTargetElementArrayBuffer),
+                                 kComponentUnsignedShort, index_count, "SCALAR");
+    } else {
+        g.indices = add_accessor(add_view(mesh.indices.data(), index_count * sizeof(std::uint32_t), kTargetElementArrayBuffer),
+                                 kComponentUnsignedInt, index_count, "SCALAR");
+    }
+    geometries_.push_back(g);
+    return static_cast<int>(geometries_.size() - 1);
+}
+
+int GltfBuilder::add_view(const void* data, std::size_t bytes, int target) {
+    // 4-byte alignment satisfies every component type we write.
+    bin_.resize((bin_.size() + 3) & ~std::size_t{3}, '\0');
+    const std::size_t offset = bin_.size();
+    bin_.append(static_cast<const char*>(data), bytes);
+    std::string& out = views_.next();
+    out += "{\"buffer\":0,\"byteOffset\":";
+    append_uint(out, offset);
+    out += ",\"byteLength\":";
+    append_uint(out, bytes);
+    out += ",\"target\":";
+    append_uint(out, static_cast<std::uint64_t>(target));
+    out += '}';
+    return static_cast<int>(views_.size - 1);
+}
+
+int GltfBuilder::add_accessor(int view, int component, std::size_t count, const char* type,
+                              const std::string& min_max) {
+    std::string& out = accessors_.next();
+    out += "{\"bufferView\":";
+    append_uint(out, static_cast<std::uint64_t>(view));
+    out += ",\"componentType\":";
+    append_uint(out, static_cast<std::uint64_t>(component));
+    out += ",\"count\":";
+    append_uint(out, count);
+    out += ",\"type\":\"";
+    out += type;
+    out += '"';
+    out += min_max;
+    out += '}';
+    return static_cast<int>(accessors_.size - 1);
+}
+
+// glTF material for a model material index; an index past the table (which
+// a well-formed model never has) gets a default material.
+int GltfBuilder::material_for(std::uint32_t material) {
+    const std::size_t slot = std::min<std::size_t>(material, model_.materials.size());
+    int& index = material_of_slot_[slot];
+    if (index >= 0) return index;
+    const Material m = slot < model_.materials.size() ? model_.materials[slot] : Material{};
+    const auto unit = [](float v, float fallback) {
+        return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback;
+    };
+    std::string& out = materials_.next();
+    out += "{\"name\":";
+    out += slot < model_.materials.size() ? json_quoted("material_" + std::to_string(slot)) : json_quoted("default");
+    out += ",\"pbrMetallicRoughness\":{\"baseColorFactor\":[";
+    for (int k = 0; k < 4; ++k) {
+        if (k) out += ',';
+        append_real(out, unit(m.color[k], 1.0f));
+    }
+    out += "],\"metallicFactor\":";
+    append_real(out, unit(m.metallic, 0.0f));
+    out += ",\"roughnessFactor\":";
+    append_real(out, unit(m.roughness, 0.8f));
+    out += '}';
+    if (unit(m.color.w, 1.0f) < 1.0f) out += ",\"alphaMode\":\"BLEND\"";
+    // Textures are not embedded; the colormap path is kept for tools.
+    if (!m.texture.empty()) out += ",\"extras\":{\"texture\":" + json_quoted(m.texture) + "}";
+    out += '}';
+    index = static_cast<int>(materials_.size - 1);
+    return index;
+}
+
+int GltfBuilder::gltf_mesh(int geometry, int material, const std::string& name) {
+    const std::uint64_t key = static_cast<std::uint64_t>(geometry) << 32 | static_cast<std::uint32_t>(material);
+    const auto [it, inserted] = mesh_of_pair_.try_emplace(key, static_cast<int>(meshes_.size));
+    if (!inserted) return it->second;
+    const Geometry& g = geometries_[static_cast<std::size_t>(geometry)];
+    std::string& out = meshes_.next();
+    out += "{\"name\":" + json_quoted(name) + ",\"primitives\":[{\"attributes\":{\"POSITION\":" +
+           std::to_string(g.position) + ",\"NORMAL\":" + std::to_string(g.normal);
+    if (g.texcoord >= 0) out += ",\"TEXCOORD_0\":" + std::to_string(g.texcoord);
+    out += "},\"indices\":" + std::to_string(g.indices) + ",\"material\":" + std::to_string(material) +
+           ",\"mode\":4}]}";
+    return it->second;
+}
+
+std::string GltfBuilder::document(bool embed) const {
+    std::string doc;
+    doc.reserve(nodes_.text.size() + meshes_.text.size() + accessors_.text.size() + views_.text.size() +
+                materials_.text.size() + 8 * model_.leaves.size() + 512 +
+                (embed ? bin_.size() / 3 * 4 + 4 : 0));
+    doc += R"({"asset":{"version":"2.0","generator":"proclod"},"scene":0,)";
+    doc += R"("scenes":[{"name":"proclod","nodes":[0]}],"nodes":[{"name":"proclod")";
+    if (nodes_.size > 0) {
+        doc += ",\"children\":[";
+        for (std::size_t i = 1; i <= nodes_.size; ++i) {
+            if (i > 1) doc += ',';
+            append_uint(doc, i);
+        }
+        doc += "]},";
+        doc += nodes_.text;
+    } else {
+        doc += '}';
+    }
+    doc += ']';
+    // glTF forbids empty top-level arrays: leave out what is unused.
+    const auto array = [&doc](const char* name, const JsonArray& items) {
+        if (items.size == 0) return;
+        doc += ",\"";
+        doc += name;
+        doc += "\":[";
+        doc += items.text;
+        doc += ']';
+    };
+    array("meshes", meshes_);
+    array("materials", materials_);
+    array("accessors", accessors_);
+    array("bufferViews", views_);
+    if (!bin_.empty()) {
+        doc += ",\"buffers\":[{\"byteLength\":";
+        append_uint(doc, bin_.size());
+        if (embed) {
+            doc += ",\"uri\":\"data:application/octet-stream;base64,";
+            append_base64(doc, bin_);
+            doc += '"';
+        }
+        doc += "}]";
+    }
+    doc += '}';
+    return doc;
+}
+
+void append_u32(std::string& out, std::uint32_t v) {
+    char bytes[4];
+    std::memcpy(bytes, &v, 4);
+    out.append(bytes, 4);
+}
+
+// GLB container: 12-byte header, JSON chunk padded with spaces, BIN chunk
+// padded with zeros, both to 4 bytes. Returns false when over 4 GiB.
+bool make_glb(std::string json, const std::string& bin, std::string& out) {
+    json.resize((json.size() + 3) & ~std::size_t{3}, ' ');
+    const std::size_t bin_padded = (bin.size() + 3) & ~std::size_t{3};
+    const std::size_t total = 12 + 8 + json.size() + (bin.empty() ? 0 : 8 + bin_padded);
+    if (total > std::numeric_limits<std::uint32_t>::max()) return false;
+    out.clear();
+    out.reserve(total);
+    append_u32(out, kGlbMagic);
+    append_u32(out, kGlbVersion);
+    append_u32(out, static_cast<std::uint32_t>(total));
+    append_u32(out, static_cast<std::uint32_t>(json.size()));
+    append_u32(out, kChunkJson);
+    out += json;
+    if (!bin.empty()) {
+        append_u32(out, static_cast<std::uint32_t>(bin_padded));
+        append_u32(out, kChunkBin);
+        out += bin;
+        out.resize(total, '\0');
+    }
+    return true;
+}
+
+}  // namespace
+
+bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags) {
+    try {
+        const bool binary = lower_extension(path) == ".glb";
+        GltfBuilder builder(model, diags);
+        builder.add_leaves();
+        if (!binary) return write_file_atomic(path, builder.document(true), diags);
+        std::string glb;
+        if (!make_glb(builder.document(false), builder.bin(), glb)) {
+            diags.error({}, "cannot write '" + path + "': the model exceeds the 4 GiB limit of GLB (write .gltf instead)");
+            return false;
+        }
+        return write_file_atomic(path, glb, diags);
+    } catch (const std::bad_alloc&) {
+        diags.error({}, "cannot write '" + path + "': out of memory");
+        return false;
+    }
+}
+
+}  // namespace proclod

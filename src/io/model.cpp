@@ -1,0 +1,72 @@
+// Model queries used by the writers and the stats: triangle count and the
+// world-space bounding box of all leaves.
+#include "proclod/model.hpp"
+
+namespace proclod {
+
+namespace {
+
+Box3 local_bounds(const TriMesh& mesh) {
+    Box3 box;
+    for (const glm::vec3& p : mesh.positions) box.extend(vec3(p));
+    return box;
+}
+
+// A linear part with only diagonal entries maps an axis-aligned box onto an
+// axis-aligned box, so its 8 transformed corners give the exact world box.
+bool is_axis_aligned(const glm::mat4& m) {
+    return m[0][1] == 0 && m[0][2] == 0 && m[1][0] == 0 && m[1][2] == 0 && m[2][0] == 0 &&
+           m[2][1] == 0 && m[0][3] == 0 && m[1][3] == 0 && m[2][3] == 0 && m[3][3] == 1;
+}
+
+vec3 transform_point(const glm::dmat4& m, const vec3& p) {
+    const glm::dvec4 q = m * glm::dvec4(p, 1.0);
+    return q.w != 0.0 && q.w != 1.0 ? vec3(q) / q.w : vec3(q);
+}
+
+void extend_transformed_box(Box3& world, const Box3& local, const glm::dmat4& m) {
+    for (int corner = 0; corner < 8; ++corner) {
+        const vec3 p((corner & 1) ? local.max.x : local.min.x,
+                     (corner & 2) ? local.max.y : local.min.y,
+                     (corner & 4) ? local.max.z : local.min.z);
+        world.extend(transform_point(m, p));
+    }
+}
+
+}  // namespace
+
+std::uint64_t Model::triangle_count() const {
+    std::uint64_t count = 0;
+    for (const Leaf& leaf : leaves) {
+        if (leaf.mesh >= 0 && static_cast<std::size_t>(leaf.mesh) < meshes.size())
+            count += meshes[static_cast<std::size_t>(leaf.mesh)].triangle_count();
+    }
+    return count;
+}
+
+Box3 Model::bounds() const {
+    // Local boxes are computed once per mesh: instanced assets are shared by
+    // many leaves, and most transforms are axis aligned (translate + scale).
+    std::vector<Box3> local(meshes.size());
+    std::vector<bool> have_local(meshes.size(), false);
+    Box3 world;
+    for (const Leaf& leaf : leaves) {
+        if (leaf.mesh < 0 || static_cast<std::size_t>(leaf.mesh) >= meshes.size()) continue;
+        const auto index = static_cast<std::size_t>(leaf.mesh);
+        const TriMesh& mesh = meshes[index];
+        const glm::dmat4 m(leaf.transform);
+        if (is_axis_aligned(leaf.transform)) {
+            if (!have_local[index]) {
+                local[index] = local_bounds(mesh);
+                have_local[index] = true;
+            }
+            if (!local[index].empty()) extend_transformed_box(world, local[index], m);
+        } else {
+            // A rotated box would overestimate: transform every vertex.
+            for (const glm::vec3& p : mesh.positions) world.extend(transform_point(m, vec3(p)));
+        }
+    }
+    return world;
+}
+
+}  // namespace proclod

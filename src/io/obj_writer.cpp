@@ -1,0 +1,176 @@
+// Wavefront OBJ + MTL writer (the de-facto format as documented by Wavefront's
+// "Advanced Visualizer" appendix; PBR lines Pr/Pm as in the common extension).
+//
+// OBJ has no instancing and no node transforms, so each leaf's mesh is written
+// out in world space as its own object ("o Rule_index"), with its material.
+// Indices in OBJ are global and 1-based, so each leaf's faces are offset by
+// the vertices written before it. Text is formatted with std::to_chars into one
+// buffer: a city is tens of millions of lines.
+#include "proclod/io.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <new>
+
+namespace proclod {
+
+namespace {
+
+void append_float(std::string& out, float v) {
+    if (!std::isfinite(v)) v = 0.0f;
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, r.ptr);
+}
+
+void append_uint(std::string& out, std::uint64_t v) {
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, r.ptr);
+}
+
+void append_vec(std::string& out, const char* tag, const float* v, int n) {
+    out += tag;
+    for (int k = 0; k < n; ++k) {
+        out += ' ';
+        append_float(out, v[k]);
+    }
+    out += '\n';
+}
+
+// OBJ statements end at whitespace: names must not contain any.
+std::string obj_name(std::string name) {
+    for (char& c : name)
+        if (c == ' ' || c == '\t' || c == '\n' || c == '\r') c = '_';
+    return name.empty() ? std::string("unnamed") : name;
+}
+
+std::string material_name(const Model& model, std::uint32_t material) {
+    return material < model.materials.size() ? "material_" + std::to_string(material) : std::string("default");
+}
+
+std::string mtl_text(const Model& model, bool needs_default) {
+    std::string out = "# proclod\n";
+    const auto write = [&out](const std::string& name, const Material& m) {
+        out += "\nnewmtl " + name + "\n";
+        append_vec(out, "Kd", &m.color.x, 3);
+        append_vec(out, "d", &m.color.w, 1);
+        append_vec(out, "Pm", &m.metallic, 1);
+        append_vec(out, "Pr", &m.roughness, 1);
+        out += "illum 2\n";
+        if (!m.texture.empty()) out += "map_Kd " + m.texture + "\n";
+    };
+    for (std::size_t i = 0; i < model.materials.size(); ++i)
+        write(material_name(model, static_cast<std::uint32_t>(i)), model.materials[i]);
+    if (needs_default) write("default", Material{});
+    return out;
+}
+
+// Whether every index refers to a vertex; reports the mesh when not.
+bool indices_valid(const TriMesh& mesh, std::size_t mesh_index, Diagnostics& diags) {
+    for (std::uint32_t i : mesh.indices) {
+        if (i >= mesh.positions.size()) {
+            diags.error({}, "internal: mesh " + std::to_string(mesh_index) + " has vertex index " +
+                                std::to_string(i) + " but " + std::to_string(mesh.positions.size()) +
+                                " vertices; not written");
+            return false;
+        }
+    }
+    return true;
+}
+
+void append_corner(std::string& out, std::uint64_t base, std::uint32_t i, bool uv, bool normal) {
+    const std::uint64_t n = base + i + 1;
+    append_uint(out, n);
+    if (!uv && !normal) return;
+    out += '/';
+    if (uv) append_uint(out, n);
+    if (!normal) return;
+    out += '/';
+    append_uint(out, n);
+}
+
+// One leaf in world space. `base` is the number of vertices written so far.
+void append_leaf(std::string& out, const Model& model, std::size_t index, const Leaf& leaf, std::uint64_t& base) {
+    const TriMesh& mesh = model.meshes[static_cast<std::size_t>(leaf.mesh)];
+    const std::string rule = leaf.rule < model.names.size() ? model.names[leaf.rule] : "leaf";
+    out += "o " + obj_name(rule) + "_" + std::to_string(index) + "\n";
+    out += "usemtl " + material_name(model, leaf.material) + "\n";
+
+    const glm::mat4& m = leaf.transform;
+    for (const glm::vec3& p : mesh.positions) {
+        const glm::vec3 w(m * glm::vec4(p, 1.0f));
+        append_vec(out, "v", &w.x, 3);
+    }
+    const bool uv = mesh.uvs.size() == mesh.positions.size();
+    if (uv)
+        for (const glm::vec2& t : mesh.uvs) append_vec(out, "vt", &t.x, 2);
+    const glm::mat3 linear(m);
+    const float det = glm::determinant(linear);
+    const bool normal = mesh.normals.size() == mesh.positions.size() && det != 0.0f && std::isfinite(det);
+    if (normal) {
+        // Normals transform by the inverse transpose, which keeps them
+        // perpendicular to the surface under non-uniform scale.
+        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
+        for (const glm::vec3& n : mesh.normals) {
+            glm::vec3 w = normal_matrix * n;
+            const float len = glm::length(w);
+            if (len > 0.0f) w /= len;
+            append_vec(out, "vn", &w.x, 3);
+        }
+    }
+    // A mirroring transform turns counter-clockwise faces clockwise: swap
+    // two corners so front faces stay front faces once baked to world space.
+    const bool mirrored = det < 0.0f;
+    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+        const std::uint32_t a = mesh.indices[i];
+        const std::uint32_t b = mesh.indices[i + (mirrored ? 2 : 1)];
+        const std::uint32_t c = mesh.indices[i + (mirrored ? 1 : 2)];
+        out += "f ";
+        append_corner(out, base, a, uv, normal);
+        out += ' ';
+        append_corner(out, base, b, uv, normal);
+        out += ' ';
+        append_corner(out, base, c, uv, normal);
+        out += '\n';
+    }
+    base += mesh.positions.size();
+}
+
+std::string obj_text(const Model& model, const std::string& mtl_file, Diagnostics& diags) {
+    std::string out = "# proclod\nmtllib " + mtl_file + "\n";
+    std::vector<int> valid(model.meshes.size(), -1);  // -1 unknown, 0 no, 1 yes
+    std::uint64_t base = 0;
+    for (std::size_t i = 0; i < model.leaves.size(); ++i) {
+        const Leaf& leaf = model.leaves[i];
+        if (leaf.mesh < 0) continue;  // nothing to draw
+        const auto mesh = static_cast<std::size_t>(leaf.mesh);
+        if (mesh >= model.meshes.size()) {
+            diags.error({}, "internal: leaf " + std::to_string(i) + " refers to mesh " + std::to_string(mesh) +
+                                " of " + std::to_string(model.meshes.size()) + "; not written");
+            continue;
+        }
+        if (valid[mesh] < 0) valid[mesh] = indices_valid(model.meshes[mesh], mesh, diags) ? 1 : 0;
+        if (valid[mesh] == 1 && !model.meshes[mesh].indices.empty()) append_leaf(out, model, i, leaf, base);
+    }
+    return out;
+}
+
+}  // namespace
+
+bool write_obj(const Model& model, const std::string& path, Diagnostics& diags) {
+    try {
+        const std::filesystem::path mtl_path = std::filesystem::path(path).replace_extension(".mtl");
+        bool needs_default = false;
+        for (const Leaf& leaf : model.leaves) needs_default = needs_default || leaf.material >= model.materials.size();
+        const std::string obj = obj_text(model, mtl_path.filename().string(), diags);
+        return write_file_atomic(mtl_path.string(), mtl_text(model, needs_default), diags) &&
+               write_file_atomic(path, obj, diags);
+    } catch (const std::bad_alloc&) {
+        diags.error({}, "cannot write '" + path + "': out of memory");
+        return false;
+    }
+}
+
+}  // namespace proclod
