@@ -34,7 +34,7 @@ add_library(proclod STATIC ${PROCLOD_SOURCES})
 target_include_directories(proclod PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(proclod PRIVATE ${PROCLOD_WARNINGS})
-target_compile_definitions(proclod PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+target_compile_definitions(proclod PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
                                       PkgConfig::POLYCLIPPING)

@@ -114,13 +114,24 @@ private:
         return t_[j].kind == Tok::Arrow || t_[j].kind == Tok::Assign;
     }
 
+    /// After an error in the declaration that began at `start`: resume at the
+    /// first later declaration that begins a line (tokens the failed
+    /// declaration consumed may belong to the next one), else at the next
+    /// declaration start outside brackets.
     void recover(std::size_t start) {
+        for (std::size_t i = start + 1; i + 1 < t_.size(); ++i) {
+            bool line_start = t_[i].loc.line != t_[i - 1].loc.line;
+            if (line_start && decl_start(i)) {
+                p_ = i;
+                return;
+            }
+        }
         if (p_ == start) take();
         int depth = 0;
         while (!at(Tok::End)) {
             if (at(Tok::LBrace) || at(Tok::LParen) || at(Tok::LBracket)) ++depth;
             if (at(Tok::RBrace) || at(Tok::RParen) || at(Tok::RBracket)) depth = std::max(0, depth - 1);
-            if ((depth == 0 || cur().loc.column == 1) && decl_start(p_)) return;
+            if (depth == 0 && decl_start(p_)) return;
             take();
         }
     }

@@ -111,20 +111,29 @@ void append_base64(std::string& out, std::string_view bytes) {
 bool is_identity(const glm::mat4& m) { return m == glm::mat4(1.0f); }
 
 // glTF requires a node matrix to be decomposable into translation, rotation
-// and scale: an affine matrix whose linear columns are orthogonal and non-zero.
-bool is_trs(const glm::mat4& m) {
+// and scale (TRS): affine, with orthogonal, non-zero linear columns. A matrix
+// that is TRS up to rounding (any rotation in float is) is written with its
+// columns re-orthogonalized (Gram-Schmidt, lengths kept), because the Khronos
+// validator's decompose-recompose test is stricter than float rounding at
+// large scales. Returns false for a matrix that is not TRS at all (shear,
+// projection, zero scale), whose leaf then gets its vertices baked.
+bool trs_matrix(const glm::mat4& m, glm::mat4& out) {
     if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1) return false;
-    const glm::vec3 c[3] = {glm::vec3(m[0]), glm::vec3(m[1]), glm::vec3(m[2])};
-    float len[3];
+    glm::dvec3 c[3] = {glm::dvec3(m[0]), glm::dvec3(m[1]), glm::dvec3(m[2])};
+    double len[3];
     for (int i = 0; i < 3; ++i) {
         len[i] = glm::length(c[i]);
         if (!(len[i] > 0) || !std::isfinite(len[i])) return false;
+        c[i] /= len[i];
     }
-    constexpr float kTolerance = 1e-5f;
-    for (int i = 0; i < 3; ++i) {
-        const int j = (i + 1) % 3;
-        if (std::abs(glm::dot(c[i], c[j])) > kTolerance * len[i] * len[j]) return false;
-    }
+    constexpr double kTolerance = 1e-5;  // cosine of the angle between columns
+    if (std::abs(glm::dot(c[0], c[1])) > kTolerance || std::abs(glm::dot(c[1], c[2])) > kTolerance ||
+        std::abs(glm::dot(c[0], c[2])) > kTolerance)
+        return false;
+    c[1] = glm::normalize(c[1] - glm::dot(c[1], c[0]) * c[0]);
+    c[2] = glm::normalize(c[2] - glm::dot(c[2], c[0]) * c[0] - glm::dot(c[2], c[1]) * c[1]);
+    out = m;
+    for (int i = 0; i < 3; ++i) out[i] = glm::vec4(glm::vec3(c[i] * len[i]), 0.0f);
     return true;
 }
 
@@ -199,7 +208,7 @@ public:
 private:
     void reserve_buffers();
     void add_leaf(std::size_t index, const Leaf& leaf);
-    int mesh_for_leaf(std::size_t index, const Leaf& leaf, bool& baked);
+    int mesh_for_leaf(std::size_t index, const Leaf& leaf, bool baked);
     int geometry_for_mesh(std::size_t mesh);
     int add_geometry(const TriMesh& mesh, const std::string& label);
     int add_view(const void* data, std::size_t bytes, int target);
@@ -266,7 +275,10 @@ void GltfBuilder::add_leaves() {
 }
 
 void GltfBuilder::add_leaf(std::size_t index, const Leaf& leaf) {
-    bool baked = false;
+    // The node's matrix, or none when identity or baked into the vertices.
+    glm::mat4 matrix(1.0f);
+    const bool has_matrix = !is_identity(leaf.transform) && trs_matrix(leaf.transform, matrix);
+    const bool baked = !is_identity(leaf.transform) && !has_matrix;
     const int mesh = mesh_for_leaf(index, leaf, baked);
 
     std::string& out = nodes_.next();
@@ -281,12 +293,12 @@ void GltfBuilder::add_leaf(std::size_t index, const Leaf& leaf) {
         out += ",\"mesh\":";
         append_uint(out, static_cast<std::uint64_t>(mesh));
     }
-    if (!baked && !is_identity(leaf.transform)) {
+    if (has_matrix) {
         out += ",\"matrix\":[";
         for (int c = 0; c < 4; ++c)  // glm and glTF are both column major
             for (int r = 0; r < 4; ++r) {
                 if (c + r > 0) out += ',';
-                append_real(out, leaf.transform[c][r]);
+                append_real(out, matrix[c][r]);
             }
         out += ']';
     }
@@ -311,9 +323,9 @@ void GltfBuilder::append_extras(std::string& out, const Leaf& leaf) const {
     out += '}';
 }
 
-// The glTF mesh of a leaf, or -1 when it has no (usable) geometry. Sets
-// `baked` when the transform had to be applied to the vertices.
-int GltfBuilder::mesh_for_leaf(std::size_t index, const Leaf& leaf, bool& baked) {
+// The glTF mesh of a leaf, or -1 when it has no (usable) geometry. With
+// `baked`, the leaf's transform is applied to a copy of its vertices.
+int GltfBuilder::mesh_for_leaf(std::size_t index, const Leaf& leaf, bool baked) {
     if (leaf.mesh < 0) return -1;
     const auto mesh = static_cast<std::size_t>(leaf.mesh);
     if (mesh >= model_.meshes.size()) {
@@ -322,14 +334,9 @@ int GltfBuilder::mesh_for_leaf(std::size_t index, const Leaf& leaf, bool& baked)
                              "; written without geometry");
         return -1;
     }
-    int geometry;
-    if (is_identity(leaf.transform) || is_trs(leaf.transform)) {
-        geometry = geometry_for_mesh(mesh);
-    } else {
-        baked = true;
-        geometry = add_geometry(bake(model_.meshes[mesh], leaf.transform),
-                                "mesh " + std::to_string(mesh) + " of leaf " + std::to_string(index));
-    }
+    const int geometry = baked ? add_geometry(bake(model_.meshes[mesh], leaf.transform),
+                                              "mesh " + std::to_string(mesh) + " of leaf " + std::to_string(index))
+                               : geometry_for_mesh(mesh);
     if (geometry < 0) return -1;
     return gltf_mesh(geometry, material_for(leaf.material), mesh_name(index, leaf, baked));
 }

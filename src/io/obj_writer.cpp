@@ -18,7 +18,7 @@ namespace proclod {
 namespace {
 
 void append_float(std::string& out, float v) {
-    if (!std::isfinite(v)) v = 0.0f;
+    if (!std::isfinite(v) || v == 0.0f) v = 0.0f;  // also turns -0 into 0
     char buf[32];
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     out.append(buf, r.ptr);

@@ -1,0 +1,33 @@
+// Derivation: running a resolved rule program on lots to get a Model.
+#pragma once
+
+#include "proclod/diagnostics.hpp"
+#include "proclod/io.hpp"
+#include "proclod/model.hpp"
+#include "proclod/program.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace proclod {
+
+struct DeriveOptions {
+    std::string start_rule;                     ///< empty: @StartRule, else Lot, else the first rule
+    std::uint64_t seed = 0;                     ///< seeds rand() and stochastic rules
+    int max_depth = 200;                        ///< nested rule applications per branch
+    std::uint64_t max_shapes = 20'000'000;      ///< shapes per run
+    std::map<std::string, std::string> attrs;   ///< --attr name=value overrides
+    std::string asset_root;                     ///< empty: the main rule file's directory
+    int threads = 0;                            ///< 0: all cores; lots derive in parallel
+};
+
+/// Derives every lot with the program. Results do not depend on the thread
+/// count: each lot derives independently from a seed made of (seed, lot index)
+/// and lots are merged in order. Problems are reported to `diags` (an error
+/// in one lot does not stop the others); what was derived is returned.
+Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveOptions& options,
+             Diagnostics& diags);
+
+}  // namespace proclod

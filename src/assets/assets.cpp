@@ -1,0 +1,164 @@
+// Asset loading (OBJ through tinyobjloader) and the shared asset cache.
+#include "assets.hpp"
+
+#include <tiny_obj_loader.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace proclod {
+
+namespace fs = std::filesystem;
+
+std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h) {
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+static void compute_normals(TriMesh& m) {
+    m.normals.assign(m.positions.size(), glm::vec3(0.0f));
+    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+        glm::vec3 a = m.positions[m.indices[i]], b = m.positions[m.indices[i + 1]], c = m.positions[m.indices[i + 2]];
+        glm::vec3 n = glm::cross(b - a, c - a);
+        for (int k = 0; k < 3; ++k) m.normals[m.indices[i + k]] += n;
+    }
+    for (glm::vec3& n : m.normals) {
+        float l = glm::length(n);
+        n = l > 0 ? n / l : glm::vec3(0, 1, 0);
+    }
+}
+
+bool load_obj(const std::string& path, TriMesh& out, std::string& error) {
+    tinyobj::ObjReaderConfig cfg;
+    cfg.triangulate = true;
+    cfg.vertex_color = false;
+    cfg.mtl_search_path = fs::path(path).parent_path().string();
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromFile(path, cfg)) {
+        error = reader.Error().empty() ? "cannot read OBJ file" : reader.Error();
+        while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();
+        return false;
+    }
+    const tinyobj::attrib_t& at = reader.GetAttrib();
+    bool has_normals = !at.normals.empty();
+    bool has_uvs = !at.texcoords.empty();
+    // Deduplicate (position, normal, uv) index triples into vertices.
+    std::map<std::tuple<int, int, int>, std::uint32_t> remap;
+    out = TriMesh{};
+    for (const tinyobj::shape_t& sh : reader.GetShapes()) {
+        for (const tinyobj::index_t& ix : sh.mesh.indices) {
+            if (ix.vertex_index < 0 || std::size_t(3 * ix.vertex_index + 2) >= at.vertices.size()) {
+                error = "face refers to a vertex that does not exist";
+                return false;
+            }
+            auto key = std::make_tuple(ix.vertex_index, has_normals ? ix.normal_index : -1,
+                                       has_uvs ? ix.texcoord_index : -1);
+            auto [it, inserted] = remap.emplace(key, std::uint32_t(out.positions.size()));
+            if (inserted) {
+                const float* v = &at.vertices[3 * std::size_t(ix.vertex_index)];
+                out.positions.emplace_back(v[0], v[1], v[2]);
+                if (has_normals) {
+                    if (ix.normal_index >= 0 && std::size_t(3 * ix.normal_index + 2) < at.normals.size()) {
+                        const float* n = &at.normals[3 * std::size_t(ix.normal_index)];
+                        out.normals.emplace_back(n[0], n[1], n[2]);
+                    } else {
+                        out.normals.emplace_back(0.0f, 0.0f, 0.0f);
+                    }
+                }
+                if (has_uvs) {
+                    if (ix.texcoord_index >= 0 && std::size_t(2 * ix.texcoord_index + 1) < at.texcoords.size()) {
+                        const float* t = &at.texcoords[2 * std::size_t(ix.texcoord_index)];
+                        out.uvs.emplace_back(t[0], t[1]);
+                    } else {
+                        out.uvs.emplace_back(0.0f, 0.0f);
+                    }
+                }
+            }
+            out.indices.push_back(it->second);
+        }
+    }
+    for (const glm::vec3& p : out.positions)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+            error = "vertex coordinates are not finite numbers";
+            return false;
+        }
+    if (!has_normals) compute_normals(out);
+    for (glm::vec3& n : out.normals) {
+        float l = glm::length(n);
+        n = l > 0 ? n / l : glm::vec3(0, 1, 0);
+    }
+    return true;
+}
+
+static TriMesh unit_cube() {
+    TriMesh m;
+    const glm::vec3 n[6] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+    for (const glm::vec3& z : n) {
+        glm::vec3 x = std::abs(z.y) > 0.5f ? glm::vec3(1, 0, 0) * (z.y > 0 ? 1.0f : 1.0f) : glm::cross(glm::vec3(0, 1, 0), z);
+        glm::vec3 y = glm::cross(z, x);
+        glm::vec3 c = glm::vec3(0.5f) + 0.5f * z;
+        std::uint32_t base = std::uint32_t(m.positions.size());
+        const float corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+        for (auto& k : corner) {
+            m.positions.push_back(c + 0.5f * (k[0] * x + k[1] * y));
+            m.normals.push_back(z);
+            m.uvs.emplace_back(0.5f * (k[0] + 1), 0.5f * (k[1] + 1));
+        }
+        for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + i);
+    }
+    return m;
+}
+
+std::string AssetLibrary::resolve(const std::string& path) const {
+    fs::path p(path);
+    if (p.is_absolute()) return path;
+    return (fs::path(root_) / p).lexically_normal().string();
+}
+
+std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLoc loc, Diagnostics& diags) {
+    {
+        std::lock_guard lock(mutex_);
+        auto it = cache_.find(path);
+        if (it != cache_.end()) return it->second;
+    }
+    auto asset = std::make_shared<Asset>();
+    std::string error;
+    if (path.rfind("builtin:cube", 0) == 0) {
+        asset->path = path;
+        asset->mesh = unit_cube();
+        asset->hash = fnv1a64(path);
+    } else {
+        asset->path = resolve(path);
+        std::ifstream in(asset->path, std::ios::binary);
+        std::string ext = fs::path(asset->path).extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (!in) {
+            error = "asset '" + path + "' not found (looked for " + asset->path + "); nothing inserted";
+        } else if (ext != ".obj") {
+            error = "asset '" + path + "': unsupported format '" + ext + "' (use .obj); nothing inserted";
+        } else {
+            std::ostringstream ss;
+            ss << in.rdbuf();
+            asset->hash = fnv1a64(ss.str());
+            std::string why;
+            if (!load_obj(asset->path, asset->mesh, why))
+                error = "asset '" + path + "' cannot be read: " + why + "; nothing inserted";
+        }
+    }
+    std::shared_ptr<const Asset> result;
+    if (error.empty()) {
+        for (const glm::vec3& p : asset->mesh.positions) asset->bounds.extend(vec3(p));
+        result = asset;
+    } else {
+        diags.warning(loc, error);
+    }
+    std::lock_guard lock(mutex_);
+    return cache_.emplace(path, result).first->second;
+}
+
+}  // namespace proclod

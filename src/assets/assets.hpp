@@ -1,0 +1,47 @@
+// Asset library: loads inserted geometry (OBJ; builtin primitives) once and
+// shares it between every instance and thread.
+#pragma once
+
+#include "proclod/diagnostics.hpp"
+#include "proclod/geometry.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+
+namespace proclod {
+
+struct Asset {
+    std::string path;        ///< resolved file path (or "builtin:...")
+    TriMesh mesh;            ///< triangles with normals (computed when missing)
+    Box3 bounds;             ///< of mesh positions
+    std::uint64_t hash = 0;  ///< content hash of the file (FNV-1a 64)
+};
+
+class AssetLibrary {
+public:
+    /// `root`: directory relative asset paths are resolved against.
+    explicit AssetLibrary(std::string root) : root_(std::move(root)) {}
+
+    /// The asset for `path` as written in the rules, or null when it cannot be
+    /// read (reported once, as a warning, at `loc`).
+    std::shared_ptr<const Asset> get(const std::string& path, SourceLoc loc, Diagnostics& diags);
+
+    /// Resolves a path as written in the rules to a file path.
+    std::string resolve(const std::string& path) const;
+
+private:
+    std::string root_;
+    std::mutex mutex_;
+    std::unordered_map<std::string, std::shared_ptr<const Asset>> cache_;
+};
+
+/// Reads an OBJ file into a triangle mesh (polygons fan-triangulated, normals
+/// computed where the file has none). Returns false with `error` set on failure.
+bool load_obj(const std::string& path, TriMesh& out, std::string& error);
+
+std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 1469598103934665603ull);
+
+}  // namespace proclod

@@ -1,0 +1,342 @@
+// The derivation engine: rule application, sequences, leaves, and the
+// parallel per-lot driver that merges results into a Model.
+//
+// A shape's tags are the names of every rule on its derivation path; tag
+// sets are interned per lot ((parent set, tag) -> set), so adding a tag is a
+// hash lookup and shapes carry a 32-bit id.
+#include "interp.hpp"
+
+#include "proclod/polygon.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+namespace proclod::interp {
+
+using namespace ast;
+
+namespace {
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+    std::uint64_t z = a ^ (b + 0x9E3779B97F4A7C15ull + (a << 6) + (a >> 2));
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+}  // namespace
+
+Deriver::Deriver(Shared& shared, const Lot& lot, std::uint64_t seed, LotResult& out)
+    : shared_(shared), lot_(lot), out_(out) {
+    attr_cache_.resize(shared.program.attrs.size());
+    attr_state_.assign(shared.program.attrs.size(), 0);
+    out_.tag_sets.push_back({});  // id 0: no tags
+
+    // The initial shape: scope x along the lot's first edge, y along its
+    // normal, geometry in the scope frame.
+    Face face = lot.polygon;
+    initial_.rng = seed;
+    auto g = std::make_shared<Geometry>();
+    g->poly.faces.push_back(face);
+    initial_.geom = g;
+    initial_.material = std::make_shared<MaterialState>();
+    vec3 n = poly::normal(face.outer);
+    if (glm::length(n) < 0.5) n = vec3(0, 1, 0);
+    vec3 x = face.outer.size() >= 2 ? face.outer[1] - face.outer[0] : vec3(1, 0, 0);
+    x -= n * glm::dot(x, n);
+    if (glm::length(x) < 1e-12) x = std::fabs(n.x) < 0.9 ? glm::cross(n, vec3(1, 0, 0)) : glm::cross(n, vec3(0, 0, 1));
+    x = glm::normalize(x);
+    initial_.rot = mat3(1.0);
+    initial_.origin = vec3(0.0);
+    realign_scope(initial_, mat3(x, n, glm::cross(x, n)));
+}
+
+std::uint32_t Deriver::add_tag(std::uint32_t set, std::uint32_t tag) {
+    std::uint64_t key = (std::uint64_t(set) << 32) | tag;
+    auto it = tag_index_.find(key);
+    if (it != tag_index_.end()) return it->second;
+    std::vector<std::uint32_t> tags = out_.tag_sets[set];
+    auto pos = std::lower_bound(tags.begin(), tags.end(), tag);
+    std::uint32_t id = set;
+    if (pos == tags.end() || *pos != tag) {
+        tags.insert(pos, tag);
+        // Reuse an identical set if one exists (reached along another path).
+        id = std::uint32_t(out_.tag_sets.size());
+        for (std::uint32_t k = 0; k < out_.tag_sets.size() && k < 4096; ++k)
+            if (out_.tag_sets[k] == tags) { id = k; break; }
+        if (id == out_.tag_sets.size()) out_.tag_sets.push_back(std::move(tags));
+    }
+    tag_index_.emplace(key, id);
+    return id;
+}
+
+bool Deriver::count_shape(const SourceLoc& loc, const std::string& rule) {
+    ++out_.shapes;
+    std::uint64_t n = shared_.shapes.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (n > shared_.options.max_shapes) {
+        if (!shared_.shape_limit_hit.exchange(true))
+            shared_.diags.error(loc, "shape limit of " + std::to_string(shared_.options.max_shapes) +
+                                         " shapes reached in rule '" + rule +
+                                         "' (raise it with --max-shapes); derivation stopped");
+        aborted_ = true;
+        return false;
+    }
+    return true;
+}
+
+Shape Deriver::child_of(Shape& parent) {
+    Shape c = parent;
+    c.rng = mix(parent.rng, ++parent.children);
+    c.children = 0;
+    return c;
+}
+
+void Deriver::run(int start_rule) {
+    if (start_rule < 0) return;
+    Shape s = initial_;
+    const RuleInfo& r = shared_.program.rules[start_rule];
+    std::vector<Value> args;
+    if (!r.rule->params.empty())
+        shared_.diags.error(r.rule->loc, "start rule '" + r.qname + "' must not take parameters");
+    else
+        apply_rule(start_rule, s, std::move(args), 0, r.rule->loc);
+}
+
+void Deriver::apply_rule(int rule, Shape& s, std::vector<Value> args, int depth, SourceLoc call) {
+    const RuleInfo& r = shared_.program.rules[rule];
+    if (aborted_ || !count_shape(call, r.qname)) return;
+    if (depth >= shared_.options.max_depth) {
+        shared_.diags.error(call, "derivation depth limit of " + std::to_string(shared_.options.max_depth) +
+                                      " reached in rule '" + r.qname +
+                                      "' (runaway recursion? raise it with --max-depth); this branch stops here");
+        return;
+    }
+    s.tags = add_tag(s.tags, r.tag);
+    s.symbol = r.tag;
+    s.prev_origin = s.origin;
+    s.prev_rot = s.rot;
+    s.prev_size = s.size;
+    std::uint32_t saved = current_rule_;
+    current_rule_ = std::uint32_t(rule);
+    Frame f{args.data(), int(args.size())};
+    bool produced = run_seq(r.rule->body, s, f, depth + 1);
+    if (!produced && !aborted_) emit_leaf(s);
+    current_rule_ = saved;
+}
+
+bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
+    bool produced = false;
+    for (const Stmt& st : seq) {
+        if (aborted_) return true;
+        switch (st.kind) {
+        case StmtKind::Nil: return true;  // the shape is deleted
+        case StmtKind::Push: {
+            Shape copy = child_of(cur);
+            copy.prev_origin = cur.origin;
+            copy.prev_rot = cur.rot;
+            copy.prev_size = cur.size;
+            produced |= run_seq(st.body, copy, f, depth);
+            break;
+        }
+        case StmtKind::Case: {
+            for (const Branch& b : st.branches) {
+                if (!b.cond || eval(*b.cond, cur, f).as_bool()) {
+                    produced |= run_seq(b.seq, cur, f, depth);
+                    break;
+                }
+            }
+            break;
+        }
+        case StmtKind::Stochastic: {
+            double r = rand01(cur) * 100.0, acc = 0.0;
+            const Branch* chosen = nullptr;
+            for (const Branch& b : st.branches) {
+                if (!b.cond) { chosen = &b; break; }
+                acc += eval_float(*b.cond, cur, f);
+                if (r < acc) { chosen = &b; break; }
+            }
+            if (chosen) produced |= run_seq(chosen->seq, cur, f, depth);
+            break;
+        }
+        case StmtKind::Call:
+            switch (st.res_kind) {
+            case CallKind::Operation: produced |= exec_op(st, cur, f, depth); break;
+            case CallKind::Rule: {
+                std::vector<Value> args;
+                args.reserve(st.args.size());
+                for (const auto& a : st.args) args.push_back(eval(*a, cur, f));
+                Shape c = child_of(cur);
+                apply_rule(st.res_index, c, std::move(args), depth, st.loc);
+                produced = true;
+                break;
+            }
+            case CallKind::Leaf:
+            case CallKind::Unresolved: {
+                Shape c = child_of(cur);
+                if (!count_shape(st.loc, st.name)) return true;
+                c.tags = add_tag(c.tags, std::uint32_t(st.res_index));
+                c.symbol = std::uint32_t(st.res_index);
+                emit_leaf(c);
+                produced = true;
+                break;
+            }
+            }
+            break;
+        }
+    }
+    return produced;
+}
+
+void Deriver::emit_leaf(const Shape& s) {
+    LeafOut leaf;
+    leaf.symbol = s.symbol;
+    leaf.tags = s.tags;
+    leaf.keep = s.keep;
+    if (s.material) leaf.material = s.material->mat;
+    mat4 world = scope_matrix(s);
+    if (s.geom && s.geom->asset) {
+        leaf.asset = s.geom->asset;
+        leaf.transform = glm::mat4(world * s.geom->asset_xform);
+    } else if (s.geom && !s.geom->poly.faces.empty()) {
+        TriMesh m;
+        std::vector<vec3> verts;
+        std::vector<std::uint32_t> idx;
+        for (const Face& face : s.geom->poly.faces) {
+            verts.clear();
+            idx.clear();
+            poly::triangulate(face, verts, idx);
+            if (idx.empty()) continue;
+            vec3 n = glm::normalize(s.rot * poly::normal(face.outer));
+            if (!std::isfinite(n.x)) n = vec3(0, 1, 0);
+            std::uint32_t base = std::uint32_t(m.positions.size());
+            for (const vec3& v : verts) {
+                m.positions.emplace_back(glm::vec3(s.origin + s.rot * v));
+                m.normals.emplace_back(glm::vec3(n));
+            }
+            for (std::uint32_t i : idx) m.indices.push_back(base + i);
+        }
+        if (!m.indices.empty()) {
+            leaf.own_mesh = int(out_.meshes.size());
+            out_.meshes.push_back(std::move(m));
+        }
+    }
+    out_.leaves.push_back(std::move(leaf));
+}
+
+}  // namespace proclod::interp
+
+namespace proclod {
+
+using namespace interp;
+
+static Value parse_attr_text(const std::string& text) {
+    char* end = nullptr;
+    double d = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() && *end == '\0') return Value(d);
+    if (text == "true" || text == "false") return Value(text == "true");
+    std::string s = text;
+    if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
+    return Value(s);
+}
+
+Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveOptions& options,
+             Diagnostics& diags) {
+    auto t0 = std::chrono::steady_clock::now();
+    std::string root = options.asset_root.empty()
+                           ? std::filesystem::path(program.main_path).parent_path().string()
+                           : options.asset_root;
+    AssetLibrary assets(root);
+    Shared shared{program, options, diags, assets, {}, {}};
+    shared.attr_overrides.resize(program.attrs.size());
+    shared.attr_overridden.assign(program.attrs.size(), false);
+    for (const auto& [name, text] : options.attrs) {
+        int id = program.find_attr(name);
+        if (id < 0) {
+            diags.error(SourceLoc{intern_path(program.main_path), 0, 0},
+                        "--attr " + name + ": no attribute '" + name + "' in the rules");
+            continue;
+        }
+        if (program.attrs[id].is_const)
+            diags.warning(program.attrs[id].attr->loc, "--attr " + name + " overrides a const");
+        shared.attr_overrides[id] = parse_attr_text(text);
+        shared.attr_overridden[id] = true;
+    }
+
+    int default_start = program.start_rule(options.start_rule, diags);
+    std::vector<LotResult> results(lots.size());
+    auto derive_lot = [&](std::size_t i) {
+        const Lot& lot = lots[i];
+        int start = default_start;
+        if (!lot.start_rule.empty()) {
+            start = program.find_rule(lot.start_rule, 0);
+            if (start < 0)
+                diags.error(SourceLoc{intern_path(lot.name), 0, 0},
+                            "start rule '" + lot.start_rule + "' is not defined");
+        }
+        std::uint64_t seed = mix(options.seed * 0x2545F4914F6CDD1Dull + 1, i + 1);
+        Deriver d(shared, lot, seed, results[i]);
+        d.run(start);
+    };
+    if (lots.size() <= 1 || options.threads == 1) {
+        for (std::size_t i = 0; i < lots.size(); ++i) derive_lot(i);
+    } else {
+        int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+            tbb::parallel_for(std::size_t(0), lots.size(), derive_lot);
+        });
+    }
+
+    // Merge in lot order: asset meshes once, materials and tag sets deduplicated.
+    Model model;
+    model.names = program.names;
+    std::map<const Asset*, int> asset_mesh;
+    std::map<std::string, int> asset_index;
+    std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
+    auto material_id = [&](const Material& m) {
+        for (std::size_t k = 0; k < model.materials.size(); ++k)
+            if (model.materials[k] == m) return std::uint32_t(k);
+        model.materials.push_back(m);
+        return std::uint32_t(model.materials.size() - 1);
+    };
+    for (LotResult& r : results) {
+        model.stats.shapes += r.shapes;
+        std::vector<std::uint32_t> local_tags(r.tag_sets.size());
+        for (std::size_t k = 0; k < r.tag_sets.size(); ++k) {
+            auto [it, inserted] = tag_ids.emplace(r.tag_sets[k], std::uint32_t(model.tag_sets.size()));
+            if (inserted) model.tag_sets.push_back(r.tag_sets[k]);
+            local_tags[k] = it->second;
+        }
+        int mesh_base = int(model.meshes.size());
+        for (TriMesh& m : r.meshes) model.meshes.push_back(std::move(m));
+        for (LeafOut& l : r.leaves) {
+            Leaf leaf;
+            leaf.rule = l.symbol;
+            leaf.tags = local_tags[l.tags];
+            leaf.material = material_id(l.material);
+            leaf.keep = l.keep;
+            leaf.transform = l.transform;
+            if (l.asset) {
+                auto [it, inserted] = asset_mesh.emplace(l.asset.get(), int(model.meshes.size()));
+                if (inserted) model.meshes.push_back(l.asset->mesh);
+                leaf.mesh = it->second;
+                auto [ai, ains] = asset_index.emplace(l.asset_path, int(model.assets.size()));
+                if (ains) model.assets.push_back(l.asset_path);
+                leaf.asset = ai->second;
+            } else if (l.own_mesh >= 0) {
+                leaf.mesh = mesh_base + l.own_mesh;
+            }
+            model.leaves.push_back(leaf);
+        }
+        r = LotResult{};
+    }
+    model.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return model;
+}
+
+}  // namespace proclod

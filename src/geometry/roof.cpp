@@ -1,0 +1,955 @@
+// Roof construction on simple polygons: CGA roofHip, roofGable, roofShed and
+// roofPyramid.
+//
+// Hip and gable roofs rest on the straight skeleton of the footprint
+// (Aichholzer, Aurenhammer, Alberts, Gaertner, "A novel type of skeleton for
+// polygons", J. UCS 1(12), 1995): every footprint edge moves inwards at unit
+// speed, and the region it sweeps, lifted to height = time x tan(angle), is
+// that edge's roof face, a plane rising at the roof angle.
+//
+// The skeleton is computed by simulating the shrinking wavefront with edge and
+// split events, after Felkel & Obdrzalek, "Straight skeleton implementation"
+// (SCCG 1998). Two departures make it robust for building footprints, whose
+// rectilinear and symmetric outlines make many events coincide:
+//  - each wavefront component (a cycle of moving vertices) looks for its next
+//    event by brute force after every event instead of keeping a priority
+//    queue whose entries go stale: O(n^2 r) for n vertices, r of them reflex,
+//    which is quick for footprints of a few hundred vertices;
+//  - at an event time the component is examined as a snapshot: runs of
+//    coincident neighbours merge (any number of edge events at once), a reflex
+//    vertex lying on another vertex or edge splits the cycle (vertex and split
+//    events), and a cycle with no area left collapses into ridges.
+// The faces are then checked (every skeleton node on the plane of every face
+// it bounds, face areas summing to the footprint area); a degenerate case that
+// slips through is retried on a minutely perturbed footprint.
+//
+// Gable roofs turn the triangular skeleton faces, which close the ends of
+// ridges, into vertical walls and extend the neighbouring faces along the
+// ridge up to the wall. Shed and pyramid roofs are one plane and a fan of
+// triangles.
+#include "proclod/roof.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace proclod {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRelEps = 1e-9;     // length tolerance, relative to the footprint size
+constexpr double kParallel = 1e-12;  // |sin| below which two directions count as parallel
+constexpr double kRate = 1e-12;      // speeds below this count as standing still
+constexpr double kMinGableRise = 0.75;  // gable apex height / height where the hip ridge ends
+// The brute-force event search is O(n^2 r); beyond this a footprint is refused
+// rather than stalling the derivation.
+constexpr std::size_t kMaxVertices = 1000;
+
+double cross2(const vec2& a, const vec2& b) { return a.x * b.y - a.y * b.x; }
+
+// Relative to the first vertex, which keeps the sum exact enough far from the origin.
+double signed_area(const std::vector<vec2>& p) {
+    double twice = 0.0;
+    for (std::size_t i = 1; i + 1 < p.size(); ++i) twice += cross2(p[i] - p[0], p[i + 1] - p[0]);
+    return 0.5 * twice;
+}
+
+double perimeter(const std::vector<vec2>& p) {
+    double len = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) len += glm::distance(p[i], p[(i + 1) % p.size()]);
+    return len;
+}
+
+double point_segment_distance(const vec2& q, const vec2& a, const vec2& b) {
+    const vec2 ab = b - a;
+    const double len2 = glm::dot(ab, ab);
+    const double s = len2 > 0.0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+    return glm::distance(q, a + s * ab);
+}
+
+// ---------------------------------------------------------------------------
+// Footprint clean-up: the skeleton needs a simple CCW polygon without
+// repeated points, straight-through vertices or zero-width spikes.
+
+struct CleanFootprint {
+    std::vector<vec2> pts;  // counter-clockwise, relative to origin
+    vec2 origin;            // centre of the bounding box: small coordinates keep precision
+    double eps;             // length tolerance
+};
+
+bool all_finite(const std::vector<vec2>& p) {
+    return std::all_of(p.begin(), p.end(),
+                       [](const vec2& q) { return std::isfinite(q.x) && std::isfinite(q.y); });
+}
+
+std::pair<vec2, vec2> bounds(const std::vector<vec2>& p) {
+    vec2 lo(kInf), hi(-kInf);
+    for (const vec2& q : p) {
+        lo = glm::min(lo, q);
+        hi = glm::max(hi, q);
+    }
+    return {lo, hi};
+}
+
+// Drops repeated points, including a closing copy of the first one.
+void remove_duplicates(std::vector<vec2>& p, double eps) {
+    std::vector<vec2> out;
+    for (const vec2& q : p)
+        if (out.empty() || glm::distance(q, out.back()) > eps) out.push_back(q);
+    while (out.size() > 1 && glm::distance(out.front(), out.back()) <= eps) out.pop_back();
+    p = std::move(out);
+}
+
+// True when b adds nothing to the outline a-b-c: it lies on the line a-c, as
+// a straight-through vertex or the tip of a zero-width spike.
+bool redundant(const vec2& a, const vec2& b, const vec2& c, double eps) {
+    const double len = glm::distance(a, c);
+    return len <= eps || std::abs(cross2(c - a, b - a)) / len <= eps;
+}
+
+void remove_redundant(std::vector<vec2>& p, double eps) {
+    bool changed = true;
+    while (changed && p.size() >= 3) {  // every pass that changes p shrinks it
+        changed = false;
+        for (std::size_t i = 0; i < p.size() && p.size() >= 3;) {
+            const std::size_t n = p.size();
+            if (redundant(p[(i + n - 1) % n], p[i], p[(i + 1) % n], eps)) {
+                p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));
+                remove_duplicates(p, eps);
+                changed = true;
+            } else {
+                ++i;
+            }
+        }
+    }
+}
+
+// Side of q relative to the line a-b: +1 left, -1 right, 0 within eps of it.
+int side_of(const vec2& a, const vec2& b, const vec2& q, double eps) {
+    const double o = cross2(b - a, q - a), tol = eps * glm::distance(a, b);
+    return o > tol ? 1 : (o < -tol ? -1 : 0);
+}
+
+bool segments_touch(const vec2& a, const vec2& b, const vec2& c, const vec2& d, double eps) {
+    // A proper crossing, or else an endpoint within eps of the other segment;
+    // round-off on collinear segments falls to the second test.
+    if (side_of(a, b, c, eps) * side_of(a, b, d, eps) < 0 && side_of(c, d, a, eps) * side_of(c, d, b, eps) < 0)
+        return true;
+    return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
+                     point_segment_distance(c, a, b), point_segment_distance(d, a, b)}) <= eps;
+}
+
+// No two non-adjacent edges cross or touch (adjacent ones cannot overlap
+// once spikes are gone).
+bool is_simple(const std::vector<vec2>& p, double eps) {
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 2; j < n; ++j) {
+            if (i == 0 && j == n - 1) continue;
+            if (segments_touch(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n], eps)) return false;
+        }
+    return true;
+}
+
+std::optional<CleanFootprint> clean_footprint(const std::vector<vec2>& raw) {
+    if (raw.size() < 3 || !all_finite(raw)) return std::nullopt;
+    const auto [lo, hi] = bounds(raw);
+    const double size = std::max(hi.x - lo.x, hi.y - lo.y);
+    if (!(size > 0.0) || !std::isfinite(size)) return std::nullopt;
+    CleanFootprint fp{{}, 0.5 * (lo + hi), kRelEps * size};
+    for (const vec2& q : raw) fp.pts.push_back(q - fp.origin);
+    remove_duplicates(fp.pts, fp.eps);
+    remove_redundant(fp.pts, fp.eps);
+    if (fp.pts.size() < 3 || fp.pts.size() > kMaxVertices) return std::nullopt;
+    const double area = signed_area(fp.pts);
+    if (std::abs(area) <= fp.eps * perimeter(fp.pts)) return std::nullopt;
+    if (area < 0.0) std::reverse(fp.pts.begin(), fp.pts.end());
+    if (!is_simple(fp.pts, fp.eps)) return std::nullopt;
+    return fp;
+}
+
+// ---------------------------------------------------------------------------
+// Edge lines and wavefront vertex motion.
+
+struct EdgeLine {
+    vec2 a;    // start point
+    vec2 d;    // unit direction
+    vec2 n;    // unit inward normal (left of d)
+    double c;  // dot(n, a)
+};
+
+// Signed distance of q from the line, positive inside the footprint.
+double offset_of(const EdgeLine& l, const vec2& q) { return glm::dot(l.n, q) - l.c; }
+
+std::vector<EdgeLine> edge_lines(const std::vector<vec2>& p) {
+    std::vector<EdgeLine> lines;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const vec2 d = glm::normalize(p[(i + 1) % p.size()] - p[i]);
+        const vec2 n(-d.y, d.x);
+        lines.push_back({p[i], d, n, glm::dot(n, p[i])});
+    }
+    return lines;
+}
+
+// Velocity of a wavefront vertex between two edges moving at unit speed
+// along their normals: the v with dot(n_in, v) = dot(n_out, v) = 1. None for
+// antiparallel edges (a zero-width spike, where the vertex is undefined).
+std::optional<vec2> vertex_velocity(const EdgeLine& in, const EdgeLine& out) {
+    const double c = glm::dot(in.n, out.n);
+    if (c >= 0.0) return (in.n + out.n) / (1.0 + c);  // well conditioned, also when parallel
+    const double det = cross2(in.n, out.n);           // Cramer: exact for sharp angles
+    if (std::abs(det) <= kParallel) return std::nullopt;
+    return vec2(out.n.y - in.n.y, in.n.x - out.n.x) / det;
+}
+
+bool is_reflex(const EdgeLine& in, const EdgeLine& out) { return cross2(in.d, out.d) < -kParallel; }
+
+// ---------------------------------------------------------------------------
+// The wavefront simulation.
+
+struct SkelNode {
+    vec2 p;
+    double t;  // time the wavefront passed: distance to the lines of its faces
+};
+
+// A step along a face boundary (a skeleton arc or a wavefront edge), directed
+// so that the face lies on its left.
+struct Segment {
+    int from, to;
+};
+
+class Wavefront {
+public:
+    Wavefront(const std::vector<vec2>& polygon, const std::vector<EdgeLine>& lines, double eps)
+        : polygon_(polygon), lines_(lines), eps_(eps), segments_(lines.size()) {}
+
+    /// Runs the simulation; false if it met a configuration it cannot resolve.
+    bool run();
+    const std::vector<SkelNode>& nodes() const { return nodes_; }
+    /// Boundary segments of each edge's face, except the edge itself.
+    const std::vector<std::vector<Segment>>& segments() const { return segments_; }
+
+private:
+    struct Vertex {
+        int node;     // skeleton node it starts from
+        vec2 origin;  // position at time t0
+        double t0;
+        vec2 vel;
+        int in, out;  // footprint edges (labels) of the wavefront edges before and after it
+        bool moving;  // vel is set
+    };
+    using Cycle = std::vector<int>;
+    // Check: look for events at time t; Event: an event is due at t; Stable: find the next event.
+    enum class Mode { Check, Event, Stable };
+    enum class Step { Unchanged, Changed, Failed };
+    struct Work {
+        Cycle cycle;
+        double t;
+        Mode mode;
+    };
+
+    vec2 position(int v, double t) const;
+    std::vector<vec2> positions(const Cycle& c, double t) const;
+    bool reflex(int v) const { return is_reflex(lines_[verts_[v].in], lines_[verts_[v].out]); }
+    int node_at(const vec2& p, double t);
+    int add_vertex(int in, int out, int node, double t);
+    void end_vertex(int v, int node);
+    void push(Cycle c, double t) { work_.push_back({std::move(c), t, Mode::Check}); }
+
+    Step restructure(const Cycle& c, double t);
+    void collapse(const Cycle& c, const std::vector<vec2>& pts, double t);
+    Step merge_runs(const Cycle& c, const std::vector<vec2>& pts, double t);
+    bool split_at_vertex(const Cycle& c, const std::vector<vec2>& pts, double t);
+    bool split_at_edge(const Cycle& c, const std::vector<vec2>& pts, double t);
+    bool on_edge(const vec2& q, const vec2& x, const vec2& y, int f, double t) const;
+    bool start_moving(const Cycle& c);
+
+    double next_event(const Cycle& c, double t) const;
+    double edge_event(const Cycle& c, const std::vector<vec2>& pts, std::size_t i) const;
+    double split_event(const Cycle& c, const std::vector<vec2>& pts, std::size_t i, std::size_t j,
+                       double t, double best) const;
+
+    const std::vector<vec2>& polygon_;
+    const std::vector<EdgeLine>& lines_;
+    double eps_;
+    std::vector<SkelNode> nodes_;
+    std::vector<Vertex> verts_;
+    std::vector<std::vector<Segment>> segments_;
+    std::vector<Work> work_;
+};
+
+// Appends count elements of the cyclic sequence c, starting at index first.
+void append_cyclic(std::vector<int>& out, const std::vector<int>& c, std::size_t first, std::size_t count) {
+    for (std::size_t k = 0; k < count; ++k) out.push_back(c[(first + k) % c.size()]);
+}
+
+bool Wavefront::run() {
+    const int n = static_cast<int>(polygon_.size());
+    Cycle all;
+    for (int i = 0; i < n; ++i) {
+        nodes_.push_back({polygon_[i], 0.0});
+        verts_.push_back({i, polygon_[i], 0.0, vec2(0.0), (i + n - 1) % n, i, false});
+        all.push_back(i);
+    }
+    push(std::move(all), 0.0);
+    // Every event removes a vertex or splits a cycle, so a few passes per
+    // vertex suffice; the budget only guards against tolerance trouble.
+    std::size_t budget = 64 * polygon_.size() + 256;
+    while (!work_.empty()) {
+        if (budget-- == 0) return false;
+        Work w = std::move(work_.back());
+        work_.pop_back();
+        if (w.mode == Mode::Stable) {
+            const double dt = next_event(w.cycle, w.t);
+            if (!std::isfinite(dt)) return false;  // a closed wavefront always shrinks somewhere
+            work_.push_back({std::move(w.cycle), w.t + dt, Mode::Event});
+            continue;
+        }
+        const Step step = restructure(w.cycle, w.t);
+        if (step == Step::Failed) return false;
+        if (step == Step::Unchanged) {
+            // An announced event that the snapshot does not see would repeat forever.
+            if (w.mode == Mode::Event || !start_moving(w.cycle)) return false;
+            work_.push_back({std::move(w.cycle), w.t, Mode::Stable});
+        }
+    }
+    return true;
+}
+
+vec2 Wavefront::position(int v, double t) const {
+    const Vertex& w = verts_[v];
+    return w.moving ? w.origin + w.vel * (t - w.t0) : w.origin;
+}
+
+std::vector<vec2> Wavefront::positions(const Cycle& c, double t) const {
+    std::vector<vec2> pts;
+    pts.reserve(c.size());
+    for (int v : c) pts.push_back(position(v, t));
+    return pts;
+}
+
+// Nodes closer than eps in place and time are one skeleton node, whichever
+// cycle or event produced them.
+int Wavefront::node_at(const vec2& p, double t) {
+    for (std::size_t k = nodes_.size(); k-- > 0;)
+        if (std::abs(nodes_[k].t - t) <= eps_ && glm::distance(nodes_[k].p, p) <= eps_)
+            return static_cast<int>(k);
+    nodes_.push_back({p, t});
+    return static_cast<int>(nodes_.size() - 1);
+}
+
+int Wavefront::add_vertex(int in, int out, int node, double t) {
+    verts_.push_back({node, nodes_[node].p, t, vec2(0.0), in, out, false});
+    return static_cast<int>(verts_.size() - 1);
+}
+
+// The arc a vertex traced separates the faces of its two labels.
+void Wavefront::end_vertex(int v, int node) {
+    const Vertex& w = verts_[v];
+    if (node == w.node) return;
+    segments_[w.in].push_back({w.node, node});
+    segments_[w.out].push_back({node, w.node});
+}
+
+Wavefront::Step Wavefront::restructure(const Cycle& c, double t) {
+    const std::vector<vec2> pts = positions(c, t);
+    if (c.size() <= 2 || std::abs(signed_area(pts)) <= eps_ * perimeter(pts)) {
+        collapse(c, pts, t);
+        return Step::Changed;
+    }
+    if (const Step s = merge_runs(c, pts, t); s != Step::Unchanged) return s;
+    if (split_at_vertex(c, pts, t) || split_at_edge(c, pts, t)) return Step::Changed;
+    return Step::Unchanged;
+}
+
+// A cycle without area is a tree of ridges: every vertex stops, and every
+// wavefront edge becomes the top of its face.
+void Wavefront::collapse(const Cycle& c, const std::vector<vec2>& pts, double t) {
+    std::vector<int> ids;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        ids.push_back(node_at(pts[i], t));
+        end_vertex(c[i], ids.back());
+    }
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const int a = ids[i], b = ids[(i + 1) % c.size()];
+        if (a != b) segments_[verts_[c[i]].out].push_back({b, a});
+    }
+}
+
+// Edge events: each run of coincident neighbours becomes one vertex joining
+// the edges before and after the run.
+Wavefront::Step Wavefront::merge_runs(const Cycle& c, const std::vector<vec2>& pts, double t) {
+    const std::size_t m = c.size();
+    std::vector<char> same(m);
+    for (std::size_t i = 0; i < m; ++i) same[i] = glm::distance(pts[i], pts[(i + 1) % m]) <= eps_;
+    if (std::none_of(same.begin(), same.end(), [](char s) { return s != 0; })) return Step::Unchanged;
+    std::size_t start = 0;  // a vertex that begins a run
+    while (start < m && same[(start + m - 1) % m]) ++start;
+    if (start == m) {
+        collapse(c, pts, t);
+        return Step::Changed;
+    }
+    Cycle merged;
+    for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t first = k;
+        while (k + 1 < m && same[(start + k) % m]) ++k;
+        const std::size_t i0 = (start + first) % m, i1 = (start + k) % m;
+        if (first == k) {
+            merged.push_back(c[i0]);
+            continue;
+        }
+        vec2 sum(0.0);
+        for (std::size_t q = first; q <= k; ++q) sum += pts[(start + q) % m];
+        const int node = node_at(sum / static_cast<double>(k - first + 1), t);
+        for (std::size_t q = first; q <= k; ++q) end_vertex(c[(start + q) % m], node);
+        const int in = verts_[c[i0]].in, out = verts_[c[i1]].out;
+        if (in == out) return Step::Failed;  // two pieces of one edge cannot meet again
+        merged.push_back(add_vertex(in, out, node, t));
+    }
+    push(std::move(merged), t);
+    return Step::Changed;
+}
+
+// Vertex events: a reflex vertex meets another, non-adjacent vertex; the
+// cycle splits into two, each with a new vertex at the meeting point.
+bool Wavefront::split_at_vertex(const Cycle& c, const std::vector<vec2>& pts, double t) {
+    const std::size_t m = c.size();
+    for (std::size_t i = 0; i < m; ++i) {
+        if (!reflex(c[i])) continue;
+        for (std::size_t j = 0; j < m; ++j) {
+            if (j == i || j == (i + 1) % m || j == (i + m - 1) % m) continue;
+            if (glm::distance(pts[i], pts[j]) > eps_) continue;
+            const int v = c[i], z = c[j];
+            const int node = node_at(pts[i], t);
+            end_vertex(v, node);
+            end_vertex(z, node);
+            const int v_in = verts_[v].in, v_out = verts_[v].out, z_in = verts_[z].in, z_out = verts_[z].out;
+            Cycle a{add_vertex(v_in, z_out, node, t)};
+            append_cyclic(a, c, (j + 1) % m, (i + m - j - 1) % m);
+            Cycle b{add_vertex(z_in, v_out, node, t)};
+            append_cyclic(b, c, (i + 1) % m, (j + m - i - 1) % m);
+            push(std::move(a), t);
+            push(std::move(b), t);
+            return true;
+        }
+    }
+    return false;
+}
+
+// Split events: a reflex vertex reaches the inside of a non-adjacent edge,
+// which is cut in two; each half closes one of the two new cycles.
+bool Wavefront::split_at_edge(const Cycle& c, const std::vector<vec2>& pts, double t) {
+    const std::size_t m = c.size();
+    for (std::size_t i = 0; i < m; ++i) {
+        if (!reflex(c[i])) continue;
+        for (std::size_t j = 0; j < m; ++j) {
+            const std::size_t k = (j + 1) % m;
+            if (j == i || k == i) continue;
+            const int f = verts_[c[j]].out;
+            if (!on_edge(pts[i], pts[j], pts[k], f, t)) continue;
+            const int v = c[i];
+            const int node = node_at(pts[i], t);
+            end_vertex(v, node);
+            const int v_in = verts_[v].in, v_out = verts_[v].out;
+            Cycle a{add_vertex(v_in, f, node, t)};
+            append_cyclic(a, c, k, (i + m - j - 1) % m);
+            Cycle b{add_vertex(f, v_out, node, t)};
+            append_cyclic(b, c, (i + 1) % m, (j + m - i) % m);
+            push(std::move(a), t);
+            push(std::move(b), t);
+            return true;
+        }
+    }
+    return false;
+}
+
+// q lies on the wavefront edge x-y of footprint edge f at time t. The same
+// tolerances as in split_event, so that an announced split is always seen.
+bool Wavefront::on_edge(const vec2& q, const vec2& x, const vec2& y, int f, double t) const {
+    const EdgeLine& l = lines_[f];
+    return std::abs(offset_of(l, q) - t) <= eps_ && glm::dot(q - x, l.d) >= -eps_ &&
+           glm::dot(y - q, l.d) >= -eps_;
+}
+
+bool Wavefront::start_moving(const Cycle& c) {
+    for (int v : c) {
+        Vertex& w = verts_[v];
+        if (w.moving) continue;
+        const std::optional<vec2> vel = vertex_velocity(lines_[w.in], lines_[w.out]);
+        if (w.in == w.out || !vel) return false;  // a leftover spike: the snapshot missed a split
+        w.vel = *vel;
+        w.moving = true;
+    }
+    return true;
+}
+
+double Wavefront::next_event(const Cycle& c, double t) const {
+    const std::vector<vec2> pts = positions(c, t);
+    double best = kInf;
+    for (std::size_t i = 0; i < c.size(); ++i) best = std::min(best, edge_event(c, pts, i));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        if (!reflex(c[i])) continue;
+        for (std::size_t j = 0; j < c.size(); ++j) best = std::min(best, split_event(c, pts, i, j, t, best));
+    }
+    return best;
+}
+
+// Time until the edge from vertex i to i+1 shrinks to a point.
+double Wavefront::edge_event(const Cycle& c, const std::vector<vec2>& pts, std::size_t i) const {
+    const std::size_t j = (i + 1) % c.size();
+    const Vertex& u = verts_[c[i]];
+    const Vertex& w = verts_[c[j]];
+    const vec2& d = lines_[u.out].d;
+    const double rate = glm::dot(w.vel - u.vel, d);
+    if (rate >= -kRate) return kInf;
+    return std::max(glm::dot(pts[j] - pts[i], d), 0.0) / -rate;
+}
+
+// Time until reflex vertex i reaches the wavefront edge from j to j+1 (kInf
+// if it misses it or not before `best`).
+double Wavefront::split_event(const Cycle& c, const std::vector<vec2>& pts, std::size_t i, std::size_t j,
+                              double t, double best) const {
+    const std::size_t k = (j + 1) % c.size();
+    if (j == i || k == i) return kInf;
+    const Vertex& v = verts_[c[i]];
+    const EdgeLine& f = lines_[verts_[c[j]].out];
+    const double closing = 1.0 - glm::dot(f.n, v.vel);  // the edge line moves at unit speed
+    const double gap = offset_of(f, pts[i]) - t;
+    if (closing <= kRate || gap < -eps_) return kInf;
+    const double dt = std::max(gap, 0.0) / closing;
+    if (dt >= best) return kInf;
+    const vec2 hit = pts[i] + v.vel * dt;
+    const vec2 x = pts[j] + verts_[c[j]].vel * dt;
+    const vec2 y = pts[k] + verts_[c[k]].vel * dt;
+    if (glm::dot(hit - x, f.d) < -eps_ || glm::dot(y - hit, f.d) < -eps_) return kInf;
+    return dt;
+}
+
+// ---------------------------------------------------------------------------
+// Faces of the skeleton.
+
+struct Skeleton {
+    std::vector<vec2> polygon;  // the footprint the skeleton was computed on
+    std::vector<EdgeLine> lines;
+    std::vector<SkelNode> nodes;           // node i < n is footprint vertex i
+    std::vector<std::vector<int>> faces;   // face e: node loop starting e, e+1
+};
+
+// Clockwise angle in (0, 2 pi] from direction r to direction o.
+double clockwise_angle(const vec2& r, const vec2& o) {
+    const double a = std::atan2(-cross2(r, o), glm::dot(r, o));
+    return a <= 0.0 ? a + 2.0 * kPi : a;
+}
+
+// Walks the segments of face f from the end of its footprint edge back to its
+// start. Where the face touches itself at a node, the continuation is the
+// first one clockwise from the way back, which keeps the face on the left.
+std::optional<std::vector<int>> chain_face(int f, int n, const std::vector<Segment>& segs,
+                                           const std::vector<SkelNode>& nodes) {
+    std::vector<int> loop{f, (f + 1) % n};
+    std::vector<char> used(segs.size(), 0);
+    for (std::size_t step = 0; step <= segs.size(); ++step) {
+        const int cur = loop.back(), prev = loop[loop.size() - 2];
+        const vec2 back = nodes[prev].p - nodes[cur].p;
+        std::size_t pick = segs.size();
+        double pick_angle = kInf;
+        for (std::size_t s = 0; s < segs.size(); ++s) {
+            if (used[s] || segs[s].from != cur) continue;
+            const double a = clockwise_angle(back, nodes[segs[s].to].p - nodes[cur].p);
+            if (a < pick_angle) pick = s, pick_angle = a;
+        }
+        if (pick == segs.size()) return std::nullopt;
+        used[pick] = 1;
+        if (segs[pick].to == f) return loop;
+        loop.push_back(segs[pick].to);
+    }
+    return std::nullopt;
+}
+
+// Drops consecutive nodes at the same place (zero-length arcs of events that
+// happened at once).
+std::vector<int> without_repeats(const std::vector<int>& loop, const std::vector<SkelNode>& nodes, double eps) {
+    std::vector<int> out;
+    for (int id : loop)
+        if (out.empty() || glm::distance(nodes[out.back()].p, nodes[id].p) > eps) out.push_back(id);
+    while (out.size() > 2 && glm::distance(nodes[out.back()].p, nodes[out.front()].p) <= eps) out.pop_back();
+    return out;
+}
+
+// Inserts the skeleton nodes that lie inside a face's boundary segments
+// (where a ridge of another face ends on this one), so that neighbouring
+// faces share all their vertices.
+void insert_tjunctions(Skeleton& sk, double eps) {
+    std::vector<int> used;
+    for (const auto& loop : sk.faces) used.insert(used.end(), loop.begin(), loop.end());
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    for (auto& loop : sk.faces) {
+        std::vector<int> out;
+        for (std::size_t i = 0; i < loop.size(); ++i) {
+            const vec2 a = sk.nodes[loop[i]].p, b = sk.nodes[loop[(i + 1) % loop.size()]].p;
+            const double len = glm::distance(a, b);
+            out.push_back(loop[i]);
+            if (len <= 2.0 * eps) continue;
+            std::vector<std::pair<double, int>> inside;
+            for (int id : used) {
+                const vec2 q = sk.nodes[id].p;
+                const double s = glm::dot(q - a, b - a) / len;
+                if (s > eps && s < len - eps && point_segment_distance(q, a, b) <= eps) inside.push_back({s, id});
+            }
+            std::sort(inside.begin(), inside.end());
+            for (const auto& [s, id] : inside) out.push_back(id);
+        }
+        loop = std::move(out);
+    }
+}
+
+// Every node lies on the plane of each face it bounds, no face is inverted,
+// and the faces tile the footprint.
+bool faces_consistent(const Skeleton& sk, double eps) {
+    const double tol = 100.0 * eps;
+    double total = 0.0;
+    for (std::size_t f = 0; f < sk.faces.size(); ++f) {
+        std::vector<vec2> pts;
+        for (int id : sk.faces[f]) {
+            const SkelNode& nd = sk.nodes[id];
+            if (std::abs(nd.t - offset_of(sk.lines[f], nd.p)) > tol) return false;
+            pts.push_back(nd.p);
+        }
+        const double a = signed_area(pts);
+        if (a < -tol * perimeter(pts)) return false;
+        total += a;
+    }
+    const double area = signed_area(sk.polygon);
+    return std::abs(total - area) <= 1e-6 * area;
+}
+
+std::optional<Skeleton> compute_skeleton(const std::vector<vec2>& polygon, double eps) {
+    Skeleton sk{polygon, edge_lines(polygon), {}, {}};
+    Wavefront wavefront(sk.polygon, sk.lines, eps);
+    if (!wavefront.run()) return std::nullopt;
+    sk.nodes = wavefront.nodes();
+    const int n = static_cast<int>(polygon.size());
+    for (int f = 0; f < n; ++f) {
+        const std::optional<std::vector<int>> loop = chain_face(f, n, wavefront.segments()[f], sk.nodes);
+        if (!loop) return std::nullopt;
+        sk.faces.push_back(without_repeats(*loop, sk.nodes, eps));
+    }
+    insert_tjunctions(sk, eps);
+    if (!faces_consistent(sk, eps)) return std::nullopt;
+    return sk;
+}
+
+// Deterministic, irregular offsets of about `amount`: breaks the coincidences
+// that a degenerate footprint may pose.
+std::vector<vec2> perturbed(const std::vector<vec2>& p, int attempt, double amount) {
+    std::vector<vec2> out;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double k = static_cast<double>(i + 1) * attempt;
+        const double angle = 2.399963229728653 * k;  // golden angle
+        const double radius = amount * (0.5 + 0.5 * std::abs(std::sin(1.7 * k)));
+        out.push_back(p[i] + radius * vec2(std::cos(angle), std::sin(angle)));
+    }
+    return out;
+}
+
+std::optional<Skeleton> straight_skeleton(const std::vector<vec2>& polygon, double eps) {
+    if (std::optional<Skeleton> sk = compute_skeleton(polygon, eps)) return sk;
+    const double size = eps / kRelEps;
+    for (int attempt = 1; attempt <= 3; ++attempt) {
+        const std::vector<vec2> p = perturbed(polygon, attempt, 1e-6 * size);
+        if (!is_simple(p, eps)) continue;
+        if (std::optional<Skeleton> sk = compute_skeleton(p, eps)) return sk;
+    }
+    return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------
+// Hip and gable roofs from the skeleton.
+
+vec3 lift(const SkelNode& nd, double tan_a) { return {nd.p.x, nd.p.y, nd.t * tan_a}; }
+
+std::vector<vec3> without_repeats(const std::vector<vec3>& loop, double eps) {
+    std::vector<vec3> out;
+    for (const vec3& q : loop)
+        if (out.empty() || glm::distance(out.back(), q) > eps) out.push_back(q);
+    while (out.size() > 2 && glm::distance(out.back(), out.front()) <= eps) out.pop_back();
+    return out;
+}
+
+// The eave corner at vertex i for overhang h: where the lines of edges i-1
+// and i, pushed outwards by h, meet; it lies at height -h tan(a) on both planes.
+vec3 eave_corner(const Skeleton& sk, std::size_t i, double h, double tan_a) {
+    if (h <= 0.0) return vec3(sk.polygon[i], 0.0);
+    const std::size_t n = sk.polygon.size();
+    const vec2 vel = vertex_velocity(sk.lines[(i + n - 1) % n], sk.lines[i]).value_or(vec2(0.0));
+    return vec3(sk.polygon[i] - h * vel, -h * tan_a);
+}
+
+// A gable end: the ridge end above the wall, and where the roof stops after
+// the overhang.
+struct GableEnd {
+    vec3 wall_apex;
+    vec3 roof_apex;
+};
+
+// The point of the ridge between the planes of edges e-1 and e+1 above the
+// line of edge e pushed outwards by h.
+std::optional<vec3> ridge_end(const Skeleton& sk, std::size_t e, double h, double tan_a) {
+    const std::size_t n = sk.lines.size();
+    const EdgeLine& a = sk.lines[(e + n - 1) % n];
+    const EdgeLine& b = sk.lines[(e + 1) % n];
+    const EdgeLine& w = sk.lines[e];
+    const vec2 r1 = a.n - b.n;  // equal heights: dot(r1, p) = k1
+    const double k1 = a.c - b.c;
+    const double k2 = w.c - h;  // on the wall line: dot(w.n, p) = k2
+    const double det = cross2(r1, w.n);
+    if (std::abs(det) <= 1e-9) return std::nullopt;  // the ridge runs along the edge
+    const vec2 p((k1 * w.n.y - k2 * r1.y) / det, (r1.x * k2 - w.n.x * k1) / det);
+    return vec3(p, offset_of(a, p) * tan_a);
+}
+
+// Edge e's face is a triangle whose apex ends the ridge between its
+// neighbours' faces: the gable end for it, if the ridge stands over the edge.
+std::optional<GableEnd> gable_end(const Skeleton& sk, std::size_t e, double h, double tan_a, double eps) {
+    const std::size_t n = sk.faces.size();
+    const std::vector<int>& tri = sk.faces[e];
+    if (tri.size() != 3) return std::nullopt;
+    const vec2 apex = sk.nodes[tri[2]].p;
+    const std::vector<int>& before = sk.faces[(e + n - 1) % n];
+    const std::vector<int>& after = sk.faces[(e + 1) % n];
+    if (glm::distance(sk.nodes[before[2]].p, apex) > eps || glm::distance(sk.nodes[after.back()].p, apex) > eps)
+        return std::nullopt;
+    const std::optional<vec3> wall = ridge_end(sk, e, 0.0, tan_a);
+    const std::optional<vec3> roof = ridge_end(sk, e, h, tan_a);
+    if (!wall || !roof) return std::nullopt;
+    const EdgeLine& l = sk.lines[e];
+    const double s = glm::dot(vec2(*wall) - l.a, l.d);
+    const double len = glm::distance(sk.polygon[e], sk.polygon[(e + 1) % n]);
+    if (s <= eps || s >= len - eps || wall->z <= eps * tan_a) return std::nullopt;
+    // A ridge falling steeply towards the wall (a regular hexagon's) makes a
+    // stunted gable; such an end stays hipped. Slightly tapering footprints pass.
+    if (wall->z < kMinGableRise * sk.nodes[tri[2]].t * tan_a) return std::nullopt;
+    return GableEnd{*wall, *roof};
+}
+
+// Picks gable ends, shortest edges first (the ends of a ridge are the short
+// sides), never two neighbours: the faces between gables carry the ridge.
+std::vector<std::optional<GableEnd>> choose_gables(const Skeleton& sk, double h, double tan_a, double eps) {
+    const std::size_t n = sk.polygon.size();
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    auto length = [&](std::size_t e) { return glm::distance(sk.polygon[e], sk.polygon[(e + 1) % n]); };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length(a) < length(b) - eps; });
+    std::vector<std::optional<GableEnd>> gables(n);
+    for (std::size_t e : order) {
+        if (gables[(e + n - 1) % n] || gables[(e + 1) % n]) continue;
+        gables[e] = gable_end(sk, e, h, tan_a, eps);
+    }
+    return gables;
+}
+
+// The sloped roof face of edge f: its skeleton face, moved out to the eave
+// line by the overhang, and, where a neighbour is a gable, stretched along
+// the ridge to the wall. The hip apex stays in the loop, so the two faces
+// beside a gable share out its triangle exactly whatever meets at the apex.
+std::vector<vec3> sloped_face(const Skeleton& sk, std::size_t f, double h, double tan_a,
+                              const std::vector<std::optional<GableEnd>>& gables, double eps) {
+    const std::size_t n = sk.polygon.size(), next = (f + 1) % n, prev = (f + n - 1) % n;
+    const std::vector<int>& loop = sk.faces[f];
+    const std::optional<GableEnd>& gn = gables[next];
+    const std::optional<GableEnd>& gp = gables[prev];
+    std::vector<vec3> out{eave_corner(sk, f, h, tan_a), eave_corner(sk, next, h, tan_a)};
+    if (gn) out.push_back(gn->roof_apex);
+    else if (h > 0.0) out.push_back(vec3(sk.polygon[next], 0.0));  // on the hip arc, shared with the neighbour
+    for (std::size_t k = 2; k < loop.size(); ++k) out.push_back(lift(sk.nodes[loop[k]], tan_a));
+    if (gp) out.push_back(gp->roof_apex);
+    else if (h > 0.0) out.push_back(vec3(sk.polygon[f], 0.0));
+    return without_repeats(out, eps);
+}
+
+bool collinear_at(const std::vector<vec3>& loop, std::size_t i, double eps) {
+    const vec3& a = loop[(i + loop.size() - 1) % loop.size()];
+    const vec3& b = loop[i];
+    const vec3& c = loop[(i + 1) % loop.size()];
+    return glm::length(glm::cross(b - a, c - b)) <= eps * glm::distance(a, c) && glm::dot(b - a, c - b) > 0.0;
+}
+
+struct Vec3Less {
+    bool operator()(const vec3& a, const vec3& b) const {
+        return a.x != b.x ? a.x < b.x : (a.y != b.y ? a.y < b.y : a.z < b.z);
+    }
+};
+
+// Drops vertices that are straight-through points of every face they belong
+// to (apexes a gable ridge passes, eave-line points under an overhang); a
+// vertex that is a corner of some face stays everywhere, so faces keep
+// sharing their vertices. Shared vertices are bitwise equal, being computed
+// from the same node.
+void remove_straight_vertices(std::vector<Face>& faces, double eps) {
+    std::map<vec3, bool, Vec3Less> straight;
+    for (const Face& f : faces)
+        for (std::size_t i = 0; i < f.outer.size(); ++i) {
+            const bool s = collinear_at(f.outer, i, eps);
+            auto [it, fresh] = straight.emplace(f.outer[i], s);
+            if (!fresh) it->second = it->second && s;
+        }
+    for (Face& f : faces) {
+        std::vector<vec3> kept;
+        for (const vec3& q : f.outer)
+            if (!straight[q]) kept.push_back(q);
+        if (kept.size() >= 3) f.outer = std::move(kept);
+    }
+}
+
+Face make_face(std::vector<vec3> loop) { return Face{std::move(loop), {}}; }
+
+double slope_tangent(double angle_deg) { return std::tan(angle_deg * kPi / 180.0); }
+
+bool valid_angle(double angle_deg) { return std::isfinite(angle_deg) && angle_deg >= 0.0 && angle_deg < 90.0; }
+
+double clamped_overhang(double overhang) { return std::isfinite(overhang) && overhang > 0.0 ? overhang : 0.0; }
+
+std::vector<Face> skeleton_roof(const CleanFootprint& fp, const RoofParams& params, bool gable) {
+    if (!valid_angle(params.angle_deg)) return {};
+    const std::optional<Skeleton> sk = straight_skeleton(fp.pts, fp.eps);
+    if (!sk) return {};
+    const double tan_a = slope_tangent(params.angle_deg);
+    const double h = clamped_overhang(params.overhang);
+    const std::size_t n = sk->polygon.size();
+    const std::vector<std::optional<GableEnd>> gables =
+        gable ? choose_gables(*sk, h, tan_a, fp.eps) : std::vector<std::optional<GableEnd>>(n);
+    std::vector<Face> faces;
+    for (std::size_t f = 0; f < n; ++f) {
+        if (gables[f]) {
+            faces.push_back(make_face({vec3(sk->polygon[f], 0.0), vec3(sk->polygon[(f + 1) % n], 0.0),
+                                       gables[f]->wall_apex}));
+        } else {
+            faces.push_back(make_face(sloped_face(*sk, f, h, tan_a, gables, fp.eps)));
+        }
+    }
+    remove_straight_vertices(faces, fp.eps);
+    return faces;
+}
+
+// ---------------------------------------------------------------------------
+// Shed and pyramid roofs.
+
+// The line of input edge `index` (taken modulo the vertex count; repeated
+// points skipped), with its normal pointing into the footprint.
+std::optional<EdgeLine> shed_line(const std::vector<vec2>& raw, int index, const vec2& origin, double eps) {
+    const std::size_t n = raw.size();
+    const bool ccw = signed_area(raw) > 0.0;
+    const std::size_t first = static_cast<std::size_t>(((index % static_cast<long>(n)) + static_cast<long>(n)) %
+                                                       static_cast<long>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+        const vec2 a = raw[(first + k) % n] - origin, b = raw[(first + k + 1) % n] - origin;
+        if (glm::distance(a, b) <= eps) continue;
+        const vec2 d = glm::normalize(b - a);
+        const vec2 nrm = ccw ? vec2(-d.y, d.x) : vec2(d.y, -d.x);
+        return EdgeLine{a, d, nrm, glm::dot(nrm, a)};
+    }
+    return std::nullopt;
+}
+
+// The vertical wall between footprint edge a-b and the roof plane above it
+// (or below it, where the plane dips under the footprint), facing outwards.
+void add_wall(std::vector<Face>& out, const vec2& a, const vec2& b, double ha, double hb, double eps) {
+    if (std::abs(ha) <= eps && std::abs(hb) <= eps) return;
+    if ((ha > eps && hb < -eps) || (ha < -eps && hb > eps)) {  // the plane crosses the footprint here
+        const vec2 q = a + (ha / (ha - hb)) * (b - a);
+        add_wall(out, a, q, ha, 0.0, eps);
+        add_wall(out, q, b, 0.0, hb, eps);
+        return;
+    }
+    std::vector<vec3> loop =
+        without_repeats(std::vector<vec3>{vec3(a, 0.0), vec3(b, 0.0), vec3(b, hb), vec3(a, ha)}, eps);
+    if (ha + hb < 0.0) std::reverse(loop.begin(), loop.end());
+    if (loop.size() >= 3) out.push_back(make_face(std::move(loop)));
+}
+
+std::vector<Face> shed_roof(const std::vector<vec2>& raw, const CleanFootprint& fp, const RoofParams& params) {
+    const std::optional<EdgeLine> line = shed_line(raw, params.shed_edge, fp.origin, fp.eps);
+    if (!line) return {};
+    double tan_a = 0.0;
+    if (params.use_height) {
+        double far = 0.0;
+        for (const vec2& p : fp.pts) far = std::max(far, offset_of(*line, p));
+        if (!std::isfinite(params.height) || params.height < 0.0 || far <= fp.eps) return {};
+        tan_a = params.height / far;
+    } else {
+        if (!valid_angle(params.angle_deg)) return {};
+        tan_a = slope_tangent(params.angle_deg);
+    }
+    const std::size_t n = fp.pts.size();
+    std::vector<double> z(n);
+    std::vector<vec3> top;
+    for (std::size_t i = 0; i < n; ++i) {
+        z[i] = offset_of(*line, fp.pts[i]) * tan_a;
+        top.push_back(vec3(fp.pts[i], z[i]));
+    }
+    std::vector<Face> faces{make_face(std::move(top))};
+    for (std::size_t i = 0; i < n; ++i) add_wall(faces, fp.pts[i], fp.pts[(i + 1) % n], z[i], z[(i + 1) % n], fp.eps);
+    return faces;
+}
+
+vec2 area_centroid(const std::vector<vec2>& p) {
+    vec2 sum(0.0);
+    double twice_area = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const vec2& a = p[i];
+        const vec2& b = p[(i + 1) % p.size()];
+        const double w = cross2(a, b);  // footprints are centred on the origin
+        sum += (a + b) * w;
+        twice_area += w;
+    }
+    return sum / (3.0 * twice_area);
+}
+
+std::vector<Face> pyramid_roof(const CleanFootprint& fp, const RoofParams& params) {
+    const vec2 c = area_centroid(fp.pts);
+    const std::size_t n = fp.pts.size();
+    double height = 0.0;
+    if (params.use_height) {
+        if (!std::isfinite(params.height) || params.height < 0.0) return {};
+        height = params.height;
+    } else {
+        if (!valid_angle(params.angle_deg)) return {};
+        double nearest = kInf;
+        for (std::size_t i = 0; i < n; ++i)
+            nearest = std::min(nearest, point_segment_distance(c, fp.pts[i], fp.pts[(i + 1) % n]));
+        height = nearest * slope_tangent(params.angle_deg);
+    }
+    const vec3 apex(c, height);
+    std::vector<Face> faces;
+    for (std::size_t i = 0; i < n; ++i)
+        faces.push_back(make_face({vec3(fp.pts[i], 0.0), vec3(fp.pts[(i + 1) % n], 0.0), apex}));
+    return faces;
+}
+
+}  // namespace
+
+std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params) {
+    const std::optional<CleanFootprint> fp = clean_footprint(footprint);
+    if (!fp) return {};
+    std::vector<Face> faces;
+    switch (params.kind) {
+        case RoofKind::Hip: faces = skeleton_roof(*fp, params, false); break;
+        case RoofKind::Gable: faces = skeleton_roof(*fp, params, true); break;
+        case RoofKind::Shed: faces = shed_roof(footprint, *fp, params); break;
+        case RoofKind::Pyramid: faces = pyramid_roof(*fp, params); break;
+    }
+    const vec3 shift(fp->origin, 0.0);
+    for (Face& f : faces)
+        for (vec3& q : f.outer) q += shift;
+    return faces;
+}
+
+}  // namespace proclod

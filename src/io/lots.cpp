@@ -1,0 +1,456 @@
+// Lot readers: GeoJSON (RFC 7946) polygons and the faces of a Wavefront OBJ
+// file, plus the W x D rectangle of --lot.
+//
+// GeoJSON positions [x, y] in metres map to world (x, 0, -y): east = +x,
+// north = -z, so a ring counter-clockwise on the map is counter-clockwise
+// seen from +y. RFC 7946 asks for CCW outer rings and CW holes but older
+// files ignore it, so every ring is reoriented by the sign of its shoelace
+// area. Bad input is reported and skipped; nothing here throws.
+#include "proclod/io.hpp"
+
+#include <nlohmann/json.hpp>
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace proclod {
+
+namespace {
+
+using nlohmann::json;
+
+SourceLoc file_loc(const std::string& path, int line = 0, int column = 0) {
+    return SourceLoc{intern_path(path), line, column};
+}
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+bool read_text(const std::string& path, std::string& text, Diagnostics& diags) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        diags.error(file_loc(path), std::string("cannot read lot file: ") + std::strerror(errno));
+        return false;
+    }
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) {
+        diags.error(file_loc(path), std::string("cannot read lot file: ") + std::strerror(errno));
+        return false;
+    }
+    text = std::move(buffer).str();
+    return true;
+}
+
+// ------------------------------------------------------------------ rings
+
+// Removes repeated consecutive points, including the closing copy of the
+// first point that GeoJSON rings carry.
+template <class Point>
+void drop_repeated_points(std::vector<Point>& ring) {
+    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+}
+
+// Shoelace formula: positive for a counter-clockwise ring.
+double signed_area(const std::vector<vec2>& ring) {
+    double twice = 0.0;
+    for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
+        const vec2& a = ring[i];
+        const vec2& b = ring[(i + 1) % n];
+        twice += a.x * b.y - b.x * a.y;
+    }
+    return 0.5 * twice;
+}
+
+// Area small against the ring's extent: collinear points up to rounding.
+bool is_degenerate(double area, double extent) {
+    return !(std::abs(area) > 1e-10 * extent * extent);
+}
+
+template <class Point>
+double extent_of(const std::vector<Point>& ring) {
+    Point lo = ring.front(), hi = ring.front();
+    for (const Point& p : ring) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    return glm::length(hi - lo);
+}
+
+// Reads a GeoJSON linear ring. Returns false with `problem` set when it is
+// not an array of positions with finite numbers.
+bool parse_ring(const json& ring, std::vector<vec2>& out, std::string& problem) {
+    if (!ring.is_array()) {
+        problem = "a ring is not an array of positions";
+        return false;
+    }
+    out.clear();
+    out.reserve(ring.size());
+    for (const json& position : ring) {
+        if (!position.is_array() || position.size() < 2 || !position[0].is_number() || !position[1].is_number()) {
+            problem = "a position is not an array of two or three numbers";
+            return false;
+        }
+        const vec2 p(position[0].get<double>(), position[1].get<double>());
+        if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+            problem = "a coordinate is NaN or infinite";
+            return false;
+        }
+        out.push_back(p);
+    }
+    return true;
+}
+
+std::vector<vec3> to_world(std::vector<vec2> ring, bool counter_clockwise) {
+    if ((signed_area(ring) > 0) != counter_clockwise) std::reverse(ring.begin(), ring.end());
+    std::vector<vec3> world;
+    world.reserve(ring.size());
+    for (const vec2& p : ring) world.emplace_back(p.x, 0.0, -p.y);
+    return world;
+}
+
+// ---------------------------------------------------------------- GeoJSON
+
+// Where a polygon came from: "feature 3", "feature 3, polygon 1", ...
+struct Origin {
+    const std::string& path;
+    std::string where;
+
+    std::string lot_name() const { return where.empty() ? path : path + ":" + where; }
+    std::string prefix() const { return where.empty() ? std::string() : where + ": "; }
+};
+
+class GeoJsonReader {
+public:
+    GeoJsonReader(const std::string& path, Diagnostics& diags) : path_(path), diags_(diags) {}
+    std::vector<Lot> read();
+
+private:
+    void read_root(const json& root);
+    void read_feature(const json& feature, const std::string& where);
+    void read_geometry(const json& geometry, const Lot& base, const std::string& where);
+    void read_polygon(const json& rings, const Lot& base, const Origin& origin);
+    void apply_properties(const json& properties, Lot& lot) const;
+    void warn(const Origin& origin, const std::string& message) {
+        diags_.warning(file_loc(path_), origin.prefix() + message);
+    }
+    void warn_if_degrees();
+
+    const std::string& path_;
+    Diagnostics& diags_;
+    std::vector<Lot> lots_;
+};
+
+// nlohmann reports the byte offset just past the offending character.
+void line_column(const std::string& text, std::size_t byte, int& line, int& column) {
+    const std::size_t pos = std::min(byte > 0 ? byte - 1 : 0, text.size());
+    line = 1;
+    std::size_t line_start = 0;
+    for (std::size_t i = 0; i < pos; ++i)
+        if (text[i] == '\n') {
+            ++line;
+            line_start = i + 1;
+        }
+    column = 1;  // in characters: UTF-8 continuation bytes do not count
+    for (std::size_t i = line_start; i < pos; ++i)
+        if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++column;
+}
+
+// "[json.exception.parse_error.101] parse error at line 1, column 5: syntax
+// error ..." -> "syntax error ...": the position goes into the SourceLoc.
+std::string parse_error_text(const std::string& what) {
+    const std::size_t column = what.find("column ");
+    if (column != std::string::npos) {
+        const std::size_t colon = what.find(": ", column);
+        return colon == std::string::npos ? what : what.substr(colon + 2);
+    }
+    const std::size_t bracket = what.find("] ");  // "[json.exception.out_of_range.406] ..."
+    return what.compare(0, 1, "[") == 0 && bracket != std::string::npos ? what.substr(bracket + 2) : what;
+}
+
+std::vector<Lot> GeoJsonReader::read() {
+    std::string text;
+    if (!read_text(path_, text, diags_)) return {};
+    json root;
+    try {
+        root = json::parse(text);
+    } catch (const json::parse_error& e) {
+        int line = 0, column = 0;
+        line_column(text, e.byte, line, column);
+        diags_.error(file_loc(path_, line, column), "invalid JSON: " + parse_error_text(e.what()));
+        return {};
+    } catch (const json::out_of_range& e) {
+        // A number too large for a double (JSON's only way to spell infinity).
+        // nlohmann gives no offset here, but names the literal: find it.
+        const std::string what = e.what();
+        const std::size_t open = what.find("parsing '");
+        const std::size_t close = open == std::string::npos ? open : what.find('\'', open + 9);
+        int line = 0, column = 0;
+        if (close != std::string::npos) {
+            const std::size_t at = text.find(what.substr(open + 9, close - open - 9));
+            if (at != std::string::npos) line_column(text, at + 1, line, column);
+        }
+        diags_.error(file_loc(path_, line, column), "invalid JSON: " + parse_error_text(what));
+        return {};
+    }
+    read_root(root);
+    warn_if_degrees();
+    return std::move(lots_);
+}
+
+void GeoJsonReader::read_root(const json& root) {
+    const std::string type = root.is_object() && root.contains("type") && root["type"].is_string()
+                                 ? root["type"].get<std::string>()
+                                 : std::string();
+    if (type == "FeatureCollection") {
+        const auto features = root.find("features");
+        if (features == root.end() || !features->is_array()) {
+            diags_.error(file_loc(path_), "FeatureCollection has no \"features\" array");
+            return;
+        }
+        for (std::size_t i = 0; i < features->size(); ++i)
+            read_feature((*features)[i], "feature " + std::to_string(i));
+    } else if (type == "Feature") {
+        read_feature(root, "feature 0");
+    } else if (!type.empty()) {
+        read_geometry(root, Lot{}, "");
+    } else {
+        diags_.error(file_loc(path_), "not GeoJSON: expected an object with a \"type\" "
+                                      "(FeatureCollection, Feature, Polygon or MultiPolygon)");
+    }
+}
+
+void GeoJsonReader::read_feature(const json& feature, const std::string& where) {
+    const Origin origin{path_, where};
+    if (!feature.is_object() || feature.value("type", json()) != "Feature") {
+        warn(origin, "not a GeoJSON Feature; skipped");
+        return;
+    }
+    Lot base;
+    if (const auto properties = feature.find("properties"); properties != feature.end())
+        apply_properties(*properties, base);
+    const auto geometry = feature.find("geometry");
+    if (geometry == feature.end() || geometry->is_null()) {
+        warn(origin, "feature has no geometry; skipped");
+        return;
+    }
+    read_geometry(*geometry, base, where);
+}
+
+// start_rule / startRule picks the start rule; every other scalar property
+// becomes an attribute override, as text, like --attr. Null, array and object
+// values have no CGA attribute type and are ignored.
+void GeoJsonReader::apply_properties(const json& properties, Lot& lot) const {
+    if (!properties.is_object()) return;
+    for (const auto& [key, value] : properties.items()) {
+        std::string text;
+        if (value.is_string()) text = value.get<std::string>();
+        else if (value.is_boolean()) text = value.get<bool>() ? "true" : "false";
+        else if (value.is_number()) text = value.dump();
+        else continue;
+        if (key == "start_rule" || key == "startRule") lot.start_rule = text;
+        else lot.attributes[key] = text;
+    }
+}
+
+void GeoJsonReader::read_geometry(const json& geometry, const Lot& base, const std::string& where) {
+    const auto child = [&where](const char* what, std::size_t i) {
+        return (where.empty() ? std::string() : where + ", ") + what + " " + std::to_string(i);
+    };
+    const Origin origin{path_, where};
+    if (!geometry.is_object() || !geometry.contains("type") || !geometry["type"].is_string()) {
+        warn(origin, "geometry has no \"type\"; skipped");
+        return;
+    }
+    const std::string type = geometry["type"].get<std::string>();
+    if (type == "GeometryCollection") {
+        const auto geometries = geometry.find("geometries");
+        if (geometries == geometry.end() || !geometries->is_array()) {
+            warn(origin, "GeometryCollection has no \"geometries\" array; skipped");
+            return;
+        }
+        for (std::size_t i = 0; i < geometries->size(); ++i)
+            read_geometry((*geometries)[i], base, child("geometry", i));
+        return;
+    }
+    if (type != "Polygon" && type != "MultiPolygon") {
+        warn(origin, type + " geometry is not a polygon; skipped");
+        return;
+    }
+    const auto coordinates = geometry.find("coordinates");
+    if (coordinates == geometry.end() || !coordinates->is_array()) {
+        warn(origin, type + " has no \"coordinates\" array; skipped");
+        return;
+    }
+    if (type == "Polygon") {
+        read_polygon(*coordinates, base, origin);
+        return;
+    }
+    for (std::size_t i = 0; i < coordinates->size(); ++i)
+        read_polygon((*coordinates)[i], base, Origin{path_, child("polygon", i)});
+}
+
+void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origin& origin) {
+    if (!rings.is_array() || rings.empty()) {
+        warn(origin, "polygon has no rings; skipped");
+        return;
+    }
+    Lot lot = base;
+    lot.name = origin.lot_name();
+    std::vector<vec2> ring;
+    std::string problem;
+    for (std::size_t r = 0; r < rings.size(); ++r) {
+        const bool outer = r == 0;
+        if (!parse_ring(rings[r], ring, problem)) {
+            warn(origin, problem + "; polygon skipped");
+            return;
+        }
+        drop_repeated_points(ring);
+        const char* degenerate = ring.size() < 3 ? "fewer than 3 distinct points"
+                                 : is_degenerate(signed_area(ring), extent_of(ring)) ? "zero area"
+                                                                                      : nullptr;
+        if (degenerate && outer) {
+            warn(origin, std::string("polygon has ") + degenerate + "; skipped");
+            return;
+        }
+        if (degenerate) {
+            warn(origin, "hole " + std::to_string(r) + " has " + degenerate + "; hole ignored");
+            continue;
+        }
+        if (outer) lot.polygon.outer = to_world(ring, true);
+        else lot.polygon.holes.push_back(to_world(ring, false));
+    }
+    lots_.push_back(std::move(lot));
+}
+
+// RFC 7946 files are in WGS84 degrees; proclod needs projected metres. A whole
+// file of lots a few centimetres wide at lon/lat-sized coordinates is that.
+void GeoJsonReader::warn_if_degrees() {
+    if (lots_.empty()) return;
+    for (const Lot& lot : lots_) {
+        for (const vec3& p : lot.polygon.outer)
+            if (std::abs(p.x) > 180.0 || std::abs(p.z) > 90.0) return;
+        if (extent_of(lot.polygon.outer) > 0.01) return;
+    }
+    diags_.warning(file_loc(path_), "coordinates look like longitude/latitude degrees; lots are read as "
+                                    "metres (reproject the file to a metric CRS)");
+}
+
+// -------------------------------------------------------------------- OBJ
+
+// Newell's method: the polygon's normal, with length twice its area.
+vec3 newell_normal(const std::vector<vec3>& loop) {
+    vec3 n(0.0);
+    for (std::size_t i = 0, count = loop.size(); i < count; ++i) n += glm::cross(loop[i], loop[(i + 1) % count]);
+    return n;
+}
+
+std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags) {
+    {
+        std::ifstream probe(path);
+        if (!probe) {
+            diags.error(file_loc(path), std::string("cannot read lot file: ") + std::strerror(errno));
+            return {};
+        }
+    }
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = false;  // a face is a lot, whatever its vertex count
+    config.vertex_color = false;
+    tinyobj::ObjReader reader;
+    const bool ok = reader.ParseFromFile(path, config);
+    // Materials do not matter for lots: a missing .mtl is not worth a warning.
+    std::istringstream warnings(reader.Warning());
+    for (std::string line; std::getline(warnings, line);)
+        if (!line.empty() && line.find("aterial") == std::string::npos) diags.warning(file_loc(path), line);
+    if (!ok) {
+        std::string error = reader.Error();
+        while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();
+        diags.error(file_loc(path), "cannot read OBJ lots: " + error);
+        return {};
+    }
+    const auto& vertices = reader.GetAttrib().vertices;
+    std::vector<Lot> lots;
+    std::size_t face = 0;
+    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+        std::size_t offset = 0;
+        for (const auto corner_count : shape.mesh.num_face_vertices) {
+            const std::string where = "face " + std::to_string(face++);
+            std::vector<vec3> loop;
+            bool finite = true, indexed = true;
+            for (std::size_t k = 0; k < corner_count; ++k) {
+                const int v = shape.mesh.indices[offset + k].vertex_index;
+                if (v < 0 || 3 * static_cast<std::size_t>(v) + 2 >= vertices.size()) {
+                    indexed = false;
+                    break;
+                }
+                const auto i = 3 * static_cast<std::size_t>(v);
+                const vec3 p(vertices[i], vertices[i + 1], vertices[i + 2]);
+                finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+                loop.push_back(p);
+            }
+            offset += corner_count;
+            if (!indexed) {
+                diags.warning(file_loc(path), where + ": a vertex index is out of range; skipped");
+                continue;
+            }
+            if (!finite) {
+                diags.warning(file_loc(path), where + ": a coordinate is NaN or infinite; skipped");
+                continue;
+            }
+            drop_repeated_points(loop);
+            if (loop.size() < 3) {
+                diags.warning(file_loc(path), where + ": face has fewer than 3 distinct points; skipped");
+                continue;
+            }
+            const vec3 normal = newell_normal(loop);
+            if (is_degenerate(0.5 * glm::length(normal), extent_of(loop))) {
+                diags.warning(file_loc(path), where + ": face has zero area; skipped");
+                continue;
+            }
+            // The lot's normal must point up; a face wound the other way is turned over.
+            if (normal.y < 0.0) std::reverse(loop.begin(), loop.end());
+            Lot lot;
+            lot.polygon.outer = std::move(loop);
+            lot.name = path + ":" + where;
+            lots.push_back(std::move(lot));
+        }
+    }
+    return lots;
+}
+
+}  // namespace
+
+Lot rectangle_lot(double width, double depth) {
+    Lot lot;
+    lot.polygon.outer = {vec3(0.0, 0.0, 0.0), vec3(width, 0.0, 0.0), vec3(width, 0.0, -depth), vec3(0.0, 0.0, -depth)};
+    std::ostringstream name;
+    name << "lot " << width << "x" << depth;
+    lot.name = name.str();
+    return lot;
+}
+
+std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags) {
+    try {
+        const std::string ext = lower_extension(path);
+        if (ext == ".geojson" || ext == ".json") return GeoJsonReader(path, diags).read();
+        if (ext == ".obj") return read_obj_lots(path, diags);
+        diags.error(file_loc(path), "unknown lot format '" + ext + "' (use .geojson, .json or .obj)");
+    } catch (const std::exception& e) {
+        // Nothing above should throw; this keeps a bug from ending the run.
+        diags.error(file_loc(path), std::string("internal error while reading lots: ") + e.what());
+    }
+    return {};
+}
+
+}  // namespace proclod

@@ -1,0 +1,283 @@
+// Derivation tests: operations on hand-computed cases, tags, seeds, limits.
+#include "proclod/derive.hpp"
+#include "proclod/parser.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace proclod;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    Model model;
+    std::vector<Diagnostic> diags;
+    int errors = 0, warnings = 0;
+};
+
+Result run(const std::string& src, std::vector<Lot> lots = {rectangle_lot(20, 30)}, DeriveOptions opt = {},
+           const std::string& path = "test.cga") {
+    Diagnostics d;
+    auto f = parse_source(src, path, d);
+    auto p = build_program(std::move(f), d);
+    Result r;
+    r.model = derive(*p, lots, opt, d);
+    r.diags = d.all();
+    r.errors = d.error_count();
+    r.warnings = d.warning_count();
+    return r;
+}
+
+std::string rule_of(const Model& m, const Leaf& l) { return m.names[l.rule]; }
+
+/// World bounding box of one leaf.
+Box3 leaf_box(const Model& m, const Leaf& l) {
+    Box3 b;
+    if (l.mesh < 0) return b;
+    for (const glm::vec3& p : m.meshes[std::size_t(l.mesh)].positions)
+        b.extend(vec3(l.transform * glm::vec4(p, 1.0f)));
+    return b;
+}
+
+std::vector<const Leaf*> leaves_named(const Model& m, const std::string& name) {
+    std::vector<const Leaf*> out;
+    for (const Leaf& l : m.leaves)
+        if (rule_of(m, l) == name) out.push_back(&l);
+    return out;
+}
+
+/// Sizes along x of the leaves with `name`, in derivation order.
+std::vector<double> widths(const Model& m, const std::string& name) {
+    std::vector<double> w;
+    for (const Leaf* l : leaves_named(m, name)) w.push_back(leaf_box(m, *l).size().x);
+    return w;
+}
+
+std::vector<std::string> tags_of(const Model& m, const Leaf& l) {
+    std::vector<std::string> t;
+    for (std::uint32_t id : m.tag_sets[l.tags]) t.push_back(m.names[id]);
+    std::sort(t.begin(), t.end());
+    return t;
+}
+
+Lot l_shaped_lot() {
+    // GeoJSON-style (x, y) -> world (x, 0, -y); counter-clockwise seen from above.
+    Lot lot;
+    for (auto [x, y] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0}, {10, 4}, {4, 4}, {4, 10}, {0, 10}})
+        lot.polygon.outer.push_back(vec3(x, 0, -y));
+    lot.name = "L";
+    return lot;
+}
+
+}  // namespace
+
+TEST(Split, FloatingRepeatChoosesLeastStretching) {
+    // 20 m split into ~3 m tiles: rint(20/3) = 7 tiles of 20/7 m.
+    Result r = run("Lot --> split(x) { { ~3 : A }* }\nA --> X.");
+    auto w = widths(r.model, "X");
+    ASSERT_EQ(w.size(), 7u);
+    for (double x : w) EXPECT_NEAR(x, 20.0 / 7.0, 1e-5);
+}
+
+TEST(Split, AbsoluteRelativeAndFloating) {
+    Result r = run("Lot --> split(x) { '0.25 : A. | ~1 : B. | 2 : C. | ~3 : D. }");
+    EXPECT_NEAR(widths(r.model, "A")[0], 5.0, 1e-5);
+    EXPECT_NEAR(widths(r.model, "C")[0], 2.0, 1e-5);
+    // 13 m left for the floating parts, shared 1:3.
+    EXPECT_NEAR(widths(r.model, "B")[0], 13.0 / 4.0, 1e-5);
+    EXPECT_NEAR(widths(r.model, "D")[0], 13.0 * 3.0 / 4.0, 1e-5);
+}
+
+TEST(Split, AbsoluteRepeatCutsTheRemainder) {
+    Result r = run("Lot --> split(x) { 3 : A. }*");
+    auto w = widths(r.model, "A");
+    ASSERT_EQ(w.size(), 7u);  // 6 x 3 m + 2 m
+    EXPECT_NEAR(w.back(), 2.0, 1e-5);
+    EXPECT_NEAR(w.front(), 3.0, 1e-5);
+}
+
+TEST(Split, OverflowingSizesAreCut) {
+    Result r = run("Lot --> split(x) { 15 : A. | 15 : B. | 5 : C. }");
+    EXPECT_NEAR(widths(r.model, "A")[0], 15.0, 1e-5);
+    EXPECT_NEAR(widths(r.model, "B")[0], 5.0, 1e-5);
+    EXPECT_TRUE(widths(r.model, "C").empty());
+}
+
+TEST(Split, NestedRepeatGroupsAndIndex) {
+    // 1 m borders, then ~4 m bays of [~1 wall | 2 window | ~1 wall] in 18 m: rint(18/4) = 4 bays... 18/4 = 4.5 -> 4 or 5?
+    // nearbyint(4.5) rounds to even: 4 bays of 4.5 m, each window 2 m, walls 1.25 m.
+    Result r = run("Lot --> split(x) { 1 : E. | { ~4 : Bay }* | 1 : E. }\n"
+                   "Bay --> split(x) { ~1 : W. | 2 : Win. | ~1 : W. }");
+    EXPECT_EQ(leaves_named(r.model, "Win").size(), 4u);
+    for (double x : widths(r.model, "W")) EXPECT_NEAR(x, 1.25, 1e-5);
+    Result r2 = run("Lot --> split(x) { { ~2 : T(split.index, split.total) }* }\n"
+                    "T(i, n) --> case i == n - 1 : Last. case i == 0 : First. else : Mid.");
+    EXPECT_EQ(leaves_named(r2.model, "First").size(), 1u);
+    EXPECT_EQ(leaves_named(r2.model, "Last").size(), 1u);
+    EXPECT_EQ(leaves_named(r2.model, "Mid").size(), 8u);
+}
+
+TEST(Split, FloorsOfAMassAreClosedVolumes) {
+    Result r = run("Lot --> extrude(9) split(y) { ~3 : Floor }*\nFloor --> comp(f) { top : T. | bottom : B. | side : S. }");
+    EXPECT_EQ(leaves_named(r.model, "T").size(), 3u);
+    EXPECT_EQ(leaves_named(r.model, "B").size(), 3u);
+    EXPECT_EQ(leaves_named(r.model, "S").size(), 12u);
+    for (const Leaf* l : leaves_named(r.model, "T")) {
+        Box3 b = leaf_box(r.model, *l);
+        EXPECT_NEAR(b.size().x, 20.0, 1e-5);
+        EXPECT_NEAR(b.size().z, 30.0, 1e-5);
+    }
+}
+
+TEST(Comp, SelectorsOnExtrudedLShape) {
+    Result r = run("Lot --> extrude(5) comp(f) { front : F. | back : Bk. | left : L. | right : R. | top : T. | bottom : Bo. }",
+                   {l_shaped_lot()});
+    EXPECT_EQ(r.errors, 0);
+    EXPECT_EQ(leaves_named(r.model, "F").size(), 1u);
+    EXPECT_EQ(leaves_named(r.model, "Bk").size(), 2u);
+    EXPECT_EQ(leaves_named(r.model, "L").size(), 1u);
+    EXPECT_EQ(leaves_named(r.model, "R").size(), 2u);
+    EXPECT_EQ(leaves_named(r.model, "T").size(), 1u);
+    EXPECT_EQ(leaves_named(r.model, "Bo").size(), 1u);
+    // The front face is the first lot edge: 10 m wide, 5 m high, at z = 0.
+    Box3 f = leaf_box(r.model, *leaves_named(r.model, "F")[0]);
+    EXPECT_NEAR(f.size().x, 10.0, 1e-5);
+    EXPECT_NEAR(f.size().y, 5.0, 1e-5);
+    EXPECT_NEAR(f.max.z, 0.0, 1e-5);
+}
+
+TEST(Comp, ExclusiveLeftToRightAndMerge) {
+    // 'front' takes the front face first; 'side' gets the 5 other side faces, merged into one shape.
+    Result r = run("Lot --> extrude(5) comp(f) { front : F. | side = S. | all : A. }", {l_shaped_lot()});
+    EXPECT_EQ(leaves_named(r.model, "F").size(), 1u);
+    EXPECT_EQ(leaves_named(r.model, "S").size(), 1u);
+    EXPECT_EQ(leaves_named(r.model, "A").size(), 2u);  // top and bottom
+    // The merged side shape holds 5 faces: 10 triangles.
+    const Leaf* s = leaves_named(r.model, "S")[0];
+    EXPECT_EQ(r.model.meshes[std::size_t(s->mesh)].triangle_count(), 10u);
+}
+
+TEST(Comp, FaceScopeAxes) {
+    // The facade's scope: x along the bottom edge, y up; s() then scales in that frame.
+    Result r = run("Lot --> extrude(6) comp(f) { front : Facade }\nFacade --> s('0.5, '0.5, 0) X.");
+    Box3 b = leaf_box(r.model, *leaves_named(r.model, "X")[0]);
+    EXPECT_NEAR(b.min.x, 0.0, 1e-5);
+    EXPECT_NEAR(b.max.x, 10.0, 1e-5);
+    EXPECT_NEAR(b.max.y, 3.0, 1e-5);
+}
+
+TEST(Insert, FitsTheAssetBoundingBoxToTheScope) {
+    fs::path dir = fs::temp_directory_path() / "proclod_insert_test";
+    fs::create_directories(dir);
+    // A 2 x 1 x 0.5 box with its min corner at (1, 1, 1).
+    std::ofstream(dir / "box.obj") << "v 1 1 1\nv 3 1 1\nv 3 2 1\nv 1 2 1\nv 1 1 1.5\nv 3 1 1.5\nv 3 2 1.5\nv 1 2 1.5\n"
+                                      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+    std::string rules = "Lot --> extrude(3) comp(f) { front : F }\nF --> s(4, 3, 0) i(\"box.obj\") X.\n"
+                        "Lot2 --> extrude(3) comp(f) { front : s(4, 3, 2) i(\"box.obj\") Y. }";
+    Result r = run(rules, {rectangle_lot(20, 30)}, {}, (dir / "r.cga").string());
+    ASSERT_EQ(r.errors, 0);
+    const Leaf* x = leaves_named(r.model, "X")[0];
+    ASSERT_GE(x->asset, 0);
+    Box3 b = leaf_box(r.model, *x);
+    // Scale x: 4/2 = 2, y: 3/1 = 3; zero depth takes the mean 2.5: 0.5 * 2.5 = 1.25.
+    EXPECT_NEAR(b.size().x, 4.0, 1e-5);
+    EXPECT_NEAR(b.size().y, 3.0, 1e-5);
+    EXPECT_NEAR(b.size().z, 1.25, 1e-5);
+    EXPECT_NEAR(b.min.y, 0.0, 1e-5);  // min corner at the scope origin
+    DeriveOptions o;
+    o.start_rule = "Lot2";
+    Result r2 = run(rules, {rectangle_lot(20, 30)}, o, (dir / "r.cga").string());
+    Box3 b2 = leaf_box(r2.model, *leaves_named(r2.model, "Y")[0]);
+    EXPECT_NEAR(b2.size().z, 2.0, 1e-5);
+    fs::remove_all(dir);
+}
+
+TEST(Insert, MissingAssetWarnsAndInsertsNothing) {
+    Result r = run("Lot --> i(\"nope.obj\") X.");
+    EXPECT_EQ(r.errors, 0);
+    EXPECT_EQ(r.warnings, 1);
+    EXPECT_EQ(r.model.triangle_count(), 0u);
+    EXPECT_EQ(r.model.leaves.size(), 1u);
+}
+
+TEST(Tags, EveryProductCarriesTheRulesAboveIt) {
+    Result r = run("Lot --> extrude(3) Mass\nMass --> comp(f) { front : Facade | top : Roof. }\nFacade --> split(x) { ~5 : Tile }*\nTile --> Window\nWindow --> color(\"#ff0000\")");
+    auto win = leaves_named(r.model, "Window");
+    ASSERT_EQ(win.size(), 4u);
+    EXPECT_EQ(tags_of(r.model, *win[0]), (std::vector<std::string>{"Facade", "Lot", "Mass", "Tile", "Window"}));
+    auto roof = leaves_named(r.model, "Roof");
+    ASSERT_EQ(roof.size(), 1u);
+    EXPECT_EQ(tags_of(r.model, *roof[0]), (std::vector<std::string>{"Lot", "Mass", "Roof"}));
+}
+
+TEST(Seeds, SameSeedSameResultDifferentSeedDifferent) {
+    const char* src = "Lot --> split(x) { { ~1 : T }* }\nT --> 50% : A. else : B.";
+    auto pattern = [&](std::uint64_t seed, int threads, int lots) {
+        DeriveOptions o;
+        o.seed = seed;
+        o.threads = threads;
+        std::vector<Lot> ls(std::size_t(lots), rectangle_lot(20, 30));
+        Result r = run(src, ls, o);
+        std::string s;
+        for (const Leaf& l : r.model.leaves) s += rule_of(r.model, l);
+        return s;
+    };
+    EXPECT_EQ(pattern(1, 1, 1), pattern(1, 1, 1));
+    EXPECT_NE(pattern(1, 1, 1), pattern(2, 1, 1));
+    // Thread count does not change the result.
+    EXPECT_EQ(pattern(7, 1, 16), pattern(7, 4, 16));
+    std::string p = pattern(3, 1, 1);
+    EXPECT_GT(std::count(p.begin(), p.end(), 'A'), 3);
+    EXPECT_GT(std::count(p.begin(), p.end(), 'B'), 3);
+}
+
+TEST(Limits, RunawayRecursionIsStoppedAndTheRestIsKept) {
+    DeriveOptions o;
+    o.max_depth = 50;
+    Result r = run("Lot --> [ Grow ] Keep.\nGrow --> t(0, 1, 0) Grow", {rectangle_lot(20, 30)}, o);
+    EXPECT_EQ(r.errors, 1);
+    bool named = false;
+    for (const Diagnostic& d : r.diags) named |= d.message.find("depth limit") != std::string::npos &&
+                                                 d.message.find("'Grow'") != std::string::npos;
+    EXPECT_TRUE(named);
+    EXPECT_EQ(leaves_named(r.model, "Keep").size(), 1u);
+}
+
+TEST(Limits, ShapeExplosionIsStopped) {
+    DeriveOptions o;
+    o.max_shapes = 1000;
+    Result r = run("Lot --> split(x) { ~0.1 : A }*\nA --> split(z) { ~0.1 : B }*\nB --> X.", {rectangle_lot(20, 30)}, o);
+    EXPECT_EQ(r.errors, 1);
+    EXPECT_LE(r.model.stats.shapes, 1001u);
+    EXPECT_GT(r.model.leaves.size(), 100u);
+}
+
+TEST(Attributes, CommandLineOverride) {
+    DeriveOptions o;
+    o.attrs["h"] = "7.5";
+    Result r = run("attr h = 3\nLot --> extrude(h) X.", {rectangle_lot(20, 30)}, o);
+    EXPECT_NEAR(r.model.bounds().size().y, 7.5, 1e-5);
+    Result r2 = run("attr h = 3\nLot --> extrude(h) X.");
+    EXPECT_NEAR(r2.model.bounds().size().y, 3.0, 1e-5);
+}
+
+TEST(Attributes, SetChangesTheSubtree) {
+    Result r = run("attr h = 3\nLot --> set(h, 6) A\nA --> extrude(h) X.");
+    EXPECT_NEAR(r.model.bounds().size().y, 6.0, 1e-5);
+}
+
+TEST(Transforms, TranslateRotateCenter) {
+    Result r = run("Lot --> extrude(2) s(4, 2, 4) t(1, 0, 0) X.");
+    Box3 b = r.model.bounds();
+    EXPECT_NEAR(b.min.x, 1.0, 1e-5);
+    EXPECT_NEAR(b.max.x, 5.0, 1e-5);
+    Result c = run("Lot --> extrude(2) A\nA --> s(4, '1, '1) center(x) X.");
+    Box3 bc = c.model.bounds();
+    EXPECT_NEAR(bc.min.x, 8.0, 1e-5);
+    EXPECT_NEAR(bc.max.x, 12.0, 1e-5);
+}

@@ -1,0 +1,939 @@
+// Tests for the readers and writers (src/io): glTF/GLB, OBJ+MTL, stats JSON,
+// atomic writes, and lots from GeoJSON and OBJ. Expected values are worked
+// out by hand from the small fixtures below.
+#include "proclod/io.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <tiny_obj_loader.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <csignal>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace proclod {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ------------------------------------------------------------- fixtures
+
+// Four names, three tag sets, two meshes (a window asset quad with normals
+// and uvs, a roof in world space without normals), two materials, five
+// leaves: two windows instancing the asset with different transforms, a roof,
+// a facade without geometry, and the window asset again with the roof material.
+Model sample_model() {
+    Model m;
+    m.names = {"Lot", "Facade", "Window", "Roof"};
+    m.tag_sets = {{0, 1, 2}, {0, 3}, {0, 1}};
+
+    TriMesh quad;
+    quad.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    quad.normals.assign(4, glm::vec3(0, 0, 1));
+    quad.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    TriMesh roof;
+    roof.positions = {{0, 5, 0}, {4, 5, 0}, {4, 5, -3}, {0, 5, -3}};
+    roof.indices = {0, 1, 2, 0, 2, 3};
+    m.meshes = {quad, roof};
+
+    Material glass;
+    glass.color = {0.25f, 0.5f, 0.75f, 0.5f};
+    glass.metallic = 0.125f;
+    glass.roughness = 0.25f;
+    Material tiles;
+    tiles.color = {0.5f, 0.125f, 0.0625f, 1.0f};
+    tiles.texture = "textures/tiles.png";
+    m.materials = {glass, tiles};
+    m.assets = {"assets/window.obj"};
+
+    Leaf w0;
+    w0.rule = 2;
+    w0.tags = 0;
+    w0.mesh = 0;
+    w0.material = 0;
+    w0.asset = 0;
+    w0.transform = glm::scale(glm::translate(glm::mat4(1.0f), {2, 1, 0}), {1.5f, 2, 1});
+    w0.keep = 50;
+    w0.level = 2;
+    Leaf w1 = w0;
+    w1.transform = glm::rotate(glm::translate(glm::mat4(1.0f), {5, 1, 0}), glm::radians(90.0f), {0, 1, 0});
+    w1.keep = -1;
+    w1.level = -1;
+    Leaf roof_leaf;
+    roof_leaf.rule = 3;
+    roof_leaf.tags = 1;
+    roof_leaf.mesh = 1;
+    roof_leaf.material = 1;
+    Leaf facade;
+    facade.rule = 1;
+    facade.tags = 2;
+    Leaf w2 = w1;
+    w2.transform = glm::mat4(1.0f);
+    w2.material = 1;
+    m.leaves = {w0, w1, roof_leaf, facade, w2};
+    m.stats.shapes = 12;
+    m.stats.seconds = 0.25;
+    return m;
+}
+
+class IoTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("proclod_io_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    std::string path(const std::string& name) const { return (dir_ / name).string(); }
+    std::vector<std::string> files() const {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    }
+    std::string write_text(const std::string& name, const std::string& text) const {
+        std::ofstream(path(name), std::ios::binary) << text;
+        return path(name);
+    }
+
+    fs::path dir_;
+};
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::uint32_t u32_at(const std::string& bytes, std::size_t offset) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, bytes.data() + offset, 4);
+    return v;
+}
+
+std::string messages(const Diagnostics& diags) {
+    std::string all;
+    for (const Diagnostic& d : diags.all()) all += d.str() + "\n";
+    return all;
+}
+
+std::string base64_decode(const std::string& text) {
+    std::string out;
+    std::uint32_t bits = 0;
+    int count = 0;
+    for (char c : text) {
+        int v;
+        if (c >= 'A' && c <= 'Z') v = c - 'A';
+        else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
+        else if (c >= '0' && c <= '9') v = c - '0' + 52;
+        else if (c == '+') v = 62;
+        else if (c == '/') v = 63;
+        else break;  // '='
+        bits = bits << 6 | static_cast<std::uint32_t>(v);
+        if ((count += 6) >= 8) {
+            count -= 8;
+            out += static_cast<char>((bits >> count) & 0xFF);
+        }
+    }
+    return out;
+}
+
+// A parsed GLB: the JSON chunk and the BIN chunk.
+struct Glb {
+    json doc;
+    std::string bin;
+};
+
+Glb parse_glb(const std::string& bytes) {
+    Glb glb;
+    const std::uint32_t json_length = u32_at(bytes, 12);
+    glb.doc = json::parse(bytes.substr(20, json_length));
+    const std::size_t bin_at = 20 + json_length;
+    if (bin_at < bytes.size()) glb.bin = bytes.substr(bin_at + 8, u32_at(bytes, bin_at));
+    return glb;
+}
+
+// The float data of an accessor (tightly packed, as the writer stores it).
+std::vector<float> accessor_floats(const json& doc, const std::string& bin, int accessor, int components) {
+    const json& a = doc["accessors"][accessor];
+    const json& v = doc["bufferViews"][a["bufferView"].get<int>()];
+    const std::size_t n = a["count"].get<std::size_t>() * static_cast<std::size_t>(components);
+    std::vector<float> out(n);
+    std::memcpy(out.data(), bin.data() + v["byteOffset"].get<std::size_t>() + a.value("byteOffset", 0), n * 4);
+    return out;
+}
+
+// ------------------------------------------------------------- model
+
+TEST(ModelQueries, TriangleCountCountsEveryInstance) {
+    // 2 + 2 (windows) + 2 (roof) + 0 (facade) + 2 (window again).
+    EXPECT_EQ(sample_model().triangle_count(), 8u);
+    EXPECT_EQ(Model{}.triangle_count(), 0u);
+}
+
+TEST(ModelQueries, BoundsAreInWorldSpace) {
+    // w0: x 2..3.5, y 1..3; w1 (rotated 90 about y, at x=5): x 5, y 1..2, z -1..0;
+    // roof: x 0..4, y 5, z -3..0; w2: unit quad at the origin.
+    const Box3 box = sample_model().bounds();
+    EXPECT_NEAR(box.min.x, 0.0, 1e-6);
+    EXPECT_NEAR(box.min.y, 0.0, 1e-6);
+    EXPECT_NEAR(box.min.z, -3.0, 1e-6);
+    EXPECT_NEAR(box.max.x, 5.0, 1e-6);
+    EXPECT_NEAR(box.max.y, 5.0, 1e-6);
+    EXPECT_NEAR(box.max.z, 0.0, 1e-6);
+    EXPECT_TRUE(Model{}.bounds().empty());
+}
+
+// ------------------------------------------------------------- glTF
+
+using GltfWriter = IoTest;
+
+TEST_F(GltfWriter, GlbContainerIsWellFormed) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags)) << messages(diags);
+    EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+    const std::string bytes = read_file(path("m.glb"));
+    ASSERT_GE(bytes.size(), 28u);
+    EXPECT_EQ(bytes.substr(0, 4), "glTF");
+    EXPECT_EQ(u32_at(bytes, 4), 2u);
+    EXPECT_EQ(u32_at(bytes, 8), bytes.size());
+    const std::uint32_t json_length = u32_at(bytes, 12);
+    EXPECT_EQ(json_length % 4, 0u);
+    EXPECT_EQ(bytes.substr(16, 4), "JSON");
+    const std::size_t bin_at = 20 + json_length;
+    ASSERT_LT(bin_at + 8, bytes.size());
+    const std::uint32_t bin_length = u32_at(bytes, bin_at);
+    EXPECT_EQ(bin_length % 4, 0u);
+    EXPECT_EQ(bytes.substr(bin_at + 4, 4), std::string("BIN\0", 4));
+    EXPECT_EQ(bin_at + 8 + bin_length, bytes.size());
+    // JSON padding is spaces, so the chunk still parses.
+    const json doc = json::parse(bytes.substr(20, json_length));
+    EXPECT_EQ(doc["buffers"][0]["byteLength"].get<std::uint32_t>(), bin_length);
+    EXPECT_FALSE(doc["buffers"][0].contains("uri"));
+    EXPECT_EQ(doc["asset"]["version"], "2.0");
+    EXPECT_EQ(doc["asset"]["generator"], "proclod");
+    EXPECT_EQ(files(), std::vector<std::string>{"m.glb"});  // no temp file left
+}
+
+TEST_F(GltfWriter, NodesShareMeshesAndCarryExtras) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags));
+    const Glb glb = parse_glb(read_file(path("m.glb")));
+    const json& doc = glb.doc;
+    const json& nodes = doc["nodes"];
+    ASSERT_EQ(nodes.size(), 6u);  // root + 5 leaves
+    EXPECT_EQ(doc["scenes"][doc["scene"].get<int>()]["nodes"], json::array({0}));
+    EXPECT_EQ(nodes[0]["name"], "proclod");
+    EXPECT_EQ(nodes[0]["children"], json::array({1, 2, 3, 4, 5}));
+
+    // Both window instances reference one glTF mesh.
+    EXPECT_EQ(nodes[1]["mesh"], nodes[2]["mesh"]);
+    // The facade has no geometry: a node without mesh.
+    EXPECT_FALSE(nodes[4].contains("mesh"));
+    // Same asset, other material: another glTF mesh, but the same accessors.
+    ASSERT_TRUE(nodes[5].contains("mesh"));
+    EXPECT_NE(nodes[5]["mesh"], nodes[1]["mesh"]);
+    const json& window = doc["meshes"][nodes[1]["mesh"].get<int>()]["primitives"][0];
+    const json& window2 = doc["meshes"][nodes[5]["mesh"].get<int>()]["primitives"][0];
+    EXPECT_EQ(window["attributes"], window2["attributes"]);
+    EXPECT_EQ(window["indices"], window2["indices"]);
+    EXPECT_NE(window["material"], window2["material"]);
+    // (window, glass), (roof, tiles), (window, tiles): three meshes; two
+    // stored geometries: 4 accessors for the window (with uvs), 3 for the roof.
+    EXPECT_EQ(doc["meshes"].size(), 3u);
+    EXPECT_EQ(doc["accessors"].size(), 7u);
+    EXPECT_EQ(doc["bufferViews"].size(), 7u);
+
+    // Matrices are column major; identity transforms are left out.
+    EXPECT_EQ(nodes[1]["matrix"], json::array({1.5, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1, 0, 2, 1, 0, 1}));
+    ASSERT_TRUE(nodes[2].contains("matrix"));
+    EXPECT_NEAR(nodes[2]["matrix"][8].get<double>(), 1.0, 1e-6);  // rotated z axis -> +x
+    EXPECT_FALSE(nodes[3].contains("matrix"));
+    EXPECT_FALSE(nodes[5].contains("matrix"));
+
+    EXPECT_EQ(nodes[1]["name"], "Window_0");
+    EXPECT_EQ(nodes[3]["name"], "Roof_2");
+    EXPECT_EQ(nodes[1]["extras"], json::parse(R"({"rule":"Window","tags":["Lot","Facade","Window"],
+                                                 "asset":"assets/window.obj","keep":50,"level":2})"));
+    EXPECT_EQ(nodes[2]["extras"], json::parse(R"({"rule":"Window","tags":["Lot","Facade","Window"],
+                                                 "asset":"assets/window.obj"})"));
+    EXPECT_EQ(nodes[3]["extras"], json::parse(R"({"rule":"Roof","tags":["Lot","Roof"],"asset":null})"));
+    EXPECT_EQ(nodes[4]["extras"], json::parse(R"({"rule":"Facade","tags":["Lot","Facade"],"asset":null})"));
+}
+
+TEST_F(GltfWriter, AccessorsHoldTheMeshData) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags));
+    const Glb glb = parse_glb(read_file(path("m.glb")));
+    const json& doc = glb.doc;
+    const json& window = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
+    const json& roof = doc["meshes"][doc["nodes"][3]["mesh"].get<int>()]["primitives"][0];
+
+    const json& wpos = doc["accessors"][window["attributes"]["POSITION"].get<int>()];
+    EXPECT_EQ(wpos["componentType"], 5126);
+    EXPECT_EQ(wpos["type"], "VEC3");
+    EXPECT_EQ(wpos["count"], 4);
+    EXPECT_EQ(wpos["min"], json::array({0, 0, 0}));
+    EXPECT_EQ(wpos["max"], json::array({1, 1, 0}));
+    const json& rpos = doc["accessors"][roof["attributes"]["POSITION"].get<int>()];
+    EXPECT_EQ(rpos["min"], json::array({0, 5, -3}));
+    EXPECT_EQ(rpos["max"], json::array({4, 5, 0}));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, roof["attributes"]["POSITION"], 3),
+              (std::vector<float>{0, 5, 0, 4, 5, 0, 4, 5, -3, 0, 5, -3}));
+
+    EXPECT_TRUE(window["attributes"].contains("TEXCOORD_0"));
+    EXPECT_FALSE(roof["attributes"].contains("TEXCOORD_0"));
+    // The roof had no normals: computed on writing; it faces up.
+    ASSERT_TRUE(roof["attributes"].contains("NORMAL"));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, roof["attributes"]["NORMAL"], 3),
+              (std::vector<float>{0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0}));
+
+    // 4 vertices: 16-bit indices.
+    const json& idx = doc["accessors"][roof["indices"].get<int>()];
+    EXPECT_EQ(idx["componentType"], 5123);
+    EXPECT_EQ(idx["count"], 6);
+    const json& view = doc["bufferViews"][idx["bufferView"].get<int>()];
+    std::uint16_t indices[6];
+    std::memcpy(indices, glb.bin.data() + view["byteOffset"].get<std::size_t>(), sizeof indices);
+    EXPECT_EQ(std::vector<std::uint16_t>(indices, indices + 6), (std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3}));
+    for (const json& v : doc["bufferViews"]) EXPECT_EQ(v["byteOffset"].get<std::size_t>() % 4, 0u);
+}
+
+TEST_F(GltfWriter, MaterialsFollowTheModel) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags));
+    const json doc = parse_glb(read_file(path("m.glb"))).doc;
+    const json& window = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
+    const json& roof = doc["meshes"][doc["nodes"][3]["mesh"].get<int>()]["primitives"][0];
+    ASSERT_EQ(doc["materials"].size(), 2u);
+    const json& glass = doc["materials"][window["material"].get<int>()];
+    EXPECT_EQ(glass["pbrMetallicRoughness"]["baseColorFactor"], json::array({0.25, 0.5, 0.75, 0.5}));
+    EXPECT_EQ(glass["pbrMetallicRoughness"]["metallicFactor"], 0.125);
+    EXPECT_EQ(glass["pbrMetallicRoughness"]["roughnessFactor"], 0.25);
+    EXPECT_EQ(glass["alphaMode"], "BLEND");
+    const json& tiles = doc["materials"][roof["material"].get<int>()];
+    EXPECT_EQ(tiles["pbrMetallicRoughness"]["baseColorFactor"], json::array({0.5, 0.125, 0.0625, 1}));
+    EXPECT_FALSE(tiles.contains("alphaMode"));
+}
+
+TEST_F(GltfWriter, GltfEmbedsTheSameBuffer) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags));
+    ASSERT_TRUE(write_gltf(sample_model(), path("m.gltf"), diags));
+    const Glb glb = parse_glb(read_file(path("m.glb")));
+    const json doc = json::parse(read_file(path("m.gltf")));
+    const std::string uri = doc["buffers"][0]["uri"];
+    const std::string prefix = "data:application/octet-stream;base64,";
+    ASSERT_EQ(uri.substr(0, prefix.size()), prefix);
+    const std::string bin = base64_decode(uri.substr(prefix.size()));
+    EXPECT_EQ(bin.size(), doc["buffers"][0]["byteLength"].get<std::size_t>());
+    EXPECT_EQ(bin, glb.bin);
+    EXPECT_EQ(doc["nodes"], glb.doc["nodes"]);
+    EXPECT_EQ(doc["accessors"], glb.doc["accessors"]);
+}
+
+TEST_F(GltfWriter, EmptyModelIsStillGltf) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(Model{}, path("e.glb"), diags));
+    const std::string bytes = read_file(path("e.glb"));
+    EXPECT_EQ(u32_at(bytes, 8), bytes.size());
+    EXPECT_EQ(bytes.size(), 20 + u32_at(bytes, 12));  // no BIN chunk
+    const json doc = parse_glb(bytes).doc;
+    EXPECT_EQ(doc["nodes"].size(), 1u);
+    EXPECT_FALSE(doc.contains("meshes"));
+    EXPECT_FALSE(doc.contains("buffers"));
+}
+
+TEST_F(GltfWriter, ShearIsBakedIntoTheVertices) {
+    // glTF node matrices must be TRS; a sheared leaf gets its own vertices.
+    Model m = sample_model();
+    m.leaves.resize(1);
+    m.leaves[0].transform = glm::mat4(1.0f);
+    m.leaves[0].transform[1][0] = 1.0f;  // x += y
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("s.glb"), diags));
+    const Glb glb = parse_glb(read_file(path("s.glb")));
+    EXPECT_FALSE(glb.doc["nodes"][1].contains("matrix"));
+    const int pos = glb.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+    // (0,0,0) (1,0,0) (1,1,0) (0,1,0) -> x + y
+    EXPECT_EQ(accessor_floats(glb.doc, glb.bin, pos, 3), (std::vector<float>{0, 0, 0, 1, 0, 0, 2, 1, 0, 1, 1, 0}));
+}
+
+TEST_F(GltfWriter, BadMeshIndexIsReportedNotFatal) {
+    Model m = sample_model();
+    m.meshes[1].indices[4] = 9;  // roof has 4 vertices
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("b.glb"), diags));
+    EXPECT_EQ(diags.error_count(), 1) << messages(diags);
+    const json doc = parse_glb(read_file(path("b.glb"))).doc;
+    EXPECT_FALSE(doc["nodes"][3].contains("mesh"));
+    EXPECT_TRUE(doc["nodes"][1].contains("mesh"));
+}
+
+TEST_F(GltfWriter, ManyLeavesWriteQuickly) {
+    // 100k instances of one mesh plus 1k own meshes: linear work, well under
+    // a second in a release build; the bound only catches quadratic blowups.
+    Model m;
+    m.names = {"Window"};
+    m.tag_sets = {{0}};
+    m.materials = {Material{}};
+    m.meshes = {sample_model().meshes[0]};
+    for (int i = 0; i < 1000; ++i) m.meshes.push_back(sample_model().meshes[1]);
+    for (int i = 0; i < 100000; ++i) {
+        Leaf leaf;
+        leaf.mesh = i < 1000 ? i + 1 : 0;
+        leaf.transform = glm::translate(glm::mat4(1.0f), {float(i % 300), 0, float(i / 300)});
+        m.leaves.push_back(leaf);
+    }
+    Diagnostics diags;
+    const auto start = std::chrono::steady_clock::now();
+    ASSERT_TRUE(write_gltf(m, path("big.glb"), diags));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 20.0);
+    const json doc = parse_glb(read_file(path("big.glb"))).doc;
+    EXPECT_EQ(doc["nodes"].size(), 100001u);
+    EXPECT_EQ(doc["meshes"].size(), 1001u);
+}
+
+// ------------------------------------------------------------- validator
+
+// The Khronos glTF-Validator through tools/gltf-validate, when node and its
+// node_modules are there; returns the report's error count or -1 to skip.
+std::string find_on_path(const std::string& exe) {
+    const char* env = std::getenv("PATH");
+    std::stringstream dirs(env ? env : "");
+    for (std::string dir; std::getline(dirs, dir, ':');) {
+        const fs::path candidate = fs::path(dir.empty() ? "." : dir) / exe;
+        if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    }
+    return {};
+}
+
+class GltfValidator : public IoTest {
+protected:
+    void SetUp() override {
+        IoTest::SetUp();
+#ifdef PROCLOD_SOURCE_DIR
+        script_ = fs::path(PROCLOD_SOURCE_DIR) / "tools" / "gltf-validate" / "validate.mjs";
+        const fs::path modules = fs::path(PROCLOD_SOURCE_DIR) / "tools" / "gltf-validate" / "node_modules";
+        node_ = find_on_path("node");
+        if (node_.empty()) GTEST_SKIP() << "node is not on PATH: glTF-Validator not run";
+        if (!fs::exists(modules / "gltf-validator"))
+            GTEST_SKIP() << "run `npm ci` in tools/gltf-validate to enable the glTF-Validator tests";
+#else
+        GTEST_SKIP() << "PROCLOD_SOURCE_DIR not defined: glTF-Validator not run";
+#endif
+    }
+
+    // Runs the validator; returns its JSON summary (and the exit status).
+    json validate(const std::string& file, int& status) {
+        const std::string command = "\"" + node_ + "\" \"" + script_.string() + "\" --verbose \"" + file + "\" 2>&1";
+        FILE* pipe = ::popen(command.c_str(), "r");
+        if (!pipe) return json();
+        std::string output;
+        char buf[4096];
+        while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) output.append(buf, n);
+        status = ::pclose(pipe);
+        status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        output_ = output;
+        const std::size_t brace = output.find('{');
+        const std::size_t end = output.find('\n', brace);
+        return brace == std::string::npos ? json() : json::parse(output.substr(brace, end - brace), nullptr, false);
+    }
+
+    std::string node_;
+    fs::path script_;
+    std::string output_;
+};
+
+TEST_F(GltfValidator, GlbAndGltfHaveNoErrorsOrWarnings) {
+    Diagnostics diags;
+    for (const char* name : {"m.glb", "m.gltf"}) {
+        ASSERT_TRUE(write_gltf(sample_model(), path(name), diags));
+        int status = -1;
+        const json report = validate(path(name), status);
+        ASSERT_TRUE(report.is_object()) << output_;
+        EXPECT_EQ(report["numErrors"], 0) << name << "\n" << output_;
+        EXPECT_EQ(report["numWarnings"], 0) << name << "\n" << output_;
+        EXPECT_EQ(status, 0) << output_;
+    }
+}
+
+TEST_F(GltfValidator, EmptyAndShearedModelsAreValid) {
+    Model sheared = sample_model();
+    sheared.leaves[0].transform[1][0] = 0.5f;
+    sheared.leaves[1].transform = glm::scale(sheared.leaves[1].transform, {-1, 1, 1});  // mirror: still TRS
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(Model{}, path("e.glb"), diags));
+    ASSERT_TRUE(write_gltf(sheared, path("s.glb"), diags));
+    for (const char* name : {"e.glb", "s.glb"}) {
+        int status = -1;
+        const json report = validate(path(name), status);
+        ASSERT_TRUE(report.is_object()) << output_;
+        EXPECT_EQ(report["numErrors"], 0) << name << "\n" << output_;
+        EXPECT_EQ(status, 0) << output_;
+    }
+}
+
+TEST_F(GltfValidator, RandomTrsTransformsStayMatrices) {
+    // Rotation x non-uniform scale (with mirrors) x translation, at city
+    // scales, plus rounding noise: TRS up to rounding, so every node keeps its
+    // matrix (no baking), and the validator's decompose-recompose check must
+    // pass.
+    Model m = sample_model();
+    m.leaves.clear();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), scale(0.01f, 300.0f), angle(0.0f, 6.2831853f);
+    for (int i = 0; i < 500; ++i) {
+        Leaf leaf;
+        leaf.mesh = i % 2;
+        const glm::vec3 axis = glm::normalize(glm::vec3(unit(rng), unit(rng), unit(rng)) + glm::vec3(0, 0, 1e-3f));
+        const glm::vec3 s(scale(rng) * (i % 3 == 0 ? -1.0f : 1.0f), scale(rng), scale(rng));
+        leaf.transform = glm::translate(glm::mat4(1.0f), 5000.0f * glm::vec3(unit(rng), unit(rng), unit(rng)));
+        leaf.transform = glm::scale(glm::rotate(leaf.transform, angle(rng), axis), s);
+        // Rounding noise as a long chain of scope operations leaves it.
+        for (int c = 0; c < 3; ++c)
+            for (int r = 0; r < 3; ++r) leaf.transform[c][r] += 1e-6f * unit(rng) * std::abs(s[c]);
+        m.leaves.push_back(leaf);
+    }
+    // A long thin scope whose short axis leans 1e-5 towards the long one:
+    // the validator rejects this matrix as written (NODE_MATRIX_NON_TRS).
+    for (const float length : {100.0f, 300.0f}) {
+        Leaf leaf;
+        leaf.mesh = 0;
+        leaf.transform = glm::scale(glm::rotate(glm::mat4(1.0f), 0.5f, {0, 1, 0}), {length, 1, 1});
+        leaf.transform[1][0] += 1e-5f;
+        m.leaves.push_back(leaf);
+    }
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("r.glb"), diags));
+    const json doc = parse_glb(read_file(path("r.glb"))).doc;
+    std::size_t with_matrix = 0;
+    for (const json& node : doc["nodes"]) with_matrix += node.contains("matrix");
+    EXPECT_EQ(with_matrix, 502u);
+    EXPECT_EQ(doc["meshes"].size(), 2u);
+    int status = -1;
+    const json report = validate(path("r.glb"), status);
+    ASSERT_TRUE(report.is_object()) << output_;
+    EXPECT_EQ(report["numErrors"], 0) << output_.substr(0, 2000);
+}
+
+TEST_F(GltfValidator, ValidatorCatchesAnError) {
+    // The wrapper must fail on a broken file, or the tests above prove nothing.
+    const std::string bad = write_text("bad.gltf", R"({"asset":{"version":"2.0"},"nodes":[{"mesh":3}]})");
+    int status = -1;
+    const json report = validate(bad, status);
+    ASSERT_TRUE(report.is_object()) << output_;
+    EXPECT_GT(report["numErrors"].get<int>(), 0);
+    EXPECT_NE(status, 0);
+}
+
+// ------------------------------------------------------------- OBJ
+
+using ObjWriter = IoTest;
+
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+std::size_t count_prefix(const std::vector<std::string>& lines, const std::string& prefix) {
+    return static_cast<std::size_t>(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) {
+        return l.compare(0, prefix.size(), prefix) == 0;
+    }));
+}
+
+TEST_F(ObjWriter, WritesWorldSpaceGroupsAndMaterials) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_obj(sample_model(), path("city.obj"), diags)) << messages(diags);
+    EXPECT_EQ(files(), (std::vector<std::string>{"city.mtl", "city.obj"}));
+    const auto lines = lines_of(read_file(path("city.obj")));
+    // header 2; three window leaves: o, usemtl, 4 v, 4 vt, 4 vn, 2 f = 16 each;
+    // roof: o, usemtl, 4 v, 2 f = 8; the facade has no geometry.
+    EXPECT_EQ(lines.size(), 2u + 3 * 16 + 8);
+    EXPECT_EQ(lines[1], "mtllib city.mtl");
+    EXPECT_EQ(count_prefix(lines, "o "), 4u);
+    EXPECT_EQ(count_prefix(lines, "usemtl "), 4u);
+    EXPECT_EQ(count_prefix(lines, "v "), 16u);
+    EXPECT_EQ(count_prefix(lines, "vt "), 12u);
+    EXPECT_EQ(count_prefix(lines, "vn "), 12u);
+    EXPECT_EQ(count_prefix(lines, "f "), 8u);
+    EXPECT_EQ(lines[2], "o Window_0");
+    EXPECT_EQ(lines[3], "usemtl material_0");
+    EXPECT_EQ(lines[4], "v 2 1 0");      // (0,0,0) scaled, moved by (2,1,0)
+    EXPECT_EQ(lines[6], "v 3.5 3 0");    // (1,1,0) -> (1.5*1+2, 2*1+1, 0)
+    EXPECT_EQ(lines[16], "f 1/1/1 2/2/2 3/3/3");
+    EXPECT_EQ(lines[34], "o Roof_2");
+    EXPECT_EQ(lines[40], "f 9 10 11");   // after two windows' 8 vertices
+    EXPECT_EQ(lines[42], "o Window_4");
+}
+
+TEST_F(ObjWriter, TinyObjReadsItBack) {
+    Diagnostics diags;
+    ASSERT_TRUE(write_obj(sample_model(), path("city.obj"), diags));
+    tinyobj::ObjReader reader;
+    ASSERT_TRUE(reader.ParseFromFile(path("city.obj"))) << reader.Error();
+    EXPECT_EQ(reader.GetShapes().size(), 4u);
+    EXPECT_EQ(reader.GetAttrib().vertices.size(), 16u * 3);
+    const auto& materials = reader.GetMaterials();
+    ASSERT_EQ(materials.size(), 2u);
+    EXPECT_EQ(materials[0].name, "material_0");
+    EXPECT_FLOAT_EQ(materials[0].diffuse[2], 0.75f);
+    EXPECT_FLOAT_EQ(materials[0].dissolve, 0.5f);
+    EXPECT_FLOAT_EQ(materials[0].roughness, 0.25f);
+    EXPECT_EQ(materials[1].diffuse_texname, "textures/tiles.png");
+    EXPECT_EQ(reader.GetShapes()[2].mesh.material_ids[0], 1);  // roof
+}
+
+TEST_F(ObjWriter, MirroredLeafKeepsItsFrontFace) {
+    Model m;
+    m.names = {"A"};
+    m.tag_sets = {{0}};
+    m.materials = {Material{}};
+    TriMesh tri;
+    tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    tri.indices = {0, 1, 2};
+    m.meshes = {tri};
+    Leaf leaf;
+    leaf.mesh = 0;
+    leaf.transform = glm::scale(glm::mat4(1.0f), {-1, 1, 1});
+    m.leaves = {leaf};
+    Diagnostics diags;
+    ASSERT_TRUE(write_obj(m, path("m.obj"), diags));
+    const auto lines = lines_of(read_file(path("m.obj")));
+    // World vertices (0,0,0) (-1,0,0) (0,1,0); order 1 3 2 still faces +z.
+    EXPECT_EQ(lines[4], "v 0 0 0");
+    EXPECT_EQ(lines[5], "v -1 0 0");
+    EXPECT_EQ(lines.back(), "f 1 3 2");
+}
+
+// ------------------------------------------------------------- stats
+
+using Stats = IoTest;
+
+TEST_F(Stats, CountsByHand) {
+    Diagnostics diags;
+    diags.warning({}, "a warning");
+    const std::string text = stats_json(sample_model(), diags);
+    const json j = json::parse(text);
+    EXPECT_EQ(j["triangles"], 8);
+    EXPECT_EQ(j["shapes"], 12);
+    EXPECT_EQ(j["leaves"], 5);
+    EXPECT_EQ(j["inserts"], json::parse(R"({"assets/window.obj": 3})"));
+    // Tag set 0 (Lot Facade Window) on 3 leaves, 1 (Lot Roof) on 1, 2 (Lot Facade) on 1.
+    EXPECT_EQ(j["tags"], json::parse(R"({"Lot": 5, "Facade": 4, "Window": 3, "Roof": 1})"));
+    EXPECT_EQ(j["levels"], json::parse(R"({"2": 1})"));
+    EXPECT_NEAR(j["bbox"]["min"][2].get<double>(), -3.0, 1e-6);
+    EXPECT_NEAR(j["bbox"]["max"][0].get<double>(), 5.0, 1e-6);
+    EXPECT_EQ(j["warnings"], 1);
+    EXPECT_EQ(j["errors"], 0);
+    EXPECT_EQ(j["seconds"], 0.25);
+    const auto ordered = nlohmann::ordered_json::parse(text);  // keys in the documented order
+    EXPECT_EQ(ordered.begin().key(), "triangles");
+    EXPECT_EQ(std::prev(ordered.end()).key(), "seconds");
+}
+
+TEST_F(Stats, EmptyModelAndFile) {
+    Diagnostics diags;
+    diags.error({}, "e1");
+    diags.error({}, "e2");
+    const std::string text = stats_json(Model{}, diags);
+    EXPECT_NE(text.find("\n  \"triangles\": 0,"), std::string::npos) << text;  // 2-space indent
+    const json j = json::parse(text);
+    EXPECT_EQ(j["bbox"], json::parse(R"({"min":[0,0,0],"max":[0,0,0]})"));
+    EXPECT_EQ(j["errors"], 2);
+    EXPECT_TRUE(j["inserts"].is_object() && j["inserts"].empty());
+    ASSERT_TRUE(write_stats(Model{}, diags, path("stats.json")));
+    EXPECT_EQ(read_file(path("stats.json")), text);
+    EXPECT_FALSE(write_stats(Model{}, diags, path("missing/stats.json")));
+}
+
+// ------------------------------------------------------------- atomic write
+
+using AtomicWrite = IoTest;
+
+TEST_F(AtomicWrite, ReplacesTheTarget) {
+    Diagnostics diags;
+    const std::string target = write_text("out.txt", "old contents");
+    ASSERT_TRUE(write_file_atomic(target, "new", diags));
+    EXPECT_EQ(read_file(target), "new");
+    EXPECT_EQ(files(), std::vector<std::string>{"out.txt"});
+    EXPECT_EQ(diags.all().size(), 0u);
+}
+
+TEST_F(AtomicWrite, MissingDirectoryFailsAndLeavesNothing) {
+    Diagnostics diags;
+    const std::string target = path("no/such/dir/out.glb");
+    EXPECT_FALSE(write_file_atomic(target, "data", diags));
+    ASSERT_EQ(diags.error_count(), 1);
+    const std::string message = diags.all()[0].message;
+    EXPECT_NE(message.find(target), std::string::npos) << message;
+    EXPECT_NE(message.find(std::strerror(ENOENT)), std::string::npos) << message;
+    EXPECT_FALSE(fs::exists(path("no")));
+    EXPECT_TRUE(files().empty());
+    // Through the writers too.
+    EXPECT_FALSE(write_gltf(sample_model(), target, diags));
+    EXPECT_FALSE(write_obj(sample_model(), path("no/city.obj"), diags));
+    EXPECT_TRUE(files().empty());
+}
+
+TEST_F(AtomicWrite, FailedWriteLeavesTheTargetUntouched) {
+    // A file size limit makes write(2) fail with EFBIG half way, as a full
+    // disk would (we run as root, so permissions cannot make it fail).
+    const std::string target = write_text("out.bin", "old contents");
+    struct rlimit saved;
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+    const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+    struct rlimit small = saved;
+    small.rlim_cur = 4096;
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    Diagnostics diags;
+    const bool ok = write_file_atomic(target, std::string(100000, 'x'), diags);
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, old_handler);
+    EXPECT_FALSE(ok);
+    ASSERT_EQ(diags.error_count(), 1);
+    EXPECT_NE(diags.all()[0].message.find(std::strerror(EFBIG)), std::string::npos) << messages(diags);
+    EXPECT_EQ(read_file(target), "old contents");
+    EXPECT_EQ(files(), std::vector<std::string>{"out.bin"});
+}
+
+TEST_F(AtomicWrite, DirectoryTargetIsNotReplaced) {
+    fs::create_directory(path("taken"));
+    Diagnostics diags;
+    EXPECT_FALSE(write_file_atomic(path("taken"), "data", diags));
+    EXPECT_EQ(diags.error_count(), 1);
+    EXPECT_TRUE(fs::is_directory(path("taken")));
+    EXPECT_EQ(files(), std::vector<std::string>{"taken"});
+}
+
+TEST_F(AtomicWrite, WriteModelDispatchesOnExtension) {
+    Diagnostics diags;
+    EXPECT_FALSE(write_model(sample_model(), path("m.xyz"), diags));
+    ASSERT_EQ(diags.error_count(), 1);
+    EXPECT_EQ(diags.all()[0].message, "unknown output format '.xyz' (use .glb, .gltf or .obj)");
+    EXPECT_TRUE(files().empty());
+    ASSERT_TRUE(write_model(sample_model(), path("m.GLB"), diags));
+    EXPECT_EQ(read_file(path("m.GLB")).substr(0, 4), "glTF");
+    ASSERT_TRUE(write_model(sample_model(), path("m.gltf"), diags));
+    EXPECT_EQ(read_file(path("m.gltf")).substr(0, 1), "{");
+    ASSERT_TRUE(write_model(sample_model(), path("m.obj"), diags));
+    EXPECT_TRUE(fs::exists(path("m.mtl")));
+    EXPECT_EQ(diags.error_count(), 1);
+}
+
+// ------------------------------------------------------------- lots
+
+using Lots = IoTest;
+
+// Twice the signed area of the loop's projection on the xz-plane, positive
+// when counter-clockwise seen from +y (the y component of Newell's normal).
+double up_area2(const std::vector<vec3>& loop) {
+    double sum = 0;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+        const vec3& a = loop[i];
+        const vec3& b = loop[(i + 1) % loop.size()];
+        sum += a.z * b.x - a.x * b.z;
+    }
+    return sum;
+}
+
+TEST(RectangleLot, CounterClockwiseFromAbove) {
+    const Lot lot = rectangle_lot(10, 20);
+    EXPECT_EQ(lot.polygon.outer,
+              (std::vector<vec3>{{0, 0, 0}, {10, 0, 0}, {10, 0, -20}, {0, 0, -20}}));
+    EXPECT_TRUE(lot.polygon.holes.empty());
+    EXPECT_DOUBLE_EQ(up_area2(lot.polygon.outer), 400.0);
+}
+
+TEST_F(Lots, PolygonWithHoleIsReoriented) {
+    // Outer ring clockwise on the map, hole counter-clockwise: both wrong.
+    const std::string file = write_text("lots.geojson", R"({
+      "type": "FeatureCollection",
+      "features": [{
+        "type": "Feature",
+        "properties": {"start_rule": "Building", "height": 12.5, "floors": 4,
+                       "name": "Town hall", "historic": true, "note": null},
+        "geometry": {"type": "Polygon", "coordinates": [
+          [[0, 0], [0, 10, 3], [10, 10], [10, 0], [0, 0]],
+          [[2, 2], [4, 2], [4, 4], [2, 4], [2, 2]]]}
+      }]})");
+    Diagnostics diags;
+    const std::vector<Lot> lots = read_lots(file, diags);
+    EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+    ASSERT_EQ(lots.size(), 1u);
+    const Lot& lot = lots[0];
+    // Reversed, closing point dropped, (x, y) -> (x, 0, -y), z ignored.
+    EXPECT_EQ(lot.polygon.outer, (std::vector<vec3>{{10, 0, 0}, {10, 0, -10}, {0, 0, -10}, {0, 0, 0}}));
+    ASSERT_EQ(lot.polygon.holes.size(), 1u);
+    EXPECT_EQ(lot.polygon.holes[0], (std::vector<vec3>{{2, 0, -4}, {4, 0, -4}, {4, 0, -2}, {2, 0, -2}}));
+    EXPECT_DOUBLE_EQ(up_area2(lot.polygon.outer), 200.0);
+    EXPECT_DOUBLE_EQ(up_area2(lot.polygon.holes[0]), -8.0);
+    EXPECT_EQ(lot.start_rule, "Building");
+    EXPECT_EQ(lot.attributes, (std::map<std::string, std::string>{
+                                  {"height", "12.5"}, {"floors", "4"}, {"name", "Town hall"}, {"historic", "true"}}));
+    EXPECT_EQ(lot.name, file + ":feature 0");
+}
+
+TEST_F(Lots, MultiPolygonGivesOneLotEach) {
+    const std::string file = write_text("multi.json", R"({"type": "Feature",
+      "properties": {"startRule": "Park"},
+      "geometry": {"type": "MultiPolygon", "coordinates": [
+        [[[0, 0], [5, 0], [5, 5], [0, 0]]],
+        [[[10, 0], [20, 0], [20, 4], [10, 4], [10, 0]]]]}})");
+    Diagnostics diags;
+    const std::vector<Lot> lots = read_lots(file, diags);
+    EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+    ASSERT_EQ(lots.size(), 2u);
+    EXPECT_EQ(lots[0].polygon.outer, (std::vector<vec3>{{0, 0, 0}, {5, 0, 0}, {5, 0, -5}}));
+    EXPECT_EQ(lots[1].polygon.outer.size(), 4u);
+    EXPECT_DOUBLE_EQ(up_area2(lots[1].polygon.outer), 80.0);
+    EXPECT_EQ(lots[0].start_rule, "Park");
+    EXPECT_EQ(lots[1].start_rule, "Park");
+    EXPECT_TRUE(lots[0].attributes.empty());
+    EXPECT_EQ(lots[0].name, file + ":feature 0, polygon 0");
+    EXPECT_EQ(lots[1].name, file + ":feature 0, polygon 1");
+}
+
+TEST_F(Lots, BareGeometry) {
+    const std::string file = write_text("one.geojson", R"({"type": "Polygon",
+      "coordinates": [[[0, 0], [3, 0], [3, 2], [0, 2]]]})");
+    Diagnostics diags;
+    const std::vector<Lot> lots = read_lots(file, diags);
+    ASSERT_EQ(lots.size(), 1u);
+    EXPECT_EQ(lots[0].polygon.outer, (std::vector<vec3>{{0, 0, 0}, {3, 0, 0}, {3, 0, -2}, {0, 0, -2}}));
+    EXPECT_EQ(lots[0].name, file);
+}
+
+TEST_F(Lots, BadPolygonsAreWarnedAndSkipped) {
+    const std::string file = write_text("bad.geojson", R"({"type": "FeatureCollection", "features": [
+      {"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]}},
+      {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [2, 2], [0, 0]]]}},
+      {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 0], [0, 0]]]}},
+      {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, "a"], [1, 1]]]}},
+      {"type": "Feature", "properties": {}, "geometry": null},
+      {"type": "Feature", "properties": {"keep": "me"}, "geometry": {"type": "Polygon", "coordinates": [
+        [[0, 0], [4, 0], [4, 4], [0, 4]], [[1, 1], [2, 2], [3, 3]]]}}
+    ]})");
+    Diagnostics diags;
+    const std::vector<Lot> lots = read_lots(file, diags);
+    ASSERT_EQ(lots.size(), 1u);
+    EXPECT_EQ(lots[0].attributes.at("keep"), "me");
+    EXPECT_TRUE(lots[0].polygon.holes.empty());  // the collinear hole is dropped
+    EXPECT_EQ(diags.error_count(), 0);
+    ASSERT_EQ(diags.warning_count(), 6) << messages(diags);
+    const std::vector<Diagnostic> all = diags.all();
+    const auto has = [&](const std::string& text) {
+        return std::any_of(all.begin(), all.end(), [&](const Diagnostic& d) {
+            return d.message.find(text) != std::string::npos && d.loc.file && *d.loc.file == file;
+        });
+    };
+    EXPECT_TRUE(has("feature 0: LineString geometry is not a polygon")) << messages(diags);
+    EXPECT_TRUE(has("feature 1: polygon has zero area")) << messages(diags);
+    EXPECT_TRUE(has("feature 2: polygon has fewer than 3 distinct points")) << messages(diags);
+    EXPECT_TRUE(has("feature 3: a position is not an array of two or three numbers")) << messages(diags);
+    EXPECT_TRUE(has("feature 4: feature has no geometry")) << messages(diags);
+    EXPECT_TRUE(has("feature 5: hole 1 has zero area")) << messages(diags);
+}
+
+TEST_F(Lots, BrokenJsonReportsLineAndColumn) {
+    // The trailing comma makes ']' on line 5, column 3 unexpected.
+    const std::string file = write_text("broken.geojson",
+                                        "{\n"
+                                        "  \"type\": \"FeatureCollection\",\n"
+                                        "  \"features\": [\n"
+                                        "    {\"type\": \"Feature\", \"geometry\": null},\n"
+                                        "  ]\n"
+                                        "}\n");
+    Diagnostics diags;
+    EXPECT_TRUE(read_lots(file, diags).empty());
+    ASSERT_EQ(diags.error_count(), 1);
+    const Diagnostic d = diags.all()[0];
+    ASSERT_NE(d.loc.file, nullptr);
+    EXPECT_EQ(*d.loc.file, file);
+    EXPECT_EQ(d.loc.line, 5);
+    EXPECT_EQ(d.loc.column, 3);
+    EXPECT_EQ(d.message.find("invalid JSON: "), 0u) << d.message;
+    EXPECT_EQ(d.message.find("[json.exception"), std::string::npos) << d.message;
+}
+
+TEST_F(Lots, InfiniteNumberIsAJsonErrorWithPosition) {
+    // JSON has no NaN or infinity; an overflowing literal is the nearest thing.
+    const std::string file = write_text("inf.geojson", "{\"type\": \"Polygon\",\n"
+                                                       " \"coordinates\": [[[0, 0], [1e999, 0], [1, 1]]]}");
+    Diagnostics diags;
+    EXPECT_TRUE(read_lots(file, diags).empty());
+    ASSERT_EQ(diags.error_count(), 1);
+    const Diagnostic d = diags.all()[0];
+    EXPECT_EQ(d.loc.line, 2);
+    EXPECT_EQ(d.loc.column, 28);  // the literal starts after " \"coordinates\": [[[0, 0], ["
+    EXPECT_EQ(d.message, "invalid JSON: number overflow parsing '1e999'");
+}
+
+TEST_F(Lots, UnreadableAndUnknownFiles) {
+    Diagnostics diags;
+    EXPECT_TRUE(read_lots(path("missing.geojson"), diags).empty());
+    EXPECT_TRUE(read_lots(path("missing.obj"), diags).empty());
+    EXPECT_EQ(diags.error_count(), 2);
+    EXPECT_NE(diags.all()[0].message.find(std::strerror(ENOENT)), std::string::npos) << messages(diags);
+    EXPECT_TRUE(read_lots(write_text("lots.shp", "x"), diags).empty());
+    EXPECT_EQ(diags.all().back().message, "unknown lot format '.shp' (use .geojson, .json or .obj)");
+    EXPECT_TRUE(read_lots(write_text("list.json", "[1, 2]"), diags).empty());
+    EXPECT_EQ(diags.error_count(), 4);
+}
+
+TEST_F(Lots, DegreesGetAWarning) {
+    const std::string file = write_text("wgs84.geojson", R"({"type": "Polygon", "coordinates":
+      [[[8.54, 47.37], [8.5401, 47.37], [8.5401, 47.3701], [8.54, 47.37]]]})");
+    Diagnostics diags;
+    EXPECT_EQ(read_lots(file, diags).size(), 1u);
+    ASSERT_EQ(diags.warning_count(), 1);
+    EXPECT_NE(diags.all()[0].message.find("longitude/latitude"), std::string::npos);
+}
+
+TEST_F(Lots, ObjFacesAreLotsFacingUp) {
+    const std::string file = write_text("lots.obj",
+                                        "# three faces\n"
+                                        "v 0 0 0\nv 10 0 0\nv 10 0 -8\nv 0 0 -8\n"
+                                        "v 20 0 0\nv 20 0 -5\nv 30 0 0\n"
+                                        "f 1 2 3 4\n"   // counter-clockwise from above
+                                        "f 5 6 7\n"     // clockwise: turned over
+                                        "f 1 2 5\n"    // collinear: skipped
+                                        "v 1e999 0 0\n"
+                                        "f 8 1 2\n");  // infinite: skipped
+    Diagnostics diags;
+    const std::vector<Lot> lots = read_lots(file, diags);
+    ASSERT_EQ(lots.size(), 2u) << messages(diags);
+    EXPECT_EQ(lots[0].polygon.outer, (std::vector<vec3>{{0, 0, 0}, {10, 0, 0}, {10, 0, -8}, {0, 0, -8}}));
+    EXPECT_EQ(lots[1].polygon.outer, (std::vector<vec3>{{30, 0, 0}, {20, 0, -5}, {20, 0, 0}}));
+    EXPECT_DOUBLE_EQ(up_area2(lots[1].polygon.outer), 50.0);
+    EXPECT_EQ(lots[0].name, file + ":face 0");
+    EXPECT_EQ(lots[1].name, file + ":face 1");
+    ASSERT_EQ(diags.warning_count(), 2) << messages(diags);
+    EXPECT_NE(diags.all()[0].message.find("face 2: face has zero area"), std::string::npos) << messages(diags);
+    EXPECT_NE(diags.all()[1].message.find("face 3: a coordinate is NaN or infinite"), std::string::npos)
+        << messages(diags);
+}
+
+}  // namespace
+}  // namespace proclod

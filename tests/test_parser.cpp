@@ -1,0 +1,252 @@
+// Lexer, parser, pretty-printer and resolver tests.
+#include "grammar/lexer.hpp"
+#include "proclod/parser.hpp"
+#include "proclod/program.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace proclod;
+
+namespace {
+
+std::unique_ptr<ast::File> parse(const std::string& text, Diagnostics& d) { return parse_source(text, "t.cga", d); }
+
+std::vector<Diagnostic> errors_of(const std::string& text) {
+    Diagnostics d;
+    auto f = parse(text, d);
+    if (!d.has_errors()) build_program(std::move(f), d);
+    std::vector<Diagnostic> out;
+    for (const Diagnostic& x : d.all())
+        if (x.severity == Severity::Error) out.push_back(x);
+    return out;
+}
+
+}  // namespace
+
+TEST(Lexer, TokensAndPositions) {
+    Diagnostics d;
+    auto toks = grammar::tokenize("Lot --> extrude(10) Mass.\n  s('1, ~2, 0.5e1) # c\n", intern_path("x"), d);
+    ASSERT_FALSE(d.has_errors());
+    std::vector<grammar::Tok> kinds;
+    for (auto& t : toks) kinds.push_back(t.kind);
+    using grammar::Tok;
+    std::vector<Tok> want = {Tok::Ident, Tok::Arrow, Tok::Ident, Tok::LParen, Tok::Number, Tok::RParen, Tok::Ident,
+                             Tok::Dot, Tok::Ident, Tok::LParen, Tok::Quote, Tok::Number, Tok::Comma, Tok::Tilde,
+                             Tok::Number, Tok::Comma, Tok::Number, Tok::RParen, Tok::End};
+    EXPECT_EQ(kinds, want);
+    EXPECT_EQ(toks[8].loc.line, 2);
+    EXPECT_EQ(toks[8].loc.column, 3);
+    EXPECT_DOUBLE_EQ(toks[16].number, 5.0);
+}
+
+TEST(Lexer, DottedNamesAndComments) {
+    Diagnostics d;
+    auto toks = grammar::tokenize("scope.sx /* a\nb */ // x\nalias.Rule", intern_path("x"), d);
+    ASSERT_EQ(toks.size(), 3u);
+    EXPECT_EQ(toks[0].text, "scope.sx");
+    EXPECT_EQ(toks[1].text, "alias.Rule");
+    EXPECT_EQ(toks[1].loc.line, 3);
+}
+
+TEST(Lexer, Latin1AndUtf8Columns) {
+    // "é" in Latin-1 is one byte 0xE9; converted to UTF-8 it is two bytes but one column.
+    std::string latin1 = "attr n = \"caf\xE9\" x";
+    std::string utf8 = grammar::to_utf8(latin1);
+    EXPECT_EQ(utf8, "attr n = \"caf\xC3\xA9\" x");
+    Diagnostics d;
+    auto toks = grammar::tokenize(utf8, intern_path("x"), d);
+    EXPECT_EQ(toks[3].text, "caf\xC3\xA9");
+    EXPECT_EQ(toks[4].loc.column, 17);
+    EXPECT_EQ(grammar::to_utf8("\xEF\xBB\xBFok"), "ok");  // BOM dropped
+}
+
+TEST(Lexer, ErrorsHavePositions) {
+    Diagnostics d;
+    grammar::tokenize("a\n  $ \"open", intern_path("f.cga"), d);
+    auto all = d.all();
+    ASSERT_EQ(all.size(), 2u);
+    EXPECT_EQ(all[0].str(), "f.cga:2:3: error: unexpected character '$'");
+    EXPECT_EQ(all[1].loc.line, 2);
+    EXPECT_EQ(all[1].loc.column, 5);
+}
+
+TEST(Parser, RulesAttrsFunctions) {
+    Diagnostics d;
+    auto f = parse(R"(
+version "2023.0"
+@Range(min=1, max=10)
+attr height = 10
+const k = 2 * 3
+half(x) = x / 2
+@StartRule
+Lot --> extrude(height) Mass
+Mass(a, b) --> case a > 1 : X. case b : Y else : NIL
+Pick --> 30% : A 20% : B else : C
+)", d);
+    ASSERT_FALSE(d.has_errors());
+    EXPECT_EQ(f->version, "2023.0");
+    ASSERT_EQ(f->attrs.size(), 2u);
+    EXPECT_TRUE(f->attrs[1].is_const);
+    EXPECT_EQ(f->attrs[0].annotations[0].raw, "min=1, max=10");
+    ASSERT_EQ(f->functions.size(), 1u);
+    ASSERT_EQ(f->rules.size(), 3u);
+    EXPECT_EQ(f->rules[0].annotations[0].name, "StartRule");
+    EXPECT_EQ(f->rules[1].params.size(), 2u);
+    ASSERT_EQ(f->rules[1].body.size(), 1u);
+    EXPECT_EQ(f->rules[1].body[0].kind, ast::StmtKind::Case);
+    EXPECT_EQ(f->rules[1].body[0].branches.size(), 3u);
+    EXPECT_EQ(f->rules[2].body[0].kind, ast::StmtKind::Stochastic);
+    EXPECT_EQ(f->rules[2].body[0].branches.size(), 3u);
+}
+
+TEST(Parser, SplitBlocksAndRepeats) {
+    Diagnostics d;
+    auto f = parse("F --> split(y) { 4 : G | { ~3 : A | '0.5 : B }* | 0.5 : T }*", d);
+    ASSERT_FALSE(d.has_errors());
+    const ast::Stmt& s = f->rules[0].body[0];
+    EXPECT_TRUE(s.has_block);
+    EXPECT_TRUE(s.repeat);
+    ASSERT_EQ(s.parts.size(), 3u);
+    EXPECT_TRUE(s.parts[1].group);
+    EXPECT_TRUE(s.parts[1].group_repeat);
+    ASSERT_EQ(s.parts[1].parts.size(), 2u);
+    EXPECT_EQ(s.parts[1].parts[0].key->kind, ast::ExprKind::Floating);
+    EXPECT_EQ(s.parts[1].parts[1].key->kind, ast::ExprKind::Relative);
+}
+
+TEST(Parser, NestedCaseTakesItsOwnElse) {
+    Diagnostics d;
+    auto f = parse("R --> case a : case b : X. else : Y. else : Z.\nattr a = true\nattr b = false", d);
+    ASSERT_FALSE(d.has_errors());
+    const ast::Stmt& outer = f->rules[0].body[0];
+    ASSERT_EQ(outer.branches.size(), 2u);
+    EXPECT_EQ(outer.branches[0].seq[0].kind, ast::StmtKind::Case);
+    EXPECT_EQ(outer.branches[1].seq[0].name, "Z");
+}
+
+TEST(Parser, Precedence) {
+    Diagnostics d;
+    auto f = parse("f = 1 + 2 * 3 - 4 / 2 == 5 || !x && y < 2", d);
+    ASSERT_FALSE(d.has_errors());
+    EXPECT_EQ(print_expr(*f->functions[0].body), "1 + 2 * 3 - 4 / 2 == 5 || !x && y < 2");
+    const ast::Expr& e = *f->functions[0].body;
+    EXPECT_EQ(e.text, "||");
+    EXPECT_EQ(e.kids[0]->text, "==");
+    EXPECT_EQ(e.kids[0]->kids[0]->text, "-");
+}
+
+TEST(Parser, SeveralErrorsReportedWithPositions) {
+    Diagnostics d;
+    auto f = parse("A --> split(x) { 1 : B \nC --> extrude(\nD --> X\nE = ", d);
+    auto all = d.all();
+    ASSERT_GE(all.size(), 3u);
+    EXPECT_EQ(all[0].loc.line, 2);
+    EXPECT_NE(all[0].message.find("'}'"), std::string::npos);
+    EXPECT_EQ(all[1].loc.line, 3);
+    // The rule after the errors is still parsed.
+    bool has_d = false;
+    for (auto& r : f->rules) has_d |= r.name == "D";
+    EXPECT_TRUE(has_d);
+}
+
+TEST(Printer, RoundTripSameAst) {
+    const char* src = R"(
+version "2023.0"
+import st : "structure.cga"(height, color = "#ff0000")
+attr h = case rand(0, 1) > 0.5 : 10 else : 20
+const colors = ["#ff0000", "#00ff00"]
+f(x, y) = (x + y) * -x % 3
+@StartRule
+Lot --> extrude(world.up, h) comp(f) { front : Facade | side = Side | top : Roof. }
+Facade --> split(y, noAdjust) { 4 : G | { ~3 : Floor(split.index) }* | 0.5 : T. }*
+Floor(i) --> case i == 0 : [ t(0, '1, 0) i("a.obj") ] X. else : 50% : NIL else : Y
+G --> s('1, '0.5, 0.2) color(colors[1]) r(scopeCenter, 0, 90, 0)
+)";
+    Diagnostics d;
+    auto f = parse(src, d);
+    ASSERT_FALSE(d.has_errors());
+    std::string printed = print_file(*f);
+    Diagnostics d2;
+    auto g = parse_source(printed, "printed.cga", d2);
+    ASSERT_FALSE(d2.has_errors()) << printed;
+    EXPECT_TRUE(same_ast(*f, *g)) << printed;
+    EXPECT_EQ(print_file(*g), printed);
+}
+
+TEST(Printer, SameAstDetectsDifferences) {
+    Diagnostics d;
+    auto a = parse("A --> s(1, 2, 3) B", d);
+    auto b = parse("A --> s(1, 2, 4) B", d);
+    auto c = parse("A --> s(1, 2, 3) C", d);
+    EXPECT_FALSE(same_ast(*a, *b));
+    EXPECT_FALSE(same_ast(*a, *c));
+    EXPECT_TRUE(same_ast(*a, *a));
+}
+
+TEST(Resolver, ArityAndUnknownNames) {
+    auto errs = errors_of("A --> B(1, 2)\nB(x) --> X.\nC --> extrude(foo)\nD --> split(x, 1, 2, 3) {}\nE --> extrude(nosuch(1))");
+    ASSERT_EQ(errs.size(), 4u);
+    EXPECT_NE(errs[0].message.find("rule 'B' takes 1 argument(s), got 2"), std::string::npos);
+    EXPECT_EQ(errs[0].loc.line, 1);
+    EXPECT_EQ(errs[0].loc.column, 7);
+    EXPECT_NE(errs[1].message.find("unknown identifier 'foo'"), std::string::npos);
+    EXPECT_NE(errs[2].message.find("operation 'split' takes 1 to 3 argument(s), got 4"), std::string::npos);
+    EXPECT_NE(errs[3].message.find("unknown function 'nosuch'"), std::string::npos);
+}
+
+TEST(Resolver, UndefinedRuleIsAWarningLeaf) {
+    Diagnostics d;
+    auto p = build_program(parse("A --> Glass", d), d);
+    EXPECT_FALSE(d.has_errors());
+    ASSERT_EQ(d.warning_count(), 1);
+    EXPECT_NE(d.all()[0].message.find("undefined rule 'Glass'"), std::string::npos);
+    EXPECT_EQ(p->files[0]->rules[0].body[0].res_kind, ast::CallKind::Leaf);
+}
+
+TEST(Resolver, StartRuleChoice) {
+    Diagnostics d;
+    auto p1 = build_program(parse("A --> X.\nLot --> Y.\n@StartRule\nS --> Z.", d), d);
+    EXPECT_EQ(p1->rules[p1->start_rule("", d)].qname, "S");
+    auto p2 = build_program(parse("A --> X.\nLot --> Y.", d), d);
+    EXPECT_EQ(p2->rules[p2->start_rule("", d)].qname, "Lot");
+    auto p3 = build_program(parse("A --> X.\nB --> Y.", d), d);
+    EXPECT_EQ(p3->rules[p3->start_rule("", d)].qname, "A");
+    EXPECT_EQ(p3->rules[p3->start_rule("B", d)].qname, "B");
+    EXPECT_FALSE(d.has_errors());
+    EXPECT_LT(p3->start_rule("Nope", d), 0);
+    EXPECT_TRUE(d.has_errors());
+}
+
+TEST(Resolver, ImportsWithPrefixForwardingAndExtension) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / "proclod_import_test";
+    fs::create_directories(dir / "sub");
+    std::ofstream(dir / "sub" / "structure.cga") << "attr height = 5\nattr color = \"#000000\"\nLot --> extrude(height) Facade\n";
+    std::ofstream(dir / "main.cga") << "import st : \"sub/structure.cga\"(color)\nattr height = 10\nattr color = \"#ffffff\"\n"
+                                       "Lot --> st.Lot\nst.Facade --> X.\n";
+    Diagnostics d;
+    auto p = load_program((dir / "main.cga").string(), d);
+    ASSERT_TRUE(p);
+    EXPECT_FALSE(d.has_errors()) << (d.all().empty() ? "" : d.all()[0].str());
+    int inner_height = p->find_attr("st.height");
+    int outer_height = p->find_attr("height");
+    int inner_color = p->find_attr("st.color");
+    ASSERT_GE(inner_height, 0);
+    EXPECT_EQ(p->attrs[inner_height].forward, outer_height);  // forwarded
+    EXPECT_EQ(p->attrs[inner_color].forward, -1);              // protected
+    // The importer's st.Facade extends the imported file's Facade.
+    int facade = p->find_rule("st.Facade", 0);
+    ASSERT_GE(facade, 0);
+    EXPECT_EQ(p->rules[facade].ns, 0);
+    fs::remove_all(dir);
+}
+
+TEST(Resolver, MissingImportIsAnError) {
+    auto errs = errors_of("import x : \"nope.cga\"\nA --> X.");
+    ASSERT_EQ(errs.size(), 1u);
+    EXPECT_EQ(errs[0].loc.line, 1);
+    EXPECT_NE(errs[0].message.find("not found"), std::string::npos);
+}
