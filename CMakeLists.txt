@@ -28,6 +28,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 
 set(PROCLOD_WARNINGS -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false -Wrestrict positives inside std::string concatenation
+  # at -O2 (GCC bug 105329); nothing in our code is affected.
+  list(APPEND PROCLOD_WARNINGS -Wno-restrict)
+endif()
 
 file(GLOB_RECURSE PROCLOD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(proclod STATIC ${PROCLOD_SOURCES})
@@ -57,9 +62,10 @@ if(PROCLOD_BUILD_TESTS)
   target_compile_options(proclod_tests PRIVATE ${PROCLOD_WARNINGS})
   target_compile_definitions(proclod_tests PRIVATE
       PROCLOD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-      PROCLOD_CLI="$<TARGET_FILE:proclod_cli>")
+      PROCLOD_CLI="$<TARGET_FILE:proclod_cli>"
+      PROCLOD_GEN_ASSETS="$<TARGET_FILE:gen_assets>")
   target_link_libraries(proclod_tests PRIVATE proclod GTest::gtest_main nlohmann_json::nlohmann_json)
-  add_dependencies(proclod_tests proclod_cli)
+  add_dependencies(proclod_tests proclod_cli gen_assets)
   include(GoogleTest)
   gtest_discover_tests(proclod_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endif()

@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -207,10 +206,10 @@ TEST(Assets, BoundingBoxMinimumIsTheOrigin)
     }
 }
 
-// house.cga fits window.obj and window_frame.obj to one bay scope: same width, the
-// sash unit filling the lower 1.90 of the frame's 2.10 m (split ~1.9 | ~0.2), the same
-// depth, and the window's walls plane 0.20 m in front of their backs.
-TEST(Assets, WindowAndFrameShareTheBay)
+// house.cga fits each asset to a scope of its real size (its constants bay_w, door_h,
+// ...), and window.obj and window_frame.obj to one bay: the same width and depth, the
+// sash unit filling the lower 1.90 of the frame's 2.10 m (split ~1.9 | ~0.2).
+TEST(Assets, SizesAreTheOnesTheRulesAssume)
 {
     const Box w = bounds(load("window.obj"));
     const Box f = bounds(load("window_frame.obj"));
@@ -224,6 +223,15 @@ TEST(Assets, WindowAndFrameShareTheBay)
     EXPECT_NEAR(d.size(0), 2.00, 1e-4);
     EXPECT_NEAR(d.size(1), 3.68, 1e-4);
     EXPECT_NEAR(d.size(2), 0.95, 1e-4);
+    const Box b = bounds(load("balcony.obj"));
+    EXPECT_NEAR(b.size(0), 1.80, 1e-4);
+    EXPECT_NEAR(b.size(1), 1.26, 1e-4);
+    EXPECT_NEAR(b.size(2), 0.70, 1e-4);
+    const Box c = bounds(load("chimney.obj"));
+    EXPECT_NEAR(c.size(0), 0.90, 1e-4);
+    EXPECT_NEAR(c.size(1), 1.975, 1e-4);
+    EXPECT_NEAR(c.size(2), 0.55, 1e-4);
+    EXPECT_NEAR(bounds(load("cornice.obj")).size(2), 0.45, 1e-4);
 }
 
 TEST(Assets, HouseRulesReferenceOnlyShippedAssets)
@@ -231,10 +239,13 @@ TEST(Assets, HouseRulesReferenceOnlyShippedAssets)
     const fs::path rules = fs::path(PROCLOD_SOURCE_DIR) / "examples" / "house" / "house.cga";
     const std::string text = read_bytes(rules);
     ASSERT_FALSE(text.empty()) << rules;
-    const std::regex asset_ref("\"(assets/[A-Za-z0-9_]+\\.obj)\"");
+    // Every string literal that names an asset: "assets/....obj".
     std::set<std::string> used;
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), asset_ref); it != std::sregex_iterator(); ++it)
-        used.insert((*it)[1].str());
+    for (std::size_t at = text.find("\"assets/"); at != std::string::npos; at = text.find("\"assets/", at + 1)) {
+        const std::size_t end = text.find('"', at + 1);
+        ASSERT_NE(end, std::string::npos);
+        used.insert(text.substr(at + 1, end - at - 1));
+    }
     for (const char* must : {"assets/window.obj", "assets/window_frame.obj", "assets/door.obj", "assets/balcony.obj"})
         EXPECT_TRUE(used.count(must)) << must;
     for (const std::string& u : used) EXPECT_TRUE(fs::exists(rules.parent_path() / u)) << u;

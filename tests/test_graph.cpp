@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -242,8 +243,9 @@ TEST(RuleGraph, Fig1AllRulesAreRoots) {
     RuleGraph g = RuleGraph::build(*b.program, -1);
     EXPECT_EQ(g.start(), -1);
     for (int v = 0; v < int(g.nodes().size()); ++v) EXPECT_TRUE(g.reachable(v));
-    // Every rule starts a derivation, so only the parent leaf's own name is certain
-    // beyond the node's own; may collects all ancestors.
+    // Every rule is also applied as a root, so a rule is sure only of its own
+    // name; a leaf (never a root) also gets what all its parents are sure of.
+    // May collects all ancestors.
     const GraphNode& window = g.nodes()[f.n("Window")];
     EXPECT_EQ(window.tags_must, b.tags({"Window"}));
     EXPECT_EQ(window.tags_may, b.tags({"Lot", "Mass", "Facade", "Bottom", "Middle", "Floor", "Window"}));
@@ -427,6 +429,7 @@ TEST(RuleGraph, DotEscapesBackslashesAndMarksUnreachable) {
     auto b = build(R"(
 Lot --> i("a\\b\"c.obj")
 Unused --> X.
+Dead --> i("d.obj")
 )");
     RuleGraph g = RuleGraph::build(*b->program, b->rule("Lot"));
     std::string dot = g.dot();
@@ -441,6 +444,8 @@ Unused --> X.
     }
     EXPECT_NE(dot.find("Lot\\ni(" + escaped + ")"), std::string::npos) << dot;
     EXPECT_EQ(count_of(dot, "style=\"dashed\""), 2);  // Unused and X
+    EXPECT_EQ(count_of(dot, "style=\"filled,dashed\""), 1);  // Dead inserts but is unreachable
+    EXPECT_EQ(count_of(dot, "style=\"filled\""), 1);  // Lot
 }
 
 // ------------------------------------------------------------ big graphs

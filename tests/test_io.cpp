@@ -260,7 +260,10 @@ TEST_F(GltfWriter, NodesShareMeshesAndCarryExtras) {
     // stored geometries: 4 accessors for the window (with uvs), 3 for the roof.
     EXPECT_EQ(doc["meshes"].size(), 3u);
     EXPECT_EQ(doc["accessors"].size(), 7u);
-    EXPECT_EQ(doc["bufferViews"].size(), 7u);
+    // One bufferView per kind of data: positions, normals, uvs, 16-bit indices.
+    EXPECT_EQ(doc["bufferViews"].size(), 4u);
+    EXPECT_EQ(doc["meshes"][nodes[1]["mesh"].get<int>()]["name"], "assets/window.obj");
+    EXPECT_FALSE(doc["meshes"][nodes[3]["mesh"].get<int>()].contains("name"));
 
     // Matrices are column major; identity transforms are left out.
     EXPECT_EQ(nodes[1]["matrix"], json::array({1.5, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1, 0, 2, 1, 0, 1}));
@@ -311,10 +314,22 @@ TEST_F(GltfWriter, AccessorsHoldTheMeshData) {
     EXPECT_EQ(idx["componentType"], 5123);
     EXPECT_EQ(idx["count"], 6);
     const json& view = doc["bufferViews"][idx["bufferView"].get<int>()];
+    EXPECT_EQ(view["target"], 34963);
     std::uint16_t indices[6];
-    std::memcpy(indices, glb.bin.data() + view["byteOffset"].get<std::size_t>(), sizeof indices);
+    std::memcpy(indices, glb.bin.data() + view["byteOffset"].get<std::size_t>() + idx.value("byteOffset", 0),
+                sizeof indices);
     EXPECT_EQ(std::vector<std::uint16_t>(indices, indices + 6), (std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3}));
+    // Views start on 4 bytes; accessors on a multiple of their component size
+    // and end inside their view.
     for (const json& v : doc["bufferViews"]) EXPECT_EQ(v["byteOffset"].get<std::size_t>() % 4, 0u);
+    for (const json& a : doc["accessors"]) {
+        const std::size_t size = a["componentType"] == 5123 ? 2 : 4;
+        const std::size_t components = a["type"] == "VEC3" ? 3 : a["type"] == "VEC2" ? 2 : 1;
+        const std::size_t offset = a.value("byteOffset", std::size_t{0});
+        EXPECT_EQ(offset % size, 0u);
+        EXPECT_LE(offset + a["count"].get<std::size_t>() * components * size,
+                  doc["bufferViews"][a["bufferView"].get<int>()]["byteLength"].get<std::size_t>());
+    }
 }
 
 TEST_F(GltfWriter, MaterialsFollowTheModel) {

@@ -244,9 +244,20 @@ TEST(Resolver, ImportsWithPrefixForwardingAndExtension) {
     fs::remove_all(dir);
 }
 
-TEST(Resolver, MissingImportIsAnError) {
-    auto errs = errors_of("import x : \"nope.cga\"\nA --> X.");
-    ASSERT_EQ(errs.size(), 1u);
-    EXPECT_EQ(errs[0].loc.line, 1);
-    EXPECT_NE(errs[0].message.find("not found"), std::string::npos);
+TEST(Resolver, MissingImportWarnsAndItsNamesEvaluateToZero) {
+    Diagnostics d;
+    auto p = build_program(parse_source("import x : \"nope.cga\"\nA --> extrude(x.height) x.Facade", "t.cga", d), d);
+    EXPECT_FALSE(d.has_errors());
+    auto all = d.all();
+    ASSERT_EQ(all.size(), 3u);
+    EXPECT_EQ(all[0].loc.line, 1);
+    EXPECT_NE(all[0].message.find("not found"), std::string::npos);
+    EXPECT_NE(all[1].message.find("'x.height' belongs to a missing import"), std::string::npos);
+    EXPECT_NE(all[2].message.find("'x.Facade' belongs to a missing import"), std::string::npos);
+    const ast::Expr& h = *p->files[0]->rules[0].body[0].args[0];
+    EXPECT_EQ(h.res_kind, ast::RefKind::Missing);
+    Diagnostics strict;
+    strict.set_strict(true);
+    build_program(parse_source("import x : \"nope.cga\"\nA --> X.", "t.cga", strict), strict);
+    EXPECT_TRUE(strict.has_errors());
 }

@@ -347,6 +347,29 @@ TEST(PolygonTriangulate, Holes) {
     EXPECT_EQ(bad, 0);
 }
 
+TEST(PolygonTriangulate, HolesTouchingAtCorners) {
+    // Unit-cell holes in a 7 x 7 square that meet corner to corner, so the
+    // boundary passes through the same point twice. Each set must cover
+    // 49 minus one per hole, with no triangle inside a hole.
+    auto cell = [](double x, double y) { return in_xy(reversed(rect(x, y, x + 1, y + 1))); };
+    const std::vector<std::vector<std::pair<int, int>>> sets = {
+        {{2, 2}, {3, 1}, {3, 3}}, {{1, 1}, {2, 2}, {2, 4}}, {{1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}},
+        {{1, 1}, {1, 3}, {2, 2}, {3, 1}, {3, 3}}};
+    for (const auto& set : sets) {
+        Face f{in_xy(rect(0, 0, 7, 7)), {}};
+        for (const auto& [x, y] : set) f.holes.push_back(cell(x, y));
+        const Tris t = tri(f);
+        int bad = 0;
+        EXPECT_NEAR(tri_area(t, vec3(0, 0, 1), &bad), 49.0 - double(set.size()), kTol) << set.size() << " holes";
+        EXPECT_EQ(bad, 0);
+        // No triangle centroid falls inside a hole.
+        for (std::size_t i = 0; i < t.idx.size(); i += 3) {
+            const vec3 c = (t.verts[t.idx[i]] + t.verts[t.idx[i + 1]] + t.verts[t.idx[i + 2]]) / 3.0;
+            for (const auto& [x, y] : set) EXPECT_FALSE(c.x > x && c.x < x + 1 && c.y > y && c.y < y + 1);
+        }
+    }
+}
+
 TEST(PolygonTriangulate, HolesOutsideTheOuterLoopAreIgnored) {
     // "Holes" left of, right of and above the square: nothing to cut out.
     Face f{in_xy(rect(0, 0, 4, 4)),

@@ -776,7 +776,7 @@ Asset make_balcony()
     for (const double x : {0.22, W - 0.32}) add_grid(a.part("consoles", "stone"), prism(kSideFrame, scroll, x, x + 0.10));
 
     // Centre line of the balustrade: U-shaped, open at the wall.
-    const double xl = 0.06, xr = W - 0.06, zf = 0.64, zb = 0.05;
+    const double xl = 0.06, xr = W - 0.06, zf = 0.64, zb = 0.055;  // back posts clear the wall
     Path u;
     u.to({xl, 0.0, 0.0}, true).to({xl, 0.0, zf}, true).to({xr, 0.0, zf}, true).to({xr, 0.0, 0.0}, true);
     auto lifted = [&](double y) {
@@ -917,6 +917,11 @@ Written obj_text(const Asset& asset)
     for (const Part& part : asset.parts)
         for (const Triangle& t : part.tris)
             for (const Corner& c : t) lo = glm::min(lo, c.p);
+    // Each asset is designed with its minimum at the origin; a shift here would move it
+    // against the other assets drawn in the same frame (window and frame, say).
+    if (glm::length(lo) > 1e-9)
+        std::fprintf(stderr, "gen_assets: warning: %s is shifted by (%g, %g, %g) to the origin\n", asset.name.c_str(),
+                     -lo.x, -lo.y, -lo.z);
 
     LineIndex v, vt, vn;
     std::vector<std::vector<std::array<std::array<int, 3>, 3>>> faces;  // per part, per face: (v, vt, vn) x 3

@@ -38,6 +38,7 @@ enum class RefKind : unsigned char {
     Function,  ///< res_index = function id in the Program
     Builtin,   ///< res_index = built-in function or query id
     Local,     ///< res_index = local slot (reserved)
+    Missing,   ///< refers into an import whose file is missing: evaluates to 0
 };
 
 struct Expr {

@@ -70,9 +70,10 @@ public:
     /// Sorted, unique names of every tag a product reachable from the start can carry.
     std::vector<std::string> all_tags() const;
 
-    /// Graphviz DOT text: `digraph rules { ... }`. Rules are ellipses, leaves
-    /// boxes, rules that insert assets are filled, unreachable nodes dashed,
-    /// the start has a double border.
+    /// Graphviz DOT text: `digraph rules { ... }`, nodes `n<id>` labelled
+    /// with the rule name and its operations (`ops`). Rules are ellipses,
+    /// leaves boxes, rules that insert assets filled, unreachable nodes
+    /// dashed, the start has a double border.
     std::string dot() const;
 
     /// Node of a Program rule id, or -1.

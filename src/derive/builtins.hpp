@@ -42,7 +42,7 @@ enum class Fn : int {
     GeometryArea, GeometryHeight, GeometryDu, GeometryDv, GeometryNVertices, GeometryNFaces,
     GeometryIsRectangular, GeometryIsPlanar, GeometryIsClosed, GeometryAngle, InsideQuery,
     OverlapsQuery, TouchesQuery, ContextCount, OcclusionQuery, ImageInfo, PrintFn, ConvertFn,
-    NRows, NColumns, ReadTextFile, ReadStringTable, ReadFloatTable, Sum, Avg, GetHue,
+    FindFirst, MinimumDistance, ListLast, ListFirst, NRows, NColumns, ReadTextFile, ReadStringTable, ReadFloatTable, Sum, Avg, GetHue,
     Count_
 };
 

@@ -201,6 +201,7 @@ void Deriver::emit_leaf(const Shape& s) {
     mat4 world = scope_matrix(s);
     if (s.geom && s.geom->asset) {
         leaf.asset = s.geom->asset;
+        leaf.asset_path = s.geom->asset_path;
         leaf.transform = glm::mat4(world * s.geom->asset_xform);
     } else if (s.geom && !s.geom->poly.faces.empty()) {
         TriMesh m;

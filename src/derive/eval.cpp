@@ -230,6 +230,7 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
             return v;
         }
         case RefKind::Builtin: break;
+        case RefKind::Missing: return Value(0.0);
         default: return Value(e.text);  // a keyword symbol
         }
         switch (Query(e.res_index)) {
@@ -462,6 +463,21 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
         return Value(-1.0);
     }
     case Fn::ListAdd: return Value(str(0) + str(1) + ";");
+    case Fn::ListFirst:
+    case Fn::ListLast: {
+        std::string x = str(0);
+        if (!x.empty() && x.back() == ';') x.pop_back();
+        std::size_t cut = fn == Fn::ListFirst ? x.find(';') : x.rfind(';');
+        if (cut == std::string::npos) return Value(x);
+        return Value(fn == Fn::ListFirst ? x.substr(0, cut) : x.substr(cut + 1));
+    }
+    case Fn::FindFirst: {
+        const Array& xs = args.empty() ? Array{} : args[0].as_array();
+        for (std::size_t k = 0; k < xs.size(); ++k)
+            if (xs[k] == args[1]) return Value(double(k));
+        return Value(-1.0);
+    }
+    case Fn::MinimumDistance: return Value(HUGE_VAL);
     case Fn::ListRange:
     case Fn::ListRemove: return Value(str(0));
     case Fn::Size: return Value(double(args.empty() ? 0 : args[0].is_array() ? args[0].as_array().size() : 1));

@@ -51,6 +51,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
     Geometry out;
     if (g.asset) {
         out.asset = g.asset;
+        out.asset_path = g.asset_path;
         out.asset_xform = m * g.asset_xform;
         return out;
     }

@@ -20,6 +20,7 @@ namespace proclod::interp {
 struct Geometry {
     PolyMesh poly;
     std::shared_ptr<const Asset> asset;
+    std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
 
     bool empty() const { return !asset && poly.faces.empty(); }

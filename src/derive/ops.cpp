@@ -2,6 +2,7 @@
 // insert, scope transformations, roofs, setback/offset, materials.
 #include "interp.hpp"
 
+#include "proclod/boolean2d.hpp"
 #include "proclod/polygon.hpp"
 #include "proclod/roof.hpp"
 
@@ -418,6 +419,7 @@ static void insert_asset(Deriver& d, const std::string& path, SourceLoc loc, Sha
     }
     auto g = std::make_shared<Geometry>();
     g->asset = asset;
+    g->asset_path = path;
     mat4 m = glm::scale(mat4(1.0), k);
     m = m * glm::translate(mat4(1.0), -asset->bounds.min);
     g->asset_xform = m;
@@ -617,6 +619,120 @@ static bool op_offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, in
         if (c.geom->empty()) continue;
         fit_scope_to_geometry(c);
         d.run_seq(p.seq, c, f, depth);
+    }
+    return true;
+}
+
+// ---- innerRectangle, shapeL / shapeU / shapeO ----------------------------------------
+
+namespace {
+
+/// A planar shape seen in the plane of two scope axes (u, v), the third axis
+/// (w) along the face normal: lots use (x, z), facades (x, y).
+struct Plane2D {
+    int u = 0, v = 2, w = 1;
+    double wpos = 0.0;
+    bool flip = false;  ///< mapping (u, v, w) is left-handed relative to the face normal
+    std::vector<poly2::Polygon> polys;
+};
+
+bool to_plane(const Shape& s, Plane2D& pl) {
+    if (!s.geom || s.geom->asset || s.geom->poly.faces.empty()) return false;
+    vec3 n = poly::normal(s.geom->poly.faces[0].outer);
+    if (glm::length(n) < 0.5) return false;
+    int w = std::fabs(n.y) >= std::fabs(n.x) && std::fabs(n.y) >= std::fabs(n.z) ? 1 : std::fabs(n.z) >= std::fabs(n.x) ? 2 : 0;
+    pl.w = w;
+    pl.u = w == 0 ? 2 : 0;
+    pl.v = w == 1 ? 2 : 1;
+    vec3 eu(0.0), ev(0.0);
+    eu[pl.u] = 1;
+    ev[pl.v] = 1;
+    pl.flip = glm::dot(glm::cross(eu, ev), n) < 0;
+    pl.wpos = s.geom->poly.faces[0].outer[0][w];
+    for (const Face& f : s.geom->poly.faces) {
+        poly2::Polygon p;
+        for (const vec3& q : f.outer) p.outer.emplace_back(q[pl.u], q[pl.v]);
+        for (const auto& h : f.holes) {
+            poly2::Loop l;
+            for (const vec3& q : h) l.emplace_back(q[pl.u], q[pl.v]);
+            p.holes.push_back(std::move(l));
+        }
+        if (pl.flip) {
+            std::reverse(p.outer.begin(), p.outer.end());
+            for (auto& h : p.holes) std::reverse(h.begin(), h.end());
+        }
+        pl.polys.push_back(std::move(p));
+    }
+    return true;
+}
+
+PolyMesh from_plane(const Plane2D& pl, const std::vector<poly2::Polygon>& ps) {
+    PolyMesh m;
+    auto lift = [&](const poly2::Loop& l) {
+        std::vector<vec3> out;
+        for (const vec2& q : l) {
+            vec3 p(0.0);
+            p[pl.u] = q.x;
+            p[pl.v] = q.y;
+            p[pl.w] = pl.wpos;
+            out.push_back(p);
+        }
+        if (pl.flip) std::reverse(out.begin(), out.end());
+        return out;
+    };
+    for (const poly2::Polygon& p : ps) {
+        Face f;
+        f.outer = lift(p.outer);
+        for (const auto& h : p.holes) f.holes.push_back(lift(h));
+        m.faces.push_back(std::move(f));
+    }
+    return m;
+}
+
+}  // namespace
+
+static bool op_subshape(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth, Op op) {
+    Plane2D pl;
+    if (!to_plane(cur, pl)) {
+        d.shared_.diags.warning(st.loc, "'" + st.name + "' needs a planar polygon; nothing made");
+        return true;
+    }
+    Box3 b;
+    for (const auto& p : pl.polys)
+        for (const vec2& q : p.outer) b.extend(vec3(q, 0.0));
+    vec2 lo(b.min), hi(b.max);
+    std::vector<poly2::Polygon> shape;
+    if (op == Op::InnerRectangle) {
+        vec2 rlo, rhi;
+        poly2::largest_inner_rectangle(pl.polys, rlo, rhi);
+        if (rhi.x > rlo.x && rhi.y > rlo.y) shape.push_back(poly2::rectangle(rlo, rhi));
+    } else {
+        std::vector<double> w;
+        for (const auto& a : st.args) w.push_back(std::max(0.0, d.eval_float(*a, cur, f)));
+        // In the scope's (u, v) plane the front edge is at high v (lots) or low v (facades: bottom).
+        bool lot = pl.w == 1;
+        auto front = [&](double t) { return lot ? poly2::rectangle(vec2(lo.x, hi.y - t), hi) : poly2::rectangle(lo, vec2(hi.x, lo.y + t)); };
+        auto back = [&](double t) { return lot ? poly2::rectangle(lo, vec2(hi.x, lo.y + t)) : poly2::rectangle(vec2(lo.x, hi.y - t), hi); };
+        auto left = [&](double t) { return poly2::rectangle(lo, vec2(lo.x + t, hi.y)); };
+        auto right = [&](double t) { return poly2::rectangle(vec2(hi.x - t, lo.y), hi); };
+        std::vector<poly2::Polygon> strips;
+        if (op == Op::ShapeL) strips = {front(w[0]), left(w[1])};
+        else if (op == Op::ShapeU) strips = {front(w[0]), right(w[1]), left(w[2])};
+        else strips = {front(w[0]), right(w[1]), back(w[2]), left(w[3])};
+        std::vector<poly2::Polygon> u = poly2::boolean(strips, {}, poly2::BoolOp::Union);
+        shape = poly2::boolean(pl.polys, u, poly2::BoolOp::Intersection);
+    }
+    std::vector<poly2::Polygon> rest = poly2::boolean(pl.polys, shape, poly2::BoolOp::Difference);
+    for (const Part& part : st.parts) {
+        std::string sel = part.key ? d.eval(*part.key, cur, f).as_string() : "shape";
+        const std::vector<poly2::Polygon>& which = sel == "remainder" ? rest : shape;
+        if (sel != "remainder" && sel != "shape") continue;
+        if (poly2::area(which) < 1e-9) continue;
+        Shape c = d.child_of(cur);
+        c.geom = make_poly(from_plane(pl, which));
+        fit_scope_to_geometry(c);
+        d.run_seq(part.seq, c, f, depth);
+        if (d.aborted_) break;
     }
     return true;
 }
@@ -878,12 +994,14 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
         cur.geom = g;
         return false;
     }
-    case Op::Footprint:
-    case Op::Envelope:
     case Op::InnerRectangle:
     case Op::ShapeL:
     case Op::ShapeU:
     case Op::ShapeO:
+        if (st.has_block) return op_subshape(*this, st, cur, f, depth, info.op);
+        return false;
+    case Op::Footprint:
+    case Op::Envelope:
         shared_.diags.warning(st.loc, "operation '" + st.name + "' is not supported yet; the shape is unchanged");
         return st.has_block;
     case Op::Focus:

@@ -99,7 +99,9 @@ bool is_keyword_symbol(const std::string& s) {
         "byLongestEdge", "byStreetWidth", "flatTop", "centered", "everyVertex", "extend",
         "longest", "shortest", "occlude", "intersect", "line", "auto", "segment", "corner",
         "ridge", "gable", "hip", "xzUp", "surface", "volume", "largestArea", "any", "zDown",
-        "noStreetSides", "yDown", "scopeOrigin.x", "cornerCenter", "localScope"};
+        "noStreetSides", "yDown", "scopeOrigin.x", "cornerCenter", "localScope", "largest",
+        "smallest", "collectiveAllFaces", "separatePerFace", "uv", "uvUniform", "maxSlope", "azimuth",
+        "zenith", "pos", "dir", "orient", "nonManifold", "kept", "trimmed"};
     if (words.count(s)) return true;
     for (const char* prefix : {"world.", "object.", "scope.", "face.", "vertex.", "material.",
                                "street.", "geometry.", "initialShape.", "comp.", "split.", "edge.",
@@ -145,7 +147,10 @@ private:
             }
             std::error_code ec;
             if (!fs::exists(path, ec)) {
-                d_.error(sub.loc, "imported rule file '" + sub.path + "' not found (looked for " + path + ")");
+                // Like a missing asset: a warning; references into it evaluate to 0 / leaves.
+                d_.warning(sub.loc, "imported rule file '" + sub.path + "' not found (looked for " + path +
+                                        "); its rules, attributes and functions are unavailable");
+                missing_.insert(prefix + sub.alias + ".");
                 continue;
             }
             auto child = parse_file(path, d_);
@@ -343,7 +348,7 @@ private:
                                 p_.rules[other].rule->loc.str() + ")");
         } else if (builtins::find_fn(s.name) >= 0) {
             d_.error(s.loc, "'" + s.name + "' is a function, not a shape operation or rule");
-        } else {
+        } else if (!in_missing_import(ns.prefix + s.name, s.loc, "rule")) {
             d_.warning(s.loc, "undefined rule '" + s.name + "'; the shape is kept as a leaf");
         }
         s.res_kind = CallKind::Leaf;
@@ -406,6 +411,10 @@ private:
         }
         (void)keyword_ok;
         if (is_keyword_symbol(e.text)) return;  // evaluates to its own name
+        if (in_missing_import(ns.prefix + e.text, e.loc, "attribute")) {
+            e.res_kind = RefKind::Missing;
+            return;
+        }
         d_.error(e.loc, "unknown identifier '" + e.text + "'");
     }
 
@@ -435,11 +444,26 @@ private:
                                     std::to_string(arity));
                 return;
             }
+        if (in_missing_import(ns.prefix + e.text, e.loc, "function")) {
+            e.res_kind = RefKind::Missing;
+            return;
+        }
         d_.error(e.loc, "unknown function '" + e.text + "'");
+    }
+
+    /// True (and warns) when `qname` refers into an import whose file is missing.
+    bool in_missing_import(const std::string& qname, SourceLoc loc, const char* what) {
+        for (const std::string& m : missing_)
+            if (qname.rfind(m, 0) == 0) {
+                d_.warning(loc, std::string(what) + " '" + qname + "' belongs to a missing import; using 0");
+                return true;
+            }
+        return false;
     }
 
     Program& p_;
     Diagnostics& d_;
+    std::set<std::string> missing_;  ///< prefixes of imports whose files are missing
 };
 
 }  // namespace

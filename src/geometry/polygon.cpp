@@ -378,6 +378,31 @@ std::uint32_t filter_degenerate(std::vector<EarNode>& nd, std::uint32_t start, s
     return p;
 }
 
+/// A zero-length edge or a zero-width spike (the boundary doubling back).
+/// Unlike a straight vertex it adds nothing to any triangle.
+bool is_spike(const vec2& a, const vec2& b, const vec2& c) {
+    if (a == b || b == c || a == c) return true;
+    return is_degenerate_corner(a, b, c) && glm::dot(b - a, c - b) < 0;
+}
+
+/// Removes spikes at i and those its removal exposes; returns a remaining node.
+std::uint32_t drop_spikes(std::vector<EarNode>& nd, std::uint32_t i, std::size_t& count) {
+    while (count > 2) {
+        const std::uint32_t pr = nd[i].prev, nx = nd[i].next;
+        if (is_spike(nd[pr].p, nd[i].p, nd[nx].p)) {
+            unlink(nd, i);
+            --count;
+            i = pr;
+        } else if (count > 2 && is_spike(nd[i].p, nd[nx].p, nd[nd[nx].next].p)) {
+            unlink(nd, nx);
+            --count;
+        } else {
+            break;
+        }
+    }
+    return i;
+}
+
 void emit(std::vector<std::uint32_t>& out, std::uint32_t base, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     out.push_back(base + a);
     out.push_back(base + b);
@@ -400,7 +425,11 @@ void clip_ears(std::vector<EarNode>& nd, std::uint32_t start, std::size_t count,
             emit(out, base, nd[prev].index, nd[ear].index, nd[next].index);
             unlink(nd, ear);
             --count;
-            ear = stop = nd[next].next;  // skipping one vertex makes fewer slivers
+            // Clipping next to a bridge or pinch point can leave a spike;
+            // left in, a zero-area rest of the ring could still show an ear.
+            std::uint32_t keep = drop_spikes(nd, prev, count);
+            keep = drop_spikes(nd, nd[keep].next, count);  // was `next`, unless that went
+            ear = stop = nd[keep].next;  // skipping one vertex makes fewer slivers
             stage = 0;
             continue;
         }

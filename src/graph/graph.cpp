@@ -456,8 +456,11 @@ std::string RuleGraph::dot() const {
         std::string label = n.ops.empty() ? n.label : n.label + "\n" + n.ops;
         os << "  n" << v << " [label=\"" << dot_escape(label) << "\"";
         os << ", shape=" << (n.kind == GraphNode::Kind::Leaf ? "box" : "ellipse");
-        if (n.inserts) os << ", style=\"filled\", fillcolor=\"lightgoldenrod\"";
-        else if (!reachable_[v]) os << ", style=\"dashed\"";
+        if (n.inserts || !reachable_[v]) {
+            os << ", style=\"" << (n.inserts ? "filled" : "") << (n.inserts && !reachable_[v] ? "," : "")
+               << (reachable_[v] ? "" : "dashed") << "\"";
+            if (n.inserts) os << ", fillcolor=\"lightgoldenrod\"";
+        }
         if (v == start_) os << ", peripheries=2";
         os << "];\n";
     }

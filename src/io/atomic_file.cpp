@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -66,14 +67,19 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
-bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags) {
+// The pieces are written one after the other, so a writer with a large
+// binary part (GLB) need not copy everything into one buffer first.
+// Declared where it is used (gltf_writer.cpp): it is internal to src/io.
+bool write_file_atomic_parts(const std::string& path, const std::vector<std::string_view>& parts,
+                             Diagnostics& diags) {
     const std::string temp = temp_path_for(path);
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) {
         report_os_error(diags, path, "", errno);
         return false;
     }
-    int err = write_all(fd, bytes);
+    int err = 0;
+    for (std::size_t i = 0; i < parts.size() && err == 0; ++i) err = write_all(fd, parts[i]);
     const char* stage = "";
     if (err == 0 && ::fsync(fd) != 0) { err = errno; stage = "fsync: "; }
     if (::close(fd) != 0 && err == 0) { err = errno; stage = "close: "; }
@@ -85,6 +91,10 @@ bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnost
     }
     sync_directory_of(path);
     return true;
+}
+
+bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags) {
+    return write_file_atomic_parts(path, {bytes}, diags);
 }
 
 bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {

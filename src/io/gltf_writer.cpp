@@ -83,28 +83,46 @@ std::string lower_extension(const std::string& path) {
     return ext;
 }
 
-void append_base64(std::string& out, std::string_view bytes) {
-    static constexpr char kDigits[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    out.reserve(out.size() + (bytes.size() + 2) / 3 * 4);
-    std::size_t i = 0;
-    for (; i + 3 <= bytes.size(); i += 3) {
-        const std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16 |
-                                static_cast<std::uint8_t>(bytes[i + 1]) << 8 |
-                                static_cast<std::uint8_t>(bytes[i + 2]);
-        const char quad[4] = {kDigits[v >> 18], kDigits[(v >> 12) & 63], kDigits[(v >> 6) & 63],
-                              kDigits[v & 63]};
-        out.append(quad, 4);
+// Base64 (RFC 4648) of a byte stream given in pieces.
+class Base64Writer {
+public:
+    explicit Base64Writer(std::string& out) : out_(out) {}
+    void add(std::string_view bytes) {
+        for (char c : bytes) {
+            bits_ = bits_ << 8 | static_cast<std::uint8_t>(c);
+            if (++held_ == 3) {
+                emit(4);
+                held_ = 0;
+                bits_ = 0;
+            }
+        }
     }
-    const std::size_t rest = bytes.size() - i;
-    if (rest == 0) return;
-    std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16;
-    if (rest == 2) v |= static_cast<std::uint8_t>(bytes[i + 1]) << 8;
-    out += kDigits[v >> 18];
-    out += kDigits[(v >> 12) & 63];
-    out += rest == 2 ? kDigits[(v >> 6) & 63] : '=';
-    out += '=';
+    void finish() {
+        if (held_ == 0) return;
+        bits_ <<= 8 * (3 - held_);
+        emit(held_ + 1);
+        out_.append(static_cast<std::size_t>(3 - held_), '=');
+    }
+
+private:
+    void emit(int digits) {
+        static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        for (int i = 0; i < digits; ++i) out_ += kDigits[(bits_ >> (18 - 6 * i)) & 63];
+    }
+    std::string& out_;
+    std::uint32_t bits_ = 0;
+    int held_ = 0;
+};
+
+void append_u32(std::string& out, std::uint32_t v) {
+    char bytes[4];
+    std::memcpy(bytes, &v, 4);
+    out.append(bytes, 4);
 }
+
+void put_u32(std::string& out, std::size_t at, std::uint32_t v) { std::memcpy(out.data() + at, &v, 4); }
+
+constexpr std::size_t round_up4(std::size_t n) { return (n + 3) & ~std::size_t{3}; }
 
 // ---------------------------------------------------------------- geometry
 
@@ -146,12 +164,11 @@ glm::vec3 unit_or_up(glm::vec3 n) {
 // Normals as glTF wants them, unit length: the mesh's own, normalized, or,
 // when it has none, area-weighted vertex normals (each triangle adds its
 // unnormalized cross product, whose length is twice its area).
-std::vector<glm::vec3> output_normals(const TriMesh& mesh, std::size_t index_count) {
-    std::vector<glm::vec3> normals;
+void output_normals(const TriMesh& mesh, std::size_t index_count, std::vector<glm::vec3>& normals) {
+    normals.clear();
     if (mesh.normals.size() == mesh.positions.size()) {
-        normals.reserve(mesh.normals.size());
         for (const glm::vec3& n : mesh.normals) normals.push_back(unit_or_up(n));
-        return normals;
+        return;
     }
     normals.assign(mesh.positions.size(), glm::vec3(0.0f));
     for (std::size_t i = 0; i < index_count; i += 3) {
@@ -163,7 +180,6 @@ std::vector<glm::vec3> output_normals(const TriMesh& mesh, std::size_t index_cou
         normals[c] += n;
     }
     for (glm::vec3& n : normals) n = unit_or_up(n);
-    return normals;
 }
 
 // A copy of `mesh` with `m` applied, for the rare leaf whose transform glTF
@@ -189,6 +205,17 @@ TriMesh bake(const TriMesh& mesh, const glm::mat4& m) {
 
 // ---------------------------------------------------------------- builder
 
+// The binary buffer is kept in sections, one per kind of data, and each
+// section is one bufferView shared by all accessors of that kind: one view per
+// accessor would cost ~300 MB of JSON for a million small meshes. Sections are
+// laid out in the buffer in the order they are first used, each padded to 4.
+enum Section { kPositions, kNormals, kTexcoords, kIndices32, kIndices16, kSectionCount };
+constexpr int kSectionTarget[kSectionCount] = {kTargetArrayBuffer, kTargetArrayBuffer, kTargetArrayBuffer,
+                                               kTargetElementArrayBuffer, kTargetElementArrayBuffer};
+// glTF wants byteStride on vertex views that several accessors share (and
+// forbids it on index views).
+constexpr int kSectionStride[kSectionCount] = {sizeof(glm::vec3), sizeof(glm::vec3), sizeof(glm::vec2), 0, 0};
+
 // Accessor indices of one stored mesh; -1 = attribute absent.
 struct Geometry {
     int position = -1;
@@ -197,42 +224,52 @@ struct Geometry {
     int indices = -1;
 };
 
+// Builds the file as a list of pieces (JSON text, then binary sections), so
+// that nothing large is copied into one buffer before it is written.
 class GltfBuilder {
 public:
-    GltfBuilder(const Model& model, Diagnostics& diags);
+    GltfBuilder(const Model& model, Diagnostics& diags, bool binary);
     void add_leaves();
-    /// The glTF JSON; with `embed`, the buffer is a base64 data URI inside it.
-    std::string document(bool embed) const;
-    const std::string& bin() const { return bin_; }
+    /// The file's bytes, in order; empty (and reported) when GLB's 4 GiB
+    /// limit is exceeded. Views into this builder: keep it alive.
+    std::vector<std::string_view> finish(const std::string& path);
 
 private:
     void reserve_buffers();
     void add_leaf(std::size_t index, const Leaf& leaf);
+    void append_extras(std::string& out, const Leaf& leaf) const;
     int mesh_for_leaf(std::size_t index, const Leaf& leaf, bool baked);
     int geometry_for_mesh(std::size_t mesh);
-    int add_geometry(const TriMesh& mesh, const std::string& label);
-    int add_view(const void* data, std::size_t bytes, int target);
-    int add_accessor(int view, int component, std::size_t count, const char* type,
-                     const std::string& min_max = {});
+    int add_geometry(const TriMesh& mesh, std::size_t mesh_index, std::size_t baked_leaf = kNotBaked);
+    static constexpr std::size_t kNotBaked = std::numeric_limits<std::size_t>::max();
+    int add_accessor(Section section, const void* data, std::size_t bytes, int component, std::size_t count,
+                     const char* type, const std::string& min_max = {});
     int material_for(std::uint32_t material);
-    int gltf_mesh(int geometry, int material, const std::string& name);
-    std::string mesh_name(std::size_t index, const Leaf& leaf, bool baked) const;
-    void append_extras(std::string& out, const Leaf& leaf) const;
+    int gltf_mesh(int geometry, int material, std::int32_t asset);
+    std::size_t layout_sections();
 
     const Model& model_;
     Diagnostics& diags_;
-    std::string bin_;
-    JsonArray nodes_, meshes_, materials_, accessors_, views_;
+    const bool binary_;
+    std::string head_;  ///< GLB header placeholder, the JSON up to and including the nodes
+    JsonArray meshes_, materials_, accessors_;
+    std::string sections_[kSectionCount];
+    int view_of_section_[kSectionCount] = {-1, -1, -1, -1, -1};
+    std::vector<Section> view_order_;
+    std::string views_json_, buffer_json_, tail_;
+    std::vector<int> geometry_of_mesh_;                    ///< model mesh -> geometry; -1 none yet, -2 unusable
     std::vector<Geometry> geometries_;
-    std::vector<int> geometry_of_mesh_;                 ///< model mesh -> geometry; -1 none yet, -2 unusable
-    std::vector<int> material_of_slot_;                 ///< model material (+ default) -> glTF material
+    std::vector<int> material_of_slot_;                    ///< model material (+ default) -> glTF material
     std::unordered_map<std::uint64_t, int> mesh_of_pair_;  ///< (geometry, glTF material) -> glTF mesh
     std::vector<std::string> quoted_names_, quoted_tag_sets_, quoted_assets_;
+    std::vector<glm::vec3> scratch_normals_;
+    std::vector<std::uint16_t> scratch_indices_;
 };
 
-GltfBuilder::GltfBuilder(const Model& model, Diagnostics& diags)
+GltfBuilder::GltfBuilder(const Model& model, Diagnostics& diags, bool binary)
     : model_(model),
       diags_(diags),
+      binary_(binary),
       geometry_of_mesh_(model.meshes.size(), -1),
       material_of_slot_(model.materials.size() + 1, -1) {
     quoted_names_.reserve(model.names.size());
@@ -251,27 +288,48 @@ GltfBuilder::GltfBuilder(const Model& model, Diagnostics& diags)
     }
 }
 
-// One pass over the leaves to size the buffer, so it grows once, not by
-// doubling through hundreds of megabytes.
+// One pass over the leaves sizes every buffer, so that none grows by
+// doubling (and copying) through hundreds of megabytes.
 void GltfBuilder::reserve_buffers() {
     std::vector<bool> used(model_.meshes.size(), false);
-    std::size_t bytes = 0;
+    std::size_t bytes[kSectionCount] = {};
+    std::size_t meshes = 0;
     for (const Leaf& leaf : model_.leaves) {
         if (leaf.mesh < 0 || static_cast<std::size_t>(leaf.mesh) >= used.size()) continue;
         if (used[static_cast<std::size_t>(leaf.mesh)]) continue;
         used[static_cast<std::size_t>(leaf.mesh)] = true;
+        ++meshes;
         const TriMesh& mesh = model_.meshes[static_cast<std::size_t>(leaf.mesh)];
-        bytes += mesh.positions.size() * (2 * sizeof(glm::vec3) + sizeof(glm::vec2)) +
-                 mesh.indices.size() * sizeof(std::uint32_t) + 16;
+        bytes[kPositions] += mesh.positions.size() * sizeof(glm::vec3);
+        bytes[kNormals] += mesh.positions.size() * sizeof(glm::vec3);
+        if (mesh.uvs.size() == mesh.positions.size()) bytes[kTexcoords] += mesh.uvs.size() * sizeof(glm::vec2);
+        if (mesh.positions.size() <= 65535) bytes[kIndices16] += mesh.indices.size() * sizeof(std::uint16_t);
+        else bytes[kIndices32] += mesh.indices.size() * sizeof(std::uint32_t);
     }
-    bin_.reserve(bytes);
-    nodes_.text.reserve(model_.leaves.size() * 160);
+    for (int s = 0; s < kSectionCount; ++s) sections_[s].reserve(bytes[s] + 4);
+    // Text sizes: typical lengths of a node, a mesh and a mesh's accessors.
+    head_.reserve(512 + model_.leaves.size() * 200);
+    meshes_.text.reserve(meshes * 100);
+    accessors_.text.reserve(meshes * 400);
+    mesh_of_pair_.reserve(meshes);
 }
 
 void GltfBuilder::add_leaves() {
     reserve_buffers();
+    if (binary_) head_.assign(20, '\0');  // GLB header and JSON chunk header, patched in finish()
+    head_ += R"({"asset":{"version":"2.0","generator":"proclod"},"scene":0,)";
+    head_ += R"("scenes":[{"name":"proclod","nodes":[0]}],"nodes":[{"name":"proclod")";
+    if (!model_.leaves.empty()) {
+        head_ += ",\"children\":[";
+        for (std::size_t i = 1; i <= model_.leaves.size(); ++i) {
+            if (i > 1) head_ += ',';
+            append_uint(head_, i);
+        }
+        head_ += ']';
+    }
+    head_ += '}';
     for (std::size_t i = 0; i < model_.leaves.size(); ++i) add_leaf(i, model_.leaves[i]);
-    bin_.resize((bin_.size() + 3) & ~std::size_t{3}, '\0');
+    head_ += ']';
 }
 
 void GltfBuilder::add_leaf(std::size_t index, const Leaf& leaf) {
@@ -281,9 +339,9 @@ void GltfBuilder::add_leaf(std::size_t index, const Leaf& leaf) {
     const bool baked = !is_identity(leaf.transform) && !has_matrix;
     const int mesh = mesh_for_leaf(index, leaf, baked);
 
-    std::string& out = nodes_.next();
+    std::string& out = head_;
     // Name "Rule_index": the quoted rule name without its closing quote.
-    out += "{\"name\":";
+    out += ",{\"name\":";
     if (leaf.rule < quoted_names_.size()) out.append(quoted_names_[leaf.rule], 0, quoted_names_[leaf.rule].size() - 1);
     else out += "\"leaf";
     out += '_';
@@ -334,25 +392,16 @@ int GltfBuilder::mesh_for_leaf(std::size_t index, const Leaf& leaf, bool baked) 
                              "; written without geometry");
         return -1;
     }
-    const int geometry = baked ? add_geometry(bake(model_.meshes[mesh], leaf.transform),
-                                              "mesh " + std::to_string(mesh) + " of leaf " + std::to_string(index))
+    const int geometry = baked ? add_geometry(bake(model_.meshes[mesh], leaf.transform), mesh, index)
                                : geometry_for_mesh(mesh);
     if (geometry < 0) return -1;
-    return gltf_mesh(geometry, material_for(leaf.material), mesh_name(index, leaf, baked));
-}
-
-std::string GltfBuilder::mesh_name(std::size_t index, const Leaf& leaf, bool baked) const {
-    std::string name = leaf.asset >= 0 && static_cast<std::size_t>(leaf.asset) < model_.assets.size()
-                           ? model_.assets[static_cast<std::size_t>(leaf.asset)]
-                           : "mesh_" + std::to_string(leaf.mesh);
-    if (baked) name += "_leaf_" + std::to_string(index);
-    return name;
+    return gltf_mesh(geometry, material_for(leaf.material), leaf.asset);
 }
 
 int GltfBuilder::geometry_for_mesh(std::size_t mesh) {
     int& geometry = geometry_of_mesh_[mesh];
     if (geometry == -1) {
-        geometry = add_geometry(model_.meshes[mesh], "mesh " + std::to_string(mesh));
+        geometry = add_geometry(model_.meshes[mesh], mesh);
         if (geometry < 0) geometry = -2;
     }
     return geometry;
@@ -360,19 +409,23 @@ int GltfBuilder::geometry_for_mesh(std::size_t mesh) {
 
 // Stores one mesh's vertex and index data; returns its Geometry index, or -1
 // when there is nothing valid to store (reported unless simply empty).
-int GltfBuilder::add_geometry(const TriMesh& mesh, const std::string& label) {
+int GltfBuilder::add_geometry(const TriMesh& mesh, std::size_t mesh_index, std::size_t baked_leaf) {
+    const auto label = [&] {
+        return "mesh " + std::to_string(mesh_index) +
+               (baked_leaf == kNotBaked ? std::string() : " of leaf " + std::to_string(baked_leaf));
+    };
     const std::size_t vertex_count = mesh.positions.size();
     const std::size_t index_count = mesh.indices.size() / 3 * 3;
     if (vertex_count == 0 || index_count == 0) return -1;
     if (vertex_count > std::numeric_limits<std::uint32_t>::max()) {
-        diags_.error({}, label + " has too many vertices for glTF; written without geometry");
+        diags_.error({}, label() + " has too many vertices for glTF; written without geometry");
         return -1;
     }
     std::uint32_t max_index = 0;
     for (std::size_t i = 0; i < index_count; ++i) max_index = std::max(max_index, mesh.indices[i]);
     if (max_index >= vertex_count) {
-        diags_.error({}, "internal: " + label + " has vertex index " + std::to_string(max_index) +
-                             " but " + std::to_string(vertex_count) + " vertices; written without geometry");
+        diags_.error({}, "internal: " + label() + " has vertex index " + std::to_string(max_index) + " but " +
+                             std::to_string(vertex_count) + " vertices; written without geometry");
         return -1;
     }
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
@@ -383,7 +436,7 @@ int GltfBuilder::add_geometry(const TriMesh& mesh, const std::string& label) {
         hi = glm::max(hi, p);
     }
     if (!finite) {
-        diags_.error({}, label + " has a NaN or infinite vertex position; written without geometry");
+        diags_.error({}, label() + " has a NaN or infinite vertex position; written without geometry");
         return -1;
     }
 
@@ -403,50 +456,48 @@ int GltfBuilder::add_geometry(const TriMesh& mesh, const std::string& label) {
     bounds += ']';
 
     Geometry g;
-    g.position = add_accessor(add_view(mesh.positions.data(), vertex_count * sizeof(glm::vec3), kTargetArrayBuffer),
-                              kComponentFloat, vertex_count, "VEC3", bounds);
-    const std::vector<glm::vec3> normals = output_normals(mesh, index_count);
-    g.normal = add_accessor(add_view(normals.data(), vertex_count * sizeof(glm::vec3), kTargetArrayBuffer),
-                            kComponentFloat, vertex_count, "VEC3");
+    g.position = add_accessor(kPositions, mesh.positions.data(), vertex_count * sizeof(glm::vec3), kComponentFloat,
+                              vertex_count, "VEC3", bounds);
+    output_normals(mesh, index_count, scratch_normals_);
+    g.normal = add_accessor(kNormals, scratch_normals_.data(), vertex_count * sizeof(glm::vec3), kComponentFloat,
+                            vertex_count, "VEC3");
     if (mesh.uvs.size() == vertex_count) {
-        g.texcoord = add_accessor(add_view(mesh.uvs.data(), vertex_count * sizeof(glm::vec2), kTargetArrayBuffer),
-                                  kComponentFloat, vertex_count, "VEC2");
+        g.texcoord = add_accessor(kTexcoords, mesh.uvs.data(), vertex_count * sizeof(glm::vec2), kComponentFloat,
+                                  vertex_count, "VEC2");
     }
     // 16-bit indices halve the index data of small meshes; 65535 is the
     // primitive restart value and must not occur, hence the strict bound.
     if (vertex_count <= 65535) {
-        std::vector<std::uint16_t> small(mesh.indices.begin(), mesh.indices.begin() + static_cast<std::ptrdiff_t>(index_count));
-        g.indices = add_accessor(add_view(small.data(), index_count * sizeof(std::uint16_t), kTargetElementArrayBuffer),
+        scratch_indices_.assign(mesh.indices.begin(), mesh.indices.begin() + static_cast<std::ptrdiff_t>(index_count));
+        g.indices = add_accessor(kIndices16, scratch_indices_.data(), index_count * sizeof(std::uint16_t),
                                  kComponentUnsignedShort, index_count, "SCALAR");
     } else {
-        g.indices = add_accessor(add_view(mesh.indices.data(), index_count * sizeof(std::uint32_t), kTargetElementArrayBuffer),
+        g.indices = add_accessor(kIndices32, mesh.indices.data(), index_count * sizeof(std::uint32_t),
                                  kComponentUnsignedInt, index_count, "SCALAR");
     }
     geometries_.push_back(g);
     return static_cast<int>(geometries_.size() - 1);
 }
 
-int GltfBuilder::add_view(const void* data, std::size_t bytes, int target) {
-    // 4-byte alignment satisfies every component type we write.
-    bin_.resize((bin_.size() + 3) & ~std::size_t{3}, '\0');
-    const std::size_t offset = bin_.size();
-    bin_.append(static_cast<const char*>(data), bytes);
-    std::string& out = views_.next();
-    out += "{\"buffer\":0,\"byteOffset\":";
-    append_uint(out, offset);
-    out += ",\"byteLength\":";
-    append_uint(out, bytes);
-    out += ",\"target\":";
-    append_uint(out, static_cast<std::uint64_t>(target));
-    out += '}';
-    return static_cast<int>(views_.size - 1);
-}
+// Appends data to a section and describes it by an accessor. Offsets stay
+// aligned to the component size: each section holds one component type.
+int GltfBuilder::add_accessor(Section section, const void* data, std::size_t bytes, int component,
+                              std::size_t count, const char* type, const std::string& min_max) {
+    if (view_of_section_[section] < 0) {
+        view_of_section_[section] = static_cast<int>(view_order_.size());
+        view_order_.push_back(section);
+    }
+    std::string& bin = sections_[section];
+    const std::size_t offset = bin.size();
+    bin.append(static_cast<const char*>(data), bytes);
 
-int GltfBuilder::add_accessor(int view, int component, std::size_t count, const char* type,
-                              const std::string& min_max) {
     std::string& out = accessors_.next();
     out += "{\"bufferView\":";
-    append_uint(out, static_cast<std::uint64_t>(view));
+    append_uint(out, static_cast<std::uint64_t>(view_of_section_[section]));
+    if (offset > 0) {
+        out += ",\"byteOffset\":";
+        append_uint(out, offset);
+    }
     out += ",\"componentType\":";
     append_uint(out, static_cast<std::uint64_t>(component));
     out += ",\"count\":";
@@ -466,9 +517,7 @@ int GltfBuilder::material_for(std::uint32_t material) {
     int& index = material_of_slot_[slot];
     if (index >= 0) return index;
     const Material m = slot < model_.materials.size() ? model_.materials[slot] : Material{};
-    const auto unit = [](float v, float fallback) {
-        return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback;
-    };
+    const auto unit = [](float v, float fallback) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback; };
     std::string& out = materials_.next();
     out += "{\"name\":";
     out += slot < model_.materials.size() ? json_quoted("material_" + std::to_string(slot)) : json_quoted("default");
@@ -490,110 +539,108 @@ int GltfBuilder::material_for(std::uint32_t material) {
     return index;
 }
 
-int GltfBuilder::gltf_mesh(int geometry, int material, const std::string& name) {
+// One glTF mesh per (geometry, material) pair; named after the asset it
+// instances, if any (world-space meshes stay unnamed: a million of them).
+int GltfBuilder::gltf_mesh(int geometry, int material, std::int32_t asset) {
     const std::uint64_t key = static_cast<std::uint64_t>(geometry) << 32 | static_cast<std::uint32_t>(material);
     const auto [it, inserted] = mesh_of_pair_.try_emplace(key, static_cast<int>(meshes_.size));
     if (!inserted) return it->second;
     const Geometry& g = geometries_[static_cast<std::size_t>(geometry)];
     std::string& out = meshes_.next();
-    out += "{\"name\":" + json_quoted(name) + ",\"primitives\":[{\"attributes\":{\"POSITION\":" +
-           std::to_string(g.position) + ",\"NORMAL\":" + std::to_string(g.normal);
+    out += '{';
+    if (asset >= 0 && static_cast<std::size_t>(asset) < quoted_assets_.size())
+        out += "\"name\":" + quoted_assets_[static_cast<std::size_t>(asset)] + ",";
+    out += "\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(g.position) +
+           ",\"NORMAL\":" + std::to_string(g.normal);
     if (g.texcoord >= 0) out += ",\"TEXCOORD_0\":" + std::to_string(g.texcoord);
-    out += "},\"indices\":" + std::to_string(g.indices) + ",\"material\":" + std::to_string(material) +
-           ",\"mode\":4}]}";
+    out += "},\"indices\":" + std::to_string(g.indices) + ",\"material\":" + std::to_string(material) + "}]}";
     return it->second;
 }
 
-std::string GltfBuilder::document(bool embed) const {
-    std::string doc;
-    doc.reserve(nodes_.text.size() + meshes_.text.size() + accessors_.text.size() + views_.text.size() +
-                materials_.text.size() + 8 * model_.leaves.size() + 512 +
-                (embed ? bin_.size() / 3 * 4 + 4 : 0));
-    doc += R"({"asset":{"version":"2.0","generator":"proclod"},"scene":0,)";
-    doc += R"("scenes":[{"name":"proclod","nodes":[0]}],"nodes":[{"name":"proclod")";
-    if (nodes_.size > 0) {
-        doc += ",\"children\":[";
-        for (std::size_t i = 1; i <= nodes_.size; ++i) {
-            if (i > 1) doc += ',';
-            append_uint(doc, i);
-        }
-        doc += "]},";
-        doc += nodes_.text;
-    } else {
-        doc += '}';
+// Pads the sections, describes them as bufferViews; returns the buffer size.
+std::size_t GltfBuilder::layout_sections() {
+    std::size_t offset = 0;
+    for (std::size_t v = 0; v < view_order_.size(); ++v) {
+        std::string& bytes = sections_[view_order_[v]];
+        if (v > 0) views_json_ += ',';
+        const Section section = view_order_[v];
+        views_json_ += "{\"buffer\":0,\"byteOffset\":" + std::to_string(offset) +
+                       ",\"byteLength\":" + std::to_string(bytes.size());
+        if (kSectionStride[section] > 0) views_json_ += ",\"byteStride\":" + std::to_string(kSectionStride[section]);
+        views_json_ += ",\"target\":" + std::to_string(kSectionTarget[section]) + "}";
+        bytes.resize(round_up4(bytes.size()), '\0');
+        offset += bytes.size();
     }
-    doc += ']';
+    return offset;
+}
+
+std::vector<std::string_view> GltfBuilder::finish(const std::string& path) {
+    const std::size_t bin_size = layout_sections();
+    std::vector<std::string_view> parts{head_};
     // glTF forbids empty top-level arrays: leave out what is unused.
-    const auto array = [&doc](const char* name, const JsonArray& items) {
-        if (items.size == 0) return;
-        doc += ",\"";
-        doc += name;
-        doc += "\":[";
-        doc += items.text;
-        doc += ']';
+    const auto array = [&parts](std::string_view open, std::string_view items) {
+        if (items.empty()) return;
+        parts.push_back(open);
+        parts.push_back(items);
+        parts.push_back("]");
     };
-    array("meshes", meshes_);
-    array("materials", materials_);
-    array("accessors", accessors_);
-    array("bufferViews", views_);
-    if (!bin_.empty()) {
-        doc += ",\"buffers\":[{\"byteLength\":";
-        append_uint(doc, bin_.size());
-        if (embed) {
-            doc += ",\"uri\":\"data:application/octet-stream;base64,";
-            append_base64(doc, bin_);
-            doc += '"';
+    array(",\"meshes\":[", meshes_.text);
+    array(",\"materials\":[", materials_.text);
+    array(",\"accessors\":[", accessors_.text);
+    array(",\"bufferViews\":[", views_json_);
+    if (!view_order_.empty()) {
+        buffer_json_ = ",\"buffers\":[{\"byteLength\":" + std::to_string(bin_size);
+        if (!binary_) {
+            buffer_json_.reserve(bin_size / 3 * 4 + 128);
+            buffer_json_ += ",\"uri\":\"data:application/octet-stream;base64,";
+            Base64Writer base64(buffer_json_);
+            for (Section s : view_order_) base64.add(sections_[s]);
+            base64.finish();
+            buffer_json_ += '"';
         }
-        doc += "}]";
+        buffer_json_ += "}]";
+        parts.push_back(buffer_json_);
     }
-    doc += '}';
-    return doc;
-}
+    parts.push_back("}");
+    if (!binary_) return parts;
 
-void append_u32(std::string& out, std::uint32_t v) {
-    char bytes[4];
-    std::memcpy(bytes, &v, 4);
-    out.append(bytes, 4);
-}
-
-// GLB container: 12-byte header, JSON chunk padded with spaces, BIN chunk
-// padded with zeros, both to 4 bytes. Returns false when over 4 GiB.
-bool make_glb(std::string json, const std::string& bin, std::string& out) {
-    json.resize((json.size() + 3) & ~std::size_t{3}, ' ');
-    const std::size_t bin_padded = (bin.size() + 3) & ~std::size_t{3};
-    const std::size_t total = 12 + 8 + json.size() + (bin.empty() ? 0 : 8 + bin_padded);
-    if (total > std::numeric_limits<std::uint32_t>::max()) return false;
-    out.clear();
-    out.reserve(total);
-    append_u32(out, kGlbMagic);
-    append_u32(out, kGlbVersion);
-    append_u32(out, static_cast<std::uint32_t>(total));
-    append_u32(out, static_cast<std::uint32_t>(json.size()));
-    append_u32(out, kChunkJson);
-    out += json;
-    if (!bin.empty()) {
-        append_u32(out, static_cast<std::uint32_t>(bin_padded));
-        append_u32(out, kChunkBin);
-        out += bin;
-        out.resize(total, '\0');
+    // GLB: JSON chunk padded with spaces, then the BIN chunk (sections are padded).
+    std::size_t json_size = 0;
+    for (std::string_view part : parts) json_size += part.size();
+    json_size -= 20;
+    tail_.assign(round_up4(json_size) - json_size, ' ');
+    json_size = round_up4(json_size);
+    if (bin_size > 0) {
+        append_u32(tail_, static_cast<std::uint32_t>(bin_size));
+        append_u32(tail_, kChunkBin);
     }
-    return true;
+    const std::size_t total = 20 + json_size + (bin_size > 0 ? 8 + bin_size : 0);
+    if (total > std::numeric_limits<std::uint32_t>::max()) {
+        diags_.error({}, "cannot write '" + path + "': the model exceeds the 4 GiB limit of GLB (write .gltf instead)");
+        return {};
+    }
+    put_u32(head_, 0, kGlbMagic);
+    put_u32(head_, 4, kGlbVersion);
+    put_u32(head_, 8, static_cast<std::uint32_t>(total));
+    put_u32(head_, 12, static_cast<std::uint32_t>(json_size));
+    put_u32(head_, 16, kChunkJson);
+    parts.push_back(tail_);
+    for (Section s : view_order_) parts.push_back(sections_[s]);
+    return parts;
 }
 
 }  // namespace
 
+// Defined in atomic_file.cpp: write_file_atomic for a file given in pieces.
+bool write_file_atomic_parts(const std::string& path, const std::vector<std::string_view>& parts,
+                             Diagnostics& diags);
+
 bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags) {
     try {
-        const bool binary = lower_extension(path) == ".glb";
-        GltfBuilder builder(model, diags);
+        GltfBuilder builder(model, diags, lower_extension(path) == ".glb");
         builder.add_leaves();
-        if (!binary) return write_file_atomic(path, builder.document(true), diags);
-        std::string glb;
-        if (!make_glb(builder.document(false), builder.bin(), glb)) {
-            diags.error({}, "cannot write '" + path + "': the model exceeds the 4 GiB limit of GLB (write .gltf instead)");
-            return false;
-        }
-        return write_file_atomic(path, glb, diags);
+        const std::vector<std::string_view> parts = builder.finish(path);
+        return !parts.empty() && write_file_atomic_parts(path, parts, diags);
     } catch (const std::bad_alloc&) {
         diags.error({}, "cannot write '" + path + "': out of memory");
         return false;
