@@ -392,6 +392,25 @@ TEST_F(GltfWriter, ShearIsBakedIntoTheVertices) {
     EXPECT_EQ(accessor_floats(glb.doc, glb.bin, pos, 3), (std::vector<float>{0, 0, 0, 1, 0, 0, 2, 1, 0, 1, 1, 0}));
 }
 
+TEST_F(GltfWriter, BakedMirrorFlipsTheTriangles) {
+    // Shear and mirror: baked, and since the winding is no longer flipped by
+    // a node matrix, the triangles are: (0 1 2)(0 2 3) -> (0 2 1)(0 3 2).
+    Model m = sample_model();
+    m.leaves.resize(1);
+    m.leaves[0].transform = glm::scale(glm::mat4(1.0f), {-1, 1, 1});
+    m.leaves[0].transform[1][0] = 1.0f;
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("s.glb"), diags));
+    const Glb glb = parse_glb(read_file(path("s.glb")));
+    EXPECT_FALSE(glb.doc["nodes"][1].contains("matrix"));
+    const json& idx = glb.doc["accessors"][glb.doc["meshes"][0]["primitives"][0]["indices"].get<int>()];
+    const json& view = glb.doc["bufferViews"][idx["bufferView"].get<int>()];
+    std::uint16_t indices[6];
+    std::memcpy(indices, glb.bin.data() + view["byteOffset"].get<std::size_t>() + idx.value("byteOffset", 0),
+                sizeof indices);
+    EXPECT_EQ(std::vector<std::uint16_t>(indices, indices + 6), (std::vector<std::uint16_t>{0, 2, 1, 0, 3, 2}));
+}
+
 TEST_F(GltfWriter, BadMeshIndexIsReportedNotFatal) {
     Model m = sample_model();
     m.meshes[1].indices[4] = 9;  // roof has 4 vertices

@@ -102,7 +102,8 @@ int faces_with_vertex(const std::vector<Face>& faces, const vec3& q) {
 bool edges_shared(const std::vector<Face>& faces, double tol = 1e-7) {
     std::vector<std::pair<vec3, vec3>> edges;
     for (const Face& f : faces)
-        for (std::size_t i = 0; i < f.outer.size(); ++i) edges.push_back({f.outer[i], f.outer[(i + 1) % f.outer.size()]});
+        for (std::size_t i = 0; i < f.outer.size(); ++i)
+            edges.push_back({f.outer[i], f.outer[(i + 1) % f.outer.size()]});
     for (const auto& [a, b] : edges) {
         if (std::abs(a.z) < tol && std::abs(b.z) < tol) continue;  // footprint edge
         int matches = 0;
@@ -238,7 +239,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(RoofHip, FatStaircasePeaksAtItsLargestInscribedSquare) {
     // Steps of 10 from (40, 0) up to (0, 40): the largest axis-aligned square
     // inside is [0, 20]^2, so the peak is at 10 tan a, above (10, 10).
-    const std::vector<vec2> p{{0, 0}, {40, 0}, {40, 10}, {30, 10}, {30, 20}, {20, 20}, {20, 30}, {10, 30}, {10, 40}, {0, 40}};
+    const std::vector<vec2> p{{0, 0},   {40, 0},  {40, 10}, {30, 10}, {30, 20},
+                              {20, 20}, {20, 30}, {10, 30}, {10, 40}, {0, 40}};
     const double a = 40.0;
     const std::vector<Face> faces = build_roof(p, params(RoofKind::Hip, a));
     ASSERT_EQ(faces.size(), p.size());

@@ -25,8 +25,13 @@
 //
 // Gable roofs turn the triangular skeleton faces, which close the ends of
 // ridges, into vertical walls and extend the neighbouring faces along the
-// ridge up to the wall. Shed and pyramid roofs are one plane and a fan of
-// triangles.
+// ridge up to the wall. An overhang moves each face's eave out to its edge
+// line pushed outwards (corners at the mitre points), continuing the plane
+// below z = 0; gable walls stay on the footprint while the roof reaches past
+// them. Shed and pyramid roofs are one plane and a fan of triangles.
+//
+// All of it works relative to the footprint's bounding-box centre, so map
+// coordinates keep their precision.
 #include "proclod/roof.hpp"
 
 #include <algorithm>
@@ -747,7 +752,7 @@ std::vector<std::optional<GableEnd>> choose_gables(const Skeleton& sk, double h,
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t{0});
     auto length = [&](std::size_t e) { return glm::distance(sk.polygon[e], sk.polygon[(e + 1) % n]); };
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length(a) < length(b) - eps; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length(a) < length(b); });
     std::vector<std::optional<GableEnd>> gables(n);
     for (std::size_t e : order) {
         if (gables[(e + n - 1) % n] || gables[(e + 1) % n]) continue;
@@ -804,7 +809,7 @@ void remove_straight_vertices(std::vector<Face>& faces, double eps) {
     for (Face& f : faces) {
         std::vector<vec3> kept;
         for (const vec3& q : f.outer)
-            if (!straight[q]) kept.push_back(q);
+            if (!straight.at(q)) kept.push_back(q);
         if (kept.size() >= 3) f.outer = std::move(kept);
     }
 }

@@ -6,16 +6,19 @@
 // Leaf (leaf i is node i + 1). Each (mesh, material) pair in use becomes one
 // glTF mesh, so a mesh used by many leaves is stored once and referenced by
 // many nodes (instancing). A mesh used with several materials is still stored
-// once in the buffer: its glTF meshes share the accessors.
+// once in the buffer: its glTF meshes share the accessors. The buffer holds
+// one bufferView per kind of data (positions, normals, uvs, indices).
 //
 // The JSON text is assembled by hand, with nlohmann-json escaping the strings:
 // a city has ~1M nodes and a JSON DOM of that size would cost gigabytes and
 // seconds. Repeated pieces (rule names, tag lists, asset paths) are escaped
-// once and reused. Every leaf costs O(1) apart from the mesh it first uses.
+// once and reused; every leaf costs O(1) apart from the mesh it first uses.
+// The file is written as a list of pieces, so the binary data is not copied.
 #include "proclod/io.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <charconv>
@@ -25,6 +28,7 @@
 #include <limits>
 #include <new>
 #include <unordered_map>
+#include <utility>
 
 namespace proclod {
 
@@ -200,6 +204,10 @@ TriMesh bake(const TriMesh& mesh, const glm::mat4& m) {
     }
     out.uvs = mesh.uvs;
     out.indices = mesh.indices;
+    // A mirroring matrix on a node makes viewers flip the winding (glTF 3.7.4);
+    // once baked, the triangles must be flipped here instead.
+    if (det < 0.0f)
+        for (std::size_t i = 0; i + 2 < out.indices.size(); i += 3) std::swap(out.indices[i + 1], out.indices[i + 2]);
     return out;
 }
 

@@ -1,0 +1,196 @@
+// End-to-end tests of the proclod command: the bundled example, exit codes,
+// diagnostics on bad input, atomic outputs.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+    int code = -1;
+    std::string out;  ///< stdout and stderr
+};
+
+CliRun sh(const std::string& args) {
+    std::string cmd = std::string(PROCLOD_CLI) + " " + args + " 2>&1";
+    CliRun r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    std::array<char, 4096> buf;
+    std::size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+    int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+fs::path temp_dir(const std::string& name) {
+    fs::path d = fs::temp_directory_path() / ("proclod_cli_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+std::string example() { return std::string(PROCLOD_SOURCE_DIR) + "/examples/house/house.cga"; }
+
+nlohmann::json read_json(const fs::path& p) {
+    std::ifstream in(p);
+    return nlohmann::json::parse(in);
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+}  // namespace
+
+TEST(Cli, BundledExampleEndToEnd) {
+    fs::path d = temp_dir("example");
+    CliRun r = sh("derive " + example() + " --lot 20x14 -o " + (d / "house.glb").string() + " --stats " +
+               (d / "stats.json").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("wrote"), std::string::npos);
+    ASSERT_TRUE(fs::exists(d / "house.glb"));
+    nlohmann::json s = read_json(d / "stats.json");
+    EXPECT_GT(s["triangles"].get<long>(), 20000);
+    EXPECT_EQ(s["errors"].get<int>(), 0);
+    EXPECT_EQ(s["warnings"].get<int>(), 0);
+    EXPECT_GE(s["inserts"]["assets/window.obj"].get<int>(), 8);
+    EXPECT_EQ(s["inserts"]["assets/door.obj"].get<int>(), 1);
+    EXPECT_EQ(s["tags"]["Lot"].get<long>(), s["leaves"].get<long>());
+    EXPECT_GT(s["tags"]["Window"].get<long>(), 0);
+    // Every window insert carries the Window tag.
+    EXPECT_GE(s["tags"]["Window"].get<long>(), s["inserts"]["assets/window.obj"].get<long>());
+    // GLB magic.
+    std::ifstream glb(d / "house.glb", std::ios::binary);
+    char magic[4] = {};
+    glb.read(magic, 4);
+    EXPECT_EQ(std::string(magic, 4), "glTF");
+    fs::path validator = fs::path(PROCLOD_SOURCE_DIR) / "tools/gltf-validate";
+    if (std::system("command -v node >/dev/null 2>&1") == 0 && fs::exists(validator / "node_modules")) {
+        std::string cmd = "node " + (validator / "validate.mjs").string() + " " + (d / "house.glb").string() + " >/dev/null";
+        EXPECT_EQ(std::system(cmd.c_str()), 0) << "glTF-Validator reported errors";
+    }
+    // Same seed, same output bytes; OBJ output too.
+    CliRun again = sh("derive " + example() + " --lot 20x14 -o " + (d / "again.glb").string());
+    ASSERT_EQ(again.code, 0);
+    std::ifstream a(d / "house.glb", std::ios::binary), b(d / "again.glb", std::ios::binary);
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str());
+    CliRun obj = sh("derive " + example() + " --lot 20x14 -o " + (d / "house.obj").string());
+    EXPECT_EQ(obj.code, 0) << obj.out;
+    EXPECT_TRUE(fs::exists(d / "house.obj"));
+    EXPECT_TRUE(fs::exists(d / "house.mtl"));
+    fs::remove_all(d);
+}
+
+TEST(Cli, SyntaxErrorsExitOneWithPositions) {
+    fs::path d = temp_dir("syntax");
+    write(d / "bad.cga", "Lot --> extrude(10) Mass\nMass --> split(y) { 3 : A \nB --> X.\n");
+    CliRun r = sh("derive " + (d / "bad.cga").string() + " -o " + (d / "out.glb").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("bad.cga:3:1: error: expected '}'"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(d / "out.glb"));
+    CliRun c = sh("check " + (d / "bad.cga").string());
+    EXPECT_EQ(c.code, 1);
+    fs::remove_all(d);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+    EXPECT_EQ(sh("").code, 2);
+    EXPECT_EQ(sh("frobnicate").code, 2);
+    CliRun r = sh("derive " + example() + " --lot 20by14");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.out.find("--lot expects WIDTHxDEPTH"), std::string::npos);
+    EXPECT_EQ(sh("derive /nonexistent/file.cga").code, 2);
+    EXPECT_EQ(sh("derive " + example() + " --attr noequals").code, 2);
+    EXPECT_EQ(sh("derive " + example() + " --max-depth -3").code, 2);
+}
+
+TEST(Cli, CheckCleanFileAndUnknownAttr) {
+    EXPECT_EQ(sh("check " + example()).code, 0);
+    fs::path d = temp_dir("attr");
+    CliRun r = sh("derive " + example() + " --attr nosuch=3 -o " + (d / "o.glb").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("no attribute 'nosuch'"), std::string::npos);
+    fs::remove_all(d);
+}
+
+TEST(Cli, UnwritableOutputLeavesNothing) {
+    fs::path d = temp_dir("unwritable");
+    CliRun r = sh("derive " + example() + " -o " + (d / "missing_dir" / "x.glb").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_FALSE(fs::exists(d / "missing_dir"));
+    CliRun bad_ext = sh("derive " + example() + " -o " + (d / "x.fbx").string());
+    EXPECT_EQ(bad_ext.code, 1);
+    EXPECT_NE(bad_ext.out.find("unknown output format"), std::string::npos);
+    EXPECT_TRUE(fs::is_empty(d));
+    fs::remove_all(d);
+}
+
+TEST(Cli, StrictTurnsMissingAssetsIntoErrors) {
+    fs::path d = temp_dir("strict");
+    write(d / "r.cga", "Lot --> i(\"missing.obj\") X.\n");
+    CliRun lax = sh("derive " + (d / "r.cga").string() + " -o " + (d / "a.glb").string());
+    EXPECT_EQ(lax.code, 0) << lax.out;
+    EXPECT_NE(lax.out.find("r.cga:1:9: warning: asset 'missing.obj' not found"), std::string::npos) << lax.out;
+    CliRun strict = sh("derive " + (d / "r.cga").string() + " --strict -o " + (d / "b.glb").string());
+    EXPECT_EQ(strict.code, 1);
+    fs::remove_all(d);
+}
+
+TEST(Cli, RunawayRecursionStillWritesWhatWasDerived) {
+    fs::path d = temp_dir("recursion");
+    write(d / "r.cga", "Lot --> [ Grow ] Keep.\nGrow --> t(0, 1, 0) Grow\n");
+    CliRun r = sh("derive " + (d / "r.cga").string() + " --max-depth 40 -o " + (d / "o.glb").string() + " --stats " +
+               (d / "s.json").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("r.cga:2:21: error: derivation depth limit of 40 reached in rule 'Grow'"), std::string::npos)
+        << r.out;
+    ASSERT_TRUE(fs::exists(d / "o.glb"));
+    nlohmann::json s = read_json(d / "s.json");
+    EXPECT_EQ(s["errors"].get<int>(), 1);
+    EXPECT_EQ(s["leaves"].get<int>(), 1);
+    fs::remove_all(d);
+}
+
+TEST(Cli, GraphAndTags) {
+    CliRun g = sh("graph " + example() + " --dot");
+    ASSERT_EQ(g.code, 0) << g.out;
+    EXPECT_EQ(g.out.rfind("digraph", 0), 0u);
+    EXPECT_NE(g.out.find("Window"), std::string::npos);
+    CliRun t = sh("tags " + example());
+    ASSERT_EQ(t.code, 0);
+    std::istringstream lines(t.out);
+    std::vector<std::string> tags;
+    for (std::string l; std::getline(lines, l);) tags.push_back(l);
+    for (const char* want : {"Lot", "Facade", "Window", "Door", "Balcony", "Roof"})
+        EXPECT_NE(std::find(tags.begin(), tags.end(), want), tags.end()) << want;
+    EXPECT_TRUE(std::is_sorted(tags.begin(), tags.end()));
+}
+
+TEST(Cli, LotsFromGeoJson) {
+    fs::path d = temp_dir("geojson");
+    write(d / "lots.geojson", R"({"type":"FeatureCollection","features":[
+      {"type":"Feature","properties":{"h":6},"geometry":{"type":"Polygon","coordinates":[[[0,0],[10,0],[10,8],[0,8],[0,0]]]}},
+      {"type":"Feature","properties":{"h":9},"geometry":{"type":"Polygon","coordinates":[[[20,0],[30,0],[30,8],[20,8],[20,0]]]}}]})");
+    write(d / "r.cga", "attr h = 3\nLot --> extrude(h) X.\n");
+    CliRun r = sh("derive " + (d / "r.cga").string() + " --lots " + (d / "lots.geojson").string() + " -o " +
+               (d / "o.glb").string() + " --stats " + (d / "s.json").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    nlohmann::json s = read_json(d / "s.json");
+    EXPECT_EQ(s["leaves"].get<int>(), 2);
+    EXPECT_NEAR(s["bbox"]["max"][1].get<double>(), 9.0, 1e-5);  // the second lot's attribute
+    EXPECT_NEAR(s["bbox"]["max"][0].get<double>(), 30.0, 1e-5);
+    EXPECT_NEAR(s["bbox"]["min"][2].get<double>(), -8.0, 1e-5);
+    fs::remove_all(d);
+}
