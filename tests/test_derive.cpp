@@ -51,6 +51,14 @@ std::vector<const Leaf*> leaves_named(const Model& m, const std::string& name) {
     return out;
 }
 
+/// The single leaf named `name` (a test failure, not a crash, when missing).
+const Leaf& one_leaf(const Model& m, const std::string& name) {
+    static const Leaf none;
+    auto v = leaves_named(m, name);
+    EXPECT_EQ(v.size(), 1u) << "leaves named " << name;
+    return v.empty() ? none : *v[0];
+}
+
 /// Sizes along x of the leaves with `name`, in derivation order.
 std::vector<double> widths(const Model& m, const std::string& name) {
     std::vector<double> w;
@@ -145,7 +153,7 @@ TEST(Comp, SelectorsOnExtrudedLShape) {
     EXPECT_EQ(leaves_named(r.model, "T").size(), 1u);
     EXPECT_EQ(leaves_named(r.model, "Bo").size(), 1u);
     // The front face is the first lot edge: 10 m wide, 5 m high, at z = 0.
-    Box3 f = leaf_box(r.model, *leaves_named(r.model, "F")[0]);
+    Box3 f = leaf_box(r.model, one_leaf(r.model, "F"));
     EXPECT_NEAR(f.size().x, 10.0, 1e-5);
     EXPECT_NEAR(f.size().y, 5.0, 1e-5);
     EXPECT_NEAR(f.max.z, 0.0, 1e-5);
@@ -158,14 +166,15 @@ TEST(Comp, ExclusiveLeftToRightAndMerge) {
     EXPECT_EQ(leaves_named(r.model, "S").size(), 1u);
     EXPECT_EQ(leaves_named(r.model, "A").size(), 2u);  // top and bottom
     // The merged side shape holds 5 faces: 10 triangles.
-    const Leaf* s = leaves_named(r.model, "S")[0];
-    EXPECT_EQ(r.model.meshes[std::size_t(s->mesh)].triangle_count(), 10u);
+    const Leaf& s = one_leaf(r.model, "S");
+    ASSERT_GE(s.mesh, 0);
+    EXPECT_EQ(r.model.meshes[std::size_t(s.mesh)].triangle_count(), 10u);
 }
 
 TEST(Comp, FaceScopeAxes) {
     // The facade's scope: x along the bottom edge, y up; s() then scales in that frame.
     Result r = run("Lot --> extrude(6) comp(f) { front : Facade }\nFacade --> s('0.5, '0.5, 0) X.");
-    Box3 b = leaf_box(r.model, *leaves_named(r.model, "X")[0]);
+    Box3 b = leaf_box(r.model, one_leaf(r.model, "X"));
     EXPECT_NEAR(b.min.x, 0.0, 1e-5);
     EXPECT_NEAR(b.max.x, 10.0, 1e-5);
     EXPECT_NEAR(b.max.y, 3.0, 1e-5);
@@ -181,9 +190,9 @@ TEST(Insert, FitsTheAssetBoundingBoxToTheScope) {
                         "Lot2 --> extrude(3) comp(f) { front : s(4, 3, 2) i(\"box.obj\") Y. }";
     Result r = run(rules, {rectangle_lot(20, 30)}, {}, (dir / "r.cga").string());
     ASSERT_EQ(r.errors, 0);
-    const Leaf* x = leaves_named(r.model, "X")[0];
-    ASSERT_GE(x->asset, 0);
-    Box3 b = leaf_box(r.model, *x);
+    const Leaf& x = one_leaf(r.model, "X");
+    ASSERT_GE(x.asset, 0);
+    Box3 b = leaf_box(r.model, x);
     // Scale x: 4/2 = 2, y: 3/1 = 3; zero depth takes the mean 2.5: 0.5 * 2.5 = 1.25.
     EXPECT_NEAR(b.size().x, 4.0, 1e-5);
     EXPECT_NEAR(b.size().y, 3.0, 1e-5);
@@ -192,7 +201,7 @@ TEST(Insert, FitsTheAssetBoundingBoxToTheScope) {
     DeriveOptions o;
     o.start_rule = "Lot2";
     Result r2 = run(rules, {rectangle_lot(20, 30)}, o, (dir / "r.cga").string());
-    Box3 b2 = leaf_box(r2.model, *leaves_named(r2.model, "Y")[0]);
+    Box3 b2 = leaf_box(r2.model, one_leaf(r2.model, "Y"));
     EXPECT_NEAR(b2.size().z, 2.0, 1e-5);
     fs::remove_all(dir);
 }
@@ -280,4 +289,66 @@ TEST(Transforms, TranslateRotateCenter) {
     Box3 bc = c.model.bounds();
     EXPECT_NEAR(bc.min.x, 8.0, 1e-5);
     EXPECT_NEAR(bc.max.x, 12.0, 1e-5);
+}
+
+TEST(Roofs, HeightsAndSlopesOnTheMassTop) {
+    // 20 x 30 lot, 6 m mass; the roofs stand on the top face.
+    auto top_height = [](const std::string& roof) {
+        Result r = run("Lot --> extrude(6) comp(f) { top : " + roof + " R }\nR --> comp(f) { all : F. }");
+        EXPECT_EQ(r.errors, 0);
+        return std::make_pair(r.model.bounds().max.y - 6.0, leaves_named(r.model, "F").size());
+    };
+    auto [hip, hip_faces] = top_height("roofHip(30)");
+    EXPECT_NEAR(hip, 10.0 * std::tan(M_PI / 6), 1e-4);  // half the short side x tan(30)
+    EXPECT_EQ(hip_faces, 4u);
+    auto [gable, gable_faces] = top_height("roofGable(40)");
+    EXPECT_NEAR(gable, 10.0 * std::tan(40 * M_PI / 180), 1e-4);
+    EXPECT_EQ(gable_faces, 4u);  // two slopes, two gable ends
+    auto [pyr, pyr_faces] = top_height("roofPyramid(45)");
+    EXPECT_NEAR(pyr, 10.0, 1e-4);  // centroid to nearest edge x tan(45)
+    EXPECT_EQ(pyr_faces, 4u);
+    auto [shed, shed_faces] = top_height("roofShed(20)");
+    EXPECT_NEAR(shed, 30.0 * std::tan(20 * M_PI / 180), 1e-4);  // rises across the 30 m depth
+    (void)shed_faces;
+    // Every hip face rises at 30 degrees: normal.y = cos(30).
+    Result r = run("Lot --> extrude(6) comp(f) { top : roofHip(30) R }\nR --> comp(f) { all : F. }");
+    for (const Leaf* l : leaves_named(r.model, "F")) {
+        const TriMesh& m = r.model.meshes[std::size_t(l->mesh)];
+        ASSERT_FALSE(m.normals.empty());
+        EXPECT_NEAR(m.normals[0].y, std::cos(M_PI / 6), 1e-4);
+    }
+}
+
+TEST(Subdivision, OffsetSetbackInnerRectangleShapeL) {
+    // offset(-2) of the 20 x 30 lot: inside 16 x 26, border = the rest.
+    Result r = run("Lot --> offset(-2) { inside : In. | border : Bd. }");
+    Box3 in = leaf_box(r.model, one_leaf(r.model, "In"));
+    EXPECT_NEAR(in.size().x, 16.0, 1e-4);
+    EXPECT_NEAR(in.size().z, 26.0, 1e-4);
+    // setback(3) on the front edge: a 20 x 3 strip and a 20 x 27 remainder.
+    Result s = run("Lot --> setback(3) { front : Strip. | remainder : Rest. }");
+    Box3 strip = leaf_box(s.model, one_leaf(s.model, "Strip"));
+    EXPECT_NEAR(strip.size().z, 3.0, 1e-4);
+    EXPECT_NEAR(strip.max.z, 0.0, 1e-4);  // the front edge is the first edge, at z = 0
+    EXPECT_NEAR(leaf_box(s.model, one_leaf(s.model, "Rest")).size().z, 27.0, 1e-4);
+    // innerRectangle of an L-shaped lot (10 x 10 with a 6 x 6 notch): the largest
+    // axis-aligned rectangle is 10 x 4 (area 40).
+    Result ir = run("Lot --> innerRectangle(scope) { shape : S. | remainder : Rm. }", {l_shaped_lot()});
+    Box3 sb = leaf_box(ir.model, one_leaf(ir.model, "S"));
+    EXPECT_NEAR(sb.size().x * sb.size().z, 40.0, 0.05);
+    EXPECT_EQ(leaves_named(ir.model, "Rm").size(), 1u);
+    // shapeL(5, 4) on 20 x 30: the L covers 20*5 + 4*25 = 200 m2.
+    Result sl = run("Lot --> shapeL(5, 4) { shape : L. | remainder : Rm. }");
+    const Leaf& l = one_leaf(sl.model, "L");
+    ASSERT_GE(l.mesh, 0);
+    const TriMesh& m = sl.model.meshes[std::size_t(l.mesh)];
+    double area = 0;
+    for (std::size_t i = 0; i < m.indices.size(); i += 3) {
+        glm::vec3 a = m.positions[m.indices[i]], b = m.positions[m.indices[i + 1]], c = m.positions[m.indices[i + 2]];
+        area += 0.5 * glm::length(glm::cross(b - a, c - a));
+    }
+    EXPECT_NEAR(area, 200.0, 1e-3);
+    Box3 rm = leaf_box(sl.model, one_leaf(sl.model, "Rm"));
+    EXPECT_NEAR(rm.size().x, 16.0, 1e-4);
+    EXPECT_NEAR(rm.size().z, 25.0, 1e-4);
 }

@@ -19,6 +19,8 @@ struct Polygon {
 enum class BoolOp { Intersection, Union, Difference };
 
 /// a (op) b, with a precision of 1e-6 (coordinates are scaled to integers).
+/// Union reads loops by the non-zero rule (overlapping outers merge; holes
+/// must wind clockwise); the other operations read loops even-odd.
 std::vector<Polygon> boolean(const std::vector<Polygon>& a, const std::vector<Polygon>& b, BoolOp op);
 
 double area(const std::vector<Polygon>& ps);

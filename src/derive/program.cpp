@@ -403,13 +403,15 @@ private:
             e.res_index = q;
             return;
         }
+        // In operation arguments and block selectors, keywords come before
+        // built-in functions of the same name (`inside`, `border`).
+        if (keyword_ok && is_keyword_symbol(e.text)) return;
         // A zero-argument built-in function written without parentheses (geometry.area).
         if (int fn = builtins::find_fn(e.text); fn >= 0 && builtins::fn_info(fn).min_args == 0) {
             e.kind = ExprKind::Call;
             resolve_call(e, sc);
             return;
         }
-        (void)keyword_ok;
         if (is_keyword_symbol(e.text)) return;  // evaluates to its own name
         if (in_missing_import(ns.prefix + e.text, e.loc, "attribute")) {
             e.res_kind = RefKind::Missing;

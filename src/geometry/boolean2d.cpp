@@ -68,7 +68,10 @@ std::vector<Polygon> boolean(const std::vector<Polygon>& a, const std::vector<Po
     ClipperLib::ClipType ct = op == BoolOp::Intersection ? ClipperLib::ctIntersection
                               : op == BoolOp::Union      ? ClipperLib::ctUnion
                                                          : ClipperLib::ctDifference;
-    c.Execute(ct, tree, ClipperLib::pftEvenOdd, ClipperLib::pftEvenOdd);
+    // Union merges overlapping inputs (non-zero); the other operations read
+    // each side's loops even-odd, so holes need no particular winding.
+    ClipperLib::PolyFillType fill = op == BoolOp::Union ? ClipperLib::pftNonZero : ClipperLib::pftEvenOdd;
+    c.Execute(ct, tree, fill, fill);
     std::vector<Polygon> out;
     collect(&tree, out);
     return out;
