@@ -43,24 +43,27 @@ std::string Diagnostic::str() const {
 void Diagnostics::report(Severity s, SourceLoc loc, std::string message) {
     if (strict_ && s == Severity::Warning) s = Severity::Error;
     std::lock_guard lock(mutex_);
-    for (const Diagnostic& d : items_)
-        if (d.severity == s && d.loc.file == loc.file && d.loc.line == loc.line &&
-            d.loc.column == loc.column && d.message == message)
-            return;
+    std::string key = std::to_string(int(s)) + '\0' + loc.str() + '\0' + message;
+    if (!seen_.insert(std::move(key)).second) return;
+    counts_[int(s)]++;
+    // Counts stay exact; beyond kMaxKept the texts are dropped (one note says so).
+    if (items_.size() == kMaxKept) {
+        items_.push_back({Severity::Note, loc, "too many diagnostics; further ones are counted but not shown"});
+        if (echo_) *echo_ << items_.back().str() << '\n';
+    }
+    if (items_.size() > kMaxKept) return;
     items_.push_back({s, loc, std::move(message)});
     if (echo_) *echo_ << items_.back().str() << '\n';
 }
 
 int Diagnostics::error_count() const {
     std::lock_guard lock(mutex_);
-    return int(std::count_if(items_.begin(), items_.end(),
-                             [](const Diagnostic& d) { return d.severity == Severity::Error; }));
+    return counts_[int(Severity::Error)];
 }
 
 int Diagnostics::warning_count() const {
     std::lock_guard lock(mutex_);
-    return int(std::count_if(items_.begin(), items_.end(),
-                             [](const Diagnostic& d) { return d.severity == Severity::Warning; }));
+    return counts_[int(Severity::Warning)];
 }
 
 std::vector<Diagnostic> Diagnostics::all() const {

@@ -663,9 +663,9 @@ TEST_F(ObjWriter, MirroredLeafKeepsItsFrontFace) {
 
 // ------------------------------------------------------------- stats
 
-using Stats = IoTest;
+using StatsJson = IoTest;
 
-TEST_F(Stats, CountsByHand) {
+TEST_F(StatsJson, CountsByHand) {
     Diagnostics diags;
     diags.warning({}, "a warning");
     const std::string text = stats_json(sample_model(), diags);
@@ -677,8 +677,10 @@ TEST_F(Stats, CountsByHand) {
     // Tag set 0 (Lot Facade Window) on 3 leaves, 1 (Lot Roof) on 1, 2 (Lot Facade) on 1.
     EXPECT_EQ(j["tags"], json::parse(R"({"Lot": 5, "Facade": 4, "Window": 3, "Roof": 1})"));
     EXPECT_EQ(j["levels"], json::parse(R"({"2": 1})"));
-    EXPECT_NEAR(j["bbox"]["min"][2].get<double>(), -3.0, 1e-6);
-    EXPECT_NEAR(j["bbox"]["max"][0].get<double>(), 5.0, 1e-6);
+    // Printed at float precision: exact here, since every extreme is a vertex
+    // coordinate that float holds exactly (x: roof 0, window w1 5; ...).
+    EXPECT_EQ(j["bbox"]["min"], json::array({0, 0, -3}));
+    EXPECT_EQ(j["bbox"]["max"], json::array({5, 5, 0}));
     EXPECT_EQ(j["warnings"], 1);
     EXPECT_EQ(j["errors"], 0);
     EXPECT_EQ(j["seconds"], 0.25);
@@ -687,7 +689,7 @@ TEST_F(Stats, CountsByHand) {
     EXPECT_EQ(std::prev(ordered.end()).key(), "seconds");
 }
 
-TEST_F(Stats, EmptyModelAndFile) {
+TEST_F(StatsJson, EmptyModelAndFile) {
     Diagnostics diags;
     diags.error({}, "e1");
     diags.error({}, "e2");
@@ -778,7 +780,7 @@ TEST_F(AtomicWrite, WriteModelDispatchesOnExtension) {
 
 // ------------------------------------------------------------- lots
 
-using Lots = IoTest;
+using LotReader = IoTest;
 
 // Twice the signed area of the loop's projection on the xz-plane, positive
 // when counter-clockwise seen from +y (the y component of Newell's normal).
@@ -800,7 +802,7 @@ TEST(RectangleLot, CounterClockwiseFromAbove) {
     EXPECT_DOUBLE_EQ(up_area2(lot.polygon.outer), 400.0);
 }
 
-TEST_F(Lots, PolygonWithHoleIsReoriented) {
+TEST_F(LotReader, PolygonWithHoleIsReoriented) {
     // Outer ring clockwise on the map, hole counter-clockwise: both wrong.
     const std::string file = write_text("lots.geojson", R"({
       "type": "FeatureCollection",
@@ -829,7 +831,7 @@ TEST_F(Lots, PolygonWithHoleIsReoriented) {
     EXPECT_EQ(lot.name, file + ":feature 0");
 }
 
-TEST_F(Lots, MultiPolygonGivesOneLotEach) {
+TEST_F(LotReader, MultiPolygonGivesOneLotEach) {
     const std::string file = write_text("multi.json", R"({"type": "Feature",
       "properties": {"startRule": "Park"},
       "geometry": {"type": "MultiPolygon", "coordinates": [
@@ -849,7 +851,7 @@ TEST_F(Lots, MultiPolygonGivesOneLotEach) {
     EXPECT_EQ(lots[1].name, file + ":feature 0, polygon 1");
 }
 
-TEST_F(Lots, BareGeometry) {
+TEST_F(LotReader, BareGeometry) {
     const std::string file = write_text("one.geojson", R"({"type": "Polygon",
       "coordinates": [[[0, 0], [3, 0], [3, 2], [0, 2]]]})");
     Diagnostics diags;
@@ -859,7 +861,7 @@ TEST_F(Lots, BareGeometry) {
     EXPECT_EQ(lots[0].name, file);
 }
 
-TEST_F(Lots, BadPolygonsAreWarnedAndSkipped) {
+TEST_F(LotReader, BadPolygonsAreWarnedAndSkipped) {
     const std::string file = write_text("bad.geojson", R"({"type": "FeatureCollection", "features": [
       {"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]}},
       {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [2, 2], [0, 0]]]}},
@@ -890,7 +892,7 @@ TEST_F(Lots, BadPolygonsAreWarnedAndSkipped) {
     EXPECT_TRUE(has("feature 5: hole 1 has zero area")) << messages(diags);
 }
 
-TEST_F(Lots, BrokenJsonReportsLineAndColumn) {
+TEST_F(LotReader, BrokenJsonReportsLineAndColumn) {
     // The trailing comma makes ']' on line 5, column 3 unexpected.
     const std::string file = write_text("broken.geojson",
                                         "{\n"
@@ -911,7 +913,7 @@ TEST_F(Lots, BrokenJsonReportsLineAndColumn) {
     EXPECT_EQ(d.message.find("[json.exception"), std::string::npos) << d.message;
 }
 
-TEST_F(Lots, InfiniteNumberIsAJsonErrorWithPosition) {
+TEST_F(LotReader, InfiniteNumberIsAJsonErrorWithPosition) {
     // JSON has no NaN or infinity; an overflowing literal is the nearest thing.
     const std::string file = write_text("inf.geojson", "{\"type\": \"Polygon\",\n"
                                                        " \"coordinates\": [[[0, 0], [1e999, 0], [1, 1]]]}");
@@ -924,7 +926,7 @@ TEST_F(Lots, InfiniteNumberIsAJsonErrorWithPosition) {
     EXPECT_EQ(d.message, "invalid JSON: number overflow parsing '1e999'");
 }
 
-TEST_F(Lots, UnreadableAndUnknownFiles) {
+TEST_F(LotReader, UnreadableAndUnknownFiles) {
     Diagnostics diags;
     EXPECT_TRUE(read_lots(path("missing.geojson"), diags).empty());
     EXPECT_TRUE(read_lots(path("missing.obj"), diags).empty());
@@ -936,7 +938,7 @@ TEST_F(Lots, UnreadableAndUnknownFiles) {
     EXPECT_EQ(diags.error_count(), 4);
 }
 
-TEST_F(Lots, DegreesGetAWarning) {
+TEST_F(LotReader, DegreesGetAWarning) {
     const std::string file = write_text("wgs84.geojson", R"({"type": "Polygon", "coordinates":
       [[[8.54, 47.37], [8.5401, 47.37], [8.5401, 47.3701], [8.54, 47.37]]]})");
     Diagnostics diags;
@@ -945,7 +947,7 @@ TEST_F(Lots, DegreesGetAWarning) {
     EXPECT_NE(diags.all()[0].message.find("longitude/latitude"), std::string::npos);
 }
 
-TEST_F(Lots, ObjFacesAreLotsFacingUp) {
+TEST_F(LotReader, ObjFacesAreLotsFacingUp) {
     const std::string file = write_text("lots.obj",
                                         "# three faces\n"
                                         "v 0 0 0\nv 10 0 0\nv 10 0 -8\nv 0 0 -8\n"

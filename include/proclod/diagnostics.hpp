@@ -6,6 +6,7 @@
 #include <vector>
 #include <iosfwd>
 #include <mutex>
+#include <unordered_set>
 
 namespace proclod {
 
@@ -54,8 +55,11 @@ public:
     void print(std::ostream& os) const;
 
 private:
+    static constexpr std::size_t kMaxKept = 2000;
     mutable std::mutex mutex_;
     std::vector<Diagnostic> items_;
+    std::unordered_set<std::string> seen_;
+    int counts_[3] = {0, 0, 0};
     bool strict_ = false;
     std::ostream* echo_ = nullptr;
 };

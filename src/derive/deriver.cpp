@@ -66,10 +66,9 @@ std::uint32_t Deriver::add_tag(std::uint32_t set, std::uint32_t tag) {
     if (pos == tags.end() || *pos != tag) {
         tags.insert(pos, tag);
         // Reuse an identical set if one exists (reached along another path).
-        id = std::uint32_t(out_.tag_sets.size());
-        for (std::uint32_t k = 0; k < out_.tag_sets.size() && k < 4096; ++k)
-            if (out_.tag_sets[k] == tags) { id = k; break; }
-        if (id == out_.tag_sets.size()) out_.tag_sets.push_back(std::move(tags));
+        auto [known, fresh] = tag_set_ids_.emplace(tags, std::uint32_t(out_.tag_sets.size()));
+        if (fresh) out_.tag_sets.push_back(std::move(tags));
+        id = known->second;
     }
     tag_index_.emplace(key, id);
     return id;
@@ -299,11 +298,12 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::map<const Asset*, int> asset_mesh;
     std::map<std::string, int> asset_index;
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
+    std::map<std::tuple<float, float, float, float, float, float, std::string>, std::uint32_t> material_ids;
     auto material_id = [&](const Material& m) {
-        for (std::size_t k = 0; k < model.materials.size(); ++k)
-            if (model.materials[k] == m) return std::uint32_t(k);
-        model.materials.push_back(m);
-        return std::uint32_t(model.materials.size() - 1);
+        auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture);
+        auto [it, inserted] = material_ids.emplace(key, std::uint32_t(model.materials.size()));
+        if (inserted) model.materials.push_back(m);
+        return it->second;
     };
     for (LotResult& r : results) {
         model.stats.shapes += r.shapes;

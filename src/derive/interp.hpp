@@ -9,6 +9,7 @@
 #include "proclod/value.hpp"
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <unordered_map>
 #include <vector>
@@ -125,7 +126,8 @@ public:
     Shape initial_;
     std::vector<Value> attr_cache_;
     std::vector<unsigned char> attr_state_;  ///< 0 unset, 1 evaluating, 2 done
-    std::unordered_map<std::uint64_t, std::uint32_t> tag_index_;
+    std::unordered_map<std::uint64_t, std::uint32_t> tag_index_;   ///< (set, tag) -> set
+    std::map<std::vector<std::uint32_t>, std::uint32_t> tag_set_ids_;  ///< set contents -> id
     std::uint32_t current_rule_ = 0;  ///< for diagnostics
     int call_depth_ = 0;
     bool aborted_ = false;

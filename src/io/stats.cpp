@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <iostream>
 #include <new>
 
@@ -55,10 +56,23 @@ ordered_json level_counts(const Model& model) {
     return out;
 }
 
+// Vertices are single precision: print the box at that precision, so that
+// 0.7f reads "0.7", not "0.699999988079071".
+double at_float_precision(double v) {
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, static_cast<float>(v)).ptr;
+    double out = 0.0;
+    std::from_chars(text, end, out);
+    return out;
+}
+
 ordered_json bbox_json(const Box3& box) {
     const vec3 lo = box.empty() ? vec3(0.0) : box.min;
     const vec3 hi = box.empty() ? vec3(0.0) : box.max;
-    return {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}};
+    const auto xyz = [](const vec3& p) {
+        return ordered_json::array({at_float_precision(p.x), at_float_precision(p.y), at_float_precision(p.z)});
+    };
+    return {{"min", xyz(lo)}, {"max", xyz(hi)}};
 }
 
 }  // namespace
