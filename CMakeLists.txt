@@ -24,6 +24,8 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(meshoptimizer REQUIRED)
+find_package(tomlplusplus REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 
@@ -42,6 +44,7 @@ target_compile_options(proclod PRIVATE ${PROCLOD_WARNINGS})
 target_compile_definitions(proclod PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
+                                      meshoptimizer::meshoptimizer tomlplusplus::tomlplusplus
                                       PkgConfig::POLYCLIPPING)
 
 add_executable(proclod_cli apps/proclod/main.cpp)

@@ -103,6 +103,7 @@ struct Stmt {
 
     CallKind res_kind = CallKind::Unresolved;
     int res_index = -1;       ///< operation id or rule id
+    bool synthetic = false;   ///< added by the LoD rewriter (not in the parsed text)
 };
 
 struct Annotation {

@@ -30,6 +30,26 @@ struct Leaf {
     glm::mat4 transform{1.0f};  ///< mesh frame -> world (identity for geometry stored in world space)
     float keep = -1.0f;         ///< LoD keep factor, -1 when no LoD was applied
     std::int32_t level = -1;    ///< LoD level, -1 when no LoD was applied
+    /// Model::lod_groups index for a product of InsertLoD (its mesh is the
+    /// full asset; a frame picks the level), -1 for everything else.
+    std::int32_t lod_group = -1;
+};
+
+/// The shape a ConditionalLoD ran on (paper §5.1): the products of the
+/// InsertLoD commands below it share its keep factor. Camera independent.
+struct LodGroup {
+    vec3 center{0.0};   ///< world-space centre of the scope box
+    vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  ///< unit world directions of scope x, y, z
+    vec3 half_size{0.0};
+    std::uint32_t tags = 0;  ///< tag set of the shape (Model::tag_sets index)
+    std::uint32_t rule = 0;  ///< Model::names id of the rule it ran in
+};
+
+/// A shape that a Focus labelled: its tag and world bounding box (the
+/// "focused products" SemanticDist_LoD measures distance to).
+struct FocusHit {
+    std::uint32_t tag = 0;  ///< Model::names id of the focus label
+    Box3 box;
 };
 
 /// Counters reported in the stats JSON.
@@ -44,9 +64,14 @@ struct Model {
     std::vector<TriMesh> meshes;        ///< asset meshes appear once, shared by instances
     std::vector<Material> materials;    ///< deduplicated
     std::vector<std::string> assets;    ///< asset paths as written in the rules
+    std::vector<std::uint64_t> asset_hashes;  ///< content hash per Model::assets entry
+    std::vector<LodGroup> lod_groups;
+    std::vector<FocusHit> focus_hits;
     std::vector<Leaf> leaves;
     ModelStats stats;
 
+    /// The Model::names id of `name`, or -1.
+    int find_name_id(const std::string& name) const;
     /// Triangles of all leaves (an instanced mesh counts once per instance).
     std::uint64_t triangle_count() const;
     /// World-space bounding box of all leaves.

@@ -52,7 +52,7 @@ constexpr OpInfo kOps[] = {
     {"reverseNormals", Op::ReverseNormals, 0, 0, false},
     {"footprint", Op::Footprint, 0, 1, false},
     {"envelope", Op::Envelope, 1, 8, false},
-    {"Focus", Op::Focus, 1, 2, false},
+    {"Focus", Op::Focus, 2, 2, false},
     {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false},
     {"InsertLoD", Op::InsertLoD, 1, 3, false},
     // Accepted without geometric effect (texturing, reporting, cleanup).

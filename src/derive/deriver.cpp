@@ -74,6 +74,55 @@ std::uint32_t Deriver::add_tag(std::uint32_t set, std::uint32_t tag) {
     return id;
 }
 
+std::int32_t Deriver::add_lod_group(const Shape& s) {
+    LodGroup g;
+    const vec3 half = glm::abs(s.size) * 0.5;
+    g.center = s.origin + s.rot * (s.size * 0.5);
+    for (int i = 0; i < 3; ++i) g.axes[i] = s.rot[i];
+    g.half_size = half;
+    g.tags = s.tags;
+    g.rule = s.symbol;
+    out_.groups.push_back(g);
+    return std::int32_t(out_.groups.size()) - 1;
+}
+
+void Deriver::op_focus(const ast::Stmt& st, Shape& cur, const Frame& f) {
+    const Program& p = shared_.program;
+    std::string label = eval(*st.args[1], cur, f).as_string();
+    int label_id = p.find_name(label);
+    if (label_id < 0) {
+        // Only labels written as string literals are known before derivation.
+        shared_.diags.error(st.args[1]->loc, "Focus label must be a string literal");
+        return;
+    }
+    bool hit = false;
+    auto known = shared_.focus_exprs.find(&st);
+    if (known != shared_.focus_exprs.end()) {
+        hit = known->second.eval(tag_set(cur.tags));
+    } else if (st.args[0]->kind == ast::ExprKind::String) {
+        return;  // a literal that did not parse: reported once before derivation
+    } else {
+        std::string text = eval(*st.args[0], cur, f).as_string(), error;
+        std::size_t at = 0;
+        auto e = TagExpr::parse(text, error, at);
+        if (!e) {
+            shared_.diags.error(st.args[0]->loc, "Focus selection: " + error);
+            return;
+        }
+        e->bind([&](std::string_view n) { return std::int64_t(p.find_name(std::string(n))); });
+        hit = e->eval(tag_set(cur.tags));
+    }
+    if (!hit) return;
+    cur.tags = add_tag(cur.tags, std::uint32_t(label_id));
+    FocusHit h;
+    h.tag = std::uint32_t(label_id);
+    for (int c = 0; c < 8; ++c) {
+        vec3 corner((c & 1) ? cur.size.x : 0.0, (c & 2) ? cur.size.y : 0.0, (c & 4) ? cur.size.z : 0.0);
+        h.box.extend(cur.origin + cur.rot * corner);
+    }
+    out_.focus_hits.push_back(h);
+}
+
 bool Deriver::count_shape(const SourceLoc& loc, const std::string& rule) {
     ++out_.shapes;
     std::uint64_t n = shared_.shapes.fetch_add(1, std::memory_order_relaxed) + 1;
@@ -196,6 +245,7 @@ void Deriver::emit_leaf(const Shape& s) {
     leaf.symbol = s.symbol;
     leaf.tags = s.tags;
     leaf.keep = s.keep;
+    if (s.geom && s.geom->asset && s.geom->lod) leaf.lod_group = s.lod_group;
     if (s.material) leaf.material = s.material->mat;
     mat4 world = scope_matrix(s);
     if (s.geom && s.geom->asset) {
@@ -234,6 +284,46 @@ namespace proclod {
 
 using namespace interp;
 
+// Every Focus whose selection is a string literal, parsed once (errors
+// reported once, at the literal) and bound to the program's tag names.
+static void collect_focus(const ast::Seq& seq, std::vector<const ast::Stmt*>& out);
+static void collect_focus_parts(const std::vector<ast::Part>& parts, std::vector<const ast::Stmt*>& out) {
+    for (const ast::Part& part : parts) {
+        collect_focus(part.seq, out);
+        collect_focus_parts(part.parts, out);
+    }
+}
+static void collect_focus(const ast::Seq& seq, std::vector<const ast::Stmt*>& out) {
+    for (const ast::Stmt& st : seq) {
+        if (st.kind == ast::StmtKind::Call && st.res_kind == ast::CallKind::Operation &&
+            builtins::op_info(st.res_index).op == builtins::Op::Focus)
+            out.push_back(&st);
+        collect_focus(st.body, out);
+        for (const ast::Branch& b : st.branches) collect_focus(b.seq, out);
+        collect_focus_parts(st.parts, out);
+    }
+}
+
+static void compile_focus_selections(const Program& program, std::unordered_map<const ast::Stmt*, TagExpr>& out,
+                                     Diagnostics& diags) {
+    std::vector<const ast::Stmt*> stmts;
+    for (const RuleInfo& r : program.rules) collect_focus(r.rule->body, stmts);
+    for (const ast::Stmt* st : stmts) {
+        if (st->args.size() != 2 || st->args[0]->kind != ast::ExprKind::String) continue;
+        std::string error;
+        std::size_t at = 0;
+        auto e = TagExpr::parse(st->args[0]->text, error, at);
+        if (!e) {
+            SourceLoc loc = st->args[0]->loc;
+            loc.column += int(at) + 1;  // past the opening quote
+            diags.error(loc, "Focus selection: " + error);
+            continue;
+        }
+        e->bind([&](std::string_view n) { return std::int64_t(program.find_name(std::string(n))); });
+        out.emplace(st, std::move(*e));
+    }
+}
+
 static Value parse_attr_text(const std::string& text) {
     char* end = nullptr;
     double d = std::strtod(text.c_str(), &end);
@@ -251,7 +341,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
                            ? std::filesystem::path(program.main_path).parent_path().string()
                            : options.asset_root;
     AssetLibrary assets(root);
-    Shared shared{program, options, diags, assets, {}, {}};
+    Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}};
     shared.attr_overrides.resize(program.attrs.size());
     shared.attr_overridden.assign(program.attrs.size(), false);
     for (const auto& [name, text] : options.attrs) {
@@ -267,6 +357,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         shared.attr_overridden[id] = true;
     }
 
+    compile_focus_selections(program, shared.focus_exprs, diags);
     int default_start = program.start_rule(options.start_rule, diags);
     std::vector<LotResult> results(lots.size());
     auto derive_lot = [&](std::size_t i) {
@@ -313,6 +404,12 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
             if (inserted) model.tag_sets.push_back(r.tag_sets[k]);
             local_tags[k] = it->second;
         }
+        const std::int32_t group_base = std::int32_t(model.lod_groups.size());
+        for (LodGroup g : r.groups) {
+            g.tags = local_tags[g.tags];
+            model.lod_groups.push_back(g);
+        }
+        for (const FocusHit& h : r.focus_hits) model.focus_hits.push_back(h);
         int mesh_base = int(model.meshes.size());
         for (TriMesh& m : r.meshes) model.meshes.push_back(std::move(m));
         for (LeafOut& l : r.leaves) {
@@ -322,12 +419,16 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
             leaf.material = material_id(l.material);
             leaf.keep = l.keep;
             leaf.transform = l.transform;
+            if (l.lod_group >= 0) leaf.lod_group = group_base + l.lod_group;
             if (l.asset) {
                 auto [it, inserted] = asset_mesh.emplace(l.asset.get(), int(model.meshes.size()));
                 if (inserted) model.meshes.push_back(l.asset->mesh);
                 leaf.mesh = it->second;
                 auto [ai, ains] = asset_index.emplace(l.asset_path, int(model.assets.size()));
-                if (ains) model.assets.push_back(l.asset_path);
+                if (ains) {
+                    model.assets.push_back(l.asset_path);
+                    model.asset_hashes.push_back(l.asset->hash);
+                }
                 leaf.asset = ai->second;
             } else if (l.own_mesh >= 0) {
                 leaf.mesh = mesh_base + l.own_mesh;

@@ -6,6 +6,7 @@
 #include "proclod/ast.hpp"
 #include "proclod/derive.hpp"
 #include "proclod/program.hpp"
+#include "proclod/tag_expr.hpp"
 #include "proclod/value.hpp"
 
 #include <atomic>
@@ -23,6 +24,7 @@ struct Geometry {
     std::shared_ptr<const Asset> asset;
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
+    bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
 
     bool empty() const { return !asset && poly.faces.empty(); }
 };
@@ -55,6 +57,7 @@ struct Shape {
     std::uint64_t rng = 0;
     std::uint64_t children = 0;  ///< number of children spawned (seeds them)
     float keep = -1.0f;          ///< LoD keep factor set by ConditionalLoD
+    std::int32_t lod_group = -1; ///< LotResult::groups index set by ConditionalLoD
 };
 
 /// The rule parameters of the rule or function being evaluated.
@@ -73,10 +76,13 @@ struct LeafOut {
     glm::mat4 transform{1.0f};
     Material material;
     float keep = -1.0f;
+    std::int32_t lod_group = -1;  ///< LotResult::groups index for InsertLoD products
 };
 
 struct LotResult {
     std::vector<LeafOut> leaves;
+    std::vector<LodGroup> groups;    ///< tags are local tag-set ids until merged
+    std::vector<FocusHit> focus_hits;
     std::vector<TriMesh> meshes;
     std::vector<std::vector<std::uint32_t>> tag_sets;  ///< local tag-set table
     std::uint64_t shapes = 0;
@@ -91,6 +97,8 @@ struct Shared {
     std::vector<bool> attr_overridden;
     std::atomic<std::uint64_t> shapes{0};
     std::atomic<bool> shape_limit_hit{false};
+    /// Focus selections written as string literals, parsed once and bound.
+    std::unordered_map<const ast::Stmt*, TagExpr> focus_exprs;
 };
 
 class Deriver {
@@ -116,6 +124,10 @@ public:
 
     // ---- operations (ops_*.cpp) ----
     bool exec_op(const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+    void op_focus(const ast::Stmt& st, Shape& cur, const Frame& f);
+    /// A new LoD group from the shape's current scope; returns its index.
+    std::int32_t add_lod_group(const Shape& s);
 
     std::uint32_t add_tag(std::uint32_t set, std::uint32_t tag);
     const std::vector<std::uint32_t>& tag_set(std::uint32_t id) const { return out_.tag_sets[id]; }

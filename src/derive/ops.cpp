@@ -384,7 +384,7 @@ static bool op_extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f) {
 
 // ---- insert ------------------------------------------------------------------
 
-static void insert_asset(Deriver& d, const std::string& path, SourceLoc loc, Shape& cur) {
+static void insert_asset(Deriver& d, const std::string& path, SourceLoc loc, Shape& cur, bool lod = false) {
     auto asset = d.shared_.assets.get(path, loc, d.shared_.diags);
     if (!asset) {
         cur.geom = std::make_shared<Geometry>();
@@ -423,6 +423,7 @@ static void insert_asset(Deriver& d, const std::string& path, SourceLoc loc, Sha
     mat4 m = glm::scale(mat4(1.0), k);
     m = m * glm::translate(mat4(1.0), -asset->bounds.min);
     g->asset_xform = m;
+    g->lod = lod;
     cur.geom = g;
     cur.size = final_size;
 }
@@ -747,12 +748,25 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
     case Op::Split: return op_split(*this, st, cur, f, depth);
     case Op::Comp: return op_comp(*this, st, cur, f, depth);
     case Op::Extrude: return op_extrude(*this, st, cur, f);
-    case Op::Insert:
-    case Op::InsertLoD: {
+    case Op::Insert: {
         std::string path = arg(0).as_string();
         insert_asset(*this, path, st.loc, cur);
         return false;
     }
+    case Op::InsertLoD: {
+        // The product's level is picked per frame from its group's keep; a
+        // product with no ConditionalLoD above is a group of its own.
+        std::string path = arg(0).as_string();
+        if (cur.lod_group < 0) cur.lod_group = add_lod_group(cur);
+        insert_asset(*this, path, st.loc, cur, true);
+        return false;
+    }
+    case Op::ConditionalLoD:
+        cur.lod_group = add_lod_group(cur);
+        return false;
+    case Op::Focus:
+        op_focus(st, cur, f);
+        return false;
     case Op::Scale: {
         vec3 ns;
         for (int i = 0; i < 3; ++i) ns[i] = size_arg(*this, *st.args[std::size_t(i)], cur, f, cur.size[i]);
@@ -1004,8 +1018,6 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
     case Op::Envelope:
         shared_.diags.warning(st.loc, "operation '" + st.name + "' is not supported yet; the shape is unchanged");
         return st.has_block;
-    case Op::Focus:
-    case Op::ConditionalLoD:
     case Op::NoEffect:
         if (st.has_block) {
             shared_.diags.warning(st.loc, "operation '" + st.name + "' is not supported yet; its block is skipped");

@@ -326,6 +326,9 @@ private:
             if (s.has_block && !info.block) d_.error(s.loc, "operation '" + s.name + "' takes no { } block");
             for (auto& a : s.args) resolve_expr(*a, sc, true);
             for (Part& part : s.parts) resolve_part(part, sc, info.op == builtins::Op::Split);
+            // A Focus label becomes a tag: give it a name id before derivation.
+            if (info.op == builtins::Op::Focus && arity == 2 && s.args[1]->kind == ExprKind::String)
+                p_.intern_name(s.args[1]->text);
             return;
         }
         if (s.has_block) d_.error(s.loc, "'" + s.name + "' is not an operation that takes a { } block");

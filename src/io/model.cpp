@@ -35,6 +35,12 @@ void extend_transformed_box(Box3& world, const Box3& local, const glm::dmat4& m)
 
 }  // namespace
 
+int Model::find_name_id(const std::string& name) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) return int(i);
+    return -1;
+}
+
 std::uint64_t Model::triangle_count() const {
     std::uint64_t count = 0;
     for (const Leaf& leaf : leaves) {

@@ -1,0 +1,329 @@
+// LoD rewriting (paper §5.2) and the LoD commands in derivation: insert
+// grouping (Fig. 4), focus placement (Fig. 5), the print/parse round trip,
+// and identical geometry when every keep is 100.
+#include "proclod/derive.hpp"
+#include "proclod/graph.hpp"
+#include "proclod/parser.hpp"
+#include "proclod/rewrite.hpp"
+#include "proclod/tag_expr.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+using namespace proclod;
+namespace fs = std::filesystem;
+
+namespace {
+
+class LodRewriteTest : public ::testing::Test {
+protected:
+    fs::path dir;
+    void SetUp() override {
+        dir = fs::temp_directory_path() /
+              ("proclod_rewrite_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        // A unit box of 12 triangles for the assets.
+        std::string box =
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+            "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n";
+        write("glass.obj", box);
+        write("frame.obj", box);
+        write("door.obj", box);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    std::string write(const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return (dir / name).string();
+    }
+};
+
+// Fig. 4 and Fig. 5 of the paper in CGA: windows of two floor kinds, each
+// window a glass and a frame insert; a door inserted by its own rule.
+const char* kFacade = R"(
+Lot --> extrude(8) comp(f){ front: Facade | all: Wall. }
+Facade --> split(y){ 4: Bottom | ~4: Upper }
+Bottom --> split(x){ 2: Door | { ~3: Window }* }
+Upper --> split(x){ ~3.5: Window }*
+Window --> s('0.6, '0.6, 0.2) center(xy) Glass Frame
+Glass --> i("glass.obj")
+Frame --> i("frame.obj")
+Door --> i("door.obj")
+)";
+
+std::unique_ptr<Program> load(const std::string& path, Diagnostics& d) {
+    auto p = load_program(path, d);
+    EXPECT_TRUE(p);
+    return p;
+}
+
+const ast::Rule* find_rule(const ast::File& f, const std::string& name) {
+    for (const ast::Rule& r : f.rules)
+        if (r.name == name) return &r;
+    return nullptr;
+}
+
+std::vector<std::string> call_names(const ast::Seq& seq) {
+    std::vector<std::string> out;
+    for (const ast::Stmt& s : seq) out.push_back(s.name);
+    return out;
+}
+
+using Names = std::vector<std::string>;
+
+TEST(TagExpr, ParsesAndEvaluates) {
+    std::string err;
+    std::size_t at = 0;
+    auto e = TagExpr::parse("Bottom and (Window or Door) and not Top", err, at);
+    ASSERT_TRUE(e) << err;
+    EXPECT_EQ(e->names(), (Names{"Bottom", "Window", "Door", "Top"}));
+    e->bind([](std::string_view n) -> std::int64_t {
+        return n == "Bottom" ? 1 : n == "Window" ? 2 : n == "Door" ? 3 : n == "Top" ? 4 : -1;
+    });
+    std::vector<std::uint32_t> bw{1, 2}, bwt{1, 2, 4}, w{2}, bd{1, 3, 9};
+    EXPECT_TRUE(e->eval(bw));
+    EXPECT_FALSE(e->eval(bwt));
+    EXPECT_FALSE(e->eval(w));
+    EXPECT_TRUE(e->eval(bd));
+    auto conj = e->positive_conjuncts();
+    EXPECT_EQ(conj, (std::vector<Names>{{"Bottom", "Window"}, {"Bottom", "Door"}}));
+}
+
+TEST(TagExpr, SymbolsAndCase) {
+    std::string err;
+    std::size_t at = 0;
+    auto e = TagExpr::parse("!A && (B || c) AND d", err, at);
+    ASSERT_TRUE(e) << err;
+    EXPECT_EQ(e->names(), (Names{"A", "B", "c", "d"}));
+}
+
+TEST(TagExpr, ErrorsCarryOffsets) {
+    std::string err;
+    std::size_t at = 0;
+    EXPECT_FALSE(TagExpr::parse("Bottom and", err, at));
+    EXPECT_EQ(at, 10u);
+    EXPECT_NE(err.find("tag name"), std::string::npos) << err;
+    EXPECT_FALSE(TagExpr::parse("(A or B", err, at));
+    EXPECT_EQ(err, "expected ')' in tag expression");
+    EXPECT_EQ(at, 7u);
+    EXPECT_FALSE(TagExpr::parse("A B", err, at));
+    EXPECT_EQ(at, 2u);
+    EXPECT_FALSE(TagExpr::parse("   ", err, at));
+    EXPECT_EQ(err, "empty tag expression");
+}
+
+TEST(TagExpr, NearestNames) {
+    EXPECT_EQ(nearest_names("windw", {"Door", "Window", "Wall", "Windows"}), (Names{"Window", "Windows"}));
+    EXPECT_TRUE(nearest_names("xyzzy", {"Door", "Window"}).empty());
+    EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+}
+
+TEST_F(LodRewriteTest, InsertsSharingAPredecessorFormOneGroup) {
+    Diagnostics d;
+    auto p = load(write("facade.cga", kFacade), d);
+    LodRewriteOptions opt;
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d));
+    EXPECT_EQ(out.inserts_replaced, 3);
+    ASSERT_EQ(out.groups.size(), 2u);
+    // Door: its own group. Glass and Frame: one group at Window (Fig. 4).
+    std::map<std::string, Names> groups;
+    for (const InsertGroup& g : out.groups) groups[g.at] = g.inserts;
+    EXPECT_EQ(groups["Window"], (Names{"Glass", "Frame"}));
+    EXPECT_EQ(groups["Door"], (Names{"Door"}));
+
+    const ast::Rule* win = find_rule(*out.file, "Window");
+    ASSERT_TRUE(win);
+    // The ConditionalLoD comes after the scope edits, right before the successors.
+    EXPECT_EQ(call_names(win->body), (Names{"s", "center", "ConditionalLoD", "Glass", "Frame"}));
+    EXPECT_EQ(call_names(find_rule(*out.file, "Glass")->body), (Names{"InsertLoD"}));
+    EXPECT_EQ(call_names(find_rule(*out.file, "Door")->body), (Names{"ConditionalLoD", "InsertLoD"}));
+    EXPECT_EQ(find_rule(*out.file, "Door")->body[0].args[0]->text, "Door");
+}
+
+TEST_F(LodRewriteTest, TargetsLimitWhichInsertsChange) {
+    Diagnostics d;
+    auto p = load(write("facade.cga", kFacade), d);
+    LodRewriteOptions opt;
+    opt.targets = {"G*", "D?or"};
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d));
+    EXPECT_EQ(out.inserts_replaced, 2);
+    EXPECT_EQ(call_names(find_rule(*out.file, "Frame")->body), (Names{"i"}));
+    EXPECT_EQ(call_names(find_rule(*out.file, "Glass")->body), (Names{"InsertLoD"}));
+}
+
+TEST_F(LodRewriteTest, InsertInsideASplitGetsItsOwnConditional) {
+    Diagnostics d;
+    auto p = load(write("row.cga", "Lot --> extrude(3) comp(f){ front: Row }\n"
+                                   "Row --> split(x){ ~2: i(\"glass.obj\") }*\n"),
+                  d);
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, {}, out, d));
+    const ast::Stmt& split = find_rule(*out.file, "Row")->body[0];
+    ASSERT_EQ(split.parts.size(), 1u);
+    EXPECT_EQ(call_names(split.parts[0].seq), (Names{"ConditionalLoD", "InsertLoD"}));
+}
+
+TEST_F(LodRewriteTest, FocusGoesWhereTheTagsFirstMeet) {
+    Diagnostics d;
+    auto p = load(write("facade.cga", kFacade), d);
+    LodRewriteOptions opt;
+    opt.focus = {{"ground_windows", "Bottom and Window", {}}, {"door", "Door", {}}};
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d)) << d.all().size();
+    ASSERT_EQ(out.focus.size(), 2u);
+    // Windows are reached from Bottom and from Upper: the combination first
+    // holds at Window (Fig. 5), which gets the Focus, before its ConditionalLoD.
+    EXPECT_EQ(out.focus[0].rules, (Names{"Window"}));
+    EXPECT_EQ(out.focus[1].rules, (Names{"Door"}));
+    const ast::Rule* win = find_rule(*out.file, "Window");
+    EXPECT_EQ(call_names(win->body), (Names{"Focus", "s", "center", "ConditionalLoD", "Glass", "Frame"}));
+    EXPECT_EQ(win->body[0].args[0]->text, "Bottom and Window");
+    EXPECT_EQ(win->body[0].args[1]->text, "ground_windows");
+    EXPECT_EQ(d.warning_count(), 0);
+}
+
+TEST_F(LodRewriteTest, UnknownFocusTagWarnsWithNearestNames) {
+    Diagnostics d;
+    auto p = load(write("facade.cga", kFacade), d);
+    LodRewriteOptions opt;
+    opt.focus = {{"w", "Windw", {}}};
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d));
+    bool found = false;
+    for (const Diagnostic& x : d.all())
+        found |= x.message.find("no product carries the tag 'Windw'; nearest tags: 'Window'") != std::string::npos;
+    EXPECT_TRUE(found);
+    EXPECT_TRUE(out.focus[0].rules.empty());
+}
+
+TEST_F(LodRewriteTest, BadSelectionIsAnError) {
+    Diagnostics d;
+    auto p = load(write("facade.cga", kFacade), d);
+    LodRewriteOptions opt;
+    opt.focus = {{"w", "Window and", {intern_path("lod.toml"), 4, 10}}};
+    LodRewrite out;
+    EXPECT_FALSE(rewrite_for_lod(*p, opt, out, d));
+    ASSERT_EQ(d.error_count(), 1);
+    EXPECT_EQ(d.all().back().loc.column, 10 + 10 + 1);
+}
+
+TEST_F(LodRewriteTest, FocusOnATerminalSymbolMakesItARule) {
+    Diagnostics d;
+    auto p = load(write("leaf.cga", "Lot --> extrude(3) comp(f){ top: Roof | all: Wall }\n"), d);
+    LodRewriteOptions opt;
+    opt.focus = {{"roof", "Roof", {}}};
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d));
+    const ast::Rule* roof = find_rule(*out.file, "Roof");
+    ASSERT_TRUE(roof);
+    EXPECT_EQ(call_names(roof->body), (Names{"Focus"}));
+}
+
+TEST_F(LodRewriteTest, PrintedRewriteParsesBackToTheSameGraph) {
+    Diagnostics d;
+    auto p = load(write("facade.cga", kFacade), d);
+    LodRewriteOptions opt;
+    opt.focus = {{"ground_windows", "Bottom and Window", {}}};
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d));
+    std::string text = print_file(*out.file);
+    Diagnostics d2;
+    auto reparsed = parse_source(text, out.file->path, d2);
+    ASSERT_TRUE(reparsed);
+    EXPECT_EQ(d2.error_count(), 0) << text;
+    EXPECT_TRUE(same_ast(*out.file, *reparsed)) << text;
+
+    auto a = build_program(std::move(out.file), d2);
+    auto b = build_program(std::move(reparsed), d2);
+    EXPECT_EQ(d2.error_count(), 0);
+    RuleGraph ga = RuleGraph::build(*a, a->start_rule("", d2)), gb = RuleGraph::build(*b, b->start_rule("", d2));
+    ASSERT_EQ(ga.nodes().size(), gb.nodes().size());
+    for (std::size_t i = 0; i < ga.nodes().size(); ++i) {
+        EXPECT_EQ(ga.nodes()[i].label, gb.nodes()[i].label);
+        EXPECT_EQ(ga.nodes()[i].succ, gb.nodes()[i].succ);
+        EXPECT_EQ(ga.nodes()[i].ops, gb.nodes()[i].ops);
+    }
+    EXPECT_EQ(ga.dot(), gb.dot());
+}
+
+std::map<std::string, int> insert_counts(const Model& m) {
+    std::map<std::string, int> out;
+    for (const Leaf& l : m.leaves)
+        if (l.asset >= 0) ++out[m.assets[std::size_t(l.asset)]];
+    return out;
+}
+
+TEST_F(LodRewriteTest, RewrittenRulesDeriveTheSameGeometry) {
+    Diagnostics d;
+    const std::string path = write("facade.cga", kFacade);
+    auto p = load(path, d);
+    const std::vector<Lot> lots{rectangle_lot(14, 10)};
+    Model full = derive(*p, lots, {}, d);
+
+    LodRewriteOptions opt;
+    opt.focus = {{"ground_windows", "Bottom and Window", {}}, {"door", "Door", {}}};
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d));
+    auto q = build_program(std::move(out.file), d);
+    Model lod = derive(*q, lots, {}, d);
+    EXPECT_EQ(d.error_count(), 0);
+
+    EXPECT_GT(full.triangle_count(), 0u);
+    EXPECT_EQ(lod.triangle_count(), full.triangle_count());
+    EXPECT_EQ(lod.leaves.size(), full.leaves.size());
+    EXPECT_EQ(insert_counts(lod), insert_counts(full));
+    Box3 a = full.bounds(), b = lod.bounds();
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_DOUBLE_EQ(a.min[i], b.min[i]);
+        EXPECT_DOUBLE_EQ(a.max[i], b.max[i]);
+    }
+    // 14 m facade: 2 m door + 4 windows of 3 m below, 4 of 3.5 m above.
+    EXPECT_EQ(insert_counts(full), (std::map<std::string, int>{{"door.obj", 1}, {"frame.obj", 8}, {"glass.obj", 8}}));
+
+    // Groups: one per window (glass and frame share it) and one for the door.
+    EXPECT_EQ(lod.lod_groups.size(), 9u);
+    std::map<int, int> per_group;
+    for (const Leaf& l : lod.leaves)
+        if (l.asset >= 0) {
+            ASSERT_GE(l.lod_group, 0);
+            ++per_group[l.lod_group];
+        }
+    int pairs = 0, singles = 0;
+    for (auto [g, n] : per_group) (n == 2 ? pairs : singles) += 1;
+    EXPECT_EQ(pairs, 8);
+    EXPECT_EQ(singles, 1);
+    for (const Leaf& l : full.leaves) EXPECT_EQ(l.lod_group, -1);
+
+    // Focus: the 4 ground-floor windows and the door were labelled.
+    int ground = lod.find_name_id("ground_windows"), door = lod.find_name_id("door");
+    ASSERT_GE(ground, 0);
+    ASSERT_GE(door, 0);
+    int hits_ground = 0, hits_door = 0;
+    for (const FocusHit& h : lod.focus_hits) (h.tag == std::uint32_t(ground) ? hits_ground : hits_door) += 1;
+    EXPECT_EQ(hits_ground, 4);
+    EXPECT_EQ(hits_door, 1);
+    int labelled = 0;
+    for (const Leaf& l : lod.leaves) {
+        const auto& t = lod.tag_sets[l.tags];
+        if (std::binary_search(t.begin(), t.end(), std::uint32_t(ground))) ++labelled;
+    }
+    EXPECT_EQ(labelled, 8);  // glass + frame of 4 windows
+    // Group boxes are the window scopes after s(): 0.6 of a 3 m or 3.5 m
+    // tile wide, 0.2 m deep.
+    int narrow = 0, wide = 0;
+    for (const LodGroup& g : lod.lod_groups)
+        if (lod.names[g.rule] == "Window") {
+            narrow += std::abs(g.half_size.x - 0.9) < 1e-9;
+            wide += std::abs(g.half_size.x - 1.05) < 1e-9;
+            EXPECT_NEAR(g.half_size.z, 0.1, 1e-9);
+        }
+    EXPECT_EQ(narrow, 4);
+    EXPECT_EQ(wide, 4);
+}
+
+}  // namespace
