@@ -194,3 +194,72 @@ TEST(Cli, LotsFromGeoJson) {
     EXPECT_NEAR(s["bbox"]["min"][2].get<double>(), -8.0, 1e-5);
     fs::remove_all(d);
 }
+
+// ------------------------------------------------------------- LoD
+
+std::string house_config() { return std::string(PROCLOD_SOURCE_DIR) + "/examples/house/lod.toml"; }
+
+TEST(CliLod, BundledExampleAtLod) {
+    fs::path d = temp_dir("lod");
+    CliRun full = sh("derive " + example() + " --lot 20x14 -o " + (d / "full.glb").string() + " --stats " +
+                     (d / "full.json").string());
+    ASSERT_EQ(full.code, 0) << full.out;
+    CliRun r = sh("lod " + example() + " --lot 20x14 --config " + house_config() + " --cache " +
+                  (d / "cache").string() + " -o " + (d / "lod.glb").string() + " --stats " + (d / "lod.json").string() +
+                  " --rewritten " + (d / "rewritten.cga").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("ConditionalLoD at Window -> InsertLoD in Frame"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Focus door (\"Door\") at Door"), std::string::npos) << r.out;
+    nlohmann::json a = read_json(d / "full.json"), b = read_json(d / "lod.json");
+    // Same inserts, fewer triangles: the camera is 50 m away.
+    EXPECT_LT(b["triangles"].get<long>(), a["triangles"].get<long>());
+    EXPECT_GT(b["lod"]["reduced"].get<long>() + b["lod"]["impostor"].get<long>(), 0);
+    EXPECT_EQ(b["lod"]["triangles"], b["triangles"]);
+    // The rewritten rules are CGA that proclod checks clean, and derive
+    // the original geometry when LoD does nothing.
+    CliRun c = sh("check " + (d / "rewritten.cga").string() + " --strict");
+    EXPECT_EQ(c.code, 0) << c.out;
+    CliRun g = sh("derive " + (d / "rewritten.cga").string() + " --assets " + std::string(PROCLOD_SOURCE_DIR) +
+                  "/examples/house --lot 20x14 -o " + (d / "rw.glb").string() + " --stats " + (d / "rw.json").string());
+    ASSERT_EQ(g.code, 0) << g.out;
+    nlohmann::json rw = read_json(d / "rw.json");
+    EXPECT_EQ(rw["triangles"], a["triangles"]);
+    EXPECT_EQ(rw["inserts"], a["inserts"]);
+    EXPECT_EQ(rw["bbox"], a["bbox"]);
+
+    // A second run reads every level from the disk cache.
+    CliRun again = sh("lod " + example() + " --lot 20x14 --config " + house_config() + " --cache " +
+                      (d / "cache").string());
+    ASSERT_EQ(again.code, 0) << again.out;
+    EXPECT_NE(again.out.find("reduction cache: 0 built"), std::string::npos) << again.out;
+}
+
+TEST(CliLod, GraphWithConfigWritesRewrittenRulesAndDot) {
+    fs::path d = temp_dir("lodgraph");
+    CliRun r = sh("graph " + example() + " --config " + house_config() + " --rewritten " +
+                  (d / "rw.cga").string() + " --dot " + (d / "rw.dot").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream in(d / "rw.cga");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("ConditionalLoD(\"Window\")"), std::string::npos);
+    EXPECT_NE(text.str().find("InsertLoD(frame_asset)"), std::string::npos);
+    EXPECT_NE(text.str().find("Focus(\"GroundFloor and Window\", \"ground_windows\")"), std::string::npos);
+    std::ifstream dot(d / "rw.dot");
+    std::stringstream dtext;
+    dtext << dot.rdbuf();
+    EXPECT_EQ(dtext.str().rfind("digraph", 0), 0u);
+    EXPECT_NE(dtext.str().find("ConditionalLoD"), std::string::npos);
+}
+
+TEST(CliLod, ConfigErrorsNameTheLine) {
+    fs::path d = temp_dir("lodbad");
+    write(d / "bad.toml", "[camera]\nposition = [0, 1, 2]\nlook_at = [0, 0, 0]\n[lod]\nkeep = \"Distanse_LoD(camera, prod, 1, 2)\"\n");
+    CliRun r = sh("lod " + example() + " --config " + (d / "bad.toml").string() + " -o " + (d / "x.glb").string());
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("bad.toml:5:"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Distance_LoD"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(d / "x.glb"));
+    CliRun f = sh("lod " + example() + " --config " + house_config() + " --frames 3");
+    EXPECT_EQ(f.code, 2) << f.out;
+}

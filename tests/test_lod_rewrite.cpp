@@ -118,7 +118,6 @@ TEST(TagExpr, ErrorsCarryOffsets) {
 TEST(TagExpr, NearestNames) {
     EXPECT_EQ(nearest_names("windw", {"Door", "Window", "Wall", "Windows"}), (Names{"Window", "Windows"}));
     EXPECT_TRUE(nearest_names("xyzzy", {"Door", "Window"}).empty());
-    EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
 }
 
 TEST_F(LodRewriteTest, InsertsSharingAPredecessorFormOneGroup) {
@@ -142,6 +141,23 @@ TEST_F(LodRewriteTest, InsertsSharingAPredecessorFormOneGroup) {
     EXPECT_EQ(call_names(find_rule(*out.file, "Glass")->body), (Names{"InsertLoD"}));
     EXPECT_EQ(call_names(find_rule(*out.file, "Door")->body), (Names{"ConditionalLoD", "InsertLoD"}));
     EXPECT_EQ(find_rule(*out.file, "Door")->body[0].args[0]->text, "Door");
+}
+
+TEST_F(LodRewriteTest, InsertsOfOneShapeInOneRuleShareAGroup) {
+    // Fig. 4 written as one rule: both inserts work on the window's shape.
+    Diagnostics d;
+    auto p = load(write("win.cga", "Lot --> extrude(3) comp(f){ front: Row }\n"
+                                   "Row --> split(x){ ~2: Window }*\n"
+                                   "Window --> [ s('1, '1, 0.1) i(\"glass.obj\") ] i(\"frame.obj\")\n"),
+                  d);
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, {}, out, d));
+    ASSERT_EQ(out.groups.size(), 1u);
+    EXPECT_EQ(out.groups[0].at, "Window");
+    const ast::Rule* win = find_rule(*out.file, "Window");
+    EXPECT_EQ(call_names(win->body), (Names{"ConditionalLoD", "", "InsertLoD"}));
+    EXPECT_EQ(call_names(win->body[1].body), (Names{"s", "InsertLoD"}));
+    EXPECT_EQ(out.inserts_replaced, 2);
 }
 
 TEST_F(LodRewriteTest, TargetsLimitWhichInsertsChange) {
@@ -254,7 +270,7 @@ TEST_F(LodRewriteTest, PrintedRewriteParsesBackToTheSameGraph) {
 std::map<std::string, int> insert_counts(const Model& m) {
     std::map<std::string, int> out;
     for (const Leaf& l : m.leaves)
-        if (l.asset >= 0) ++out[m.assets[std::size_t(l.asset)]];
+        if (l.asset >= 0 && l.part == 0) ++out[m.assets[std::size_t(l.asset)]];
     return out;
 }
 

@@ -5,17 +5,25 @@
 //   check FILES...     parse and resolve rule files, print diagnostics
 //   graph RULES.cga    the rule graph as Graphviz DOT
 //   tags RULES.cga     every semantic tag a product can carry
+//   lod RULES.cga --config lod.toml
+//                      derive the LoD-rewritten rules once and write the
+//                      model for a camera frame (or report every frame)
 // Exit codes: 0 success, 1 errors in the input (diagnostics printed),
 // 2 wrong command-line usage.
 #include "proclod/derive.hpp"
 #include "proclod/graph.hpp"
 #include "proclod/io.hpp"
+#include "proclod/lod_frame.hpp"
+#include "proclod/lod_pipeline.hpp"
 #include "proclod/parser.hpp"
 #include "proclod/program.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <regex>
@@ -65,7 +73,7 @@ std::vector<Lot> make_lots(const LotOptions& lo, Diagnostics& diags, bool& ok) {
 void print_summary(const Model& m, const std::string& out) {
     std::map<std::string, std::size_t> inserts;
     for (const Leaf& l : m.leaves)
-        if (l.asset >= 0) ++inserts[m.assets[std::size_t(l.asset)]];
+        if (l.asset >= 0 && l.part == 0) ++inserts[m.assets[std::size_t(l.asset)]];
     Box3 b = m.bounds();
     vec3 sz = b.size();
     std::printf("derived %llu shapes, %zu leaves, %llu triangles in %.3f s\n",
@@ -74,6 +82,188 @@ void print_summary(const Model& m, const std::string& out) {
     std::printf("bounding box %.2f x %.2f x %.2f m\n", sz.x, sz.y, sz.z);
     for (const auto& [path, n] : inserts) std::printf("  %6zu x %s\n", n, path.c_str());
     if (!out.empty()) std::printf("wrote %s\n", out.c_str());
+}
+
+bool parse_frames(const std::string& text, int count, int& first, int& last) {
+    static const std::regex re(R"(^\s*([0-9]+)\s*(?::\s*([0-9]+))?\s*$)");
+    std::smatch m;
+    if (!std::regex_match(text, m, re)) return false;
+    first = std::stoi(m[1]);
+    last = m[2].matched ? std::stoi(m[2]) : first;
+    return first <= last && last < count;
+}
+
+void print_rewrite(const LodPipeline& lp) {
+    std::printf("LoD rewrite: %d insert(s) replaced, %zu group(s)\n", lp.inserts_replaced, lp.groups.size());
+    for (const InsertGroup& g : lp.groups) {
+        std::string members;
+        for (const std::string& m : g.inserts) members += (members.empty() ? "" : ", ") + m;
+        std::printf("  ConditionalLoD at %s -> InsertLoD in %s\n", g.at.c_str(), members.c_str());
+    }
+    for (const FocusPlacement& f : lp.focus) {
+        std::string at;
+        for (const std::string& r : f.rules) at += (at.empty() ? "" : ", ") + r;
+        std::printf("  Focus %s (\"%s\") at %s\n", f.name.c_str(), f.select.c_str(), at.empty() ? "(nowhere)" : at.c_str());
+    }
+}
+
+nlohmann::ordered_json frame_json(int frame, const FrameStats& s) {
+    return {{"frame", frame},       {"triangles", s.triangles}, {"lod_triangles", s.lod_triangles},
+            {"full", s.full},       {"reduced", s.reduced},     {"impostor", s.impostor},
+            {"culled", s.culled},   {"groups", s.groups},       {"seconds", s.seconds}};
+}
+
+struct LodRun {
+    std::string rules, config, out, out_pattern, stats, frames, strategy = "ours", cache, rewritten;
+    LotOptions lots;
+    DeriveOptions derive;
+    bool no_cache = false, strict = false;
+};
+
+/// out_%04d.glb with frame 7 -> out_0007.glb (one integer conversion).
+bool format_pattern(const std::string& pattern, int frame, std::string& out) {
+    const auto pos = pattern.find('%');
+    if (pos == std::string::npos) return false;
+    std::size_t end = pos + 1;
+    while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
+    if (end >= pattern.size() || pattern[end] != 'd' || pattern.find('%', end) != std::string::npos) return false;
+    const std::string spec = pattern.substr(pos, end - pos + 1);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, spec.c_str(), frame);
+    out = pattern.substr(0, pos) + buf + pattern.substr(end + 1);
+    return true;
+}
+
+/// Triangles per LoD level and a histogram of group keeps (10 bins).
+void add_frame_detail(nlohmann::ordered_json& j, const Model& frame, const FrameChoice& choice) {
+    std::map<std::int32_t, std::uint64_t> per_level;
+    for (const Leaf& l : frame.leaves)
+        if (l.lod_kind != Leaf::LodKind::None && l.mesh >= 0)
+            per_level[l.level] += frame.meshes[std::size_t(l.mesh)].triangle_count();
+    nlohmann::ordered_json levels = nlohmann::ordered_json::object();
+    for (const auto& [level, tris] : per_level)
+        levels[level == LodScene::kImpostor ? std::string("impostor") : std::to_string(level)] = tris;
+    j["triangles_per_level"] = levels;
+    std::vector<std::uint64_t> bins(11, 0);  // [0,10) ... [90,100), 100; culled apart
+    std::uint64_t culled = 0;
+    for (float k : choice.keep) {
+        if (k < 0) ++culled;
+        else ++bins[std::size_t(std::min(10.0f, std::floor(k / 10.0f)))];
+    }
+    nlohmann::ordered_json hist = nlohmann::ordered_json::object();
+    for (int b = 0; b < 10; ++b) hist[std::to_string(b * 10) + "-" + std::to_string(b * 10 + 10)] = bins[std::size_t(b)];
+    hist["100"] = bins[10];
+    hist["culled"] = culled;
+    j["keep_histogram"] = hist;
+}
+
+int run_lod(LodRun& r, Diagnostics& diags) {
+    diags.set_strict(r.strict);
+    bool lots_ok = true;
+    std::vector<Lot> lots = make_lots(r.lots, diags, lots_ok);
+    if (!lots_ok) return r.lots.lots_file.empty() ? 2 : 1;
+    LodPipeline lp;
+    if (!prepare_lod(r.rules, r.config, r.derive.start_rule, lp, diags)) {
+        std::cerr << "proclod: " << diags.error_count() << " error(s); nothing derived\n";
+        return 1;
+    }
+    int first = 0, last = 0;
+    if (!r.frames.empty() && !parse_frames(r.frames, lp.config.frame_count(), first, last)) {
+        std::cerr << "proclod: error: --frames expects N or A:B within the camera path's " << lp.config.frame_count()
+                  << " frame(s) (got '" << r.frames << "')\n";
+        return 2;
+    }
+    if (!r.out.empty() && last > first) {
+        std::cerr << "proclod: error: -o writes one frame; pick it with --frames N, or use --out-pattern\n";
+        return 2;
+    }
+    std::string probe;
+    if (!r.out_pattern.empty() && !format_pattern(r.out_pattern, 0, probe)) {
+        std::cerr << "proclod: error: --out-pattern needs one %d (e.g. out_%04d.glb), got '" << r.out_pattern << "'\n";
+        return 2;
+    }
+    if (!r.rewritten.empty() && !write_file_atomic(r.rewritten, lp.rewritten_text, diags)) return 1;
+    print_rewrite(lp);
+
+    LodSettings settings;
+    settings.min_keep = lp.config.min_keep;
+    settings.levels = lp.config.levels;
+    for (const FocusSpec& f : lp.config.focus) settings.focus.push_back(f.name);
+    settings.need_level_errors = lp.config.keep.find("ScreenError_LoD") != std::string::npos;
+    const std::string first_out = !r.out.empty() ? r.out : probe;
+    if (!first_out.empty())
+        settings.impostor_dir = (std::filesystem::path(first_out).parent_path() / "impostors").string();
+
+    const std::string cache_dir = r.no_cache ? std::string()
+                                  : !r.cache.empty() ? r.cache
+                                  : lp.config.cache_dir ? *lp.config.cache_dir
+                                                        : default_cache_dir();
+    LevelCache cache(r.strategy == "ours" ? cache_dir : std::string());
+    std::unique_ptr<LodScene> scene;
+    double setup = 0.0;
+    if (r.strategy == "ours") {
+        const auto t0 = std::chrono::steady_clock::now();
+        Model model = derive(*lp.rewritten, lots, r.derive, diags);
+        std::printf("derived %llu shapes, %zu leaves, %zu LoD groups in %.3f s (once for every frame)\n",
+                    (unsigned long long)model.stats.shapes, model.leaves.size(), model.lod_groups.size(),
+                    model.stats.seconds);
+        scene = std::make_unique<LodScene>(std::move(model), settings, cache, diags);
+        setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+    nlohmann::ordered_json detail;
+    Model last_model;
+    for (int i = first; i <= last; ++i) {
+        const Camera cam = lp.config.camera_at_frame(i);
+        const bool want_model = !r.out.empty() || !r.out_pattern.empty() || (!r.stats.empty() && i == last);
+        FrameStats s;
+        Model frame;
+        FrameChoice choice;
+        if (scene) {
+            choice = scene->evaluate(*lp.keep, cam, diags);
+            s = choice.stats;
+            if (want_model) frame = scene->build(choice, diags);
+        } else {
+            s = standard_lod_frame(*lp.rewritten, lots, r.derive, *lp.keep, cam, settings, diags,
+                                   want_model ? &frame : nullptr);
+        }
+        std::printf("frame %d: %llu triangles (%llu in LoD products): %llu full, %llu reduced, %llu impostor, "
+                    "%llu culled; %.2f ms\n",
+                    i, (unsigned long long)s.triangles, (unsigned long long)s.lod_triangles,
+                    (unsigned long long)s.full, (unsigned long long)s.reduced, (unsigned long long)s.impostor,
+                    (unsigned long long)s.culled, s.seconds * 1e3);
+        frames.push_back(frame_json(i, s));
+        std::string path = r.out;
+        if (!r.out_pattern.empty()) format_pattern(r.out_pattern, i, path);
+        if (!path.empty()) {
+            if (write_model(frame, path, diags)) std::printf("wrote %s\n", path.c_str());
+        }
+        if (i == last && !r.stats.empty()) {
+            if (scene) add_frame_detail(detail, frame, choice);
+            last_model = std::move(frame);
+        }
+    }
+    if (!r.stats.empty()) {
+        auto j = nlohmann::ordered_json::parse(stats_json(last_model, diags));
+        nlohmann::ordered_json lod = frames.back();
+        lod.erase("frame");
+        lod["strategy"] = r.strategy;
+        lod["setup_seconds"] = setup;
+        for (auto it = detail.begin(); it != detail.end(); ++it) lod[it.key()] = it.value();
+        lod["frames"] = frames;
+        j["lod"] = lod;
+        write_file_atomic(r.stats, j.dump(2) + "\n", diags);
+    }
+    if (scene) {
+        const LevelCacheStats cs = cache.stats();
+        std::printf("reduction cache: %llu built, %llu from disk, %llu from memory%s%s\n",
+                    (unsigned long long)cs.builds, (unsigned long long)cs.disk_hits,
+                    (unsigned long long)cs.memory_hits, cache_dir.empty() ? "" : " in ", cache_dir.c_str());
+    }
+    if (diags.warning_count() || diags.error_count())
+        std::fprintf(stderr, "%d warning(s), %d error(s)\n", diags.warning_count(), diags.error_count());
+    return finish(diags);
 }
 
 }  // namespace
@@ -116,17 +306,51 @@ int main(int argc, char** argv) {
     // graph
     auto* graph_cmd = app.add_subcommand("graph", "print the rule graph");
     std::string graph_rules, graph_out, graph_start;
-    bool graph_dot = false;
     graph_cmd->add_option("rules", graph_rules, "CGA rule file")->required()->check(CLI::ExistingFile);
-    graph_cmd->add_flag("--dot", graph_dot, "print Graphviz DOT (the default format)");
+    std::string graph_config, graph_rewritten, graph_dot_file;
+    graph_cmd->add_option("--dot", graph_dot_file, "print Graphviz DOT (the default format), or write it to a file")
+        ->expected(0, 1);
     graph_cmd->add_option("-o,--output", graph_out, "write to a file instead of standard output");
     graph_cmd->add_option("--start", graph_start, "start rule");
+    graph_cmd->add_option("--config", graph_config, "LoD configuration (TOML): show the LoD-rewritten graph")
+        ->check(CLI::ExistingFile);
+    graph_cmd->add_option("--rewritten", graph_rewritten, "with --config: write the rewritten rules as CGA");
 
     // tags
     auto* tags_cmd = app.add_subcommand("tags", "list every semantic tag a product can carry");
     std::string tags_rules, tags_start;
     tags_cmd->add_option("rules", tags_rules, "CGA rule file")->required()->check(CLI::ExistingFile);
     tags_cmd->add_option("--start", tags_start, "start rule");
+
+    // lod
+    auto* lod_cmd = app.add_subcommand("lod", "derive with automatic LoD for a camera (or a camera path)");
+    LodRun lod;
+    DeriveOptions& lod_dopt = lod.derive;
+    std::vector<std::string> lod_attrs;
+    lod_cmd->add_option("rules", lod.rules, "CGA rule file")->required()->check(CLI::ExistingFile);
+    lod_cmd->add_option("--config", lod.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
+    lod_cmd->add_option("--lot", lod.lots.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
+    lod_cmd->add_option("--lots", lod.lots.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
+    lod_cmd->add_option("-o,--output", lod.out, "write the frame's model: .glb, .gltf or .obj (one frame)");
+    lod_cmd->add_option("--out-pattern", lod.out_pattern, "write every frame's model, e.g. out_%04d.glb");
+    lod_cmd->add_option("--stats", lod.stats, "write statistics as JSON (per frame figures under lod.frames)");
+    lod_cmd->add_option("--frames", lod.frames, "camera path frame N or range A:B (default: 0)");
+    lod_cmd->add_option("--strategy", lod.strategy, "ours (default: derive once, cached levels) or standard "
+                                                    "(derive and reduce everything per frame)")
+        ->check(CLI::IsMember({"ours", "standard"}));
+    lod_cmd->add_option("--cache", lod.cache, "directory of reduced assets (default $XDG_CACHE_HOME/proclod)");
+    lod_cmd->add_flag("--no-cache", lod.no_cache, "keep reduced assets in memory only");
+    lod_cmd->add_option("--rewritten", lod.rewritten, "also write the rewritten rules as CGA");
+    lod_cmd->add_option("--seed", lod_dopt.seed, "random seed (default 0)");
+    lod_cmd->add_option("--start", lod_dopt.start_rule, "start rule");
+    lod_cmd->add_option("--attr", lod_attrs, "override an attribute: name=value (repeatable)");
+    lod_cmd->add_option("--max-depth", lod_dopt.max_depth, "limit of nested rule applications (default 200)")
+        ->check(CLI::Range(1, 100000));
+    lod_cmd->add_option("--max-shapes", lod_dopt.max_shapes, "limit of shapes per run (default 20000000)")
+        ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
+    lod_cmd->add_option("--threads", lod_dopt.threads, "worker threads (default: all cores)")->check(CLI::Range(0, 1024));
+    lod_cmd->add_option("--assets", lod_dopt.asset_root, "directory asset paths are relative to");
+    lod_cmd->add_flag("--strict", lod.strict, "treat warnings as errors");
 
     try {
         app.parse(argc, argv);
@@ -179,6 +403,34 @@ int main(int argc, char** argv) {
         return finish(diags);
     }
 
+    if (*graph_cmd && !graph_config.empty()) {
+        LodPipeline lp;
+        if (!prepare_lod(graph_rules, graph_config, graph_start, lp, diags)) return 1;
+        if (!graph_rewritten.empty() && !write_file_atomic(graph_rewritten, lp.rewritten_text, diags)) return 1;
+        RuleGraph g = RuleGraph::build(*lp.rewritten, lp.rewritten->start_rule(graph_start, diags));
+        std::string dot = g.dot();
+        const std::string& target = !graph_dot_file.empty() ? graph_dot_file : graph_out;
+        if (target.empty()) {
+            std::fwrite(dot.data(), 1, dot.size(), stdout);
+        } else {
+            if (!write_file_atomic(target, dot, diags)) return 1;
+            print_rewrite(lp);
+        }
+        return finish(diags);
+    }
+
+    if (*lod_cmd) {
+        for (const std::string& a : lod_attrs) {
+            auto eq = a.find('=');
+            if (eq == std::string::npos || eq == 0) {
+                std::cerr << "proclod: error: --attr expects name=value (got '" << a << "')\n";
+                return 2;
+            }
+            lod_dopt.attrs[a.substr(0, eq)] = a.substr(eq + 1);
+        }
+        return run_lod(lod, diags);
+    }
+
     if (*graph_cmd || *tags_cmd) {
         const std::string& path = *graph_cmd ? graph_rules : tags_rules;
         auto program = load_program(path, diags);
@@ -191,11 +443,12 @@ int main(int argc, char** argv) {
             return 0;
         }
         std::string dot = g.dot();
-        if (graph_out.empty()) {
+        const std::string& target = !graph_dot_file.empty() ? graph_dot_file : graph_out;
+        if (target.empty()) {
             std::fwrite(dot.data(), 1, dot.size(), stdout);
             return 0;
         }
-        return write_file_atomic(graph_out, dot, diags) ? 0 : 1;
+        return write_file_atomic(target, dot, diags) ? 0 : 1;
     }
     return 0;
 }

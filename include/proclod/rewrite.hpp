@@ -35,7 +35,7 @@ struct FocusSelection {
 };
 
 struct LodRewriteOptions {
-    std::vector<std::string> targets{"*"};  ///< globs over rule names: whose inserts get LoD
+    std::vector<std::string> targets{"*"};  ///< globs over rule names (glob_match): whose inserts get LoD
     SourceLoc targets_loc;
     std::vector<FocusSelection> focus;
     std::string start_rule;                 ///< as for derive (empty: the program's default)
@@ -64,8 +64,5 @@ struct LodRewrite {
 /// parse; unknown tags in a selection are warnings naming the nearest tags.
 bool rewrite_for_lod(const Program& program, const LodRewriteOptions& options, LodRewrite& out,
                      Diagnostics& diags);
-
-/// Whether `name` matches the glob `pattern` ('*' any run, '?' one character).
-bool glob_match_name(std::string_view pattern, std::string_view name);
 
 }  // namespace proclod

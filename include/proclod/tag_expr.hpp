@@ -43,8 +43,6 @@ private:
     friend class TagExprParser;
 };
 
-/// Levenshtein distance, for "did you mean" suggestions.
-std::size_t edit_distance(std::string_view a, std::string_view b);
 /// Up to `count` names of `pool` nearest to `name` (case-insensitive edit
 /// distance at most max(2, |name|/2)), nearest first.
 std::vector<std::string> nearest_names(std::string_view name, const std::vector<std::string>& pool,

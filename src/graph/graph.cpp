@@ -70,16 +70,23 @@ std::string op_summary(const ast::Stmt& s) {
     return text;
 }
 
-// The top-level operations of a rule body, at most three, one per line.
+bool is_lod_command(const ast::Stmt& s) {
+    return s.name == "Focus" || s.name == "ConditionalLoD" || s.name == "InsertLoD";
+}
+
+// The top-level operations of a rule body, one per line: at most three,
+// but the LoD commands (what a rewrite added) always.
 std::string ops_summary(const ast::Seq& body) {
     constexpr int max_ops = 3;
     std::string out;
     int n = 0;
+    bool cut = false;
     for (const ast::Stmt& s : body) {
         if (s.kind != ast::StmtKind::Call || s.res_kind != ast::CallKind::Operation) continue;
-        if (n == max_ops) {
-            out += " ...";
-            break;
+        if (n >= max_ops && !is_lod_command(s)) {
+            if (!cut) out += " ...";
+            cut = true;
+            continue;
         }
         if (n++) out += '\n';
         out += op_summary(s);

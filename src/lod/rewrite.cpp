@@ -4,6 +4,7 @@
 
 #include "derive/builtins.hpp"
 #include "proclod/graph.hpp"
+#include "proclod/lod_config.hpp"
 #include "proclod/parser.hpp"
 #include "proclod/tag_expr.hpp"
 
@@ -15,37 +16,23 @@ namespace proclod {
 
 using namespace ast;
 
-bool glob_match_name(std::string_view pattern, std::string_view name) {
-    std::size_t p = 0, n = 0, star = std::string_view::npos, mark = 0;
-    while (n < name.size()) {
-        if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == name[n])) {
-            ++p;
-            ++n;
-        } else if (p < pattern.size() && pattern[p] == '*') {
-            star = p++;
-            mark = n;
-        } else if (star != std::string_view::npos) {
-            p = star + 1;
-            n = ++mark;
-        } else {
-            return false;
-        }
-    }
-    while (p < pattern.size() && pattern[p] == '*') ++p;
-    return p == pattern.size();
-}
-
 namespace {
 
 bool is_op(const Stmt& s, builtins::Op op) {
     return s.kind == StmtKind::Call && s.res_kind == CallKind::Operation && builtins::op_info(s.res_index).op == op;
 }
 
-bool is_insert(const Stmt& s) { return is_op(s, builtins::Op::Insert); }
+/// An i() of an asset file; built-in primitives are polygons, not assets,
+/// and have nothing to reduce.
+bool is_insert(const Stmt& s) {
+    if (!is_op(s, builtins::Op::Insert)) return false;
+    return s.args.empty() || s.args[0]->kind != ExprKind::String || s.args[0]->text.rfind("builtin:", 0) != 0;
+}
 
 /// Calls `fn(orig, fresh, top)` for every statement of two parallel parses of
-/// the same sequence; `top` is true where the statement receives the rule's
-/// shape unchanged by structure (the body and its case/stochastic branches).
+/// the same sequence; `top` is true where the statement works on the rule's
+/// own shape (the body, its [ ] copies and its case/stochastic branches), not
+/// on a split or comp child.
 template <class Fn>
 void walk(const Seq& orig, Seq& fresh, bool top, Fn&& fn);
 
@@ -65,7 +52,7 @@ void walk(const Seq& orig, Seq& fresh, bool top, Fn&& fn) {
         const Stmt& o = orig[i];
         Stmt& f = fresh[j];
         fn(o, f, top);
-        walk(o.body, f.body, false, fn);
+        walk(o.body, f.body, top, fn);
         for (std::size_t b = 0; b < o.branches.size() && b < f.branches.size(); ++b)
             walk(o.branches[b].seq, f.branches[b].seq, top, fn);
         walk_parts(o.parts, f.parts, fn);
@@ -131,7 +118,7 @@ private:
     bool is_target(int rule) const {
         const std::string& name = p_.rules[std::size_t(rule)].rule->name;
         for (const std::string& t : o_.targets)
-            if (glob_match_name(t, name)) return true;
+            if (glob_match(t, name)) return true;
         return false;
     }
 
@@ -194,28 +181,39 @@ private:
         }
     }
 
+    /// Whether `o` feeds the group: a member rule reference on the rule's own
+    /// shape, one of the rule's own inserts, or a [ ] copy or case branch
+    /// holding one.
+    static bool feeds(const Stmt& o, bool top, const std::set<int>& members, bool own) {
+        if (own && is_insert(o)) return true;
+        if (top && o.kind == StmtKind::Call && o.res_kind == CallKind::Rule && members.count(o.res_index) > 0)
+            return true;
+        for (const Stmt& s : o.body)
+            if (feeds(s, top, members, own)) return true;
+        for (const Branch& b : o.branches)
+            for (const Stmt& s : b.seq)
+                if (feeds(s, top, members, own)) return true;
+        return false;
+    }
+
     /// Puts ConditionalLoD(label) before the first statement of `fresh` that
-    /// feeds the group (a member rule reference at the top level, or one of
-    /// the rule's own inserts), recursing where no earlier one covers it.
+    /// feeds the group, so everything after it on the same shape shares one
+    /// keep; split and comp children (other shapes) get their own.
     void place_conditional(const Seq& orig, Seq& fresh, bool top, const std::set<int>& members, bool own,
                            const std::string& label) {
-        auto feeds = [&](const Stmt& o) {
-            if (own && is_insert(o)) return true;
-            return top && o.kind == StmtKind::Call && o.res_kind == CallKind::Rule && members.count(o.res_index) > 0;
-        };
         for (std::size_t i = 0, j = 0; i < orig.size() && j < fresh.size(); ++i, ++j) {
             while (j + 1 < fresh.size() && fresh[j].synthetic) ++j;
             if (fresh[j].synthetic) break;
             const Stmt& o = orig[i];
-            if (feeds(o)) {
+            if (feeds(o, top, members, own)) {
                 fresh.insert(fresh.begin() + std::ptrdiff_t(j), command("ConditionalLoD", {label}, fresh[j].loc));
                 return;  // everything after it in this sequence shares the group
             }
             Stmt& f = fresh[j];
-            if (own) place_conditional(o.body, f.body, false, members, own, label);
-            for (std::size_t b = 0; b < o.branches.size() && b < f.branches.size(); ++b)
-                place_conditional(o.branches[b].seq, f.branches[b].seq, top, members, own, label);
-            if (own) place_in_parts(o.parts, f.parts, members, label);
+            if (own) {
+                place_conditional(o.body, f.body, false, members, own, label);
+                place_in_parts(o.parts, f.parts, members, label);
+            }
         }
     }
 

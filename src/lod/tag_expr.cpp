@@ -205,7 +205,9 @@ std::vector<std::vector<std::string>> TagExpr::positive_conjuncts() const {
     return out;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
+namespace {
+
+std::size_t levenshtein(std::string_view a, std::string_view b) {
     std::vector<std::size_t> row(b.size() + 1);
     for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
     for (std::size_t i = 1; i <= a.size(); ++i) {
@@ -220,6 +222,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     return row[b.size()];
 }
 
+}  // namespace
+
 std::vector<std::string> nearest_names(std::string_view name, const std::vector<std::string>& pool, std::size_t count) {
     auto lower = [](std::string_view s) {
         std::string r(s);
@@ -230,7 +234,7 @@ std::vector<std::string> nearest_names(std::string_view name, const std::vector<
     const std::size_t limit = std::max<std::size_t>(2, name.size() / 2);
     std::vector<std::pair<std::size_t, std::string>> scored;
     for (const std::string& p : pool) {
-        std::size_t d = edit_distance(key, lower(p));
+        std::size_t d = levenshtein(key, lower(p));
         if (d <= limit) scored.emplace_back(d, p);
     }
     std::stable_sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

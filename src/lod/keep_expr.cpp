@@ -1,0 +1,1588 @@
+// Keep expressions (paper §5.3, "programmable interface"): lexer, parser,
+// checker/compiler to register bytecode, and the interpreter.
+//
+// Pipeline: text -> tokens -> syntax tree (limits on size and depth) ->
+// checked bytecode over a flat slot array [constants | bindings | temps].
+// The compiler folds constant sub-expressions, allocates temporaries as a
+// stack (the result of a sub-expression lands in the lowest free slot), and
+// resolves every name, type and criterion parameter, so the interpreter is a
+// plain switch over instructions with no checks left.
+#include "proclod/keep.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <unordered_map>
+
+namespace proclod {
+
+namespace {
+
+// ===========================================================================
+// Diagnostics plumbing
+
+/// Maps byte offsets to locations and counts this compilation's errors (the
+/// Diagnostics may already hold errors from elsewhere).
+struct Reporter {
+    std::string_view text;
+    const std::function<SourceLoc(std::size_t)>& locate;
+    Diagnostics& diags;
+    int errors = 0;
+
+    SourceLoc loc(std::size_t pos) const {
+        pos = std::min(pos, text.size());
+        if (locate) return locate(pos);
+        return keep_text_locator(text.substr(0, pos), SourceLoc{nullptr, 1, 1})(pos);
+    }
+    void error(std::size_t pos, std::string msg) {
+        ++errors;
+        diags.error(loc(pos), std::move(msg));
+    }
+    void warning(std::size_t pos, std::string msg) { diags.warning(loc(pos), std::move(msg)); }
+    void note(std::size_t pos, std::string msg) { diags.note(loc(pos), std::move(msg)); }
+};
+
+std::string quoted(std::string_view s) { return fmt::format("'{}'", s); }
+
+/// Levenshtein distance, ignoring ASCII case ("screensize_lod" still finds
+/// "ScreenSize_LoD").
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+    auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c; };
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+/// The candidate nearest to `name`, if close enough to be a plausible typo
+/// (at most max(1, |name| / 3) edits); else empty.
+std::string nearest_name(std::string_view name, std::span<const std::string> candidates) {
+    const std::size_t limit = std::max<std::size_t>(1, name.size() / 3);
+    std::string best;
+    std::size_t best_d = limit + 1;
+    for (const std::string& c : candidates) {
+        const std::size_t d = edit_distance(name, c);
+        if (d < best_d) {
+            best_d = d;
+            best = c;
+        }
+    }
+    return best;
+}
+
+/// "; did you mean 'x'?" or nothing.
+std::string suggestion(std::string_view name, std::span<const std::string> candidates) {
+    const std::string best = nearest_name(name, candidates);
+    return best.empty() ? std::string() : fmt::format("; did you mean '{}'?", best);
+}
+
+// ===========================================================================
+// Lexer
+
+enum class T : std::uint8_t {
+    End, Num, Str, Ident, LParen, RParen, Comma, Semi, Assign, Dot,
+    Plus, Minus, Star, Slash, Percent, Lt, Le, Gt, Ge, EqEq, Ne,
+    And, Or, Not,  // only as syntax tree operators; the lexer yields identifiers
+};
+
+struct Token {
+    T kind = T::End;
+    std::uint32_t pos = 0, len = 0;
+    double num = 0.0;
+    std::string text;  ///< identifier, unescaped string, or spelling
+};
+
+bool is_ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+class Lexer {
+public:
+    Lexer(std::string_view text, Reporter& rep) : s_(text), rep_(rep) {}
+
+    /// Tokens ending with End, or false after reporting the first error.
+    bool run(std::vector<Token>& out) {
+        for (;;) {
+            skip_space();
+            if (i_ >= s_.size()) {
+                out.push_back({T::End, std::uint32_t(i_), 0, 0.0, {}});
+                return true;
+            }
+            Token t;
+            if (!next(t)) return false;
+            out.push_back(std::move(t));
+        }
+    }
+
+private:
+    void skip_space() {
+        while (i_ < s_.size()) {
+            const char c = s_[i_];
+            if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+                ++i_;
+            } else if (c == '#' || (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '/')) {
+                while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+            } else {
+                break;
+            }
+        }
+    }
+
+    bool next(Token& t) {
+        const char c = s_[i_];
+        t.pos = std::uint32_t(i_);
+        if (is_digit(c) || (c == '.' && i_ + 1 < s_.size() && is_digit(s_[i_ + 1]))) return number(t);
+        if (is_ident_start(c)) {
+            while (i_ < s_.size() && is_ident_char(s_[i_])) ++i_;
+            return finish(t, T::Ident);
+        }
+        if (c == '"' || c == '\'') return string(t, c);
+        return punct(t);
+    }
+
+    bool finish(Token& t, T kind) {
+        t.kind = kind;
+        t.len = std::uint32_t(i_ - t.pos);
+        if (kind != T::Str) t.text = std::string(s_.substr(t.pos, t.len));
+        return true;
+    }
+
+    bool number(Token& t) {
+        auto digits = [&] { while (i_ < s_.size() && is_digit(s_[i_])) ++i_; };
+        digits();
+        if (i_ < s_.size() && s_[i_] == '.') { ++i_; digits(); }
+        if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
+            std::size_t j = i_ + 1;
+            if (j < s_.size() && (s_[j] == '+' || s_[j] == '-')) ++j;
+            if (j >= s_.size() || !is_digit(s_[j])) {
+                rep_.error(t.pos, fmt::format("malformed number '{}'", s_.substr(t.pos, j - t.pos)));
+                return false;
+            }
+            i_ = j;
+            digits();
+        }
+        const char* first = s_.data() + t.pos;
+        std::from_chars(first, s_.data() + i_, t.num);
+        return finish(t, T::Num);
+    }
+
+    bool string(Token& t, char quote) {
+        ++i_;
+        while (i_ < s_.size() && s_[i_] != quote && s_[i_] != '\n') {
+            if (s_[i_] == '\\' && i_ + 1 < s_.size() && s_[i_ + 1] != '\n') ++i_;  // \" and \\ stand for themselves
+            t.text += s_[i_++];
+        }
+        if (i_ >= s_.size() || s_[i_] != quote) {
+            rep_.error(t.pos, "unterminated string");
+            return false;
+        }
+        ++i_;
+        return finish(t, T::Str);
+    }
+
+    bool punct(Token& t) {
+        static constexpr struct { const char* s; T kind; } kPunct[] = {
+            {"<=", T::Le}, {">=", T::Ge}, {"==", T::EqEq}, {"!=", T::Ne}, {"(", T::LParen}, {")", T::RParen},
+            {",", T::Comma}, {";", T::Semi}, {"=", T::Assign}, {".", T::Dot}, {"+", T::Plus}, {"-", T::Minus},
+            {"*", T::Star}, {"/", T::Slash}, {"%", T::Percent}, {"<", T::Lt}, {">", T::Gt},
+        };
+        for (const auto& p : kPunct) {
+            if (s_.substr(i_).starts_with(p.s)) {
+                i_ += std::char_traits<char>::length(p.s);
+                return finish(t, p.kind);
+            }
+        }
+        bad_char(t.pos);
+        return false;
+    }
+
+    void bad_char(std::size_t pos) {
+        // Show the whole UTF-8 character, and the word for C-style operators.
+        const unsigned char lead = static_cast<unsigned char>(s_[pos]);
+        const std::size_t len = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+        std::string msg = fmt::format("unexpected character '{}'", s_.substr(pos, len));
+        if (lead == '!') msg += "; use 'not'";
+        if (lead == '&') msg += "; use 'and'";
+        if (lead == '|') msg += "; use 'or'";
+        rep_.error(pos, std::move(msg));
+    }
+
+    std::string_view s_;
+    Reporter& rep_;
+    std::size_t i_ = 0;
+};
+
+// ===========================================================================
+// Syntax tree and parser
+
+enum class NK : std::uint8_t { Num, Str, Bool, Name, Unary, Binary, Call, Member, Method };
+
+struct Node {
+    NK kind = NK::Num;
+    T op = T::End;                 ///< Unary / Binary operator
+    std::uint32_t pos = 0;         ///< where the expression starts
+    std::uint32_t op_pos = 0;      ///< operator, function or member name
+    int height = 1;
+    double num = 0.0;
+    std::string text;              ///< name, string, function or member
+    std::vector<std::uint32_t> kids;           ///< operands; Call: args; Member: base; Method: base, args
+    std::vector<std::string> arg_names;        ///< per argument ("" when positional)
+    std::vector<std::uint32_t> arg_pos;        ///< per argument: its name (or value) position
+};
+
+struct LetStmt {
+    std::string name;
+    std::uint32_t pos = 0;
+    std::uint32_t body = 0;
+};
+
+struct Ast {
+    std::vector<Node> nodes;
+    std::vector<LetStmt> lets;
+    std::uint32_t root = 0;
+};
+
+constexpr int kNone = -1;
+
+bool is_keyword(std::string_view s) {
+    return s == "let" || s == "and" || s == "or" || s == "not" || s == "true" || s == "false";
+}
+
+bool is_comparison(T t) { return t == T::Lt || t == T::Le || t == T::Gt || t == T::Ge || t == T::EqEq || t == T::Ne; }
+
+/// Recursive descent; stops at the first error (later errors would mostly be
+/// consequences of it).
+class Parser {
+public:
+    Parser(std::vector<Token> toks, Reporter& rep, Ast& ast) : toks_(std::move(toks)), rep_(rep), ast_(ast) {}
+
+    bool parse() {
+        while (at_word("let")) {
+            if (!let_stmt()) return false;
+        }
+        if (at(T::End))
+            return fail(ast_.lets.empty() ? "empty keep expression"
+                                          : "missing the final expression after the let bindings");
+        const int root = expr();
+        if (root == kNone) return false;
+        ast_.root = std::uint32_t(root);
+        if (at(T::Semi)) advance();
+        if (at_word("let")) return fail("'let' bindings must come before the final expression");
+        if (!at(T::End)) return fail("expected the end of the expression, got " + describe(cur()));
+        return true;
+    }
+
+private:
+    struct DepthGuard {
+        int& depth;
+        bool ok;
+        explicit DepthGuard(int& d) : depth(d), ok(++d <= kKeepMaxDepth) {}
+        ~DepthGuard() { --depth; }
+    };
+
+    const Token& cur() const { return toks_[i_]; }
+    const Token& peek() const { return toks_[std::min(i_ + 1, toks_.size() - 1)]; }
+    bool at(T k) const { return cur().kind == k; }
+    bool at_word(std::string_view w) const { return at(T::Ident) && cur().text == w; }
+    void advance() { if (i_ + 1 < toks_.size()) ++i_; }
+
+    bool fail_at(std::size_t pos, std::string msg) {
+        if (!failed_) rep_.error(pos, std::move(msg));
+        failed_ = true;
+        return false;
+    }
+    bool fail(std::string msg) { return fail_at(cur().pos, std::move(msg)); }
+    int fail_deep() {
+        fail(fmt::format("expression nested too deeply (more than {} levels)", kKeepMaxDepth));
+        return kNone;
+    }
+
+    static std::string describe(const Token& t) {
+        if (t.kind == T::End) return "the end of the text";
+        if (t.kind == T::Str) return "a string";
+        return quoted(t.text);
+    }
+
+    bool let_stmt() {
+        advance();  // let
+        if (!at(T::Ident) || is_keyword(cur().text)) return fail("expected a name after 'let', got " + describe(cur()));
+        LetStmt let{cur().text, cur().pos, 0};
+        advance();
+        if (!at(T::Assign)) return fail(fmt::format("expected '=' after 'let {}', got {}", let.name, describe(cur())));
+        advance();
+        const int body = expr();
+        if (body == kNone) return false;
+        if (!at(T::Semi))
+            return fail(fmt::format("expected ';' after the definition of '{}', got {}", let.name, describe(cur())));
+        advance();
+        let.body = std::uint32_t(body);
+        ast_.lets.push_back(std::move(let));
+        return true;
+    }
+
+    /// Adds a node after checking the size and depth limits.
+    int make(Node n) {
+        for (std::uint32_t k : n.kids) n.height = std::max(n.height, ast_.nodes[k].height + 1);
+        if (ast_.nodes.size() >= kKeepMaxNodes) {
+            fail_at(n.pos, fmt::format("keep expression too large (more than {} nodes)", kKeepMaxNodes));
+            return kNone;
+        }
+        if (n.height > kKeepMaxDepth) {
+            fail_at(n.op_pos, fmt::format("expression nested too deeply (more than {} levels)", kKeepMaxDepth));
+            return kNone;
+        }
+        ast_.nodes.push_back(std::move(n));
+        return int(ast_.nodes.size() - 1);
+    }
+
+    int binary(T op, std::uint32_t op_pos, int l, int r) {
+        if (l == kNone || r == kNone) return kNone;
+        Node n;
+        n.kind = NK::Binary;
+        n.op = op;
+        n.pos = ast_.nodes[l].pos;
+        n.op_pos = op_pos;
+        n.kids = {std::uint32_t(l), std::uint32_t(r)};
+        return make(std::move(n));
+    }
+
+    int unary(T op, std::uint32_t pos, int x) {
+        if (x == kNone) return kNone;
+        Node n;
+        n.kind = NK::Unary;
+        n.op = op;
+        n.pos = n.op_pos = pos;
+        n.kids = {std::uint32_t(x)};
+        return make(std::move(n));
+    }
+
+    int expr() {
+        DepthGuard g(depth_);
+        if (!g.ok) return fail_deep();
+        return or_expr();
+    }
+
+    int or_expr() {
+        int l = and_expr();
+        while (l != kNone && at_word("or")) {
+            const std::uint32_t p = cur().pos;
+            advance();
+            l = binary(T::Or, p, l, and_expr());
+        }
+        return l;
+    }
+
+    int and_expr() {
+        int l = not_expr();
+        while (l != kNone && at_word("and")) {
+            const std::uint32_t p = cur().pos;
+            advance();
+            l = binary(T::And, p, l, not_expr());
+        }
+        return l;
+    }
+
+    int not_expr() {
+        if (!at_word("not")) return comparison();
+        DepthGuard g(depth_);
+        if (!g.ok) return fail_deep();
+        const std::uint32_t p = cur().pos;
+        advance();
+        return unary(T::Not, p, not_expr());
+    }
+
+    int comparison() {
+        const int l = additive();
+        if (l == kNone || !is_comparison(cur().kind)) return l;
+        const T op = cur().kind;
+        const std::uint32_t p = cur().pos;
+        advance();
+        const int n = binary(op, p, l, additive());
+        if (n != kNone && is_comparison(cur().kind)) {
+            fail("comparisons cannot be chained; combine them with 'and'");
+            return kNone;
+        }
+        return n;
+    }
+
+    int additive() {
+        int l = multiplicative();
+        while (l != kNone && (at(T::Plus) || at(T::Minus))) {
+            const T op = cur().kind;
+            const std::uint32_t p = cur().pos;
+            advance();
+            l = binary(op, p, l, multiplicative());
+        }
+        return l;
+    }
+
+    int multiplicative() {
+        int l = prefix();
+        while (l != kNone && (at(T::Star) || at(T::Slash) || at(T::Percent))) {
+            const T op = cur().kind;
+            const std::uint32_t p = cur().pos;
+            advance();
+            l = binary(op, p, l, prefix());
+        }
+        return l;
+    }
+
+    int prefix() {
+        if (!at(T::Minus) && !at(T::Plus)) return postfix();
+        DepthGuard g(depth_);
+        if (!g.ok) return fail_deep();
+        const T op = cur().kind;
+        const std::uint32_t p = cur().pos;
+        advance();
+        return unary(op, p, prefix());
+    }
+
+    int postfix() {
+        int base = primary();
+        while (base != kNone && at(T::Dot)) {
+            advance();
+            if (!at(T::Ident)) {
+                fail("expected a member name after '.', got " + describe(cur()));
+                return kNone;
+            }
+            Node n;
+            n.kind = NK::Member;
+            n.pos = ast_.nodes[base].pos;
+            n.op_pos = cur().pos;
+            n.text = cur().text;
+            n.kids = {std::uint32_t(base)};
+            advance();
+            if (at(T::LParen)) {
+                n.kind = NK::Method;
+                n.arg_names = {""};  // the base, so that argument lists line up with kids
+                n.arg_pos = {n.pos};
+                if (!arguments(n)) return kNone;
+            }
+            base = make(std::move(n));
+        }
+        return base;
+    }
+
+    int primary() {
+        const Token& t = cur();
+        Node n;
+        n.pos = n.op_pos = t.pos;
+        switch (t.kind) {
+        case T::Num: n.kind = NK::Num; n.num = t.num; advance(); return make(std::move(n));
+        case T::Str: n.kind = NK::Str; n.text = t.text; advance(); return make(std::move(n));
+        case T::LParen: return parenthesised();
+        case T::Ident: break;
+        default: fail("expected an expression, got " + describe(t)); return kNone;
+        }
+        if (t.text == "true" || t.text == "false") {
+            n.kind = NK::Bool;
+            n.num = t.text == "true" ? 1.0 : 0.0;
+            advance();
+            return make(std::move(n));
+        }
+        if (is_keyword(t.text)) {
+            fail("expected an expression, got " + describe(t));
+            return kNone;
+        }
+        n.text = t.text;
+        n.kind = NK::Name;
+        advance();
+        if (at(T::LParen)) {
+            n.kind = NK::Call;
+            if (!arguments(n)) return kNone;
+        }
+        return make(std::move(n));
+    }
+
+    int parenthesised() {
+        advance();  // (
+        const int e = expr();
+        if (e == kNone) return kNone;
+        if (!at(T::RParen)) {
+            fail("expected ')', got " + describe(cur()));
+            return kNone;
+        }
+        advance();
+        return e;
+    }
+
+    /// Parses "(a, name = b, ...)" into n's kids (after any already there).
+    bool arguments(Node& n) {
+        advance();  // (
+        if (at(T::RParen)) {
+            advance();
+            return true;
+        }
+        for (;;) {
+            std::string name;
+            std::uint32_t pos = cur().pos;
+            if (at(T::Ident) && peek().kind == T::Assign) {
+                name = cur().text;
+                advance();
+                advance();
+            }
+            const int e = expr();
+            if (e == kNone) return false;
+            n.kids.push_back(std::uint32_t(e));
+            n.arg_names.push_back(std::move(name));
+            n.arg_pos.push_back(pos);
+            if (at(T::Comma)) {
+                advance();
+                continue;
+            }
+            if (at(T::RParen)) {
+                advance();
+                return true;
+            }
+            return fail("expected ',' or ')' in the argument list, got " + describe(cur()));
+        }
+    }
+
+    std::vector<Token> toks_;
+    Reporter& rep_;
+    Ast& ast_;
+    std::size_t i_ = 0;
+    int depth_ = 0;
+    bool failed_ = false;
+};
+
+// ===========================================================================
+// Instruction set
+
+enum class Op : std::uint8_t {
+    // pure: folded at compile time when every operand is constant
+    Mov, Add, Sub, Mul, Div, Mod, Neg, Lt, Le, Gt, Ge, Eq, Ne, Not, Truthy,
+    Min, Max, Abs, Floor, Ceil, Sqrt, Clamp, Lerp,
+    // control
+    Jump, JumpIfFalse, JumpIfTrue,
+    // product and camera queries
+    CenterX, CenterY, CenterZ, SizeX, SizeY, SizeZ, Radius, CamX, CamY, CamZ, CamDist, HasTag, HasFocus,
+    // criteria
+    DistanceLoD, ScreenSizeLoD, SilhouetteLoD, SemanticLoD, SemanticDistLoD, ScreenErrorLoD, FrustumLoD,
+    Count
+};
+
+constexpr const char* kOpNames[] = {
+    "mov", "add", "sub", "mul", "div", "mod", "neg", "lt", "le", "gt", "ge", "eq", "ne", "not", "truthy",
+    "min", "max", "abs", "floor", "ceil", "sqrt", "clamp", "lerp",
+    "jump", "jump_if_false", "jump_if_true",
+    "center.x", "center.y", "center.z", "size.x", "size.y", "size.z", "radius", "camera.x", "camera.y",
+    "camera.z", "distance", "has_tag", "has_focus",
+    "Distance_LoD", "ScreenSize_LoD", "Silhouette_LoD", "Semantic_LoD", "SemanticDist_LoD", "ScreenError_LoD",
+    "Frustum_LoD",
+};
+static_assert(std::size(kOpNames) == std::size_t(Op::Count));
+
+bool is_pure(Op op) { return op <= Op::Lerp; }
+
+/// Number of slot operands an instruction reads (for the listing).
+int arity(Op op) {
+    switch (op) {
+    case Op::Mov: case Op::Neg: case Op::Not: case Op::Truthy: case Op::Abs: case Op::Floor: case Op::Ceil:
+    case Op::Sqrt: case Op::JumpIfFalse: case Op::JumpIfTrue: case Op::SemanticLoD: case Op::ScreenErrorLoD:
+        return 1;
+    case Op::Clamp: case Op::Lerp: case Op::SilhouetteLoD: return 3;
+    case Op::DistanceLoD: case Op::ScreenSizeLoD: case Op::SemanticDistLoD: return 2;
+    default: return is_pure(op) ? 2 : 0;
+    }
+}
+
+bool uses_camera_op(Op op) {
+    return (op >= Op::CamX && op <= Op::CamDist) || op == Op::DistanceLoD || op == Op::ScreenSizeLoD ||
+           op == Op::SilhouetteLoD || op == Op::ScreenErrorLoD || op == Op::FrustumLoD;
+}
+
+double truth(double x) { return x != 0.0 ? 1.0 : 0.0; }  // NaN is true, as in C
+
+double apply(Op op, double a, double b, double c) {
+    switch (op) {
+    case Op::Mov: return a;
+    case Op::Add: return a + b;
+    case Op::Sub: return a - b;
+    case Op::Mul: return a * b;
+    case Op::Div: return a / b;
+    case Op::Mod: return std::fmod(a, b);
+    case Op::Neg: return -a;
+    case Op::Lt: return a < b ? 1.0 : 0.0;
+    case Op::Le: return a <= b ? 1.0 : 0.0;
+    case Op::Gt: return a > b ? 1.0 : 0.0;
+    case Op::Ge: return a >= b ? 1.0 : 0.0;
+    case Op::Eq: return a == b ? 1.0 : 0.0;
+    case Op::Ne: return a != b ? 1.0 : 0.0;
+    case Op::Not: return 1.0 - truth(a);
+    case Op::Truthy: return truth(a);
+    case Op::Min: return std::fmin(a, b);
+    case Op::Max: return std::fmax(a, b);
+    case Op::Abs: return std::abs(a);
+    case Op::Floor: return std::floor(a);
+    case Op::Ceil: return std::ceil(a);
+    case Op::Sqrt: return std::sqrt(a);
+    case Op::Clamp: return std::fmin(std::fmax(a, b), c);
+    case Op::Lerp: return a + (b - a) * c;
+    default: return 0.0;
+    }
+}
+
+// ===========================================================================
+// Built-in tables
+
+enum class Ty : std::uint8_t { Error, Number, Bool, Vec, String, Camera, Prod, Focus };
+
+const char* type_name(Ty t) {
+    switch (t) {
+    case Ty::Error: return "an error";
+    case Ty::Number: return "a number";
+    case Ty::Bool: return "a boolean";
+    case Ty::Vec: return "a vector";
+    case Ty::String: return "a string";
+    case Ty::Camera: return "the camera";
+    case Ty::Prod: return "the product";
+    case Ty::Focus: return "a focus";
+    }
+    return "?";
+}
+
+bool numeric(Ty t) { return t == Ty::Number || t == Ty::Bool; }
+
+enum class PK : std::uint8_t { Camera, Prod, Focus, Number };
+
+struct ParamSpec {
+    const char* name = "";
+    PK kind = PK::Number;
+    bool has_default = false;
+    double def = 0.0;
+};
+
+struct CriterionSpec {
+    const char* name;
+    Op op;
+    std::array<ParamSpec, 5> params;
+    int count;
+    int smaller = -1, larger = -1;  ///< thresholds expected in this order (warned when constant and not)
+};
+
+constexpr ParamSpec kCam{"camera", PK::Camera}, kProd{"prod", PK::Prod}, kFocus{"focus", PK::Focus};
+constexpr ParamSpec num(const char* name) { return {name, PK::Number}; }
+
+const CriterionSpec kCriteria[] = {
+    {"Distance_LoD", Op::DistanceLoD, {kCam, kProd, num("min_dist"), num("max_dist")}, 4, 2, 3},
+    {"ScreenSize_LoD", Op::ScreenSizeLoD, {kCam, kProd, num("full_px"), num("min_px")}, 4, 3, 2},
+    {"Silhouette_LoD", Op::SilhouetteLoD, {kCam, kProd, num("front"), num("back"), num("silhouette")}, 5},
+    {"Semantic_LoD", Op::SemanticLoD, {kFocus, kProd, ParamSpec{"keep_max", PK::Number, true, 100.0}}, 3},
+    {"SemanticDist_LoD", Op::SemanticDistLoD, {kFocus, kProd, num("near"), num("far")}, 4, 2, 3},
+    {"ScreenError_LoD", Op::ScreenErrorLoD, {kCam, kProd, ParamSpec{"max_px", PK::Number, true, 1.0}}, 3},
+    {"Frustum_LoD", Op::FrustumLoD, {kCam, kProd}, 2},
+};
+
+struct FunctionSpec {
+    const char* name;
+    int min_args, max_args;  ///< max -1: any number
+    Op op;
+};
+
+const FunctionSpec kFunctions[] = {
+    {"if", 3, 3, Op::Mov},     {"min", 2, -1, Op::Min},    {"max", 2, -1, Op::Max},    {"avg", 1, -1, Op::Add},
+    {"clamp", 3, 3, Op::Clamp}, {"lerp", 3, 3, Op::Lerp},  {"abs", 1, 1, Op::Abs},     {"floor", 1, 1, Op::Floor},
+    {"ceil", 1, 1, Op::Ceil},  {"sqrt", 1, 1, Op::Sqrt},
+};
+
+const CriterionSpec* find_criterion(std::string_view name) {
+    for (const auto& c : kCriteria)
+        if (name == c.name) return &c;
+    return nullptr;
+}
+
+const FunctionSpec* find_function(std::string_view name) {
+    for (const auto& f : kFunctions)
+        if (name == f.name) return &f;
+    return nullptr;
+}
+
+std::string param_list(const CriterionSpec& c) {
+    std::string s;
+    for (int i = 0; i < c.count; ++i) {
+        if (i) s += ", ";
+        s += c.params[i].name;
+        if (c.params[i].has_default) s += fmt::format(" = {}", c.params[i].def);
+    }
+    return s;
+}
+
+bool ends_with_lod(std::string_view s) {
+    return s.size() >= 4 && edit_distance(s.substr(s.size() - 4), "_lod") == 0;
+}
+
+/// A value during compilation: a constant, a slot, or a compile-time-only
+/// thing (vector source, camera, product, focus, string).
+struct Val {
+    Ty ty = Ty::Error;
+    bool is_const = false;
+    double k = 0.0;
+    std::uint16_t slot = 0;  ///< register, or kConstBit | constant index
+    int sym = 0;             ///< Vec: VecSrc; Focus: focus index
+    std::string str;         ///< String
+
+    static Val constant(double v, Ty t) { Val x; x.ty = t; x.is_const = true; x.k = v; return x; }
+    static Val reg(std::uint16_t r, Ty t) { Val x; x.ty = t; x.slot = r; return x; }
+    static Val of(Ty t, int sym = 0) { Val x; x.ty = t; x.sym = sym; return x; }
+};
+
+enum VecSrc { kCenter, kSize, kCamPos };
+
+constexpr std::uint16_t kConstBit = 0x8000;
+
+}  // namespace
+
+// ===========================================================================
+// Compiler (a named class: KeepProgram befriends it)
+
+class KeepCompiler {
+public:
+    KeepCompiler(const Ast& ast, const KeepSymbols& sym, Reporter& rep) : ast_(ast), sym_(sym), rep_(rep) {
+        prog_.consts_.clear();  // drop the default program's constant
+    }
+
+    std::optional<KeepProgram> run() {
+        declare_lets();
+        plan_lets();
+        for (std::size_t i = 0; i < lets_.size(); ++i) gen_let(i);
+        scope_ = lets_.size();
+        const Node& root = ast_.nodes[ast_.root];
+        stmt_pos_ = root.pos;
+        Val v = gen(ast_.root);
+        if (v.ty != Ty::Error && !numeric(v.ty))
+            error(root.pos, fmt::format("the keep expression must be a number, got {}", type_name(v.ty)));
+        if (rep_.errors > 0) return std::nullopt;
+        return finish(v);
+    }
+
+private:
+    struct Binding {
+        std::string name;
+        std::uint32_t pos = 0, body = 0;
+        int uses = 0;
+        int eff_height = 0;   ///< height of the body with inlined bindings expanded
+        bool inlined = false; ///< used once: generated where it is used, so if() can skip it
+        Val val;              ///< value of a binding generated in place
+    };
+
+    // ---- diagnostics
+
+    void error(std::size_t pos, std::string msg) { rep_.error(pos, std::move(msg)); }
+    void warning(std::size_t pos, std::string msg) { rep_.warning(pos, std::move(msg)); }
+
+    // ---- let bindings
+
+    bool is_builtin_name(std::string_view n) const {
+        return n == "camera" || n == "prod" || find_function(n) || find_criterion(n);
+    }
+
+    int find_focus(std::string_view n) const {
+        for (std::size_t i = 0; i < sym_.focus.size(); ++i)
+            if (sym_.focus[i] == n) return int(i);
+        return -1;
+    }
+
+    /// The binding `name` refers to within the first `scope` bindings, or -1.
+    int find_let(std::string_view name, std::size_t scope) const {
+        for (std::size_t i = scope; i-- > 0;)
+            if (lets_[i].name == name) return int(i);
+        return -1;
+    }
+
+    void declare_lets() {
+        for (const LetStmt& s : ast_.lets) {
+            if (is_builtin_name(s.name)) {
+                error(s.pos, fmt::format("'{}' is a built-in name and cannot be redefined", s.name));
+            } else if (find_focus(s.name) >= 0) {
+                error(s.pos, fmt::format("'{}' is a focus name and cannot be redefined", s.name));
+            } else if (int prev = find_let(s.name, lets_.size()); prev >= 0) {
+                error(s.pos, fmt::format("'{}' is already defined", s.name));
+                rep_.note(lets_[prev].pos, fmt::format("'{}' was first defined here", s.name));
+            }
+            Binding b;
+            b.name = s.name;
+            b.pos = s.pos;
+            b.body = s.body;
+            lets_.push_back(std::move(b));
+        }
+    }
+
+    void count_uses(std::uint32_t n, std::size_t scope) {
+        const Node& node = ast_.nodes[n];
+        if (node.kind == NK::Name)
+            if (int j = find_let(node.text, scope); j >= 0) ++lets_[j].uses;
+        for (std::uint32_t k : node.kids) count_uses(k, scope);
+    }
+
+    int eff_height(std::uint32_t n, std::size_t scope) const {
+        const Node& node = ast_.nodes[n];
+        if (node.kind == NK::Name)
+            if (int j = find_let(node.text, scope); j >= 0) return lets_[j].inlined ? lets_[j].eff_height : 1;
+        int h = 1;
+        for (std::uint32_t k : node.kids) h = std::max(h, eff_height(k, scope) + 1);
+        return h;
+    }
+
+    /// Decides which bindings are inlined: those used once, unless inlining
+    /// would make code generation recurse deeper than the parser allowed.
+    void plan_lets() {
+        for (std::size_t i = 0; i < lets_.size(); ++i) count_uses(lets_[i].body, i);
+        count_uses(ast_.root, lets_.size());
+        for (std::size_t i = 0; i < lets_.size(); ++i) {
+            lets_[i].eff_height = eff_height(lets_[i].body, i);
+            lets_[i].inlined = lets_[i].uses == 1 && lets_[i].eff_height <= kKeepMaxDepth;
+        }
+    }
+
+    void gen_let(std::size_t i) {
+        Binding& b = lets_[i];
+        scope_ = i;
+        stmt_pos_ = b.pos;
+        if (b.uses == 0) {
+            discard([&] { return gen(b.body); });  // still checked
+            warning(b.pos, fmt::format("'{}' is defined but never used", b.name));
+        } else if (!b.inlined) {
+            const std::uint16_t mark = next_reg_;
+            b.val = gen(b.body);
+            keep_result(b.val, mark);
+        }
+    }
+
+    Val let_value(int j) {
+        Binding& b = lets_[j];
+        if (!b.inlined) return b.val;
+        const std::size_t saved = scope_;
+        scope_ = std::size_t(j);
+        Val v = gen(b.body);
+        scope_ = saved;
+        return v;
+    }
+
+    // ---- slots and emission
+
+    /// Notes the first place where the slots run out (reported in finish()).
+    void check_slots() {
+        if (overflow_pos_ < 0 && prog_.consts_.size() + next_reg_ > KeepProgram::kMaxSlots) overflow_pos_ = stmt_pos_;
+    }
+
+    std::uint16_t alloc() {
+        if (next_reg_ >= kConstBit - 1) return next_reg_;  // already over the limit: only keep going for diagnostics
+        const std::uint16_t r = next_reg_++;
+        max_reg_ = std::max(max_reg_, next_reg_);
+        check_slots();
+        return r;
+    }
+
+    /// Frees the temporaries above `mark` except the one holding v.
+    void keep_result(const Val& v, std::uint16_t mark) {
+        const bool temp = numeric(v.ty) && !v.is_const && v.slot >= mark;
+        next_reg_ = temp ? std::uint16_t(v.slot + 1) : mark;
+    }
+
+    std::uint16_t operand(const Val& v) {
+        if (!v.is_const) return v.slot;
+        const std::uint64_t bits = std::bit_cast<std::uint64_t>(v.k);
+        auto [it, added] = const_index_.try_emplace(bits, std::uint16_t(prog_.consts_.size()));
+        if (added) {
+            prog_.consts_.push_back(v.k);
+            check_slots();
+        }
+        return std::uint16_t(kConstBit | it->second);
+    }
+
+    std::size_t emit(Op op, std::uint16_t dst, std::uint16_t a = 0, std::uint16_t b = 0, std::uint16_t c = 0,
+                     std::uint32_t aux = 0) {
+        prog_.code_.push_back({std::uint8_t(op), dst, a, b, c, aux});
+        return prog_.code_.size() - 1;
+    }
+
+    void patch_to_here(std::size_t jump) { prog_.code_[jump].aux = std::uint32_t(prog_.code_.size()); }
+
+    /// Runs a generator whose code is dropped (type checking of dead branches
+    /// and unused bindings); returns the value it produced.
+    template <class F>
+    Val discard(F&& f) {
+        const std::size_t size = prog_.code_.size();
+        const std::uint16_t mark = next_reg_;
+        Val v = f();
+        prog_.code_.resize(size);
+        next_reg_ = mark;
+        if (!v.is_const && numeric(v.ty)) v = Val::constant(0.0, v.ty);  // its slot is gone
+        return v;
+    }
+
+    /// Emits `op` over numeric operands into a fresh temporary, or folds it.
+    Val op_val(Op op, Ty ty, std::uint16_t mark, std::initializer_list<const Val*> args, std::uint32_t aux = 0) {
+        bool all_const = true;
+        std::array<double, 3> k{};
+        std::size_t i = 0;
+        for (const Val* a : args) {
+            if (a->ty == Ty::Error) return Val{};
+            all_const = all_const && a->is_const;
+            k[i++] = a->k;
+        }
+        if (is_pure(op) && all_const) return Val::constant(apply(op, k[0], k[1], k[2]), ty);
+        std::array<std::uint16_t, 3> s{};
+        i = 0;
+        for (const Val* a : args) s[i++] = operand(*a);
+        next_reg_ = mark;
+        const std::uint16_t dst = alloc();
+        emit(op, dst, s[0], s[1], s[2], aux);
+        return Val::reg(dst, ty);
+    }
+
+    Val load(Op op, std::uint32_t aux = 0) {
+        const std::uint16_t dst = alloc();
+        emit(op, dst, 0, 0, 0, aux);
+        return Val::reg(dst, op == Op::HasTag || op == Op::HasFocus ? Ty::Bool : Ty::Number);
+    }
+
+    // ---- type checks
+
+    Val need_number(Val v, const Node& at) {
+        if (v.ty == Ty::Error || numeric(v.ty)) return v;
+        std::string hint;
+        if (v.ty == Ty::Vec) hint = "; use .x, .y or .z";
+        if (v.ty == Ty::Focus) hint = "; a focus is an argument of Semantic_LoD or SemanticDist_LoD";
+        if (v.ty == Ty::Prod) hint = "; e.g. prod.radius";
+        error(at.pos, fmt::format("expected a number, got {}{}", type_name(v.ty), hint));
+        return Val{};
+    }
+
+    Val gen_number(std::uint32_t n) { return need_number(gen(n), ast_.nodes[n]); }
+
+    // ---- expressions
+
+    Val gen(std::uint32_t n) {
+        const Node& node = ast_.nodes[n];
+        switch (node.kind) {
+        case NK::Num: return Val::constant(node.num, Ty::Number);
+        case NK::Bool: return Val::constant(node.num, Ty::Bool);
+        case NK::Str: { Val v = Val::of(Ty::String); v.str = node.text; return v; }
+        case NK::Name: return gen_name(node);
+        case NK::Unary: return gen_unary(node);
+        case NK::Binary: return gen_binary(node);
+        case NK::Call: return gen_call(node);
+        case NK::Member: return gen_member(node);
+        case NK::Method: return gen_method(node);
+        }
+        return Val{};
+    }
+
+    std::vector<std::string> names_in_scope() const {
+        std::vector<std::string> names{"camera", "prod"};
+        for (std::size_t i = 0; i < scope_; ++i) names.push_back(lets_[i].name);
+        names.insert(names.end(), sym_.focus.begin(), sym_.focus.end());
+        return names;
+    }
+
+    Val gen_name(const Node& node) {
+        if (int j = find_let(node.text, scope_); j >= 0) return let_value(j);
+        if (node.text == "camera") return Val::of(Ty::Camera);
+        if (node.text == "prod") return Val::of(Ty::Prod);
+        if (int f = find_focus(node.text); f >= 0) return Val::of(Ty::Focus, f);
+        if (find_function(node.text) || find_criterion(node.text)) {
+            error(node.pos, fmt::format("'{}' is a function; call it with arguments: {}(...)", node.text, node.text));
+            return Val{};
+        }
+        error(node.pos, fmt::format("unknown name '{}'{}", node.text, suggestion(node.text, names_in_scope())));
+        return Val{};
+    }
+
+    Val gen_unary(const Node& node) {
+        const std::uint16_t mark = next_reg_;
+        Val x = gen_number(node.kids[0]);
+        if (node.op == T::Plus) {
+            if (x.ty != Ty::Error) x.ty = Ty::Number;
+            return x;
+        }
+        if (node.op == T::Minus) return op_val(Op::Neg, Ty::Number, mark, {&x});
+        return op_val(Op::Not, Ty::Bool, mark, {&x});
+    }
+
+    static Op binary_op(T t) {
+        switch (t) {
+        case T::Plus: return Op::Add;
+        case T::Minus: return Op::Sub;
+        case T::Star: return Op::Mul;
+        case T::Slash: return Op::Div;
+        case T::Percent: return Op::Mod;
+        case T::Lt: return Op::Lt;
+        case T::Le: return Op::Le;
+        case T::Gt: return Op::Gt;
+        case T::Ge: return Op::Ge;
+        case T::EqEq: return Op::Eq;
+        default: return Op::Ne;
+        }
+    }
+
+    Val gen_binary(const Node& node) {
+        if (node.op == T::And || node.op == T::Or) return gen_logic(node);
+        const std::uint16_t mark = next_reg_;
+        Val a = gen_number(node.kids[0]);
+        Val b = gen_number(node.kids[1]);
+        const Op op = binary_op(node.op);
+        if ((op == Op::Div || op == Op::Mod) && b.is_const && b.k == 0.0) warning(node.op_pos, "division by zero");
+        return op_val(op, is_comparison(node.op) ? Ty::Bool : Ty::Number, mark, {&a, &b});
+    }
+
+    /// `a and b` / `a or b`, evaluating b only when needed; the result is 1/0.
+    Val gen_logic(const Node& node) {
+        const bool is_and = node.op == T::And;
+        const std::uint16_t mark = next_reg_;
+        Val a = gen_number(node.kids[0]);
+        if (a.ty == Ty::Error) {
+            discard([&] { return gen_number(node.kids[1]); });
+            return a;
+        }
+        if (a.is_const) {
+            if ((truth(a.k) != 0.0) != is_and) {  // decided by a
+                Val b = discard([&] { return gen_number(node.kids[1]); });
+                return b.ty == Ty::Error ? b : Val::constant(truth(a.k), Ty::Bool);
+            }
+            Val b = gen_number(node.kids[1]);
+            return op_val(Op::Truthy, Ty::Bool, mark, {&b});
+        }
+        const std::uint16_t sa = operand(a);
+        next_reg_ = mark;
+        const std::uint16_t dst = alloc();
+        emit(Op::Truthy, dst, sa);
+        const std::size_t jump = emit(is_and ? Op::JumpIfFalse : Op::JumpIfTrue, 0, dst);
+        Val b = gen_number(node.kids[1]);
+        if (b.ty == Ty::Error) return b;
+        emit(Op::Truthy, dst, operand(b));
+        next_reg_ = std::uint16_t(dst + 1);
+        patch_to_here(jump);
+        return Val::reg(dst, Ty::Bool);
+    }
+
+    Val gen_call(const Node& node) {
+        if (const FunctionSpec* f = find_function(node.text)) return gen_function(*f, node);
+        if (const CriterionSpec* c = find_criterion(node.text)) return gen_criterion(*c, node);
+        check_all_args(node);
+        if (find_let(node.text, scope_) >= 0 || node.text == "camera" || node.text == "prod" ||
+            find_focus(node.text) >= 0) {
+            error(node.pos, fmt::format("'{}' is not a function", node.text));
+            return Val{};
+        }
+        std::vector<std::string> names;
+        for (const auto& c : kCriteria) names.emplace_back(c.name);
+        for (const auto& f : kFunctions) names.emplace_back(f.name);
+        const std::string best = nearest_name(node.text, names);
+        const bool criterion = ends_with_lod(node.text) || find_criterion(best);
+        error(node.pos, fmt::format("unknown {} '{}'{}", criterion ? "criterion" : "function", node.text,
+                                    suggestion(node.text, names)));
+        return Val{};
+    }
+
+    /// Checks arguments of a call that cannot be compiled, for their own errors.
+    void check_all_args(const Node& node, std::size_t first = 0) {
+        for (std::size_t i = first; i < node.kids.size(); ++i) discard([&] { return gen(node.kids[i]); });
+    }
+
+    bool check_arity(const Node& node, std::size_t first, int min_args, int max_args, std::string_view what) {
+        for (std::size_t i = first; i < node.kids.size(); ++i) {
+            if (!node.arg_names[i].empty()) {
+                error(node.arg_pos[i], fmt::format("{} takes no named arguments", what));
+                return false;
+            }
+        }
+        const int n = int(node.kids.size() - first);
+        if (n >= min_args && (max_args < 0 || n <= max_args)) return true;
+        const char* s = (max_args < 0 ? min_args : max_args) == 1 ? "" : "s";
+        if (max_args < 0)
+            error(node.op_pos, fmt::format("{} takes at least {} argument{}, got {}", what, min_args, s, n));
+        else
+            error(node.op_pos, fmt::format("{} takes {} argument{}, got {}", what, max_args, s, n));
+        return false;
+    }
+
+    Val gen_function(const FunctionSpec& f, const Node& node) {
+        if (!check_arity(node, 0, f.min_args, f.max_args, fmt::format("{}()", f.name))) {
+            check_all_args(node);
+            return Val{};
+        }
+        if (f.name == std::string_view("if")) return gen_if(node);
+        const std::uint16_t mark = next_reg_;
+        if (f.max_args < 0) return gen_fold(f, node, mark);
+        std::array<Val, 3> v;
+        v.fill(Val::constant(0.0, Ty::Number));  // unused operands
+        for (std::size_t i = 0; i < node.kids.size(); ++i) v[i] = gen_number(node.kids[i]);
+        return op_val(f.op, Ty::Number, mark, {&v[0], &v[1], &v[2]});
+    }
+
+    /// min/max/avg over any number of arguments, as a chain of binary ops.
+    Val gen_fold(const FunctionSpec& f, const Node& node, std::uint16_t mark) {
+        Val acc = gen_number(node.kids[0]);
+        bool bad = acc.ty == Ty::Error;
+        for (std::size_t i = 1; i < node.kids.size(); ++i) {
+            Val v = gen_number(node.kids[i]);
+            bad = bad || v.ty == Ty::Error;
+            if (!bad) acc = op_val(f.op, Ty::Number, mark, {&acc, &v});
+        }
+        if (bad) return Val{};
+        if (f.op != Op::Add) return acc;
+        const Val inv = Val::constant(1.0 / double(node.kids.size()), Ty::Number);
+        return op_val(Op::Mul, Ty::Number, mark, {&acc, &inv});
+    }
+
+    Val branch_value(Val v, const Node& at) {
+        if (v.ty == Ty::Error || numeric(v.ty)) return v;
+        error(at.pos, fmt::format("if() branches must be numbers or booleans, got {}", type_name(v.ty)));
+        return Val{};
+    }
+
+    /// A branch of if(), generated or (when `keep` is false) only checked.
+    Val gen_branch(std::uint32_t n, bool keep) {
+        Val v = keep ? gen(n) : discard([&] { return gen(n); });
+        return branch_value(std::move(v), ast_.nodes[n]);
+    }
+
+    /// if(c, a, b): only the taken branch runs; a constant condition keeps
+    /// only that branch's code (the other is still checked).
+    Val gen_if(const Node& node) {
+        const std::uint16_t mark = next_reg_;
+        Val c = gen_number(node.kids[0]);
+        if (c.ty == Ty::Error || c.is_const) {
+            const bool take_a = c.ty != Ty::Error && truth(c.k) != 0.0;
+            Val a = gen_branch(node.kids[1], take_a);
+            Val b = gen_branch(node.kids[2], !take_a);
+            if (c.ty == Ty::Error || a.ty == Ty::Error || b.ty == Ty::Error) return Val{};
+            Val r = take_a ? a : b;
+            if (a.ty != b.ty) r.ty = Ty::Number;
+            return r;
+        }
+        const std::uint16_t sc = operand(c);
+        next_reg_ = mark;
+        const std::uint16_t dst = alloc();
+        const std::size_t to_else = emit(Op::JumpIfFalse, 0, sc);
+        Val a = gen_branch(node.kids[1], true);
+        if (a.ty != Ty::Error) emit(Op::Mov, dst, operand(a));
+        next_reg_ = std::uint16_t(dst + 1);
+        const std::size_t to_end = emit(Op::Jump, 0);
+        patch_to_here(to_else);
+        Val b = gen_branch(node.kids[2], true);
+        if (b.ty != Ty::Error) emit(Op::Mov, dst, operand(b));
+        next_reg_ = std::uint16_t(dst + 1);
+        patch_to_here(to_end);
+        if (a.ty == Ty::Error || b.ty == Ty::Error) return Val{};
+        return Val::reg(dst, a.ty == Ty::Bool && b.ty == Ty::Bool ? Ty::Bool : Ty::Number);
+    }
+
+    // ---- criteria
+
+    /// Matches arguments to parameters; fills `bound` (argument index per
+    /// parameter, -1 = default). False after reporting a mismatch.
+    bool bind_params(const CriterionSpec& c, const Node& node, std::array<int, 5>& bound) {
+        bound.fill(-1);
+        bool ok = true, named = false;
+        std::size_t positional = 0;
+        for (std::size_t j = 0; j < node.kids.size(); ++j) {
+            const std::string& name = node.arg_names[j];
+            if (name.empty()) {
+                if (named) {
+                    error(node.arg_pos[j], fmt::format("{}: positional argument after named ones", c.name));
+                    return false;
+                }
+                if (positional >= std::size_t(c.count)) {
+                    error(node.arg_pos[j], fmt::format("{} takes {} arguments, got {} (parameters: {})", c.name,
+                                                       c.count, node.kids.size(), param_list(c)));
+                    return false;
+                }
+                bound[positional++] = int(j);
+                continue;
+            }
+            named = true;
+            int p = -1;
+            for (int i = 0; i < c.count; ++i)
+                if (name == c.params[i].name) p = i;
+            if (p < 0) {
+                std::vector<std::string> names;
+                for (int i = 0; i < c.count; ++i) names.emplace_back(c.params[i].name);
+                error(node.arg_pos[j], fmt::format("{} has no parameter '{}'{} (parameters: {})", c.name, name,
+                                                   suggestion(name, names), param_list(c)));
+                ok = false;
+            } else if (bound[p] >= 0) {
+                error(node.arg_pos[j], fmt::format("{}: parameter '{}' is given twice", c.name, name));
+                ok = false;
+            } else {
+                bound[p] = int(j);
+            }
+        }
+        for (int i = 0; i < c.count && ok; ++i) {
+            if (bound[i] < 0 && !c.params[i].has_default) {
+                error(node.op_pos, fmt::format("{}: missing parameter '{}' (parameters: {})", c.name,
+                                               c.params[i].name, param_list(c)));
+                ok = false;
+            }
+        }
+        return ok;
+    }
+
+    Val gen_focus_arg(const CriterionSpec& c, std::uint32_t n) {
+        const Node& node = ast_.nodes[n];
+        const bool plain_name = node.kind == NK::Name && find_let(node.text, scope_) < 0 &&
+                                node.text != "camera" && node.text != "prod";
+        if (plain_name && find_focus(node.text) < 0) {
+            std::string hint = sym_.focus.empty() ? " (no focus is defined)" : suggestion(node.text, sym_.focus);
+            error(node.pos, fmt::format("unknown focus '{}'{}", node.text, hint));
+            return Val{};
+        }
+        Val v = gen(n);
+        if (v.ty != Ty::Focus && v.ty != Ty::Error) {
+            error(node.pos, fmt::format("{}: 'focus' must be a focus name, got {}", c.name, type_name(v.ty)));
+            return Val{};
+        }
+        if (v.ty == Ty::Focus && v.sym >= 64) {
+            error(node.pos, fmt::format("focus '{}' is number {}; at most 64 foci can be used", sym_.focus[v.sym],
+                                        v.sym + 1));
+            return Val{};
+        }
+        return v;
+    }
+
+    Val gen_param(const CriterionSpec& c, const ParamSpec& p, std::uint32_t n) {
+        if (p.kind == PK::Focus) return gen_focus_arg(c, n);
+        if (p.kind == PK::Number) return gen_number(n);
+        const Ty want = p.kind == PK::Camera ? Ty::Camera : Ty::Prod;
+        Val v = gen(n);
+        if (v.ty != want && v.ty != Ty::Error) {
+            error(ast_.nodes[n].pos, fmt::format("{}: '{}' must be {} ('{}'), got {}", c.name, p.name,
+                                                 type_name(want), p.name, type_name(v.ty)));
+            return Val{};
+        }
+        return v;
+    }
+
+    void check_threshold_order(const CriterionSpec& c, const std::array<Val, 5>& v, const Node& node) {
+        if (c.smaller < 0) return;
+        const Val& lo = v[c.smaller];
+        const Val& hi = v[c.larger];
+        if (lo.is_const && hi.is_const && lo.k > hi.k)
+            warning(node.op_pos, fmt::format("{}: {} ({}) is greater than {} ({})", c.name, c.params[c.smaller].name,
+                                             lo.k, c.params[c.larger].name, hi.k));
+    }
+
+    Val gen_criterion(const CriterionSpec& c, const Node& node) {
+        std::array<int, 5> bound;
+        if (!bind_params(c, node, bound)) {
+            check_all_args(node);
+            return Val{};
+        }
+        const std::uint16_t mark = next_reg_;
+        std::array<Val, 5> v;
+        bool bad = false;
+        for (int i = 0; i < c.count; ++i) {
+            const ParamSpec& p = c.params[i];
+            v[i] = bound[i] < 0 ? Val::constant(p.def, Ty::Number) : gen_param(c, p, node.kids[bound[i]]);
+            bad = bad || v[i].ty == Ty::Error;
+        }
+        if (bad) return Val{};
+        check_threshold_order(c, v, node);
+        std::array<const Val*, 3> nums{};
+        std::size_t k = 0;
+        std::uint32_t aux = 0;
+        for (int i = 0; i < c.count; ++i) {
+            if (c.params[i].kind == PK::Number) nums[k++] = &v[i];
+            if (c.params[i].kind == PK::Focus) aux = std::uint32_t(v[i].sym);
+        }
+        const Val zero = Val::constant(0.0, Ty::Number);
+        for (std::size_t i = k; i < 3; ++i) nums[i] = &zero;
+        return op_val(c.op, Ty::Number, mark, {nums[0], nums[1], nums[2]}, aux);
+    }
+
+    // ---- members and methods
+
+    static constexpr const char* kProdMembers = "center, size, radius, has(\"Tag\"), distance(camera)";
+
+    Val gen_member(const Node& node) {
+        Val base = gen(node.kids[0]);
+        const std::string& m = node.text;
+        switch (base.ty) {
+        case Ty::Error: return base;
+        case Ty::Prod: return prod_member(node);
+        case Ty::Camera:
+            if (m == "position") return Val::of(Ty::Vec, kCamPos);
+            error(node.op_pos, fmt::format("camera has no member '{}' (members: position)", m));
+            return Val{};
+        case Ty::Vec:
+            if (m == "x" || m == "y" || m == "z") return vec_component(base.sym, m[0] - 'x');
+            error(node.op_pos, fmt::format("a vector has no member '{}' (members: x, y, z)", m));
+            return Val{};
+        default:
+            error(node.op_pos, fmt::format("'.{}' cannot be applied to {}", m, type_name(base.ty)));
+            return Val{};
+        }
+    }
+
+    Val vec_component(int src, int axis) {
+        const Op first = src == kCenter ? Op::CenterX : src == kSize ? Op::SizeX : Op::CamX;
+        return load(Op(int(first) + axis));
+    }
+
+    Val prod_member(const Node& node) {
+        const std::string& m = node.text;
+        if (m == "center") return Val::of(Ty::Vec, kCenter);
+        if (m == "size") return Val::of(Ty::Vec, kSize);
+        if (m == "radius") return load(Op::Radius);
+        if (m == "has" || m == "distance") {
+            error(node.op_pos, fmt::format("'prod.{}' is a method; call it: prod.{}", m,
+                                           m == "has" ? "has(\"Tag\")" : "distance(camera)"));
+            return Val{};
+        }
+        static const std::vector<std::string> names{"center", "size", "radius", "has", "distance"};
+        error(node.op_pos,
+              fmt::format("prod has no member '{}'{} (members: {})", m, suggestion(m, names), kProdMembers));
+        return Val{};
+    }
+
+    Val gen_method(const Node& node) {
+        Val base = gen(node.kids[0]);
+        const std::string& m = node.text;
+        if (base.ty == Ty::Prod && m == "has") return gen_has(node);
+        if (base.ty == Ty::Prod && m == "distance") return gen_distance(node);
+        check_all_args(node, 1);
+        if (base.ty == Ty::Prod) {
+            static const std::vector<std::string> names{"has", "distance"};
+            error(node.op_pos, fmt::format("prod has no method '{}'{} (members: {})", m, suggestion(m, names),
+                                           kProdMembers));
+        } else if (base.ty != Ty::Error) {
+            error(node.op_pos, fmt::format("'{}' is not a method of {}", m, type_name(base.ty)));
+        }
+        return Val{};
+    }
+
+    Val gen_distance(const Node& node) {
+        if (!check_arity(node, 1, 1, 1, "prod.distance()")) {
+            check_all_args(node, 1);
+            return Val{};
+        }
+        Val cam = gen(node.kids[1]);
+        if (cam.ty == Ty::Error) return cam;
+        if (cam.ty != Ty::Camera) {
+            error(ast_.nodes[node.kids[1]].pos,
+                  fmt::format("prod.distance() takes the camera, got {}", type_name(cam.ty)));
+            return Val{};
+        }
+        return load(Op::CamDist);
+    }
+
+    Val gen_has(const Node& node) {
+        if (!check_arity(node, 1, 1, 1, "prod.has()")) {
+            check_all_args(node, 1);
+            return Val{};
+        }
+        const Node& arg = ast_.nodes[node.kids[1]];
+        Val v = gen(node.kids[1]);
+        if (v.ty == Ty::Error) return v;
+        if (v.ty != Ty::String) {
+            std::string hint = v.ty == Ty::Focus ? fmt::format("; write prod.has(\"{}\")", sym_.focus[v.sym]) : "";
+            error(arg.pos, fmt::format("prod.has() takes a tag name string, got {}{}", type_name(v.ty), hint));
+            return Val{};
+        }
+        if (int f = find_focus(v.str); f >= 0 && f < 64) return load(Op::HasFocus, std::uint32_t(f));
+        const int id = tag_id(v.str, arg.pos);
+        if (id < 0) return Val::constant(0.0, Ty::Bool);  // no product carries an unknown tag
+        return load(Op::HasTag, std::uint32_t(id));
+    }
+
+    /// The tag's id (-1: unknown), warning about names not among the model's tags.
+    int tag_id(const std::string& name, std::uint32_t pos) {
+        const auto& known = sym_.known_tags;
+        const auto it = std::find(known.begin(), known.end(), name);
+        if (!known.empty() && it == known.end()) warning(pos, unknown_tag_message(name));
+        if (sym_.tag_id) return sym_.tag_id(name);
+        return it == known.end() ? -1 : int(it - known.begin());
+    }
+
+    std::string unknown_tag_message(const std::string& name) const {
+        std::vector<std::pair<std::size_t, std::string>> ranked;
+        for (const std::string& t : sym_.known_tags) ranked.emplace_back(edit_distance(name, t), t);
+        std::stable_sort(ranked.begin(), ranked.end(), [](auto& a, auto& b) { return a.first < b.first; });
+        const std::size_t close = std::max<std::size_t>(1, name.size() / 3);
+        std::vector<std::string> picks;
+        for (const auto& [d, t] : ranked)
+            if (d <= close && picks.size() < 3) picks.push_back(quoted(t));
+        std::string msg = fmt::format("unknown tag '{}' (prod.has is always false)", name);
+        if (!picks.empty()) return msg + "; did you mean " + fmt::format("{}", fmt::join(picks, " or ")) + "?";
+        for (std::size_t i = 0; i < ranked.size() && i < 3; ++i) picks.push_back(quoted(ranked[i].second));
+        return msg + "; nearest tags: " + fmt::format("{}", fmt::join(picks, ", "));
+    }
+
+    // ---- output
+
+    std::optional<KeepProgram> finish(const Val& v) {
+        const std::uint16_t result = operand(v);
+        const std::size_t nc = prog_.consts_.size();
+        if (overflow_pos_ >= 0 || nc + max_reg_ > KeepProgram::kMaxSlots) {
+            error(std::size_t(std::max<std::int64_t>(overflow_pos_, 0)),
+                  fmt::format("keep expression too large (it needs more than {} constants, bindings and "
+                              "intermediate values)",
+                              KeepProgram::kMaxSlots));
+            return std::nullopt;
+        }
+        auto remap = [nc](std::uint16_t s) {
+            return std::uint16_t(s & kConstBit ? s & ~kConstBit : nc + s);
+        };
+        for (KeepInstr& in : prog_.code_) {
+            in.dst = remap(in.dst);
+            in.a = remap(in.a);
+            in.b = remap(in.b);
+            in.c = remap(in.c);
+            const Op op = Op(in.op);
+            prog_.uses_camera_ = prog_.uses_camera_ || uses_camera_op(op);
+            if (op == Op::SemanticDistLoD) prog_.focus_used_ |= std::uint64_t(1) << in.aux;
+        }
+        prog_.result_ = remap(result);
+        prog_.slot_count_ = std::uint16_t(nc + max_reg_);
+        return std::move(prog_);
+    }
+
+    const Ast& ast_;
+    const KeepSymbols& sym_;
+    Reporter& rep_;
+    std::vector<Binding> lets_;
+    std::size_t scope_ = 0;  ///< bindings visible to the expression being generated
+    KeepProgram prog_;
+    std::unordered_map<std::uint64_t, std::uint16_t> const_index_;
+    std::uint16_t next_reg_ = 0, max_reg_ = 0;
+    std::uint32_t stmt_pos_ = 0;        ///< the binding or final expression being generated
+    std::int64_t overflow_pos_ = -1;    ///< where the slots first ran out
+};
+
+// ===========================================================================
+// Interpreter
+
+namespace {
+
+double finish_keep(double x) {
+    if (std::isnan(x)) return 100.0;
+    return std::clamp(x, -1.0, 100.0) + 0.0;  // + 0.0 turns -0 into 0
+}
+
+bool has_tag(std::span<const std::uint32_t> tags, std::uint32_t id) {
+    return std::binary_search(tags.begin(), tags.end(), id);
+}
+
+}  // namespace
+
+template <bool Count>
+double KeepProgram::run(const LodProduct& p, const KeepEnv& env, std::size_t* steps) const {
+    double s[kMaxSlots];
+    std::copy(consts_.begin(), consts_.end(), s);
+    std::fill(s + consts_.size(), s + slot_count_, 0.0);  // unused operands read slot 0 of the registers
+    const CameraView& view = env.view;
+    const std::size_t n = code_.size();
+    std::size_t pc = 0, count = 0;
+    while (pc < n) {
+        const KeepInstr& in = code_[pc++];
+        if constexpr (Count) ++count;
+        const double a = s[in.a], b = s[in.b], c = s[in.c];
+        double r;
+        switch (Op(in.op)) {
+        case Op::Jump: pc = in.aux; continue;
+        case Op::JumpIfFalse: if (truth(a) == 0.0) pc = in.aux; continue;
+        case Op::JumpIfTrue: if (truth(a) != 0.0) pc = in.aux; continue;
+        case Op::CenterX: case Op::CenterY: case Op::CenterZ: r = p.center[in.op - int(Op::CenterX)]; break;
+        case Op::SizeX: case Op::SizeY: case Op::SizeZ: r = 2.0 * p.half_size[in.op - int(Op::SizeX)]; break;
+        case Op::Radius: r = p.radius(); break;
+        case Op::CamX: case Op::CamY: case Op::CamZ: r = view.position[in.op - int(Op::CamX)]; break;
+        case Op::CamDist: r = view.valid ? glm::length(p.center - view.position) : 0.0; break;
+        case Op::HasTag: r = has_tag(p.tags, in.aux) ? 1.0 : 0.0; break;
+        case Op::HasFocus: r = double((p.focus_mask >> in.aux) & 1u); break;
+        case Op::DistanceLoD: r = distance_lod(view, p, a, b); break;
+        case Op::ScreenSizeLoD: r = screen_size_lod(view, p, a, b); break;
+        case Op::SilhouetteLoD: r = silhouette_lod(view, p, a, b, c); break;
+        case Op::SemanticLoD: r = semantic_lod(p, in.aux, a); break;
+        case Op::SemanticDistLoD:
+            r = semantic_dist_lod(p, in.aux, in.aux < env.focus.size() ? &env.focus[in.aux] : nullptr, a, b);
+            break;
+        case Op::ScreenErrorLoD: r = screen_error_lod(view, p, a); break;
+        case Op::FrustumLoD: r = frustum_lod(view, p); break;
+        default: r = apply(Op(in.op), a, b, c); break;
+        }
+        s[in.dst] = r;
+    }
+    if constexpr (Count) *steps = count;
+    return finish_keep(s[result_]);
+}
+
+double KeepProgram::eval(const LodProduct& prod, const KeepEnv& env) const {
+    return run<false>(prod, env, nullptr);
+}
+
+std::size_t KeepProgram::steps(const LodProduct& prod, const KeepEnv& env) const {
+    std::size_t n = 0;
+    run<true>(prod, env, &n);
+    return n;
+}
+
+std::string KeepProgram::disassemble() const {
+    auto slot = [&](std::uint16_t x) {
+        return x < consts_.size() ? fmt::format("{}", consts_[x]) : fmt::format("s{}", x);
+    };
+    std::string out;
+    for (std::size_t i = 0; i < code_.size(); ++i) {
+        const KeepInstr& in = code_[i];
+        const Op op = Op(in.op);
+        std::string line = fmt::format("{:4}  {:<16}", i, kOpNames[in.op]);
+        const std::uint16_t operands[3] = {in.a, in.b, in.c};
+        std::vector<std::string> args;
+        for (int k = 0; k < arity(op); ++k) args.push_back(slot(operands[k]));
+        if (op == Op::HasTag) args.push_back(fmt::format("tag {}", in.aux));
+        if (op == Op::HasFocus || op == Op::SemanticLoD || op == Op::SemanticDistLoD)
+            args.push_back(fmt::format("focus {}", in.aux));
+        if (op == Op::Jump || op == Op::JumpIfFalse || op == Op::JumpIfTrue)
+            line += fmt::format(" {} -> {}", fmt::join(args, ", "), in.aux);
+        else
+            line += fmt::format(" s{} <- {}", in.dst, fmt::join(args, ", "));
+        out += line + '\n';
+    }
+    out += fmt::format("result {}\n", slot(result_));
+    return out;
+}
+
+// ===========================================================================
+// Entry points and helpers
+
+std::optional<KeepProgram> compile_keep(std::string_view text, const KeepSymbols& symbols,
+                                        const std::function<SourceLoc(std::size_t)>& locate, Diagnostics& diags) {
+    Reporter rep{text, locate, diags};
+    std::vector<Token> toks;
+    if (!Lexer(text, rep).run(toks)) return std::nullopt;
+    Ast ast;
+    if (!Parser(std::move(toks), rep, ast).parse()) return std::nullopt;
+    return KeepCompiler(ast, symbols, rep).run();
+}
+
+std::function<SourceLoc(std::size_t)> keep_text_locator(std::string_view text, SourceLoc start) {
+    return [text = std::string(text), start](std::size_t pos) {
+        SourceLoc loc = start;
+        pos = std::min(pos, text.size());
+        for (std::size_t i = 0; i < pos; ++i) {
+            const unsigned char c = static_cast<unsigned char>(text[i]);
+            if (c == '\n') {
+                ++loc.line;
+                loc.column = 1;
+            } else if ((c & 0xC0) != 0x80) {  // count characters, not UTF-8 continuation bytes
+                ++loc.column;
+            }
+        }
+        return loc;
+    };
+}
+
+}  // namespace proclod
