@@ -28,6 +28,11 @@ find_package(meshoptimizer REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
+# Offscreen rendering: EGL (surfaceless Mesa, llvmpipe without a GPU) with
+# OpenGL loaded through libepoxy; PNG through libspng.
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 
 set(PROCLOD_WARNINGS -Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -45,16 +50,21 @@ target_compile_definitions(proclod PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
                                       meshoptimizer::meshoptimizer tomlplusplus::tomlplusplus
-                                      PkgConfig::POLYCLIPPING)
+                                      PkgConfig::POLYCLIPPING PkgConfig::EPOXY PkgConfig::EGL PkgConfig::SPNG)
 
 add_executable(proclod_cli apps/proclod/main.cpp)
 set_target_properties(proclod_cli PROPERTIES OUTPUT_NAME proclod RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(proclod_cli PRIVATE ${PROCLOD_WARNINGS})
 target_link_libraries(proclod_cli PRIVATE proclod CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 
-add_executable(gen_assets tools/gen_assets.cpp)
-target_compile_options(gen_assets PRIVATE ${PROCLOD_WARNINGS})
-target_link_libraries(gen_assets PRIVATE glm::glm)
+# Generators of the examples' assets and inputs: tools/gen_NAME.cpp -> gen_NAME.
+file(GLOB PROCLOD_GENERATORS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/gen_*.cpp)
+foreach(gen ${PROCLOD_GENERATORS})
+  get_filename_component(gen_name ${gen} NAME_WE)
+  add_executable(${gen_name} ${gen})
+  target_compile_options(${gen_name} PRIVATE ${PROCLOD_WARNINGS})
+  target_link_libraries(${gen_name} PRIVATE glm::glm)
+endforeach()
 
 if(PROCLOD_BUILD_TESTS)
   enable_testing()

@@ -352,3 +352,40 @@ TEST(Subdivision, OffsetSetbackInnerRectangleShapeL) {
     EXPECT_NEAR(rm.size().x, 16.0, 1e-4);
     EXPECT_NEAR(rm.size().z, 25.0, 1e-4);
 }
+
+// Dynamic import calls: alias(attr = value, ...).Rule derives the imported
+// rule with those attributes set, for that call only.
+TEST(DeriveImports, ImportCallSetsTheImportsAttributes) {
+    fs::path dir = fs::temp_directory_path() / "proclod_import_call";
+    fs::create_directories(dir);
+    std::ofstream(dir / "plant.cga") << "attr Name = \"Oak\"\nattr Height = 4\nGenerate --> extrude(Height) Trunk.\n";
+    std::ofstream(dir / "main.cga")
+        << "import Plant : \"plant.cga\"\n"
+           "Lot --> split(x){ ~1: Plant(Name = \"Palm\", Height = 3 * 3).Generate | ~1: Plant.Generate }\n";
+    Diagnostics d;
+    auto p = load_program((dir / "main.cga").string(), d);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(d.error_count(), 0);
+    Model m = derive(*p, {rectangle_lot(10, 10)}, {}, d);
+    auto trunks = leaves_named(m, "Trunk");
+    ASSERT_EQ(trunks.size(), 2u);
+    EXPECT_NEAR(leaf_box(m, *trunks[0]).size().y, 9.0, 1e-9);
+    EXPECT_NEAR(leaf_box(m, *trunks[1]).size().y, 4.0, 1e-9);
+
+    // The form prints back as written and parses to the same AST.
+    auto f = parse_file((dir / "main.cga").string(), d);
+    std::string text = print_file(*f);
+    EXPECT_NE(text.find("Plant(Name = \"Palm\", Height = 3 * 3).Generate"), std::string::npos) << text;
+    auto again = parse_source(text, "again.cga", d);
+    EXPECT_TRUE(same_ast(*f, *again));
+
+    // An attribute the import does not have is an error at its value.
+    std::ofstream(dir / "bad.cga") << "import Plant : \"plant.cga\"\nLot --> Plant(Hieght = 2).Generate\n";
+    Diagnostics bad;
+    load_program((dir / "bad.cga").string(), bad);
+    ASSERT_EQ(bad.error_count(), 1);
+    EXPECT_EQ(bad.all()[0].message, "import 'Plant' has no attribute 'Hieght'");
+    EXPECT_EQ(bad.all()[0].loc.line, 2);
+    EXPECT_EQ(bad.all()[0].loc.column, 24);
+    fs::remove_all(dir);
+}

@@ -971,5 +971,413 @@ TEST_F(LotReader, ObjFacesAreLotsFacingUp) {
         << messages(diags);
 }
 
+// ------------------------------------------------------------- textures
+
+// PNG (RFC 2083 / ISO 15948) chunks: length and CRC-32 big endian, the CRC
+// over type and data; the image data a zlib stream (RFC 1950) holding one
+// stored deflate block (RFC 1951 3.2.4), checked by Adler-32.
+std::uint32_t png_crc32(std::string_view bytes) {
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (char ch : bytes) {
+        c ^= static_cast<std::uint8_t>(ch);
+        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return ~c;
+}
+
+std::string big_endian32(std::uint32_t v) {
+    return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+}
+
+std::string png_chunk(const std::string& type, const std::string& data) {
+    return big_endian32(static_cast<std::uint32_t>(data.size())) + type + data + big_endian32(png_crc32(type + data));
+}
+
+// A 2x2 RGBA image, 8 bits per channel: opaque red, transparent black on the
+// first row; transparent black, opaque white on the second.
+std::string tiny_png() {
+    const std::string rows[2] = {std::string("\0\xff\0\0\xff\0\0\0\0", 9), std::string("\0\0\0\0\0\xff\xff\xff\xff", 9)};
+    const std::string raw = rows[0] + rows[1];  // each row: filter type 0, then the pixels
+    std::uint32_t a = 1, b = 0;
+    for (char c : raw) {
+        a = (a + static_cast<std::uint8_t>(c)) % 65521;
+        b = (b + a) % 65521;
+    }
+    std::string zlib("\x78\x01", 2);  // deflate, 32K window; (0x78 * 256 + 0x01) % 31 == 0
+    zlib += std::string("\x01\x12\x00\xed\xff", 5);  // final stored block, LEN 18, NLEN ~18 (little endian)
+    zlib += raw + big_endian32(b << 16 | a);
+    const std::string ihdr = big_endian32(2) + big_endian32(2) + std::string("\x08\x06\x00\x00\x00", 5);
+    return std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) + png_chunk("IDAT", zlib) +
+           png_chunk("IEND", "");
+}
+
+TEST(GltfTexturePng, TinyPngIsWellFormed) {
+    // Known values: CRC-32 of "123456789" and of the IEND chunk type.
+    EXPECT_EQ(png_crc32("123456789"), 0xCBF43926u);
+    const std::string png = tiny_png();
+    // 8 signature + IHDR 12 + 13 + IDAT 12 + 29 (2 + 5 + 18 + 4) + IEND 12.
+    ASSERT_EQ(png.size(), 86u);
+    EXPECT_EQ(png.substr(png.size() - 4), "\xae\x42\x60\x82");
+    EXPECT_EQ(png.substr(12, 4), "IHDR");
+    // The same bytes as made (and decoded) by Python's zlib and checked by file(1).
+    std::string hex;
+    for (char c : png) {
+        static constexpr char kHex[] = "0123456789abcdef";
+        hex += kHex[static_cast<std::uint8_t>(c) >> 4];
+        hex += kHex[static_cast<std::uint8_t>(c) & 15];
+    }
+    EXPECT_EQ(hex,
+              "89504e470d0a1a0a0000000d494844520000000200000002080600000072b60d24"
+              "0000001d494441547801011200edff00ff0000ff000000000000000000ffffffff28e905fb"
+              "284ce3540000000049454e44ae426082");
+}
+
+// An impostor: a 2 x 3 quad with uvs (no normals) and an alpha-tested
+// textured material; a unit box without uvs twice, once with a plain
+// material, once with the impostor's (its primitive must not get the texture).
+Model textured_model(const std::string& texture_file) {
+    Model m;
+    m.names = {"Impostor", "Box"};
+    m.tag_sets = {{0}, {1}};
+    TriMesh quad;
+    quad.positions = {{0, 0, 0}, {2, 0, 0}, {2, 3, 0}, {0, 3, 0}};
+    quad.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    quad.indices = {0, 1, 2, 0, 2, 3};
+    TriMesh box;
+    for (int i = 0; i < 8; ++i) box.positions.push_back({float(i & 1), float(i >> 1 & 1), float(i >> 2 & 1)});
+    // Outward, counter-clockwise: -z, +z, -y, +y, -x, +x.
+    box.indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                   2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+    m.meshes = {quad, box};
+    Material impostor;
+    impostor.texture_file = texture_file;
+    impostor.alpha_mask = true;
+    Material plain;
+    plain.color = {0.5f, 0.5f, 0.5f, 1.0f};
+    m.materials = {impostor, plain};
+    Leaf q;
+    q.rule = 0;
+    q.mesh = 0;
+    q.material = 0;
+    q.lod_kind = Leaf::LodKind::Impostor;
+    Leaf b;
+    b.rule = 1;
+    b.tags = 1;
+    b.mesh = 1;
+    b.material = 1;
+    b.transform = glm::translate(glm::mat4(1.0f), {4, 0, 0});
+    Leaf b2 = b;
+    b2.material = 0;
+    b2.transform = glm::translate(glm::mat4(1.0f), {6, 0, 0});
+    m.leaves = {q, b, b2};
+    return m;
+}
+
+const json& primitive_of(const json& doc, int node) {
+    return doc["meshes"][doc["nodes"][node]["mesh"].get<int>()]["primitives"][0];
+}
+
+using GltfTextureWriter = IoTest;
+
+TEST_F(GltfTextureWriter, GlbEmbedsTheImpostorImage) {
+    const std::string png = tiny_png();
+    const std::string file = write_text("impostor.png", png);
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(textured_model(file), path("m.glb"), diags));
+    EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+    const std::string bytes = read_file(path("m.glb"));
+    EXPECT_EQ(u32_at(bytes, 8), bytes.size());
+    const Glb glb = parse_glb(bytes);
+    const json& doc = glb.doc;
+
+    // One image, in its own bufferView after the geometry's four views
+    // (positions, normals, uvs, 16-bit indices). Padded sections: positions
+    // (4 + 8) * 12 = 144, normals 144, uvs 4 * 8 = 32, indices (6 + 36) * 2
+    // = 84: the image starts at 404; the buffer ends at 404 + 88 (86 padded).
+    ASSERT_EQ(doc["images"].size(), 1u);
+    EXPECT_EQ(doc["images"][0], json::parse(R"({"bufferView":4,"mimeType":"image/png"})"));
+    ASSERT_EQ(doc["bufferViews"].size(), 5u);
+    EXPECT_EQ(doc["bufferViews"][4], json::parse(R"({"buffer":0,"byteOffset":404,"byteLength":86})"));
+    EXPECT_EQ(doc["buffers"][0]["byteLength"], 492);
+    EXPECT_EQ(glb.bin.size(), 492u);
+    EXPECT_EQ(glb.bin.substr(404, 86), png);
+    EXPECT_EQ(glb.bin.substr(490), std::string(2, '\0'));
+
+    ASSERT_EQ(doc["samplers"].size(), 1u);  // alpha-tested: clamp to edge, trilinear
+    EXPECT_EQ(doc["samplers"][0],
+              json::parse(R"({"magFilter":9729,"minFilter":9987,"wrapS":33071,"wrapT":33071})"));
+    EXPECT_EQ(doc["textures"], json::parse(R"([{"sampler":0,"source":0}])"));
+
+    // Materials in order of first use: impostor with uvs, plain, impostor
+    // without uvs (the box): same factors and alpha mode, no texture.
+    ASSERT_EQ(doc["materials"].size(), 3u);
+    const json& quad = primitive_of(doc, 1);
+    EXPECT_TRUE(quad["attributes"].contains("TEXCOORD_0"));
+    ASSERT_EQ(quad["material"], 0);
+    const json& impostor = doc["materials"][0];
+    EXPECT_EQ(impostor["pbrMetallicRoughness"]["baseColorTexture"], json::parse(R"({"index":0})"));
+    EXPECT_EQ(impostor["pbrMetallicRoughness"]["baseColorFactor"], json::array({1, 1, 1, 1}));
+    EXPECT_EQ(impostor["alphaMode"], "MASK");
+    EXPECT_EQ(impostor["alphaCutoff"], 0.5);
+    EXPECT_EQ(impostor["doubleSided"], true);
+    EXPECT_EQ(primitive_of(doc, 2)["material"], 1);
+    EXPECT_FALSE(doc["materials"][1].contains("alphaMode"));
+    EXPECT_FALSE(doc["materials"][1]["pbrMetallicRoughness"].contains("baseColorTexture"));
+    const json& box = primitive_of(doc, 3);
+    EXPECT_FALSE(box["attributes"].contains("TEXCOORD_0"));
+    ASSERT_EQ(box["material"], 2);
+    const json& untextured = doc["materials"][2];
+    EXPECT_FALSE(untextured["pbrMetallicRoughness"].contains("baseColorTexture"));
+    EXPECT_EQ(untextured["name"], impostor["name"]);
+    EXPECT_EQ(untextured["alphaMode"], "MASK");
+    // The two box leaves share the stored box: 4 + 3 accessors.
+    EXPECT_EQ(doc["accessors"].size(), 7u);
+    EXPECT_EQ(box["attributes"], primitive_of(doc, 2)["attributes"]);
+}
+
+TEST_F(GltfTextureWriter, GltfCarriesTheImageInTheDataUri) {
+    const std::string png = tiny_png();
+    const Model m = textured_model(write_text("impostor.png", png));
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    ASSERT_TRUE(write_gltf(m, path("m.gltf"), diags));
+    EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+    const Glb glb = parse_glb(read_file(path("m.glb")));
+    const json doc = json::parse(read_file(path("m.gltf")));
+    const std::string uri = doc["buffers"][0]["uri"];
+    const std::string prefix = "data:application/octet-stream;base64,";
+    ASSERT_EQ(uri.substr(0, prefix.size()), prefix);
+    const std::string bin = base64_decode(uri.substr(prefix.size()));
+    EXPECT_EQ(bin, glb.bin);
+    EXPECT_EQ(bin.substr(404, 86), png);
+    for (const char* key : {"images", "samplers", "textures", "materials", "bufferViews"})
+        EXPECT_EQ(doc[key], glb.doc[key]) << key;
+}
+
+TEST_F(GltfTextureWriter, OneFileIsEmbeddedOnce) {
+    // Three materials name one file three ways; two are alpha-tested (clamp),
+    // one is a colormap (repeat): one image, two samplers, two textures.
+    const std::string png = tiny_png();
+    fs::create_directory(path("tex"));
+    const std::string file = write_text("tex/t.png", png);
+    Model m = textured_model(file);
+    m.meshes.resize(1);  // just the quad
+    m.materials.resize(3);
+    m.materials[0].texture_file = path("tex/./t.png");
+    m.materials[1] = Material{};
+    m.materials[1].texture_file = path("tex/../tex/t.png");
+    m.materials[1].texture = "colormaps/t.png";
+    m.materials[2] = m.materials[0];
+    m.materials[2].texture_file = file;
+    m.materials[2].color = {0.5f, 1.0f, 1.0f, 1.0f};
+    const Leaf quad_leaf = m.leaves[0];
+    m.leaves.assign(3, quad_leaf);
+    for (std::uint32_t i = 0; i < 3; ++i) {
+        m.leaves[i].material = i;
+        m.leaves[i].transform = glm::translate(glm::mat4(1.0f), {3.0f * float(i), 0, 0});
+    }
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+    const Glb glb = parse_glb(read_file(path("m.glb")));
+    const json& doc = glb.doc;
+    // Quad only: positions 48, normals 48, uvs 32, indices 12 -> image at 140.
+    ASSERT_EQ(doc["images"].size(), 1u);
+    EXPECT_EQ(doc["bufferViews"][4], json::parse(R"({"buffer":0,"byteOffset":140,"byteLength":86})"));
+    EXPECT_EQ(glb.bin.size(), 228u);
+    EXPECT_EQ(glb.bin.substr(140, 86), png);
+    ASSERT_EQ(doc["samplers"].size(), 2u);
+    EXPECT_EQ(doc["samplers"][0]["wrapS"], 33071);
+    EXPECT_EQ(doc["samplers"][1]["wrapS"], 10497);
+    EXPECT_EQ(doc["samplers"][1]["wrapT"], 10497);
+    EXPECT_EQ(doc["textures"], json::parse(R"([{"sampler":0,"source":0},{"sampler":1,"source":0}])"));
+    ASSERT_EQ(doc["materials"].size(), 3u);
+    EXPECT_EQ(doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
+    EXPECT_EQ(doc["materials"][1]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 1);
+    EXPECT_EQ(doc["materials"][2]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
+    EXPECT_FALSE(doc["materials"][1].contains("alphaMode"));
+    EXPECT_EQ(doc["materials"][1]["extras"], json::parse(R"({"texture":"colormaps/t.png"})"));
+}
+
+TEST_F(GltfTextureWriter, MissingFileWarnsOnceAndIsLeftOut) {
+    Model m = textured_model(path("missing.png"));
+    m.materials[1].texture_file = path("missing.png");  // a second material, same file
+    Leaf quad = m.leaves[0];
+    quad.material = 1;
+    m.leaves.push_back(quad);  // node 4: the quad with material 1
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    EXPECT_EQ(diags.error_count(), 0) << messages(diags);
+    ASSERT_EQ(diags.warning_count(), 1) << messages(diags);
+    EXPECT_EQ(diags.all()[0].message,
+              "texture file '" + path("missing.png") + "' does not exist; material written untextured");
+    const Glb glb = parse_glb(read_file(path("m.glb")));
+    const json& doc = glb.doc;
+    for (const char* key : {"images", "samplers", "textures"}) EXPECT_FALSE(doc.contains(key)) << key;
+    EXPECT_EQ(doc["bufferViews"].size(), 4u);
+    EXPECT_EQ(glb.bin.size(), 404u);
+    // Each material is written once, untextured: with uvs or without.
+    ASSERT_EQ(doc["materials"].size(), 2u);
+    EXPECT_EQ(primitive_of(doc, 1)["material"], 0);
+    EXPECT_EQ(primitive_of(doc, 3)["material"], 0);
+    EXPECT_EQ(primitive_of(doc, 2)["material"], 1);
+    EXPECT_EQ(primitive_of(doc, 4)["material"], 1);
+    EXPECT_EQ(doc["meshes"].size(), 4u);
+    EXPECT_EQ(doc["materials"][0]["alphaMode"], "MASK");
+    for (const json& material : doc["materials"])
+        EXPECT_FALSE(material["pbrMetallicRoughness"].contains("baseColorTexture"));
+}
+
+TEST_F(GltfTextureWriter, NonImagesAreWarningsAndJpegIsRecognized) {
+    fs::create_directory(path("folder.png"));
+    std::string big("\x89PNG\r\n\x1a\n", 8);
+    const std::string huge = write_text("huge.png", big);
+    fs::resize_file(huge, (std::uintmax_t{64} << 20) + 1);  // sparse: one byte over the cap
+    // The JPEG signature (SOI, then a marker) is all the writer checks.
+    const std::string jpeg = write_text("photo.jpg", std::string("\xff\xd8\xff\xe0\0\x10JFIF\0", 11));
+    Model m = textured_model(write_text("notes.png", "not an image"));
+    m.meshes[1] = m.meshes[0];  // every leaf has uvs
+    for (const std::string& file : {path("folder.png"), huge, jpeg}) {
+        Material textured = m.materials[0];
+        textured.texture_file = file;
+        m.materials.push_back(textured);
+        Leaf leaf = m.leaves[0];
+        leaf.material = static_cast<std::uint32_t>(m.materials.size() - 1);
+        m.leaves.push_back(leaf);
+    }
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    EXPECT_EQ(diags.error_count(), 0) << messages(diags);
+    ASSERT_EQ(diags.warning_count(), 3) << messages(diags);
+    const std::vector<Diagnostic> all = diags.all();
+    EXPECT_EQ(all[0].message, "texture file '" + path("notes.png") +
+                                  "' is not a PNG or JPEG image; material written untextured");
+    EXPECT_EQ(all[1].message, "texture file '" + path("folder.png") +
+                                  "' is not a regular file; material written untextured");
+    EXPECT_EQ(all[2].message, "texture file '" + huge + "' is larger than 64 MiB; material written untextured");
+    const json doc = parse_glb(read_file(path("m.glb"))).doc;
+    EXPECT_EQ(doc["images"], json::parse(R"([{"bufferView":4,"mimeType":"image/jpeg"}])"));
+    EXPECT_EQ(doc["bufferViews"][4]["byteLength"], 11);
+}
+
+class GltfTextureValidator : public GltfValidator {};
+
+TEST_F(GltfTextureValidator, TexturedModelsHaveNoErrorsOrWarnings) {
+    const std::string file = write_text("impostor.png", tiny_png());
+    Model shared = textured_model(file);
+    shared.materials[1].texture_file = file;  // a colormap (repeat): untextured variant on the box
+    Leaf quad = shared.leaves[0];
+    quad.material = 1;
+    shared.leaves.push_back(quad);  // and textured on the quad: a second sampler and texture
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(textured_model(file), path("m.glb"), diags));
+    ASSERT_TRUE(write_gltf(textured_model(file), path("m.gltf"), diags));
+    ASSERT_TRUE(write_gltf(shared, path("s.glb"), diags));
+    ASSERT_TRUE(write_gltf(textured_model(path("missing.png")), path("x.glb"), diags));
+    EXPECT_EQ(diags.warning_count(), 1) << messages(diags);  // the missing file
+    for (const char* name : {"m.glb", "m.gltf", "s.glb", "x.glb"}) {
+        int status = -1;
+        const json report = validate(path(name), status);
+        ASSERT_TRUE(report.is_object()) << output_;
+        EXPECT_EQ(report["numErrors"], 0) << name << "\n" << output_;
+        EXPECT_EQ(report["numWarnings"], 0) << name << "\n" << output_;
+        EXPECT_EQ(status, 0) << output_;
+    }
+}
+
+TEST_F(GltfTextureValidator, ValidatorSeesAMissingTexcoord) {
+    // Proves the test above would catch a textured material on a primitive
+    // without TEXCOORD_0: the same file with the box pointed at material 0.
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(textured_model(write_text("impostor.png", tiny_png())), path("m.gltf"), diags));
+    json doc = json::parse(read_file(path("m.gltf")));
+    ASSERT_EQ(doc["meshes"][2]["primitives"][0]["material"], 2);
+    doc["meshes"][2]["primitives"][0]["material"] = 0;
+    const std::string broken = write_text("broken.gltf", doc.dump());
+    int status = -1;
+    const json report = validate(broken, status);
+    ASSERT_TRUE(report.is_object()) << output_;
+    EXPECT_GT(report["numErrors"].get<int>() + report["numWarnings"].get<int>(), 0) << output_;
+}
+
+// ------------------------------------------------------------- OBJ textures
+
+using ObjTextureWriter = IoTest;
+
+TEST_F(ObjTextureWriter, MapsAndTexcoords) {
+    fs::create_directories(path("tex"));
+    fs::create_directories(path("out"));
+    const std::string outside = write_text("tex/impostor.png", tiny_png());
+    const std::string beside = write_text("out/colors.png", tiny_png());
+    Model m = textured_model(outside);
+    m.meshes[0].normals.assign(4, glm::vec3(0, 0, 1));  // the quad: v/vt/vn corners
+    m.materials[1].texture_file = beside;                // repeat colormap, beside the .mtl
+    Material missing;
+    missing.texture_file = path("out/missing.png");
+    missing.texture = "rules/colormap.png";  // falls back to the rules' colormap path
+    m.materials.push_back(missing);
+    Diagnostics diags;
+    ASSERT_TRUE(write_obj(m, path("out/city.obj"), diags));
+    EXPECT_EQ(diags.error_count(), 0) << messages(diags);
+    ASSERT_EQ(diags.warning_count(), 1) << messages(diags);
+    EXPECT_EQ(diags.all()[0].message,
+              "texture file '" + path("out/missing.png") + "' does not exist; material written without it");
+
+    const auto mtl = lines_of(read_file(path("out/city.mtl")));
+    const auto has = [&](const std::string& line) { return std::find(mtl.begin(), mtl.end(), line) != mtl.end(); };
+    EXPECT_TRUE(has("map_Kd ../tex/impostor.png"));
+    EXPECT_TRUE(has("map_d ../tex/impostor.png"));
+    EXPECT_TRUE(has("map_Kd colors.png"));
+    EXPECT_TRUE(has("map_Kd rules/colormap.png"));
+    EXPECT_EQ(count_prefix(mtl, "map_Kd "), 3u);
+    EXPECT_EQ(count_prefix(mtl, "map_d "), 1u);  // only the alpha-tested impostor
+
+    // header 2; quad: o, usemtl, 4 v, 4 vt, 4 vn, 2 f = 16; two boxes: o,
+    // usemtl, 8 v, 12 f = 22 each.
+    const auto obj = lines_of(read_file(path("out/city.obj")));
+    ASSERT_EQ(obj.size(), 2u + 16 + 2 * 22);
+    EXPECT_EQ(obj[2], "o Impostor_0");
+    EXPECT_EQ(obj[3], "usemtl material_0");
+    EXPECT_EQ(obj[8], "vt 0 1");
+    EXPECT_EQ(obj[10], "vt 1 0");
+    EXPECT_EQ(count_prefix(obj, "vt "), 4u);
+    EXPECT_EQ(obj[16], "f 1/1/1 2/2/2 3/3/3");
+    EXPECT_EQ(obj[17], "f 1/1/1 3/3/3 4/4/4");
+    EXPECT_EQ(obj[18], "o Box_1");
+    EXPECT_EQ(obj[28], "f 5 7 8");  // box without uvs or normals: plain indices after the quad's 4
+    EXPECT_EQ(obj[40], "o Box_2");
+    EXPECT_EQ(obj[41], "usemtl material_0");  // the textured material, just no vt to map
+
+    tinyobj::ObjReader reader;
+    ASSERT_TRUE(reader.ParseFromFile(path("out/city.obj"))) << reader.Error();
+    EXPECT_EQ(reader.GetAttrib().texcoords, (std::vector<tinyobj::real_t>{0, 1, 1, 1, 1, 0, 0, 0}));
+    const auto& materials = reader.GetMaterials();
+    ASSERT_EQ(materials.size(), 3u);
+    EXPECT_EQ(materials[0].diffuse_texname, "../tex/impostor.png");
+    EXPECT_EQ(materials[0].alpha_texname, "../tex/impostor.png");
+    EXPECT_EQ(materials[1].diffuse_texname, "colors.png");
+    EXPECT_EQ(materials[1].alpha_texname, "");
+    const auto& quad = reader.GetShapes()[0].mesh;
+    ASSERT_EQ(quad.indices.size(), 6u);
+    EXPECT_EQ(quad.indices[2].texcoord_index, 2);
+    EXPECT_EQ(quad.indices[2].normal_index, 2);
+}
+
+TEST_F(ObjTextureWriter, RelativeToTheMtlFolder) {
+    // The .mtl's folder given relative to the working directory, the texture absolute.
+    const std::string file = write_text("t.png", tiny_png());
+    fs::create_directories(path("a/b"));
+    const fs::path cwd = fs::current_path();
+    fs::current_path(dir_);
+    Model m = textured_model(file);
+    Diagnostics diags;
+    const bool ok = write_obj(m, "a/b/m.obj", diags);
+    fs::current_path(cwd);
+    ASSERT_TRUE(ok) << messages(diags);
+    const auto mtl = lines_of(read_file(path("a/b/m.mtl")));
+    EXPECT_EQ(std::count(mtl.begin(), mtl.end(), "map_Kd ../../t.png"), 1);
+    EXPECT_EQ(std::count(mtl.begin(), mtl.end(), "map_d ../../t.png"), 1);
+}
+
 }  // namespace
 }  // namespace proclod

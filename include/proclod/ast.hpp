@@ -104,6 +104,10 @@ struct Stmt {
     CallKind res_kind = CallKind::Unresolved;
     int res_index = -1;       ///< operation id or rule id
     bool synthetic = false;   ///< added by the LoD rewriter (not in the parsed text)
+    /// Import call with attribute values, `alias(attr = value, ...).Rule`:
+    /// name is "alias.Rule"; the values hold for the rule's products.
+    std::vector<std::pair<std::string, ExprPtr>> import_args;
+    std::vector<int> import_arg_attrs;  ///< resolved attribute ids of import_args
 };
 
 struct Annotation {

@@ -16,6 +16,10 @@ struct Material {
     float metallic = 0.0f;
     float roughness = 0.8f;
     std::string texture;  ///< colormap path as written in the rules, may be empty
+    /// Image file to embed as the base colour texture (writers embed it when
+    /// it exists; empty: none). Impostors set it to the baked image.
+    std::string texture_file;
+    bool alpha_mask = false;  ///< alpha-tested (glTF alphaMode MASK, cutoff 0.5)
 
     bool operator==(const Material&) const = default;
 };
@@ -33,6 +37,13 @@ struct Leaf {
     /// Model::lod_groups index for a product of InsertLoD (its mesh is the
     /// full asset; a frame picks the level), -1 for everything else.
     std::int32_t lod_group = -1;
+    /// An asset with several materials is one leaf per material part, all
+    /// with the same transform: this is part `part` of `parts`.
+    std::uint16_t part = 0;
+    std::uint16_t parts = 1;
+    /// What a LoD frame made of an InsertLoD product.
+    enum class LodKind : std::uint8_t { None, Full, Reduced, Impostor };
+    LodKind lod_kind = LodKind::None;
 };
 
 /// The shape a ConditionalLoD ran on (paper §5.1): the products of the
@@ -65,6 +76,9 @@ struct Model {
     std::vector<Material> materials;    ///< deduplicated
     std::vector<std::string> assets;    ///< asset paths as written in the rules
     std::vector<std::uint64_t> asset_hashes;  ///< content hash per Model::assets entry
+    /// Per mesh: a content key for asset meshes (asset hash and part), 0 for
+    /// geometry made by the rules. Names the mesh's reduced levels.
+    std::vector<std::uint64_t> mesh_keys;
     std::vector<LodGroup> lod_groups;
     std::vector<FocusHit> focus_hits;
     std::vector<Leaf> leaves;

@@ -3,6 +3,8 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -34,6 +36,65 @@ static void compute_normals(TriMesh& m) {
 }
 
 bool load_obj(const std::string& path, TriMesh& out, std::string& error) {
+    std::vector<AssetPart> parts;
+    return load_obj(path, out, parts, error);
+}
+
+namespace {
+
+Material from_mtl(const tinyobj::material_t& m, const std::string& folder) {
+    Material out;
+    auto unit = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 1.0f; };
+    out.color = glm::vec4(unit(m.diffuse[0]), unit(m.diffuse[1]), unit(m.diffuse[2]), unit(m.dissolve));
+    // Blinn-Phong exponent to roughness (the usual sqrt(2 / (Ns + 2)) mapping).
+    const float ns = std::isfinite(m.shininess) && m.shininess > 0 ? m.shininess : 0.0f;
+    out.roughness = std::sqrt(2.0f / (ns + 2.0f));
+    out.metallic = 0.0f;
+    if (!m.diffuse_texname.empty()) {
+        out.texture = m.diffuse_texname;
+        out.texture_file = (fs::path(folder) / m.diffuse_texname).lexically_normal().string();
+    }
+    return out;
+}
+
+/// Splits `all` by the material of each triangle.
+std::vector<AssetPart> split_by_material(const TriMesh& all, const std::vector<int>& face_material,
+                                         const std::vector<tinyobj::material_t>& materials, const std::string& folder) {
+    std::vector<AssetPart> parts;
+    std::map<int, std::size_t> part_of;
+    std::vector<std::vector<std::int64_t>> remap;
+    for (std::size_t f = 0; f < face_material.size(); ++f) {
+        int mid = face_material[f];
+        if (mid < 0 || std::size_t(mid) >= materials.size()) mid = -1;
+        auto [it, fresh] = part_of.emplace(mid, parts.size());
+        if (fresh) {
+            AssetPart p;
+            if (mid >= 0) {
+                p.material = from_mtl(materials[std::size_t(mid)], folder);
+                p.has_material = true;
+            }
+            parts.push_back(std::move(p));
+            remap.emplace_back(all.positions.size(), -1);
+        }
+        AssetPart& part = parts[it->second];
+        std::vector<std::int64_t>& map = remap[it->second];
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = all.indices[3 * f + std::size_t(k)];
+            if (map[v] < 0) {
+                map[v] = std::int64_t(part.mesh.positions.size());
+                part.mesh.positions.push_back(all.positions[v]);
+                if (!all.normals.empty()) part.mesh.normals.push_back(all.normals[v]);
+                if (!all.uvs.empty()) part.mesh.uvs.push_back(all.uvs[v]);
+            }
+            part.mesh.indices.push_back(std::uint32_t(map[v]));
+        }
+    }
+    return parts;
+}
+
+}  // namespace
+
+bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error) {
     tinyobj::ObjReaderConfig cfg;
     cfg.triangulate = true;
     cfg.vertex_color = false;
@@ -50,7 +111,10 @@ bool load_obj(const std::string& path, TriMesh& out, std::string& error) {
     // Deduplicate (position, normal, uv) index triples into vertices.
     std::map<std::tuple<int, int, int>, std::uint32_t> remap;
     out = TriMesh{};
+    std::vector<int> face_material;
     for (const tinyobj::shape_t& sh : reader.GetShapes()) {
+        for (std::size_t f = 0; f < sh.mesh.indices.size() / 3; ++f)
+            face_material.push_back(f < sh.mesh.material_ids.size() ? sh.mesh.material_ids[f] : -1);
         for (const tinyobj::index_t& ix : sh.mesh.indices) {
             if (ix.vertex_index < 0 || std::size_t(3 * ix.vertex_index + 2) >= at.vertices.size()) {
                 error = "face refers to a vertex that does not exist";
@@ -92,6 +156,7 @@ bool load_obj(const std::string& path, TriMesh& out, std::string& error) {
         float l = glm::length(n);
         n = l > 0 ? n / l : glm::vec3(0, 1, 0);
     }
+    parts = split_by_material(out, face_material, reader.GetMaterials(), cfg.mtl_search_path);
     return true;
 }
 
@@ -131,6 +196,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
     if (path.rfind("builtin:cube", 0) == 0) {
         asset->path = path;
         asset->mesh = unit_cube();
+        asset->parts.push_back({asset->mesh, {}, false});
         asset->hash = fnv1a64(path);
     } else {
         asset->path = resolve(path);
@@ -146,7 +212,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
             ss << in.rdbuf();
             asset->hash = fnv1a64(ss.str());
             std::string why;
-            if (!load_obj(asset->path, asset->mesh, why))
+            if (!load_obj(asset->path, asset->mesh, asset->parts, why))
                 error = "asset '" + path + "' cannot be read: " + why + "; nothing inserted";
         }
     }

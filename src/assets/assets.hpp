@@ -4,6 +4,7 @@
 
 #include "proclod/diagnostics.hpp"
 #include "proclod/geometry.hpp"
+#include "proclod/model.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -13,9 +14,19 @@
 
 namespace proclod {
 
+/// The triangles of an asset that share one material (OBJ usemtl).
+struct AssetPart {
+    TriMesh mesh;
+    Material material;
+    bool has_material = false;  ///< false: the inserting shape's material applies
+};
+
 struct Asset {
     std::string path;        ///< resolved file path (or "builtin:...")
-    TriMesh mesh;            ///< triangles with normals (computed when missing)
+    TriMesh mesh;            ///< all triangles with normals (computed when missing)
+    /// The same triangles split by material, in first-use order; one part
+    /// without material when the file names none.
+    std::vector<AssetPart> parts;
     Box3 bounds;             ///< of mesh positions
     std::uint64_t hash = 0;  ///< content hash of the file (FNV-1a 64)
 };
@@ -41,6 +52,9 @@ private:
 /// Reads an OBJ file into a triangle mesh (polygons fan-triangulated, normals
 /// computed where the file has none). Returns false with `error` set on failure.
 bool load_obj(const std::string& path, TriMesh& out, std::string& error);
+/// The same, also splitting the triangles by MTL material into `parts`
+/// (colours: Kd linear, d opacity, Ns -> roughness, map_Kd texture).
+bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error);
 
 std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 1469598103934665603ull);
 

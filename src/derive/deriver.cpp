@@ -74,6 +74,23 @@ std::uint32_t Deriver::add_tag(std::uint32_t set, std::uint32_t tag) {
     return id;
 }
 
+void Deriver::set_import_attrs(const ast::Stmt& st, Shape& child, Shape& cur, const Frame& f) {
+    auto o = std::make_shared<AttrOverrides>(child.overrides ? *child.overrides : AttrOverrides{});
+    for (std::size_t i = 0; i < st.import_args.size() && i < st.import_arg_attrs.size(); ++i) {
+        const int id = st.import_arg_attrs[i];
+        if (id < 0) continue;
+        Value v = eval(*st.import_args[i].second, cur, f);
+        bool found = false;
+        for (auto& [aid, val] : *o)
+            if (aid == id) {
+                val = v;
+                found = true;
+            }
+        if (!found) o->emplace_back(id, std::move(v));
+    }
+    child.overrides = o;
+}
+
 std::int32_t Deriver::add_lod_group(const Shape& s) {
     LodGroup g;
     const vec3 half = glm::abs(s.size) * 0.5;
@@ -219,6 +236,7 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
                 args.reserve(st.args.size());
                 for (const auto& a : st.args) args.push_back(eval(*a, cur, f));
                 Shape c = child_of(cur);
+                if (!st.import_args.empty()) set_import_attrs(st, c, cur, f);
                 apply_rule(st.res_index, c, std::move(args), depth, st.loc);
                 produced = true;
                 break;
@@ -252,6 +270,19 @@ void Deriver::emit_leaf(const Shape& s) {
         leaf.asset = s.geom->asset;
         leaf.asset_path = s.geom->asset_path;
         leaf.transform = glm::mat4(world * s.geom->asset_xform);
+        // One leaf per material part; parts without a material of their own
+        // take the shape's.
+        const auto& parts = s.geom->asset->parts;
+        const std::size_t n = std::max<std::size_t>(1, std::min<std::size_t>(parts.size(), 65535));
+        leaf.parts = std::uint16_t(n);
+        for (std::size_t k = 0; k + 1 < n; ++k) {
+            LeafOut p = leaf;
+            p.part = std::uint16_t(k);
+            if (parts[k].has_material) p.material = parts[k].material;
+            out_.leaves.push_back(std::move(p));
+        }
+        leaf.part = std::uint16_t(n - 1);
+        if (n - 1 < parts.size() && parts[n - 1].has_material) leaf.material = parts[n - 1].material;
     } else if (s.geom && !s.geom->poly.faces.empty()) {
         TriMesh m;
         std::vector<vec3> verts;
@@ -386,12 +417,14 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     // Merge in lot order: asset meshes once, materials and tag sets deduplicated.
     Model model;
     model.names = program.names;
-    std::map<const Asset*, int> asset_mesh;
+    std::map<std::pair<const Asset*, int>, int> asset_mesh;
     std::map<std::string, int> asset_index;
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
-    std::map<std::tuple<float, float, float, float, float, float, std::string>, std::uint32_t> material_ids;
+    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool>, std::uint32_t>
+        material_ids;
     auto material_id = [&](const Material& m) {
-        auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture);
+        auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
+                                   m.texture_file, m.alpha_mask);
         auto [it, inserted] = material_ids.emplace(key, std::uint32_t(model.materials.size()));
         if (inserted) model.materials.push_back(m);
         return it->second;
@@ -412,6 +445,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         for (const FocusHit& h : r.focus_hits) model.focus_hits.push_back(h);
         int mesh_base = int(model.meshes.size());
         for (TriMesh& m : r.meshes) model.meshes.push_back(std::move(m));
+        model.mesh_keys.resize(model.meshes.size(), 0);
         for (LeafOut& l : r.leaves) {
             Leaf leaf;
             leaf.rule = l.symbol;
@@ -421,9 +455,17 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
             leaf.transform = l.transform;
             if (l.lod_group >= 0) leaf.lod_group = group_base + l.lod_group;
             if (l.asset) {
-                auto [it, inserted] = asset_mesh.emplace(l.asset.get(), int(model.meshes.size()));
-                if (inserted) model.meshes.push_back(l.asset->mesh);
+                auto [it, inserted] = asset_mesh.emplace(std::make_pair(l.asset.get(), int(l.part)), int(model.meshes.size()));
+                if (inserted) {
+                    const auto& parts = l.asset->parts;
+                    model.meshes.push_back(l.part < parts.size() ? parts[l.part].mesh : l.asset->mesh);
+                    // Part 0 of a single-part asset is keyed by the asset's hash alone.
+                    model.mesh_keys.push_back(std::max<std::uint64_t>(
+                        1, l.asset->hash ^ (std::uint64_t(l.part) * 0x9E3779B97F4A7C15ull)));
+                }
                 leaf.mesh = it->second;
+                leaf.part = l.part;
+                leaf.parts = l.parts;
                 auto [ai, ains] = asset_index.emplace(l.asset_path, int(model.assets.size()));
                 if (ains) {
                     model.assets.push_back(l.asset_path);

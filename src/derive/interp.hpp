@@ -77,6 +77,7 @@ struct LeafOut {
     Material material;
     float keep = -1.0f;
     std::int32_t lod_group = -1;  ///< LotResult::groups index for InsertLoD products
+    std::uint16_t part = 0, parts = 1;  ///< material part of the asset
 };
 
 struct LotResult {
@@ -126,6 +127,8 @@ public:
     bool exec_op(const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
     void op_focus(const ast::Stmt& st, Shape& cur, const Frame& f);
+    /// alias(attr = value, ...).Rule: the values as overrides on the child.
+    void set_import_attrs(const ast::Stmt& st, Shape& child, Shape& cur, const Frame& f);
     /// A new LoD group from the shape's current scope; returns its index.
     std::int32_t add_lod_group(const Shape& s);
 

@@ -339,6 +339,7 @@ private:
             return;
         }
         int r = p_.find_rule(ns.prefix + s.name, arity);
+        if (!s.import_args.empty()) resolve_import_args(s, sc, r);
         if (r >= 0) {
             s.res_kind = CallKind::Rule;
             s.res_index = r;
@@ -356,6 +357,20 @@ private:
         }
         s.res_kind = CallKind::Leaf;
         s.res_index = int(p_.intern_name(unqualified(s.name)));
+    }
+
+    /// alias(attr = value, ...).Rule: each attr must be one of the import's.
+    void resolve_import_args(Stmt& s, const Scope& sc, int rule) {
+        const Namespace& ns = p_.namespaces[sc.ns];
+        const std::string alias = s.name.substr(0, s.name.rfind('.'));
+        s.import_arg_attrs.clear();
+        for (auto& [name, value] : s.import_args) {
+            resolve_expr(*value, sc, false);
+            int a = p_.find_attr(ns.prefix + alias + "." + name);
+            if (a < 0 && rule >= 0)
+                d_.error(value->loc, "import '" + alias + "' has no attribute '" + name + "'");
+            s.import_arg_attrs.push_back(a);
+        }
     }
 
     void resolve_part(Part& part, const Scope& sc, bool is_split) {

@@ -417,6 +417,11 @@ private:
             s.kind = StmtKind::Nil;
             return s;
         }
+        if (at(Tok::LParen) && ahead(1).kind == Tok::Ident && ahead(2).kind == Tok::Assign &&
+            s.name.find('.') == std::string::npos) {
+            parse_import_call(s);
+            return s;
+        }
         if (at(Tok::LParen)) {
             s.has_parens = true;
             s.args = parse_args();
@@ -433,6 +438,25 @@ private:
             s.dot = true;
         }
         return s;
+    }
+
+    /// `alias(attr = value, ...).Rule[(args)]`: a rule of an import derived
+    /// with some of the import's attributes set (CGA's dynamic imports).
+    void parse_import_call(Stmt& s) {
+        take();  // (
+        for (;;) {
+            std::string attr = expect_ident("an attribute name in the import's attribute list");
+            expect(Tok::Assign, "'=' after the attribute name");
+            s.import_args.emplace_back(std::move(attr), parse_value());
+            if (accept(Tok::RParen)) break;
+            expect(Tok::Comma, "',' or ')' in the import's attribute list");
+        }
+        expect(Tok::Dot, "'.' and a rule name after the import's attributes");
+        s.name += "." + expect_ident("a rule name after the import's attributes");
+        if (at(Tok::LParen)) {
+            s.has_parens = true;
+            s.args = parse_args();
+        }
     }
 
     std::vector<Part> parse_parts() {

@@ -149,7 +149,16 @@ public:
             return;
         }
         case StmtKind::Call:
-            out_ << s.name;
+            if (!s.import_args.empty()) {
+                // alias(attr = value, ...).Rule
+                const auto dot = s.name.rfind('.');
+                out_ << s.name.substr(0, dot) << '(';
+                for (std::size_t i = 0; i < s.import_args.size(); ++i)
+                    out_ << (i ? ", " : "") << s.import_args[i].first << " = " << expr(*s.import_args[i].second);
+                out_ << ')' << s.name.substr(dot);
+            } else {
+                out_ << s.name;
+            }
             if (s.has_parens) out_ << '(' << args(s.args) << ')';
             if (s.has_block) {
                 out_ << " {";
@@ -316,6 +325,11 @@ bool same(const Stmt& a, const Stmt& b) {
         a.has_block != b.has_block || a.repeat != b.repeat || a.has_else != b.has_else)
         return false;
     if (!same_list(a.args, b.args) || !same_parts(a.parts, b.parts) || !same(a.body, b.body)) return false;
+    if (a.import_args.size() != b.import_args.size()) return false;
+    for (std::size_t i = 0; i < a.import_args.size(); ++i)
+        if (a.import_args[i].first != b.import_args[i].first ||
+            !same(a.import_args[i].second.get(), b.import_args[i].second.get()))
+            return false;
     if (a.branches.size() != b.branches.size()) return false;
     for (std::size_t i = 0; i < a.branches.size(); ++i)
         if (!same(a.branches[i].cond.get(), b.branches[i].cond.get()) ||

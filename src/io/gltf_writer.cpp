@@ -9,6 +9,13 @@
 // once in the buffer: its glTF meshes share the accessors. The buffer holds
 // one bufferView per kind of data (positions, normals, uvs, indices).
 //
+// Textures: a material whose texture_file is a readable PNG or JPEG gets it
+// as its base colour texture. Each distinct file is embedded once, as a
+// bufferView of the same buffer after the geometry (GLB: in the BIN chunk;
+// .gltf: inside the base64 data URI), however many materials use it. A
+// textured material also has an untextured variant, for primitives without
+// uvs (a baseColorTexture needs TEXCOORD_0 on every primitive that uses it).
+//
 // The JSON text is assembled by hand, with nlohmann-json escaping the strings:
 // a city has ~1M nodes and a JSON DOM of that size would cost gigabytes and
 // seconds. Repeated pieces (rule names, tag lists, asset paths) are escaped
@@ -19,12 +26,15 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <new>
 #include <unordered_map>
@@ -46,6 +56,11 @@ constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kGlbVersion = 2;
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
 constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
+constexpr int kFilterLinear = 9729;
+constexpr int kFilterLinearMipmapLinear = 9987;
+constexpr int kWrapClampToEdge = 33071;
+constexpr int kWrapRepeat = 10497;
+constexpr std::uintmax_t kMaxImageBytes = std::uintmax_t{64} << 20;  // 64 MiB
 
 // ---------------------------------------------------------------- JSON text
 
@@ -211,6 +226,71 @@ TriMesh bake(const TriMesh& mesh, const glm::mat4& m) {
     return out;
 }
 
+// ---------------------------------------------------------------- images
+
+// An image file to embed: its bytes, zero padded to 4 (bufferViews of the
+// buffer start on 4 bytes), and its unpadded size.
+struct EmbeddedImage {
+    std::string bytes;
+    std::size_t size = 0;
+    const char* mime = nullptr;
+};
+
+// The MIME type of a PNG or JPEG image by its signature, or nullptr.
+const char* image_mime_type(std::string_view head) {
+    static constexpr char kPng[] = "\x89PNG\r\n\x1a\n";
+    if (head.size() >= 8 && head.substr(0, 8) == std::string_view(kPng, 8)) return "image/png";
+    if (head.size() >= 3 && head.substr(0, 3) == "\xff\xd8\xff") return "image/jpeg";
+    return nullptr;
+}
+
+// Reads a PNG or JPEG file; on failure returns false and says why in `why`
+// (text that follows the file name in a message).
+bool read_image(const std::string& file, EmbeddedImage& image, std::string& why) {
+    std::error_code ec;
+    const std::filesystem::file_status status = std::filesystem::status(file, ec);
+    if (status.type() == std::filesystem::file_type::not_found) {
+        why = "does not exist";
+        return false;
+    }
+    if (ec) {
+        why = "cannot be read (" + ec.message() + ")";
+        return false;
+    }
+    if (!std::filesystem::is_regular_file(status)) {
+        why = "is not a regular file";
+        return false;
+    }
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    if (ec) {
+        why = "cannot be read (" + ec.message() + ")";
+        return false;
+    }
+    if (size > kMaxImageBytes) {
+        why = "is larger than 64 MiB";
+        return false;
+    }
+    errno = 0;
+    std::ifstream in(file, std::ios::binary);
+    if (!in) {
+        why = "cannot be read (" + std::string(errno ? std::strerror(errno) : "open failed") + ")";
+        return false;
+    }
+    image.size = static_cast<std::size_t>(size);
+    image.bytes.assign(round_up4(image.size), '\0');
+    in.read(image.bytes.data(), static_cast<std::streamsize>(image.size));
+    if (static_cast<std::uintmax_t>(in.gcount()) != size) {
+        why = "cannot be read (short read)";
+        return false;
+    }
+    image.mime = image_mime_type(std::string_view(image.bytes).substr(0, image.size));
+    if (!image.mime) {
+        why = "is not a PNG or JPEG image";
+        return false;
+    }
+    return true;
+}
+
 // ---------------------------------------------------------------- builder
 
 // The binary buffer is kept in sections, one per kind of data, and each
@@ -252,7 +332,11 @@ private:
     static constexpr std::size_t kNotBaked = std::numeric_limits<std::size_t>::max();
     int add_accessor(Section section, const void* data, std::size_t bytes, int component, std::size_t count,
                      const char* type, const std::string& min_max = {});
-    int material_for(std::uint32_t material);
+    int material_for(std::uint32_t material, bool has_uvs);
+    int add_material(std::size_t slot, int texture);
+    int texture_for(const Material& material);
+    int image_for_file(const std::string& file);
+    int sampler_for(bool clamp);
     int gltf_mesh(int geometry, int material, std::int32_t asset);
     std::size_t layout_sections();
 
@@ -260,14 +344,21 @@ private:
     Diagnostics& diags_;
     const bool binary_;
     std::string head_;  ///< GLB header placeholder, the JSON up to and including the nodes
-    JsonArray meshes_, materials_, accessors_;
+    JsonArray meshes_, materials_, accessors_, samplers_, textures_;
     std::string sections_[kSectionCount];
     int view_of_section_[kSectionCount] = {-1, -1, -1, -1, -1};
     std::vector<Section> view_order_;
     std::string views_json_, buffer_json_, tail_;
     std::vector<int> geometry_of_mesh_;                    ///< model mesh -> geometry; -1 none yet, -2 unusable
     std::vector<Geometry> geometries_;
-    std::vector<int> material_of_slot_;                    ///< model material (+ default) -> glTF material
+    /// Model material (+ default) -> glTF material: [0] untextured, [1] for
+    /// primitives with uvs (== [0] when the material has no usable texture).
+    std::vector<std::array<int, 2>> material_of_slot_;
+    std::vector<EmbeddedImage> images_;                    ///< glTF image i, stored after the sections
+    std::unordered_map<std::string, int> image_of_file_;   ///< normalized path -> image; -1 unusable
+    std::unordered_map<std::uint64_t, int> texture_of_pair_;  ///< (image, sampler) -> glTF texture
+    int sampler_of_wrap_[2] = {-1, -1};                    ///< [clamp] -> glTF sampler
+    std::string images_json_;
     std::unordered_map<std::uint64_t, int> mesh_of_pair_;  ///< (geometry, glTF material) -> glTF mesh
     std::vector<std::string> quoted_names_, quoted_tag_sets_, quoted_assets_;
     std::vector<glm::vec3> scratch_normals_;
@@ -279,7 +370,7 @@ GltfBuilder::GltfBuilder(const Model& model, Diagnostics& diags, bool binary)
       diags_(diags),
       binary_(binary),
       geometry_of_mesh_(model.meshes.size(), -1),
-      material_of_slot_(model.materials.size() + 1, -1) {
+      material_of_slot_(model.materials.size() + 1, std::array<int, 2>{-1, -1}) {
     quoted_names_.reserve(model.names.size());
     for (const std::string& name : model.names) quoted_names_.push_back(json_quoted(name));
     quoted_assets_.reserve(model.assets.size());
@@ -403,7 +494,8 @@ int GltfBuilder::mesh_for_leaf(std::size_t index, const Leaf& leaf, bool baked) 
     const int geometry = baked ? add_geometry(bake(model_.meshes[mesh], leaf.transform), mesh, index)
                                : geometry_for_mesh(mesh);
     if (geometry < 0) return -1;
-    return gltf_mesh(geometry, material_for(leaf.material), leaf.asset);
+    const bool has_uvs = geometries_[static_cast<std::size_t>(geometry)].texcoord >= 0;
+    return gltf_mesh(geometry, material_for(leaf.material, has_uvs), leaf.asset);
 }
 
 int GltfBuilder::geometry_for_mesh(std::size_t mesh) {
@@ -518,12 +610,26 @@ int GltfBuilder::add_accessor(Section section, const void* data, std::size_t byt
     return static_cast<int>(accessors_.size - 1);
 }
 
-// glTF material for a model material index; an index past the table (which
-// a well-formed model never has) gets a default material.
-int GltfBuilder::material_for(std::uint32_t material) {
+// glTF material for a model material index, for a primitive with or without
+// uvs; an index past the table (which a well-formed model never has) gets a
+// default material.
+int GltfBuilder::material_for(std::uint32_t material, bool has_uvs) {
     const std::size_t slot = std::min<std::size_t>(material, model_.materials.size());
-    int& index = material_of_slot_[slot];
-    if (index >= 0) return index;
+    std::array<int, 2>& variants = material_of_slot_[slot];
+    if (!has_uvs || slot == model_.materials.size() || model_.materials[slot].texture_file.empty()) {
+        if (variants[0] < 0) variants[0] = add_material(slot, -1);
+        return variants[0];
+    }
+    if (variants[1] < 0) {
+        const int texture = texture_for(model_.materials[slot]);
+        if (texture >= 0) variants[1] = add_material(slot, texture);
+        else variants[1] = material_for(material, false);  // unusable file: reported, written untextured
+    }
+    return variants[1];
+}
+
+// Writes one glTF material; `texture` is its base colour texture or -1.
+int GltfBuilder::add_material(std::size_t slot, int texture) {
     const Material m = slot < model_.materials.size() ? model_.materials[slot] : Material{};
     const auto unit = [](float v, float fallback) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback; };
     std::string& out = materials_.next();
@@ -534,16 +640,77 @@ int GltfBuilder::material_for(std::uint32_t material) {
         if (k) out += ',';
         append_real(out, unit(m.color[k], 1.0f));
     }
-    out += "],\"metallicFactor\":";
+    out += ']';
+    if (texture >= 0) {
+        out += ",\"baseColorTexture\":{\"index\":";
+        append_uint(out, static_cast<std::uint64_t>(texture));
+        out += '}';
+    }
+    out += ",\"metallicFactor\":";
     append_real(out, unit(m.metallic, 0.0f));
     out += ",\"roughnessFactor\":";
     append_real(out, unit(m.roughness, 0.8f));
     out += '}';
-    if (unit(m.color.w, 1.0f) < 1.0f) out += ",\"alphaMode\":\"BLEND\"";
-    // Textures are not embedded; the colormap path is kept for tools.
+    // Alpha-tested (impostor quads, seen from both sides) wins over blending.
+    if (m.alpha_mask) out += ",\"alphaMode\":\"MASK\",\"alphaCutoff\":0.5,\"doubleSided\":true";
+    else if (unit(m.color.w, 1.0f) < 1.0f) out += ",\"alphaMode\":\"BLEND\"";
+    // The colormap path as written in the rules is kept for tools.
     if (!m.texture.empty()) out += ",\"extras\":{\"texture\":" + json_quoted(m.texture) + "}";
     out += '}';
-    index = static_cast<int>(materials_.size - 1);
+    return static_cast<int>(materials_.size - 1);
+}
+
+// The glTF texture of a material's texture_file, or -1 when the file is not
+// usable (reported once per file).
+int GltfBuilder::texture_for(const Material& material) {
+    const int image = image_for_file(material.texture_file);
+    if (image < 0) return -1;
+    const int sampler = sampler_for(material.alpha_mask);
+    const std::uint64_t key = static_cast<std::uint64_t>(image) << 32 | static_cast<std::uint32_t>(sampler);
+    const auto [it, inserted] = texture_of_pair_.try_emplace(key, static_cast<int>(textures_.size));
+    if (inserted) {
+        std::string& out = textures_.next();
+        out += "{\"sampler\":";
+        append_uint(out, static_cast<std::uint64_t>(sampler));
+        out += ",\"source\":";
+        append_uint(out, static_cast<std::uint64_t>(image));
+        out += '}';
+    }
+    return it->second;
+}
+
+// The glTF image of a file, embedding it on first use; -1 (and a warning,
+// once) when it cannot be read or is not a PNG or JPEG image. Spellings of
+// one file ("t.png", "./t.png", a symlink) share an image.
+int GltfBuilder::image_for_file(const std::string& file) {
+    std::error_code ec;
+    std::filesystem::path key = std::filesystem::weakly_canonical(file, ec);
+    if (ec) key = std::filesystem::path(file).lexically_normal();
+    const auto [it, inserted] = image_of_file_.try_emplace(key.string(), -1);
+    if (!inserted) return it->second;
+    EmbeddedImage image;
+    std::string why;
+    if (!read_image(file, image, why)) {
+        diags_.warning({}, "texture file '" + file + "' " + why + "; material written untextured");
+        return -1;
+    }
+    images_.push_back(std::move(image));
+    it->second = static_cast<int>(images_.size() - 1);
+    return it->second;
+}
+
+// Impostors are baked images of one object: clamp, or a viewer's bilinear
+// filter bleeds the opposite edge (often opaque) into the cut-out border.
+// Colormaps tile across facades: repeat. Trilinear filtering either way.
+int GltfBuilder::sampler_for(bool clamp) {
+    int& index = sampler_of_wrap_[clamp ? 1 : 0];
+    if (index >= 0) return index;
+    const int wrap = clamp ? kWrapClampToEdge : kWrapRepeat;
+    std::string& out = samplers_.next();
+    out += "{\"magFilter\":" + std::to_string(kFilterLinear) +
+           ",\"minFilter\":" + std::to_string(kFilterLinearMipmapLinear) + ",\"wrapS\":" + std::to_string(wrap) +
+           ",\"wrapT\":" + std::to_string(wrap) + "}";
+    index = static_cast<int>(samplers_.size - 1);
     return index;
 }
 
@@ -579,6 +746,17 @@ std::size_t GltfBuilder::layout_sections() {
         bytes.resize(round_up4(bytes.size()), '\0');
         offset += bytes.size();
     }
+    // Images after the geometry, one view each (no target: not vertex data).
+    for (std::size_t i = 0; i < images_.size(); ++i) {
+        const EmbeddedImage& image = images_[i];
+        if (!views_json_.empty()) views_json_ += ',';
+        views_json_ += "{\"buffer\":0,\"byteOffset\":" + std::to_string(offset) +
+                       ",\"byteLength\":" + std::to_string(image.size) + "}";
+        if (i > 0) images_json_ += ',';
+        images_json_ += "{\"bufferView\":" + std::to_string(view_order_.size() + i) + ",\"mimeType\":\"" +
+                        image.mime + "\"}";
+        offset += image.bytes.size();  // padded to 4
+    }
     return offset;
 }
 
@@ -595,14 +773,18 @@ std::vector<std::string_view> GltfBuilder::finish(const std::string& path) {
     array(",\"meshes\":[", meshes_.text);
     array(",\"materials\":[", materials_.text);
     array(",\"accessors\":[", accessors_.text);
+    array(",\"samplers\":[", samplers_.text);
+    array(",\"images\":[", images_json_);
+    array(",\"textures\":[", textures_.text);
     array(",\"bufferViews\":[", views_json_);
-    if (!view_order_.empty()) {
+    if (!view_order_.empty() || !images_.empty()) {
         buffer_json_ = ",\"buffers\":[{\"byteLength\":" + std::to_string(bin_size);
         if (!binary_) {
             buffer_json_.reserve(bin_size / 3 * 4 + 128);
             buffer_json_ += ",\"uri\":\"data:application/octet-stream;base64,";
             Base64Writer base64(buffer_json_);
             for (Section s : view_order_) base64.add(sections_[s]);
+            for (const EmbeddedImage& image : images_) base64.add(image.bytes);
             base64.finish();
             buffer_json_ += '"';
         }
@@ -634,6 +816,7 @@ std::vector<std::string_view> GltfBuilder::finish(const std::string& path) {
     put_u32(head_, 16, kChunkJson);
     parts.push_back(tail_);
     for (Section s : view_order_) parts.push_back(sections_[s]);
+    for (const EmbeddedImage& image : images_) parts.push_back(image.bytes);
     return parts;
 }
 

@@ -6,12 +6,18 @@
 // Indices in OBJ are global and 1-based, so each leaf's faces are offset by
 // the vertices written before it. Text is formatted with std::to_chars into one
 // buffer: a city is tens of millions of lines.
+//
+// A material's texture_file (an image to use, e.g. a baked impostor) becomes
+// its map_Kd, as a path relative to the .mtl's folder when one exists, else
+// absolute; alpha-tested materials also get it as map_d. Without one, map_Kd
+// is the colormap path as written in the rules.
 #include "proclod/io.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <new>
+#include <unordered_map>
 
 namespace proclod {
 
@@ -50,16 +56,56 @@ std::string material_name(const Model& model, std::uint32_t material) {
     return material < model.materials.size() ? "material_" + std::to_string(material) : std::string("default");
 }
 
-std::string mtl_text(const Model& model, bool needs_default) {
+// The image file as the .mtl in `mtl_dir` refers to it: relative to that
+// folder when there is a relative path (not across Windows drives), else
+// absolute. Generic separators ('/'), which every OBJ reader takes.
+std::string texture_reference(const std::string& file, const std::filesystem::path& mtl_dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path target = fs::absolute(file, ec).lexically_normal();
+    if (ec || target.empty()) return file;
+    const fs::path dir = fs::absolute(mtl_dir.empty() ? fs::path(".") : mtl_dir, ec).lexically_normal();
+    if (ec) return target.generic_string();
+    const fs::path relative = target.lexically_relative(dir);
+    return (relative.empty() ? target : relative).generic_string();
+}
+
+// OBJ statements end at the line: a path must not contain a line break.
+std::string one_line(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = '_';
+    return text;
+}
+
+std::string mtl_text(const Model& model, bool needs_default, const std::filesystem::path& mtl_dir,
+                     Diagnostics& diags) {
     std::string out = "# proclod\n";
-    const auto write = [&out](const std::string& name, const Material& m) {
+    // texture_file -> its map_Kd text, empty when the file is not there
+    // (reported once per file; the colormap path is used instead).
+    std::unordered_map<std::string, std::string> reference_of_file;
+    const auto reference = [&](const std::string& file) -> const std::string& {
+        const auto [it, inserted] = reference_of_file.try_emplace(file);
+        if (!inserted) return it->second;
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(file, ec)) it->second = one_line(texture_reference(file, mtl_dir));
+        else diags.warning({}, "texture file '" + file + "' " +
+                                   (std::filesystem::exists(file, ec) ? "is not a regular file" : "does not exist") +
+                                   "; material written without it");
+        return it->second;
+    };
+    const auto write = [&](const std::string& name, const Material& m) {
         out += "\nnewmtl " + name + "\n";
         append_vec(out, "Kd", &m.color.x, 3);
         append_vec(out, "d", &m.color.w, 1);
         append_vec(out, "Pm", &m.metallic, 1);
         append_vec(out, "Pr", &m.roughness, 1);
         out += "illum 2\n";
-        if (!m.texture.empty()) out += "map_Kd " + m.texture + "\n";
+        const std::string& map = !m.texture_file.empty() && !reference(m.texture_file).empty()
+                                     ? reference(m.texture_file)
+                                     : m.texture;
+        if (map.empty()) return;
+        out += "map_Kd " + map + "\n";
+        if (m.alpha_mask) out += "map_d " + map + "\n";  // alpha-tested by the map's alpha
     };
     for (std::size_t i = 0; i < model.materials.size(); ++i)
         write(material_name(model, static_cast<std::uint32_t>(i)), model.materials[i]);
@@ -165,7 +211,8 @@ bool write_obj(const Model& model, const std::string& path, Diagnostics& diags) 
         bool needs_default = false;
         for (const Leaf& leaf : model.leaves) needs_default = needs_default || leaf.material >= model.materials.size();
         const std::string obj = obj_text(model, mtl_path.filename().string(), diags);
-        return write_file_atomic(mtl_path.string(), mtl_text(model, needs_default), diags) &&
+        const std::string mtl = mtl_text(model, needs_default, mtl_path.parent_path(), diags);
+        return write_file_atomic(mtl_path.string(), mtl, diags) &&
                write_file_atomic(path, obj, diags);
     } catch (const std::bad_alloc&) {
         diags.error({}, "cannot write '" + path + "': out of memory");

@@ -18,7 +18,7 @@ using ordered_json = nlohmann::ordered_json;
 ordered_json insert_counts(const Model& model) {
     std::vector<std::uint64_t> per_asset(model.assets.size(), 0);
     for (const Leaf& leaf : model.leaves)
-        if (leaf.asset >= 0 && static_cast<std::size_t>(leaf.asset) < per_asset.size())
+        if (leaf.asset >= 0 && leaf.part == 0 && static_cast<std::size_t>(leaf.asset) < per_asset.size())
             ++per_asset[static_cast<std::size_t>(leaf.asset)];
     // Two asset entries may spell the same path; a map merges them.
     std::map<std::string, std::uint64_t> by_path;
