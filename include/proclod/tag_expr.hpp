@@ -43,6 +43,9 @@ private:
     friend class TagExprParser;
 };
 
+/// Levenshtein distance ignoring ASCII case, for "did you mean" suggestions
+/// in every part that reads user names (rules, configs, keep expressions).
+std::size_t edit_distance(std::string_view a, std::string_view b);
 /// Up to `count` names of `pool` nearest to `name` (case-insensitive edit
 /// distance at most max(2, |name|/2)), nearest first.
 std::vector<std::string> nearest_names(std::string_view name, const std::vector<std::string>& pool,

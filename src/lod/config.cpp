@@ -2,6 +2,7 @@
 // this checks its structure and values, reporting every problem it finds with
 // file:line:col, and records where the text of the keep expression and of the
 // focus selects sits in the file so later compilers can point into it.
+#include "proclod/tag_expr.hpp"
 #include "proclod/lod_config.hpp"
 
 #include <toml++/toml.h>
@@ -66,23 +67,6 @@ bool is_blank(std::string_view s) {
     return s.find_first_not_of(" \t\r\n") == std::string_view::npos;
 }
 
-// Levenshtein distance, ignoring ASCII case (a key typed "Min_Keep" should
-// still suggest "min_keep").
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-    auto lower = [](char c) { return (c >= 'A' && c <= 'Z') ? char(c - 'A' + 'a') : c; };
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diag = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
-            diag = up;
-        }
-    }
-    return row[b.size()];
-}
 
 // "; did you mean 'x'?" for a near miss, else the list of valid names.
 // `open`/`close` decorate names: quotes for keys, brackets for tables.

@@ -7,6 +7,7 @@
 // stack (the result of a sub-expression lands in the lowest free slot), and
 // resolves every name, type and criterion parameter, so the interpreter is a
 // plain switch over instructions with no checks left.
+#include "proclod/tag_expr.hpp"
 #include "proclod/keep.hpp"
 
 #include <fmt/format.h>
@@ -48,23 +49,6 @@ struct Reporter {
 
 std::string quoted(std::string_view s) { return fmt::format("'{}'", s); }
 
-/// Levenshtein distance, ignoring ASCII case ("screensize_lod" still finds
-/// "ScreenSize_LoD").
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-    auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c; };
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diag = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
-            diag = up;
-        }
-    }
-    return row[b.size()];
-}
 
 /// The candidate nearest to `name`, if close enough to be a plausible typo
 /// (at most max(1, |name| / 3) edits); else empty.
