@@ -113,6 +113,14 @@ nlohmann::ordered_json frame_json(int frame, const FrameStats& s) {
             {"culled", s.culled},   {"groups", s.groups},       {"seconds", s.seconds}};
 }
 
+/// --assets A [--assets B ...]: A is where relative asset paths start; all
+/// of them may be read from (besides the rule file's folder).
+void set_asset_folders(const std::vector<std::string>& dirs, DeriveOptions& o) {
+    if (dirs.empty()) return;
+    o.asset_root = dirs.front();
+    o.allowed_roots = dirs;
+}
+
 struct LodRun {
     std::string rules, config, out, out_pattern, stats, frames, strategy = "ours", cache, rewritten;
     LotOptions lots;
@@ -163,7 +171,7 @@ int run_lod(LodRun& r, Diagnostics& diags) {
     std::vector<Lot> lots = make_lots(r.lots, diags, lots_ok);
     if (!lots_ok) return r.lots.lots_file.empty() ? 2 : 1;
     LodPipeline lp;
-    if (!prepare_lod(r.rules, r.config, r.derive.start_rule, lp, diags)) {
+    if (!prepare_lod(r.rules, r.config, r.derive.start_rule, lp, diags, r.derive.allowed_roots)) {
         std::cerr << "proclod: " << diags.error_count() << " error(s); nothing derived\n";
         return 1;
     }
@@ -293,7 +301,10 @@ int main(int argc, char** argv) {
     derive_cmd->add_option("--max-shapes", dopt.max_shapes, "limit of shapes per run (default 20000000)")
         ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
     derive_cmd->add_option("--threads", dopt.threads, "worker threads (default: all cores)")->check(CLI::Range(0, 1024));
-    derive_cmd->add_option("--assets", dopt.asset_root, "directory asset paths are relative to (default: the rule file's)");
+    std::vector<std::string> derive_assets;
+    derive_cmd->add_option("--assets", derive_assets,
+                           "folder asset paths are relative to (default: the rule file's); repeat to allow more "
+                           "folders to read assets and imports from");
     derive_cmd->add_flag("--strict", strict, "treat warnings as errors");
 
     // check
@@ -349,7 +360,8 @@ int main(int argc, char** argv) {
     lod_cmd->add_option("--max-shapes", lod_dopt.max_shapes, "limit of shapes per run (default 20000000)")
         ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
     lod_cmd->add_option("--threads", lod_dopt.threads, "worker threads (default: all cores)")->check(CLI::Range(0, 1024));
-    lod_cmd->add_option("--assets", lod_dopt.asset_root, "directory asset paths are relative to");
+    std::vector<std::string> lod_assets;
+    lod_cmd->add_option("--assets", lod_assets, "folder asset paths are relative to; repeat to allow more folders");
     lod_cmd->add_flag("--strict", lod.strict, "treat warnings as errors");
 
     try {
@@ -373,10 +385,11 @@ int main(int argc, char** argv) {
             dopt.attrs[a.substr(0, eq)] = a.substr(eq + 1);
         }
         if (out.empty()) out = "out.glb";
+        set_asset_folders(derive_assets, dopt);
         bool lots_ok = true;
         std::vector<Lot> lots = make_lots(lot_opts, diags, lots_ok);
         if (!lots_ok) return lot_opts.lots_file.empty() ? 2 : 1;
-        auto program = load_program(rules, diags);
+        auto program = load_program(rules, diags, dopt.allowed_roots);
         if (!program || diags.has_errors()) {
             std::cerr << "proclod: " << diags.error_count() << " error(s); nothing derived\n";
             return 1;
@@ -428,6 +441,7 @@ int main(int argc, char** argv) {
             }
             lod_dopt.attrs[a.substr(0, eq)] = a.substr(eq + 1);
         }
+        set_asset_folders(lod_assets, lod_dopt);
         return run_lod(lod, diags);
     }
 

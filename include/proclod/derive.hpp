@@ -20,6 +20,9 @@ struct DeriveOptions {
     std::uint64_t max_shapes = 20'000'000;      ///< shapes per run
     std::map<std::string, std::string> attrs;   ///< --attr name=value overrides
     std::string asset_root;                     ///< empty: the main rule file's directory
+    /// Folders assets may be read from besides the rule file's folder and
+    /// asset_root (which are always allowed).
+    std::vector<std::string> allowed_roots;
     int threads = 0;                            ///< 0: all cores; lots derive in parallel
 };
 

@@ -29,10 +29,10 @@ struct LodPipeline {
 /// Loads `rules` and `config_path`, rewrites and compiles. Every problem goes
 /// to `diags`; returns false when anything failed (then `out` is partial).
 bool prepare_lod(const std::string& rules, const std::string& config_path, const std::string& start_rule,
-                 LodPipeline& out, Diagnostics& diags);
+                 LodPipeline& out, Diagnostics& diags, const std::vector<std::string>& allowed_roots = {});
 
 /// The same with a configuration already loaded (used by prepare_lod).
 bool prepare_lod(const std::string& rules, LodConfig config, const std::string& start_rule, LodPipeline& out,
-                 Diagnostics& diags);
+                 Diagnostics& diags, const std::vector<std::string>& allowed_roots = {});
 
 }  // namespace proclod

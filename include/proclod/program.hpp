@@ -79,9 +79,13 @@ public:
 /// binds every name, and checks arity and references. Problems go to
 /// `diags`; the program is returned even with errors (for `check`), or null
 /// when the main file cannot be read.
-std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags);
+/// Imports are read only from under the main file's folder and
+/// `allowed_roots` (path_within); others are refused with an error.
+std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
+                                      const std::vector<std::string>& allowed_roots = {});
 
 /// The same for a main file already parsed (imports relative to its path).
-std::unique_ptr<Program> build_program(std::unique_ptr<ast::File> main, Diagnostics& diags);
+std::unique_ptr<Program> build_program(std::unique_ptr<ast::File> main, Diagnostics& diags,
+                                       const std::vector<std::string>& allowed_roots = {});
 
 }  // namespace proclod

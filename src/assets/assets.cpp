@@ -1,6 +1,8 @@
 // Asset loading (OBJ through tinyobjloader) and the shared asset cache.
 #include "assets.hpp"
 
+#include "proclod/paths.hpp"
+
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -198,8 +200,12 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         asset->mesh = unit_cube();
         asset->parts.push_back({asset->mesh, {}, false});
         asset->hash = fnv1a64(path);
+    } else if (asset->path = resolve(path); !path_within(asset->path, allowed_)) {
+        diags.error(loc, "asset '" + path + "' is outside the folders assets may be read from (" +
+                             roots_text(allowed_) + "); refused");
+        std::lock_guard lock(mutex_);
+        return cache_.emplace(path, nullptr).first->second;
     } else {
-        asset->path = resolve(path);
         std::ifstream in(asset->path, std::ios::binary);
         std::string ext = fs::path(asset->path).extension().string();
         for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));

@@ -34,7 +34,10 @@ struct Asset {
 class AssetLibrary {
 public:
     /// `root`: directory relative asset paths are resolved against.
-    explicit AssetLibrary(std::string root) : root_(std::move(root)) {}
+    explicit AssetLibrary(std::string root) : root_(root), allowed_{std::move(root)} {}
+    /// Assets are read only from under `allowed` (see path_within).
+    AssetLibrary(std::string root, std::vector<std::string> allowed)
+        : root_(std::move(root)), allowed_(std::move(allowed)) {}
 
     /// The asset for `path` as written in the rules, or null when it cannot be
     /// read (reported once, as a warning, at `loc`).
@@ -45,6 +48,7 @@ public:
 
 private:
     std::string root_;
+    std::vector<std::string> allowed_;
     std::mutex mutex_;
     std::unordered_map<std::string, std::shared_ptr<const Asset>> cache_;
 };

@@ -371,7 +371,9 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::string root = options.asset_root.empty()
                            ? std::filesystem::path(program.main_path).parent_path().string()
                            : options.asset_root;
-    AssetLibrary assets(root);
+    std::vector<std::string> roots{std::filesystem::path(program.main_path).parent_path().string(), root};
+    roots.insert(roots.end(), options.allowed_roots.begin(), options.allowed_roots.end());
+    AssetLibrary assets(root, roots);
     Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}};
     shared.attr_overrides.resize(program.attrs.size());
     shared.attr_overridden.assign(program.attrs.size(), false);

@@ -8,6 +8,8 @@
 // the import's parenthesised list, or overridden there with `= value`.
 #include "proclod/program.hpp"
 
+#include "proclod/paths.hpp"
+
 #include "builtins.hpp"
 #include "proclod/parser.hpp"
 
@@ -112,10 +114,12 @@ bool is_keyword_symbol(const std::string& s) {
 
 class Resolver {
 public:
-    Resolver(Program& p, Diagnostics& d) : p_(p), d_(d) {}
+    Resolver(Program& p, Diagnostics& d, std::vector<std::string> roots) : p_(p), d_(d), roots_(std::move(roots)) {}
 
     void load(std::unique_ptr<File> main) {
         p_.main_path = main->path;
+        // Imports are read from the main file's folder and the allowed roots only.
+        roots_.insert(roots_.begin(), fs::path(main->path).parent_path().string());
         add_namespace(std::move(main), "", -1, nullptr, 0);
         register_names();
         link_attrs();
@@ -138,6 +142,12 @@ private:
                 continue;
             }
             std::string path = resolve_path(f->path, sub.path);
+            if (!path_within(path, roots_)) {
+                d_.error(sub.loc, "import '" + sub.path + "' is outside the folders rule files may be read from (" +
+                                      roots_text(roots_) + "); refused");
+                missing_.insert(prefix + sub.alias + ".");
+                continue;
+            }
             bool cyclic = false;
             for (int a = id; a >= 0; a = p_.namespaces[a].parent)
                 if (fs::weakly_canonical(p_.namespaces[a].file->path) == fs::weakly_canonical(path)) cyclic = true;
@@ -483,21 +493,24 @@ private:
 
     Program& p_;
     Diagnostics& d_;
+    std::vector<std::string> roots_;  ///< folders imports may be read from
     std::set<std::string> missing_;  ///< prefixes of imports whose files are missing
 };
 
 }  // namespace
 
-std::unique_ptr<Program> build_program(std::unique_ptr<File> main, Diagnostics& diags) {
+std::unique_ptr<Program> build_program(std::unique_ptr<File> main, Diagnostics& diags,
+                                       const std::vector<std::string>& allowed_roots) {
     auto p = std::make_unique<Program>();
-    Resolver(*p, diags).load(std::move(main));
+    Resolver(*p, diags, allowed_roots).load(std::move(main));
     return p;
 }
 
-std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags) {
+std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
+                                      const std::vector<std::string>& allowed_roots) {
     auto f = parse_file(path, diags);
     if (!f) return nullptr;
-    return build_program(std::move(f), diags);
+    return build_program(std::move(f), diags, allowed_roots);
 }
 
 }  // namespace proclod

@@ -8,18 +8,18 @@
 namespace proclod {
 
 bool prepare_lod(const std::string& rules, const std::string& config_path, const std::string& start_rule,
-                 LodPipeline& out, Diagnostics& diags) {
+                 LodPipeline& out, Diagnostics& diags, const std::vector<std::string>& allowed_roots) {
     LodConfig config;
     if (!load_lod_config(config_path, config, diags)) return false;
-    return prepare_lod(rules, std::move(config), start_rule, out, diags);
+    return prepare_lod(rules, std::move(config), start_rule, out, diags, allowed_roots);
 }
 
 bool prepare_lod(const std::string& rules, LodConfig config, const std::string& start_rule, LodPipeline& out,
-                 Diagnostics& diags) {
+                 Diagnostics& diags, const std::vector<std::string>& allowed_roots) {
     out = LodPipeline{};
     out.config = std::move(config);
     const int errors_before = diags.error_count();
-    out.original = load_program(rules, diags);
+    out.original = load_program(rules, diags, allowed_roots);
     if (!out.original || diags.error_count() > errors_before) return false;
 
     LodRewriteOptions ro;
@@ -35,7 +35,7 @@ bool prepare_lod(const std::string& rules, LodConfig config, const std::string& 
     if (rw.inserts_replaced == 0)
         diags.warning(out.config.targets_loc, "no i() insert in the rules matches lod.targets; nothing gets LoD");
     out.rewritten_text = print_file(*rw.file);
-    out.rewritten = build_program(std::move(rw.file), diags);
+    out.rewritten = build_program(std::move(rw.file), diags, allowed_roots);
     if (!out.rewritten || diags.error_count() > errors_before) return false;
 
     // Tags the keep expression may ask about: every tag of the rewritten
