@@ -263,3 +263,22 @@ TEST(CliLod, ConfigErrorsNameTheLine) {
     CliRun f = sh("lod " + example() + " --config " + house_config() + " --frames 3");
     EXPECT_EQ(f.code, 2) << f.out;
 }
+
+TEST(CliLod, BenchRunsTheStrategiesOnTheSameFrames) {
+    fs::path d = temp_dir("bench");
+    const std::string cfg = std::string(PROCLOD_SOURCE_DIR) + "/examples/house/lod_path.toml";
+    CliRun r = sh("bench " + example() + " --lot 20x14 --config " + cfg + " --frames 40:49 --json " +
+                  (d / "bench.json").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("standard / ours:"), std::string::npos) << r.out;
+    nlohmann::json j = read_json(d / "bench.json");
+    ASSERT_EQ(j.size(), 3u);
+    EXPECT_EQ(j[0]["strategy"], "ours");
+    EXPECT_EQ(j[1]["strategy"], "standard");
+    EXPECT_EQ(j[0]["frames"], 10);
+    // Ours and standard take the same decisions: the same triangles, frame by frame.
+    EXPECT_EQ(j[0]["frame_triangles"], j[1]["frame_triangles"]);
+    EXPECT_GT(j[0]["mean_triangles"].get<double>(), 0.0);
+    CliRun bad = sh("bench " + example() + " --config " + cfg + " --strategies ours,fast");
+    EXPECT_EQ(bad.code, 2) << bad.out;
+}

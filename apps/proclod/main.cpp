@@ -5,6 +5,8 @@
 //   check FILES...     parse and resolve rule files, print diagnostics
 //   graph RULES.cga    the rule graph as Graphviz DOT
 //   tags RULES.cga     every semantic tag a product can carry
+//   bench RULES.cga --config lod.toml
+//                      LoD strategies side by side on the same frames
 //   lod RULES.cga --config lod.toml
 //                      derive the LoD-rewritten rules once and write the
 //                      model for a camera frame (or report every frame)
@@ -13,6 +15,7 @@
 #include "proclod/derive.hpp"
 #include "proclod/graph.hpp"
 #include "proclod/io.hpp"
+#include "proclod/lod_bench.hpp"
 #include "proclod/lod_frame.hpp"
 #include "proclod/lod_pipeline.hpp"
 #include "proclod/parser.hpp"
@@ -163,6 +166,80 @@ void add_frame_detail(nlohmann::ordered_json& j, const Model& frame, const Frame
     hist["100"] = bins[10];
     hist["culled"] = culled;
     j["keep_histogram"] = hist;
+}
+
+struct BenchRun {
+    std::string rules, config, frames, json, strategies = "ours,standard,engine", cache;
+    int standard_frames = -1;
+    LotOptions lots;
+    DeriveOptions derive;
+};
+
+int run_bench(BenchRun& r, Diagnostics& diags) {
+    bool lots_ok = true;
+    std::vector<Lot> lots = make_lots(r.lots, diags, lots_ok);
+    if (!lots_ok) return r.lots.lots_file.empty() ? 2 : 1;
+    LodPipeline lp;
+    if (!prepare_lod(r.rules, r.config, r.derive.start_rule, lp, diags, r.derive.allowed_roots)) return 1;
+    BenchOptions bo;
+    bo.strategies.clear();
+    for (std::size_t a = 0; a <= r.strategies.size();) {
+        std::size_t b = r.strategies.find(',', a);
+        if (b == std::string::npos) b = r.strategies.size();
+        std::string s = r.strategies.substr(a, b - a);
+        if (s != "ours" && s != "standard" && s != "engine") {
+            std::cerr << "proclod: error: --strategies takes ours, standard and engine (got '" << s << "')\n";
+            return 2;
+        }
+        bo.strategies.push_back(s);
+        a = b + 1;
+    }
+    int first = 0, last = lp.config.frame_count() - 1;
+    if (!r.frames.empty() && !parse_frames(r.frames, lp.config.frame_count(), first, last)) {
+        std::cerr << "proclod: error: --frames expects N or A:B within the camera path's " << lp.config.frame_count()
+                  << " frame(s) (got '" << r.frames << "')\n";
+        return 2;
+    }
+    bo.first_frame = first;
+    bo.last_frame = last;
+    bo.standard_frames = r.standard_frames;
+    LodSettings settings;
+    settings.min_keep = lp.config.min_keep;
+    settings.levels = lp.config.levels;
+    for (const FocusSpec& f : lp.config.focus) settings.focus.push_back(f.name);
+    settings.need_level_errors = lp.config.keep.find("ScreenError_LoD") != std::string::npos;
+    LevelCache cache(r.cache);
+    std::vector<StrategyResult> results = run_lod_bench(lp, lots, r.derive, settings, cache, bo, diags);
+
+    std::printf("%-9s %8s %7s %12s %12s %12s %10s %14s\n", "strategy", "setup s", "frames", "median ms",
+                "p10 ms", "p90 ms", "peak MB", "triangles/fr");
+    const StrategyResult* ours = nullptr;
+    for (const StrategyResult& s : results) {
+        if (s.name == "ours") ours = &s;
+        std::printf("%-9s %8.3f %7zu %12.4f %12.4f %12.4f %10.1f %14.0f\n", s.name.c_str(), s.setup_seconds,
+                    s.frame_seconds.size(), s.median() * 1e3, s.percentile(0.1) * 1e3, s.percentile(0.9) * 1e3,
+                    double(s.peak_rss_bytes) / (1 << 20), s.mean_triangles());
+    }
+    if (ours && ours->median() > 0)
+        for (const StrategyResult& s : results)
+            if (&s != ours)
+                std::printf("%s / ours: %.1fx per frame (medians)\n", s.name.c_str(), s.median() / ours->median());
+    if (!r.json.empty()) {
+        nlohmann::ordered_json j = nlohmann::ordered_json::array();
+        for (const StrategyResult& s : results)
+            j.push_back({{"strategy", s.name},
+                         {"setup_seconds", s.setup_seconds},
+                         {"frames", s.frame_seconds.size()},
+                         {"median_seconds", s.median()},
+                         {"p10_seconds", s.percentile(0.1)},
+                         {"p90_seconds", s.percentile(0.9)},
+                         {"peak_rss_bytes", s.peak_rss_bytes},
+                         {"mean_triangles", s.mean_triangles()},
+                         {"frame_seconds", s.frame_seconds},
+                         {"frame_triangles", s.frame_triangles}});
+        if (!write_file_atomic(r.json, j.dump(2) + "\n", diags)) return 1;
+    }
+    return finish(diags);
 }
 
 int run_lod(LodRun& r, Diagnostics& diags) {
@@ -364,6 +441,25 @@ int main(int argc, char** argv) {
     lod_cmd->add_option("--assets", lod_assets, "folder asset paths are relative to; repeat to allow more folders");
     lod_cmd->add_flag("--strict", lod.strict, "treat warnings as errors");
 
+    // bench
+    auto* bench_cmd = app.add_subcommand("bench", "LoD strategies side by side on the same camera frames");
+    BenchRun bench;
+    std::vector<std::string> bench_assets;
+    bench_cmd->add_option("rules", bench.rules, "CGA rule file")->required()->check(CLI::ExistingFile);
+    bench_cmd->add_option("--config", bench.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
+    bench_cmd->add_option("--lot", bench.lots.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
+    bench_cmd->add_option("--lots", bench.lots.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
+    bench_cmd->add_option("--frames", bench.frames, "frames A:B of the camera path (default: all)");
+    bench_cmd->add_option("--strategies", bench.strategies, "comma-separated: ours,standard,engine (default: all)");
+    bench_cmd->add_option("--standard-frames", bench.standard_frames, "frames the standard strategy runs (default: all)")
+        ->check(CLI::Range(1, 1000000));
+    bench_cmd->add_option("--json", bench.json, "write the figures as JSON");
+    bench_cmd->add_option("--cache", bench.cache, "level cache folder for ours (default: memory only)");
+    bench_cmd->add_option("--seed", bench.derive.seed, "random seed (default 0)");
+    bench_cmd->add_option("--threads", bench.derive.threads, "worker threads (default: all cores)")
+        ->check(CLI::Range(0, 1024));
+    bench_cmd->add_option("--assets", bench_assets, "folder asset paths are relative to; repeat to allow more");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -430,6 +526,11 @@ int main(int argc, char** argv) {
             print_rewrite(lp);
         }
         return finish(diags);
+    }
+
+    if (*bench_cmd) {
+        set_asset_folders(bench_assets, bench.derive);
+        return run_bench(bench, diags);
     }
 
     if (*lod_cmd) {

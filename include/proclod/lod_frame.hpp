@@ -22,7 +22,7 @@
 
 #include <cstdint>
 #include <memory>
-#include <mutex>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -98,9 +98,9 @@ private:
     std::vector<std::vector<std::int32_t>> group_leaves_;  ///< leaf indices per group
     std::vector<std::uint64_t> mesh_hash_;    ///< content key per model mesh (0: not an InsertLoD asset)
     std::vector<TriMesh> impostor_quads_;     ///< per Model::assets entry
-    /// Triangles per (mesh, level) once known, -1 before; guarded by mutex_.
-    mutable std::vector<std::int64_t> level_tris_;
-    mutable std::mutex mutex_;
+    /// Triangles per (mesh, level) once known, -1 before (lock-free reads:
+    /// evaluate() consults it for every leaf of every frame).
+    mutable std::unique_ptr<std::atomic<std::int64_t>[]> level_tris_;
 
     void build_products();
     void build_level_errors(Diagnostics& diags);

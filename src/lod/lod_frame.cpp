@@ -76,7 +76,9 @@ LodScene::LodScene(Model model, LodSettings settings, LevelCache& cache, Diagnos
     impostor_quads_.resize(model_.assets.size());
     for (std::size_t a = 0; a < model_.assets.size(); ++a) impostor_quads_[a] = front_quad(lo[a], hi[a]);
     const int steps = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
-    level_tris_.assign(settings_.levels > 0 ? meshes * std::size_t(steps + 1) : 0, -1);
+    const std::size_t slots = settings_.levels > 0 ? meshes * std::size_t(steps + 1) : 0;
+    level_tris_ = std::make_unique<std::atomic<std::int64_t>[]>(slots);
+    for (std::size_t i = 0; i < slots; ++i) level_tris_[i].store(-1, std::memory_order_relaxed);
     build_products();
     if (settings_.need_level_errors && settings_.levels > 0) build_level_errors(diags);
 }
@@ -211,13 +213,11 @@ std::int64_t LodScene::level_triangles(std::int32_t mesh, std::int32_t level, Di
         return std::int64_t(std::ceil(double(model_.meshes[m].triangle_count()) * level / kContinuousSteps));
     }
     const std::size_t slot = m * std::size_t(settings_.levels + 1) + std::size_t(level);
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (level_tris_[slot] >= 0) return level_tris_[slot];
-    }
-    std::int64_t tris = std::int64_t(reduced(mesh, level, diags)->mesh.triangle_count());
-    std::lock_guard<std::mutex> lock(mutex_);
-    level_tris_[slot] = tris;
+    const std::int64_t known = level_tris_[slot].load(std::memory_order_acquire);
+    if (known >= 0) return known;
+    // The cache builds each level once, so two threads racing here agree.
+    const std::int64_t tris = std::int64_t(reduced(mesh, level, diags)->mesh.triangle_count());
+    level_tris_[slot].store(tris, std::memory_order_release);
     return tris;
 }
 
