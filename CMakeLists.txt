@@ -26,6 +26,7 @@ find_package(TBB REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 # Offscreen rendering: EGL (surfaceless Mesa, llvmpipe without a GPU) with
@@ -49,7 +50,7 @@ target_compile_options(proclod PRIVATE ${PROCLOD_WARNINGS})
 target_compile_definitions(proclod PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
-                                      meshoptimizer::meshoptimizer tomlplusplus::tomlplusplus
+                                      meshoptimizer::meshoptimizer tomlplusplus::tomlplusplus TinyGLTF::TinyGLTF
                                       PkgConfig::POLYCLIPPING PkgConfig::EPOXY PkgConfig::EGL PkgConfig::SPNG)
 
 add_executable(proclod_cli apps/proclod/main.cpp)

@@ -48,4 +48,10 @@ bool write_stats(const Model& model, const Diagnostics& diags, const std::string
 /// unknown extension as an error.
 bool write_model(const Model& model, const std::string& path, Diagnostics& diags);
 
+/// Reads a glTF 2.0 file (.glb or .gltf) into a Model: one leaf per mesh
+/// primitive of every node (node transforms composed), materials from
+/// baseColorFactor/alphaMode, extras {rule, tags, asset, keep, level} where
+/// present (as proclod writes them). Problems go to `diags`; false on failure.
+bool read_gltf(const std::string& path, Model& out, Diagnostics& diags);
+
 }  // namespace proclod
