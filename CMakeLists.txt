@@ -79,7 +79,12 @@ if(PROCLOD_BUILD_TESTS)
       PROCLOD_CLI="$<TARGET_FILE:proclod_cli>"
       PROCLOD_GEN_ASSETS="$<TARGET_FILE:gen_assets>")
   target_link_libraries(proclod_tests PRIVATE proclod GTest::gtest_main nlohmann_json::nlohmann_json)
-  add_dependencies(proclod_tests proclod_cli gen_assets)
+  # The tests run the CLI and the example generators.
+  foreach(gen ${PROCLOD_GENERATORS})
+    get_filename_component(gen_name ${gen} NAME_WE)
+    add_dependencies(proclod_tests ${gen_name})
+  endforeach()
+  add_dependencies(proclod_tests proclod_cli)
   include(GoogleTest)
   gtest_discover_tests(proclod_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endif()
@@ -94,3 +99,28 @@ if(PROCLOD_BUILD_BENCH)
     target_link_libraries(proclod_bench PRIVATE proclod benchmark::benchmark)
   endif()
 endif()
+
+# ---- fuzzing (fuzz/, see fuzz/run.sh) -----------------------------------------
+# PROCLOD_FUZZ=ON (clang only) builds every fuzz/fuzz_*.cpp as a libFuzzer target
+# with AddressSanitizer and UndefinedBehaviorSanitizer; the library is
+# instrumented for coverage, and everything linking it gets the sanitizer
+# runtimes. The test suite and benchmarks are not meant to be built this way.
+option(PROCLOD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; -fsanitize=fuzzer,address,undefined)" OFF)
+if(PROCLOD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PROCLOD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  set(PROCLOD_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  target_compile_options(proclod PRIVATE -fsanitize=fuzzer-no-link ${PROCLOD_FUZZ_SAN})
+  target_link_options(proclod INTERFACE -fsanitize=address,undefined)
+  file(GLOB PROCLOD_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(src ${PROCLOD_FUZZ_SOURCES})
+    get_filename_component(fuzz_name ${src} NAME_WE)
+    add_executable(${fuzz_name} ${src})
+    target_include_directories(${fuzz_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+    target_compile_options(${fuzz_name} PRIVATE -fsanitize=fuzzer ${PROCLOD_FUZZ_SAN})
+    target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${fuzz_name} PRIVATE proclod)
+  endforeach()
+endif()
+# ---- end of fuzzing -------------------------------------------------------------
