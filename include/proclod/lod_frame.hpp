@@ -96,6 +96,14 @@ private:
     std::vector<float> level_error_;          ///< products_.size() x (levels + 1)
     std::vector<FocusIndex> focus_;
     std::vector<std::vector<std::int32_t>> group_leaves_;  ///< leaf indices per group
+    /// What a frame walks: the InsertLoD leaves only; the rest is a constant.
+    struct LodLeaf {
+        std::int32_t mesh, group;
+        std::uint32_t full_tris;
+        bool first_part;
+    };
+    std::vector<LodLeaf> lod_leaves_;
+    std::uint64_t static_tris_ = 0;
     std::vector<std::uint64_t> mesh_hash_;    ///< content key per model mesh (0: not an InsertLoD asset)
     std::vector<TriMesh> impostor_quads_;     ///< per Model::assets entry
     /// Triangles per (mesh, level) once known, -1 before (lock-free reads:

@@ -80,6 +80,12 @@ LodScene::LodScene(Model model, LodSettings settings, LevelCache& cache, Diagnos
     level_tris_ = std::make_unique<std::atomic<std::int64_t>[]>(slots);
     for (std::size_t i = 0; i < slots; ++i) level_tris_[i].store(-1, std::memory_order_relaxed);
     build_products();
+    for (const Leaf& l : model_.leaves) {
+        if (l.mesh < 0) continue;
+        const std::uint32_t tris = std::uint32_t(model_.meshes[std::size_t(l.mesh)].triangle_count());
+        if (l.lod_group < 0) static_tris_ += tris;
+        else lod_leaves_.push_back({l.mesh, l.lod_group, tris, l.part == 0});
+    }
     if (settings_.need_level_errors && settings_.levels > 0) build_level_errors(diags);
 }
 
@@ -238,23 +244,18 @@ FrameChoice LodScene::evaluate(const KeepProgram& keep, const Camera& camera, Di
     FrameChoice out = choose(keep, camera);
     const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
     FrameStats& st = out.stats;
-    for (const Leaf& l : model_.leaves) {
-        if (l.mesh < 0) continue;
-        const std::uint64_t full_tris = model_.meshes[std::size_t(l.mesh)].triangle_count();
-        if (l.lod_group < 0) {
-            st.triangles += full_tris;
-            continue;
-        }
-        const std::int32_t level = out.level[std::size_t(l.lod_group)];
+    st.triangles = static_tris_;
+    for (const LodLeaf& l : lod_leaves_) {
+        const std::int32_t level = out.level[std::size_t(l.group)];
         std::uint64_t tris = 0;
         if (level == kCulled) ++st.culled;
         else if (level == kImpostor) {
             // One quad per asset instance, carried by its first part.
-            if (l.part != 0) continue;
+            if (!l.first_part) continue;
             ++st.impostor;
             tris = 2;
         }
-        else if (level >= levels) { ++st.full; tris = full_tris; }
+        else if (level >= levels) { ++st.full; tris = l.full_tris; }
         else { ++st.reduced; tris = std::uint64_t(level_triangles(l.mesh, level, diags)); }
         st.triangles += tris;
         st.lod_triangles += tris;
