@@ -1,0 +1,373 @@
+// The headless OpenGL context: EGL without a window system, GL through
+// libepoxy, rendering into framebuffer objects.
+//
+// Displays are tried in order: Mesa's surfaceless platform
+// (EGL_MESA_platform_surfaceless: a GPU render node when there is one, else
+// llvmpipe), the EGL device platform (EGL_EXT_platform_device, e.g. NVIDIA's
+// driver), then eglGetDisplay(EGL_DEFAULT_DISPLAY). The first display that
+// initialises and gives a core context wins; the failures of the others are
+// kept for the error message.
+#include "render/gl_internal.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+namespace proclod {
+
+namespace render {
+
+std::string egl_error_name(EGLint error) {
+    switch (error) {
+#define PROCLOD_EGL_ERROR(name) \
+    case name: return #name;
+        PROCLOD_EGL_ERROR(EGL_SUCCESS)
+        PROCLOD_EGL_ERROR(EGL_NOT_INITIALIZED)
+        PROCLOD_EGL_ERROR(EGL_BAD_ACCESS)
+        PROCLOD_EGL_ERROR(EGL_BAD_ALLOC)
+        PROCLOD_EGL_ERROR(EGL_BAD_ATTRIBUTE)
+        PROCLOD_EGL_ERROR(EGL_BAD_CONFIG)
+        PROCLOD_EGL_ERROR(EGL_BAD_CONTEXT)
+        PROCLOD_EGL_ERROR(EGL_BAD_CURRENT_SURFACE)
+        PROCLOD_EGL_ERROR(EGL_BAD_DISPLAY)
+        PROCLOD_EGL_ERROR(EGL_BAD_MATCH)
+        PROCLOD_EGL_ERROR(EGL_BAD_NATIVE_PIXMAP)
+        PROCLOD_EGL_ERROR(EGL_BAD_NATIVE_WINDOW)
+        PROCLOD_EGL_ERROR(EGL_BAD_PARAMETER)
+        PROCLOD_EGL_ERROR(EGL_BAD_SURFACE)
+        PROCLOD_EGL_ERROR(EGL_CONTEXT_LOST)
+#undef PROCLOD_EGL_ERROR
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "EGL error 0x%04x", unsigned(error));
+    return buf;
+}
+
+std::string gl_error_text() {
+    std::string out;
+    for (GLenum e = glGetError(), n = 0; e != GL_NO_ERROR && n < 8; e = glGetError(), ++n) {
+        if (!out.empty()) out += ", ";
+        switch (e) {
+        case GL_INVALID_ENUM: out += "GL_INVALID_ENUM"; break;
+        case GL_INVALID_VALUE: out += "GL_INVALID_VALUE"; break;
+        case GL_INVALID_OPERATION: out += "GL_INVALID_OPERATION"; break;
+        case GL_INVALID_FRAMEBUFFER_OPERATION: out += "GL_INVALID_FRAMEBUFFER_OPERATION"; break;
+        case GL_OUT_OF_MEMORY: out += "GL_OUT_OF_MEMORY"; break;
+        default: {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "GL error 0x%04x", unsigned(e));
+            out += buf;
+        }
+        }
+    }
+    return out;
+}
+
+}  // namespace render
+
+namespace {
+
+using render::egl_error_name;
+
+// eglTerminate is not reference counted (without EGL_KHR_display_reference):
+// terminating a display would kill every other context on it, so displays
+// are counted here and terminated when their last context goes.
+std::mutex g_display_mutex;
+std::map<EGLDisplay, int> g_display_users;
+
+void release_display(EGLDisplay display) {
+    std::lock_guard<std::mutex> lock(g_display_mutex);
+    auto it = g_display_users.find(display);
+    if (it != g_display_users.end() && --it->second > 0) return;
+    if (it != g_display_users.end()) g_display_users.erase(it);
+    eglTerminate(display);
+}
+
+void retain_display(EGLDisplay display) {
+    std::lock_guard<std::mutex> lock(g_display_mutex);
+    ++g_display_users[display];
+}
+
+bool has_extension(const char* list, const char* name) {
+    if (!list) return false;
+    const std::size_t n = std::strlen(name);
+    for (const char* p = std::strstr(list, name); p; p = std::strstr(p + n, name))
+        if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
+    return false;
+}
+
+struct Candidate {
+    std::string name;
+    EGLDisplay display = EGL_NO_DISPLAY;
+};
+
+// Every display worth trying, best first (see the file comment).
+std::vector<Candidate> candidate_displays() {
+    std::vector<Candidate> out;
+    const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);  // null without client extensions
+    const bool platforms = has_extension(client, "EGL_EXT_platform_base");
+    if (platforms && has_extension(client, "EGL_MESA_platform_surfaceless"))
+        out.push_back({"surfaceless", eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)});
+    if (platforms && has_extension(client, "EGL_EXT_platform_device") &&
+        has_extension(client, "EGL_EXT_device_enumeration")) {
+        EGLDeviceEXT devices[16];
+        EGLint count = 0;
+        if (eglQueryDevicesEXT(16, devices, &count))
+            for (EGLint i = 0; i < count; ++i)
+                out.push_back({"device " + std::to_string(i),
+                               eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr)});
+    }
+    out.push_back({"default display", eglGetDisplay(EGL_DEFAULT_DISPLAY)});
+    return out;
+}
+
+std::string failed(const std::string& where, const char* call) {
+    return where + ": " + call + " failed (" + egl_error_name(eglGetError()) + ")";
+}
+
+// A config for an OpenGL context; EGL_NO_CONFIG_KHR when the display has
+// none but allows configless contexts (we never draw to an EGL surface).
+bool choose_config(EGLDisplay display, EGLConfig& config, const std::string& where, std::string& why) {
+    const EGLint attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                              EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8, EGL_NONE};
+    EGLint count = 0;
+    if (eglChooseConfig(display, attribs, &config, 1, &count) && count > 0) return true;
+    if (has_extension(eglQueryString(display, EGL_EXTENSIONS), "EGL_KHR_no_config_context")) {
+        config = EGL_NO_CONFIG_KHR;
+        return true;
+    }
+    why = count == 0 ? where + ": eglChooseConfig found no OpenGL pbuffer config" : failed(where, "eglChooseConfig");
+    return false;
+}
+
+// Creates the context on an initialised display and makes it current.
+bool create_on(GlContext::Impl& impl, const Candidate& c, const GlContextOptions& options, std::string& why) {
+    EGLConfig config{};
+    if (!choose_config(c.display, config, c.name, why)) return false;
+    if (!eglBindAPI(EGL_OPENGL_API)) {
+        why = failed(c.name, "eglBindAPI(EGL_OPENGL_API)");
+        return false;
+    }
+    const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, options.gl_major, EGL_CONTEXT_MINOR_VERSION, options.gl_minor,
+                              EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    impl.context = eglCreateContext(c.display, config, EGL_NO_CONTEXT, attribs);
+    if (impl.context == EGL_NO_CONTEXT) {
+        why = failed(c.name, "eglCreateContext") + " for OpenGL " + std::to_string(options.gl_major) + "." +
+              std::to_string(options.gl_minor) + " core";
+        return false;
+    }
+    impl.display = c.display;
+    if (!eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl.context)) {
+        why = failed(c.name, "eglMakeCurrent without a surface");
+        eglDestroyContext(c.display, impl.context);
+        impl.context = EGL_NO_CONTEXT;
+        impl.display = EGL_NO_DISPLAY;
+        return false;
+    }
+    return true;
+}
+
+// Tries the candidates in order; on success impl.display/context are set and
+// current. `why` collects every failure.
+bool open_context(GlContext::Impl& impl, const GlContextOptions& options, std::string& platform, std::string& why) {
+    for (const Candidate& c : candidate_displays()) {
+        std::string reason;
+        if (c.display == EGL_NO_DISPLAY) {
+            reason = failed(c.name, "eglGetPlatformDisplay");
+        } else if (EGLint major = 0, minor = 0; !eglInitialize(c.display, &major, &minor)) {
+            reason = failed(c.name, "eglInitialize");
+        } else {
+            retain_display(c.display);
+            if (create_on(impl, c, options, reason)) {
+                platform = c.name;
+                return true;
+            }
+            release_display(c.display);
+        }
+        why += (why.empty() ? "" : "; ") + reason;
+    }
+    return false;
+}
+
+// GL-side setup once the context is current: limits, depth convention,
+// the vertex array and the two samplers (tiling colormaps repeat, impostors
+// clamp so the opposite border does not bleed in).
+bool init_gl(GlContext::Impl& impl, std::string& why) {
+    if (epoxy_gl_version() < 33) {
+        why = "OpenGL 3.3 is needed, the driver gives " + std::to_string(epoxy_gl_version() / 10) + "." +
+              std::to_string(epoxy_gl_version() % 10);
+        return false;
+    }
+    GLint samples = 0, rb = 0, vp[2] = {0, 0};
+    glGetIntegerv(GL_MAX_SAMPLES, &samples);
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &rb);
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, vp);
+    impl.max_samples = samples > 1 ? samples : 0;
+    impl.max_size = std::min({rb, vp[0], vp[1]});
+    if (epoxy_gl_version() >= 45 || epoxy_has_gl_extension("GL_ARB_clip_control")) {
+        glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+        impl.depth = {true, GL_DEPTH_COMPONENT32F};
+    }
+    glGenVertexArrays(1, &impl.vao);
+    GLuint samplers[2];
+    glGenSamplers(2, samplers);
+    for (int i = 0; i < 2; ++i) {
+        const GLint wrap = i == 0 ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+        glSamplerParameteri(samplers[i], GL_TEXTURE_WRAP_S, wrap);
+        glSamplerParameteri(samplers[i], GL_TEXTURE_WRAP_T, wrap);
+        glSamplerParameteri(samplers[i], GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glSamplerParameteri(samplers[i], GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    }
+    impl.sampler_repeat = samplers[0];
+    impl.sampler_clamp = samplers[1];
+    const std::string err = render::gl_error_text();
+    if (!err.empty()) {
+        why = "OpenGL setup failed: " + err;
+        return false;
+    }
+    return true;
+}
+
+void delete_targets(render::Framebuffers& fb) {
+    const GLuint fbos[] = {fb.msaa_fbo, fb.fbo};
+    const GLuint rbs[] = {fb.msaa_color, fb.msaa_depth, fb.color, fb.depth};
+    glDeleteFramebuffers(2, fbos);
+    glDeleteRenderbuffers(4, rbs);
+    fb = {};
+}
+
+// A framebuffer with a colour and a depth renderbuffer (multisampled when
+// samples > 0). False when GL reports it incomplete.
+bool make_target(GLuint& fbo, GLuint& color, GLuint& depth, int w, int h, int samples, GLenum depth_format) {
+    glGenFramebuffers(1, &fbo);
+    glGenRenderbuffers(1, &color);
+    glGenRenderbuffers(1, &depth);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glBindRenderbuffer(GL_RENDERBUFFER, color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, depth_format, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+}
+
+}  // namespace
+
+GlContext::Impl::~Impl() {
+    if (context == EGL_NO_CONTEXT) return;
+    if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+        delete_targets(fb);
+        for (auto& [path, t] : textures) glDeleteTextures(1, &t.texture);
+        const GLuint samplers[] = {sampler_repeat, sampler_clamp};
+        glDeleteSamplers(2, samplers);
+        glDeleteVertexArrays(1, &vao);
+        if (scene.program) glDeleteProgram(scene.program);
+        eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    }
+    eglDestroyContext(display, context);
+    release_display(display);
+}
+
+bool GlContext::Impl::make_current(Diagnostics& diags) {
+    if (eglGetCurrentContext() == context) return true;
+    if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) return true;
+    diags.error({}, "render: eglMakeCurrent failed (" + egl_error_name(eglGetError()) + ")");
+    return false;
+}
+
+void GlContext::Impl::release() { eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
+
+bool GlContext::Impl::prepare_targets(int width, int height, int samples, Diagnostics& diags) {
+    if (fb.width != width || fb.height != height || fb.samples != samples) {
+        delete_targets(fb);
+        bool ok = make_target(fb.fbo, fb.color, fb.depth, width, height, 0, depth.format);
+        if (ok && samples > 0)
+            ok = make_target(fb.msaa_fbo, fb.msaa_color, fb.msaa_depth, width, height, samples, depth.format);
+        const std::string err = render::gl_error_text();
+        if (!ok || !err.empty()) {
+            delete_targets(fb);
+            diags.error({}, "render: cannot make a " + std::to_string(width) + "x" + std::to_string(height) +
+                                " framebuffer" + (err.empty() ? "" : " (" + err + ")"));
+            return false;
+        }
+        fb.width = width;
+        fb.height = height;
+        fb.samples = samples;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, samples > 0 ? fb.msaa_fbo : fb.fbo);
+    glViewport(0, 0, width, height);
+    return true;
+}
+
+std::vector<std::uint8_t> GlContext::Impl::read_pixels() {
+    if (fb.samples > 0) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, fb.msaa_fbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fb.fbo);
+        glBlitFramebuffer(0, 0, fb.width, fb.height, 0, 0, fb.width, fb.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fb.fbo);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    std::vector<std::uint8_t> pixels(std::size_t(fb.width) * std::size_t(fb.height) * 4);
+    glReadPixels(0, 0, fb.width, fb.height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    return pixels;
+}
+
+GLuint GlContext::Impl::texture_for(const std::string& path, Diagnostics& diags) {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    const std::int64_t time = ec ? 0 : std::filesystem::last_write_time(path, ec).time_since_epoch().count();
+    auto [it, fresh] = textures.try_emplace(path);
+    render::CachedTexture& t = it->second;
+    if (!fresh && t.file_size == size && t.file_time == time) return t.texture;
+    if (t.texture) glDeleteTextures(1, &t.texture);
+    t = {0, size, time};
+    std::string why;
+    const Image image = read_png(path, &why);
+    if (image.empty()) {
+        diags.warning({}, "render: texture " + why + "; drawn untextured");
+        return 0;
+    }
+    glGenTextures(1, &t.texture);
+    glBindTexture(GL_TEXTURE_2D, t.texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // Row 0 of the file goes to t = 0: uv (0, 0) is the top-left texel, as in glTF.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 image.rgba.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    const std::string err = render::gl_error_text();
+    if (!err.empty()) {
+        diags.warning({}, "render: cannot upload texture '" + path + "' (" + err + "); drawn untextured");
+        glDeleteTextures(1, &t.texture);
+        t.texture = 0;
+    }
+    return t.texture;
+}
+
+GlContext::GlContext(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+GlContext::~GlContext() = default;
+
+const std::string& GlContext::description() const { return impl_->description; }
+int GlContext::max_samples() const { return impl_->max_samples; }
+int GlContext::max_size() const { return impl_->max_size; }
+
+std::unique_ptr<GlContext> GlContext::create(std::string* error, const GlContextOptions& options) {
+    auto impl = std::make_unique<Impl>();
+    std::string platform, why;
+    if (!open_context(*impl, options, platform, why)) {
+        if (error) *error = "no OpenGL context: " + why;
+        return nullptr;
+    }
+    if (!init_gl(*impl, why)) {
+        if (error) *error = "no usable OpenGL context (" + platform + "): " + why;
+        return nullptr;  // ~Impl releases the context
+    }
+    impl->description = "EGL " + platform + ": " + reinterpret_cast<const char*>(glGetString(GL_RENDERER)) +
+                        ", OpenGL " + reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    return std::unique_ptr<GlContext>(new GlContext(std::move(impl)));
+}
+
+}  // namespace proclod

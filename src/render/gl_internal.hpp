@@ -1,0 +1,149 @@
+// Internal to src/render: the state a GlContext owns, and the pieces the
+// renderer and the impostor baker share.
+#pragma once
+
+#include "proclod/render.hpp"
+
+#include <epoxy/egl.h>
+#include <epoxy/gl.h>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace proclod::render {
+
+/// Offscreen targets of one size: a multisampled FBO (when samples > 0)
+/// resolved into a single-sample FBO that is read back.
+struct Framebuffers {
+    int width = 0, height = 0, samples = -1;
+    GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+    GLuint fbo = 0, color = 0, depth = 0;
+};
+
+/// A texture made from an image file, remembered with the file's size and
+/// time so a rewritten file (a re-baked impostor) is loaded again.
+struct CachedTexture {
+    GLuint texture = 0;  ///< 0: the file could not be used
+    std::uintmax_t file_size = 0;
+    std::int64_t file_time = 0;
+};
+
+/// Uniform locations of the scene shader.
+struct SceneProgram {
+    GLuint program = 0;
+    GLint view_proj = -1, eye = -1, view_dir = -1, ortho = -1;
+    GLint base_color = -1, has_texture = -1, alpha_mode = -1, texture = -1;
+    GLint light = -1, ambient = -1, diffuse = -1, wire = -1, wire_color = -1;
+};
+
+/// Draws with a depth value convention chosen once per context: reversed
+/// z into a float depth buffer where glClipControl exists (precision nearly
+/// uniform in log depth, which a city seen from the street needs), else the
+/// classic [-1, 1] mapping into depth24.
+struct DepthMode {
+    bool reversed = false;
+    GLenum format = GL_DEPTH_COMPONENT24;
+};
+
+}  // namespace proclod::render
+
+namespace proclod {
+
+struct GlContext::Impl {
+    EGLDisplay display = EGL_NO_DISPLAY;
+    EGLContext context = EGL_NO_CONTEXT;
+    std::string description;
+    int max_samples = 0;
+    int max_size = 0;
+    render::DepthMode depth;
+    render::Framebuffers fb;
+    render::SceneProgram scene;
+    GLuint vao = 0;
+    GLuint sampler_repeat = 0, sampler_clamp = 0;
+    std::unordered_map<std::string, render::CachedTexture> textures;
+
+    ~Impl();
+    /// Makes the context current on this thread; false (and an error in
+    /// `diags`) when EGL refuses.
+    bool make_current(Diagnostics& diags);
+    /// Releases the context from this thread, so that the next render may
+    /// come from another thread.
+    void release();
+    /// Framebuffers of this size and sample count, bound for drawing (the
+    /// multisampled one when samples > 0). False when GL cannot make them.
+    bool prepare_targets(int width, int height, int samples, Diagnostics& diags);
+    /// Resolves the multisampled target and reads the pixels back, bottom
+    /// row first (GL order).
+    std::vector<std::uint8_t> read_pixels();
+    /// The texture of an image file, loading it on first use (or when the
+    /// file changed); 0 when unusable (reported as a warning).
+    GLuint texture_for(const std::string& path, Diagnostics& diags);
+    /// Compiles the scene shader on first use; false when it does not build.
+    bool ensure_program(Diagnostics& diags);
+};
+
+namespace render {
+
+/// The name of an EGL error code ("EGL_BAD_MATCH"), or its hex value.
+std::string egl_error_name(EGLint error);
+/// A GL error as text, or "" when glGetError reports none (drains the queue).
+std::string gl_error_text();
+
+/// sRGB 8-bit -> linear, and back (the piecewise IEC 61966-2-1 curve).
+float srgb_to_linear(std::uint8_t v);
+std::uint8_t linear_to_srgb(float v);
+
+/// Undoes the premultiplication that blending and MSAA resolve over a
+/// transparent (0, 0, 0, 0) background leave: rgb /= alpha.
+void unpremultiply(std::vector<std::uint8_t>& rgba);
+
+/// The GL rows (bottom first) as an Image, flipped to top-first when `flip`.
+Image to_image(std::vector<std::uint8_t> pixels, int width, int height, bool flip);
+
+/// One mesh drawn once: `transform` maps the mesh to the scene frame (world
+/// minus the view's origin, so float precision is spent near the eye).
+struct Instance {
+    std::uint32_t mesh = 0;
+    std::uint32_t material = 0;  ///< index into SceneInput::materials; past the end: default material
+    glm::mat4 transform{1.0f};
+    /// transform == SceneInput::world_transform (world-space geometry made by
+    /// the rules): single-use meshes of this kind are merged into one draw.
+    bool world_space = false;
+    glm::vec4 color{0.0f};       ///< linear rgb replacing the material's when a = 1
+};
+
+struct SceneInput {
+    std::span<const TriMesh> meshes;
+    std::span<const Material> materials;
+    std::vector<Instance> instances;
+    glm::mat4 world_transform{1.0f};  ///< world -> scene frame
+};
+
+/// Where the scene is seen from, in the scene frame.
+struct ViewSetup {
+    glm::mat4 view_proj{1.0f};
+    glm::vec3 eye{0.0f};
+    glm::vec3 forward{0.0f, 0.0f, -1.0f};
+    bool ortho = false;
+};
+
+struct DrawSettings {
+    int width = 0, height = 0, samples = 0;
+    glm::u8vec4 background{0, 0, 0, 0};
+    Lighting lighting;
+    bool wireframe = false;
+    glm::u8vec3 wire_color{0, 0, 0};
+    bool textures = true;
+};
+
+/// Uploads the scene (each mesh once), draws it and reads it back: GL rows,
+/// bottom first, straight alpha. Empty (and an error in `diags`) on failure.
+std::vector<std::uint8_t> draw_scene(GlContext::Impl& ctx, const SceneInput& scene, const ViewSetup& view,
+                                     const DrawSettings& settings, Diagnostics& diags);
+
+}  // namespace render
+
+}  // namespace proclod
