@@ -162,6 +162,99 @@ bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& par
     return true;
 }
 
+// Defined in io/gltf_reader.cpp: read_gltf, also giving the Model material
+// that stands for glTF's default material (-1: none used).
+bool read_gltf_model(const std::string& path, Model& out, int& default_material, Diagnostics& diags);
+
+bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error) {
+    Model model;
+    int default_material = -1;
+    Diagnostics diags;
+    out = TriMesh{};
+    parts.clear();
+    if (!read_gltf_model(path, model, default_material, diags)) {
+        for (const Diagnostic& d : diags.all())
+            if (d.severity == Severity::Error) error += (error.empty() ? "" : "; ") + d.message;
+        if (error.empty()) error = "cannot read glTF file";
+        return false;
+    }
+    bool any_uvs = false;
+    std::size_t vertices = 0;
+    for (const Leaf& leaf : model.leaves) {
+        if (leaf.mesh < 0) continue;
+        const TriMesh& m = model.meshes[std::size_t(leaf.mesh)];
+        any_uvs = any_uvs || !m.uvs.empty();
+        vertices += m.positions.size();
+    }
+    if (vertices == 0) {
+        error = "the default scene has no triangles";
+        return false;
+    }
+    if (vertices > (std::size_t{1} << 28)) {
+        error = "the flattened scene has more than 2^28 vertices";
+        return false;
+    }
+    // Appends `m` (already in the asset frame) to `dst`.
+    const auto append = [any_uvs](TriMesh& dst, const TriMesh& m) {
+        const std::uint32_t base = std::uint32_t(dst.positions.size());
+        dst.positions.insert(dst.positions.end(), m.positions.begin(), m.positions.end());
+        dst.normals.insert(dst.normals.end(), m.normals.begin(), m.normals.end());
+        if (any_uvs) {
+            if (m.uvs.size() == m.positions.size()) dst.uvs.insert(dst.uvs.end(), m.uvs.begin(), m.uvs.end());
+            else dst.uvs.resize(dst.positions.size(), glm::vec2(0.0f));
+        }
+        for (std::uint32_t i : m.indices) dst.indices.push_back(base + i);
+    };
+    std::map<int, std::size_t> part_of;  // Model material (-1: none) -> part
+    for (const Leaf& leaf : model.leaves) {
+        if (leaf.mesh < 0) continue;
+        const TriMesh& src = model.meshes[std::size_t(leaf.mesh)];
+        const glm::dmat4 xf(leaf.transform);
+        const glm::dmat3 linear(xf);
+        const double det = glm::determinant(linear);
+        TriMesh m;
+        m.positions.reserve(src.positions.size());
+        for (const glm::vec3& p : src.positions) {
+            const glm::vec3 q(xf * glm::dvec4(glm::dvec3(p), 1.0));
+            if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) {
+                error = "a node transform takes a vertex to a non-finite position";
+                out = TriMesh{};
+                parts.clear();
+                return false;
+            }
+            m.positions.push_back(q);
+        }
+        m.uvs = src.uvs;
+        m.indices = src.indices;
+        // A mirroring transform flips the winding (glTF 3.7.4): flip it back.
+        if (det < 0)
+            for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) std::swap(m.indices[i + 1], m.indices[i + 2]);
+        if (det != 0 && std::isfinite(det) && src.normals.size() == src.positions.size()) {
+            const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(linear));
+            for (const glm::vec3& n : src.normals) {
+                const glm::dvec3 t = normal_matrix * glm::dvec3(n);
+                const double l = glm::length(t);
+                m.normals.push_back(l > 0 && std::isfinite(l) ? glm::vec3(t / l) : glm::vec3(0, 1, 0));
+            }
+        } else {
+            compute_normals(m);
+        }
+        append(out, m);
+        const int key = int(leaf.material) == default_material ? -1 : int(leaf.material);
+        auto [it, fresh] = part_of.emplace(key, parts.size());
+        if (fresh) {
+            AssetPart part;
+            if (key >= 0 && std::size_t(key) < model.materials.size()) {
+                part.material = model.materials[std::size_t(key)];
+                part.has_material = true;
+            }
+            parts.push_back(std::move(part));
+        }
+        append(parts[it->second].mesh, m);
+    }
+    return true;
+}
+
 static TriMesh unit_cube() {
     TriMesh m;
     const glm::vec3 n[6] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
@@ -211,15 +304,28 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
         if (!in) {
             error = "asset '" + path + "' not found (looked for " + asset->path + "); nothing inserted";
-        } else if (ext != ".obj") {
-            error = "asset '" + path + "': unsupported format '" + ext + "' (use .obj); nothing inserted";
+        } else if (ext != ".obj" && ext != ".gltf" && ext != ".glb") {
+            error = "asset '" + path + "': unsupported format '" + ext + "' (use .obj, .gltf or .glb); nothing inserted";
         } else {
             std::ostringstream ss;
             ss << in.rdbuf();
             asset->hash = fnv1a64(ss.str());
             std::string why;
-            if (!load_obj(asset->path, asset->mesh, asset->parts, why))
+            if (ext == ".obj") {
+                if (!load_obj(asset->path, asset->mesh, asset->parts, why))
+                    error = "asset '" + path + "' cannot be read: " + why + "; nothing inserted";
+            } else if (!load_gltf_asset(asset->path, asset->mesh, asset->parts, why)) {
                 error = "asset '" + path + "' cannot be read: " + why + "; nothing inserted";
+            } else {
+                // A .gltf may keep its buffers in other files: hash what was read too.
+                const auto bytes = [](const auto& v) {
+                    return std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+                };
+                asset->hash = fnv1a64(bytes(asset->mesh.positions), asset->hash);
+                asset->hash = fnv1a64(bytes(asset->mesh.normals), asset->hash);
+                asset->hash = fnv1a64(bytes(asset->mesh.uvs), asset->hash);
+                asset->hash = fnv1a64(bytes(asset->mesh.indices), asset->hash);
+            }
         }
     }
     std::shared_ptr<const Asset> result;

@@ -59,6 +59,11 @@ bool load_obj(const std::string& path, TriMesh& out, std::string& error);
 /// The same, also splitting the triangles by MTL material into `parts`
 /// (colours: Kd linear, d opacity, Ns -> roughness, map_Kd texture).
 bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error);
+/// Reads a glTF 2.0 file (.glb or .gltf) as an asset: the default scene's
+/// triangles flattened into the file's frame (node transforms applied), split
+/// into one part per material in first-use order; primitives without a
+/// material make a part without material. Returns false with `error` set on failure.
+bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error);
 
 std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 1469598103934665603ull);
 
