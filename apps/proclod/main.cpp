@@ -18,6 +18,8 @@
 #include "proclod/lod_bench.hpp"
 #include "proclod/lod_frame.hpp"
 #include "proclod/lod_pipeline.hpp"
+#include "proclod/image_metrics.hpp"
+#include "proclod/render.hpp"
 #include "proclod/parser.hpp"
 #include "proclod/program.hpp"
 
@@ -124,6 +126,33 @@ void set_asset_folders(const std::vector<std::string>& dirs, DeriveOptions& o) {
     o.allowed_roots = dirs;
 }
 
+std::string impostor_folder(const std::string& cache_dir, const std::string& output) {
+    if (!cache_dir.empty()) return (std::filesystem::path(cache_dir) / "impostors").string();
+    return (std::filesystem::path(output).parent_path() / "impostors").string();
+}
+
+/// The offscreen GL context, made on first use (nullptr with one warning
+/// when there is none: impostors stay untextured, renders are impossible).
+GlContext* gl_context(Diagnostics& diags) {
+    static std::unique_ptr<GlContext> ctx;
+    static bool tried = false;
+    if (!tried) {
+        tried = true;
+        std::string error;
+        ctx = GlContext::create(&error);
+        if (!ctx) diags.warning({}, "no offscreen OpenGL (" + error + ")");
+    }
+    return ctx.get();
+}
+
+/// Bakes the images of the model's assets that are not in `dir` yet.
+void bake_missing_impostors(const Model& model, const std::string& dir, Diagnostics& diags) {
+    GlContext* ctx = gl_context(diags);
+    if (!ctx) return;
+    const int n = bake_impostors(*ctx, model, dir, ImpostorOptions{}, diags);
+    if (n > 0) std::printf("baked %d impostor image(s) into %s\n", n, dir.c_str());
+}
+
 struct LodRun {
     std::string rules, config, out, out_pattern, stats, frames, strategy = "ours", cache, rewritten;
     LotOptions lots;
@@ -166,6 +195,202 @@ void add_frame_detail(nlohmann::ordered_json& j, const Model& frame, const Frame
     hist["100"] = bins[10];
     hist["culled"] = culled;
     j["keep_histogram"] = hist;
+}
+
+bool parse_size(const std::string& text, int& w, int& h) {
+    static const std::regex re(R"(^\s*([0-9]+)\s*[xX]\s*([0-9]+)\s*$)");
+    std::smatch m;
+    if (!std::regex_match(text, m, re)) return false;
+    w = std::stoi(m[1]);
+    h = std::stoi(m[2]);
+    return w > 0 && h > 0 && w <= kMaxPngSide && h <= kMaxPngSide;
+}
+
+/// "px,py,pz:lx,ly,lz[:fov]" -> camera.
+bool parse_camera(const std::string& text, Camera& cam) {
+    static const std::regex num(R"([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)");
+    std::vector<double> v;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), num); it != std::sregex_iterator(); ++it)
+        v.push_back(std::stod(it->str()));
+    if (v.size() != 6 && v.size() != 7) return false;
+    cam.position = vec3(v[0], v[1], v[2]);
+    cam.look_at = vec3(v[3], v[4], v[5]);
+    if (v.size() == 7) cam.fov_y = v[6];
+    return cam.fov_y > 0 && cam.fov_y < 180 && glm::length(cam.look_at - cam.position) > 0;
+}
+
+struct RenderRun {
+    std::string input, config, out, size, color_by = "none", camera, frames, json, cache;
+    bool wireframe = false, full = false;
+    double ortho = 0.0;
+    LotOptions lots;
+    DeriveOptions derive;
+};
+
+RenderOptions render_options(const RenderRun& r, const Camera& cam) {
+    RenderOptions o;
+    o.width = cam.width;
+    o.height = cam.height;
+    o.color_by = r.color_by == "lod" ? ColorBy::Lod : r.color_by == "tags" ? ColorBy::Tags : ColorBy::None;
+    o.wireframe = r.wireframe;
+    if (r.ortho > 0) {
+        o.projection = Projection::Orthographic;
+        o.ortho_half_height = r.ortho;
+    }
+    return o;
+}
+
+/// The full model and the LoD scene of a rules + config pair, for render and compare.
+struct LodInputs {
+    LodPipeline lp;
+    std::vector<Lot> lots;
+    std::unique_ptr<LevelCache> cache;
+    std::unique_ptr<LodScene> scene;
+    LodSettings settings;
+};
+
+int prepare_inputs(RenderRun& r, LodInputs& in, Diagnostics& diags) {
+    bool lots_ok = true;
+    in.lots = make_lots(r.lots, diags, lots_ok);
+    if (!lots_ok) return r.lots.lots_file.empty() ? 2 : 1;
+    if (!prepare_lod(r.input, r.config, r.derive.start_rule, in.lp, diags, r.derive.allowed_roots)) return 1;
+    in.settings.min_keep = in.lp.config.min_keep;
+    in.settings.levels = in.lp.config.levels;
+    for (const FocusSpec& f : in.lp.config.focus) in.settings.focus.push_back(f.name);
+    in.settings.need_level_errors = in.lp.config.keep.find("ScreenError_LoD") != std::string::npos;
+    const std::string cache_dir = !r.cache.empty() ? r.cache : in.lp.config.cache_dir ? *in.lp.config.cache_dir
+                                                                                       : default_cache_dir();
+    in.settings.impostor_dir = impostor_folder(cache_dir, r.out.empty() ? std::string("x") : r.out);
+    in.cache = std::make_unique<LevelCache>(cache_dir);
+    in.scene = std::make_unique<LodScene>(derive(*in.lp.rewritten, in.lots, r.derive, diags), in.settings, *in.cache,
+                                          diags);
+    bake_missing_impostors(in.scene->model(), in.settings.impostor_dir, diags);
+    return 0;
+}
+
+int run_render(RenderRun& r, Diagnostics& diags) {
+    GlContext* ctx = gl_context(diags);
+    if (!ctx) {
+        diags.error({}, "proclod render needs offscreen OpenGL (EGL); none is available");
+        return 1;
+    }
+    Camera cam;
+    Model model;
+    const bool is_rules = std::filesystem::path(r.input).extension() == ".cga";
+    if (is_rules) {
+        if (r.config.empty()) {
+            std::cerr << "proclod: error: rendering rules needs --config lod.toml (or render a .glb)\n";
+            return 2;
+        }
+        LodInputs in;
+        if (int rc = prepare_inputs(r, in, diags)) return rc;
+        int frame = 0;
+        if (!r.frames.empty()) {
+            int last = 0;
+            if (!parse_frames(r.frames, in.lp.config.frame_count(), frame, last) || last != frame) {
+                std::cerr << "proclod: error: --frame expects one frame of the camera path\n";
+                return 2;
+            }
+        }
+        cam = in.lp.config.camera_at_frame(frame);
+        if (r.full) {
+            model = derive(*in.lp.original, in.lots, r.derive, diags);
+        } else {
+            FrameChoice c = in.scene->evaluate(*in.lp.keep, cam, diags);
+            model = in.scene->build(c, diags);
+            std::printf("frame %d: %llu triangles\n", frame, (unsigned long long)c.stats.triangles);
+        }
+    } else {
+        if (!read_gltf(r.input, model, diags)) return 1;
+        if (!r.config.empty()) {
+            LodConfig cfg;
+            if (!load_lod_config(r.config, cfg, diags)) return 1;
+            cam = cfg.camera;
+        }
+    }
+    if (!r.camera.empty() && !parse_camera(r.camera, cam)) {
+        std::cerr << "proclod: error: --camera expects px,py,pz:lx,ly,lz[:fov_degrees] (got '" << r.camera << "')\n";
+        return 2;
+    }
+    if (!is_rules && r.config.empty() && r.camera.empty()) {
+        // Look at the model from the front-right, a little above.
+        const Box3 b = model.bounds();
+        const vec3 c = (b.min + b.max) * 0.5, s = b.size();
+        const double d = std::max({s.x, s.y, s.z}) * 1.6 + 1.0;
+        cam.position = c + glm::normalize(vec3(0.8, 0.45, 1.0)) * d;
+        cam.look_at = c;
+    }
+    if (!r.size.empty() && !parse_size(r.size, cam.width, cam.height)) {
+        std::cerr << "proclod: error: --size expects WIDTHxHEIGHT (got '" << r.size << "')\n";
+        return 2;
+    }
+    Image img = render_model(*ctx, model, cam, render_options(r, cam), diags);
+    if (img.empty()) return 1;
+    if (!write_png(img, r.out, diags)) return 1;
+    std::printf("wrote %s (%dx%d, %llu triangles)\n", r.out.c_str(), img.width, img.height,
+                (unsigned long long)model.triangle_count());
+    return finish(diags);
+}
+
+int run_compare(RenderRun& r, Diagnostics& diags) {
+    GlContext* ctx = gl_context(diags);
+    if (!ctx) {
+        diags.error({}, "proclod compare needs offscreen OpenGL (EGL); none is available");
+        return 1;
+    }
+    LodInputs in;
+    if (int rc = prepare_inputs(r, in, diags)) return rc;
+    int first = 0, last = in.lp.config.frame_count() - 1;
+    if (!r.frames.empty() && !parse_frames(r.frames, in.lp.config.frame_count(), first, last)) {
+        std::cerr << "proclod: error: --frames expects N or A:B within the camera path's "
+                  << in.lp.config.frame_count() << " frame(s)\n";
+        return 2;
+    }
+    const Model full = derive(*in.lp.original, in.lots, r.derive, diags);
+    const std::uint64_t full_tris = full.triangle_count();
+    std::printf("%6s %10s %8s %8s %8s %10s\n", "frame", "PSNR dB", "SSIM", "IoU", "tri %", "triangles");
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+    double sum_psnr = 0, sum_ssim = 0, sum_iou = 0, sum_ratio = 0;
+    int finite = 0, n = 0;
+    for (int i = first; i <= last; ++i) {
+        Camera cam = in.lp.config.camera_at_frame(i);
+        if (!r.size.empty() && !parse_size(r.size, cam.width, cam.height)) {
+            std::cerr << "proclod: error: --size expects WIDTHxHEIGHT\n";
+            return 2;
+        }
+        FrameChoice c = in.scene->evaluate(*in.lp.keep, cam, diags);
+        const Model lod = in.scene->build(c, diags);
+        RenderOptions o = render_options(r, cam);
+        o.background = {0, 0, 0, 0};
+        const Image a = render_model(*ctx, full, cam, o, diags), b = render_model(*ctx, lod, cam, o, diags);
+        const ImageDiff d = compare_images(a, b);
+        const double ratio = full_tris ? double(c.stats.triangles) / double(full_tris) : 0.0;
+        std::printf("%6d %10.2f %8.4f %8.4f %8.2f %10llu\n", i, d.psnr, d.ssim, d.coverage_iou, ratio * 100,
+                    (unsigned long long)c.stats.triangles);
+        frames.push_back({{"frame", i}, {"psnr", std::isfinite(d.psnr) ? nlohmann::ordered_json(d.psnr) : nullptr},
+                          {"ssim", d.ssim}, {"iou", d.coverage_iou}, {"triangle_ratio", ratio},
+                          {"triangles", c.stats.triangles}, {"full_triangles", full_tris}});
+        if (std::isfinite(d.psnr)) {
+            sum_psnr += d.psnr;
+            ++finite;
+        }
+        sum_ssim += d.ssim;
+        sum_iou += d.coverage_iou;
+        sum_ratio += ratio;
+        ++n;
+    }
+    if (n > 0)
+        std::printf("%6s %10.2f %8.4f %8.4f %8.2f   (PSNR mean over %d finite frames)\n", "mean",
+                    finite ? sum_psnr / finite : INFINITY, sum_ssim / n, sum_iou / n, sum_ratio / n * 100, finite);
+    if (!r.json.empty()) {
+        nlohmann::ordered_json j;
+        j["frames"] = frames;
+        j["mean"] = {{"psnr", finite ? nlohmann::ordered_json(sum_psnr / finite) : nullptr},
+                     {"ssim", n ? sum_ssim / n : 0.0}, {"iou", n ? sum_iou / n : 0.0},
+                     {"triangle_ratio", n ? sum_ratio / n : 0.0}};
+        if (!write_file_atomic(r.json, j.dump(2) + "\n", diags)) return 1;
+    }
+    return finish(diags);
 }
 
 struct BenchRun {
@@ -276,13 +501,13 @@ int run_lod(LodRun& r, Diagnostics& diags) {
     for (const FocusSpec& f : lp.config.focus) settings.focus.push_back(f.name);
     settings.need_level_errors = lp.config.keep.find("ScreenError_LoD") != std::string::npos;
     const std::string first_out = !r.out.empty() ? r.out : probe;
-    if (!first_out.empty())
-        settings.impostor_dir = (std::filesystem::path(first_out).parent_path() / "impostors").string();
-
     const std::string cache_dir = r.no_cache ? std::string()
                                   : !r.cache.empty() ? r.cache
                                   : lp.config.cache_dir ? *lp.config.cache_dir
                                                         : default_cache_dir();
+    // Impostor images live in the cache, keyed by asset content hash; with no
+    // cache, beside the output.
+    settings.impostor_dir = impostor_folder(cache_dir, first_out);
     LevelCache cache(r.strategy == "ours" ? cache_dir : std::string());
     std::unique_ptr<LodScene> scene;
     double setup = 0.0;
@@ -308,6 +533,7 @@ int run_lod(LodRun& r, Diagnostics& diags) {
         if (scene) {
             choice = scene->evaluate(*lp.keep, cam, diags);
             s = choice.stats;
+            if (want_model && s.impostor > 0) bake_missing_impostors(scene->model(), settings.impostor_dir, diags);
             if (want_model) frame = scene->build(choice, diags);
         } else {
             s = standard_lod_frame(*lp.rewritten, lots, r.derive, *lp.keep, cam, settings, diags,
@@ -441,6 +667,52 @@ int main(int argc, char** argv) {
     lod_cmd->add_option("--assets", lod_assets, "folder asset paths are relative to; repeat to allow more folders");
     lod_cmd->add_flag("--strict", lod.strict, "treat warnings as errors");
 
+    // render, compare, bake
+    auto* render_cmd = app.add_subcommand("render", "render a model (.glb) or rules at LoD (.cga --config) to PNG");
+    RenderRun render;
+    std::vector<std::string> render_assets;
+    render_cmd->add_option("input", render.input, "MODEL.glb/.gltf, or RULES.cga with --config")
+        ->required()->check(CLI::ExistingFile);
+    render_cmd->add_option("--config", render.config, "LoD configuration: its camera, and LoD for rules")
+        ->check(CLI::ExistingFile);
+    render_cmd->add_option("-o,--output", render.out, "PNG to write")->required();
+    render_cmd->add_option("--camera", render.camera, "camera px,py,pz:lx,ly,lz[:fov_degrees]");
+    render_cmd->add_option("--frame", render.frames, "camera path frame (rules)");
+    render_cmd->add_option("--size", render.size, "image WIDTHxHEIGHT (default: the camera's resolution)");
+    render_cmd->add_option("--color-by", render.color_by, "none, lod or tags")
+        ->check(CLI::IsMember({"none", "lod", "tags"}));
+    render_cmd->add_flag("--wireframe", render.wireframe, "overlay the edges");
+    render_cmd->add_flag("--full", render.full, "rules: render the full model instead of the LoD frame");
+    render_cmd->add_option("--ortho", render.ortho, "orthographic view with this half height in metres");
+    render_cmd->add_option("--lot", render.lots.lot, "lot rectangle WIDTHxDEPTH in metres (rules)");
+    render_cmd->add_option("--lots", render.lots.lots_file, "lots file (rules)")->check(CLI::ExistingFile);
+    render_cmd->add_option("--cache", render.cache, "level and impostor cache folder");
+    render_cmd->add_option("--assets", render_assets, "asset folders (rules)");
+
+    auto* compare_cmd = app.add_subcommand("compare", "fidelity of the LoD model against the full model, per frame");
+    RenderRun compare;
+    std::vector<std::string> compare_assets;
+    compare_cmd->add_option("rules", compare.input, "CGA rule file")->required()->check(CLI::ExistingFile);
+    compare_cmd->add_option("--config", compare.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
+    compare_cmd->add_option("--frames", compare.frames, "frames A:B (default: all)");
+    compare_cmd->add_option("--size", compare.size, "render size WIDTHxHEIGHT (default: the camera's)");
+    compare_cmd->add_option("--json", compare.json, "write per-frame and mean figures as JSON");
+    compare_cmd->add_option("--lot", compare.lots.lot, "lot rectangle WIDTHxDEPTH in metres");
+    compare_cmd->add_option("--lots", compare.lots.lots_file, "lots file")->check(CLI::ExistingFile);
+    compare_cmd->add_option("--cache", compare.cache, "level and impostor cache folder");
+    compare_cmd->add_option("--assets", compare_assets, "asset folders");
+
+    auto* bake_cmd = app.add_subcommand("bake", "bake the impostor images of every asset the rules insert");
+    RenderRun bake;
+    int bake_size = 256;
+    bool bake_force = false;
+    bake_cmd->add_option("rules", bake.input, "CGA rule file")->required()->check(CLI::ExistingFile);
+    bake_cmd->add_option("--lot", bake.lots.lot, "lot rectangle WIDTHxDEPTH in metres");
+    bake_cmd->add_option("--lots", bake.lots.lots_file, "lots file")->check(CLI::ExistingFile);
+    bake_cmd->add_option("--cache", bake.cache, "cache folder (default $XDG_CACHE_HOME/proclod)");
+    bake_cmd->add_option("--size", bake_size, "image size in texels (default 256)")->check(CLI::Range(8, 4096));
+    bake_cmd->add_flag("--force", bake_force, "bake again images already there");
+
     // bench
     auto* bench_cmd = app.add_subcommand("bench", "LoD strategies side by side on the same camera frames");
     BenchRun bench;
@@ -525,6 +797,34 @@ int main(int argc, char** argv) {
             if (!write_file_atomic(target, dot, diags)) return 1;
             print_rewrite(lp);
         }
+        return finish(diags);
+    }
+
+    if (*render_cmd) {
+        set_asset_folders(render_assets, render.derive);
+        return run_render(render, diags);
+    }
+    if (*compare_cmd) {
+        set_asset_folders(compare_assets, compare.derive);
+        return run_compare(compare, diags);
+    }
+    if (*bake_cmd) {
+        bool lots_ok = true;
+        std::vector<Lot> lots = make_lots(bake.lots, diags, lots_ok);
+        if (!lots_ok) return 2;
+        auto program = load_program(bake.input, diags);
+        if (!program || diags.has_errors()) return 1;
+        const Model model = derive(*program, lots, bake.derive, diags);
+        GlContext* ctx = gl_context(diags);
+        if (!ctx) {
+            diags.error({}, "proclod bake needs offscreen OpenGL (EGL); none is available");
+            return 1;
+        }
+        const std::string dir = impostor_folder(bake.cache.empty() ? default_cache_dir() : bake.cache, "x");
+        ImpostorOptions io;
+        io.size = bake_size;
+        const int n = bake_impostors(*ctx, model, dir, io, diags, bake_force);
+        std::printf("baked %d impostor image(s) of %zu asset(s) into %s\n", n, model.assets.size(), dir.c_str());
         return finish(diags);
     }
 
