@@ -282,3 +282,43 @@ TEST(CliLod, BenchRunsTheStrategiesOnTheSameFrames) {
     CliRun bad = sh("bench " + example() + " --config " + cfg + " --strategies ours,fast");
     EXPECT_EQ(bad.code, 2) << bad.out;
 }
+
+// ------------------------------------------------------------- renders
+
+TEST(CliRender, RenderCompareAndBakeTheHouse) {
+    fs::path d = temp_dir("render");
+    const std::string cache = (d / "cache").string();
+    CliRun b = sh("bake " + example() + " --lot 20x14 --cache " + cache + " --size 64");
+    ASSERT_EQ(b.code, 0) << b.out;
+    // Six asset files are inserted by the house (builtin:cube is polygons).
+    EXPECT_NE(b.out.find("baked 6 impostor image(s)"), std::string::npos) << b.out;
+    std::size_t pngs = 0;
+    for (const auto& e : fs::directory_iterator(d / "cache" / "impostors")) pngs += e.path().extension() == ".png";
+    EXPECT_EQ(pngs, 6u);
+
+    CliRun r = sh("render " + example() + " --lot 20x14 --config " + house_config() + " --cache " + cache +
+                  " --size 160x90 --color-by lod -o " + (d / "lod.png").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream png(d / "lod.png", std::ios::binary);
+    std::string head(24, '\0');
+    png.read(head.data(), 24);
+    EXPECT_EQ(head.substr(1, 3), "PNG");
+    // IHDR width and height, big-endian at bytes 16..23.
+    auto be32 = [&](int at) {
+        return (unsigned(std::uint8_t(head[at])) << 24) | (unsigned(std::uint8_t(head[at + 1])) << 16) |
+               (unsigned(std::uint8_t(head[at + 2])) << 8) | unsigned(std::uint8_t(head[at + 3]));
+    };
+    EXPECT_EQ(be32(16), 160u);
+    EXPECT_EQ(be32(20), 90u);
+
+    CliRun c = sh("compare " + example() + " --lot 20x14 --config " + house_config() + " --cache " + cache +
+                  " --size 160x90 --json " + (d / "cmp.json").string());
+    ASSERT_EQ(c.code, 0) << c.out;
+    nlohmann::json j = read_json(d / "cmp.json");
+    ASSERT_EQ(j["frames"].size(), 1u);
+    const double ssim = j["frames"][0]["ssim"].get<double>();
+    EXPECT_GT(ssim, 0.5);
+    EXPECT_LT(ssim, 1.0);  // the LoD model is not the full one
+    EXPECT_GT(j["frames"][0]["triangle_ratio"].get<double>(), 0.0);
+    EXPECT_LT(j["frames"][0]["triangle_ratio"].get<double>(), 1.0);
+}

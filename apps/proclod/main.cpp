@@ -812,7 +812,12 @@ int main(int argc, char** argv) {
         bool lots_ok = true;
         std::vector<Lot> lots = make_lots(bake.lots, diags, lots_ok);
         if (!lots_ok) return 2;
-        auto program = load_program(bake.input, diags);
+        auto original = load_program(bake.input, diags);
+        if (!original || diags.has_errors()) return 1;
+        // The assets an InsertLoD may replace: every i() once rewritten for LoD.
+        LodRewrite rw;
+        if (!rewrite_for_lod(*original, LodRewriteOptions{}, rw, diags)) return 1;
+        auto program = build_program(std::move(rw.file), diags);
         if (!program || diags.has_errors()) return 1;
         const Model model = derive(*program, lots, bake.derive, diags);
         GlContext* ctx = gl_context(diags);
