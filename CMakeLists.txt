@@ -87,6 +87,17 @@ if(PROCLOD_BUILD_TESTS)
   add_dependencies(proclod_tests proclod_cli)
   include(GoogleTest)
   gtest_discover_tests(proclod_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  # Reduced side-by-side benchmarks, so the published numbers cannot silently
+  # rot: `ctest -L bench` (they also run with the rest; each takes seconds).
+  add_test(NAME bench_house_path
+           COMMAND proclod_cli bench ${CMAKE_CURRENT_SOURCE_DIR}/examples/house/house.cga --lot 20x14
+                   --config ${CMAKE_CURRENT_SOURCE_DIR}/examples/house/lod_path.toml --frames 0:19
+                   --json ${CMAKE_CURRENT_BINARY_DIR}/bench_house_path.json)
+  add_test(NAME bench_hotel_path
+           COMMAND proclod_cli bench ${CMAKE_CURRENT_SOURCE_DIR}/examples/hotel/hotel.cga --lot 36x20
+                   --config ${CMAKE_CURRENT_SOURCE_DIR}/examples/hotel/hotel_path.toml --frames 0:19
+                   --json ${CMAKE_CURRENT_BINARY_DIR}/bench_hotel_path.json)
+  set_tests_properties(bench_house_path bench_hotel_path PROPERTIES LABELS bench TIMEOUT 300)
 endif()
 
 if(PROCLOD_BUILD_BENCH)

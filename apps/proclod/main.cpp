@@ -89,12 +89,18 @@ void print_summary(const Model& m, const std::string& out) {
     if (!out.empty()) std::printf("wrote %s\n", out.c_str());
 }
 
-bool parse_frames(const std::string& text, int count, int& first, int& last) {
-    static const std::regex re(R"(^\s*([0-9]+)\s*(?::\s*([0-9]+))?\s*$)");
+/// N, A:B, or A:B:STEP (compare: every STEP-th frame).
+bool parse_frames(const std::string& text, int count, int& first, int& last, int* step = nullptr) {
+    static const std::regex re(R"(^\s*([0-9]{1,9})\s*(?::\s*([0-9]{1,9})(?:\s*:\s*([0-9]{1,9}))?)?\s*$)");
     std::smatch m;
     if (!std::regex_match(text, m, re)) return false;
     first = std::stoi(m[1]);
     last = m[2].matched ? std::stoi(m[2]) : first;
+    if (m[3].matched) {
+        if (!step) return false;
+        *step = std::stoi(m[3]);
+        if (*step < 1) return false;
+    }
     return first <= last && last < count;
 }
 
@@ -341,8 +347,9 @@ int run_compare(RenderRun& r, Diagnostics& diags) {
     LodInputs in;
     if (int rc = prepare_inputs(r, in, diags)) return rc;
     int first = 0, last = in.lp.config.frame_count() - 1;
-    if (!r.frames.empty() && !parse_frames(r.frames, in.lp.config.frame_count(), first, last)) {
-        std::cerr << "proclod: error: --frames expects N or A:B within the camera path's "
+    int step = 1;
+    if (!r.frames.empty() && !parse_frames(r.frames, in.lp.config.frame_count(), first, last, &step)) {
+        std::cerr << "proclod: error: --frames expects N, A:B or A:B:STEP within the camera path's "
                   << in.lp.config.frame_count() << " frame(s)\n";
         return 2;
     }
@@ -352,7 +359,7 @@ int run_compare(RenderRun& r, Diagnostics& diags) {
     nlohmann::ordered_json frames = nlohmann::ordered_json::array();
     double sum_psnr = 0, sum_ssim = 0, sum_iou = 0, sum_ratio = 0;
     int finite = 0, n = 0;
-    for (int i = first; i <= last; ++i) {
+    for (int i = first; i <= last; i += step) {
         Camera cam = in.lp.config.camera_at_frame(i);
         if (!r.size.empty() && !parse_size(r.size, cam.width, cam.height)) {
             std::cerr << "proclod: error: --size expects WIDTHxHEIGHT\n";
@@ -694,7 +701,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> compare_assets;
     compare_cmd->add_option("rules", compare.input, "CGA rule file")->required()->check(CLI::ExistingFile);
     compare_cmd->add_option("--config", compare.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
-    compare_cmd->add_option("--frames", compare.frames, "frames A:B (default: all)");
+    compare_cmd->add_option("--frames", compare.frames, "frames A:B or A:B:STEP (default: all)");
     compare_cmd->add_option("--size", compare.size, "render size WIDTHxHEIGHT (default: the camera's)");
     compare_cmd->add_option("--json", compare.json, "write per-frame and mean figures as JSON");
     compare_cmd->add_option("--lot", compare.lots.lot, "lot rectangle WIDTHxDEPTH in metres");
