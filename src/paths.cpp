@@ -1,5 +1,6 @@
 #include "proclod/paths.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace proclod {
@@ -22,8 +23,14 @@ bool path_within(const std::string& path, const std::vector<std::string>& roots)
 }
 
 std::string roots_text(const std::vector<std::string>& roots) {
+    std::vector<std::string> seen;
     std::string out;
-    for (const std::string& r : roots) out += (out.empty() ? "" : ", ") + (r.empty() ? std::string(".") : r);
+    for (const std::string& r : roots) {
+        const std::string shown = r.empty() ? std::string(".") : r;
+        if (std::find(seen.begin(), seen.end(), shown) != seen.end()) continue;
+        seen.push_back(shown);
+        out += (out.empty() ? "" : ", ") + shown;
+    }
     return out;
 }
 

@@ -1,4 +1,5 @@
 // Derivation tests: operations on hand-computed cases, tags, seeds, limits.
+#include "assets/assets.hpp"
 #include "proclod/derive.hpp"
 #include "proclod/parser.hpp"
 
@@ -388,4 +389,34 @@ TEST(DeriveImports, ImportCallSetsTheImportsAttributes) {
     EXPECT_EQ(bad.all()[0].loc.line, 2);
     EXPECT_EQ(bad.all()[0].loc.column, 24);
     fs::remove_all(dir);
+}
+
+// Found by fuzzing (fuzz/crashes/): each once undefined behaviour or a bad print.
+TEST(FuzzRegressions, NonFiniteCompSelectorSelectsNothing) {
+    Result r = run("attr e = 0\nLot --> extrude(2) comp(f){ (0/e)*1e300 : A | all : B }\n");
+    EXPECT_EQ(r.errors, 0);
+    EXPECT_TRUE(leaves_named(r.model, "A").empty());
+    EXPECT_EQ(leaves_named(r.model, "B").size(), 6u);
+}
+
+TEST(FuzzRegressions, ImportCallWithDottedRulePrintsBack) {
+    Diagnostics d;
+    auto f = parse_source("import P : \"p.cga\"\nLot --> P(a = 1).B.C\n", "t.cga", d);
+    ASSERT_TRUE(f);
+    const std::string text = print_file(*f);
+    EXPECT_NE(text.find("P(a = 1).B.C"), std::string::npos) << text;
+    auto g = parse_source(text, "t2.cga", d);
+    EXPECT_TRUE(same_ast(*f, *g));
+    EXPECT_EQ(d.error_count(), 0);
+}
+
+// Found by fuzzing: a face index near INT_MAX overflowed the range check.
+TEST(FuzzRegressionsObj, HugeFaceIndexIsAnError) {
+    const auto path = std::filesystem::temp_directory_path() / "proclod_huge_index.obj";
+    std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1077777777 2 2\n";
+    proclod::TriMesh m;
+    std::string error;
+    EXPECT_FALSE(proclod::load_obj(path.string(), m, error));
+    EXPECT_FALSE(error.empty());
+    std::filesystem::remove(path);
 }

@@ -107,6 +107,7 @@ struct Stmt {
     /// Import call with attribute values, `alias(attr = value, ...).Rule`:
     /// name is "alias.Rule"; the values hold for the rule's products.
     std::vector<std::pair<std::string, ExprPtr>> import_args;
+    std::string import_alias;           ///< the alias part of name ("alias" of "alias.Rule.Sub")
     std::vector<int> import_arg_attrs;  ///< resolved attribute ids of import_args
 };
 

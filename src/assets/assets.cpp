@@ -118,7 +118,7 @@ bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& par
         for (std::size_t f = 0; f < sh.mesh.indices.size() / 3; ++f)
             face_material.push_back(f < sh.mesh.material_ids.size() ? sh.mesh.material_ids[f] : -1);
         for (const tinyobj::index_t& ix : sh.mesh.indices) {
-            if (ix.vertex_index < 0 || std::size_t(3 * ix.vertex_index + 2) >= at.vertices.size()) {
+            if (ix.vertex_index < 0 || 3 * std::size_t(ix.vertex_index) + 2 >= at.vertices.size()) {
                 error = "face refers to a vertex that does not exist";
                 return false;
             }
@@ -129,7 +129,7 @@ bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& par
                 const float* v = &at.vertices[3 * std::size_t(ix.vertex_index)];
                 out.positions.emplace_back(v[0], v[1], v[2]);
                 if (has_normals) {
-                    if (ix.normal_index >= 0 && std::size_t(3 * ix.normal_index + 2) < at.normals.size()) {
+                    if (ix.normal_index >= 0 && 3 * std::size_t(ix.normal_index) + 2 < at.normals.size()) {
                         const float* n = &at.normals[3 * std::size_t(ix.normal_index)];
                         out.normals.emplace_back(n[0], n[1], n[2]);
                     } else {
@@ -137,7 +137,7 @@ bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& par
                     }
                 }
                 if (has_uvs) {
-                    if (ix.texcoord_index >= 0 && std::size_t(2 * ix.texcoord_index + 1) < at.texcoords.size()) {
+                    if (ix.texcoord_index >= 0 && 2 * std::size_t(ix.texcoord_index) + 1 < at.texcoords.size()) {
                         const float* t = &at.texcoords[2 * std::size_t(ix.texcoord_index)];
                         out.uvs.emplace_back(t[0], t[1]);
                     } else {

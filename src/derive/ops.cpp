@@ -296,7 +296,13 @@ static bool op_comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int 
     for (const Part& p : st.parts) {
         if (!p.key) { sels.push_back("all"); continue; }
         Value v = d.eval(*p.key, cur, f);
-        sels.push_back(v.is_float() ? "#" + std::to_string(long(v.as_float())) : v.as_string());
+        if (v.is_float()) {
+            // A face index; anything not a representable index selects nothing.
+            const double x = v.as_float();
+            sels.push_back(std::isfinite(x) && std::fabs(x) < 1e9 ? "#" + std::to_string(long(x)) : "#none");
+        } else {
+            sels.push_back(v.as_string());
+        }
     }
     std::vector<int> owner(nf, -1);
     std::vector<vec3> normals(nf);

@@ -372,7 +372,7 @@ private:
     /// alias(attr = value, ...).Rule: each attr must be one of the import's.
     void resolve_import_args(Stmt& s, const Scope& sc, int rule) {
         const Namespace& ns = p_.namespaces[sc.ns];
-        const std::string alias = s.name.substr(0, s.name.rfind('.'));
+        const std::string alias = s.import_alias.empty() ? s.name.substr(0, s.name.rfind('.')) : s.import_alias;
         s.import_arg_attrs.clear();
         for (auto& [name, value] : s.import_args) {
             resolve_expr(*value, sc, false);

@@ -452,6 +452,7 @@ private:
             expect(Tok::Comma, "',' or ')' in the import's attribute list");
         }
         expect(Tok::Dot, "'.' and a rule name after the import's attributes");
+        s.import_alias = s.name;
         s.name += "." + expect_ident("a rule name after the import's attributes");
         if (at(Tok::LParen)) {
             s.has_parens = true;

@@ -151,7 +151,7 @@ public:
         case StmtKind::Call:
             if (!s.import_args.empty()) {
                 // alias(attr = value, ...).Rule
-                const auto dot = s.name.rfind('.');
+                const std::size_t dot = s.import_alias.empty() ? s.name.rfind('.') : s.import_alias.size();
                 out_ << s.name.substr(0, dot) << '(';
                 for (std::size_t i = 0; i < s.import_args.size(); ++i)
                     out_ << (i ? ", " : "") << s.import_args[i].first << " = " << expr(*s.import_args[i].second);
