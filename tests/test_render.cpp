@@ -445,7 +445,7 @@ TEST(RenderWireframe, AddsDarkLinesAlongEdges) {
     ASSERT_FALSE(wired.empty());
     EXPECT_EQ(dark_count(plain, 0, 199, 0, 199), 0);
     // Every row of the left and right edges (x = 50, 149) has a dark pixel
-    // (a line on a pixel boundary is shared by two pixels under MSAA).
+    // (a line on a pixel boundary is shared by two pixels when antialiased).
     for (int y = 55; y < 145; y += 10) {
         EXPECT_GT(dark_count(wired, 48, 52, y, y), 0) << "left edge, row " << y;
         EXPECT_GT(dark_count(wired, 147, 151, y, y), 0) << "right edge, row " << y;
@@ -539,6 +539,16 @@ TEST(ImpostorBake, DiscCoversItsAreaAndFillsTheImageEdgeToEdge) {
         EXPECT_GT(im.at(p.x, p.y)[3], 0) << p.x << "," << p.y;
     EXPECT_EQ(im.at(0, 0)[3], 0);
     EXPECT_EQ(im.at(255, 255)[3], 0);
+    // Antialiased: the rim has partly covered texels; without, none.
+    const auto partial = [](const Image& i) {
+        int n = 0;
+        for (std::size_t k = 3; k < i.rgba.size(); k += 4) n += i.rgba[k] > 0 && i.rgba[k] < 255;
+        return n;
+    };
+    EXPECT_GT(partial(im), 256);
+    ImpostorOptions aliased;
+    aliased.samples = 1;
+    EXPECT_EQ(partial(bake_impostor(*ctx, std::span(&d, 1), std::span<const Material>(), aliased, diags)), 0);
 }
 
 TEST(ImpostorBake, LShapeCoverageAndBledColours) {

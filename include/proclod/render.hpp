@@ -85,9 +85,8 @@ public:
 
     /// "EGL <platform>: <GL_RENDERER>, OpenGL <GL_VERSION>", for logs.
     const std::string& description() const;
-    /// Most MSAA samples a render can use (0 when multisampling is unavailable).
-    int max_samples() const;
-    /// Largest render width or height.
+    /// Largest render width or height (with supersampling: of the
+    /// supersampled image; larger samples are reduced to fit).
     int max_size() const;
 
     struct Impl;  ///< internal (src/render)
@@ -138,7 +137,11 @@ struct RenderOptions {
     /// straight, not premultiplied, colours.
     glm::u8vec4 background{200, 210, 220, 255};
     Lighting lighting;
-    /// MSAA samples (clamped to GlContext::max_samples(); 0 or 1: off).
+    /// Anti-aliasing samples per pixel: an n x n supersampling grid, n =
+    /// floor(sqrt(samples)) in 1..4 (4: 2 x 2; 0 or 1: off), box filtered.
+    /// Supersampling, not MSAA: on llvmpipe 2 x 2 supersampling is 1.5-3x
+    /// faster than 4x MSAA, and Mesa 22's multisample resolve leaks (which
+    /// the sanitizer build reports).
     int samples = 4;
     /// Use Material::texture_file images (loaded once per file per context,
     /// mipmapped; an unreadable file is reported as a warning and the
@@ -182,7 +185,7 @@ Image render_model(GlContext& ctx, const Model& model, const Camera& camera, con
 struct ImpostorOptions {
     int size = 256;  ///< image width and height in texels (1 .. max_size())
     Lighting lighting;
-    int samples = 4;
+    int samples = 4;  ///< as RenderOptions::samples
     /// Fill the colour of transparent texels from the nearest covered texel
     /// (bleed_colors), so filtering and mipmaps show no dark halo.
     bool bleed = true;

@@ -201,12 +201,13 @@ bool init_gl(GlContext::Impl& impl, std::string& why) {
               std::to_string(epoxy_gl_version() % 10);
         return false;
     }
-    GLint samples = 0, rb = 0, vp[2] = {0, 0};
-    glGetIntegerv(GL_MAX_SAMPLES, &samples);
+    GLint rb = 0, vp[2] = {0, 0};
+    GLfloat lines[2] = {1.0f, 1.0f};
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &rb);
     glGetIntegerv(GL_MAX_VIEWPORT_DIMS, vp);
-    impl.max_samples = samples > 1 ? samples : 0;
+    glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, lines);
     impl.max_size = std::min({rb, vp[0], vp[1]});
+    impl.max_line_width = std::max(1.0f, lines[1]);
     if (epoxy_gl_version() >= 45 || epoxy_has_gl_extension("GL_ARB_clip_control")) {
         glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
         impl.depth = {true, GL_DEPTH_COMPONENT32F};
@@ -232,26 +233,25 @@ bool init_gl(GlContext::Impl& impl, std::string& why) {
 }
 
 void delete_targets(render::Framebuffers& fb) {
-    const GLuint fbos[] = {fb.msaa_fbo, fb.fbo};
-    const GLuint rbs[] = {fb.msaa_color, fb.msaa_depth, fb.color, fb.depth};
-    glDeleteFramebuffers(2, fbos);
-    glDeleteRenderbuffers(4, rbs);
+    const GLuint rbs[] = {fb.color, fb.depth};
+    glDeleteFramebuffers(1, &fb.fbo);
+    glDeleteRenderbuffers(2, rbs);
     fb = {};
 }
 
-// A framebuffer with a colour and a depth renderbuffer (multisampled when
-// samples > 0). False when GL reports it incomplete.
-bool make_target(GLuint& fbo, GLuint& color, GLuint& depth, int w, int h, int samples, GLenum depth_format) {
-    glGenFramebuffers(1, &fbo);
-    glGenRenderbuffers(1, &color);
-    glGenRenderbuffers(1, &depth);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glBindRenderbuffer(GL_RENDERBUFFER, color);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-    glBindRenderbuffer(GL_RENDERBUFFER, depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, depth_format, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+// The target: RGBA8 colour and depth renderbuffers. False when GL reports it
+// incomplete.
+bool make_target(render::Framebuffers& fb, int w, int h, GLenum depth_format) {
+    glGenFramebuffers(1, &fb.fbo);
+    glGenRenderbuffers(1, &fb.color);
+    glGenRenderbuffers(1, &fb.depth);
+    glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
+    glBindRenderbuffer(GL_RENDERBUFFER, fb.color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, fb.color);
+    glBindRenderbuffer(GL_RENDERBUFFER, fb.depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, depth_format, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, fb.depth);
     return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
 }
 
@@ -281,12 +281,10 @@ bool GlContext::Impl::make_current(Diagnostics& diags) {
 
 void GlContext::Impl::release() { eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 
-bool GlContext::Impl::prepare_targets(int width, int height, int samples, Diagnostics& diags) {
-    if (fb.width != width || fb.height != height || fb.samples != samples) {
+bool GlContext::Impl::prepare_targets(int width, int height, Diagnostics& diags) {
+    if (fb.width != width || fb.height != height) {
         delete_targets(fb);
-        bool ok = make_target(fb.fbo, fb.color, fb.depth, width, height, 0, depth.format);
-        if (ok && samples > 0)
-            ok = make_target(fb.msaa_fbo, fb.msaa_color, fb.msaa_depth, width, height, samples, depth.format);
+        const bool ok = make_target(fb, width, height, depth.format);
         const std::string err = render::gl_error_text();
         if (!ok || !err.empty()) {
             delete_targets(fb);
@@ -296,19 +294,13 @@ bool GlContext::Impl::prepare_targets(int width, int height, int samples, Diagno
         }
         fb.width = width;
         fb.height = height;
-        fb.samples = samples;
     }
-    glBindFramebuffer(GL_FRAMEBUFFER, samples > 0 ? fb.msaa_fbo : fb.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
     glViewport(0, 0, width, height);
     return true;
 }
 
 std::vector<std::uint8_t> GlContext::Impl::read_pixels() {
-    if (fb.samples > 0) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, fb.msaa_fbo);
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fb.fbo);
-        glBlitFramebuffer(0, 0, fb.width, fb.height, 0, 0, fb.width, fb.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fb.fbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     std::vector<std::uint8_t> pixels(std::size_t(fb.width) * std::size_t(fb.height) * 4);
@@ -351,7 +343,6 @@ GlContext::GlContext(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 GlContext::~GlContext() = default;
 
 const std::string& GlContext::description() const { return impl_->description; }
-int GlContext::max_samples() const { return impl_->max_samples; }
 int GlContext::max_size() const { return impl_->max_size; }
 
 std::unique_ptr<GlContext> GlContext::create(std::string* error, const GlContextOptions& options) {

@@ -15,11 +15,9 @@
 
 namespace proclod::render {
 
-/// Offscreen targets of one size: a multisampled FBO (when samples > 0)
-/// resolved into a single-sample FBO that is read back.
+/// The offscreen target: a framebuffer object with RGBA8 colour and depth.
 struct Framebuffers {
-    int width = 0, height = 0, samples = -1;
-    GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+    int width = 0, height = 0;
     GLuint fbo = 0, color = 0, depth = 0;
 };
 
@@ -56,8 +54,8 @@ struct GlContext::Impl {
     EGLDisplay display = EGL_NO_DISPLAY;
     EGLContext context = EGL_NO_CONTEXT;
     std::string description;
-    int max_samples = 0;
     int max_size = 0;
+    float max_line_width = 1.0f;
     render::DepthMode depth;
     render::Framebuffers fb;
     render::SceneProgram scene;
@@ -72,11 +70,9 @@ struct GlContext::Impl {
     /// Releases the context from this thread, so that the next render may
     /// come from another thread.
     void release();
-    /// Framebuffers of this size and sample count, bound for drawing (the
-    /// multisampled one when samples > 0). False when GL cannot make them.
-    bool prepare_targets(int width, int height, int samples, Diagnostics& diags);
-    /// Resolves the multisampled target and reads the pixels back, bottom
-    /// row first (GL order).
+    /// The target at this size, bound for drawing. False when GL cannot make it.
+    bool prepare_targets(int width, int height, Diagnostics& diags);
+    /// Reads the target back, bottom row first (GL order).
     std::vector<std::uint8_t> read_pixels();
     /// The texture of an image file, loading it on first use (or when the
     /// file changed); 0 when unusable (reported as a warning).
@@ -87,6 +83,9 @@ struct GlContext::Impl {
 
 namespace render {
 
+/// Compiles and links a program; 0 with the compiler's log appended to `log`.
+GLuint build_program(const char* vertex, const char* fragment, std::string& log);
+
 /// The name of an EGL error code ("EGL_BAD_MATCH"), or its hex value.
 std::string egl_error_name(EGLint error);
 /// A GL error as text, or "" when glGetError reports none (drains the queue).
@@ -96,9 +95,16 @@ std::string gl_error_text();
 float srgb_to_linear(std::uint8_t v);
 std::uint8_t linear_to_srgb(float v);
 
-/// Undoes the premultiplication that blending and MSAA resolve over a
+/// Undoes the premultiplication that blending and filtering over a
 /// transparent (0, 0, 0, 0) background leave: rgb /= alpha.
 void unpremultiply(std::vector<std::uint8_t>& rgba);
+
+/// Averages n x n blocks of a (width n) x (height n) RGBA image.
+std::vector<std::uint8_t> box_filter(const std::vector<std::uint8_t>& rgba, int width, int height, int n);
+
+/// The supersampling grid side for `samples` samples per pixel (n = floor
+/// sqrt), reduced until width n and height n fit in `max_size`.
+int supersample_factor(int samples, int width, int height, int max_size);
 
 /// The GL rows (bottom first) as an Image, flipped to top-first when `flip`.
 Image to_image(std::vector<std::uint8_t> pixels, int width, int height, bool flip);
@@ -131,7 +137,8 @@ struct ViewSetup {
 };
 
 struct DrawSettings {
-    int width = 0, height = 0, samples = 0;
+    int width = 0, height = 0;
+    int supersample = 1;  ///< n: n x n samples per pixel (box filtered)
     glm::u8vec4 background{0, 0, 0, 0};
     Lighting lighting;
     bool wireframe = false;

@@ -155,7 +155,7 @@ Image bake_impostor(GlContext& ctx, std::span<const TriMesh> meshes, std::span<c
     GlContext::Impl& impl = ctx.impl();
     render::DrawSettings set;
     set.width = set.height = options.size;
-    set.samples = options.samples > 1 ? std::min(options.samples, ctx.max_samples()) : 0;
+    set.supersample = render::supersample_factor(options.samples, options.size, options.size, ctx.max_size());
     set.background = glm::u8vec4(0);
     set.lighting = options.lighting;
     std::vector<std::uint8_t> pixels = render::draw_scene(impl, scene, front_view(box, impl.depth.reversed), set, diags);

@@ -30,6 +30,29 @@ void unpremultiply(std::vector<std::uint8_t>& rgba) {
     }
 }
 
+std::vector<std::uint8_t> box_filter(const std::vector<std::uint8_t>& rgba, int width, int height, int n) {
+    std::vector<std::uint8_t> out(std::size_t(width) * std::size_t(height) * 4);
+    const std::size_t stride = std::size_t(width) * std::size_t(n) * 4;
+    const unsigned count = unsigned(n * n);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            unsigned sum[4] = {0, 0, 0, 0};
+            for (int j = 0; j < n; ++j) {
+                const std::uint8_t* row = &rgba[std::size_t(y * n + j) * stride + std::size_t(x * n) * 4];
+                for (int i = 0; i < n * 4; ++i) sum[i & 3] += row[i];
+            }
+            std::uint8_t* o = &out[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4];
+            for (int k = 0; k < 4; ++k) o[k] = std::uint8_t((sum[k] + count / 2) / count);
+        }
+    return out;
+}
+
+int supersample_factor(int samples, int width, int height, int max_size) {
+    int n = std::clamp(int(std::sqrt(double(std::max(samples, 1)))), 1, 4);
+    while (n > 1 && (width * n > max_size || height * n > max_size)) --n;
+    return n;
+}
+
 Image to_image(std::vector<std::uint8_t> pixels, int width, int height, bool flip) {
     Image out;
     out.width = width;
@@ -277,7 +300,7 @@ Image render_model(GlContext& ctx, const Model& model, const Camera& camera, con
     render::DrawSettings set;
     set.width = w;
     set.height = h;
-    set.samples = options.samples > 1 ? std::min(options.samples, ctx.max_samples()) : 0;
+    set.supersample = render::supersample_factor(options.samples, w, h, ctx.max_size());
     set.background = options.background.a == 0 ? glm::u8vec4(0) : options.background;
     set.lighting = options.lighting;
     set.wireframe = options.wireframe;

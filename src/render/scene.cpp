@@ -108,9 +108,11 @@ GLuint compile(GLenum kind, const char* source, std::string& log) {
     return s;
 }
 
-GLuint link_program(std::string& log) {
-    const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, log);
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, log);
+}  // namespace
+
+GLuint build_program(const char* vertex, const char* fragment, std::string& log) {
+    const GLuint vs = compile(GL_VERTEX_SHADER, vertex, log);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment, log);
     if (!vs || !fs) {
         glDeleteShader(vs);
         glDeleteShader(fs);
@@ -133,6 +135,8 @@ GLuint link_program(std::string& log) {
     }
     return p;
 }
+
+namespace {
 
 // ---------------------------------------------------------------- planning
 
@@ -454,13 +458,17 @@ void draw_filled(GlContext::Impl& ctx, const SceneInput& s, const Plan& plan, co
     glDepthMask(GL_TRUE);
 }
 
-void draw_wires(GlContext::Impl& ctx, const Plan& plan) {
+// `width` in target pixels: the supersampling factor, so that lines are one
+// output pixel wide.
+void draw_wires(GlContext::Impl& ctx, const Plan& plan, float width) {
     glDepthFunc(ctx.depth.reversed ? GL_GEQUAL : GL_LEQUAL);
     glDepthMask(GL_FALSE);
+    glLineWidth(std::min(width, ctx.max_line_width));
     glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     glUniform1i(ctx.scene.wire, 1);
     for (const Draw& d : plan.draws) issue(d);
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glLineWidth(1.0f);
     glUniform1i(ctx.scene.wire, 0);
     glDepthMask(GL_TRUE);
 }
@@ -473,7 +481,8 @@ std::vector<std::uint8_t> draw_current(GlContext::Impl& ctx, const SceneInput& s
                                        const DrawSettings& settings, Diagnostics& diags) {
     if (!ctx.ensure_program(diags)) return {};
     gl_error_text();  // start from a clean error queue
-    if (!ctx.prepare_targets(settings.width, settings.height, settings.samples, diags)) return {};
+    const int n = std::max(1, settings.supersample);
+    if (!ctx.prepare_targets(settings.width * n, settings.height * n, diags)) return {};
     const Plan plan = make_plan(scene, diags);
     if (plan.vertices > 0xffffffffu) {
         diags.error({}, "render: " + std::to_string(plan.vertices) + " distinct vertices; at most 2^32 - 1 can be drawn");
@@ -493,7 +502,7 @@ std::vector<std::uint8_t> draw_current(GlContext::Impl& ctx, const SceneInput& s
         set_frame_uniforms(ctx.scene, view, settings);
         clear(ctx, settings);
         draw_filled(ctx, scene, plan, settings, diags);
-        if (settings.wireframe) draw_wires(ctx, plan);
+        if (settings.wireframe) draw_wires(ctx, plan, float(n));
         pixels = ctx.read_pixels();
         glBindVertexArray(0);
     }
@@ -502,6 +511,7 @@ std::vector<std::uint8_t> draw_current(GlContext::Impl& ctx, const SceneInput& s
         diags.error({}, "render: OpenGL failed (" + err + ")");
         return {};
     }
+    if (n > 1) pixels = box_filter(pixels, settings.width, settings.height, n);
     if (settings.background.a < 255) unpremultiply(pixels);
     return pixels;
 }
@@ -523,7 +533,7 @@ namespace proclod {
 bool GlContext::Impl::ensure_program(Diagnostics& diags) {
     if (scene.program) return true;
     std::string log;
-    const GLuint p = render::link_program(log);
+    const GLuint p = render::build_program(render::kVertexShader, render::kFragmentShader, log);
     if (!p) {
         diags.error({}, "render: the scene shader does not build: " + log);
         return false;
