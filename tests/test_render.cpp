@@ -87,7 +87,8 @@ TriMesh disc(float r, int n) {
         m.positions.push_back({float(r * std::cos(a)), float(r * std::sin(a)), 0.0f});
     }
     m.normals.assign(m.positions.size(), glm::vec3(0, 0, 1));
-    for (int i = 0; i < n; ++i) m.indices.insert(m.indices.end(), {0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % n)});
+    for (int i = 0; i < n; ++i)
+        m.indices.insert(m.indices.end(), {0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % n)});
     return m;
 }
 

@@ -139,9 +139,8 @@ struct RenderOptions {
     Lighting lighting;
     /// Anti-aliasing samples per pixel: an n x n supersampling grid, n =
     /// floor(sqrt(samples)) in 1..4 (4: 2 x 2; 0 or 1: off), box filtered.
-    /// Supersampling, not MSAA: on llvmpipe 2 x 2 supersampling is 1.5-3x
-    /// faster than 4x MSAA, and Mesa 22's multisample resolve leaks (which
-    /// the sanitizer build reports).
+    /// Supersampling, not MSAA: on llvmpipe (no GPU) 2 x 2 supersampling
+    /// measured 1.5-3x faster than 4x MSAA, and it shades every sample.
     int samples = 4;
     /// Use Material::texture_file images (loaded once per file per context,
     /// mipmapped; an unreadable file is reported as a warning and the
@@ -209,12 +208,14 @@ Image bake_impostor(GlContext& ctx, std::span<const TriMesh> meshes, std::span<c
                     const ImpostorOptions& options, Diagnostics& diags);
 
 /// Sets the RGB of every texel with alpha 0 to that of the nearest texel with
-/// alpha > 0 (Euclidean distance, jump flooding); alpha is unchanged. An image
-/// with no covered texel is left as it is.
+/// alpha > 0 (Euclidean distance by jump flooding, which may pick a seed a
+/// fraction of a texel further than the nearest); alpha is unchanged. An
+/// image with no covered texel is left as it is. O(texels log size).
 void bleed_colors(Image& image);
 
-/// Bakes the image of every asset that `model` inserts (its material parts
-/// together, from the leaves of the full asset) into
+/// Bakes the image of every asset an InsertLoD product of `model` shows
+/// (leaves with lod_group >= 0 and the full asset; its material parts
+/// together, in the asset's frame, as LodScene places the quad) into
 /// `dir`/<16 hex digits of Model::asset_hashes[a]>.png, the file
 /// LodScene::impostor_image names. Files already there are kept unless
 /// `overwrite`. Creates `dir`. Returns the number of images written; problems

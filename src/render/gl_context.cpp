@@ -110,7 +110,8 @@ std::vector<Candidate> candidate_displays() {
     const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);  // null without client extensions
     const bool platforms = has_extension(client, "EGL_EXT_platform_base");
     if (platforms && has_extension(client, "EGL_MESA_platform_surfaceless"))
-        out.push_back({"surfaceless", eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)});
+        out.push_back({"surfaceless",
+                       eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)});
     if (platforms && has_extension(client, "EGL_EXT_platform_device") &&
         has_extension(client, "EGL_EXT_device_enumeration")) {
         EGLDeviceEXT devices[16];

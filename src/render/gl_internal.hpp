@@ -13,7 +13,32 @@
 #include <unordered_map>
 #include <vector>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define PROCLOD_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PROCLOD_LSAN 1
+#endif
+#endif
+#ifdef PROCLOD_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace proclod::render {
+
+/// Mesa 22.3's llvmpipe leaks 112 bytes on the first draw of a process (its
+/// shader variant code; a 30-line EGL program shows it), which
+/// LeakSanitizer reports in the sanitizer build. Draw calls, which allocate
+/// nothing of ours, run inside one of these: LeakSanitizer then ignores
+/// what the driver allocates. Nothing in other builds.
+struct DriverAllocations {
+#ifdef PROCLOD_LSAN
+    DriverAllocations() { __lsan_disable(); }
+    ~DriverAllocations() { __lsan_enable(); }
+    DriverAllocations(const DriverAllocations&) = delete;
+    DriverAllocations& operator=(const DriverAllocations&) = delete;
+#endif
+};
 
 /// The offscreen target: a framebuffer object with RGBA8 colour and depth.
 struct Framebuffers {
@@ -91,9 +116,9 @@ std::string egl_error_name(EGLint error);
 /// A GL error as text, or "" when glGetError reports none (drains the queue).
 std::string gl_error_text();
 
-/// sRGB 8-bit -> linear, and back (the piecewise IEC 61966-2-1 curve).
+/// sRGB 8-bit -> linear (the piecewise IEC 61966-2-1 curve; the shader
+/// encodes the output with its inverse).
 float srgb_to_linear(std::uint8_t v);
-std::uint8_t linear_to_srgb(float v);
 
 /// Undoes the premultiplication that blending and filtering over a
 /// transparent (0, 0, 0, 0) background leave: rgb /= alpha.

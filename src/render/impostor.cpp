@@ -158,7 +158,8 @@ Image bake_impostor(GlContext& ctx, std::span<const TriMesh> meshes, std::span<c
     set.supersample = render::supersample_factor(options.samples, options.size, options.size, ctx.max_size());
     set.background = glm::u8vec4(0);
     set.lighting = options.lighting;
-    std::vector<std::uint8_t> pixels = render::draw_scene(impl, scene, front_view(box, impl.depth.reversed), set, diags);
+    const render::ViewSetup view = front_view(box, impl.depth.reversed);
+    std::vector<std::uint8_t> pixels = render::draw_scene(impl, scene, view, set, diags);
     if (pixels.empty()) return {};
     // GL rows come bottom first: row 0 is min.y, where the quad has v = 0.
     Image image = render::to_image(std::move(pixels), options.size, options.size, false);

@@ -16,12 +16,6 @@ float srgb_to_linear(std::uint8_t v) {
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-std::uint8_t linear_to_srgb(float v) {
-    const float c = std::clamp(v, 0.0f, 1.0f);
-    const float s = c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-    return std::uint8_t(std::lround(s * 255.0f));
-}
-
 void unpremultiply(std::vector<std::uint8_t>& rgba) {
     for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
         const unsigned a = rgba[i + 3];
@@ -164,7 +158,8 @@ void cull(render::SceneInput& scene, const std::vector<Box3>& boxes, const glm::
         bool inside = true;
         for (const glm::dvec4& p : planes) {
             // The corner furthest along the plane's normal.
-            const glm::dvec3 far(p.x >= 0 ? b.max.x : b.min.x, p.y >= 0 ? b.max.y : b.min.y, p.z >= 0 ? b.max.z : b.min.z);
+            const glm::dvec3 far(p.x >= 0 ? b.max.x : b.min.x, p.y >= 0 ? b.max.y : b.min.y,
+                                 p.z >= 0 ? b.max.z : b.min.z);
             if (glm::dot(glm::dvec3(p), far) + p.w < 0) inside = false;
         }
         if (inside) scene.instances[kept++] = scene.instances[i];

@@ -324,36 +324,58 @@ void copy_vertices(const TriMesh& m, std::uint32_t base, glm::vec3* pos, glm::ve
     else std::fill(uv + base, uv + base + n, glm::vec2(0.0f));
 }
 
+/// The shared buffers, mapped for writing (nullptr where GL refused).
+struct Mapped {
+    glm::vec3* positions = nullptr;
+    glm::vec3* normals = nullptr;
+    glm::vec2* uvs = nullptr;
+    std::uint32_t* indices = nullptr;
+};
+
+Mapped map_all(const Plan& plan, const Buffers& b) {
+    const std::uint64_t v = plan.vertices;
+    Mapped m;
+    m.positions = static_cast<glm::vec3*>(map_new(GL_ARRAY_BUFFER, b.positions, v * sizeof(glm::vec3)));
+    m.normals = static_cast<glm::vec3*>(map_new(GL_ARRAY_BUFFER, b.normals, v * sizeof(glm::vec3)));
+    m.uvs = static_cast<glm::vec2*>(map_new(GL_ARRAY_BUFFER, b.uvs, v * sizeof(glm::vec2)));
+    m.indices = static_cast<std::uint32_t*>(
+        map_new(GL_ELEMENT_ARRAY_BUFFER, b.indices, plan.indices * sizeof(std::uint32_t)));
+    return m;
+}
+
+// Unmaps what was mapped; false when a buffer was not mapped or its data
+// was lost meanwhile.
+bool unmap_all(const Mapped& m, const Buffers& b) {
+    const std::pair<GLenum, GLuint> buffers[] = {{GL_ARRAY_BUFFER, b.positions}, {GL_ARRAY_BUFFER, b.normals},
+                                                 {GL_ARRAY_BUFFER, b.uvs}, {GL_ELEMENT_ARRAY_BUFFER, b.indices}};
+    const void* ptrs[] = {m.positions, m.normals, m.uvs, m.indices};
+    bool ok = true;
+    for (int i = 0; i < 4; ++i) {
+        if (!ptrs[i]) {
+            ok = false;
+            continue;
+        }
+        glBindBuffer(buffers[i].first, buffers[i].second);
+        ok = glUnmapBuffer(buffers[i].first) == GL_TRUE && ok;
+    }
+    return ok;
+}
+
 bool upload(const SceneInput& s, const Plan& plan, const Buffers& b) {
-    auto* pos = static_cast<glm::vec3*>(map_new(GL_ARRAY_BUFFER, b.positions, plan.vertices * sizeof(glm::vec3)));
-    bool ok = pos != nullptr;
-    auto* nrm = ok ? static_cast<glm::vec3*>(map_new(GL_ARRAY_BUFFER, b.normals, plan.vertices * sizeof(glm::vec3))) : nullptr;
-    ok = ok && nrm;
-    auto* uv = ok ? static_cast<glm::vec2*>(map_new(GL_ARRAY_BUFFER, b.uvs, plan.vertices * sizeof(glm::vec2))) : nullptr;
-    ok = ok && uv;
-    auto* idx = ok ? static_cast<std::uint32_t*>(map_new(GL_ELEMENT_ARRAY_BUFFER, b.indices, plan.indices * 4)) : nullptr;
-    ok = ok && idx;
-    if (ok) {
-        for (std::uint32_t m : plan.order) {
-            const TriMesh& mesh = s.meshes[m];
-            const std::uint32_t base = plan.base_vertex[m];
-            copy_vertices(mesh, base, pos, nrm, uv);
-            std::uint32_t* out = idx + plan.first_index[m];
-            const std::size_t count = mesh.indices.size() / 3 * 3;
-            for (std::size_t k = 0; k < count; ++k) out[k] = mesh.indices[k] + base;
+    const Mapped m = map_all(plan, b);
+    if (m.positions && m.normals && m.uvs && m.indices) {
+        for (std::uint32_t mesh : plan.order) {
+            const std::uint32_t base = plan.base_vertex[mesh];
+            copy_vertices(s.meshes[mesh], base, m.positions, m.normals, m.uvs);
+            const std::vector<std::uint32_t>& in = s.meshes[mesh].indices;
+            std::uint32_t* out = m.indices + plan.first_index[mesh];
+            const std::size_t count = in.size() / 3 * 3;
+            for (std::size_t k = 0; k < count; ++k) out[k] = in[k] + base;
         }
     }
-    // Unmap whatever was mapped, before anything else touches the buffers.
-    const std::pair<GLenum, GLuint> mapped[] = {{GL_ARRAY_BUFFER, b.positions}, {GL_ARRAY_BUFFER, b.normals},
-                                                {GL_ARRAY_BUFFER, b.uvs}, {GL_ELEMENT_ARRAY_BUFFER, b.indices}};
-    const void* ptrs[] = {pos, nrm, uv, idx};
-    for (int i = 0; i < 4; ++i) {
-        if (!ptrs[i]) continue;
-        glBindBuffer(mapped[i].first, mapped[i].second);
-        ok = glUnmapBuffer(mapped[i].first) == GL_TRUE && ok;
-    }
+    const bool ok = unmap_all(m, b);
     glBindBuffer(GL_ARRAY_BUFFER, b.instances);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(std::max<std::size_t>(plan.instance_data.size() * 4, 4)),
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(std::max<std::size_t>(plan.instance_data.size() * sizeof(float), 4)),
                  plan.instance_data.empty() ? nullptr : plan.instance_data.data(), GL_STATIC_DRAW);
     return ok;
 }
@@ -404,7 +426,8 @@ void set_frame_uniforms(const SceneProgram& p, const ViewSetup& v, const DrawSet
     glUniform1i(p.wire, 0);
 }
 
-void set_material(GlContext::Impl& ctx, const SceneInput& s, const Draw& d, const DrawSettings& set, Diagnostics& diags) {
+void set_material(GlContext::Impl& ctx, const SceneInput& s, const Draw& d, const DrawSettings& set,
+                  Diagnostics& diags) {
     const Material& m = material_of(s, d.material);
     glUniform4fv(ctx.scene.base_color, 1, &m.color[0]);
     glUniform1i(ctx.scene.alpha_mode, m.alpha_mask ? 1 : translucent(m) ? 2 : 0);
@@ -418,6 +441,7 @@ void set_material(GlContext::Impl& ctx, const SceneInput& s, const Draw& d, cons
 
 void issue(const Draw& d) {
     bind_instances(d.first_instance);
+    [[maybe_unused]] const DriverAllocations driver;
     glDrawElementsInstanced(GL_TRIANGLES, GLsizei(d.count), GL_UNSIGNED_INT,
                             reinterpret_cast<const void*>(d.first * sizeof(std::uint32_t)), GLsizei(d.instances));
 }
@@ -485,7 +509,8 @@ std::vector<std::uint8_t> draw_current(GlContext::Impl& ctx, const SceneInput& s
     if (!ctx.prepare_targets(settings.width * n, settings.height * n, diags)) return {};
     const Plan plan = make_plan(scene, diags);
     if (plan.vertices > 0xffffffffu) {
-        diags.error({}, "render: " + std::to_string(plan.vertices) + " distinct vertices; at most 2^32 - 1 can be drawn");
+        diags.error({}, "render: " + std::to_string(plan.vertices) +
+                            " distinct vertices; at most 2^32 - 1 can be drawn");
         return {};
     }
     std::vector<std::uint8_t> pixels;
