@@ -115,6 +115,10 @@ private:
     std::int64_t level_triangles(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const;
 };
 
+/// Where the impostor image of the asset with content hash `asset_hash` lives
+/// in `dir`: dir/<16 hex digits>.png (LodScene reads it, the baker writes it).
+std::string impostor_file(const std::string& dir, std::uint64_t asset_hash);
+
 /// Quantizes keep (0..100) to a level of `levels`, rounding up.
 std::int32_t keep_level(double keep, int levels);
 

@@ -35,13 +35,13 @@ TriMesh front_quad(const glm::vec3& lo, const glm::vec3& hi) {
     return q;
 }
 
-std::string hex64(std::uint64_t v) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-    return buf;
-}
-
 }  // namespace
+
+std::string impostor_file(const std::string& dir, std::uint64_t asset_hash) {
+    char name[24];
+    std::snprintf(name, sizeof name, "%016llx.png", static_cast<unsigned long long>(asset_hash));
+    return (std::filesystem::path(dir) / name).string();
+}
 
 std::int32_t keep_level(double keep, int levels) {
     if (levels <= 0) levels = kContinuousSteps;
@@ -231,7 +231,7 @@ const TriMesh& LodScene::impostor_quad(std::int32_t asset) const { return impost
 
 std::string LodScene::impostor_image(std::int32_t asset) const {
     const std::uint64_t hash = model_.asset_hashes[std::size_t(asset)];
-    return (std::filesystem::path(settings_.impostor_dir) / (hex64(hash) + ".png")).string();
+    return impostor_file(settings_.impostor_dir, hash);
 }
 
 float level_keep(std::int32_t level, int levels) {

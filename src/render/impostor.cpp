@@ -11,6 +11,7 @@
 // with applications to Voronoi diagram and distance transform", I3D 2006),
 // here on the CPU with a final step-1 pass (their "JFA+1") for accuracy.
 #include "proclod/io.hpp"
+#include "proclod/lod_frame.hpp"
 #include "render/gl_internal.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -47,12 +48,6 @@ render::ViewSetup front_view(const Box3& box, bool reversed) {
     v.forward = glm::vec3(0.0f, 0.0f, -1.0f);
     v.ortho = true;
     return v;
-}
-
-std::string hex64(std::uint64_t v) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-    return buf;
 }
 
 /// An asset's material parts: (mesh, material) per part index, from the
@@ -177,9 +172,8 @@ int bake_impostors(GlContext& ctx, const Model& model, const std::string& dir, c
     }
     int written = 0;
     for (const auto& [asset, parts] : asset_parts(model)) {
-        // The name LodScene::impostor_image gives the asset's image.
-        const std::string path =
-            (std::filesystem::path(dir) / (hex64(model.asset_hashes[std::size_t(asset)]) + ".png")).string();
+        // The file LodScene::impostor_image reads (impostor_file).
+        const std::string path = impostor_file(dir, model.asset_hashes[std::size_t(asset)]);
         if (!overwrite && std::filesystem::exists(path, ec)) continue;
         const Image image = bake_parts(ctx, model, parts, options, diags);
         if (!image.empty() && write_png(image, path, diags)) ++written;
