@@ -119,6 +119,10 @@ private:
 /// in `dir`: dir/<16 hex digits>.png (LodScene reads it, the baker writes it).
 std::string impostor_file(const std::string& dir, std::uint64_t asset_hash);
 
+/// One spatial index per focus name (the shapes its Focus labelled, as boxes),
+/// for SemanticDist_LoD.
+std::vector<FocusIndex> focus_indices(const Model& model, const std::vector<std::string>& focus);
+
 /// Quantizes keep (0..100) to a level of `levels`, rounding up.
 std::int32_t keep_level(double keep, int levels);
 

@@ -74,20 +74,7 @@ StrategyResult run_engine(const LodPipeline& lp, const std::vector<Lot>& lots, c
     const Model model = derive(*lp.rewritten, lots, dopt, diags);
     std::vector<std::vector<std::uint32_t>> tags;
     const std::vector<LodProduct> products = instance_products(model, tags, settings.focus);
-    // Focused products, as the scene has them.
-    std::vector<FocusIndex> focus;
-    for (const std::string& f : settings.focus) {
-        const int tag = model.find_name_id(f);
-        std::vector<LodProduct> hits;
-        for (const FocusHit& h : model.focus_hits)
-            if (int(h.tag) == tag && !h.box.empty()) {
-                LodProduct p;
-                p.center = (h.box.min + h.box.max) * 0.5;
-                p.half_size = (h.box.max - h.box.min) * 0.5;
-                hits.push_back(p);
-            }
-        focus.emplace_back(hits);
-    }
+    const std::vector<FocusIndex> focus = focus_indices(model, settings.focus);
     // A LoD chain per asset mesh: triangles of every level, computed up front.
     const int levels = frame_levels(settings);
     LevelCache chain_cache;  // memory only: the engine's own build step

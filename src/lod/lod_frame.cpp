@@ -43,6 +43,23 @@ std::string impostor_file(const std::string& dir, std::uint64_t asset_hash) {
     return (std::filesystem::path(dir) / name).string();
 }
 
+std::vector<FocusIndex> focus_indices(const Model& model, const std::vector<std::string>& focus) {
+    std::vector<FocusIndex> out;
+    for (const std::string& name : focus) {
+        const int tag = model.find_name_id(name);
+        std::vector<LodProduct> hits;
+        for (const FocusHit& h : model.focus_hits) {
+            if (int(h.tag) != tag || h.box.empty()) continue;
+            LodProduct fp;
+            fp.center = (h.box.min + h.box.max) * 0.5;
+            fp.half_size = (h.box.max - h.box.min) * 0.5;
+            hits.push_back(fp);
+        }
+        out.emplace_back(hits);
+    }
+    return out;
+}
+
 std::int32_t keep_level(double keep, int levels) {
     if (levels <= 0) levels = kContinuousSteps;
     if (!(keep > 0.0)) return 0;
@@ -125,19 +142,7 @@ void LodScene::build_products() {
                 p.focus_mask |= std::uint64_t(1) << f;
     }
 
-    // Focused products for SemanticDist_LoD: every shape a Focus labelled.
-    focus_.clear();
-    for (int tag : focus_tag) {
-        std::vector<LodProduct> hits;
-        for (const FocusHit& h : model_.focus_hits) {
-            if (int(h.tag) != tag || h.box.empty()) continue;
-            LodProduct fp;
-            fp.center = (h.box.min + h.box.max) * 0.5;
-            fp.half_size = (h.box.max - h.box.min) * 0.5;
-            hits.push_back(fp);
-        }
-        focus_.emplace_back(hits);
-    }
+    focus_ = proclod::focus_indices(model_, settings_.focus);
 }
 
 void LodScene::build_level_errors(Diagnostics& diags) {
