@@ -252,6 +252,40 @@ TEST(CliLod, GraphWithConfigWritesRewrittenRulesAndDot) {
     EXPECT_NE(dtext.str().find("ConditionalLoD"), std::string::npos);
 }
 
+TEST(CliLod, RewrittenCityCarriesItsImportedGrammars) {
+    // The city's inserts are all in its imported grammars (rules/*.cga): the
+    // rewritten set is the main file plus those files, beside it.
+    fs::path d = temp_dir("lodcity");
+    const std::string city = std::string(PROCLOD_SOURCE_DIR) + "/examples/city";
+    CliRun r = sh("graph " + city + "/city.cga --config " + city + "/lod.toml --rewritten " + (d / "city.cga").string() +
+                  " -o " + (d / "city.dot").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("ConditionalLoD at apt.Window -> InsertLoD in apt.WindowAsset"), std::string::npos) << r.out;
+    for (const char* g : {"rowhouse", "apartment", "shopblock", "office"}) {
+        std::ifstream in(d / "rules" / (std::string(g) + ".cga"));
+        std::stringstream text;
+        text << in.rdbuf();
+        EXPECT_NE(text.str().find("InsertLoD("), std::string::npos) << g;
+        EXPECT_EQ(text.str().find(" i("), std::string::npos) << g;
+    }
+    CliRun c = sh("check " + (d / "city.cga").string() + " --strict");
+    EXPECT_EQ(c.code, 0) << c.out;
+    // Every keep 100 (no configuration): the original geometry, lot for lot.
+    for (const char* lot : {"--lot 12x20 --seed 1", "--lot 30x24 --seed 2", "--lot 40x40 --seed 5"}) {
+        CliRun a = sh("derive " + city + "/city.cga " + lot + " --stats " + (d / "a.json").string());
+        CliRun b = sh("derive " + (d / "city.cga").string() + " --assets " + city + " " + lot + " --stats " +
+                      (d / "b.json").string());
+        ASSERT_EQ(a.code, 0) << a.out;
+        ASSERT_EQ(b.code, 0) << b.out;
+        nlohmann::json ja = read_json(d / "a.json"), jb = read_json(d / "b.json");
+        EXPECT_GT(ja["triangles"].get<long>(), 0) << lot;
+        EXPECT_FALSE(ja["inserts"].empty()) << lot;
+        EXPECT_EQ(jb["triangles"], ja["triangles"]) << lot;
+        EXPECT_EQ(jb["inserts"], ja["inserts"]) << lot;
+        EXPECT_EQ(jb["bbox"], ja["bbox"]) << lot;
+    }
+}
+
 TEST(CliLod, ConfigErrorsNameTheLine) {
     fs::path d = temp_dir("lodbad");
     write(d / "bad.toml", "[camera]\nposition = [0, 1, 2]\nlook_at = [0, 0, 0]\n[lod]\nkeep = \"Distanse_LoD(camera, prod, 1, 2)\"\n");

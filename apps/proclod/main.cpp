@@ -499,7 +499,7 @@ int run_lod(LodRun& r, Diagnostics& diags) {
         std::cerr << "proclod: error: --out-pattern needs one %d (e.g. out_%04d.glb), got '" << r.out_pattern << "'\n";
         return 2;
     }
-    if (!r.rewritten.empty() && !write_file_atomic(r.rewritten, lp.rewritten_text, diags)) return 1;
+    if (!r.rewritten.empty() && !write_rewritten_rules(lp, r.rewritten, diags)) return 1;
     print_rewrite(lp);
 
     LodSettings settings;
@@ -635,7 +635,7 @@ int main(int argc, char** argv) {
     graph_cmd->add_option("--start", graph_start, "start rule");
     graph_cmd->add_option("--config", graph_config, "LoD configuration (TOML): show the LoD-rewritten graph")
         ->check(CLI::ExistingFile);
-    graph_cmd->add_option("--rewritten", graph_rewritten, "with --config: write the rewritten rules as CGA");
+    graph_cmd->add_option("--rewritten", graph_rewritten, "with --config: write the rewritten rules as CGA (and the imported rule files beside it, at their relative paths)");
 
     // tags
     auto* tags_cmd = app.add_subcommand("tags", "list every semantic tag a product can carry");
@@ -661,7 +661,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"ours", "standard"}));
     lod_cmd->add_option("--cache", lod.cache, "directory of reduced assets (default $XDG_CACHE_HOME/proclod)");
     lod_cmd->add_flag("--no-cache", lod.no_cache, "keep reduced assets in memory only");
-    lod_cmd->add_option("--rewritten", lod.rewritten, "also write the rewritten rules as CGA");
+    lod_cmd->add_option("--rewritten", lod.rewritten, "also write the rewritten rules as CGA (and the imported rule files beside it, at their relative paths)");
     lod_cmd->add_option("--seed", lod_dopt.seed, "random seed (default 0)");
     lod_cmd->add_option("--start", lod_dopt.start_rule, "start rule");
     lod_cmd->add_option("--attr", lod_attrs, "override an attribute: name=value (repeatable)");
@@ -794,7 +794,7 @@ int main(int argc, char** argv) {
     if (*graph_cmd && !graph_config.empty()) {
         LodPipeline lp;
         if (!prepare_lod(graph_rules, graph_config, graph_start, lp, diags)) return 1;
-        if (!graph_rewritten.empty() && !write_file_atomic(graph_rewritten, lp.rewritten_text, diags)) return 1;
+        if (!graph_rewritten.empty() && !write_rewritten_rules(lp, graph_rewritten, diags)) return 1;
         RuleGraph g = RuleGraph::build(*lp.rewritten, lp.rewritten->start_rule(graph_start, diags));
         std::string dot = g.dot();
         const std::string& target = !graph_dot_file.empty() ? graph_dot_file : graph_out;

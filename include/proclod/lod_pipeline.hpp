@@ -9,8 +9,10 @@
 #include "proclod/program.hpp"
 #include "proclod/rewrite.hpp"
 
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 namespace proclod {
@@ -20,6 +22,12 @@ struct LodPipeline {
     std::unique_ptr<Program> original;
     std::unique_ptr<Program> rewritten;   ///< resolved rewritten rules
     std::string rewritten_text;           ///< the rewritten main file as CGA text
+    /// Every imported rule file by its path: the rewritten CGA text, or empty
+    /// when the rewrite left the file unchanged.
+    std::map<std::string, std::string> rewritten_imports;
+    /// Files imported more than once whose imports were rewritten differently
+    /// (each runs rewritten in memory, but one file cannot hold both).
+    std::set<std::string> rewrite_conflicts;
     std::vector<InsertGroup> groups;      ///< report of the rewrite
     std::vector<FocusPlacement> focus;
     int inserts_replaced = 0;
@@ -34,5 +42,13 @@ bool prepare_lod(const std::string& rules, const std::string& config_path, const
 /// The same with a configuration already loaded (used by prepare_lod).
 bool prepare_lod(const std::string& rules, LodConfig config, const std::string& start_rule, LodPipeline& out,
                  Diagnostics& diags, const std::vector<std::string>& allowed_roots = {});
+
+/// Writes the rewritten rules as a rule set that runs on its own: the main
+/// file to `out_main`, and every imported file at its path relative to the
+/// original main file's folder, under `out_main`'s folder (the rewritten text
+/// for the files the rewrite changed, a copy for the others). Refuses to
+/// replace an original rule file, or to place a changed import outside the
+/// output folder. Each file is written atomically.
+bool write_rewritten_rules(const LodPipeline& lp, const std::string& out_main, Diagnostics& diags);
 
 }  // namespace proclod

@@ -84,8 +84,16 @@ public:
 std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
                                       const std::vector<std::string>& allowed_roots = {});
 
+/// Imported files given already parsed, keyed by the index their namespace
+/// gets in Program::namespaces (the main file is 0; imports follow depth
+/// first, in the order they are written). Used for rewritten imports.
+using ImportOverrides = std::map<int, std::unique_ptr<ast::File>>;
+
 /// The same for a main file already parsed (imports relative to its path).
+/// An import whose namespace index is in `overrides` takes that file instead
+/// of reading its path, provided the override was parsed from the same path.
 std::unique_ptr<Program> build_program(std::unique_ptr<ast::File> main, Diagnostics& diags,
-                                       const std::vector<std::string>& allowed_roots = {});
+                                       const std::vector<std::string>& allowed_roots = {},
+                                       ImportOverrides overrides = {});
 
 }  // namespace proclod

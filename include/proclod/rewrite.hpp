@@ -14,8 +14,10 @@
 //    first holds gets one as well, so no product is missed; each Focus tests
 //    the product's actual tags at derivation time.
 //
-// The result is a new AST of the main rule file (imports are not rewritten),
-// which prints as CGA text and resolves like any other file.
+// Imported rule files are rewritten like the main file: the result is a new
+// AST of the main file plus one of each imported file the rewrite changed.
+// They print as CGA text and resolve like any other files (build_program
+// takes the changed imports as overrides).
 #pragma once
 
 #include "proclod/ast.hpp"
@@ -53,15 +55,18 @@ struct FocusPlacement {
 
 struct LodRewrite {
     std::unique_ptr<ast::File> file;  ///< the rewritten main file (unresolved)
+    /// The rewritten imported files the rewrite changed (unresolved), keyed by
+    /// namespace index as build_program's overrides; unchanged imports are absent.
+    ImportOverrides imports;
     std::vector<InsertGroup> groups;
     std::vector<FocusPlacement> focus;
     int inserts_replaced = 0;
 };
 
-/// Rewrites `program`'s main file for LoD. `program` must have been loaded
-/// from a file (its main file is parsed again to get an AST to edit).
-/// Returns false when the main file cannot be re-read or a selection does not
-/// parse; unknown tags in a selection are warnings naming the nearest tags.
+/// Rewrites `program`'s rule files for LoD. `program` must have been loaded
+/// from files (each is parsed again to get an AST to edit). Returns false
+/// when a file cannot be re-read or a selection does not parse; unknown tags
+/// in a selection are warnings naming the nearest tags.
 bool rewrite_for_lod(const Program& program, const LodRewriteOptions& options, LodRewrite& out,
                      Diagnostics& diags);
 

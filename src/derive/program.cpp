@@ -114,7 +114,8 @@ bool is_keyword_symbol(const std::string& s) {
 
 class Resolver {
 public:
-    Resolver(Program& p, Diagnostics& d, std::vector<std::string> roots) : p_(p), d_(d), roots_(std::move(roots)) {}
+    Resolver(Program& p, Diagnostics& d, std::vector<std::string> roots, ImportOverrides overrides)
+        : p_(p), d_(d), roots_(std::move(roots)), overrides_(std::move(overrides)) {}
 
     void load(std::unique_ptr<File> main) {
         p_.main_path = main->path;
@@ -163,7 +164,13 @@ private:
                 missing_.insert(prefix + sub.alias + ".");
                 continue;
             }
-            auto child = parse_file(path, d_);
+            std::unique_ptr<File> child;
+            if (auto ov = overrides_.find(int(p_.namespaces.size())); ov != overrides_.end()) {
+                if (ov->second && ov->second->path == path) child = std::move(ov->second);
+                else d_.error(sub.loc, "internal: the rewritten copy of '" + sub.path + "' does not match its import");
+            } else {
+                child = parse_file(path, d_);
+            }
             if (!child) continue;
             add_namespace(std::move(child), prefix + sub.alias + ".", id, &sub, depth + 1);
         }
@@ -495,14 +502,15 @@ private:
     Diagnostics& d_;
     std::vector<std::string> roots_;  ///< folders imports may be read from
     std::set<std::string> missing_;  ///< prefixes of imports whose files are missing
+    ImportOverrides overrides_;      ///< pre-parsed imports by namespace index
 };
 
 }  // namespace
 
 std::unique_ptr<Program> build_program(std::unique_ptr<File> main, Diagnostics& diags,
-                                       const std::vector<std::string>& allowed_roots) {
+                                       const std::vector<std::string>& allowed_roots, ImportOverrides overrides) {
     auto p = std::make_unique<Program>();
-    Resolver(*p, diags, allowed_roots).load(std::move(main));
+    Resolver(*p, diags, allowed_roots, std::move(overrides)).load(std::move(main));
     return p;
 }
 

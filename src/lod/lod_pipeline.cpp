@@ -3,7 +3,12 @@
 #include "proclod/graph.hpp"
 #include "proclod/parser.hpp"
 
+#include "proclod/io.hpp"
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace proclod {
 
@@ -35,7 +40,13 @@ bool prepare_lod(const std::string& rules, LodConfig config, const std::string& 
     if (rw.inserts_replaced == 0)
         diags.warning(out.config.targets_loc, "no i() insert in the rules matches lod.targets; nothing gets LoD");
     out.rewritten_text = print_file(*rw.file);
-    out.rewritten = build_program(std::move(rw.file), diags, allowed_roots);
+    for (std::size_t n = 1; n < out.original->namespaces.size(); ++n) {
+        const auto changed = rw.imports.find(int(n));
+        std::string text = changed == rw.imports.end() ? std::string() : print_file(*changed->second);
+        auto [at, added] = out.rewritten_imports.emplace(out.original->namespaces[n].file->path, text);
+        if (!added && at->second != text) out.rewrite_conflicts.insert(at->first);
+    }
+    out.rewritten = build_program(std::move(rw.file), diags, allowed_roots, std::move(rw.imports));
     if (!out.rewritten || diags.error_count() > errors_before) return false;
 
     // Tags the keep expression may ask about: every tag of the rewritten
@@ -54,6 +65,68 @@ bool prepare_lod(const std::string& rules, LodConfig config, const std::string& 
     out.keep = compile_keep(out.config.keep, symbols,
                             [cfg](std::size_t offset) { return cfg->keep_location(offset); }, diags);
     return out.keep.has_value() && diags.error_count() == errors_before;
+}
+
+bool write_rewritten_rules(const LodPipeline& lp, const std::string& out_main, Diagnostics& diags) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    auto same_file = [&](const fs::path& a, const fs::path& b) { return fs::exists(a, ec) && fs::equivalent(a, b, ec); };
+    auto here = [](const std::string& path) { return SourceLoc{intern_path(path), 0, 0}; };
+    const std::string& main_path = lp.original->main_path;
+    if (same_file(out_main, main_path)) {
+        diags.error(here(out_main), "the rewritten rules would replace the original rule file '" + main_path +
+                                        "'; write them to another file");
+        return false;
+    }
+    const fs::path main_dir = fs::absolute(main_path).lexically_normal().parent_path();
+    const fs::path out_dir = fs::absolute(out_main).lexically_normal().parent_path();
+
+    // Every file to write, decided before anything is written, so a refusal
+    // leaves nothing half done.
+    std::vector<std::pair<fs::path, std::string>> writes{{fs::path(out_main), lp.rewritten_text}};
+    bool ok = true;
+    for (const auto& [path, text] : lp.rewritten_imports) {
+        const fs::path rel = fs::absolute(path).lexically_normal().lexically_relative(main_dir);
+        const bool outside = rel.empty() || *rel.begin() == "..";
+        const fs::path target = out_dir / rel;
+        if (lp.rewrite_conflicts.count(path)) {
+            diags.error(here(path), "'" + path + "' is imported more than once and the LoD rewrite changes its imports "
+                                    "differently; one rewritten file cannot hold both");
+            ok = false;
+        } else if (text.empty()) {  // unchanged: a copy, unless it is already there
+            if (outside) {
+                diags.warning(here(path), "imported rule file '" + path + "' is not under the main file's folder; "
+                                          "the rewritten rules still import it by the same relative path (not copied)");
+            } else if (!same_file(target, path)) {
+                std::ifstream in(path, std::ios::binary);
+                std::ostringstream bytes;
+                bytes << in.rdbuf();
+                if (!in) {
+                    diags.error(here(path), "cannot read imported rule file '" + path + "' to copy it");
+                    ok = false;
+                } else {
+                    writes.emplace_back(target, bytes.str());
+                }
+            }
+        } else if (outside) {
+            diags.error(here(path), "the LoD rewrite changes imported rule file '" + path +
+                                    "', which is not under the main file's folder, so its rewritten copy has no place "
+                                    "beside '" + out_main + "'");
+            ok = false;
+        } else if (same_file(target, path)) {
+            diags.error(here(out_main), "the rewritten copy of imported rule file '" + path +
+                                            "' would replace the original; write the rewritten rules to another folder");
+            ok = false;
+        } else {
+            writes.emplace_back(target, text);
+        }
+    }
+    if (!ok) return false;
+    for (const auto& [target, text] : writes) {
+        if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+        if (!write_file_atomic(target.string(), text, diags)) return false;
+    }
+    return true;
 }
 
 }  // namespace proclod

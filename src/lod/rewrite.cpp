@@ -1,5 +1,6 @@
-// LoD graph rewriting (paper §5.2): insert grouping and focus placement on a
-// fresh AST of the main file, guided by the resolved program and its graph.
+// LoD graph rewriting (paper §5.2): insert grouping and focus placement on
+// fresh ASTs of the rule files (the main file and its imports), guided by the
+// resolved program and its graph.
 #include "proclod/rewrite.hpp"
 
 #include "derive/builtins.hpp"
@@ -84,36 +85,73 @@ public:
         : p_(p), o_(o), out_(out), d_(d) {}
 
     bool run() {
-        Diagnostics scratch;  // the file was checked when the program was loaded
-        out_.file = parse_file(p_.main_path, scratch);
-        if (!out_.file || p_.namespaces.empty() || !p_.namespaces[0].file) {
+        const std::size_t n_ns = p_.namespaces.size();
+        if (n_ns == 0 || !p_.namespaces[0].file) {
             d_.error(SourceLoc{intern_path(p_.main_path), 0, 0}, "cannot re-read the rules to rewrite them");
             return false;
         }
-        const File& main = *p_.namespaces[0].file;
-        if (out_.file->rules.size() != main.rules.size()) {
-            d_.error(SourceLoc{intern_path(p_.main_path), 0, 0}, "the rule file changed while it was being rewritten");
-            return false;
+        // A fresh AST of every rule file, one per namespace (a file imported
+        // twice is rewritten for each of its namespaces).
+        fresh_.resize(n_ns);
+        touched_.assign(n_ns, false);
+        for (std::size_t n = 0; n < n_ns; ++n) {
+            const File& orig = *p_.namespaces[n].file;
+            const std::string& path = n == 0 ? p_.main_path : orig.path;
+            Diagnostics scratch;  // the file was checked when the program was loaded
+            fresh_[n] = parse_file(path, scratch);
+            if (!fresh_[n]) {
+                d_.error(SourceLoc{intern_path(path), 0, 0}, "cannot re-read '" + path + "' to rewrite it");
+                return false;
+            }
+            if (fresh_[n]->rules.size() != orig.rules.size()) {
+                d_.error(SourceLoc{intern_path(path), 0, 0}, "'" + path + "' changed while it was being rewritten");
+                return false;
+            }
         }
         for (std::size_t id = 0; id < p_.rules.size(); ++id) {
-            const Rule* r = p_.rules[id].rule;
-            if (!main.rules.empty() && r >= &main.rules.front() && r <= &main.rules.back())
-                fresh_of_.emplace(int(id), &out_.file->rules[std::size_t(r - &main.rules.front())]);
+            const RuleInfo& info = p_.rules[id];
+            const File& f = *p_.namespaces[std::size_t(info.ns)].file;
+            const Rule* r = info.rule;
+            if (!f.rules.empty() && r >= &f.rules.front() && r <= &f.rules.back())
+                fresh_of_.emplace(int(id), Slot{info.ns, std::size_t(r - &f.rules.front())});
         }
         Diagnostics quiet;
         int start = p_.start_rule(o_.start_rule, quiet);
         graph_ = RuleGraph::build(p_, start);
         group_inserts();
-        return place_focus();
+        const bool ok = place_focus();
+        out_.file = std::move(fresh_[0]);
+        for (std::size_t n = 1; n < n_ns; ++n)
+            if (touched_[n]) out_.imports.emplace(int(n), std::move(fresh_[n]));
+        return ok;
     }
 
 private:
+    struct Slot {
+        int ns = 0;             ///< namespace whose fresh file holds the rule
+        std::size_t index = 0;  ///< index in that file's rules
+    };
+
     const Program& p_;
     const LodRewriteOptions& o_;
     LodRewrite& out_;
     Diagnostics& d_;
     RuleGraph graph_;
-    std::map<int, Rule*> fresh_of_;  ///< rule id -> its rule in the fresh main-file AST
+    std::vector<std::unique_ptr<File>> fresh_;  ///< fresh AST per namespace
+    std::vector<bool> touched_;                 ///< namespaces whose fresh AST was edited
+    std::map<int, Slot> fresh_of_;              ///< rule id -> its rule in the fresh ASTs
+
+    /// The rule in the fresh ASTs, to read.
+    Rule& fresh(int rule) const {
+        const Slot& s = fresh_of_.at(rule);
+        return fresh_[std::size_t(s.ns)]->rules[s.index];
+    }
+
+    /// The rule in the fresh ASTs, to edit: its file is written out.
+    Rule& edit(int rule) {
+        touched_[std::size_t(fresh_of_.at(rule).ns)] = true;
+        return fresh(rule);
+    }
 
     bool is_target(int rule) const {
         const std::string& name = p_.rules[std::size_t(rule)].rule->name;
@@ -124,8 +162,7 @@ private:
 
     bool has_insert(int rule) const {
         bool found = false;
-        Rule* fresh = fresh_of_.at(rule);
-        walk(p_.rules[std::size_t(rule)].rule->body, fresh->body, true,
+        walk(p_.rules[std::size_t(rule)].rule->body, fresh(rule).body, true,
              [&](const Stmt& o, Stmt&, bool) { found |= is_insert(o); });
         return found;
     }
@@ -142,7 +179,7 @@ private:
         if (preds.size() != 1 || preds[0] == rule || !fresh_of_.count(preds[0])) return rule;
         int pred = preds[0];
         bool direct = true, any = false;
-        walk(p_.rules[std::size_t(pred)].rule->body, fresh_of_.at(pred)->body, true,
+        walk(p_.rules[std::size_t(pred)].rule->body, fresh(pred).body, true,
              [&](const Stmt& o, Stmt&, bool top) {
                  if (o.kind == StmtKind::Call && o.res_kind == CallKind::Rule && o.res_index == rule) {
                      any = true;
@@ -154,16 +191,15 @@ private:
 
     void group_inserts() {
         std::map<int, std::vector<int>> groups;  // group point -> member insert rules
-        for (const auto& [id, fresh] : fresh_of_) {
-            (void)fresh;
+        for (const auto& [id, slot] : fresh_of_) {
+            (void)slot;
             if (is_target(id) && has_insert(id)) groups[group_point(id)].push_back(id);
         }
         for (auto& [at, members] : groups) {
             std::set<int> member_set(members.begin(), members.end());
             const std::string label = p_.rules[std::size_t(at)].rule->name;
             const bool own = member_set.count(at) > 0;
-            place_conditional(p_.rules[std::size_t(at)].rule->body, fresh_of_.at(at)->body, true, member_set, own,
-                              label);
+            place_conditional(p_.rules[std::size_t(at)].rule->body, edit(at).body, true, member_set, own, label);
             InsertGroup g;
             g.at = p_.rules[std::size_t(at)].qname;
             for (int m : members) g.inserts.push_back(p_.rules[std::size_t(m)].qname);
@@ -172,7 +208,7 @@ private:
         for (const auto& [id, members] : groups) {
             (void)id;
             for (int m : members) {
-                walk(p_.rules[std::size_t(m)].rule->body, fresh_of_.at(m)->body, true, [&](const Stmt& o, Stmt& f, bool) {
+                walk(p_.rules[std::size_t(m)].rule->body, edit(m).body, true, [&](const Stmt& o, Stmt& f, bool) {
                     if (!is_insert(o)) return;
                     f.name = "InsertLoD";
                     ++out_.inserts_replaced;
@@ -205,11 +241,19 @@ private:
             while (j + 1 < fresh.size() && fresh[j].synthetic) ++j;
             if (fresh[j].synthetic) break;
             const Stmt& o = orig[i];
+            Stmt& f = fresh[j];
             if (feeds(o, top, members, own)) {
-                fresh.insert(fresh.begin() + std::ptrdiff_t(j), command("ConditionalLoD", {label}, fresh[j].loc));
+                if (o.kind == StmtKind::Case || o.kind == StmtKind::Stochastic) {
+                    // A case or stochastic choice is a whole rule body in CGA, so
+                    // nothing can come before it: each branch that feeds the group
+                    // gets the ConditionalLoD instead (a shape takes one branch).
+                    for (std::size_t b = 0; b < o.branches.size() && b < f.branches.size(); ++b)
+                        place_conditional(o.branches[b].seq, f.branches[b].seq, top, members, own, label);
+                    return;
+                }
+                fresh.insert(fresh.begin() + std::ptrdiff_t(j), command("ConditionalLoD", {label}, f.loc));
                 return;  // everything after it in this sequence shares the group
             }
-            Stmt& f = fresh[j];
             if (own) {
                 place_conditional(o.body, f.body, false, members, own, label);
                 place_in_parts(o.parts, f.parts, members, label);
@@ -250,11 +294,17 @@ private:
             FocusPlacement placed{sel.name, sel.select, {}};
             for (int node : focus_nodes(*expr)) {
                 const GraphNode& gn = graph_.nodes()[std::size_t(node)];
-                Rule* rule = gn.kind == GraphNode::Kind::Rule ? rule_for(gn.rule) : leaf_rule(gn);
-                if (!rule) continue;
-                SourceLoc loc = rule->body.empty() ? rule->loc : rule->body.front().loc;
-                rule->body.insert(rule->body.begin(), command("Focus", {sel.select, sel.name}, loc));
-                placed.rules.push_back(gn.label);
+                std::vector<std::pair<Rule*, std::string>> sites;  // rule to edit, its qualified name
+                if (gn.kind == GraphNode::Kind::Rule) {
+                    if (fresh_of_.count(gn.rule)) sites.emplace_back(&edit(gn.rule), gn.label);
+                } else {
+                    sites = leaf_rules(gn);
+                }
+                for (auto& [rule, label] : sites) {
+                    SourceLoc loc = rule->body.empty() ? rule->loc : rule->body.front().loc;
+                    rule->body.insert(rule->body.begin(), command("Focus", {sel.select, sel.name}, loc));
+                    placed.rules.push_back(label);
+                }
             }
             if (placed.rules.empty())
                 d_.warning(sel.loc, "focus '" + sel.name + "': no rule's products can satisfy \"" + sel.select +
@@ -264,28 +314,48 @@ private:
         return ok;
     }
 
-    Rule* rule_for(int rule) {
-        auto it = fresh_of_.find(rule);
-        return it == fresh_of_.end() ? nullptr : it->second;
-    }
-
     /// A terminal symbol referenced as a successor gets a rule of its own
-    /// holding the Focus (its products are otherwise unchanged).
-    Rule* leaf_rule(const GraphNode& leaf) {
-        if (leaf.label.find('.') != std::string::npos) return nullptr;
-        File& f = *out_.file;
-        for (Rule& r : f.rules)
-            if (r.name == leaf.label && r.params.empty()) return &r;
-        Rule r;
-        r.name = leaf.label;
-        r.loc = leaf.loc;
-        f.order.emplace_back(ItemKind::Rule, int(f.rules.size()));
-        // Growing the vector moves the rules: refresh the rule map after.
-        std::vector<std::pair<int, std::size_t>> index;
-        for (auto& [id, ptr] : fresh_of_) index.emplace_back(id, std::size_t(ptr - f.rules.data()));
-        f.rules.push_back(std::move(r));
-        for (auto& [id, k] : index) fresh_of_[id] = &f.rules[k];
-        return &f.rules.back();
+    /// holding the Focus (its products are otherwise unchanged), in every
+    /// rule file that references it, under the name written there. An
+    /// explicit terminal (`Wall.`) becomes a reference to that rule, unless
+    /// a rule of that name exists, which the dot was there to avoid.
+    std::vector<std::pair<Rule*, std::string>> leaf_rules(const GraphNode& leaf) {
+        std::set<std::pair<int, std::string>> refs;  // (namespace, symbol as written)
+        for (int pn : leaf.pred) {
+            const GraphNode& n = graph_.nodes()[std::size_t(pn)];
+            if (n.kind != GraphNode::Kind::Rule || !graph_.reachable(pn) || !fresh_of_.count(n.rule)) continue;
+            const RuleInfo& info = p_.rules[std::size_t(n.rule)];
+            const std::string& prefix = p_.namespaces[std::size_t(info.ns)].prefix;
+            walk(info.rule->body, fresh(n.rule).body, true, [&](const Stmt& o, Stmt& f, bool) {
+                if (o.kind != StmtKind::Call || o.res_kind != CallKind::Leaf || std::uint32_t(o.res_index) != leaf.name)
+                    return;
+                if (o.dot) {
+                    if (p_.find_rule_any_arity(prefix + o.name) >= 0) return;
+                    f.dot = false;
+                    touched_[std::size_t(info.ns)] = true;
+                }
+                refs.emplace(info.ns, o.name);
+            });
+        }
+        auto find = [](File& f, const std::string& name) {
+            return std::find_if(f.rules.begin(), f.rules.end(),
+                                [&](const Rule& r) { return r.name == name && r.params.empty(); });
+        };
+        for (const auto& [ns, name] : refs) {
+            File& f = *fresh_[std::size_t(ns)];
+            touched_[std::size_t(ns)] = true;
+            if (find(f, name) != f.rules.end()) continue;  // made by an earlier selection
+            Rule r;
+            r.name = name;
+            r.loc = leaf.loc;
+            f.order.emplace_back(ItemKind::Rule, int(f.rules.size()));
+            f.rules.push_back(std::move(r));
+        }
+        // Pointers only now: adding rules moves a file's rules.
+        std::vector<std::pair<Rule*, std::string>> out;
+        for (const auto& [ns, name] : refs)
+            out.emplace_back(&*find(*fresh_[std::size_t(ns)], name), p_.namespaces[std::size_t(ns)].prefix + name);
+        return out;
     }
 
     /// Every reachable node where a product first satisfies one of the

@@ -1,0 +1,269 @@
+// LoD rewriting across imported rule files: inserts and focus placements in
+// an imported grammar are rewritten in that file, the rewritten files resolve
+// together, derive the original geometry at keep 100, and are written as a
+// rule set that runs on its own (write_rewritten_rules).
+#include "proclod/derive.hpp"
+#include "proclod/graph.hpp"
+#include "proclod/lod_pipeline.hpp"
+#include "proclod/parser.hpp"
+#include "proclod/rewrite.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace proclod;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The paper's Fig. 4/5 facade as an imported grammar: windows of two floor
+// kinds, each a glass and a frame insert, a door, and explicit-terminal walls.
+const char* kFacade = R"(
+Lot --> extrude(8) comp(f){ front: Facade | all: Wall. }
+Facade --> split(y){ 4: Bottom | ~4: Upper }
+Bottom --> split(x){ 2: Door | { ~3: Window }* }
+Upper --> split(x){ ~3.5: Window }*
+Window --> s('0.6, '0.6, 0.2) center(xy) Glass Frame
+Glass --> i("glass.obj")
+Frame --> i("frame.obj")
+Door --> i("door.obj")
+)";
+
+const char* kMain = R"(
+import fac : "rules/facade.cga"
+Lot --> fac.Lot
+)";
+
+class LodRewriteImports : public ::testing::Test {
+protected:
+    fs::path dir;
+    void SetUp() override {
+        dir = fs::temp_directory_path() /
+              ("proclod_rwimp_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir);
+        fs::create_directories(dir / "rules");
+        std::string box =
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+            "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n";
+        for (const char* a : {"glass.obj", "frame.obj", "door.obj"}) write(a, box);
+        write("rules/facade.cga", kFacade);
+        write("main.cga", kMain);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    std::string write(const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return (dir / name).string();
+    }
+    static std::string read(const fs::path& p) {
+        std::ifstream in(p);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }
+    bool prepare(LodPipeline& lp, Diagnostics& d, const std::string& focus = "") {
+        std::string cfg = "[camera]\nposition = [7.0, 4.0, 20.0]\nlook_at = [7.0, 4.0, 0.0]\nfov_y = 60\n"
+                          "resolution = [1000, 1000]\n" + focus +
+                          "[lod]\nmin_keep = 10\nlevels = 20\nkeep = \"100\"\n";
+        LodConfig config;
+        if (!parse_lod_config(cfg, (dir / "lod.toml").string(), config, d)) return false;
+        return prepare_lod((dir / "main.cga").string(), std::move(config), "", lp, d);
+    }
+};
+
+const ast::Rule* find_rule(const ast::File& f, const std::string& name) {
+    for (const ast::Rule& r : f.rules)
+        if (r.name == name) return &r;
+    return nullptr;
+}
+
+using Names = std::vector<std::string>;
+
+Names call_names(const ast::Seq& seq) {
+    Names out;
+    for (const ast::Stmt& s : seq) out.push_back(s.name);
+    return out;
+}
+
+std::map<std::string, int> insert_counts(const Model& m) {
+    std::map<std::string, int> out;
+    for (const Leaf& l : m.leaves)
+        if (l.asset >= 0 && l.part == 0) ++out[m.assets[std::size_t(l.asset)]];
+    return out;
+}
+
+TEST_F(LodRewriteImports, InsertsOfAnImportedGrammarAreGroupedInItsFile) {
+    Diagnostics d;
+    auto p = load_program((dir / "main.cga").string(), d);
+    ASSERT_TRUE(p);
+    ASSERT_EQ(p->namespaces.size(), 2u);
+    LodRewrite out;
+    ASSERT_TRUE(rewrite_for_lod(*p, {}, out, d));
+    EXPECT_EQ(out.inserts_replaced, 3);
+    ASSERT_EQ(out.imports.size(), 1u);
+    ASSERT_TRUE(out.imports.count(1));
+    const ast::File& fac = *out.imports.at(1);
+    EXPECT_EQ(fac.path, p->namespaces[1].file->path);
+
+    // Fig. 4: one ConditionalLoD at Window for Glass and Frame; Door alone.
+    EXPECT_EQ(call_names(find_rule(fac, "Window")->body), (Names{"s", "center", "ConditionalLoD", "Glass", "Frame"}));
+    EXPECT_EQ(call_names(find_rule(fac, "Glass")->body), (Names{"InsertLoD"}));
+    EXPECT_EQ(call_names(find_rule(fac, "Frame")->body), (Names{"InsertLoD"}));
+    EXPECT_EQ(call_names(find_rule(fac, "Door")->body), (Names{"ConditionalLoD", "InsertLoD"}));
+    std::map<std::string, Names> groups;
+    for (const InsertGroup& g : out.groups) groups[g.at] = g.inserts;
+    EXPECT_EQ(groups, (std::map<std::string, Names>{{"fac.Door", {"fac.Door"}},
+                                                    {"fac.Window", {"fac.Glass", "fac.Frame"}}}));
+    // The main file has no inserts and is left as it was.
+    EXPECT_EQ(call_names(find_rule(*out.file, "Lot")->body), (Names{"fac.Lot"}));
+}
+
+TEST_F(LodRewriteImports, FocusOnAnImportedRuleAndOnAnExplicitTerminal) {
+    Diagnostics d;
+    LodPipeline lp;
+    ASSERT_TRUE(prepare(lp, d,
+                        "[focus.ground_windows]\nselect = \"Bottom and Window\"\n"
+                        "[focus.walls]\nselect = \"Wall\"\n"))
+        << d.all().size();
+    std::map<std::string, Names> placed;
+    for (const FocusPlacement& f : lp.focus) placed[f.name] = f.rules;
+    EXPECT_EQ(placed["ground_windows"], (Names{"fac.Window"}));
+    EXPECT_EQ(placed["walls"], (Names{"fac.Wall"}));
+    // `all: Wall.` became a reference to a new rule holding the Focus.
+    const std::string text = lp.rewritten_imports.at(lp.original->namespaces[1].file->path);
+    EXPECT_NE(text.find("| all : Wall\n"), std::string::npos) << text;
+    EXPECT_EQ(text.find("Wall."), std::string::npos) << text;
+    EXPECT_NE(text.find("Wall -->\n    Focus(\"Wall\", \"walls\")"), std::string::npos) << text;
+
+    const std::vector<Lot> lots{rectangle_lot(14, 10)};
+    Model lod = derive(*lp.rewritten, lots, {}, d);
+    EXPECT_EQ(d.error_count(), 0);
+    int ground = lod.find_name_id("ground_windows"), walls = lod.find_name_id("walls");
+    ASSERT_GE(ground, 0);
+    ASSERT_GE(walls, 0);
+    int hits_ground = 0, hits_walls = 0;
+    for (const FocusHit& h : lod.focus_hits) {
+        hits_ground += h.tag == std::uint32_t(ground);
+        hits_walls += h.tag == std::uint32_t(walls);
+    }
+    EXPECT_EQ(hits_ground, 4);  // the 4 ground-floor windows of a 14 m facade
+    EXPECT_EQ(hits_walls, 5);   // every face of the mass but the front
+}
+
+TEST_F(LodRewriteImports, RewrittenSetDerivesTheOriginalGeometryAtKeep100) {
+    Diagnostics d;
+    LodPipeline lp;
+    ASSERT_TRUE(prepare(lp, d, "[focus.door]\nselect = \"Door\"\n")) << d.all().size();
+    const std::vector<Lot> lots{rectangle_lot(14, 10)};
+    Model full = derive(*lp.original, lots, {}, d);
+    Model lod = derive(*lp.rewritten, lots, {}, d);
+    EXPECT_EQ(d.error_count(), 0);
+    EXPECT_GT(full.triangle_count(), 0u);
+    EXPECT_EQ(lod.triangle_count(), full.triangle_count());
+    EXPECT_EQ(insert_counts(lod), insert_counts(full));
+    EXPECT_EQ(insert_counts(full), (std::map<std::string, int>{{"door.obj", 1}, {"frame.obj", 8}, {"glass.obj", 8}}));
+    EXPECT_EQ(lod.lod_groups.size(), 9u);  // 8 windows + 1 door
+    for (const Leaf& l : lod.leaves)
+        if (l.asset >= 0) {
+            EXPECT_GE(l.lod_group, 0);
+        }
+    Box3 a = full.bounds(), b = lod.bounds();
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_DOUBLE_EQ(a.min[i], b.min[i]);
+        EXPECT_DOUBLE_EQ(a.max[i], b.max[i]);
+    }
+}
+
+TEST_F(LodRewriteImports, WrittenSetRunsOnItsOwnAndParsesBackToTheSameGraph) {
+    Diagnostics d;
+    LodPipeline lp;
+    ASSERT_TRUE(prepare(lp, d, "[focus.door]\nselect = \"Door\"\n")) << d.all().size();
+    // An unchanged import is copied beside the rewritten one.
+    const fs::path out = dir / "out";
+    ASSERT_TRUE(write_rewritten_rules(lp, (out / "main.cga").string(), d)) << d.all().size();
+    ASSERT_TRUE(fs::exists(out / "main.cga"));
+    ASSERT_TRUE(fs::exists(out / "rules" / "facade.cga"));
+    EXPECT_NE(read(out / "rules" / "facade.cga").find("InsertLoD(\"glass.obj\")"), std::string::npos);
+    EXPECT_EQ(read(dir / "rules" / "facade.cga"), kFacade);  // the original is untouched
+
+    Diagnostics d2;
+    auto again = load_program((out / "main.cga").string(), d2, {dir.string()});
+    ASSERT_TRUE(again);
+    EXPECT_EQ(d2.error_count(), 0);
+    ASSERT_EQ(again->namespaces.size(), 2u);
+    EXPECT_TRUE(same_ast(*again->namespaces[1].file, *lp.rewritten->namespaces[1].file));
+    RuleGraph ga = RuleGraph::build(*lp.rewritten, lp.rewritten->start_rule("", d2));
+    RuleGraph gb = RuleGraph::build(*again, again->start_rule("", d2));
+    EXPECT_EQ(ga.dot(), gb.dot());
+
+    const std::vector<Lot> lots{rectangle_lot(14, 10)};
+    DeriveOptions opt;
+    opt.asset_root = dir.string();  // the assets stay beside the original rules
+    opt.allowed_roots = {dir.string()};
+    Model a = derive(*lp.original, lots, {}, d2), b = derive(*again, lots, opt, d2);
+    EXPECT_EQ(d2.error_count(), 0);
+    EXPECT_EQ(a.triangle_count(), b.triangle_count());
+    EXPECT_EQ(insert_counts(a), insert_counts(b));
+    EXPECT_EQ(b.lod_groups.size(), 9u);
+}
+
+TEST_F(LodRewriteImports, WritingRefusesToReplaceOriginalsAndWritesNothing) {
+    Diagnostics d;
+    LodPipeline lp;
+    ASSERT_TRUE(prepare(lp, d)) << d.all().size();
+    // Beside the original main file, the rewritten import would replace
+    // rules/facade.cga: refused, and not even the main file is written.
+    Diagnostics d1;
+    EXPECT_FALSE(write_rewritten_rules(lp, (dir / "main_lod.cga").string(), d1));
+    ASSERT_EQ(d1.error_count(), 1);
+    EXPECT_NE(d1.all()[0].message.find("would replace the original"), std::string::npos) << d1.all()[0].message;
+    EXPECT_FALSE(fs::exists(dir / "main_lod.cga"));
+    EXPECT_EQ(read(dir / "rules" / "facade.cga"), kFacade);
+    // Over the main file itself: refused.
+    Diagnostics d2;
+    EXPECT_FALSE(write_rewritten_rules(lp, (dir / "main.cga").string(), d2));
+    EXPECT_EQ(d2.error_count(), 1);
+    EXPECT_EQ(read(dir / "main.cga"), kMain);
+}
+
+TEST_F(LodRewriteImports, AFileImportedTwiceIsRewrittenPerImport) {
+    // Two aliases of one grammar: both get LoD in memory, and the file written
+    // once holds the same rewrite for both.
+    write("main.cga", "import a : \"rules/facade.cga\"\nimport b : \"rules/facade.cga\"\n"
+                      "Lot --> split(x){ ~1: a.Lot | ~1: b.Lot }\n");
+    Diagnostics d;
+    LodPipeline lp;
+    ASSERT_TRUE(prepare(lp, d)) << d.all().size();
+    EXPECT_EQ(lp.inserts_replaced, 6);
+    EXPECT_TRUE(lp.rewrite_conflicts.empty());
+    Model lod = derive(*lp.rewritten, {rectangle_lot(28, 10)}, {}, d);
+    for (const Leaf& l : lod.leaves)
+        if (l.asset >= 0) {
+            EXPECT_GE(l.lod_group, 0);
+        }
+    EXPECT_TRUE(write_rewritten_rules(lp, (dir / "out" / "main.cga").string(), d));
+
+    // A focus that holds under one alias only rewrites the two imports
+    // differently: deriving works, writing one file for both is refused.
+    write("main.cga", "import a : \"rules/facade.cga\"\nimport b : \"rules/facade.cga\"\n"
+                      "Lot --> split(x){ ~1: a.Lot | ~1: Left }\nLeft --> b.Lot\n");
+    Diagnostics d2;
+    LodPipeline lp2;
+    ASSERT_TRUE(prepare(lp2, d2, "[focus.x]\nselect = \"Left and Window\"\n")) << d2.all().size();
+    ASSERT_EQ(lp2.focus.size(), 1u);
+    EXPECT_EQ(lp2.focus[0].rules, (Names{"b.Window"}));
+    EXPECT_EQ(lp2.rewrite_conflicts.size(), 1u);
+    Model m = derive(*lp2.rewritten, {rectangle_lot(28, 10)}, {}, d2);
+    EXPECT_EQ(d2.error_count(), 0);
+    EXPECT_EQ(m.focus_hits.size(), 8u);  // b's 8 windows, none of a's
+    Diagnostics d3;
+    EXPECT_FALSE(write_rewritten_rules(lp2, (dir / "out2" / "main.cga").string(), d3));
+    ASSERT_EQ(d3.error_count(), 1);
+    EXPECT_NE(d3.all()[0].message.find("imported more than once"), std::string::npos) << d3.all()[0].message;
+    EXPECT_FALSE(fs::exists(dir / "out2" / "main.cga"));
+}
+
+}  // namespace
