@@ -19,7 +19,7 @@ const std::string* intern_path(std::string_view path) {
 }
 
 std::string SourceLoc::str() const {
-    std::string s = file ? *file : std::string("<input>");
+    std::string s = file ? *file : std::string("proclod");  // no input is at fault
     if (line > 0) {
         s += ':' + std::to_string(line);
         if (column > 0) s += ':' + std::to_string(column);

@@ -148,19 +148,38 @@ TEST(Cli, StrictTurnsMissingAssetsIntoErrors) {
     fs::remove_all(d);
 }
 
-TEST(Cli, RunawayRecursionStillWritesWhatWasDerived) {
+TEST(Cli, DerivationErrorsWriteNoOutput) {
+    // A failed run replaces nothing: the outputs keep the files they held (or stay absent).
     fs::path d = temp_dir("recursion");
     write(d / "r.cga", "Lot --> [ Grow ] Keep.\nGrow --> t(0, 1, 0) Grow\n");
+    write(d / "o.glb", "previous model");
+    write(d / "s.json", "previous stats");
     CliRun r = sh("derive " + (d / "r.cga").string() + " --max-depth 40 -o " + (d / "o.glb").string() + " --stats " +
                (d / "s.json").string());
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.out.find("r.cga:2:21: error: derivation depth limit of 40 reached in rule 'Grow'"), std::string::npos)
         << r.out;
-    ASSERT_TRUE(fs::exists(d / "o.glb"));
-    nlohmann::json s = read_json(d / "s.json");
-    EXPECT_EQ(s["errors"].get<int>(), 1);
-    EXPECT_EQ(s["leaves"].get<int>(), 1);
+    EXPECT_NE(r.out.find("proclod: 1 error(s), 0 warning(s); no output written"), std::string::npos) << r.out;
+    const auto text_of = [](const fs::path& p) {
+        std::ifstream in(p);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    EXPECT_EQ(text_of(d / "o.glb"), "previous model");
+    EXPECT_EQ(text_of(d / "s.json"), "previous stats");
+    CliRun fresh = sh("derive " + (d / "r.cga").string() + " --max-depth 40 -o " + (d / "new.glb").string());
+    EXPECT_EQ(fresh.code, 1);
+    EXPECT_FALSE(fs::exists(d / "new.glb"));
     fs::remove_all(d);
+}
+
+TEST(Cli, UnknownCommandSuggestsTheNearest) {
+    CliRun r = sh("drive x.cga");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.out.find("proclod: error: unknown command 'drive'; did you mean 'derive'?"), std::string::npos) << r.out;
+    CliRun far = sh("frobnicate x.cga");
+    EXPECT_EQ(far.code, 2);
+    EXPECT_EQ(far.out.find("did you mean"), std::string::npos) << far.out;
+    EXPECT_NE(far.out.find("commands: derive, check"), std::string::npos) << far.out;
 }
 
 TEST(Cli, GraphAndTags) {

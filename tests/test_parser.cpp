@@ -141,7 +141,9 @@ TEST(Parser, Precedence) {
 TEST(Parser, SeveralErrorsReportedWithPositions) {
     Diagnostics d;
     auto f = parse("A --> split(x) { 1 : B \nC --> extrude(\nD --> X\nE = ", d);
-    auto all = d.all();
+    std::vector<Diagnostic> all;  // the errors, without their notes
+    for (const Diagnostic& x : d.all())
+        if (x.severity == Severity::Error) all.push_back(x);
     ASSERT_GE(all.size(), 3u);
     EXPECT_EQ(all[0].loc.line, 2);
     EXPECT_NE(all[0].message.find("'}'"), std::string::npos);
@@ -150,6 +152,75 @@ TEST(Parser, SeveralErrorsReportedWithPositions) {
     bool has_d = false;
     for (auto& r : f->rules) has_d |= r.name == "D";
     EXPECT_TRUE(has_d);
+}
+
+TEST(Parser, UnclosedArgumentListIsNotTakenForADeclaration) {
+    // The look-ahead for '-->' after `extrude(` must not make the operation a rule declaration.
+    Diagnostics d;
+    auto f = parse("Lot --> extrude((height + 2) Mass\nMass --> X\nattr height = 10", d);
+    std::vector<Diagnostic> all = d.all();
+    ASSERT_EQ(all.size(), 2u);
+    EXPECT_EQ(all[0].severity, Severity::Error);
+    EXPECT_EQ(all[0].message, "expected ',' or ')' in the argument list, found 'Mass'");
+    EXPECT_EQ(all[0].loc.line, 1);
+    EXPECT_EQ(all[0].loc.column, 30);
+    EXPECT_EQ(all[1].severity, Severity::Note);
+    EXPECT_EQ(all[1].message, "to match this '('");
+    EXPECT_EQ(all[1].loc.column, 16);
+    // Recovery resumes at the next line's rule.
+    ASSERT_EQ(f->rules.size(), 1u);
+    EXPECT_EQ(f->rules[0].name, "Mass");
+    EXPECT_EQ(f->attrs.size(), 1u);
+
+    Diagnostics d2;
+    parse("Lot --> extrude(height\nMass --> X", d2);
+    ASSERT_FALSE(d2.all().empty());
+    EXPECT_EQ(d2.all()[0].message, "expected ',' or ')' in the argument list, found 'Mass'");
+    EXPECT_EQ(d2.all()[0].loc.line, 2);
+
+    // A line beginning `Name(... -->` is still a rule with an unclosed parameter list.
+    Diagnostics d3;
+    parse("Lot --> A\nFoo(a, b --> X", d3);
+    ASSERT_FALSE(d3.all().empty());
+    EXPECT_EQ(d3.all()[0].message, "expected ',' or ')' in the parameter list, found '-->'");
+    EXPECT_EQ(d3.all()[0].loc.line, 2);
+}
+
+TEST(Parser, NestingLimit) {
+    const auto first_error = [](const std::string& text) {
+        Diagnostics d;
+        parse(text, d);
+        for (const Diagnostic& x : d.all())
+            if (x.severity == Severity::Error) return x;
+        return Diagnostic{Severity::Note, {}, "no error"};
+    };
+    const int n = 40000;
+    const std::string deep[] = {
+        "Lot --> " + std::string(n, '[') + "X" + std::string(n, ']'),
+        "attr a = " + std::string(n, '(') + "1" + std::string(n, ')'),
+        "attr a = " + std::string(n, '-') + "1",
+        "attr a = " + std::string(n, '[') + "1" + std::string(n, ']'),
+    };
+    for (const std::string& text : deep) {
+        const Diagnostic e = first_error(text);
+        EXPECT_NE(e.message.find("nested too deeply"), std::string::npos) << e.message;
+        EXPECT_EQ(e.loc.line, 1);
+    }
+    std::string cases = "attr a = ", blocks = "Lot --> split(x) ", sum = "attr a = 1";
+    for (int i = 0; i < n; ++i) {
+        cases += "case true : ";
+        blocks += "{ 1 : split(x) ";
+    }
+    for (int i = 0; i < 100000; ++i) sum += " + 1";
+    EXPECT_NE(first_error(cases + "1").message.find("nested too deeply"), std::string::npos);
+    EXPECT_NE(first_error(blocks + "X").message.find("nested too deeply"), std::string::npos);
+    // A long operator chain is a deep tree too (built by a loop, not by recursion).
+    EXPECT_NE(first_error(sum).message.find("expression nested too deeply"), std::string::npos);
+    // Within the limits: 200 levels, a 1000-term sum.
+    std::string ok = "attr a = " + std::string(200, '(') + "1";
+    for (int i = 0; i < 1000; ++i) ok += " + 1";
+    ok += std::string(200, ')') + "\nLot --> " + std::string(200, '[') + "X" + std::string(200, ']');
+    EXPECT_EQ(first_error(ok).message, "no error");
 }
 
 TEST(Printer, RoundTripSameAst) {
@@ -174,6 +245,53 @@ G --> s('1, '0.5, 0.2) color(colors[1]) r(scopeCenter, 0, 90, 0)
     ASSERT_FALSE(d2.has_errors()) << printed;
     EXPECT_TRUE(same_ast(*f, *g)) << printed;
     EXPECT_EQ(print_file(*g), printed);
+}
+
+namespace {
+
+/// parse(print(parse(src))) is parse(src), and printing is then a fixed point.
+void expect_round_trip(const std::string& src) {
+    Diagnostics d;
+    auto f = parse(src, d);
+    ASSERT_FALSE(d.has_errors()) << src;
+    const std::string printed = print_file(*f);
+    Diagnostics d2;
+    auto g = parse_source(printed, "printed.cga", d2);
+    ASSERT_FALSE(d2.has_errors()) << src << "\nprinted as:\n" << printed;
+    EXPECT_TRUE(same_ast(*f, *g)) << src << "\nprinted as:\n" << printed;
+    EXPECT_EQ(print_file(*g), printed) << src;
+}
+
+}  // namespace
+
+TEST(Printer, RoundTripIndexedPrefixOperators) {
+    // (-b)[1] is not -(b[1]): the parentheses stay (fuzz/crashes/fuzz_cga_roundtrip-index-of-unary).
+    expect_round_trip("attr a = (-b)[1]\nattr b = [1, 2]");
+    expect_round_trip("attr a = (!b)[0] + (-c[1])[0]\nattr b = [true]\nattr c = [[1]]");
+    expect_round_trip("Lot --> s(('1)[0], (~2)[0], 1) X.");
+    expect_round_trip("attr a = -b[1] - -b[0]\nattr b = [1, 2]");
+    Diagnostics d;
+    auto f = parse("attr a = (-b)[1]", d);
+    ASSERT_FALSE(d.has_errors());
+    EXPECT_EQ(print_expr(*f->attrs[0].value), "(-b)[1]");
+}
+
+TEST(Printer, RoundTripChainsInsideChains) {
+    // A stochastic chain without else inside a case keeps its parentheses
+    // (fuzz/crashes/fuzz_cga_roundtrip-stochastic-without-else-in-case).
+    expect_round_trip("attr a = case x : (50% : 1) else : 2\nattr x = true");
+    expect_round_trip("attr a = 50% : (30% : 1) 20% : 3");
+    expect_round_trip("attr a = 50% : (30% : 1 else : 2) else : (case x : 3 else : 4)\nattr x = true");
+    expect_round_trip("attr a = case x : 1 else : 50% : 2 else : case x : 3 else : 4\nattr x = true");
+    // Chains where the parser reads an expression: conditions, arrays, indexes, split sizes.
+    expect_round_trip("attr a = case (case x : true else : false) : 1 else : 2\nattr x = true");
+    expect_round_trip("attr a = [(case x : 1 else : 2), (50% : 3 else : 4)][(50% : 0 else : 1)]\nattr x = true");
+    expect_round_trip("Lot --> split(x) { (case x : 1 else : 2) : A | (50% : 1) : B }\nattr x = true");
+    // Stochastic rules inside case branches (statements).
+    expect_round_trip("Lot --> case x : 50% : A else : B else : C\nattr x = true");
+    expect_round_trip("Lot --> case x : 50% : A 20% : B case !x : C else : 30% : D else : E\nattr x = true");
+    expect_round_trip("Lot --> case (50% : x else : !x) : A else : B\nattr x = true");
+    expect_round_trip("Lot --> 50% : case x : A else : B 20% : [ 10% : C ] D else : E\nattr x = true");
 }
 
 TEST(Printer, SameAstDetectsDifferences) {

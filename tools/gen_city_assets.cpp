@@ -399,7 +399,8 @@ Asset make_roof_unit()
     add_grid(a.part("fan", "aluminium"), lathe({W / 2, h, D / 2}, kY, kX, shroud, 16));
     for (int k = -2; k <= 2; ++k) {
         const double x = W / 2 + 0.18 * k;
-        bar(a.part("fan", "metal"), {x, h + 0.34, D / 2 - 0.52}, {x, h + 0.34, D / 2 + 0.52}, kY, round_profile(0.01, 4));
+        // The grille bars are part of the fan shroud's group and share its material.
+        bar(a.part("fan", "aluminium"), {x, h + 0.34, D / 2 - 0.52}, {x, h + 0.34, D / 2 + 0.52}, kY, round_profile(0.01, 4));
     }
     for (int k = 0; k < 6; ++k) {
         Profile slat;  // (z, y)

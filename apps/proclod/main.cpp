@@ -18,6 +18,7 @@
 #include "proclod/lod_bench.hpp"
 #include "proclod/lod_frame.hpp"
 #include "proclod/lod_pipeline.hpp"
+#include "proclod/tag_expr.hpp"
 #include "proclod/image_metrics.hpp"
 #include "proclod/render.hpp"
 #include "proclod/parser.hpp"
@@ -26,12 +27,18 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <regex>
+
+#include <unistd.h>
 
 using namespace proclod;
 
@@ -52,6 +59,123 @@ bool parse_lot_size(const std::string& text, double& w, double& d) {
 }
 
 int finish(const Diagnostics& diags) { return diags.has_errors() ? 1 : 0; }
+
+/// "proclod: error: unknown command 'drive'; did you mean 'derive'? (commands: ...)"
+std::string unknown_command_message(const std::string& word, const std::vector<std::string>& commands) {
+    std::string best, list;
+    std::size_t best_distance = std::string::npos;
+    for (const std::string& c : commands) {
+        list += (list.empty() ? "" : ", ") + c;
+        const std::size_t d = edit_distance(word, c);
+        if (d < best_distance) {
+            best_distance = d;
+            best = c;
+        }
+    }
+    std::string message = "proclod: error: unknown command '" + word + "'";
+    // Close: at most 2 edits, and fewer than half the letters of the word.
+    if (!best.empty() && best_distance <= 2 && 2 * best_distance < word.size())
+        message += "; did you mean '" + best + "'?";
+    return message + " (commands: " + list + "; see proclod --help)";
+}
+
+// ---- outputs ----------------------------------------------------------------
+// A run with errors writes no output: every target keeps the file it held
+// (or stays absent). Targets are checked before any work, and written only
+// once everything succeeded, each atomically (write_file_atomic).
+
+/// Says that a failed run wrote nothing; returns the exit code 1.
+int nothing_written(const Diagnostics& diags) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "proclod: %d error(s), %d warning(s); no output written\n", diags.error_count(),
+                 diags.warning_count());
+    return 1;
+}
+
+/// Can `path` (the value of `option`) be written? Its folder must exist and
+/// be writable, and a model needs a known format. Checked before any work
+/// and reported as the command's own error: no input is at fault.
+bool output_writable(const std::string& option, const std::string& path, bool model = false) {
+    namespace fs = std::filesystem;
+    if (path.empty()) return true;
+    std::error_code ec;
+    if (fs::is_directory(fs::status(path, ec))) {
+        std::cerr << "proclod: error: " << option << ": cannot write '" << path << "': " << std::strerror(EISDIR)
+                  << "\n";
+        return false;
+    }
+    if (model) {
+        std::string ext = fs::path(path).extension().string();
+        for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        if (ext != ".glb" && ext != ".gltf" && ext != ".obj") {
+            std::cerr << "proclod: error: " << option << " " << path << ": "
+                      << (ext.empty() ? std::string("the file name has no extension")
+                                      : "unknown output format '" + ext + "'")
+                      << " (use .glb, .gltf or .obj)\n";
+            return false;
+        }
+    }
+    const fs::path dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+    const fs::file_status st = fs::status(dir, ec);
+    int err = 0;
+    std::string why;
+    if (ec && ec != std::errc::no_such_file_or_directory) {
+        err = ec.value();
+    } else if (!fs::exists(st)) {
+        err = ENOENT;
+        why = " (there is no folder '" + dir.string() + "')";
+    } else if (!fs::is_directory(st)) {
+        err = ENOTDIR;
+        why = " ('" + dir.string() + "' is not a folder)";
+    } else if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+        err = errno;
+    }
+    if (err == 0) return true;
+    std::cerr << "proclod: error: " << option << ": cannot write '" << path << "': " << std::strerror(err) << why
+              << "\n";
+    return false;
+}
+
+/// Models written under temporary names beside their targets and renamed
+/// over them by commit(), once the whole run succeeded; dropped otherwise.
+class StagedModels {
+public:
+    StagedModels() = default;
+    StagedModels(const StagedModels&) = delete;
+    StagedModels& operator=(const StagedModels&) = delete;
+    ~StagedModels() {
+        for (const auto& f : files_) ::unlink(f.first.c_str());
+    }
+
+    bool write(const Model& model, const std::string& target, Diagnostics& diags) {
+        const std::filesystem::path t(target);
+        // Same folder (rename cannot copy) and same extension (it picks the format).
+        const std::string temp = (t.parent_path() / (".proclod-" + std::to_string(::getpid()) + "-" +
+                                                     std::to_string(files_.size()) + "-" + t.filename().string()))
+                                     .string();
+        if (!write_model(model, temp, diags)) return false;
+        files_.emplace_back(temp, target);
+        return true;
+    }
+
+    bool commit() {
+        for (std::size_t i = 0; i < files_.size(); ++i) {
+            const auto& [temp, target] = files_[i];
+            if (std::rename(temp.c_str(), target.c_str()) != 0) {
+                std::cerr << "proclod: error: cannot write '" << target << "': rename: " << std::strerror(errno)
+                          << "\n";
+                files_.erase(files_.begin(), files_.begin() + std::ptrdiff_t(i));
+                return false;
+            }
+            std::printf("wrote %s\n", target.c_str());
+        }
+        files_.clear();
+        return true;
+    }
+
+private:
+    std::vector<std::pair<std::string, std::string>> files_;  ///< temporary, target
+};
 
 std::vector<Lot> make_lots(const LotOptions& lo, Diagnostics& diags, bool& ok) {
     ok = true;
@@ -275,6 +399,7 @@ int prepare_inputs(RenderRun& r, LodInputs& in, Diagnostics& diags) {
 }
 
 int run_render(RenderRun& r, Diagnostics& diags) {
+    if (!output_writable("-o", r.out)) return 1;
     GlContext* ctx = gl_context(diags);
     if (!ctx) {
         diags.error({}, "proclod render needs offscreen OpenGL (EGL); none is available");
@@ -332,6 +457,7 @@ int run_render(RenderRun& r, Diagnostics& diags) {
     }
     Image img = render_model(*ctx, model, cam, render_options(r, cam), diags);
     if (img.empty()) return 1;
+    if (diags.has_errors()) return nothing_written(diags);
     if (!write_png(img, r.out, diags)) return 1;
     std::printf("wrote %s (%dx%d, %llu triangles)\n", r.out.c_str(), img.width, img.height,
                 (unsigned long long)model.triangle_count());
@@ -339,6 +465,7 @@ int run_render(RenderRun& r, Diagnostics& diags) {
 }
 
 int run_compare(RenderRun& r, Diagnostics& diags) {
+    if (!output_writable("--json", r.json)) return 1;
     GlContext* ctx = gl_context(diags);
     if (!ctx) {
         diags.error({}, "proclod compare needs offscreen OpenGL (EGL); none is available");
@@ -389,6 +516,7 @@ int run_compare(RenderRun& r, Diagnostics& diags) {
     if (n > 0)
         std::printf("%6s %10.2f %8.4f %8.4f %8.2f   (PSNR mean over %d finite frames)\n", "mean",
                     finite ? sum_psnr / finite : INFINITY, sum_ssim / n, sum_iou / n, sum_ratio / n * 100, finite);
+    if (diags.has_errors()) return nothing_written(diags);
     if (!r.json.empty()) {
         nlohmann::ordered_json j;
         j["frames"] = frames;
@@ -408,6 +536,7 @@ struct BenchRun {
 };
 
 int run_bench(BenchRun& r, Diagnostics& diags) {
+    if (!output_writable("--json", r.json)) return 1;
     bool lots_ok = true;
     std::vector<Lot> lots = make_lots(r.lots, diags, lots_ok);
     if (!lots_ok) return r.lots.lots_file.empty() ? 2 : 1;
@@ -456,6 +585,7 @@ int run_bench(BenchRun& r, Diagnostics& diags) {
         for (const StrategyResult& s : results)
             if (&s != ours)
                 std::printf("%s / ours: %.1fx per frame (medians)\n", s.name.c_str(), s.median() / ours->median());
+    if (diags.has_errors()) return nothing_written(diags);
     if (!r.json.empty()) {
         nlohmann::ordered_json j = nlohmann::ordered_json::array();
         for (const StrategyResult& s : results)
@@ -499,7 +629,9 @@ int run_lod(LodRun& r, Diagnostics& diags) {
         std::cerr << "proclod: error: --out-pattern needs one %d (e.g. out_%04d.glb), got '" << r.out_pattern << "'\n";
         return 2;
     }
-    if (!r.rewritten.empty() && !write_rewritten_rules(lp, r.rewritten, diags)) return 1;
+    if (!output_writable("-o", r.out, true) || !output_writable("--out-pattern", probe, true) ||
+        !output_writable("--stats", r.stats) || !output_writable("--rewritten", r.rewritten))
+        return 1;
     print_rewrite(lp);
 
     LodSettings settings;
@@ -527,10 +659,12 @@ int run_lod(LodRun& r, Diagnostics& diags) {
         scene = std::make_unique<LodScene>(std::move(model), settings, cache, diags);
         setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
+    if (diags.has_errors()) return nothing_written(diags);
 
     nlohmann::ordered_json frames = nlohmann::ordered_json::array();
     nlohmann::ordered_json detail;
     Model last_model;
+    StagedModels staged;  // every frame's model, renamed into place if all frames succeed
     for (int i = first; i <= last; ++i) {
         const Camera cam = lp.config.camera_at_frame(i);
         const bool want_model = !r.out.empty() || !r.out_pattern.empty() || (!r.stats.empty() && i == last);
@@ -554,14 +688,14 @@ int run_lod(LodRun& r, Diagnostics& diags) {
         frames.push_back(frame_json(i, s));
         std::string path = r.out;
         if (!r.out_pattern.empty()) format_pattern(r.out_pattern, i, path);
-        if (!path.empty()) {
-            if (write_model(frame, path, diags)) std::printf("wrote %s\n", path.c_str());
-        }
+        if (!path.empty() && !diags.has_errors()) staged.write(frame, path, diags);
+        if (diags.has_errors()) break;
         if (i == last && !r.stats.empty()) {
             if (scene) add_frame_detail(detail, frame, choice);
             last_model = std::move(frame);
         }
     }
+    if (diags.has_errors()) return nothing_written(diags);
     if (!r.stats.empty()) {
         auto j = nlohmann::ordered_json::parse(stats_json(last_model, diags));
         nlohmann::ordered_json lod = frames.back();
@@ -571,8 +705,11 @@ int run_lod(LodRun& r, Diagnostics& diags) {
         for (auto it = detail.begin(); it != detail.end(); ++it) lod[it.key()] = it.value();
         lod["frames"] = frames;
         j["lod"] = lod;
-        write_file_atomic(r.stats, j.dump(2) + "\n", diags);
+        if (!write_file_atomic(r.stats, j.dump(2) + "\n", diags)) return nothing_written(diags);
     }
+    // The rewritten rules too only once every frame succeeded.
+    if (!r.rewritten.empty() && !write_rewritten_rules(lp, r.rewritten, diags)) return nothing_written(diags);
+    if (!staged.commit()) return 1;
     if (scene) {
         const LevelCacheStats cs = cache.stats();
         std::printf("reduction cache: %llu built, %llu from disk, %llu from memory%s%s\n",
@@ -610,6 +747,24 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 100000));
     derive_cmd->add_option("--max-shapes", dopt.max_shapes, "limit of shapes per run (default 20000000)")
         ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
+    // The other limits of a derivation (DeriveOptions) and of input files (limits.hpp).
+    const auto add_limit_options = [](CLI::App* cmd, DeriveOptions& o) {
+        const auto range = CLI::Range(std::uint64_t(1), std::uint64_t(1) << 62);
+        cmd->add_option("--max-eval-steps", o.max_eval_steps,
+                        "limit of expression evaluation steps per lot (default 1000000000)")->check(range);
+        cmd->add_option("--max-string-length", o.max_string_length,
+                        "limit of a string value's length in bytes (default 16777216)")->check(range);
+        cmd->add_option("--max-array-size", o.max_array_size,
+                        "limit of an array value's elements (default 16777216)")->check(range);
+        cmd->add_option("--max-asset-bytes", o.max_asset_bytes,
+                        "limit of an asset file's size, and of each file it names (default 268435456)")->check(range);
+        cmd->add_option("--max-asset-vertices", o.max_asset_vertices,
+                        "limit of an asset's vertices (default 16777216)")->check(range);
+        cmd->add_option_function<std::uint64_t>(
+               "--max-input-bytes", [](const std::uint64_t& v) { set_max_input_bytes(v); },
+               "limit of an input file's size: rule files, lots, lot maps (default 268435456)")->check(range);
+    };
+    add_limit_options(derive_cmd, dopt);
     derive_cmd->add_option("--threads", dopt.threads, "worker threads (default: all cores)")->check(CLI::Range(0, 1024));
     std::vector<std::string> derive_assets;
     derive_cmd->add_option("--assets", derive_assets,
@@ -669,6 +824,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 100000));
     lod_cmd->add_option("--max-shapes", lod_dopt.max_shapes, "limit of shapes per run (default 20000000)")
         ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
+    add_limit_options(lod_cmd, lod_dopt);
     lod_cmd->add_option("--threads", lod_dopt.threads, "worker threads (default: all cores)")->check(CLI::Range(0, 1024));
     std::vector<std::string> lod_assets;
     lod_cmd->add_option("--assets", lod_assets, "folder asset paths are relative to; repeat to allow more folders");
@@ -739,6 +895,17 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 1024));
     bench_cmd->add_option("--assets", bench_assets, "folder asset paths are relative to; repeat to allow more");
 
+    // An unknown command: CLI11 would say only "A subcommand is required".
+    if (argc > 1 && argv[1][0] != '-') {
+        std::vector<std::string> commands;
+        for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+            commands.push_back(sub->get_name());
+        if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+            std::cerr << unknown_command_message(argv[1], commands) << "\n";
+            return 2;
+        }
+    }
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -760,6 +927,7 @@ int main(int argc, char** argv) {
             dopt.attrs[a.substr(0, eq)] = a.substr(eq + 1);
         }
         if (out.empty()) out = "out.glb";
+        if (!output_writable("-o", out, true) || !output_writable("--stats", stats_path)) return 1;
         set_asset_folders(derive_assets, dopt);
         bool lots_ok = true;
         std::vector<Lot> lots = make_lots(lot_opts, diags, lots_ok);
@@ -770,12 +938,15 @@ int main(int argc, char** argv) {
             return 1;
         }
         Model model = derive(*program, lots, dopt, diags);
-        bool wrote = write_model(model, out, diags);
-        if (!stats_path.empty()) write_stats(model, diags, stats_path);
+        // Errors in the derivation (limits, assets, --attr, --start) write nothing.
+        const bool derived = !diags.has_errors();
+        const bool wrote = derived && write_model(model, out, diags);
+        const bool stats_ok = wrote && (stats_path.empty() || write_stats(model, diags, stats_path));
         print_summary(model, wrote ? out : std::string());
+        if (!derived) return nothing_written(diags);
         if (diags.warning_count() || diags.error_count())
             std::fprintf(stderr, "%d warning(s), %d error(s)\n", diags.warning_count(), diags.error_count());
-        return finish(diags);
+        return stats_ok ? finish(diags) : 1;
     }
 
     if (*check_cmd) {
@@ -791,11 +962,18 @@ int main(int argc, char** argv) {
         return finish(diags);
     }
 
+    if (*graph_cmd && (!output_writable(graph_dot_file.empty() ? "-o" : "--dot",
+                                        graph_dot_file.empty() ? graph_out : graph_dot_file) ||
+                       !output_writable("--rewritten", graph_rewritten)))
+        return 1;
+
     if (*graph_cmd && !graph_config.empty()) {
         LodPipeline lp;
         if (!prepare_lod(graph_rules, graph_config, graph_start, lp, diags)) return 1;
+        const int graph_start_rule = lp.rewritten->start_rule(graph_start, diags);
+        if (diags.has_errors()) return nothing_written(diags);
         if (!graph_rewritten.empty() && !write_rewritten_rules(lp, graph_rewritten, diags)) return 1;
-        RuleGraph g = RuleGraph::build(*lp.rewritten, lp.rewritten->start_rule(graph_start, diags));
+        RuleGraph g = RuleGraph::build(*lp.rewritten, graph_start_rule);
         std::string dot = g.dot();
         const std::string& target = !graph_dot_file.empty() ? graph_dot_file : graph_out;
         if (target.empty()) {

@@ -3,6 +3,7 @@
 
 #include "proclod/diagnostics.hpp"
 #include "proclod/io.hpp"
+#include "proclod/limits.hpp"
 #include "proclod/model.hpp"
 #include "proclod/program.hpp"
 
@@ -18,6 +19,13 @@ struct DeriveOptions {
     std::uint64_t seed = 0;                     ///< seeds rand() and stochastic rules
     int max_depth = 200;                        ///< nested rule applications per branch
     std::uint64_t max_shapes = 20'000'000;      ///< shapes per run
+    /// Expression evaluation steps per lot (each evaluated expression node is
+    /// one step): stops runaway recursive functions.
+    std::uint64_t max_eval_steps = 1'000'000'000;
+    std::uint64_t max_string_length = std::uint64_t(1) << 24;  ///< bytes of a string value
+    std::uint64_t max_array_size = std::uint64_t(1) << 24;     ///< elements of an array value
+    std::uint64_t max_asset_bytes = std::uint64_t(1) << 28;    ///< size of an asset file (256 MiB)
+    std::uint64_t max_asset_vertices = std::uint64_t(1) << 24; ///< vertices of an asset
     std::map<std::string, std::string> attrs;   ///< --attr name=value overrides
     std::string asset_root;                     ///< empty: the main rule file's directory
     /// Folders assets may be read from besides the rule file's folder and

@@ -6,11 +6,15 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cfloat>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 namespace proclod {
 
@@ -42,7 +46,200 @@ bool load_obj(const std::string& path, TriMesh& out, std::string& error) {
     return load_obj(path, out, parts, error);
 }
 
+bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error) {
+    AssetError e;
+    if (load_obj(path, out, parts, e, AssetReadOptions{})) return true;
+    error = e.message;
+    return false;
+}
+
+bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error) {
+    AssetError e;
+    if (load_gltf_asset(path, out, parts, e, AssetReadOptions{})) return true;
+    error = e.message;
+    return false;
+}
+
 namespace {
+
+std::string folder_of(const std::string& path) {
+    const std::string folder = fs::path(path).parent_path().string();
+    return folder.empty() ? std::string(".") : folder;
+}
+
+// The folders files named by the asset at `path` may come from.
+std::vector<std::string> side_file_roots(const AssetReadOptions& options, const std::string& path) {
+    if (!options.allowed_roots.empty()) return options.allowed_roots;
+    return {folder_of(path)};
+}
+
+// Reads the whole regular file `path` of at most `max_bytes` bytes; `what`
+// names it in the error (a size over the limit is a refusal).
+bool read_limited(const std::string& path, std::uint64_t max_bytes, const std::string& what, std::string& text,
+                  AssetError& error) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+        error = {what + (fs::exists(path, ec) ? " is not a regular file" : " not found (looked for " + path + ")"),
+                 false};
+        return false;
+    }
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > max_bytes) {
+        error = {what + " is " + std::to_string(size) + " bytes, more than the asset size limit of " +
+                     std::to_string(max_bytes) + " bytes (raise it with --max-asset-bytes)",
+                 true};
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        error = {what + " cannot be opened", false};
+        return false;
+    }
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    text = std::move(ss).str();
+    if (text.size() > max_bytes) {  // grew since it was measured
+        error = {what + " is more than the asset size limit of " + std::to_string(max_bytes) +
+                     " bytes (raise it with --max-asset-bytes)",
+                 true};
+        return false;
+    }
+    return true;
+}
+
+// A decimal number as tinyobjloader reads one: [+-] digits [. digits] [e [+-] digits].
+bool decimal_number(std::string_view t) {
+    std::size_t i = 0, digits = 0;
+    const auto digit = [&](std::size_t k) { return k < t.size() && t[k] >= '0' && t[k] <= '9'; };
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    while (digit(i)) ++i, ++digits;
+    if (i < t.size() && t[i] == '.') {
+        ++i;
+        while (digit(i)) ++i, ++digits;
+    }
+    if (digits == 0) return false;
+    if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+        ++i;
+        if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+        std::size_t exponent = 0;
+        while (digit(i)) ++i, ++exponent;
+        if (exponent == 0) return false;
+    }
+    return i == t.size();
+}
+
+std::string quoted_token(std::string_view t) {
+    return "'" + std::string(t.substr(0, 40)) + (t.size() > 40 ? "...'" : "'");
+}
+
+// tinyobjloader reads a coordinate that is not a number ('one', 'nan') as 0
+// and one that overflows a float as infinity, without a word; and it keeps
+// every vertex line. So the vertex lines (v, vn, vt) are checked first: their
+// coordinates must be finite decimal numbers (errors name FILE:LINE:COLUMN),
+// and there may be at most `max_vertices` positions.
+bool check_obj_vertices(const std::string& path, std::string_view text, std::uint64_t max_vertices,
+                        AssetError& error) {
+    std::uint64_t vertices = 0;
+    std::size_t line_no = 0;
+    for (std::size_t at = 0; at < text.size();) {
+        std::size_t end = text.find_first_of("\r\n", at);
+        if (end == std::string_view::npos) end = text.size();
+        const std::string_view line = text.substr(at, end - at);
+        ++line_no;
+        at = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
+
+        std::size_t i = 0;
+        const auto next_token = [&](std::size_t& column) {
+            while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+            const std::size_t start = i;
+            while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+            column = start + 1;
+            return line.substr(start, i - start);
+        };
+        std::size_t column = 0;
+        const std::string_view key = next_token(column);
+        const int required = key == "v" || key == "vn" ? 3 : key == "vt" ? 1 : 0;
+        const int optional = key == "vt" ? 1 : 0;
+        if (required == 0) continue;
+        const std::string where = path + ":" + std::to_string(line_no);
+        if (key == "v" && ++vertices > max_vertices) {
+            error = {"more than " + std::to_string(max_vertices) + " vertices (at " + where +
+                         "; the asset vertex limit, raise it with --max-asset-vertices)",
+                     true};
+            return false;
+        }
+        for (int k = 0; k < required + optional; ++k) {
+            const std::string_view t = next_token(column);
+            if (t.empty() || (k >= required && t[0] == '#')) {
+                if (k < required) {
+                    error = {"vertex has " + std::to_string(k) + " of its " + std::to_string(required) +
+                                 " coordinates (at " + where + ")",
+                             false};
+                    return false;
+                }
+                break;
+            }
+            const std::string at_text = where + ":" + std::to_string(column);
+            if (!decimal_number(t)) {
+                std::string lower(t.substr(0, 3));
+                for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+                if (lower == "nan" || lower == "inf" || ((t[0] == '+' || t[0] == '-') && t.size() > 1 &&
+                                                         (t[1] == 'i' || t[1] == 'I' || t[1] == 'n' || t[1] == 'N')))
+                    error = {"vertex coordinates are not finite numbers (" + quoted_token(t) + " at " + at_text + ")",
+                             false};
+                else
+                    error = {"vertex coordinate " + quoted_token(t) + " is not a number (at " + at_text + ")", false};
+                return false;
+            }
+            const double d = std::strtod(std::string(t).c_str(), nullptr);
+            if (!(std::fabs(d) <= double(FLT_MAX))) {
+                error = {"vertex coordinates are not finite numbers (" + quoted_token(t) +
+                             " is beyond the range of a float, at " + at_text + ")",
+                         false};
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+// Material libraries named by `mtllib`, read only from under the allowed
+// folders (tinyobjloader's own reader opens any path it is given).
+class ConfinedMaterialReader : public tinyobj::MaterialReader {
+public:
+    ConfinedMaterialReader(std::string folder, const std::vector<std::string>& roots, std::uint64_t max_bytes)
+        : folder_(std::move(folder)), roots_(roots), max_bytes_(max_bytes) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* material_map, std::string* warn, std::string* err) override {
+        if (!refusal.message.empty()) return false;
+        const fs::path p(name);
+        const std::string file = (p.is_absolute() ? p : fs::path(folder_) / p).lexically_normal().string();
+        if (!path_within(file, roots_)) {
+            refusal = {"its material library '" + name + "' is outside the folders assets may be read from (" +
+                           roots_text(roots_) + "); refused",
+                       true};
+            return false;
+        }
+        std::string text;
+        AssetError e;
+        if (!read_limited(file, max_bytes_, "material library '" + name + "'", text, e)) {
+            if (e.refused) refusal = e;
+            else if (warn) *warn += e.message + "\n";
+            return false;
+        }
+        std::istringstream in(text);
+        tinyobj::LoadMtl(material_map, materials, &in, warn, err);
+        return true;
+    }
+
+    AssetError refusal;
+
+private:
+    std::string folder_;
+    const std::vector<std::string>& roots_;
+    std::uint64_t max_bytes_;
+};
 
 Material from_mtl(const tinyobj::material_t& m, const std::string& folder) {
     Material out;
@@ -96,30 +293,52 @@ std::vector<AssetPart> split_by_material(const TriMesh& all, const std::vector<i
 
 }  // namespace
 
-bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error) {
-    tinyobj::ObjReaderConfig cfg;
-    cfg.triangulate = true;
-    cfg.vertex_color = false;
-    cfg.mtl_search_path = fs::path(path).parent_path().string();
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path, cfg)) {
-        error = reader.Error().empty() ? "cannot read OBJ file" : reader.Error();
-        while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();
+bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, AssetError& error,
+              const AssetReadOptions& options) {
+    std::string text;
+    if (!read_limited(path, options.max_bytes, "OBJ file", text, error)) return false;
+    return load_obj_text(path, text, out, parts, error, options);
+}
+
+bool load_obj_text(const std::string& path, const std::string& text, TriMesh& out, std::vector<AssetPart>& parts,
+                   AssetError& error, const AssetReadOptions& options) {
+    error = {};
+    out = TriMesh{};
+    parts.clear();
+    if (!check_obj_vertices(path, text, options.max_vertices, error)) return false;
+    const std::string folder = folder_of(path);
+    const std::vector<std::string> roots = side_file_roots(options, path);
+    ConfinedMaterialReader material_reader(folder, roots, options.max_bytes);
+    tinyobj::attrib_t at;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string warn, err;
+    std::istringstream in(text);
+    const bool parsed = tinyobj::LoadObj(&at, &shapes, &materials, &warn, &err, &in, &material_reader,
+                                         /*triangulate=*/true, /*default_vcols_fallback=*/false);
+    if (!material_reader.refusal.message.empty()) {
+        error = material_reader.refusal;
         return false;
     }
-    const tinyobj::attrib_t& at = reader.GetAttrib();
+    if (!parsed) {
+        error.message = err.empty() ? "cannot read OBJ file" : err;
+        while (!error.message.empty() && (error.message.back() == '\n' || error.message.back() == '\r'))
+            error.message.pop_back();
+        return false;
+    }
     bool has_normals = !at.normals.empty();
     bool has_uvs = !at.texcoords.empty();
     // Deduplicate (position, normal, uv) index triples into vertices.
     std::map<std::tuple<int, int, int>, std::uint32_t> remap;
     out = TriMesh{};
     std::vector<int> face_material;
-    for (const tinyobj::shape_t& sh : reader.GetShapes()) {
+    for (const tinyobj::shape_t& sh : shapes) {
         for (std::size_t f = 0; f < sh.mesh.indices.size() / 3; ++f)
             face_material.push_back(f < sh.mesh.material_ids.size() ? sh.mesh.material_ids[f] : -1);
         for (const tinyobj::index_t& ix : sh.mesh.indices) {
             if (ix.vertex_index < 0 || 3 * std::size_t(ix.vertex_index) + 2 >= at.vertices.size()) {
-                error = "face refers to a vertex that does not exist";
+                error.message = "face refers to a vertex that does not exist";
+                out = TriMesh{};
                 return false;
             }
             auto key = std::make_tuple(ix.vertex_index, has_normals ? ix.normal_index : -1,
@@ -148,9 +367,17 @@ bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& par
             out.indices.push_back(it->second);
         }
     }
+    if (out.positions.size() > options.max_vertices) {  // (position, normal, uv) triples
+        error = {"more than " + std::to_string(options.max_vertices) +
+                     " distinct vertices (the asset vertex limit, raise it with --max-asset-vertices)",
+                 true};
+        out = TriMesh{};
+        return false;
+    }
     for (const glm::vec3& p : out.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            error = "vertex coordinates are not finite numbers";
+            error.message = "vertex coordinates are not finite numbers";
+            out = TriMesh{};
             return false;
         }
     if (!has_normals) compute_normals(out);
@@ -158,24 +385,42 @@ bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& par
         float l = glm::length(n);
         n = l > 0 ? n / l : glm::vec3(0, 1, 0);
     }
-    parts = split_by_material(out, face_material, reader.GetMaterials(), cfg.mtl_search_path);
+    parts = split_by_material(out, face_material, materials, folder);
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        const Material& m = parts[k].material;
+        if (!m.texture_file.empty() && !path_within(m.texture_file, roots)) {
+            error = {"its texture '" + m.texture + "' is outside the folders assets may be read from (" +
+                         roots_text(roots) + "); refused",
+                     true};
+            out = TriMesh{};
+            parts.clear();
+            return false;
+        }
+    }
     return true;
 }
 
 // Defined in io/gltf_reader.cpp: read_gltf, also giving the Model material
-// that stands for glTF's default material (-1: none used).
-bool read_gltf_model(const std::string& path, Model& out, int& default_material, Diagnostics& diags);
+// that stands for glTF's default material (-1: none used), within `options`
+// (file sizes; external files only from under the allowed folders, a
+// refusal setting `refused`).
+bool read_gltf_model(const std::string& path, Model& out, int& default_material, Diagnostics& diags,
+                     const AssetReadOptions& options, bool& refused);
 
-bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error) {
+bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, AssetError& error,
+                     const AssetReadOptions& options) {
     Model model;
     int default_material = -1;
     Diagnostics diags;
     out = TriMesh{};
     parts.clear();
-    if (!read_gltf_model(path, model, default_material, diags)) {
+    error = {};
+    AssetReadOptions confined = options;
+    confined.allowed_roots = side_file_roots(options, path);
+    if (!read_gltf_model(path, model, default_material, diags, confined, error.refused)) {
         for (const Diagnostic& d : diags.all())
-            if (d.severity == Severity::Error) error += (error.empty() ? "" : "; ") + d.message;
-        if (error.empty()) error = "cannot read glTF file";
+            if (d.severity == Severity::Error) error.message += (error.message.empty() ? "" : "; ") + d.message;
+        if (error.message.empty()) error.message = "cannot read glTF file";
         return false;
     }
     bool any_uvs = false;
@@ -187,11 +432,14 @@ bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPar
         vertices += m.positions.size();
     }
     if (vertices == 0) {
-        error = "the default scene has no triangles";
+        error.message = "the default scene has no triangles";
         return false;
     }
-    if (vertices > (std::size_t{1} << 28)) {
-        error = "the flattened scene has more than 2^28 vertices";
+    if (vertices > options.max_vertices) {
+        error = {"the flattened scene has " + std::to_string(vertices) + " vertices, more than " +
+                     std::to_string(options.max_vertices) +
+                     " (the asset vertex limit, raise it with --max-asset-vertices)",
+                 true};
         return false;
     }
     // Appends `m` (already in the asset frame) to `dst`.
@@ -217,7 +465,7 @@ bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPar
         for (const glm::vec3& p : src.positions) {
             const glm::vec3 q(xf * glm::dvec4(glm::dvec3(p), 1.0));
             if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) {
-                error = "a node transform takes a vertex to a non-finite position";
+                error.message = "a node transform takes a vertex to a non-finite position";
                 out = TriMesh{};
                 parts.clear();
                 return false;
@@ -288,6 +536,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
     }
     auto asset = std::make_shared<Asset>();
     std::string error;
+    bool refused = false;  // a limit or confinement: an error, not a warning
     if (path.rfind("builtin:cube", 0) == 0) {
         asset->path = path;
         asset->mesh = unit_cube();
@@ -302,20 +551,29 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         std::ifstream in(asset->path, std::ios::binary);
         std::string ext = fs::path(asset->path).extension().string();
         for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        AssetReadOptions options;
+        options.max_bytes = max_bytes_;
+        options.max_vertices = max_vertices_;
+        options.allowed_roots = allowed_;
+        std::string text;
+        AssetError why;
         if (!in) {
             error = "asset '" + path + "' not found (looked for " + asset->path + "); nothing inserted";
         } else if (ext != ".obj" && ext != ".gltf" && ext != ".glb") {
             error = "asset '" + path + "': unsupported format '" + ext + "' (use .obj, .gltf or .glb); nothing inserted";
+        } else if (in.close(); !read_limited(asset->path, max_bytes_, "asset '" + path + "'", text, why)) {
+            error = why.message + "; nothing inserted";
+            refused = why.refused;
         } else {
-            std::ostringstream ss;
-            ss << in.rdbuf();
-            asset->hash = fnv1a64(ss.str());
-            std::string why;
+            asset->hash = fnv1a64(text);
             if (ext == ".obj") {
-                if (!load_obj(asset->path, asset->mesh, asset->parts, why))
-                    error = "asset '" + path + "' cannot be read: " + why + "; nothing inserted";
-            } else if (!load_gltf_asset(asset->path, asset->mesh, asset->parts, why)) {
-                error = "asset '" + path + "' cannot be read: " + why + "; nothing inserted";
+                if (!load_obj_text(asset->path, text, asset->mesh, asset->parts, why, options)) {
+                    error = "asset '" + path + "' cannot be read: " + why.message + "; nothing inserted";
+                    refused = why.refused;
+                }
+            } else if (text = {}; !load_gltf_asset(asset->path, asset->mesh, asset->parts, why, options)) {
+                error = "asset '" + path + "' cannot be read: " + why.message + "; nothing inserted";
+                refused = why.refused;
             } else {
                 // A .gltf may keep its buffers in other files: hash what was read too.
                 const auto bytes = [](const auto& v) {
@@ -332,6 +590,8 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
     if (error.empty()) {
         for (const glm::vec3& p : asset->mesh.positions) asset->bounds.extend(vec3(p));
         result = asset;
+    } else if (refused) {
+        diags.error(loc, error);
     } else {
         diags.warning(loc, error);
     }

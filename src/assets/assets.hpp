@@ -11,6 +11,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 namespace proclod {
 
@@ -31,6 +32,24 @@ struct Asset {
     std::uint64_t hash = 0;  ///< content hash of the file (FNV-1a 64)
 };
 
+/// Limits and confinement for reading an asset file.
+struct AssetReadOptions {
+    std::uint64_t max_bytes = std::uint64_t(1) << 28;     ///< the asset file, and each file it names
+    std::uint64_t max_vertices = std::uint64_t(1) << 24;  ///< vertices of the asset
+    /// Folders the files an asset names (OBJ mtllib libraries and their map_Kd
+    /// textures, glTF external buffers and images) must lie in (see
+    /// path_within); empty: the asset file's own folder.
+    std::vector<std::string> allowed_roots;
+};
+
+/// Why an asset could not be read.
+struct AssetError {
+    std::string message;
+    /// A limit of AssetReadOptions was exceeded, or a file the asset names lies
+    /// outside the allowed folders (an error), rather than a malformed file.
+    bool refused = false;
+};
+
 class AssetLibrary {
 public:
     /// `root`: directory relative asset paths are resolved against.
@@ -46,9 +65,17 @@ public:
     /// Resolves a path as written in the rules to a file path.
     std::string resolve(const std::string& path) const;
 
+    /// Limits on every asset read from now on (the allowed folders are the library's).
+    void set_limits(std::uint64_t max_bytes, std::uint64_t max_vertices) {
+        max_bytes_ = max_bytes;
+        max_vertices_ = max_vertices;
+    }
+
 private:
     std::string root_;
     std::vector<std::string> allowed_;
+    std::uint64_t max_bytes_ = AssetReadOptions{}.max_bytes;
+    std::uint64_t max_vertices_ = AssetReadOptions{}.max_vertices;
     std::mutex mutex_;
     std::unordered_map<std::string, std::shared_ptr<const Asset>> cache_;
 };
@@ -59,11 +86,23 @@ bool load_obj(const std::string& path, TriMesh& out, std::string& error);
 /// The same, also splitting the triangles by MTL material into `parts`
 /// (colours: Kd linear, d opacity, Ns -> roughness, map_Kd texture).
 bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error);
+/// The same within `options`: a coordinate that is not a finite number (which
+/// tinyobjloader would read as 0) is an error naming FILE:LINE:COLUMN; a
+/// material library or texture outside the allowed folders is refused.
+bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, AssetError& error,
+              const AssetReadOptions& options);
+/// load_obj on the file's contents `text` (already read from `path`).
+bool load_obj_text(const std::string& path, const std::string& text, TriMesh& out, std::vector<AssetPart>& parts,
+                   AssetError& error, const AssetReadOptions& options);
 /// Reads a glTF 2.0 file (.glb or .gltf) as an asset: the default scene's
 /// triangles flattened into the file's frame (node transforms applied), split
 /// into one part per material in first-use order; primitives without a
 /// material make a part without material. Returns false with `error` set on failure.
 bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, std::string& error);
+/// The same within `options` (external buffers and images outside the allowed
+/// folders are refused).
+bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, AssetError& error,
+                     const AssetReadOptions& options);
 
 std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 1469598103934665603ull);
 

@@ -8,12 +8,17 @@
 
 #include "proclod/polygon.hpp"
 
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <pthread.h>
+
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 namespace proclod::interp {
@@ -29,10 +34,137 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
     return z ^ (z >> 31);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define PROCLOD_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PROCLOD_ASAN 1
+#endif
+#endif
+
+// Stack the interpreter may not use: what the deepest unchecked call chain
+// below a check (an operation's geometry code, a library) may need.
+// AddressSanitizer's red zones make every frame several times larger.
+#ifdef PROCLOD_ASAN
+constexpr std::size_t kStackReserve = std::size_t(8) << 20;
+constexpr std::size_t kStackPerDepth = std::size_t(16) << 10;
+#else
+constexpr std::size_t kStackReserve = std::size_t(2) << 20;
+constexpr std::size_t kStackPerDepth = std::size_t(4) << 10;
+#endif
+constexpr std::size_t kStackBase = std::size_t(64) << 20;
+constexpr std::size_t kStackMax = std::size_t(4) << 30;
+
+// The current thread's stack: lowest address and size; false if unknown.
+bool current_stack(std::uintptr_t& low, std::size_t& size) {
+    pthread_attr_t attr;
+    if (pthread_getattr_np(pthread_self(), &attr) != 0) return false;
+    void* addr = nullptr;
+    std::size_t bytes = 0;
+    const bool ok = pthread_attr_getstack(&attr, &addr, &bytes) == 0;
+    pthread_attr_destroy(&attr);
+    if (!ok) return false;
+    low = reinterpret_cast<std::uintptr_t>(addr);
+    size = bytes;
+    return true;
+}
+
+// The stack a derivation thread gets: rule applications nest up to max_depth
+// deep, each a few frames of the recursive interpreter.
+std::size_t derivation_stack_bytes(int max_depth) {
+    const std::size_t depth = std::size_t(std::max(max_depth, 1));
+    return std::min(kStackMax, kStackBase + depth * kStackPerDepth);
+}
+
+// Runs `workers` threads with `stack_bytes` of stack each (fewer bytes when the
+// system refuses that much: the interpreter's stack check then stops the
+// derivation before it overflows), and waits for them. An exception thrown by
+// `body` is rethrown here.
+void run_on_big_stacks(int workers, std::size_t stack_bytes, const std::function<void()>& body) {
+    struct Worker {
+        const std::function<void()>* body;
+        std::exception_ptr error;
+        pthread_t thread{};
+        bool started = false;
+    };
+    std::vector<Worker> pool(std::size_t(std::max(workers, 1)));
+    for (Worker& w : pool) {
+        w.body = &body;
+        for (std::size_t bytes = stack_bytes;; bytes /= 2) {
+            pthread_attr_t attr;
+            pthread_attr_init(&attr);
+            pthread_attr_setstacksize(&attr, std::max<std::size_t>(bytes, PTHREAD_STACK_MIN));
+            const int rc = pthread_create(
+                &w.thread, &attr,
+                [](void* p) -> void* {
+                    auto* self = static_cast<Worker*>(p);
+                    try {
+                        (*self->body)();
+                    } catch (...) {
+                        self->error = std::current_exception();
+                    }
+                    return nullptr;
+                },
+                &w);
+            pthread_attr_destroy(&attr);
+            if (rc == 0) {
+                w.started = true;
+                break;
+            }
+            if (bytes <= (std::size_t(8) << 20)) break;
+        }
+        if (!w.started) break;  // the threads already started do the work
+    }
+    bool any = false;
+    for (Worker& w : pool)
+        if (w.started) {
+            pthread_join(w.thread, nullptr);
+            any = true;
+        }
+    if (!any) body();  // no thread at all: the caller's stack, still checked
+    for (Worker& w : pool)
+        if (w.error) std::rethrow_exception(w.error);
+}
+
 }  // namespace
+
+bool Deriver::stack_exhausted(const SourceLoc& loc, bool rule) {
+    if (stack_floor_ == 0 || reinterpret_cast<std::uintptr_t>(__builtin_frame_address(0)) >= stack_floor_)
+        return false;
+    if (!aborted_)
+        shared_.diags.error(loc, std::string(rule ? "rule applications" : "expression evaluation") +
+                                     " nested too deeply for the " + std::to_string(stack_bytes_ >> 20) +
+                                     " MiB stack of the derivation thread (" +
+                                     (rule ? "runaway recursion? lower --max-depth" : "runaway recursion in a function?") +
+                                     "); derivation of this lot stopped");
+    aborted_ = true;
+    return true;
+}
+
+bool Deriver::string_fits(std::size_t size, const SourceLoc& loc) {
+    if (size <= shared_.options.max_string_length) return true;
+    if (!aborted_)
+        shared_.diags.error(loc, "string of " + std::to_string(size) + " bytes exceeds the string length limit of " +
+                                     std::to_string(shared_.options.max_string_length) +
+                                     " (raise it with --max-string-length); derivation of this lot stopped");
+    aborted_ = true;
+    return false;
+}
+
+bool Deriver::array_fits(std::size_t size, const SourceLoc& loc) {
+    if (size <= shared_.options.max_array_size) return true;
+    if (!aborted_)
+        shared_.diags.error(loc, "array of " + std::to_string(size) + " elements exceeds the array size limit of " +
+                                     std::to_string(shared_.options.max_array_size) +
+                                     " (raise it with --max-array-size); derivation of this lot stopped");
+    aborted_ = true;
+    return false;
+}
 
 Deriver::Deriver(Shared& shared, const Lot& lot, std::uint64_t seed, LotResult& out)
     : shared_(shared), lot_(lot), out_(out) {
+    std::uintptr_t low = 0;
+    if (current_stack(low, stack_bytes_) && stack_bytes_ > 2 * kStackReserve) stack_floor_ = low + kStackReserve;
     attr_cache_.resize(shared.program.attrs.size());
     attr_state_.assign(shared.program.attrs.size(), 0);
     out_.tag_sets.push_back({});  // id 0: no tags
@@ -181,6 +313,7 @@ void Deriver::apply_rule(int rule, Shape& s, std::vector<Value> args, int depth,
                                       "' (runaway recursion? raise it with --max-depth); this branch stops here");
         return;
     }
+    if (stack_exhausted(call, true)) return;
     s.tags = add_tag(s.tags, r.tag);
     s.symbol = r.tag;
     s.prev_origin = s.origin;
@@ -374,6 +507,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::vector<std::string> roots{std::filesystem::path(program.main_path).parent_path().string(), root};
     roots.insert(roots.end(), options.allowed_roots.begin(), options.allowed_roots.end());
     AssetLibrary assets(root, roots);
+    assets.set_limits(options.max_asset_bytes, options.max_asset_vertices);
     Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}};
     shared.attr_overrides.resize(program.attrs.size());
     shared.attr_overridden.assign(program.attrs.size(), false);
@@ -406,13 +540,15 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         Deriver d(shared, lot, seed, results[i]);
         d.run(start);
     };
-    if (lots.size() <= 1 || options.threads == 1) {
-        for (std::size_t i = 0; i < lots.size(); ++i) derive_lot(i);
-    } else {
-        int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-        tbb::task_arena arena(threads);
-        arena.execute([&] {
-            tbb::parallel_for(std::size_t(0), lots.size(), derive_lot);
+    // Lots derive on threads of our own, whose stacks are sized for
+    // max_depth nested rule applications (the interpreter recurses; the
+    // caller's and TBB's threads have a few MiB), taking lots in turn.
+    if (!lots.empty()) {
+        const int wanted = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+        const int workers = int(std::min<std::size_t>(lots.size(), std::size_t(std::max(wanted, 1))));
+        std::atomic<std::size_t> next{0};
+        run_on_big_stacks(workers, derivation_stack_bytes(options.max_depth), [&] {
+            for (std::size_t i; (i = next.fetch_add(1)) < lots.size();) derive_lot(i);
         });
     }
 

@@ -131,6 +131,15 @@ Value Deriver::attr_value(int id, Shape& s) {
 }
 
 Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
+    if (aborted_) return Value(0.0);
+    if (++eval_steps_ > shared_.options.max_eval_steps) {
+        shared_.diags.error(e.loc, "expression evaluation limit of " + std::to_string(shared_.options.max_eval_steps) +
+                                       " steps reached for this lot (runaway recursion? raise it with "
+                                       "--max-eval-steps); derivation of this lot stopped");
+        aborted_ = true;
+        return Value(0.0);
+    }
+    if (stack_exhausted(e.loc, false)) return Value(0.0);
     switch (e.kind) {
     case ExprKind::Number: return Value(e.number);
     case ExprKind::String: return Value(e.text);
@@ -164,9 +173,17 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
             return Value(std::move(r));
         }
         if (op == ":") return Value(Array{a, b});
+        if (op == "+" && (a.is_string() || b.is_string())) {
+            std::string x = a.as_string();
+            if (!string_fits(x.size(), e.loc)) return Value(std::string());
+            std::string y = b.as_string();
+            if (!string_fits(x.size() + y.size(), e.loc)) return Value(std::string());
+            return Value(x + y);
+        }
         return arith(op, a, b);
     }
     case ExprKind::Array: {
+        if (!array_fits(e.kids.size(), e.loc)) return Value(Array{});
         Array r;
         r.reserve(e.kids.size());
         for (const auto& k : e.kids) r.push_back(eval(*k, s, f));
@@ -356,7 +373,10 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
     case Fn::Fract: return Value(num(0) - std::floor(num(0)));
     case Fn::IsNan: return Value(bool(std::isnan(num(0))));
     case Fn::IsInf: return Value(bool(std::isinf(num(0))));
-    case Fn::Str: return Value(str(0));
+    case Fn::Str: {
+        std::string x = str(0);
+        return string_fits(x.size(), e.loc) ? Value(std::move(x)) : Value(std::string());
+    }
     case Fn::Float: return Value(num(0));
     case Fn::Bool: return Value(args.empty() ? false : args[0].as_bool());
     case Fn::Len: return Value(double(str(0).size()));
@@ -386,8 +406,11 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
     case Fn::Replace: {
         std::string x = str(0), from = str(1), to = str(2);
         if (from.empty()) return Value(x);
-        for (std::size_t pos = x.find(from); pos != std::string::npos; pos = x.find(from, pos + to.size()))
+        for (std::size_t pos = x.find(from); pos != std::string::npos; pos = x.find(from, pos + to.size())) {
+            if (to.size() > from.size() && !string_fits(x.size() + (to.size() - from.size()), e.loc))
+                return Value(std::string());
             x.replace(pos, from.size(), to);
+        }
         return Value(x);
     }
     case Fn::ToUpper:
@@ -462,7 +485,11 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
         }
         return Value(-1.0);
     }
-    case Fn::ListAdd: return Value(str(0) + str(1) + ";");
+    case Fn::ListAdd: {
+        std::string x = str(0), y = str(1);
+        if (!string_fits(x.size() + y.size() + 1, e.loc)) return Value(std::string());
+        return Value(x + y + ";");
+    }
     case Fn::ListFirst:
     case Fn::ListLast: {
         std::string x = str(0);

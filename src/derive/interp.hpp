@@ -10,6 +10,7 @@
 #include "proclod/value.hpp"
 
 #include <atomic>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <unordered_map>
@@ -132,6 +133,16 @@ public:
     /// A new LoD group from the shape's current scope; returns its index.
     std::int32_t add_lod_group(const Shape& s);
 
+    // ---- limits (deriver.cpp) ----
+    /// Whether the derivation thread's stack is nearly used up; the first time,
+    /// reports it at `loc` (a rule call if `rule`, else an expression) and stops the lot.
+    bool stack_exhausted(const SourceLoc& loc, bool rule);
+    /// Whether a string value of `size` bytes is within --max-string-length;
+    /// if not, reports it at `loc` and stops the lot.
+    bool string_fits(std::size_t size, const SourceLoc& loc);
+    /// The same for an array value of `size` elements (--max-array-size).
+    bool array_fits(std::size_t size, const SourceLoc& loc);
+
     std::uint32_t add_tag(std::uint32_t set, std::uint32_t tag);
     const std::vector<std::uint32_t>& tag_set(std::uint32_t id) const { return out_.tag_sets[id]; }
 
@@ -146,6 +157,9 @@ public:
     std::uint32_t current_rule_ = 0;  ///< for diagnostics
     int call_depth_ = 0;
     bool aborted_ = false;
+    std::uint64_t eval_steps_ = 0;     ///< expression nodes evaluated for this lot
+    std::uintptr_t stack_floor_ = 0;   ///< frames below this address are refused (0: unknown)
+    std::size_t stack_bytes_ = 0;      ///< size of the thread's stack (for messages)
 };
 
 // Geometry helpers shared by the operations (geom_ops.cpp).

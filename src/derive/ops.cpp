@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace proclod::interp {
 
@@ -105,11 +106,16 @@ struct SplitItem {
 };
 
 /// Expands parts (with nested repeat groups) into items for a given length.
+/// A plan of more than `max_items` parts is not made: `over` is set and
+/// `planned` holds how many parts it would have had.
 struct SplitPlanner {
     Deriver& d;
     Shape& s;
     const Frame& f;
     double length;
+    double max_items;
+    bool over = false;
+    double planned = 0.0;
 
     struct Entry {
         const Part* part = nullptr;  // leaf part
@@ -172,10 +178,13 @@ struct SplitPlanner {
         for (const Entry& e : es) {
             if (e.group) {
                 expand_repeat(entries(e.group->parts), per_group, items);
+            } else if (over) {
+                planned += 1;
             } else {
                 items.push_back(SplitItem{e.part, e.size, e.floating});
             }
         }
+        if (!over) planned = double(items.size());
         return items;
     }
 
@@ -184,26 +193,48 @@ struct SplitPlanner {
         bool has_float = std::any_of(inner.begin(), inner.end(), [](const Entry& e) { return e.floating; });
         if (nom <= 1e-12) return;
         double n = has_float ? std::max(1.0, std::nearbyint(avail / nom)) : std::floor(avail / nom + 1e-9);
-        // Bound the repeat: shapes beyond the limit are reported by the caller.
-        n = std::min(n, 1.0e6);
-        for (long k = 0; k < long(n); ++k)
+        // Absolute-only repeats: the remainder is a cut-off copy of the pattern.
+        std::vector<SplitItem> tail;
+        if (!has_float) {
+            double rest = avail - n * nom;
+            for (const Entry& e : inner) {
+                if (rest <= 1e-9 || e.group) break;
+                double sz = std::min(e.size, rest);
+                tail.push_back(SplitItem{e.part, sz, false});
+                rest -= sz;
+            }
+        }
+        // Count the parts before making any: a repeat of tiny sizes (or over
+        // a huge scope) must fail at once, not after filling the memory.
+        const double leaves =
+            double(std::count_if(inner.begin(), inner.end(), [](const Entry& e) { return !e.group; }));
+        const double at_least = (over ? planned : double(items.size())) + n * leaves + double(tail.size());
+        if (over || at_least > max_items) {
+            over = true;
+            planned = at_least;
+            return;
+        }
+        for (double k = 0; k < n; ++k) {
+            const std::size_t before = items.size();
             for (const Entry& e : inner) {
                 if (e.group) {
                     expand_repeat(entries(e.group->parts), e.size, items);
                 } else {
                     items.push_back(SplitItem{e.part, e.size, e.floating});
                 }
+                if (over) return;
             }
-        // Absolute-only repeats: the remainder is a cut-off copy of the pattern.
-        if (!has_float) {
-            double rest = avail - n * nom;
-            for (const Entry& e : inner) {
-                if (rest <= 1e-9 || e.group) break;
-                double sz = std::min(e.size, rest);
-                items.push_back(SplitItem{e.part, sz, false});
-                rest -= sz;
+            if (items.size() == before) break;  // (nested groups only, which make nothing here)
+            // Nested groups make more parts than `leaves` counts: check as they come.
+            const double projected =
+                double(items.size()) + (n - k - 1) * double(items.size() - before) + double(tail.size());
+            if (projected > max_items) {
+                over = true;
+                planned = projected;
+                return;
             }
         }
+        items.insert(items.end(), tail.begin(), tail.end());
     }
 };
 
@@ -223,16 +254,24 @@ static bool op_split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int
         if (m == "noAdjust") adjust = false;
     }
     double length = cur.size[axis];
-    SplitPlanner planner{d, cur, f, length};
+    const std::uint64_t max_shapes = d.shared_.options.max_shapes;
+    SplitPlanner planner{d, cur, f, length, double(max_shapes)};
     std::vector<SplitItem> items = planner.plan(st.parts, st.repeat, length);
-    double fixed = 0.0, floating = 0.0;
-    for (const SplitItem& it : items) (it.floating ? floating : fixed) += it.size;
-    double scale = floating > 0 ? std::max(0.0, length - fixed) / floating : 1.0;
-    if (items.size() > d.shared_.options.max_shapes) {
-        d.shared_.diags.error(st.loc, "split makes " + std::to_string(items.size()) + " parts, more than --max-shapes");
+    if (planner.over) {
+        char count[48], axis_length[32];
+        if (!std::isfinite(planner.planned)) std::snprintf(count, sizeof count, "unboundedly many");
+        else if (planner.planned < 1e15) std::snprintf(count, sizeof count, "%.0f", planner.planned);
+        else std::snprintf(count, sizeof count, "%.3g", planner.planned);
+        std::snprintf(axis_length, sizeof axis_length, "%g", length);
+        d.shared_.diags.error(st.loc, "split makes " + std::string(count) + " parts, more than --max-shapes (" +
+                                          std::to_string(max_shapes) + ") allows (the split axis is " +
+                                          axis_length + " m long)");
         d.aborted_ = true;
         return true;
     }
+    double fixed = 0.0, floating = 0.0;
+    for (const SplitItem& it : items) (it.floating ? floating : fixed) += it.size;
+    double scale = floating > 0 ? std::max(0.0, length - fixed) / floating : 1.0;
 
     PolyMesh faces;
     bool have_geom = cur.geom && !cur.geom->empty();

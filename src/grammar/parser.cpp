@@ -15,12 +15,19 @@
 // Expressions use C-like precedence: || && (== !=) (< > <= >=) (+ -) (* / %) unary.
 // Errors throw an internal ParseError caught per declaration; the parser then
 // skips to the next declaration so one run reports several errors.
+// Nesting (brackets, parentheses, blocks, chains, unary operators) is limited
+// to kMaxNesting levels and an expression's tree to kMaxExprHeight levels, so
+// a generated or corrupted file is an error, not a stack overflow here or in
+// the passes that walk the tree.
 #include "proclod/parser.hpp"
+#include "proclod/limits.hpp"
 
 #include "lexer.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 namespace proclod {
 
@@ -31,9 +38,24 @@ using grammar::Token;
 namespace {
 
 struct ParseError {
+    ParseError(SourceLoc l, std::string m) : loc(l), message(std::move(m)) {}
     SourceLoc loc;
     std::string message;
+    SourceLoc note_loc;  ///< with `note`: where the construct left open began
+    std::string note;
 };
+
+constexpr int kMaxNesting = 256;
+constexpr int kMaxExprHeight = 1024;
+
+/// Height of an expression tree (1 for a leaf). Trees are built at most
+/// kMaxExprHeight high, so the recursion is bounded.
+int expr_height(const ast::Expr& e) {
+    int h = 0;
+    for (const ast::ExprPtr& k : e.kids)
+        if (k) h = std::max(h, expr_height(*k));
+    return h + 1;
+}
 
 class Parser {
 public:
@@ -47,6 +69,7 @@ public:
                 parse_decl(f);
             } catch (const ParseError& e) {
                 diags_.error(e.loc, e.message);
+                if (!e.note.empty()) diags_.note(e.note_loc, e.note);
                 recover(start);
             }
         }
@@ -78,6 +101,44 @@ private:
         if (!at(k)) fail(what);
         return take();
     }
+    /// Like fail(), with a note at the bracket the construct opened with.
+    [[noreturn]] void fail_open(const std::string& what, const Token& open) const {
+        try {
+            fail(what);
+        } catch (ParseError& e) {
+            e.note_loc = open.loc;
+            e.note = "to match this '" + open.text + "'";
+            throw;
+        }
+    }
+    const Token& expect_closing(Tok k, const char* what, const Token& open) {
+        if (!at(k)) fail_open(what, open);
+        return take();
+    }
+
+    /// One level of nesting while alive; beyond kMaxNesting levels, an error.
+    class Nest {
+    public:
+        Nest(Parser& parser, const SourceLoc& loc) : parser_(parser) {
+            if (parser_.depth_ >= kMaxNesting)
+                throw ParseError{loc, "nested too deeply (more than " + std::to_string(kMaxNesting) +
+                                          " levels of brackets, parentheses, blocks and chains)"};
+            ++parser_.depth_;
+        }
+        ~Nest() { --parser_.depth_; }
+        Nest(const Nest&) = delete;
+        Nest& operator=(const Nest&) = delete;
+
+    private:
+        Parser& parser_;
+    };
+
+    /// Checks the height of an expression built by a loop (operator chains, indexes).
+    static void check_height(int height, const SourceLoc& loc) {
+        if (height > kMaxExprHeight)
+            throw ParseError{loc, "expression nested too deeply (more than " + std::to_string(kMaxExprHeight) +
+                                      " levels of operators; split it with intermediate functions)"};
+    }
     std::string expect_ident(const char* what) { return expect(Tok::Ident, what).text; }
 
     static bool is_keyword(std::string_view s) {
@@ -85,14 +146,18 @@ private:
                s == "case" || s == "else";
     }
 
-    /// Index just past the parenthesised group starting at `i` (t_[i] is '(').
-    std::size_t skip_parens(std::size_t i) const {
+    /// Index just past the parenthesised group starting at `i` (t_[i] is '('),
+    /// or of the '-->' or end where an unclosed group stops; `closed` says which.
+    std::size_t skip_parens(std::size_t i, bool* closed = nullptr) const {
         int depth = 0;
+        if (closed) *closed = false;
         for (; i < t_.size(); ++i) {
             Tok k = t_[i].kind;
             if (k == Tok::LParen) ++depth;
-            else if (k == Tok::RParen && --depth == 0) return i + 1;
-            else if (k == Tok::End || k == Tok::Arrow) return i;
+            else if (k == Tok::RParen && --depth == 0) {
+                if (closed) *closed = true;
+                return i + 1;
+            } else if (k == Tok::End || k == Tok::Arrow) return i;
         }
         return i;
     }
@@ -109,7 +174,16 @@ private:
             return true;
         if (t.text == "case" || t.text == "else" || t.text == "NIL") return false;
         std::size_t j = i + 1;
-        if (j < t_.size() && t_[j].kind == Tok::LParen) j = skip_parens(j);
+        if (j < t_.size() && t_[j].kind == Tok::LParen) {
+            // `name(...` whose ')' is missing before a later '-->' is an
+            // operation with an unclosed argument list, not a declaration,
+            // unless it begins a line with that '-->' on the same line (a
+            // rule whose parameter list is unclosed).
+            bool closed = false;
+            j = skip_parens(j, &closed);
+            const bool line_start = i == 0 || t_[i - 1].loc.line != t.loc.line;
+            if (!closed && !(line_start && t_[j].kind == Tok::Arrow && t_[j].loc.line == t.loc.line)) return false;
+        }
         if (j >= t_.size()) return false;
         return t_[j].kind == Tok::Arrow || t_[j].kind == Tok::Assign;
     }
@@ -260,7 +334,7 @@ private:
 
     std::vector<Param> parse_params() {
         std::vector<Param> out;
-        expect(Tok::LParen, "'('");
+        const Token& open = expect(Tok::LParen, "'('");
         if (accept(Tok::RParen)) return out;
         for (;;) {
             Param prm;
@@ -279,7 +353,7 @@ private:
             }
             out.push_back(std::move(prm));
             if (accept(Tok::RParen)) return out;
-            expect(Tok::Comma, "',' or ')' in the parameter list");
+            expect_closing(Tok::Comma, "',' or ')' in the parameter list", open);
         }
     }
 
@@ -349,9 +423,13 @@ private:
             if (at(Tok::LBracket)) {
                 Stmt s;
                 s.kind = StmtKind::Push;
-                s.loc = take().loc;
-                s.body = parse_seq();
-                expect(Tok::RBracket, "']' closing '['");
+                const Token& open = take();
+                s.loc = open.loc;
+                {
+                    Nest nest(*this, open.loc);
+                    s.body = parse_seq();
+                }
+                expect_closing(Tok::RBracket, "']' closing '['", open);
                 seq.push_back(std::move(s));
                 continue;
             }
@@ -367,6 +445,7 @@ private:
         Stmt s;
         s.kind = StmtKind::Case;
         s.loc = cur().loc;
+        Nest nest(*this, s.loc);
         while (at_ident("case")) {
             take();
             Branch b;
@@ -389,6 +468,7 @@ private:
         Stmt s;
         s.kind = StmtKind::Stochastic;
         s.loc = cur().loc;
+        Nest nest(*this, s.loc);
         while (at_stochastic()) {
             Branch b;
             b.cond = number_expr(take());
@@ -428,9 +508,12 @@ private:
         }
         if (at(Tok::LBrace)) {
             s.has_block = true;
-            take();
-            s.parts = parse_parts();
-            expect(Tok::RBrace, "'}' closing the operation block");
+            const Token& open = take();
+            {
+                Nest nest(*this, open.loc);
+                s.parts = parse_parts();
+            }
+            expect_closing(Tok::RBrace, "'}' closing the operation block", open);
             if (accept(Tok::Star)) s.repeat = true;
         }
         if (at(Tok::Dot)) {
@@ -472,10 +555,14 @@ private:
     Part parse_part() {
         Part part;
         part.loc = cur().loc;
-        if (accept(Tok::LBrace)) {
+        if (at(Tok::LBrace)) {
+            const Token& open = take();
             part.group = true;
-            part.parts = parse_parts();
-            expect(Tok::RBrace, "'}' closing the repeat group");
+            {
+                Nest nest(*this, open.loc);
+                part.parts = parse_parts();
+            }
+            expect_closing(Tok::RBrace, "'}' closing the repeat group", open);
             if (accept(Tok::Star)) part.group_repeat = true;
             return part;
         }
@@ -501,12 +588,13 @@ private:
 
     std::vector<ExprPtr> parse_args() {
         std::vector<ExprPtr> args;
-        expect(Tok::LParen, "'('");
+        const Token& open = expect(Tok::LParen, "'('");
         if (accept(Tok::RParen)) return args;
+        Nest nest(*this, open.loc);
         for (;;) {
             args.push_back(parse_value());
             if (accept(Tok::RParen)) return args;
-            expect(Tok::Comma, "',' or ')' in the argument list");
+            expect_closing(Tok::Comma, "',' or ')' in the argument list", open);
         }
     }
 
@@ -527,6 +615,7 @@ private:
     /// A value: a case chain, a stochastic chain, or an expression.
     ExprPtr parse_value() {
         if (at_ident("case")) {
+            Nest nest(*this, cur().loc);
             ExprPtr e = make(ExprKind::Case, cur().loc);
             while (at_ident("case")) {
                 take();
@@ -542,6 +631,7 @@ private:
             return e;
         }
         if (at_stochastic()) {
+            Nest nest(*this, cur().loc);
             ExprPtr e = make(ExprKind::Stochastic, cur().loc);
             while (at_stochastic()) {
                 e->kids.push_back(number_expr(take()));
@@ -576,6 +666,7 @@ private:
 
     ExprPtr parse_binary(int min_prec) {
         ExprPtr lhs = parse_unary();
+        int height = 0;  // of lhs, once the chain has begun
         for (;;) {
             // '.==', '.*' ...: element-wise array operators.
             bool elementwise = at(Tok::Dot) && precedence(ahead(1).kind) > 0;
@@ -589,6 +680,10 @@ private:
             e->text = elementwise ? "." + op.text : op.text;
             e->kids.push_back(std::move(lhs));
             e->kids.push_back(parse_binary(prec + 1));
+            // a + b + c ... is built by this loop, not by recursion: its height is checked.
+            if (height == 0) height = expr_height(*e->kids[0]);
+            height = std::max(height, expr_height(*e->kids[1])) + 1;
+            check_height(height, e->loc);
             lhs = std::move(e);
         }
     }
@@ -596,6 +691,7 @@ private:
     ExprPtr parse_unary() {
         if (at(Tok::Minus) || at(Tok::Plus) || at(Tok::Bang)) {
             const Token& op = take();
+            Nest nest(*this, op.loc);
             ExprPtr e = make(ExprKind::Unary, op.loc);
             e->text = op.text;
             e->kids.push_back(parse_unary());
@@ -603,6 +699,7 @@ private:
         }
         if (at(Tok::Quote) || at(Tok::Tilde)) {
             const Token& op = take();
+            Nest nest(*this, op.loc);
             ExprPtr e = make(op.kind == Tok::Quote ? ExprKind::Relative : ExprKind::Floating, op.loc);
             e->kids.push_back(parse_unary());
             return e;
@@ -611,12 +708,19 @@ private:
     }
 
     ExprPtr parse_postfix(ExprPtr e) {
+        int height = 0;
         while (at(Tok::LBracket)) {
-            ExprPtr ix = make(ExprKind::Index, take().loc);
+            const Token& open = take();
+            Nest nest(*this, open.loc);
+            ExprPtr ix = make(ExprKind::Index, open.loc);
             ix->kids.push_back(std::move(e));
             ix->kids.push_back(parse_index_item());
             if (accept(Tok::Comma)) ix->kids.push_back(parse_index_item());
-            expect(Tok::RBracket, "']' closing the index");
+            expect_closing(Tok::RBracket, "']' closing the index", open);
+            // a[0][0][0] ... is built by this loop: its height is checked.
+            if (height == 0) height = expr_height(*ix->kids[0]);
+            for (std::size_t k = 1; k < ix->kids.size(); ++k) height = std::max(height, expr_height(*ix->kids[k]));
+            check_height(++height, ix->loc);
             e = std::move(ix);
         }
         return e;
@@ -645,9 +749,10 @@ private:
             return e;
         }
         case Tok::LParen: {
-            take();
+            const Token& open = take();
+            Nest nest(*this, open.loc);
             ExprPtr e = parse_value();
-            expect(Tok::RParen, "')'");
+            expect_closing(Tok::RParen, "')'", open);
             return e;
         }
         case Tok::LBracket: return parse_array();
@@ -676,8 +781,10 @@ private:
     }
 
     ExprPtr parse_array() {
-        ExprPtr e = make(ExprKind::Array, take().loc);
+        const Token& open = take();
+        ExprPtr e = make(ExprKind::Array, open.loc);
         if (accept(Tok::RBracket)) return e;
+        Nest nest(*this, open.loc);
         int rows = 0;
         for (;;) {
             e->kids.push_back(parse_expr());
@@ -686,7 +793,7 @@ private:
                 ++rows;
                 continue;
             }
-            expect(Tok::RBracket, "',' or ']' in the array");
+            expect_closing(Tok::RBracket, "',' or ']' in the array", open);
             break;
         }
         e->rows = rows > 0 ? rows + 1 : 0;
@@ -697,6 +804,7 @@ private:
     std::string_view text_;
     Diagnostics& diags_;
     std::size_t p_ = 0;
+    int depth_ = 0;  ///< current nesting (see Nest)
 };
 
 }  // namespace
@@ -712,14 +820,12 @@ std::unique_ptr<File> parse_source(std::string_view text, const std::string& pat
 }
 
 std::unique_ptr<File> parse_file(const std::string& path, Diagnostics& diags) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        diags.error(SourceLoc{intern_path(path), 0, 0}, "cannot open rule file");
+    std::string text, why;  // at most max_input_bytes() (limits.hpp)
+    if (!read_input_file(path, text, why)) {
+        diags.error(SourceLoc{intern_path(path), 0, 0}, "rule file " + why);
         return nullptr;
     }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse_source(ss.str(), path, diags);
+    return parse_source(text, path, diags);
 }
 
 }  // namespace proclod

@@ -54,8 +54,16 @@ std::string quote(const std::string& s) {
     return out + "\"";
 }
 
+/// The context of a value (attribute, function body, argument of an import,
+/// the inside of parentheses): a case or stochastic chain may stand bare.
+constexpr int kValue = -1;
+
+std::string wrap_prefix(std::string s, int min_prec) { return min_prec > 7 ? "(" + s + ")" : s; }
+
 class Printer {
 public:
+    /// `e` where the parser reads an operand binding at least as tight as
+    /// `min_prec` (0: any expression; 8: the operand of an index), or a value.
     std::string expr(const Expr& e, int min_prec = 0) {
         switch (e.kind) {
         case ExprKind::Number: return number_text(e);
@@ -63,9 +71,10 @@ public:
         case ExprKind::Bool: return e.boolean ? "true" : "false";
         case ExprKind::Ident: return e.text;
         case ExprKind::Call: return e.text + "(" + args(e.kids) + ")";
-        case ExprKind::Unary: return e.text + expr(*e.kids[0], 7);
-        case ExprKind::Relative: return "'" + expr(*e.kids[0], 7);
-        case ExprKind::Floating: return "~" + expr(*e.kids[0], 7);
+        // A prefix operator binds looser than an index: (-b)[1] keeps its parentheses.
+        case ExprKind::Unary: return wrap_prefix(e.text + expr(*e.kids[0], 7), min_prec);
+        case ExprKind::Relative: return wrap_prefix("'" + expr(*e.kids[0], 7), min_prec);
+        case ExprKind::Floating: return wrap_prefix("~" + expr(*e.kids[0], 7), min_prec);
         case ExprKind::Binary: {
             int p = binary_prec(e.text);
             std::string s = expr(*e.kids[0], p) + " " + e.text + " " + expr(*e.kids[1], p + 1);
@@ -87,21 +96,32 @@ public:
         }
         case ExprKind::Case:
         case ExprKind::Stochastic: {
-            std::string s;
-            std::size_t pairs = (e.kids.size() - (e.has_else ? 1 : 0)) / 2;
-            for (std::size_t i = 0; i < pairs; ++i) {
-                if (e.kind == ExprKind::Case)
-                    s += "case " + expr(*e.kids[2 * i]) + " : ";
-                else
-                    s += expr(*e.kids[2 * i]) + "% : ";
-                s += expr(*e.kids[2 * i + 1]) + " ";
-            }
-            if (e.has_else) s += "else : " + expr(*e.kids.back());
-            // A chain inside an operator or argument needs parentheses.
-            return min_prec > 0 ? "(" + s + ")" : s;
+            // A chain stands bare only where the parser reads a value; in
+            // an operand, condition, index, array or split key it needs parentheses.
+            return min_prec == kValue ? chain(e) : "(" + chain(e) + ")";
         }
         }
         return "";
+    }
+
+    /// The branches of a case or stochastic chain. A chain nested in another
+    /// one keeps its parentheses unless it is the last value, where nothing
+    /// follows that it could take for a branch of its own: bare,
+    /// `case x : (50% : 1) else : 2` would give the else to the stochastic chain.
+    std::string chain(const Expr& e) {
+        std::string s;
+        auto branch_value = [&](const Expr& v, bool last) { return expr(v, last ? kValue : 0); };
+        std::size_t pairs = (e.kids.size() - (e.has_else ? 1 : 0)) / 2;
+        for (std::size_t i = 0; i < pairs; ++i) {
+            if (e.kind == ExprKind::Case)
+                s += "case " + expr(*e.kids[2 * i]) + " : ";
+            else
+                s += expr(*e.kids[2 * i]) + "% : ";
+            s += branch_value(*e.kids[2 * i + 1], !e.has_else && i + 1 == pairs);
+            if (i + 1 < pairs || e.has_else) s += " ";
+        }
+        if (e.has_else) s += "else : " + branch_value(*e.kids.back(), true);
+        return s;
     }
 
     std::string args(const std::vector<ExprPtr>& a) {
@@ -112,10 +132,7 @@ public:
         }
         return s;
     }
-    std::string value_arg(const Expr& e) {
-        if (e.kind == ExprKind::Case || e.kind == ExprKind::Stochastic) return "(" + expr(e) + ")";
-        return expr(e);
-    }
+    std::string value_arg(const Expr& e) { return expr(e); }  // a chain in parentheses
 
     void seq(const Seq& s, int indent) {
         bool first = true;
@@ -154,7 +171,8 @@ public:
                 const std::size_t dot = s.import_alias.empty() ? s.name.rfind('.') : s.import_alias.size();
                 out_ << s.name.substr(0, dot) << '(';
                 for (std::size_t i = 0; i < s.import_args.size(); ++i)
-                    out_ << (i ? ", " : "") << s.import_args[i].first << " = " << expr(*s.import_args[i].second);
+                    out_ << (i ? ", " : "") << s.import_args[i].first << " = "
+                         << expr(*s.import_args[i].second, kValue);
                 out_ << ')' << s.name.substr(dot);
             } else {
                 out_ << s.name;
@@ -224,7 +242,7 @@ public:
             case ItemKind::Attr: {
                 const Attr& a = f.attrs[i];
                 annotations(a.annotations);
-                out_ << (a.is_const ? "const " : "attr ") << a.name << " = " << expr(*a.value) << "\n\n";
+                out_ << (a.is_const ? "const " : "attr ") << a.name << " = " << expr(*a.value, kValue) << "\n\n";
                 break;
             }
             case ItemKind::Function: {
@@ -233,7 +251,7 @@ public:
                 if (fn.is_const) out_ << "const ";
                 out_ << fn.name;
                 if (fn.has_parens) out_ << params(fn.params);
-                out_ << " = " << expr(*fn.body) << "\n\n";
+                out_ << " = " << expr(*fn.body, kValue) << "\n\n";
                 break;
             }
             case ItemKind::Rule: {
@@ -269,7 +287,7 @@ public:
             for (std::size_t i = 0; i < im.overrides.size(); ++i) {
                 const ImportOverride& o = im.overrides[i];
                 out_ << (i ? ", " : "") << o.name;
-                if (o.value) out_ << " = " << expr(*o.value);
+                if (o.value) out_ << " = " << expr(*o.value, kValue);
                 if (o.is_rule) {
                     out_ << " --> ";
                     seq(o.seq, 1);
@@ -361,7 +379,7 @@ bool same_params(const std::vector<Param>& a, const std::vector<Param>& b) {
 
 }  // namespace
 
-std::string print_expr(const Expr& e) { return Printer().expr(e); }
+std::string print_expr(const Expr& e) { return Printer().expr(e, kValue); }
 
 std::string print_seq(const Seq& s) {
     Printer p;

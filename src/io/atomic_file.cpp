@@ -6,6 +6,7 @@
 // fsync it, then rename(2) it over the target, which replaces the directory
 // entry in one step. Readers see the old file or the new one, never a part.
 #include "proclod/io.hpp"
+#include "write_hooks.hpp"
 
 #include <atomic>
 #include <cctype>
@@ -19,6 +20,8 @@
 #include <unistd.h>
 
 namespace proclod {
+
+void (*write_hooks::after_partial_write)(const std::string& temp) = nullptr;
 
 namespace {
 
@@ -79,7 +82,15 @@ bool write_file_atomic_parts(const std::string& path, const std::vector<std::str
         return false;
     }
     int err = 0;
-    for (std::size_t i = 0; i < parts.size() && err == 0; ++i) err = write_all(fd, parts[i]);
+    if (write_hooks::after_partial_write && !parts.empty()) {  // crash tests only
+        const std::size_t half = parts[0].size() / 2;
+        err = write_all(fd, parts[0].substr(0, half));
+        if (err == 0) write_hooks::after_partial_write(temp);
+        if (err == 0) err = write_all(fd, parts[0].substr(half));
+        for (std::size_t i = 1; i < parts.size() && err == 0; ++i) err = write_all(fd, parts[i]);
+    } else {
+        for (std::size_t i = 0; i < parts.size() && err == 0; ++i) err = write_all(fd, parts[i]);
+    }
     const char* stage = "";
     if (err == 0 && ::fsync(fd) != 0) { err = errno; stage = "fsync: "; }
     if (::close(fd) != 0 && err == 0) { err = errno; stage = "close: "; }

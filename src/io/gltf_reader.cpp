@@ -35,11 +35,16 @@
 // refused, and so are models that would expand beyond 2^28 vertices or
 // indices in total or 2^25 leaves. Problems are diagnostics on the file,
 // never a crash. External files are looked up only relative to the glTF
-// file's folder (not the working directory) and capped at 1 GiB as well.
+// file's folder (not the working directory), only from under the allowed
+// folders (assets: the rule file's and --assets folders; a model read by
+// read_gltf: its own folder), and capped at 1 GiB as well (assets: at
+// --max-asset-bytes). An image file outside those folders is refused too, so
+// no writer embeds a file the rules could not read.
 // Files that require compressed geometry (Draco, meshopt) are refused.
 #include "proclod/io.hpp"
 
 #include "assets/assets.hpp"
+#include "proclod/paths.hpp"
 
 #include <tiny_gltf.h>
 
@@ -100,8 +105,9 @@ std::string one_line(const std::string& text) {
 
 // ---------------------------------------------------------------- files
 
-// Reads a whole regular file of at most kMaxFileBytes; `why` says what went wrong.
-bool read_bytes(const std::string& file, std::vector<unsigned char>& out, std::string& why) {
+// Reads a whole regular file of at most `max_bytes`; `why` says what went wrong.
+bool read_bytes(const std::string& file, std::vector<unsigned char>& out, std::string& why,
+                std::uintmax_t max_bytes = kMaxFileBytes) {
     std::error_code ec;
     const fs::file_status status = fs::status(file, ec);
     if (status.type() == fs::file_type::not_found) {
@@ -121,8 +127,10 @@ bool read_bytes(const std::string& file, std::vector<unsigned char>& out, std::s
         why = "cannot be read (" + ec.message() + ")";
         return false;
     }
-    if (size > kMaxFileBytes) {
-        why = "is larger than 1 GiB";
+    if (size > max_bytes) {
+        why = max_bytes == kMaxFileBytes ? std::string("is larger than 1 GiB")
+                                         : "is " + std::to_string(size) + " bytes, more than the asset size limit of " +
+                                               std::to_string(max_bytes) + " bytes (raise it with --max-asset-bytes)";
         return false;
     }
     std::ifstream in(file, std::ios::binary);
@@ -139,20 +147,45 @@ bool read_bytes(const std::string& file, std::vector<unsigned char>& out, std::s
     return true;
 }
 
+// What the file system callbacks may read: files under `roots`, of at most
+// `max_bytes`; the first file refused for lying elsewhere (or being too
+// large) is kept for the error.
+struct FsGuard {
+    std::vector<std::string> roots;
+    std::uintmax_t max_bytes = kMaxFileBytes;
+    std::string refused;
+};
+
 // File system callbacks for tinygltf. Candidates are absolute (base_dir is),
 // so a relative candidate is tinygltf's fallback to the working directory,
 // which a file's references must not reach.
-bool fs_file_exists(const std::string& path, void*) {
+bool fs_file_exists(const std::string& path, void* user) {
     if (path.empty() || path[0] != '/') return false;
     std::error_code ec;
-    return fs::is_regular_file(path, ec);
+    if (!fs::is_regular_file(path, ec)) return false;
+    auto* guard = static_cast<FsGuard*>(user);
+    if (guard && !path_within(path, guard->roots)) {
+        if (guard->refused.empty())
+            guard->refused = "its external file '" + path + "' is outside the folders assets may be read from (" +
+                             roots_text(guard->roots) + "); refused";
+        return false;
+    }
+    return true;
 }
 
 std::string fs_expand(const std::string& path, void*) { return path; }
 
-bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    auto* guard = static_cast<FsGuard*>(user);
+    if (guard && !fs_file_exists(path, user)) {
+        if (err) *err += "'" + path + "' cannot be read\n";
+        return false;
+    }
     std::string why;
-    if (read_bytes(path, *out, why)) return true;
+    if (read_bytes(path, *out, why, guard ? guard->max_bytes : kMaxFileBytes)) return true;
+    if (guard && guard->max_bytes != kMaxFileBytes && why.find("--max-asset-bytes") != std::string::npos &&
+        guard->refused.empty())
+        guard->refused = "its external file '" + path + "' " + why;
     if (err) *err += "'" + path + "' " + why + "\n";
     return false;
 }
@@ -940,14 +973,18 @@ bool Converter::run() {
 /// read_gltf that also says which Model material stands for glTF's default
 /// material (primitives without one): its index, or -1. Used by the asset
 /// loader (assets.cpp), for which such primitives take the inserting shape's material.
-bool read_gltf_model(const std::string& path, Model& out, int& default_material, Diagnostics& diags) {
+bool read_gltf_model(const std::string& path, Model& out, int& default_material, Diagnostics& diags,
+                     const AssetReadOptions& options, bool& refused) {
     const SourceLoc loc = file_loc(path);
     out = Model{};
     default_material = -1;
+    refused = false;
     try {
         std::vector<unsigned char> bytes;
         std::string why;
-        if (!read_bytes(path, bytes, why)) {
+        const std::uintmax_t max_bytes = std::min<std::uintmax_t>(options.max_bytes, kMaxFileBytes);
+        if (!read_bytes(path, bytes, why, max_bytes)) {
+            refused = why.find("--max-asset-bytes") != std::string::npos;
             diags.error(loc, "cannot read glTF file: it " + why);
             return false;
         }
@@ -968,6 +1005,9 @@ bool read_gltf_model(const std::string& path, Model& out, int& default_material,
         if (ec) absolute = fs::path(path);
         const std::string base_dir = absolute.lexically_normal().parent_path().string();
 
+        FsGuard guard;
+        guard.roots = options.allowed_roots.empty() ? std::vector<std::string>{base_dir} : options.allowed_roots;
+        guard.max_bytes = max_bytes;
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(keep_image_undecoded, nullptr);
         tinygltf::FsCallbacks callbacks{};
@@ -975,7 +1015,7 @@ bool read_gltf_model(const std::string& path, Model& out, int& default_material,
         callbacks.ExpandFilePath = fs_expand;
         callbacks.ReadWholeFile = fs_read;
         callbacks.WriteWholeFile = fs_write;
-        callbacks.user_data = nullptr;
+        callbacks.user_data = &guard;
         loader.SetFsCallbacks(callbacks);
 
         tinygltf::Model g;
@@ -986,6 +1026,11 @@ bool read_gltf_model(const std::string& path, Model& out, int& default_material,
                    : loader.LoadASCIIFromString(&g, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                                 static_cast<unsigned int>(bytes.size()), base_dir);
         bytes = {};
+        if (!guard.refused.empty()) {
+            diags.error(loc, "cannot read glTF file: " + guard.refused);
+            refused = true;
+            return false;
+        }
         if (!one_line(warn).empty()) diags.warning(loc, "glTF: " + one_line(warn));
         if (!loaded) {
             const std::string text = one_line(err);
@@ -1002,6 +1047,15 @@ bool read_gltf_model(const std::string& path, Model& out, int& default_material,
         Model model;
         Converter converter(g, path, base_dir, diags, model);
         if (!converter.run()) return false;
+        // An external image is not read here, but a writer may embed it later.
+        for (const Material& m : model.materials)
+            if (!m.texture_file.empty() && !path_within(m.texture_file, guard.roots)) {
+                diags.error(loc, "cannot read glTF file: its image '" + m.texture_file +
+                                     "' is outside the folders assets may be read from (" + roots_text(guard.roots) +
+                                     "); refused");
+                refused = true;
+                return false;
+            }
         default_material = converter.default_material();
         out = std::move(model);
         return true;
@@ -1018,7 +1072,11 @@ bool read_gltf_model(const std::string& path, Model& out, int& default_material,
 
 bool read_gltf(const std::string& path, Model& out, Diagnostics& diags) {
     int default_material = -1;
-    return read_gltf_model(path, out, default_material, diags);
+    bool refused = false;
+    AssetReadOptions options;  // external files from the file's own folder
+    options.max_bytes = kMaxFileBytes;
+    options.max_vertices = kMaxTotalVertices;
+    return read_gltf_model(path, out, default_material, diags, options, refused);
 }
 
 }  // namespace proclod

@@ -113,6 +113,7 @@ struct Reader {
     void get_all(std::vector<T>& v, std::size_t n) {
         if ((in.size() - at) / sizeof(T) < n) { failed = true; return; }
         v.resize(n);
+        if (n == 0) return;  // v.data() may be null: memcpy must not see it
         std::memcpy(v.data(), in.data() + at, n * sizeof(T));
         at += n * sizeof(T);
     }

@@ -330,7 +330,11 @@ GLuint GlContext::Impl::texture_for(const std::string& path, Diagnostics& diags)
     // Row 0 of the file goes to t = 0: uv (0, 0) is the top-left texel, as in glTF.
     glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                  image.rgba.data());
-    glGenerateMipmap(GL_TEXTURE_2D);
+    {
+        // llvmpipe makes the mipmaps with a blit draw: the first one leaks like a draw (gl_internal.hpp).
+        [[maybe_unused]] const render::DriverAllocations driver;
+        glGenerateMipmap(GL_TEXTURE_2D);
+    }
     const std::string err = render::gl_error_text();
     if (!err.empty()) {
         diags.warning({}, "render: cannot upload texture '" + path + "' (" + err + "); drawn untextured");
