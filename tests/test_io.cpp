@@ -938,12 +938,18 @@ TEST_F(LotReader, UnreadableAndUnknownFiles) {
     EXPECT_EQ(diags.error_count(), 4);
 }
 
-TEST_F(LotReader, DegreesGetAWarning) {
+TEST_F(LotReader, DegreesAreProjectedWithANote) {
+    // More in test_footprints.cpp (GeoProjection.*).
     const std::string file = write_text("wgs84.geojson", R"({"type": "Polygon", "coordinates":
       [[[8.54, 47.37], [8.5401, 47.37], [8.5401, 47.3701], [8.54, 47.37]]]})");
     Diagnostics diags;
-    EXPECT_EQ(read_lots(file, diags).size(), 1u);
-    ASSERT_EQ(diags.warning_count(), 1);
+    const std::vector<Lot> lots = read_lots(file, diags);
+    ASSERT_EQ(lots.size(), 1u);
+    // A triangle of 0.0001 x 0.0001 degrees at latitude 47.37: 7.551 x 11.118 m, half of it.
+    EXPECT_NEAR(up_area2(lots[0].polygon.outer), 7.551 * 11.118, 0.05);
+    EXPECT_EQ(diags.warning_count(), 0);
+    ASSERT_EQ(diags.all().size(), 1u);
+    EXPECT_EQ(diags.all()[0].severity, Severity::Note);
     EXPECT_NE(diags.all()[0].message.find("longitude/latitude"), std::string::npos);
 }
 

@@ -15,6 +15,7 @@
 #include "proclod/derive.hpp"
 #include "proclod/graph.hpp"
 #include "proclod/io.hpp"
+#include "proclod/lot_map.hpp"
 #include "proclod/lod_bench.hpp"
 #include "proclod/lod_frame.hpp"
 #include "proclod/lod_pipeline.hpp"
@@ -47,6 +48,7 @@ namespace {
 struct LotOptions {
     std::string lot = "20x30";
     std::string lots_file;
+    std::string lot_map;  ///< --lot-map: property names -> start rules and attributes (lot_map.hpp)
 };
 
 bool parse_lot_size(const std::string& text, double& w, double& d) {
@@ -180,7 +182,16 @@ private:
 std::vector<Lot> make_lots(const LotOptions& lo, Diagnostics& diags, bool& ok) {
     ok = true;
     if (!lo.lots_file.empty()) {
-        std::vector<Lot> lots = read_lots(lo.lots_file, diags);
+        LotSource source;
+        std::vector<Lot> lots = read_lots(lo.lots_file, diags, &source);
+        if (!lo.lot_map.empty()) {
+            LotMap map;
+            if (!load_lot_map(lo.lot_map, map, diags)) {
+                ok = false;
+                return {};
+            }
+            apply_lot_map(map, lots, diags, source.streets);
+        }
         if (lots.empty()) {
             diags.error(SourceLoc{intern_path(lo.lots_file), 0, 0}, "no usable lots in the file");
             ok = false;
@@ -351,7 +362,7 @@ bool parse_camera(const std::string& text, Camera& cam) {
 
 struct RenderRun {
     std::string input, config, out, size, color_by = "none", camera, frames, json, cache;
-    bool wireframe = false, full = false;
+    bool wireframe = false, full = false, mark_camera = false;
     double ortho = 0.0;
     LotOptions lots;
     DeriveOptions derive;
@@ -398,6 +409,15 @@ int prepare_inputs(RenderRun& r, LodInputs& in, Diagnostics& diags) {
     return 0;
 }
 
+/// The camera of a config's frame, marked with the config's whole path.
+CameraMarker camera_marker_of(const LodConfig& config, const Camera& camera) {
+    CameraMarker m;
+    m.camera = camera;
+    if (config.frame_count() > 1)
+        for (int i = 0; i < config.frame_count(); ++i) m.path.push_back(config.camera_at_frame(i).position);
+    return m;
+}
+
 int run_render(RenderRun& r, Diagnostics& diags) {
     if (!output_writable("-o", r.out)) return 1;
     GlContext* ctx = gl_context(diags);
@@ -407,6 +427,7 @@ int run_render(RenderRun& r, Diagnostics& diags) {
     }
     Camera cam;
     Model model;
+    std::optional<CameraMarker> marker;  // --mark-camera: the config's camera (and path)
     const bool is_rules = std::filesystem::path(r.input).extension() == ".cga";
     if (is_rules) {
         if (r.config.empty()) {
@@ -424,6 +445,7 @@ int run_render(RenderRun& r, Diagnostics& diags) {
             }
         }
         cam = in.lp.config.camera_at_frame(frame);
+        if (r.mark_camera) marker = camera_marker_of(in.lp.config, cam);
         if (r.full) {
             model = derive(*in.lp.original, in.lots, r.derive, diags);
         } else {
@@ -437,6 +459,7 @@ int run_render(RenderRun& r, Diagnostics& diags) {
             LodConfig cfg;
             if (!load_lod_config(r.config, cfg, diags)) return 1;
             cam = cfg.camera;
+            if (r.mark_camera) marker = camera_marker_of(cfg, cam);
         }
     }
     if (!r.camera.empty() && !parse_camera(r.camera, cam)) {
@@ -455,7 +478,13 @@ int run_render(RenderRun& r, Diagnostics& diags) {
         std::cerr << "proclod: error: --size expects WIDTHxHEIGHT (got '" << r.size << "')\n";
         return 2;
     }
-    Image img = render_model(*ctx, model, cam, render_options(r, cam), diags);
+    if (r.mark_camera && !marker) {
+        std::cerr << "proclod: error: --mark-camera needs --config (the camera to mark)\n";
+        return 2;
+    }
+    RenderOptions options = render_options(r, cam);
+    options.marker = marker;
+    Image img = render_model(*ctx, model, cam, options, diags);
     if (img.empty()) return 1;
     if (diags.has_errors()) return nothing_written(diags);
     if (!write_png(img, r.out, diags)) return 1;
@@ -738,6 +767,7 @@ int main(int argc, char** argv) {
     derive_cmd->add_option("rules", rules, "CGA rule file")->required()->check(CLI::ExistingFile);
     derive_cmd->add_option("--lot", lot_opts.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
     derive_cmd->add_option("--lots", lot_opts.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
+    derive_cmd->add_option("--lot-map", lot_opts.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
     derive_cmd->add_option("-o,--output", out, "output file: .glb (default), .gltf or .obj");
     derive_cmd->add_option("--stats", stats_path, "write statistics as JSON");
     derive_cmd->add_option("--seed", dopt.seed, "random seed (default 0)");
@@ -807,6 +837,7 @@ int main(int argc, char** argv) {
     lod_cmd->add_option("--config", lod.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
     lod_cmd->add_option("--lot", lod.lots.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
     lod_cmd->add_option("--lots", lod.lots.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
+    lod_cmd->add_option("--lot-map", lod.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
     lod_cmd->add_option("-o,--output", lod.out, "write the frame's model: .glb, .gltf or .obj (one frame)");
     lod_cmd->add_option("--out-pattern", lod.out_pattern, "write every frame's model, e.g. out_%04d.glb");
     lod_cmd->add_option("--stats", lod.stats, "write statistics as JSON (per frame figures under lod.frames)");
@@ -846,9 +877,12 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"none", "lod", "tags"}));
     render_cmd->add_flag("--wireframe", render.wireframe, "overlay the edges");
     render_cmd->add_flag("--full", render.full, "rules: render the full model instead of the LoD frame");
+    render_cmd->add_flag("--mark-camera", render.mark_camera,
+                         "draw the config's camera (its frame) and path over the picture, as in the paper's Fig. 7");
     render_cmd->add_option("--ortho", render.ortho, "orthographic view with this half height in metres");
     render_cmd->add_option("--lot", render.lots.lot, "lot rectangle WIDTHxDEPTH in metres (rules)");
     render_cmd->add_option("--lots", render.lots.lots_file, "lots file (rules)")->check(CLI::ExistingFile);
+    render_cmd->add_option("--lot-map", render.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
     render_cmd->add_option("--cache", render.cache, "level and impostor cache folder");
     render_cmd->add_option("--assets", render_assets, "asset folders (rules)");
 
@@ -862,6 +896,7 @@ int main(int argc, char** argv) {
     compare_cmd->add_option("--json", compare.json, "write per-frame and mean figures as JSON");
     compare_cmd->add_option("--lot", compare.lots.lot, "lot rectangle WIDTHxDEPTH in metres");
     compare_cmd->add_option("--lots", compare.lots.lots_file, "lots file")->check(CLI::ExistingFile);
+    compare_cmd->add_option("--lot-map", compare.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
     compare_cmd->add_option("--cache", compare.cache, "level and impostor cache folder");
     compare_cmd->add_option("--assets", compare_assets, "asset folders");
 
@@ -872,6 +907,7 @@ int main(int argc, char** argv) {
     bake_cmd->add_option("rules", bake.input, "CGA rule file")->required()->check(CLI::ExistingFile);
     bake_cmd->add_option("--lot", bake.lots.lot, "lot rectangle WIDTHxDEPTH in metres");
     bake_cmd->add_option("--lots", bake.lots.lots_file, "lots file")->check(CLI::ExistingFile);
+    bake_cmd->add_option("--lot-map", bake.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
     bake_cmd->add_option("--cache", bake.cache, "cache folder (default $XDG_CACHE_HOME/proclod)");
     bake_cmd->add_option("--size", bake_size, "image size in texels (default 256)")->check(CLI::Range(8, 4096));
     bake_cmd->add_flag("--force", bake_force, "bake again images already there");
@@ -884,6 +920,7 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--config", bench.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
     bench_cmd->add_option("--lot", bench.lots.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
     bench_cmd->add_option("--lots", bench.lots.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
+    bench_cmd->add_option("--lot-map", bench.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
     bench_cmd->add_option("--frames", bench.frames, "frames A:B of the camera path (default: all)");
     bench_cmd->add_option("--strategies", bench.strategies, "comma-separated: ours,standard,engine (default: all)");
     bench_cmd->add_option("--standard-frames", bench.standard_frames, "frames the standard strategy runs (default: all)")

@@ -27,10 +27,43 @@ struct Lot {
 /// the lot lying on the -z side so that its normal points up.
 Lot rectangle_lot(double width, double depth);
 
-/// Reads lots from a GeoJSON FeatureCollection (Polygon / MultiPolygon, metric
-/// coordinates [x, y] mapped to world (x, 0, -y), optional z ignored) or from the faces
-/// of an OBJ file. Problems are reported to `diags`; returns the lots read.
-std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags);
+/// A longitude and latitude in degrees (WGS84).
+struct GeoOrigin {
+    double lon = 0.0;
+    double lat = 0.0;
+};
+
+/// How read_lots placed a file's coordinates.
+struct LotSource {
+    /// The positions were WGS84 longitude/latitude (RFC 7946) and are now
+    /// metres on the plane tangent to the WGS84 ellipsoid at `origin`.
+    bool geographic = false;
+    GeoOrigin origin;  ///< world (0, 0, 0) when geographic: the centre of the data's lon/lat bounding box
+    std::string crs;   ///< the name in the file's "crs" member, if it has one
+    /// Street centre lines, world coordinates (y = 0): the LineString and
+    /// MultiLineString features with a "highway" property (as OSM exports
+    /// have). They are not lots; lot maps use them to find street fronts.
+    std::vector<std::vector<vec3>> streets;
+};
+
+/// Local east/north metres of (lon, lat) on the plane tangent to the WGS84
+/// ellipsoid at `origin` (ENU with the up component dropped): exact at the
+/// origin, lengths off by about (d / 6371 km)^2 / 2 at distance d (1.2e-8 at
+/// 1 km), so fine for a city district. lon/lat in degrees.
+vec2 geo_to_local(double lon, double lat, const GeoOrigin& origin);
+
+/// Reads lots from a GeoJSON FeatureCollection (Polygon / MultiPolygon, holes
+/// kept, optional z ignored) or from the faces of an OBJ file. Metric GeoJSON
+/// coordinates [x, y] map to world (x, 0, -y); longitude/latitude files (a
+/// "crs" naming CRS84 / EPSG:4326, or, with no "crs", lon/lat-range numbers
+/// on polygons under 0.05 wide) are first projected with geo_to_local about
+/// the centre of their bounding box, and Web Mercator (EPSG:3857) unprojected
+/// to lon/lat and projected the same way. Every feature property becomes an
+/// attribute override, as text (start_rule / startRule: the start rule); see
+/// lot_map.hpp to map other names (OpenStreetMap tags) onto a grammar's.
+/// Problems are reported to `diags`; returns the lots read. `source`, when
+/// given, tells how the coordinates were placed.
+std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSource* source = nullptr);
 
 /// Writes `bytes` to `path` atomically. Returns false (and reports) on failure.
 bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags);

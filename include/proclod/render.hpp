@@ -24,9 +24,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace proclod {
 
@@ -119,6 +121,26 @@ enum class ColorBy {
     Tags,  ///< the rule that made each leaf: tag_color(Model::names[Leaf::rule])
 };
 
+/// A camera drawn into a picture (like the paper's Fig. 7, where the city seen
+/// from above marks the car): its field of view as a translucent wedge with
+/// an outlined edge, a disc with an arrow at its position, and optionally
+/// its path as a line. Flat, horizontal, at the camera's height; sized in
+/// output pixels at the camera's depth in the view, so it reads the same at
+/// any distance; drawn over the model, never hidden by it.
+struct CameraMarker {
+    Camera camera;           ///< position, view direction, fov_y and aspect (width / height)
+    std::vector<vec3> path;  ///< polyline drawn under the marker; may be empty
+    double size = 1.0;       ///< scale: 1 = a wedge 90 px long, a path 5 px wide
+    double wedge_metres = 0.0;  ///< > 0: the wedge this long in metres instead
+    glm::u8vec3 color{255, 0, 200};  ///< sRGB; magenta is none of the LoD colours
+};
+
+/// The marker's geometry for a view with `metres_per_pixel` at the marked
+/// camera, as layers to draw in order, each over the ones before (path
+/// casing, path, wedge fill, outlines, disc and arrow). World space, normals
+/// up, linear material colours; the wedge fill is translucent.
+std::vector<Model> camera_marker_layers(const CameraMarker& marker, double metres_per_pixel);
+
 struct RenderOptions {
     int width = 0;   ///< 0: the camera's width
     int height = 0;  ///< 0: the camera's height
@@ -146,6 +168,8 @@ struct RenderOptions {
     /// mipmapped; an unreadable file is reported as a warning and the
     /// material drawn untextured).
     bool textures = true;
+    /// Draw this camera marker over the picture (see CameraMarker).
+    std::optional<CameraMarker> marker;
 };
 
 /// color_by Lod colours, sRGB (the output colour where the light is flat,
@@ -175,7 +199,10 @@ glm::u8vec3 tag_color(std::string_view rule_name);
 /// Returns the image (options' size, rows top first), or an empty Image with
 /// an error reported to `diags` (size beyond max_size(), GL out of memory,
 /// ...). Leaves with an out-of-range mesh are skipped; meshes with
-/// out-of-range indices are skipped with a warning.
+/// out-of-range indices are skipped with a warning. options.marker is drawn
+/// last, layer by layer over the picture (not hidden by the model), in its
+/// own colours; it is sized at the marked camera's depth in this view, and
+/// left out when that camera is behind a perspective eye.
 Image render_model(GlContext& ctx, const Model& model, const Camera& camera, const RenderOptions& options,
                    Diagnostics& diags);
 

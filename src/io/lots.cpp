@@ -6,7 +6,18 @@
 // seen from +y. RFC 7946 asks for CCW outer rings and CW holes but older
 // files ignore it, so every ring is reoriented by the sign of its shoelace
 // area. Bad input is reported and skipped; nothing here throws.
+//
+// Geographic files (RFC 7946 WGS84 longitude/latitude, as OpenStreetMap
+// exports are) are projected to local metres: east/north on the plane tangent
+// to the WGS84 ellipsoid at the centre of the data's bounding box (see
+// geo_to_local). A file is geographic when its "crs" member names CRS84 or
+// EPSG:4326; without a "crs" when every position is a valid longitude/latitude
+// and no polygon is wider than 0.05 (5 km in degrees, 5 cm in metres). Web
+// Mercator (EPSG:3857) is unprojected to lon/lat first; any other "crs" is
+// taken to be metric. LineStrings with a "highway" property are street centre
+// lines (LotSource::streets), not lots.
 #include "proclod/io.hpp"
+#include "proclod/limits.hpp"
 
 #include <nlohmann/json.hpp>
 #include <tiny_obj_loader.h>
@@ -18,6 +29,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 namespace proclod {
@@ -37,18 +49,11 @@ std::string lower_extension(const std::string& path) {
 }
 
 bool read_text(const std::string& path, std::string& text, Diagnostics& diags) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        diags.error(file_loc(path), std::string("cannot read lot file: ") + std::strerror(errno));
+    std::string why;  // at most max_input_bytes() (limits.hpp)
+    if (!read_input_file(path, text, why)) {
+        diags.error(file_loc(path), "cannot read lot file: it " + why);
         return false;
     }
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    if (in.bad()) {
-        diags.error(file_loc(path), std::string("cannot read lot file: ") + std::strerror(errno));
-        return false;
-    }
-    text = std::move(buffer).str();
     return true;
 }
 
@@ -135,21 +140,26 @@ class GeoJsonReader {
 public:
     GeoJsonReader(const std::string& path, Diagnostics& diags) : path_(path), diags_(diags) {}
     std::vector<Lot> read();
+    const LotSource& source() const { return source_; }
 
 private:
     void read_root(const json& root);
     void read_feature(const json& feature, const std::string& where);
     void read_geometry(const json& geometry, const Lot& base, const std::string& where);
     void read_polygon(const json& rings, const Lot& base, const Origin& origin);
+    void read_street(const json& geometry, bool multi, const Origin& origin);
     void apply_properties(const json& properties, Lot& lot) const;
     void warn(const Origin& origin, const std::string& message) {
         diags_.warning(file_loc(path_), origin.prefix() + message);
     }
-    void warn_if_degrees();
+    void read_crs(const json& root);
+    void project_geographic();
 
     const std::string& path_;
     Diagnostics& diags_;
     std::vector<Lot> lots_;
+    LotSource source_;
+    enum class Crs { Unknown, Geographic, WebMercator, Metric } crs_ = Crs::Unknown;
 };
 
 // nlohmann reports the byte offset just past the offending character.
@@ -204,8 +214,9 @@ std::vector<Lot> GeoJsonReader::read() {
         diags_.error(file_loc(path_, line, column), "invalid JSON: " + parse_error_text(what));
         return {};
     }
+    read_crs(root);
     read_root(root);
-    warn_if_degrees();
+    project_geographic();
     return std::move(lots_);
 }
 
@@ -284,6 +295,10 @@ void GeoJsonReader::read_geometry(const json& geometry, const Lot& base, const s
             read_geometry((*geometries)[i], base, child("geometry", i));
         return;
     }
+    if ((type == "LineString" || type == "MultiLineString") && base.attributes.count("highway")) {
+        read_street(geometry, type == "MultiLineString", origin);
+        return;
+    }
     if (type != "Polygon" && type != "MultiPolygon") {
         warn(origin, type + " geometry is not a polygon; skipped");
         return;
@@ -299,6 +314,31 @@ void GeoJsonReader::read_geometry(const json& geometry, const Lot& base, const s
     }
     for (std::size_t i = 0; i < coordinates->size(); ++i)
         read_polygon((*coordinates)[i], base, Origin{path_, child("polygon", i)});
+}
+
+// A street centre line (OSM highway=*): not a lot, but it tells lot maps which
+// side of a footprint faces the street (LotSource::streets).
+void GeoJsonReader::read_street(const json& geometry, bool multi, const Origin& origin) {
+    const auto coordinates = geometry.find("coordinates");
+    if (coordinates == geometry.end() || !coordinates->is_array()) {
+        warn(origin, "street has no \"coordinates\" array; skipped");
+        return;
+    }
+    const auto read_line = [&](const json& line) {
+        std::vector<vec2> points;
+        std::string problem;
+        if (!parse_ring(line, points, problem)) {
+            warn(origin, problem + "; street skipped");
+            return;
+        }
+        points.erase(std::unique(points.begin(), points.end()), points.end());
+        if (points.size() < 2) return;
+        std::vector<vec3> world;
+        for (const vec2& p : points) world.emplace_back(p.x, 0.0, -p.y);
+        source_.streets.push_back(std::move(world));
+    };
+    if (!multi) return read_line(*coordinates);
+    for (const json& line : *coordinates) read_line(line);
 }
 
 void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origin& origin) {
@@ -334,17 +374,115 @@ void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origi
     lots_.push_back(std::move(lot));
 }
 
-// RFC 7946 files are in WGS84 degrees; proclod needs projected metres. A whole
-// file of lots a few centimetres wide at lon/lat-sized coordinates is that.
-void GeoJsonReader::warn_if_degrees() {
-    if (lots_.empty()) return;
-    for (const Lot& lot : lots_) {
-        for (const vec3& p : lot.polygon.outer)
-            if (std::abs(p.x) > 180.0 || std::abs(p.z) > 90.0) return;
-        if (extent_of(lot.polygon.outer) > 0.01) return;
+// The GeoJSON 2008 "crs" member (RFC 7946 dropped it, but GDAL and QGIS
+// still write it): {"type": "name", "properties": {"name": "EPSG:25832"}}.
+void GeoJsonReader::read_crs(const json& root) {
+    if (!root.is_object()) return;
+    const auto crs = root.find("crs");
+    if (crs == root.end() || crs->is_null()) return;
+    std::string name;
+    if (crs->is_object()) {
+        const auto properties = crs->find("properties");
+        if (properties != crs->end() && properties->is_object()) {
+            const auto n = properties->find("name");
+            if (n != properties->end() && n->is_string()) name = n->get<std::string>();
+        }
     }
-    diags_.warning(file_loc(path_), "coordinates look like longitude/latitude degrees; lots are read as "
-                                    "metres (reproject the file to a metric CRS)");
+    if (name.empty()) {
+        diags_.warning(file_loc(path_), "\"crs\" has no name; it is ignored");
+        return;
+    }
+    source_.crs = name;
+    std::string upper = name;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    // The EPSG code is the last number: "EPSG:4326", "urn:ogc:def:crs:EPSG::4326",
+    // "http://www.opengis.net/def/crs/EPSG/0/4326".
+    std::size_t end = upper.size();
+    while (end > 0 && !std::isdigit(static_cast<unsigned char>(upper[end - 1]))) --end;
+    std::size_t begin = end;
+    while (begin > 0 && std::isdigit(static_cast<unsigned char>(upper[begin - 1]))) --begin;
+    const std::string code = upper.substr(begin, end - begin);
+    const bool epsg = upper.find("EPSG") != std::string::npos;
+    if (upper.find("CRS84") != std::string::npos || upper.find("CRS:84") != std::string::npos ||
+        (epsg && (code == "4326" || code == "4258" || code == "4269")))
+        crs_ = Crs::Geographic;  // WGS84, ETRS89, NAD83: within a metre of each other
+    else if (epsg && (code == "3857" || code == "900913" || code == "3785"))
+        crs_ = Crs::WebMercator;
+    else
+        crs_ = Crs::Metric;
+}
+
+// Positions are stored as world (x, 0, -y) while reading; here x is the
+// longitude and -z the latitude (or Web Mercator metres) until projected.
+void GeoJsonReader::project_geographic() {
+    if (lots_.empty() || crs_ == Crs::Metric) return;  // streets alone stay as they are
+    const auto each_point = [this](auto&& f) {
+        for (Lot& lot : lots_) {
+            for (vec3& p : lot.polygon.outer) f(p);
+            for (auto& hole : lot.polygon.holes)
+                for (vec3& p : hole) f(p);
+        }
+        for (auto& street : source_.streets)
+            for (vec3& p : street) f(p);
+    };
+    if (crs_ == Crs::Unknown) {
+        // RFC 7946 says lon/lat, but metric files without a "crs" are common
+        // (ours among them): lon/lat-sized numbers on polygons a few
+        // centimetres wide are degrees.
+        double widest = 0.0;
+        bool in_range = true;
+        for (const Lot& lot : lots_) {
+            widest = std::max(widest, extent_of(lot.polygon.outer));
+            for (const vec3& p : lot.polygon.outer) in_range = in_range && std::abs(p.x) <= 180.0 && std::abs(p.z) <= 90.0;
+        }
+        if (!in_range || widest > 0.05) return;
+    }
+    if (crs_ == Crs::WebMercator) {
+        constexpr double r = 6378137.0, half_world = std::numbers::pi * r;
+        bool in_range = true;
+        each_point([&](vec3& p) { in_range = in_range && std::abs(p.x) <= half_world * (1.0 + 1e-9); });
+        if (!in_range) {
+            diags_.warning(file_loc(path_), "Web Mercator x beyond the antimeridian; coordinates read as metres");
+            return;
+        }
+        each_point([&](vec3& p) {
+            const double lon = p.x / r * (180.0 / std::numbers::pi);
+            const double lat = (2.0 * std::atan(std::exp(-p.z / r)) - 0.5 * std::numbers::pi) * (180.0 / std::numbers::pi);
+            p = vec3(lon, 0.0, -lat);
+        });
+    }
+    // The origin: the centre of the bounding box of the lots (streets may run
+    // on), with longitudes unwrapped round the first one (a town on the
+    // antimeridian).
+    const double lon_ref = lots_.front().polygon.outer.front().x;
+    const auto unwrap = [lon_ref](double lon) { return lon_ref + std::remainder(lon - lon_ref, 360.0); };
+    vec2 lo(1e300), hi(-1e300);
+    for (const Lot& lot : lots_)
+        for (const vec3& p : lot.polygon.outer) {
+            const vec2 q(unwrap(p.x), -p.z);
+            lo = glm::min(lo, q);
+            hi = glm::max(hi, q);
+        }
+    GeoOrigin origin{std::remainder(0.5 * (lo.x + hi.x), 360.0), 0.5 * (lo.y + hi.y)};
+    if (std::abs(origin.lat) > 89.0) {
+        diags_.warning(file_loc(path_), "longitude/latitude data at a pole cannot be projected; read as metres");
+        return;
+    }
+    each_point([&](vec3& p) {
+        const vec2 en = geo_to_local(p.x, -p.z, origin);
+        p = vec3(en.x, 0.0, -en.y);
+    });
+    source_.geographic = true;
+    source_.origin = origin;
+    // Beyond ~20 km the tangent plane's scale error (d^2 / 2R^2) passes 5 mm per km.
+    if (hi.y - lo.y > 0.4 || (hi.x - lo.x) * std::cos(origin.lat * std::numbers::pi / 180.0) > 0.4)
+        diags_.warning(file_loc(path_), "longitude/latitude data spans more than 40 km; the local projection "
+                                        "distorts it (reproject the file to a metric CRS)");
+    std::ostringstream note;
+    note.precision(9);
+    note << "longitude/latitude (WGS84) projected to metres east/north of lon " << origin.lon << ", lat "
+         << origin.lat << " (world x = east, z = -north)";
+    diags_.note(file_loc(path_), note.str());
 }
 
 // -------------------------------------------------------------------- OBJ
@@ -361,6 +499,14 @@ std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags) {
         std::ifstream probe(path);
         if (!probe) {
             diags.error(file_loc(path), std::string("cannot read lot file: ") + std::strerror(errno));
+            return {};
+        }
+        std::error_code ec;
+        if (const auto size = std::filesystem::file_size(path, ec); !ec && size > max_input_bytes()) {
+            diags.error(file_loc(path), "cannot read lot file: it is " + std::to_string(size) +
+                                            " bytes, more than the input size limit of " +
+                                            std::to_string(max_input_bytes()) +
+                                            " bytes (raise it with --max-input-bytes)");
             return {};
         }
     }
@@ -440,10 +586,32 @@ Lot rectangle_lot(double width, double depth) {
     return lot;
 }
 
-std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags) {
+vec2 geo_to_local(double lon, double lat, const GeoOrigin& origin) {
+    // WGS84: semi-major axis and first eccentricity squared.
+    constexpr double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2.0 - f);
+    constexpr double deg = std::numbers::pi / 180.0;
+    const auto ecef = [&](double lon_deg, double lat_deg) {
+        const double l = lon_deg * deg, p = lat_deg * deg;
+        const double n = a / std::sqrt(1.0 - e2 * std::sin(p) * std::sin(p));  // prime vertical radius
+        return vec3(n * std::cos(p) * std::cos(l), n * std::cos(p) * std::sin(l), n * (1.0 - e2) * std::sin(p));
+    };
+    const vec3 d = ecef(lon, lat) - ecef(origin.lon, origin.lat);
+    const double l0 = origin.lon * deg, p0 = origin.lat * deg;
+    const double east = -std::sin(l0) * d.x + std::cos(l0) * d.y;
+    const double north = -std::sin(p0) * std::cos(l0) * d.x - std::sin(p0) * std::sin(l0) * d.y + std::cos(p0) * d.z;
+    return {east, north};
+}
+
+std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSource* source) {
+    if (source) *source = LotSource{};
     try {
         const std::string ext = lower_extension(path);
-        if (ext == ".geojson" || ext == ".json") return GeoJsonReader(path, diags).read();
+        if (ext == ".geojson" || ext == ".json") {
+            GeoJsonReader reader(path, diags);
+            std::vector<Lot> lots = reader.read();
+            if (source) *source = reader.source();
+            return lots;
+        }
         if (ext == ".obj") return read_obj_lots(path, diags);
         diags.error(file_loc(path), "unknown lot format '" + ext + "' (use .geojson, .json or .obj)");
     } catch (const std::exception& e) {

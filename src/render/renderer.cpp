@@ -228,7 +228,8 @@ glm::dmat4 ortho(double hw, double hh, double near, double far, bool reversed) {
     return glm::orthoRH_NO(-hw, hw, -hh, hh, near, far);
 }
 
-render::ViewSetup view_of(const Camera& camera, const RenderOptions& o, const Box3& box, int w, int h, bool reversed) {
+render::ViewSetup view_of(const Camera& camera, const RenderOptions& o, const Box3& box, int w, int h, bool reversed,
+                          double* half_height = nullptr) {
     const Basis b = camera_basis(camera);
     const double aspect = double(w) / double(h);
     // The scene frame is world minus the eye: the eye sits at the origin.
@@ -239,6 +240,7 @@ render::ViewSetup view_of(const Camera& camera, const RenderOptions& o, const Bo
         if (!box.empty()) box_extent(box, camera.position, b, lo, hi, mx, my);
         const double pad = 0.01 * (hi - lo) + 1e-3;
         const double hh = o.ortho_half_height > 0 ? o.ortho_half_height : std::max({my, mx / aspect, 1e-6}) * 1.02;
+        if (half_height) *half_height = hh;
         proj = ortho(hh * aspect, hh, lo - pad, hi + pad, reversed);
     } else {
         double near = 0, far = 0;
@@ -251,6 +253,55 @@ render::ViewSetup view_of(const Camera& camera, const RenderOptions& o, const Bo
     v.forward = glm::vec3(b.forward);
     v.ortho = o.projection == Projection::Orthographic;
     return v;
+}
+
+// `over` drawn over `under` (both straight alpha, GL rows, same size).
+void composite_over(std::vector<std::uint8_t>& under, const std::vector<std::uint8_t>& over) {
+    for (std::size_t i = 0; i + 3 < under.size() && i + 3 < over.size(); i += 4) {
+        const unsigned ao = over[i + 3];
+        if (ao == 0) continue;
+        const double a = ao / 255.0, b = under[i + 3] / 255.0, out = a + b * (1.0 - a);
+        for (int k = 0; k < 3; ++k)
+            under[i + k] = std::uint8_t(std::lround((over[i + k] * a + under[i + k] * b * (1.0 - a)) / out));
+        under[i + 3] = std::uint8_t(std::lround(out * 255.0));
+    }
+}
+
+// Metres per output pixel at `p` in the view (its depth along the view axis);
+// 0 when p is behind a perspective eye.
+double metres_per_pixel(const Camera& camera, const RenderOptions& o, double ortho_half_height, int h, const vec3& p) {
+    if (o.projection == Projection::Orthographic) return 2.0 * ortho_half_height / h;
+    const double depth = glm::dot(p - camera.position, camera_basis(camera).forward);
+    if (depth <= 0.0) return 0.0;
+    const double fov = camera.fov_y > 0 && camera.fov_y < 180 ? camera.fov_y : 60.0;
+    return 2.0 * depth * std::tan(glm::radians(fov) * 0.5) / h;
+}
+
+// Draws the marker's layers one by one over `pixels`, each unhidden by what
+// is under it, in its own colours (flat light: ambient 1).
+bool draw_marker(GlContext::Impl& impl, const CameraMarker& marker, const Camera& camera, const RenderOptions& options,
+                 const render::ViewSetup& view, double half_height, const render::DrawSettings& base,
+                 std::vector<std::uint8_t>& pixels, Diagnostics& diags) {
+    const double mpp = metres_per_pixel(camera, options, half_height, base.height, marker.camera.position);
+    if (!(mpp > 0.0)) return true;  // behind the eye: nothing to draw
+    render::DrawSettings set = base;
+    set.background = glm::u8vec4(0);
+    set.wireframe = false;
+    set.textures = false;
+    set.lighting.ambient = 1.0f;
+    set.lighting.diffuse = 0.0f;
+    RenderOptions plain;
+    for (const Model& layer : camera_marker_layers(marker, mpp)) {
+        std::vector<Box3> boxes;
+        Box3 box;
+        render::SceneInput scene = scene_of(layer, plain, camera.position, boxes, box);
+        cull(scene, boxes, view.view_proj);
+        if (scene.instances.empty()) continue;
+        const std::vector<std::uint8_t> over = render::draw_scene(impl, scene, view, set, diags);
+        if (over.empty()) return false;
+        composite_over(pixels, over);
+    }
+    return true;
 }
 
 }  // namespace
@@ -290,7 +341,13 @@ Image render_model(GlContext& ctx, const Model& model, const Camera& camera, con
     std::vector<Box3> boxes;
     render::SceneInput scene = scene_of(model, options, camera.position, boxes, box);
     GlContext::Impl& impl = ctx.impl();
-    const render::ViewSetup view = view_of(camera, options, box, w, h, impl.depth.reversed);
+    if (options.marker) {
+        // Depth planes that hold the marker too (its path may leave the model).
+        box.extend(options.marker->camera.position);
+        for (const vec3& p : options.marker->path) box.extend(p);
+    }
+    double half_height = 0.0;
+    const render::ViewSetup view = view_of(camera, options, box, w, h, impl.depth.reversed, &half_height);
     cull(scene, boxes, view.view_proj);
     render::DrawSettings set;
     set.width = w;
@@ -303,6 +360,8 @@ Image render_model(GlContext& ctx, const Model& model, const Camera& camera, con
     set.textures = options.textures;
     std::vector<std::uint8_t> pixels = render::draw_scene(impl, scene, view, set, diags);
     if (pixels.empty()) return {};
+    if (options.marker && !draw_marker(impl, *options.marker, camera, options, view, half_height, set, pixels, diags))
+        return {};
     return render::to_image(std::move(pixels), w, h, true);
 }
 
