@@ -19,6 +19,7 @@ struct DeriveOptions {
     std::uint64_t seed = 0;                     ///< seeds rand() and stochastic rules
     int max_depth = 200;                        ///< nested rule applications per branch
     std::uint64_t max_shapes = 20'000'000;      ///< shapes per run
+    std::uint64_t max_triangles = 1'000'000'000; ///< triangles of the leaves per run (inserted assets included)
     /// Expression evaluation steps per lot (each evaluated expression node is
     /// one step): stops runaway recursive functions.
     std::uint64_t max_eval_steps = 1'000'000'000;

@@ -272,6 +272,16 @@ void Deriver::op_focus(const ast::Stmt& st, Shape& cur, const Frame& f) {
     out_.focus_hits.push_back(h);
 }
 
+bool Deriver::count_triangles(std::uint64_t n, const SourceLoc& at) {
+    const std::uint64_t total = shared_.triangles.fetch_add(n, std::memory_order_relaxed) + n;
+    if (total <= shared_.options.max_triangles) return true;
+    if (!shared_.triangle_limit_hit.exchange(true))
+        shared_.diags.error(at, "triangle limit of " + std::to_string(shared_.options.max_triangles) +
+                                    " triangles reached (raise it with --max-triangles); derivation stopped");
+    aborted_ = true;
+    return false;
+}
+
 bool Deriver::count_shape(const SourceLoc& loc, const std::string& rule) {
     ++out_.shapes;
     std::uint64_t n = shared_.shapes.fetch_add(1, std::memory_order_relaxed) + 1;
@@ -323,7 +333,7 @@ void Deriver::apply_rule(int rule, Shape& s, std::vector<Value> args, int depth,
     current_rule_ = std::uint32_t(rule);
     Frame f{args.data(), int(args.size())};
     bool produced = run_seq(r.rule->body, s, f, depth + 1);
-    if (!produced && !aborted_) emit_leaf(s);
+    if (!produced && !aborted_) emit_leaf(s, call);
     current_rule_ = saved;
 }
 
@@ -380,7 +390,7 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
                 if (!count_shape(st.loc, st.name)) return true;
                 c.tags = add_tag(c.tags, std::uint32_t(st.res_index));
                 c.symbol = std::uint32_t(st.res_index);
-                emit_leaf(c);
+                emit_leaf(c, st.loc);
                 produced = true;
                 break;
             }
@@ -391,7 +401,7 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
     return produced;
 }
 
-void Deriver::emit_leaf(const Shape& s) {
+void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
     LeafOut leaf;
     leaf.symbol = s.symbol;
     leaf.tags = s.tags;
@@ -400,6 +410,7 @@ void Deriver::emit_leaf(const Shape& s) {
     if (s.material) leaf.material = s.material->mat;
     mat4 world = scope_matrix(s);
     if (s.geom && s.geom->asset) {
+        if (!count_triangles(s.geom->asset->mesh.indices.size() / 3, at)) return;
         leaf.asset = s.geom->asset;
         leaf.asset_path = s.geom->asset_path;
         leaf.transform = glm::mat4(world * s.geom->asset_xform);
@@ -435,6 +446,7 @@ void Deriver::emit_leaf(const Shape& s) {
             for (std::uint32_t i : idx) m.indices.push_back(base + i);
         }
         if (!m.indices.empty()) {
+            if (!count_triangles(m.indices.size() / 3, at)) return;
             leaf.own_mesh = int(out_.meshes.size());
             out_.meshes.push_back(std::move(m));
         }
@@ -508,7 +520,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     roots.insert(roots.end(), options.allowed_roots.begin(), options.allowed_roots.end());
     AssetLibrary assets(root, roots);
     assets.set_limits(options.max_asset_bytes, options.max_asset_vertices);
-    Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}};
+    Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}, {}, {}};
     shared.attr_overrides.resize(program.attrs.size());
     shared.attr_overridden.assign(program.attrs.size(), false);
     for (const auto& [name, text] : options.attrs) {

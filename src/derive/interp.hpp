@@ -99,6 +99,8 @@ struct Shared {
     std::vector<bool> attr_overridden;
     std::atomic<std::uint64_t> shapes{0};
     std::atomic<bool> shape_limit_hit{false};
+    std::atomic<std::uint64_t> triangles{0};
+    std::atomic<bool> triangle_limit_hit{false};
     /// Focus selections written as string literals, parsed once and bound.
     std::unordered_map<const ast::Stmt*, TagExpr> focus_exprs;
 };
@@ -121,7 +123,9 @@ public:
     void apply_rule(int rule, Shape& s, std::vector<Value> args, int depth, SourceLoc call);
     /// A child of `parent` for a successor (copies the state, new seed).
     Shape child_of(Shape& parent);
-    void emit_leaf(const Shape& s);
+    /// `at`: the rule application or successor that made the leaf.
+    void emit_leaf(const Shape& s, const SourceLoc& at);
+    bool count_triangles(std::uint64_t n, const SourceLoc& at);
     bool count_shape(const SourceLoc& loc, const std::string& rule);
 
     // ---- operations (ops_*.cpp) ----
