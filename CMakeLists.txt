@@ -115,7 +115,8 @@ endif()
 # PROCLOD_FUZZ=ON (clang only) builds every fuzz/fuzz_*.cpp as a libFuzzer target
 # with AddressSanitizer and UndefinedBehaviorSanitizer; the library is
 # instrumented for coverage, and everything linking it gets the sanitizer
-# runtimes. The test suite and benchmarks are not meant to be built this way.
+# runtimes. With PROCLOD_SANITIZE too, the test suite builds alongside (the
+# coverage instrumentation is inert outside libFuzzer): CI's sanitizer build.
 option(PROCLOD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; -fsanitize=fuzzer,address,undefined)" OFF)
 if(PROCLOD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

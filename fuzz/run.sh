@@ -48,6 +48,7 @@ fi
 if [[ -z "${FUZZ_NO_BUILD:-}" ]]; then
     ninja -C "$BUILD" "${TARGETS[@]}" || exit 1
 fi
+mkdir -p "$BUILD/logs"
 
 dict_of() {
     case "$1" in
@@ -67,6 +68,15 @@ if [[ -z "${TMPDIR:-}" && -d /dev/shm && -w /dev/shm ]]; then export TMPDIR=/dev
 
 status=0
 summary=()
+# The crashes found earlier (fuzz/crashes/<target>-<what>) must run cleanly.
+for c in "$SRC"/fuzz/crashes/fuzz_*; do
+    t=${c##*/}; t=${t%%-*}
+    [[ " ${TARGETS[*]} " == *" $t "* ]] || continue
+    if ! "$BUILD/$t" "$c" >"$BUILD/logs/$t.regression.log" 2>&1; then
+        echo "$t: regression input ${c#"$SRC"/} FAILED (see $BUILD/logs/$t.regression.log)"
+        status=1
+    fi
+done
 for t in "${TARGETS[@]}"; do
     corpus="$BUILD/corpus/$t"
     artifacts="$BUILD/artifacts/$t"

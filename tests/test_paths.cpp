@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -18,7 +20,10 @@ class Confined : public ::testing::Test {
 protected:
     fs::path dir;
     void SetUp() override {
-        dir = fs::temp_directory_path() / "proclod_confined";
+        // One folder per test and process: ctest runs tests in parallel.
+        dir = fs::temp_directory_path() /
+              ("proclod_confined_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+               "_" + std::to_string(::getpid()));
         fs::remove_all(dir);
         fs::create_directories(dir / "rules" / "assets");
         fs::create_directories(dir / "secret");
