@@ -4,6 +4,8 @@
 #include "proclod/lod_frame.hpp"
 #include "proclod/lod_pipeline.hpp"
 
+#include "lod_facade.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,17 +31,6 @@ std::string grid_obj(int n) {
     return s;
 }
 
-const char* kRules = R"(
-Lot --> extrude(8) comp(f){ front: Facade | all: Wall. }
-Facade --> split(y){ 4: Bottom | ~4: Upper }
-Bottom --> split(x){ 2: Door | { ~3: Window }* }
-Upper --> split(x){ ~3.5: Window }*
-Window --> s('0.6, '0.6, 0.2) center(xy) Glass Frame
-Glass --> i("glass.obj")
-Frame --> i("frame.obj")
-Door --> i("door.obj")
-)";
-
 class LodFrameTest : public ::testing::Test {
 protected:
     fs::path dir;
@@ -51,7 +42,7 @@ protected:
         write("glass.obj", grid_obj(10));  // 200 triangles
         write("frame.obj", grid_obj(6));   // 72
         write("door.obj", grid_obj(8));    // 128
-        write("rules.cga", kRules);
+        write("rules.cga", test::kFacadeRules);
     }
     void TearDown() override { fs::remove_all(dir); }
     std::string write(const std::string& name, const std::string& text) {

@@ -6,6 +6,7 @@
 #include "proclod/parser.hpp"
 #include "proclod/rewrite.hpp"
 #include "proclod/tag_expr.hpp"
+#include "lod_facade.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 #include <fstream>
 
 using namespace proclod;
+using namespace proclod::test;
 namespace fs = std::filesystem;
 
 namespace {
@@ -26,13 +28,7 @@ protected:
               ("proclod_rewrite_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir);
         fs::create_directories(dir);
-        // A unit box of 12 triangles for the assets.
-        std::string box =
-            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
-            "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n";
-        write("glass.obj", box);
-        write("frame.obj", box);
-        write("door.obj", box);
+        for (const char* a : {"glass.obj", "frame.obj", "door.obj"}) write(a, test::kUnitBoxObj);
     }
     void TearDown() override { fs::remove_all(dir); }
     std::string write(const std::string& name, const std::string& text) {
@@ -41,38 +37,11 @@ protected:
     }
 };
 
-// Fig. 4 and Fig. 5 of the paper in CGA: windows of two floor kinds, each
-// window a glass and a frame insert; a door inserted by its own rule.
-const char* kFacade = R"(
-Lot --> extrude(8) comp(f){ front: Facade | all: Wall. }
-Facade --> split(y){ 4: Bottom | ~4: Upper }
-Bottom --> split(x){ 2: Door | { ~3: Window }* }
-Upper --> split(x){ ~3.5: Window }*
-Window --> s('0.6, '0.6, 0.2) center(xy) Glass Frame
-Glass --> i("glass.obj")
-Frame --> i("frame.obj")
-Door --> i("door.obj")
-)";
-
 std::unique_ptr<Program> load(const std::string& path, Diagnostics& d) {
     auto p = load_program(path, d);
     EXPECT_TRUE(p);
     return p;
 }
-
-const ast::Rule* find_rule(const ast::File& f, const std::string& name) {
-    for (const ast::Rule& r : f.rules)
-        if (r.name == name) return &r;
-    return nullptr;
-}
-
-std::vector<std::string> call_names(const ast::Seq& seq) {
-    std::vector<std::string> out;
-    for (const ast::Stmt& s : seq) out.push_back(s.name);
-    return out;
-}
-
-using Names = std::vector<std::string>;
 
 TEST(TagExpr, ParsesAndEvaluates) {
     std::string err;
@@ -122,7 +91,7 @@ TEST(TagExpr, NearestNames) {
 
 TEST_F(LodRewriteTest, InsertsSharingAPredecessorFormOneGroup) {
     Diagnostics d;
-    auto p = load(write("facade.cga", kFacade), d);
+    auto p = load(write("facade.cga", kFacadeRules), d);
     LodRewriteOptions opt;
     LodRewrite out;
     ASSERT_TRUE(rewrite_for_lod(*p, opt, out, d));
@@ -162,7 +131,7 @@ TEST_F(LodRewriteTest, InsertsOfOneShapeInOneRuleShareAGroup) {
 
 TEST_F(LodRewriteTest, TargetsLimitWhichInsertsChange) {
     Diagnostics d;
-    auto p = load(write("facade.cga", kFacade), d);
+    auto p = load(write("facade.cga", kFacadeRules), d);
     LodRewriteOptions opt;
     opt.targets = {"G*", "D?or"};
     LodRewrite out;
@@ -186,7 +155,7 @@ TEST_F(LodRewriteTest, InsertInsideASplitGetsItsOwnConditional) {
 
 TEST_F(LodRewriteTest, FocusGoesWhereTheTagsFirstMeet) {
     Diagnostics d;
-    auto p = load(write("facade.cga", kFacade), d);
+    auto p = load(write("facade.cga", kFacadeRules), d);
     LodRewriteOptions opt;
     opt.focus = {{"ground_windows", "Bottom and Window", {}}, {"door", "Door", {}}};
     LodRewrite out;
@@ -205,7 +174,7 @@ TEST_F(LodRewriteTest, FocusGoesWhereTheTagsFirstMeet) {
 
 TEST_F(LodRewriteTest, UnknownFocusTagWarnsWithNearestNames) {
     Diagnostics d;
-    auto p = load(write("facade.cga", kFacade), d);
+    auto p = load(write("facade.cga", kFacadeRules), d);
     LodRewriteOptions opt;
     opt.focus = {{"w", "Windw", {}}};
     LodRewrite out;
@@ -219,7 +188,7 @@ TEST_F(LodRewriteTest, UnknownFocusTagWarnsWithNearestNames) {
 
 TEST_F(LodRewriteTest, BadSelectionIsAnError) {
     Diagnostics d;
-    auto p = load(write("facade.cga", kFacade), d);
+    auto p = load(write("facade.cga", kFacadeRules), d);
     LodRewriteOptions opt;
     opt.focus = {{"w", "Window and", {intern_path("lod.toml"), 4, 10}}};
     LodRewrite out;
@@ -242,7 +211,7 @@ TEST_F(LodRewriteTest, FocusOnATerminalSymbolMakesItARule) {
 
 TEST_F(LodRewriteTest, PrintedRewriteParsesBackToTheSameGraph) {
     Diagnostics d;
-    auto p = load(write("facade.cga", kFacade), d);
+    auto p = load(write("facade.cga", kFacadeRules), d);
     LodRewriteOptions opt;
     opt.focus = {{"ground_windows", "Bottom and Window", {}}};
     LodRewrite out;
@@ -267,16 +236,9 @@ TEST_F(LodRewriteTest, PrintedRewriteParsesBackToTheSameGraph) {
     EXPECT_EQ(ga.dot(), gb.dot());
 }
 
-std::map<std::string, int> insert_counts(const Model& m) {
-    std::map<std::string, int> out;
-    for (const Leaf& l : m.leaves)
-        if (l.asset >= 0 && l.part == 0) ++out[m.assets[std::size_t(l.asset)]];
-    return out;
-}
-
 TEST_F(LodRewriteTest, RewrittenRulesDeriveTheSameGeometry) {
     Diagnostics d;
-    const std::string path = write("facade.cga", kFacade);
+    const std::string path = write("facade.cga", kFacadeRules);
     auto p = load(path, d);
     const std::vector<Lot> lots{rectangle_lot(14, 10)};
     Model full = derive(*p, lots, {}, d);

@@ -7,6 +7,7 @@
 #include "proclod/lod_pipeline.hpp"
 #include "proclod/parser.hpp"
 #include "proclod/rewrite.hpp"
+#include "lod_facade.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,23 +17,12 @@
 #include <sstream>
 
 using namespace proclod;
+using namespace proclod::test;
 namespace fs = std::filesystem;
 
 namespace {
 
-// The paper's Fig. 4/5 facade as an imported grammar: windows of two floor
-// kinds, each a glass and a frame insert, a door, and explicit-terminal walls.
-const char* kFacade = R"(
-Lot --> extrude(8) comp(f){ front: Facade | all: Wall. }
-Facade --> split(y){ 4: Bottom | ~4: Upper }
-Bottom --> split(x){ 2: Door | { ~3: Window }* }
-Upper --> split(x){ ~3.5: Window }*
-Window --> s('0.6, '0.6, 0.2) center(xy) Glass Frame
-Glass --> i("glass.obj")
-Frame --> i("frame.obj")
-Door --> i("door.obj")
-)";
-
+// The facade (lod_facade.hpp) as an imported grammar.
 const char* kMain = R"(
 import fac : "rules/facade.cga"
 Lot --> fac.Lot
@@ -46,11 +36,8 @@ protected:
               ("proclod_rwimp_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir);
         fs::create_directories(dir / "rules");
-        std::string box =
-            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
-            "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n";
-        for (const char* a : {"glass.obj", "frame.obj", "door.obj"}) write(a, box);
-        write("rules/facade.cga", kFacade);
+        for (const char* a : {"glass.obj", "frame.obj", "door.obj"}) write(a, test::kUnitBoxObj);
+        write("rules/facade.cga", kFacadeRules);
         write("main.cga", kMain);
     }
     void TearDown() override { fs::remove_all(dir); }
@@ -73,27 +60,6 @@ protected:
         return prepare_lod((dir / "main.cga").string(), std::move(config), "", lp, d);
     }
 };
-
-const ast::Rule* find_rule(const ast::File& f, const std::string& name) {
-    for (const ast::Rule& r : f.rules)
-        if (r.name == name) return &r;
-    return nullptr;
-}
-
-using Names = std::vector<std::string>;
-
-Names call_names(const ast::Seq& seq) {
-    Names out;
-    for (const ast::Stmt& s : seq) out.push_back(s.name);
-    return out;
-}
-
-std::map<std::string, int> insert_counts(const Model& m) {
-    std::map<std::string, int> out;
-    for (const Leaf& l : m.leaves)
-        if (l.asset >= 0 && l.part == 0) ++out[m.assets[std::size_t(l.asset)]];
-    return out;
-}
 
 TEST_F(LodRewriteImports, InsertsOfAnImportedGrammarAreGroupedInItsFile) {
     Diagnostics d;
@@ -187,7 +153,7 @@ TEST_F(LodRewriteImports, WrittenSetRunsOnItsOwnAndParsesBackToTheSameGraph) {
     ASSERT_TRUE(fs::exists(out / "main.cga"));
     ASSERT_TRUE(fs::exists(out / "rules" / "facade.cga"));
     EXPECT_NE(read(out / "rules" / "facade.cga").find("InsertLoD(\"glass.obj\")"), std::string::npos);
-    EXPECT_EQ(read(dir / "rules" / "facade.cga"), kFacade);  // the original is untouched
+    EXPECT_EQ(read(dir / "rules" / "facade.cga"), kFacadeRules);  // the original is untouched
 
     Diagnostics d2;
     auto again = load_program((out / "main.cga").string(), d2, {dir.string()});
@@ -221,7 +187,7 @@ TEST_F(LodRewriteImports, WritingRefusesToReplaceOriginalsAndWritesNothing) {
     ASSERT_EQ(d1.error_count(), 1);
     EXPECT_NE(d1.all()[0].message.find("would replace the original"), std::string::npos) << d1.all()[0].message;
     EXPECT_FALSE(fs::exists(dir / "main_lod.cga"));
-    EXPECT_EQ(read(dir / "rules" / "facade.cga"), kFacade);
+    EXPECT_EQ(read(dir / "rules" / "facade.cga"), kFacadeRules);
     // Over the main file itself: refused.
     Diagnostics d2;
     EXPECT_FALSE(write_rewritten_rules(lp, (dir / "main.cga").string(), d2));
