@@ -10,6 +10,8 @@
 #include "proclod/lod_pipeline.hpp"
 #include "proclod/program.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -52,19 +54,9 @@ std::string text(const Diagnostics& diags) {
 
 fs::path tool(const std::string& name) { return fs::path(PROCLOD_CLI).parent_path() / name; }
 
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using proclod::test::read_file;
 
-fs::path temp_dir(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / ("proclod_city_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path temp_dir(const std::string& name) { return proclod::test::fresh_temp_dir("city", name); }
 
 /// Runs gen_city with `args`; false when it is missing or fails.
 bool gen_city(const std::string& args) {

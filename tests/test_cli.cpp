@@ -1,5 +1,7 @@
 // End-to-end tests of the proclod command: the bundled example, exit codes,
 // diagnostics on bad input, atomic outputs.
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -33,12 +35,7 @@ CliRun sh(const std::string& args) {
     return r;
 }
 
-fs::path temp_dir(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / ("proclod_cli_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path temp_dir(const std::string& name) { return proclod::test::fresh_temp_dir("cli", name); }
 
 std::string example() { return std::string(PROCLOD_SOURCE_DIR) + "/examples/house/house.cga"; }
 

@@ -8,6 +8,8 @@
 #include "proclod/lot_map.hpp"
 #include "proclod/program.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -37,19 +39,9 @@ std::string text(const Diagnostics& diags) {
     return s.str();
 }
 
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using proclod::test::read_file;
 
-fs::path temp_dir(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / ("proclod_footprints_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path temp_dir(const std::string& name) { return proclod::test::fresh_temp_dir("footprints", name); }
 
 std::string write_text(const fs::path& dir, const std::string& name, const std::string& content) {
     const fs::path p = dir / name;

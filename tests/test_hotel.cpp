@@ -12,6 +12,8 @@
 #include "proclod/program.hpp"
 #include "proclod/reduce.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -46,13 +48,7 @@ std::string text(const Diagnostics& diags)
     return os.str();
 }
 
-std::string read_file(const fs::path& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream os;
-    os << f.rdbuf();
-    return os.str();
-}
+using proclod::test::read_file;
 
 /// The hotel derived once with the default seed, shared by the tests below.
 struct Hotel {

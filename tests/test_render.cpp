@@ -2,6 +2,8 @@
 // whatever EGL gives: Mesa llvmpipe without a GPU in CI.
 #include "proclod/render.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -34,12 +36,7 @@ GlContext* context() {
     if (!ctx) GTEST_FAIL() << "no GL context"; \
     (void)0
 
-fs::path temp_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("proclod_render_" + std::to_string(::getpid())) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path temp_dir(const std::string& name) { return proclod::test::fresh_temp_dir("render", name); }
 
 // sRGB encoding as IEC 61966-2-1 gives it, independent of the renderer's.
 int to_srgb8(double linear) {
