@@ -287,6 +287,20 @@ TEST(LodConfig, NonFiniteValuesAreErrors) {
     EXPECT_TRUE(has_error(k, 3, 5, "'t' must be finite, got nan"));
 }
 
+TEST(LodConfig, HugeCameraCoordinatesAreErrors) {
+    // Found by fuzz_lod_config: a path key at 8.9e61 m made the centripetal
+    // Catmull-Rom interpolation overflow to a non-finite camera.
+    const Result k = parse("[camera]\n"
+                           "[[camera.keys]]\nt = 0\nposition = [90, 1.7, 8.9e61]\nlook_at = [1, 0, 0]\n"  // 2-5
+                           "[[camera.keys]]\nt = 1\nposition = [1, 0, 0]\nlook_at = [2, 0, 0]\n"
+                           "[[camera.keys]]\nt = -2e9\nposition = [5, 0, 0]\nlook_at = [2, 0, 0]\n" + kLod);
+    EXPECT_TRUE(has_error(k, 4, 22, "'position' coordinates must lie within ±1e9 m, got 8.9e+61"));
+    EXPECT_TRUE(has_error(k, 11, 5, "'t' must lie within ±1e9 s"));
+    const Result edge = parse("[camera]\nposition = [1e9, 0, -1e9]\nlook_at = [0, 0, 0]\n" + kLod);
+    EXPECT_TRUE(edge.ok);
+    EXPECT_TRUE(edge.errors.empty());
+}
+
 TEST(LodConfig, CameraNeedsExactlyOneOfViewAndPath) {
     Result r = parse("[camera]\nfov_y = 50\n" + kLod);
     EXPECT_TRUE(has_error(r, 1, 1, "[camera] needs either 'position' and 'look_at' or [[camera.keys]]"));

@@ -25,6 +25,8 @@ namespace fs = std::filesystem;
 using KeyList = std::span<const std::string_view>;
 
 constexpr std::array<std::string_view, 3> kTopKeys = {"camera", "focus", "lod"};
+/// Largest camera coordinate (metres) and key time (seconds) accepted.
+constexpr double kMaxCoordinate = 1e9;
 constexpr std::array<std::string_view, 6> kCameraKeys = {"position", "look_at", "fov_y", "resolution", "frames", "keys"};
 constexpr std::array<std::string_view, 3> kPathKeyKeys = {"t", "position", "look_at"};
 constexpr std::array<std::string_view, 1> kFocusKeys = {"select"};
@@ -391,7 +393,16 @@ bool Reader::vec3_value(const toml::node& n, const std::string& what, vec3& out)
         return false;
     }
     bool ok = true;
-    for (int k = 0; k < 3; ++k) ok = number(*a->get(std::size_t(k)), what, expected, out[k]) && ok;
+    for (int k = 0; k < 3; ++k) {
+        const toml::node& c = *a->get(std::size_t(k));
+        if (!number(c, what, expected, out[k])) {
+            ok = false;
+        } else if (std::fabs(out[k]) > kMaxCoordinate) {
+            // Beyond this, path interpolation (squared distances) can overflow.
+            error(loc(c), in_quotes(what) + " coordinates must lie within ±1e9 m, got " + number_text(out[k]));
+            ok = false;
+        }
+    }
     return ok;
 }
 
@@ -521,6 +532,10 @@ bool Reader::read_key(const toml::node& n, CameraKey& key) {
     }
     if (!ok) return false;
     ok = number(*t->get("t"), "t", "a number", key.t);
+    if (ok && std::fabs(key.t) > kMaxCoordinate) {
+        error(loc(*t->get("t")), "'t' must lie within ±1e9 s, got " + number_text(key.t));
+        ok = false;
+    }
     ok = vec3_value(*t->get("position"), "position", key.position) && ok;
     ok = vec3_value(*t->get("look_at"), "look_at", key.look_at) && ok;
     if (ok && key.position == key.look_at) {
