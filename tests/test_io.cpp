@@ -953,6 +953,21 @@ TEST_F(LotReader, DegreesAreProjectedWithANote) {
     EXPECT_NE(diags.all()[0].message.find("longitude/latitude"), std::string::npos);
 }
 
+TEST_F(LotReader, ObjNumbersThatAreNotFiniteAreErrorsWithTheirPlace) {
+    // tinyobjloader would read these as infinity, 0, or (vw) undefined behaviour.
+    for (const auto& [line, what] : std::vector<std::pair<std::string, std::string>>{
+             {"v 1e999 0 0", "'1e999' is beyond the range of a float, at "},
+             {"v one 0 0", "vertex coordinate 'one' is not a number (at "},
+             {"vw 1 1e39 0.5", "vertex weight value '1e39' is not a number within int range (at "}}) {
+        const std::string file = write_text("bad.obj", "v 0 0 0\nv 10 0 0\nv 10 0 -8\n" + line + "\nf 1 2 3\n");
+        Diagnostics diags;
+        EXPECT_TRUE(read_lots(file, diags).empty()) << line;
+        const std::string m = messages(diags);
+        EXPECT_NE(m.find(what + file + ":4:"), std::string::npos) << m;
+        EXPECT_GT(diags.error_count(), 0) << line;
+    }
+}
+
 TEST_F(LotReader, ObjFacesAreLotsFacingUp) {
     const std::string file = write_text("lots.obj",
                                         "# three faces\n"
@@ -960,9 +975,7 @@ TEST_F(LotReader, ObjFacesAreLotsFacingUp) {
                                         "v 20 0 0\nv 20 0 -5\nv 30 0 0\n"
                                         "f 1 2 3 4\n"   // counter-clockwise from above
                                         "f 5 6 7\n"     // clockwise: turned over
-                                        "f 1 2 5\n"    // collinear: skipped
-                                        "v 1e999 0 0\n"
-                                        "f 8 1 2\n");  // infinite: skipped
+                                        "f 1 2 5\n");  // collinear: skipped
     Diagnostics diags;
     const std::vector<Lot> lots = read_lots(file, diags);
     ASSERT_EQ(lots.size(), 2u) << messages(diags);
@@ -971,10 +984,8 @@ TEST_F(LotReader, ObjFacesAreLotsFacingUp) {
     EXPECT_DOUBLE_EQ(up_area2(lots[1].polygon.outer), 50.0);
     EXPECT_EQ(lots[0].name, file + ":face 0");
     EXPECT_EQ(lots[1].name, file + ":face 1");
-    ASSERT_EQ(diags.warning_count(), 2) << messages(diags);
+    ASSERT_EQ(diags.warning_count(), 1) << messages(diags);
     EXPECT_NE(diags.all()[0].message.find("face 2: face has zero area"), std::string::npos) << messages(diags);
-    EXPECT_NE(diags.all()[1].message.find("face 3: a coordinate is NaN or infinite"), std::string::npos)
-        << messages(diags);
 }
 
 // ------------------------------------------------------------- textures

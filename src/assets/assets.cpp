@@ -132,6 +132,8 @@ std::string quoted_token(std::string_view t) {
     return "'" + std::string(t.substr(0, 40)) + (t.size() > 40 ? "...'" : "'");
 }
 
+}  // namespace
+
 // tinyobjloader reads a coordinate that is not a number ('one', 'nan') as 0
 // and one that overflows a float as infinity, without a word; and it keeps
 // every vertex line. So the vertex lines (v, vn, vt) are checked first: their
@@ -158,6 +160,20 @@ bool check_obj_vertices(const std::string& path, std::string_view text, std::uin
         };
         std::size_t column = 0;
         const std::string_view key = next_token(column);
+        if (key == "vw") {
+            // Skin weights (unused here): tinyobjloader converts joint ids to
+            // int without a range check, so every number must fit one.
+            for (std::string_view t = next_token(column); !t.empty() && t[0] != '#'; t = next_token(column)) {
+                const double d = decimal_number(t) ? std::strtod(std::string(t).c_str(), nullptr) : HUGE_VAL;
+                if (!(std::fabs(d) < 2147483647.0)) {
+                    error = {"vertex weight value " + quoted_token(t) + " is not a number within int range (at " + path +
+                                 ":" + std::to_string(line_no) + ":" + std::to_string(column) + ")",
+                             false};
+                    return false;
+                }
+            }
+            continue;
+        }
         const int required = key == "v" || key == "vn" ? 3 : key == "vt" ? 1 : 0;
         const int optional = key == "vt" ? 1 : 0;
         if (required == 0) continue;
@@ -202,6 +218,8 @@ bool check_obj_vertices(const std::string& path, std::string_view text, std::uin
     }
     return true;
 }
+
+namespace {
 
 // Material libraries named by `mtllib`, read only from under the allowed
 // folders (tinyobjloader's own reader opens any path it is given).

@@ -104,6 +104,13 @@ bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPar
 bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, AssetError& error,
                      const AssetReadOptions& options);
 
+/// Checks an OBJ text's vertex lines before tinyobjloader reads it: v, vn and
+/// vt coordinates must be finite decimal numbers, vw values must fit an int,
+/// and there may be at most `max_vertices` positions. The error names
+/// PATH:LINE:COLUMN.
+bool check_obj_vertices(const std::string& path, std::string_view text, std::uint64_t max_vertices,
+                        AssetError& error);
+
 std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 1469598103934665603ull);
 
 }  // namespace proclod

@@ -18,6 +18,7 @@
 // lines (LotSource::streets), not lots.
 #include "proclod/io.hpp"
 #include "proclod/limits.hpp"
+#include "assets/assets.hpp"
 
 #include <nlohmann/json.hpp>
 #include <tiny_obj_loader.h>
@@ -495,26 +496,22 @@ vec3 newell_normal(const std::vector<vec3>& loop) {
 }
 
 std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags) {
-    {
-        std::ifstream probe(path);
-        if (!probe) {
-            diags.error(file_loc(path), std::string("cannot read lot file: ") + std::strerror(errno));
-            return {};
-        }
-        std::error_code ec;
-        if (const auto size = std::filesystem::file_size(path, ec); !ec && size > max_input_bytes()) {
-            diags.error(file_loc(path), "cannot read lot file: it is " + std::to_string(size) +
-                                            " bytes, more than the input size limit of " +
-                                            std::to_string(max_input_bytes()) +
-                                            " bytes (raise it with --max-input-bytes)");
-            return {};
-        }
+    std::string text, why;  // at most max_input_bytes() (limits.hpp)
+    if (!read_input_file(path, text, why)) {
+        diags.error(file_loc(path), "cannot read lot file: it " + why);
+        return {};
+    }
+    // tinyobjloader reads bad numbers as 0 (or undefined behaviour): checked first.
+    AssetError bad;
+    if (!check_obj_vertices(path, text, std::uint64_t(1) << 24, bad)) {
+        diags.error(file_loc(path), "cannot read OBJ lots: " + bad.message);
+        return {};
     }
     tinyobj::ObjReaderConfig config;
     config.triangulate = false;  // a face is a lot, whatever its vertex count
     config.vertex_color = false;
     tinyobj::ObjReader reader;
-    const bool ok = reader.ParseFromFile(path, config);
+    const bool ok = reader.ParseFromString(text, std::string(), config);
     // Materials do not matter for lots: a missing .mtl is not worth a warning.
     std::istringstream warnings(reader.Warning());
     for (std::string line; std::getline(warnings, line);)
