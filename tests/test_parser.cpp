@@ -102,6 +102,25 @@ Pick --> 30% : A 20% : B else : C
     EXPECT_EQ(f->rules[2].body[0].branches.size(), 3u);
 }
 
+TEST(Parser, RaggedTwoDimensionalArraysAreErrors) {
+    // Found by fuzz_cga_roundtrip: [1, 2; 3] has rows of 2 and 1, which the
+    // AST (elements + row count) cannot hold, so it printed as [1; 2; 3].
+    Diagnostics d;
+    parse("attr m = [1, 2; 3, 4]\n", d);
+    EXPECT_EQ(d.error_count(), 0);
+    Diagnostics bad;
+    parse("attr m = [1, 2; 3]\n", bad);
+    ASSERT_EQ(bad.error_count(), 1);
+    EXPECT_EQ(bad.all()[0].loc.str(), "t.cga:1:17");  // the short row's last element
+    EXPECT_NE(bad.all()[0].message.find("rows of a 2D array must all have the same length (the first has 2)"),
+              std::string::npos)
+        << bad.all()[0].message;
+    Diagnostics bad2;
+    parse("attr m = [1; 2, 3; 4]\n", bad2);
+    ASSERT_EQ(bad2.error_count(), 1);
+    EXPECT_EQ(bad2.all()[0].loc.str(), "t.cga:1:17");
+}
+
 TEST(Parser, SplitBlocksAndRepeats) {
     Diagnostics d;
     auto f = parse("F --> split(y) { 4 : G | { ~3 : A | '0.5 : B }* | 0.5 : T }*", d);

@@ -780,6 +780,8 @@ int main(int argc, char** argv) {
     // The other limits of a derivation (DeriveOptions) and of input files (limits.hpp).
     const auto add_limit_options = [](CLI::App* cmd, DeriveOptions& o) {
         const auto range = CLI::Range(std::uint64_t(1), std::uint64_t(1) << 62);
+        cmd->add_option("--max-shape-vertices", o.max_shape_vertices,
+                        "limit of one shape's geometry vertices (default 4194304)")->check(range);
         cmd->add_option("--max-triangles", o.max_triangles,
                         "limit of triangles per run, inserted assets included (default 1000000000)")->check(range);
         cmd->add_option("--max-eval-steps", o.max_eval_steps,

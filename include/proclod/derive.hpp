@@ -20,6 +20,9 @@ struct DeriveOptions {
     int max_depth = 200;                        ///< nested rule applications per branch
     std::uint64_t max_shapes = 20'000'000;      ///< shapes per run
     std::uint64_t max_triangles = 1'000'000'000; ///< triangles of the leaves per run (inserted assets included)
+    /// Vertices of one shape's geometry (extrude of a solid multiplies them:
+    /// `A --> extrude(2) A` grows without bound in few shapes).
+    std::uint64_t max_shape_vertices = std::uint64_t(1) << 22;
     /// Expression evaluation steps per lot (each evaluated expression node is
     /// one step): stops runaway recursive functions.
     std::uint64_t max_eval_steps = 1'000'000'000;

@@ -37,6 +37,8 @@ PolyMesh clip_slab(const PolyMesh& mesh, int axis, double lo, double hi, bool ca
 /// prism: bottom (reversed original), side quads (one per edge, in loop order,
 /// first edge first, x along the edge and up along dir), then the top.
 PolyMesh extrude(const PolyMesh& mesh, const vec3& dir, double distance);
+/// Vertices of every face's outer loop and holes.
+std::uint64_t vertex_count(const PolyMesh& mesh);
 
 /// Insets a 2D polygon (with holes) by `d` (> 0 shrinks, < 0 grows) using
 /// mitred joins. Returns the resulting polygons (may be several or none).

@@ -282,6 +282,16 @@ bool Deriver::count_triangles(std::uint64_t n, const SourceLoc& at) {
     return false;
 }
 
+bool Deriver::shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, const char* what) {
+    if (vertices <= shared_.options.max_shape_vertices) return true;
+    shared_.diags.error(at, std::string(what) + " makes a shape of " + std::to_string(vertices) +
+                                " vertices, more than the limit of " +
+                                std::to_string(shared_.options.max_shape_vertices) +
+                                " (raise it with --max-shape-vertices); derivation of this lot stopped");
+    aborted_ = true;
+    return false;
+}
+
 bool Deriver::count_shape(const SourceLoc& loc, const std::string& rule) {
     ++out_.shapes;
     std::uint64_t n = shared_.shapes.fetch_add(1, std::memory_order_relaxed) + 1;
@@ -373,7 +383,13 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
         }
         case StmtKind::Call:
             switch (st.res_kind) {
-            case CallKind::Operation: produced |= exec_op(st, cur, f, depth); break;
+            case CallKind::Operation:
+                produced |= exec_op(st, cur, f, depth);
+                // Any operation that grew the geometry past the limit stops the lot.
+                if (cur.geom && !cur.geom->poly.faces.empty() &&
+                    !shape_vertices_ok(poly::vertex_count(cur.geom->poly), st.loc, st.name.c_str()))
+                    return true;
+                break;
             case CallKind::Rule: {
                 std::vector<Value> args;
                 args.reserve(st.args.size());

@@ -126,6 +126,9 @@ public:
     /// `at`: the rule application or successor that made the leaf.
     void emit_leaf(const Shape& s, const SourceLoc& at);
     bool count_triangles(std::uint64_t n, const SourceLoc& at);
+    /// False (with an error, stopping the lot) when a shape of `vertices`
+    /// would pass --max-shape-vertices; `what` names the operation.
+    bool shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, const char* what);
     bool count_shape(const SourceLoc& loc, const std::string& rule);
 
     // ---- operations (ops_*.cpp) ----

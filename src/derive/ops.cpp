@@ -408,6 +408,8 @@ static bool op_extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f) {
     }
     vec3 dir = n;
     if (mode.rfind("world.up", 0) == 0) dir = glm::transpose(cur.rot) * vec3(0, 1, 0);
+    // Each face becomes a prism: its n vertices make 2n for the caps and 4n for the sides.
+    if (!d.shape_vertices_ok(6 * poly::vertex_count(cur.geom->poly), st.loc, "extrude")) return false;
     PolyMesh m = poly::extrude(cur.geom->poly, dir, h);
     if (mode == "world.up.flatTop") {
         // Flatten the top at the highest base vertex plus h.

@@ -1229,6 +1229,15 @@ PolyMesh clip_slab(const PolyMesh& mesh, int axis, double lo, double hi, bool ca
     return result;
 }
 
+std::uint64_t vertex_count(const PolyMesh& mesh) {
+    std::uint64_t n = 0;
+    for (const Face& f : mesh.faces) {
+        n += f.outer.size();
+        for (const auto& h : f.holes) n += h.size();
+    }
+    return n;
+}
+
 PolyMesh extrude(const PolyMesh& mesh, const vec3& dir, double distance) {
     PolyMesh out;
     const double len = glm::length(dir);

@@ -786,16 +786,33 @@ private:
         if (accept(Tok::RBracket)) return e;
         Nest nest(*this, open.loc);
         int rows = 0;
+        std::size_t row_start = 0, width = 0;  // a 2D literal's rows must all be `width` long
+        bool ragged = false;
+        SourceLoc ragged_at;
+        const auto end_row = [&](const SourceLoc& at) {
+            const std::size_t n = e->kids.size() - row_start;
+            if (rows == 0) width = n;
+            else if (n != width && !ragged) {
+                ragged = true;
+                ragged_at = at;
+            }
+            row_start = e->kids.size();
+        };
         for (;;) {
             e->kids.push_back(parse_expr());
             if (accept(Tok::Comma)) continue;
             if (accept(Tok::Semicolon)) {
+                end_row(e->kids.back()->loc);  // the row's last element
                 ++rows;
                 continue;
             }
+            if (rows > 0) end_row(e->kids.back()->loc);
             expect_closing(Tok::RBracket, "',' or ']' in the array", open);
             break;
         }
+        if (ragged)
+            diags_.error(ragged_at, "the rows of a 2D array must all have the same length (the first has " +
+                                        std::to_string(width) + ")");
         e->rows = rows > 0 ? rows + 1 : 0;
         return e;
     }
