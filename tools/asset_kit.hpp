@@ -14,6 +14,8 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -568,6 +570,71 @@ Written obj_text(const Asset& asset, const char* tool, const char* mtllib)
         }
     }
     return {out.str(), unpaired_edges(by_position)};
+}
+
+/// Size of the asset's bounding box.
+dvec3 bounds_size(const Asset& asset)
+{
+    dvec3 lo(1e30), hi(-1e30);
+    for (const Part& part : asset.parts)
+        for (const Triangle& t : part.tris)
+            for (const Corner& c : t) {
+                lo = glm::min(lo, c.p);
+                hi = glm::max(hi, c.p);
+            }
+    return hi - lo;
+}
+
+bool write_text(const char* tool, const std::filesystem::path& path, const std::string& text)
+{
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.close();
+    if (!f) {
+        std::fprintf(stderr, "%s: cannot write %s\n", tool, path.string().c_str());
+        return false;
+    }
+    return true;
+}
+
+/// The main of an asset generator `tool OUTDIR`: writes the material library
+/// `mtl` as OUTDIR/`mtl_name` and each asset `make()` returns as
+/// OUTDIR/<name>.obj, refusing assets that are not closed, and prints a line
+/// per asset: its name padded to `name_width`, its triangles and bytes, and
+/// its bounding box with `size_digits` decimals (none when negative).
+/// Returns the exit code.
+int write_asset_set(int argc, char** argv, const char* tool, const char* mtl_name, const char* mtl,
+                    const std::function<std::vector<Asset>()>& make, int name_width, int size_digits)
+{
+    if (argc != 2) {
+        std::fprintf(stderr, "usage: %s OUTDIR\n", tool);
+        return 2;
+    }
+    const std::filesystem::path dir(argv[1]);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+        std::fprintf(stderr, "%s: cannot create %s: %s\n", tool, dir.string().c_str(), ec.message().c_str());
+        return 1;
+    }
+    const std::vector<Asset> assets = make();
+    bool ok = write_text(tool, dir / mtl_name, mtl);
+    for (const Asset& asset : assets) {
+        const Written w = obj_text(asset, tool, mtl_name);
+        if (w.unpaired != 0) {
+            std::fprintf(stderr, "%s: %s is not closed (%zu unpaired edges)\n", tool, asset.name.c_str(), w.unpaired);
+            ok = false;
+        }
+        ok = write_text(tool, dir / (asset.name + ".obj"), w.text) && ok;
+        std::printf("%-*s %6zu triangles %8zu bytes", name_width, (asset.name + ".obj").c_str(), asset.triangle_count(),
+                    w.text.size());
+        if (size_digits >= 0) {
+            const dvec3 size = bounds_size(asset);
+            std::printf("  %.*f x %.*f x %.*f m", size_digits, size.x, size_digits, size.y, size_digits, size.z);
+        }
+        std::printf("\n");
+    }
+    return ok ? 0 : 1;
 }
 
 }  // namespace

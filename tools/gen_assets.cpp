@@ -109,7 +109,6 @@ Asset make_balcony()
 
 // ------------------------------------------------------------------ writing
 
-
 const char* kMtl =
     "# assets.mtl: materials of the example house's assets (tools/gen_assets.cpp).\n"
     "newmtl glass\nKa 0 0 0\nKd 0.32 0.42 0.48\nKs 0.9 0.9 0.9\nNs 200\nd 0.45\nillum 2\n\n"
@@ -120,45 +119,18 @@ const char* kMtl =
     "newmtl brick\nKa 0 0 0\nKd 0.55 0.26 0.18\nKs 0.05 0.05 0.05\nNs 8\nd 1\nillum 2\n\n"
     "newmtl terracotta\nKa 0 0 0\nKd 0.70 0.38 0.22\nKs 0.05 0.05 0.05\nNs 8\nd 1\nillum 2\n";
 
-bool write_text(const std::filesystem::path& path, const std::string& text)
-{
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-        std::fprintf(stderr, "gen_assets: cannot write %s\n", path.string().c_str());
-        return false;
-    }
-    return true;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: gen_assets OUTDIR\n");
-        return 2;
-    }
-    const std::filesystem::path dir(argv[1]);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) {
-        std::fprintf(stderr, "gen_assets: cannot create %s: %s\n", dir.string().c_str(), ec.message().c_str());
-        return 1;
-    }
-    const std::vector<Asset> assets{make_window(), make_window_frame(), make_door(),
-                                    make_balcony(), make_cornice(),      make_chimney()};
-    bool ok = write_text(dir / "assets.mtl", kMtl);
-    for (const Asset& asset : assets) {
-        const Written w = obj_text(asset, "gen_assets", "assets.mtl");
-        if (w.unpaired != 0) {
-            std::fprintf(stderr, "gen_assets: %s is not closed (%zu unpaired edges)\n", asset.name.c_str(), w.unpaired);
-            ok = false;
-        }
-        ok = write_text(dir / (asset.name + ".obj"), w.text) && ok;
-        std::printf("%-14s %6zu triangles %8zu bytes\n", (asset.name + ".obj").c_str(), asset.triangle_count(),
-                    w.text.size());
-    }
-    return ok ? 0 : 1;
+    const auto assets = [] {
+        return std::vector<Asset>{
+            make_window(),
+            make_window_frame(),
+            make_door(),
+            make_balcony(),
+            make_cornice(),
+            make_chimney()};
+    };
+    return write_asset_set(argc, argv, "gen_assets", "assets.mtl", kMtl, assets, 14, -1);
 }

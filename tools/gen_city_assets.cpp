@@ -412,7 +412,6 @@ Asset make_roof_unit()
 }
 // ------------------------------------------------------------------ writing
 
-
 const char* kMtl =
     "# city.mtl: materials of the city example's assets (tools/gen_city_assets.cpp).\n"
     "newmtl glass\nKa 0 0 0\nKd 0.30 0.40 0.46\nKs 0.9 0.9 0.9\nNs 200\nd 0.55\nillum 2\n\n"
@@ -431,54 +430,23 @@ const char* kMtl =
     "newmtl brick\nKa 0 0 0\nKd 0.55 0.26 0.18\nKs 0.05 0.05 0.05\nNs 8\nd 1\nillum 2\n\n"
     "newmtl terracotta\nKa 0 0 0\nKd 0.70 0.38 0.22\nKs 0.05 0.05 0.05\nNs 8\nd 1\nillum 2\n";
 
-bool write_text(const std::filesystem::path& path, const std::string& text)
-{
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-        std::fprintf(stderr, "gen_city_assets: cannot write %s\n", path.string().c_str());
-        return false;
-    }
-    return true;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: gen_city_assets OUTDIR\n");
-        return 2;
-    }
-    const std::filesystem::path dir(argv[1]);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) {
-        std::fprintf(stderr, "gen_city_assets: cannot create %s: %s\n", dir.string().c_str(), ec.message().c_str());
-        return 1;
-    }
-    const std::vector<Asset> assets{make_casement_window(), make_sash_window(),      make_curtain_panel(),
-                                    make_glass_balcony(),   make_entrance_door(),    make_shopfront(),
-                                    make_roof_unit(),       make_townhouse_window(), make_townhouse_door(),
-                                    make_chimney(),         make_cornice()};
-    bool ok = write_text(dir / "city.mtl", kMtl);
-    for (const Asset& asset : assets) {
-        const Written w = obj_text(asset, "gen_city_assets", "city.mtl");
-        if (w.unpaired != 0) {
-            std::fprintf(stderr, "gen_city_assets: %s is not closed (%zu unpaired edges)\n", asset.name.c_str(), w.unpaired);
-            ok = false;
-        }
-        ok = write_text(dir / (asset.name + ".obj"), w.text) && ok;
-        dvec3 lo(1e30), hi(-1e30);
-        for (const Part& part : asset.parts)
-            for (const Triangle& t : part.tris)
-                for (const Corner& c : t) {
-                    lo = glm::min(lo, c.p);
-                    hi = glm::max(hi, c.p);
-                }
-        std::printf("%-20s %6zu triangles %8zu bytes  %.3f x %.3f x %.3f m\n", (asset.name + ".obj").c_str(),
-                    asset.triangle_count(), w.text.size(), hi.x - lo.x, hi.y - lo.y, hi.z - lo.z);
-    }
-    return ok ? 0 : 1;
+    const auto assets = [] {
+        return std::vector<Asset>{
+            make_casement_window(),
+            make_sash_window(),
+            make_curtain_panel(),
+            make_glass_balcony(),
+            make_entrance_door(),
+            make_shopfront(),
+            make_roof_unit(),
+            make_townhouse_window(),
+            make_townhouse_door(),
+            make_chimney(),
+            make_cornice()};
+    };
+    return write_asset_set(argc, argv, "gen_city_assets", "city.mtl", kMtl, assets, 20, 3);
 }

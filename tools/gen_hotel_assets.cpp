@@ -547,8 +547,6 @@ Asset make_awning(const std::string& name, const std::string& dark, const std::s
 
 // ------------------------------------------------------------------ writing
 
-
-
 const char* kMtl =
     "# hotel.mtl: materials of the seaside hotel's assets (tools/gen_hotel_assets.cpp).\n"
     "newmtl glass\nKa 0 0 0\nKd 0.30 0.40 0.46\nKs 0.9 0.9 0.9\nNs 200\nd 0.45\nillum 2\n\n"
@@ -564,62 +562,23 @@ const char* kMtl =
     "newmtl canvas_blue\nKa 0 0 0\nKd 0.10 0.25 0.55\nKs 0 0 0\nNs 1\nd 1\nillum 1\n\n"
     "newmtl canvas_red\nKa 0 0 0\nKd 0.65 0.12 0.10\nKs 0 0 0\nNs 1\nd 1\nillum 1\n";
 
-bool write_text(const std::filesystem::path& path, const std::string& text)
-{
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-        std::fprintf(stderr, "gen_hotel_assets: cannot write %s\n", path.string().c_str());
-        return false;
-    }
-    return true;
-}
-
-
-dvec3 bounds_size(const Asset& asset)
-{
-    dvec3 lo(1e30), hi(-1e30);
-    for (const Part& part : asset.parts)
-        for (const Triangle& t : part.tris)
-            for (const Corner& c : t) {
-                lo = glm::min(lo, c.p);
-                hi = glm::max(hi, c.p);
-            }
-    return hi - lo;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: gen_hotel_assets OUTDIR\n");
-        return 2;
-    }
-    const std::filesystem::path dir(argv[1]);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) {
-        std::fprintf(stderr, "gen_hotel_assets: cannot create %s: %s\n", dir.string().c_str(), ec.message().c_str());
-        return 1;
-    }
-    const std::vector<Asset> assets{make_window(false), make_window(true), make_window_frame(), make_french_window(),
-                                    make_balcony(), make_door(),         make_canopy(),
-                                    make_lamp(),    make_lobby_window(), make_awning("awning_blue", "canvas_blue", "blue"),
-                                    make_awning("awning_red", "canvas_red", "red")};
-    bool ok = write_text(dir / "hotel.mtl", kMtl);
-    for (const Asset& asset : assets) {
-        const Written w = obj_text(asset, "gen_hotel_assets", "hotel.mtl");
-        if (w.unpaired != 0) {
-            std::fprintf(stderr, "gen_hotel_assets: %s is not closed (%zu unpaired edges)\n", asset.name.c_str(),
-                         w.unpaired);
-            ok = false;
-        }
-        ok = write_text(dir / (asset.name + ".obj"), w.text) && ok;
-        const dvec3 size = bounds_size(asset);
-        std::printf("%-18s %6zu triangles %8zu bytes  %.5f x %.5f x %.5f m\n", (asset.name + ".obj").c_str(),
-                    asset.triangle_count(), w.text.size(), size.x, size.y, size.z);
-    }
-    return ok ? 0 : 1;
+    const auto assets = [] {
+        return std::vector<Asset>{
+            make_window(false),
+            make_window(true),
+            make_window_frame(),
+            make_french_window(),
+            make_balcony(),
+            make_door(),
+            make_canopy(),
+            make_lamp(),
+            make_lobby_window(),
+            make_awning("awning_blue", "canvas_blue", "blue"),
+            make_awning("awning_red", "canvas_red", "red")};
+    };
+    return write_asset_set(argc, argv, "gen_hotel_assets", "hotel.mtl", kMtl, assets, 18, 5);
 }
