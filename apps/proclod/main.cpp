@@ -750,6 +750,14 @@ int run_lod(LodRun& r, Diagnostics& diags) {
     return finish(diags);
 }
 
+/// --lot, --lots and --lot-map of a command that derives rules; `note` ends each help text.
+void add_lot_options(CLI::App* cmd, LotOptions& lots, const std::string& note = "") {
+    cmd->add_option("--lot", lots.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)" + note);
+    cmd->add_option("--lots", lots.lots_file, "lots from a GeoJSON or OBJ file" + note)->check(CLI::ExistingFile);
+    cmd->add_option("--lot-map", lots.lot_map, "map lot properties to start rules and attributes (TOML)" + note)
+        ->check(CLI::ExistingFile);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -765,9 +773,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> attr_list;
     bool strict = false;
     derive_cmd->add_option("rules", rules, "CGA rule file")->required()->check(CLI::ExistingFile);
-    derive_cmd->add_option("--lot", lot_opts.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
-    derive_cmd->add_option("--lots", lot_opts.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
-    derive_cmd->add_option("--lot-map", lot_opts.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
+    add_lot_options(derive_cmd, lot_opts);
     derive_cmd->add_option("-o,--output", out, "output file: .glb (default), .gltf or .obj");
     derive_cmd->add_option("--stats", stats_path, "write statistics as JSON");
     derive_cmd->add_option("--seed", dopt.seed, "random seed (default 0)");
@@ -839,9 +845,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> lod_attrs;
     lod_cmd->add_option("rules", lod.rules, "CGA rule file")->required()->check(CLI::ExistingFile);
     lod_cmd->add_option("--config", lod.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
-    lod_cmd->add_option("--lot", lod.lots.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
-    lod_cmd->add_option("--lots", lod.lots.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
-    lod_cmd->add_option("--lot-map", lod.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
+    add_lot_options(lod_cmd, lod.lots);
     lod_cmd->add_option("-o,--output", lod.out, "write the frame's model: .glb, .gltf or .obj (one frame)");
     lod_cmd->add_option("--out-pattern", lod.out_pattern, "write every frame's model, e.g. out_%04d.glb");
     lod_cmd->add_option("--stats", lod.stats, "write statistics as JSON (per frame figures under lod.frames)");
@@ -884,9 +888,7 @@ int main(int argc, char** argv) {
     render_cmd->add_flag("--mark-camera", render.mark_camera,
                          "draw the config's camera (its frame) and path over the picture, as in the paper's Fig. 7");
     render_cmd->add_option("--ortho", render.ortho, "orthographic view with this half height in metres");
-    render_cmd->add_option("--lot", render.lots.lot, "lot rectangle WIDTHxDEPTH in metres (rules)");
-    render_cmd->add_option("--lots", render.lots.lots_file, "lots file (rules)")->check(CLI::ExistingFile);
-    render_cmd->add_option("--lot-map", render.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
+    add_lot_options(render_cmd, render.lots, " (rules)");
     render_cmd->add_option("--cache", render.cache, "level and impostor cache folder");
     render_cmd->add_option("--assets", render_assets, "asset folders (rules)");
 
@@ -898,9 +900,7 @@ int main(int argc, char** argv) {
     compare_cmd->add_option("--frames", compare.frames, "frames A:B or A:B:STEP (default: all)");
     compare_cmd->add_option("--size", compare.size, "render size WIDTHxHEIGHT (default: the camera's)");
     compare_cmd->add_option("--json", compare.json, "write per-frame and mean figures as JSON");
-    compare_cmd->add_option("--lot", compare.lots.lot, "lot rectangle WIDTHxDEPTH in metres");
-    compare_cmd->add_option("--lots", compare.lots.lots_file, "lots file")->check(CLI::ExistingFile);
-    compare_cmd->add_option("--lot-map", compare.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
+    add_lot_options(compare_cmd, compare.lots);
     compare_cmd->add_option("--cache", compare.cache, "level and impostor cache folder");
     compare_cmd->add_option("--assets", compare_assets, "asset folders");
 
@@ -909,9 +909,7 @@ int main(int argc, char** argv) {
     int bake_size = 256;
     bool bake_force = false;
     bake_cmd->add_option("rules", bake.input, "CGA rule file")->required()->check(CLI::ExistingFile);
-    bake_cmd->add_option("--lot", bake.lots.lot, "lot rectangle WIDTHxDEPTH in metres");
-    bake_cmd->add_option("--lots", bake.lots.lots_file, "lots file")->check(CLI::ExistingFile);
-    bake_cmd->add_option("--lot-map", bake.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
+    add_lot_options(bake_cmd, bake.lots);
     bake_cmd->add_option("--cache", bake.cache, "cache folder (default $XDG_CACHE_HOME/proclod)");
     bake_cmd->add_option("--size", bake_size, "image size in texels (default 256)")->check(CLI::Range(8, 4096));
     bake_cmd->add_flag("--force", bake_force, "bake again images already there");
@@ -922,9 +920,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> bench_assets;
     bench_cmd->add_option("rules", bench.rules, "CGA rule file")->required()->check(CLI::ExistingFile);
     bench_cmd->add_option("--config", bench.config, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
-    bench_cmd->add_option("--lot", bench.lots.lot, "lot rectangle WIDTHxDEPTH in metres (default 20x30)");
-    bench_cmd->add_option("--lots", bench.lots.lots_file, "lots from a GeoJSON or OBJ file")->check(CLI::ExistingFile);
-    bench_cmd->add_option("--lot-map", bench.lots.lot_map, "map lot properties to start rules and attributes (TOML)")->check(CLI::ExistingFile);
+    add_lot_options(bench_cmd, bench.lots);
     bench_cmd->add_option("--frames", bench.frames, "frames A:B of the camera path (default: all)");
     bench_cmd->add_option("--strategies", bench.strategies, "comma-separated: ours,standard,engine (default: all)");
     bench_cmd->add_option("--standard-frames", bench.standard_frames, "frames the standard strategy runs (default: all)")
