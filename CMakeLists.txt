@@ -52,6 +52,11 @@ target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
                                       meshoptimizer::meshoptimizer tomlplusplus::tomlplusplus TinyGLTF::TinyGLTF
                                       PkgConfig::POLYCLIPPING PkgConfig::EPOXY PkgConfig::EGL PkgConfig::SPNG)
+# Every executable of a sanitizer or fuzzing build gets the project's default
+# sanitizer options (see the file).
+if(PROCLOD_SANITIZE OR PROCLOD_FUZZ)
+  target_sources(proclod INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cmake/sanitizer_defaults.cpp)
+endif()
 
 add_executable(proclod_cli apps/proclod/main.cpp)
 set_target_properties(proclod_cli PROPERTIES OUTPUT_NAME proclod RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
