@@ -958,7 +958,9 @@ TEST_F(LotReader, ObjNumbersThatAreNotFiniteAreErrorsWithTheirPlace) {
     for (const auto& [line, what] : std::vector<std::pair<std::string, std::string>>{
              {"v 1e999 0 0", "'1e999' is beyond the range of a float, at "},
              {"v one 0 0", "vertex coordinate 'one' is not a number (at "},
-             {"vw 1 1e39 0.5", "vertex weight value '1e39' is not a number within int range (at "}}) {
+             {"vw 1 1e39 0.5", "vertex weight value '1e39' is not a number within int range (at "},
+             // Not a comment to tinyobjloader, which reads 1e15 as a joint id.
+             {"vw #x 1e15 0.5", "vertex weight value '#x' is not a number within int range (at "}}) {
         const std::string file = write_text("bad.obj", "v 0 0 0\nv 10 0 0\nv 10 0 -8\n" + line + "\nf 1 2 3\n");
         Diagnostics diags;
         EXPECT_TRUE(read_lots(file, diags).empty()) << line;

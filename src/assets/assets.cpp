@@ -162,8 +162,10 @@ bool check_obj_vertices(const std::string& path, std::string_view text, std::uin
         const std::string_view key = next_token(column);
         if (key == "vw") {
             // Skin weights (unused here): tinyobjloader converts joint ids to
-            // int without a range check, so every number must fit one.
-            for (std::string_view t = next_token(column); !t.empty() && t[0] != '#'; t = next_token(column)) {
+            // int without a range check, so every number must fit one. It
+            // reads on past a '#' (no comment there: '#x' is read as 0 and the
+            // numbers after it still count), so every token is checked.
+            for (std::string_view t = next_token(column); !t.empty(); t = next_token(column)) {
                 const double d = decimal_number(t) ? std::strtod(std::string(t).c_str(), nullptr) : HUGE_VAL;
                 if (!(std::fabs(d) < 2147483647.0)) {
                     error = {"vertex weight value " + quoted_token(t) + " is not a number within int range (at " + path +
