@@ -274,10 +274,7 @@ LodResult run_config(const std::string& config)
         return r;
     }
     Model model = derive(*lp.rewritten, {rectangle_lot(kLotWidth, kLotDepth)}, DeriveOptions{}, diags);
-    LodSettings settings;
-    settings.min_keep = lp.config.min_keep;
-    settings.levels = lp.config.levels;
-    for (const FocusSpec& f : lp.config.focus) settings.focus.push_back(f.name);
+    const LodSettings settings = lod_settings(lp.config);
     LevelCache cache;  // memory only
     LodScene scene(std::move(model), settings, cache, diags);
     const FrameChoice choice = scene.evaluate(*lp.keep, lp.config.camera, diags);

@@ -17,6 +17,7 @@
 #include "proclod/diagnostics.hpp"
 #include "proclod/keep.hpp"
 #include "proclod/lod.hpp"
+#include "proclod/lod_config.hpp"
 #include "proclod/model.hpp"
 #include "proclod/reduce.hpp"
 
@@ -37,6 +38,11 @@ struct LodSettings {
     std::string impostor_dir = "impostors";
     bool need_level_errors = false;   ///< fill LodProduct::level_error (ScreenError_LoD)
 };
+
+/// The settings a LoD configuration asks for: its min_keep, levels and focus
+/// names, and level errors when the keep expression uses ScreenError_LoD.
+/// The impostor folder is left to the caller.
+LodSettings lod_settings(const LodConfig& config);
 
 /// What one frame made.
 struct FrameStats {

@@ -166,6 +166,15 @@ void LodScene::build_level_errors(Diagnostics& diags) {
     }
 }
 
+LodSettings lod_settings(const LodConfig& config) {
+    LodSettings s;
+    s.min_keep = config.min_keep;
+    s.levels = config.levels;
+    for (const FocusSpec& f : config.focus) s.focus.push_back(f.name);
+    s.need_level_errors = config.keep.find("ScreenError_LoD") != std::string::npos;
+    return s;
+}
+
 FrameStats standard_lod_frame(const Program& rewritten, const std::vector<Lot>& lots, const DeriveOptions& options,
                               const KeepProgram& keep, const Camera& camera, const LodSettings& settings,
                               Diagnostics& diags, Model* model_out) {
