@@ -215,6 +215,26 @@ TEST(Cli, LotsFromGeoJson) {
 
 std::string house_config() { return std::string(PROCLOD_SOURCE_DIR) + "/examples/house/lod.toml"; }
 
+TEST(CliLod, EveryCommandThatDerivesTakesTheDeriveOptions) {
+    fs::path d = temp_dir("deriveopts");
+    for (const std::string c : {"lod", "render", "compare", "bench", "bake"}) {
+        std::string args = c + " " + example() + " --lot 20x14";
+        if (c != "bake") args += " --config " + house_config();
+        if (c == "render") args += " -o " + (d / "x.png").string();
+        // --start reaches the derivation: an undefined start rule is an input error.
+        CliRun start = sh(args + " --cache " + (d / "cache").string() + " --start NoSuchRule");
+        EXPECT_EQ(start.code, 1) << c << ": " << start.out;
+        EXPECT_NE(start.out.find("start rule 'NoSuchRule' is not defined"), std::string::npos) << c << ": " << start.out;
+        CliRun attr = sh(args + " --attr noequals");
+        EXPECT_EQ(attr.code, 2) << c << ": " << attr.out;
+        EXPECT_NE(attr.out.find("--attr expects name=value"), std::string::npos) << c << ": " << attr.out;
+        CliRun lot = sh(c + " " + example() + " --lot 20by14" + (c == "bake" ? "" : " --config " + house_config()) +
+                        (c == "render" ? " -o " + (d / "x.png").string() : ""));
+        EXPECT_EQ(lot.code, 2) << c << ": " << lot.out;
+    }
+    EXPECT_FALSE(fs::exists(d / "x.png"));
+}
+
 TEST(CliLod, BundledExampleAtLod) {
     fs::path d = temp_dir("lod");
     CliRun full = sh("derive " + example() + " --lot 20x14 -o " + (d / "full.glb").string() + " --stats " +
@@ -334,6 +354,22 @@ TEST(CliLod, BenchRunsTheStrategiesOnTheSameFrames) {
 }
 
 // ------------------------------------------------------------- renders
+
+TEST(CliRender, BakeFindsTheAssetsOfImportedGrammars) {
+    // The city inserts its assets only inside its imported grammars, so bake
+    // must see those files rewritten for LoD too, not just the main file.
+    fs::path d = temp_dir("bakecity");
+    const std::string city = std::string(PROCLOD_SOURCE_DIR) + "/examples/city/city.cga";
+    CliRun b = sh("bake " + city + " --lot 30x24 --seed 2 --cache " + (d / "cache").string() + " --size 16");
+    ASSERT_EQ(b.code, 0) << b.out;
+    std::size_t pngs = 0;
+    for (const auto& e : fs::directory_iterator(d / "cache" / "impostors")) pngs += e.path().extension() == ".png";
+    EXPECT_GT(pngs, 0u) << b.out;
+    EXPECT_NE(b.out.find("baked " + std::to_string(pngs) + " impostor image(s) of " + std::to_string(pngs) +
+                         " asset(s)"),
+              std::string::npos)
+        << b.out;
+}
 
 TEST(CliRender, RenderCompareAndBakeTheHouse) {
     fs::path d = temp_dir("render");

@@ -1,0 +1,155 @@
+// What the proclod commands share: the Command interface, option groups that
+// several commands declare (lots, derivation, limits, assets), argument
+// parsers, and the output discipline (nothing is written after an error).
+//
+// Exit codes: 0 success, 1 errors in the input (diagnostics printed),
+// 2 wrong command-line usage.
+#pragma once
+
+#include "proclod/derive.hpp"
+#include "proclod/diagnostics.hpp"
+#include "proclod/geometry.hpp"
+#include "proclod/io.hpp"
+#include "proclod/lod_frame.hpp"
+#include "proclod/lod_pipeline.hpp"
+#include "proclod/render.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace proclod::cli {
+
+/// One subcommand: declares its options on the app, and runs when chosen.
+class Command {
+public:
+    virtual ~Command() = default;
+    /// Adds the subcommand and its options to `app`; returns it.
+    virtual CLI::App* add(CLI::App& app) = 0;
+    /// Runs with the parsed options; returns the exit code.
+    virtual int run(Diagnostics& diags) = 0;
+};
+
+// The commands, by the file that holds them.
+std::unique_ptr<Command> derive_command();   // derive_cmd.cpp
+std::unique_ptr<Command> check_command();
+std::unique_ptr<Command> graph_command();
+std::unique_ptr<Command> tags_command();
+std::unique_ptr<Command> lod_command();      // lod_cmd.cpp
+std::unique_ptr<Command> bench_command();
+std::unique_ptr<Command> render_command();   // render_cmd.cpp
+std::unique_ptr<Command> compare_command();
+std::unique_ptr<Command> bake_command();
+
+/// "proclod: error: unknown command 'drive'; did you mean 'derive'? (commands: ...)"
+std::string unknown_command_message(const std::string& word, const std::vector<std::string>& commands);
+
+// ---- options several commands take ------------------------------------------
+
+/// --lot, --lots and --lot-map.
+struct LotOptions {
+    std::string lot = "20x30";
+    std::string lots_file;
+    std::string lot_map;  ///< --lot-map: property names -> start rules and attributes (lot_map.hpp)
+};
+
+/// Declares --lot, --lots and --lot-map; `note` ends each help text.
+void add_lot_options(CLI::App* cmd, LotOptions& lots, const std::string& note = "");
+
+/// The lots the options name. On failure `exit_code` is 2 for a bad --lot
+/// (usage) and 1 for a bad lot file (input), and the result is empty.
+std::vector<Lot> make_lots(const LotOptions& lo, Diagnostics& diags, int& exit_code);
+
+/// A derivation's options as the command line gives them.
+struct DeriveArgs {
+    DeriveOptions options;
+    std::vector<std::string> attrs;   ///< --attr name=value
+    std::vector<std::string> assets;  ///< --assets folders
+};
+
+/// What add_derive_options declares besides --assets.
+enum DeriveOptionSet : unsigned {
+    kSeed = 1u << 0,      ///< --seed
+    kStart = 1u << 1,     ///< --start
+    kAttr = 1u << 2,      ///< --attr
+    kLimits = 1u << 3,    ///< --max-depth, --max-shapes, --max-triangles ... --max-input-bytes
+    kThreads = 1u << 4,   ///< --threads
+    kAllDeriveOptions = kSeed | kStart | kAttr | kLimits | kThreads,
+};
+
+/// Declares --assets and the options in `set`.
+void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set);
+
+/// Moves --attr and --assets into args.options. False (with a message) for a
+/// malformed --attr: a usage error.
+bool finish_derive_args(DeriveArgs& args);
+
+// ---- argument parsers ---------------------------------------------------------
+
+/// N, A:B, or A:B:STEP (only with `step`): frames within [0, count).
+bool parse_frames(const std::string& text, int count, int& first, int& last, int* step = nullptr);
+/// WIDTHxHEIGHT in pixels.
+bool parse_size(const std::string& text, int& w, int& h);
+/// "px,py,pz:lx,ly,lz[:fov]" -> camera.
+bool parse_camera(const std::string& text, Camera& cam);
+/// out_%04d.glb with frame 7 -> out_0007.glb (one integer conversion).
+bool format_pattern(const std::string& pattern, int frame, std::string& out);
+
+// ---- outputs -----------------------------------------------------------------
+// A run with errors writes no output: every target keeps the file it held
+// (or stays absent). Targets are checked before any work, and written only
+// once everything succeeded, each atomically (write_file_atomic).
+
+/// 1 with errors, else 0.
+int finish(const Diagnostics& diags);
+
+/// Says that a failed run wrote nothing; returns the exit code 1.
+int nothing_written(const Diagnostics& diags);
+
+/// Prints "N warning(s), M error(s)" to stderr when there were any.
+void print_counts(const Diagnostics& diags);
+
+/// Can `path` (the value of `option`) be written? Its folder must exist and
+/// be writable, and a model needs a known format. Checked before any work
+/// and reported as the command's own error: no input is at fault.
+bool output_writable(const std::string& option, const std::string& path, bool model = false);
+
+/// Models written under temporary names beside their targets and renamed
+/// over them by commit(), once the whole run succeeded; dropped otherwise.
+class StagedModels {
+public:
+    StagedModels() = default;
+    StagedModels(const StagedModels&) = delete;
+    StagedModels& operator=(const StagedModels&) = delete;
+    ~StagedModels();
+
+    bool write(const Model& model, const std::string& target, Diagnostics& diags);
+    bool commit();
+
+private:
+    std::vector<std::pair<std::string, std::string>> files_;  ///< temporary, target
+};
+
+// ---- LoD and rendering -----------------------------------------------------------
+
+/// The report of the LoD rewrite: groups and focus placements.
+void print_rewrite(const LodPipeline& lp);
+
+/// --cache, else the configuration's cache_dir, else the default cache folder.
+std::string cache_folder(const std::string& option, const LodConfig& config);
+
+/// Impostor images live in the cache, keyed by asset content hash; with no
+/// cache, beside the output.
+std::string impostor_folder(const std::string& cache_dir, const std::string& output);
+
+/// The offscreen GL context, made on first use (nullptr with one warning
+/// when there is none: impostors stay untextured, renders are impossible).
+GlContext* gl_context(Diagnostics& diags);
+
+/// Bakes the images of the model's assets that are not in `dir` yet.
+void bake_missing_impostors(const Model& model, const std::string& dir, Diagnostics& diags);
+
+}  // namespace proclod::cli

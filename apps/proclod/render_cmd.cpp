@@ -1,0 +1,334 @@
+// proclod render, compare and bake: offscreen pictures of models and LoD
+// frames, the fidelity of LoD frames against the full model, and impostor
+// images.
+#include "cli.hpp"
+
+#include "proclod/image_metrics.hpp"
+#include "proclod/program.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+namespace proclod::cli {
+namespace {
+
+/// The full model and the LoD scene of a rules + config pair.
+struct LodInputs {
+    LodPipeline lp;
+    std::vector<Lot> lots;
+    std::unique_ptr<LevelCache> cache;
+    std::unique_ptr<LodScene> scene;
+};
+
+/// What render and compare share: rules (or a model), a configuration, lots,
+/// derivation options and the picture's settings.
+class PictureCommand : public Command {
+protected:
+    void add_common(CLI::App* cmd) {
+        cmd->add_option("--size", size_, "image WIDTHxHEIGHT (default: the camera's resolution)");
+        cmd->add_option("--cache", cache_, "level and impostor cache folder");
+        add_derive_options(cmd, derive_, kAllDeriveOptions);
+    }
+
+    RenderOptions render_options(const Camera& cam) const {
+        RenderOptions o;
+        o.width = cam.width;
+        o.height = cam.height;
+        o.color_by = color_by_ == "lod" ? ColorBy::Lod : color_by_ == "tags" ? ColorBy::Tags : ColorBy::None;
+        o.wireframe = wireframe_;
+        if (ortho_ > 0) {
+            o.projection = Projection::Orthographic;
+            o.ortho_half_height = ortho_;
+        }
+        return o;
+    }
+
+    /// Loads the rules and configuration, derives the rewritten rules and
+    /// builds the LoD scene (baking missing impostor images). Returns an exit
+    /// code, 0 when everything is ready.
+    int prepare_inputs(LodInputs& in, Diagnostics& diags) {
+        int rc = 0;
+        in.lots = make_lots(lots_, diags, rc);
+        if (rc) return rc;
+        const DeriveOptions& o = derive_.options;
+        if (!prepare_lod(input_, config_, o.start_rule, in.lp, diags, o.allowed_roots)) return 1;
+        LodSettings settings = lod_settings(in.lp.config);
+        const std::string cache_dir = cache_folder(cache_, in.lp.config);
+        settings.impostor_dir = impostor_folder(cache_dir, out_.empty() ? std::string("x") : out_);
+        in.cache = std::make_unique<LevelCache>(cache_dir);
+        in.scene = std::make_unique<LodScene>(derive(*in.lp.rewritten, in.lots, o, diags), settings, *in.cache, diags);
+        bake_missing_impostors(in.scene->model(), settings.impostor_dir, diags);
+        return 0;
+    }
+
+    std::string input_, config_, out_, size_, color_by_ = "none", frames_, cache_;
+    bool wireframe_ = false;
+    double ortho_ = 0.0;
+    LotOptions lots_;
+    DeriveArgs derive_;
+};
+
+/// The camera of a config's frame, marked with the config's whole path.
+CameraMarker camera_marker_of(const LodConfig& config, const Camera& camera) {
+    CameraMarker m;
+    m.camera = camera;
+    if (config.frame_count() > 1)
+        for (int i = 0; i < config.frame_count(); ++i) m.path.push_back(config.camera_at_frame(i).position);
+    return m;
+}
+
+class RenderCommand : public PictureCommand {
+public:
+    CLI::App* add(CLI::App& app) override {
+        auto* cmd = app.add_subcommand("render", "render a model (.glb) or rules at LoD (.cga --config) to PNG");
+        cmd->add_option("input", input_, "MODEL.glb/.gltf, or RULES.cga with --config")
+            ->required()->check(CLI::ExistingFile);
+        cmd->add_option("--config", config_, "LoD configuration: its camera, and LoD for rules")
+            ->check(CLI::ExistingFile);
+        cmd->add_option("-o,--output", out_, "PNG to write")->required();
+        cmd->add_option("--camera", camera_, "camera px,py,pz:lx,ly,lz[:fov_degrees]");
+        cmd->add_option("--frame", frames_, "camera path frame (rules)");
+        cmd->add_option("--color-by", color_by_, "none, lod or tags")->check(CLI::IsMember({"none", "lod", "tags"}));
+        cmd->add_flag("--wireframe", wireframe_, "overlay the edges");
+        cmd->add_flag("--full", full_, "rules: render the full model instead of the LoD frame");
+        cmd->add_flag("--mark-camera", mark_camera_,
+                      "draw the config's camera (its frame) and path over the picture, as in the paper's Fig. 7");
+        cmd->add_option("--ortho", ortho_, "orthographic view with this half height in metres");
+        add_lot_options(cmd, lots_, " (rules)");
+        add_common(cmd);
+        return cmd;
+    }
+
+    int run(Diagnostics& diags) override;
+
+private:
+    std::string camera_;
+    bool full_ = false, mark_camera_ = false;
+};
+
+int RenderCommand::run(Diagnostics& diags) {
+    if (!finish_derive_args(derive_)) return 2;
+    if (!output_writable("-o", out_)) return 1;
+    GlContext* ctx = gl_context(diags);
+    if (!ctx) {
+        diags.error({}, "proclod render needs offscreen OpenGL (EGL); none is available");
+        return 1;
+    }
+    Camera cam;
+    Model model;
+    std::optional<CameraMarker> marker;  // --mark-camera: the config's camera (and path)
+    const bool is_rules = std::filesystem::path(input_).extension() == ".cga";
+    if (is_rules) {
+        if (config_.empty()) {
+            std::cerr << "proclod: error: rendering rules needs --config lod.toml (or render a .glb)\n";
+            return 2;
+        }
+        LodInputs in;
+        if (int rc = prepare_inputs(in, diags)) return rc;
+        int frame = 0;
+        if (!frames_.empty()) {
+            int last = 0;
+            if (!parse_frames(frames_, in.lp.config.frame_count(), frame, last) || last != frame) {
+                std::cerr << "proclod: error: --frame expects one frame of the camera path\n";
+                return 2;
+            }
+        }
+        cam = in.lp.config.camera_at_frame(frame);
+        if (mark_camera_) marker = camera_marker_of(in.lp.config, cam);
+        if (full_) {
+            model = derive(*in.lp.original, in.lots, derive_.options, diags);
+        } else {
+            FrameChoice c = in.scene->evaluate(*in.lp.keep, cam, diags);
+            model = in.scene->build(c, diags);
+            std::printf("frame %d: %llu triangles\n", frame, (unsigned long long)c.stats.triangles);
+        }
+    } else {
+        if (!read_gltf(input_, model, diags)) return 1;
+        if (!config_.empty()) {
+            LodConfig cfg;
+            if (!load_lod_config(config_, cfg, diags)) return 1;
+            cam = cfg.camera;
+            if (mark_camera_) marker = camera_marker_of(cfg, cam);
+        }
+    }
+    if (!camera_.empty() && !parse_camera(camera_, cam)) {
+        std::cerr << "proclod: error: --camera expects px,py,pz:lx,ly,lz[:fov_degrees] (got '" << camera_ << "')\n";
+        return 2;
+    }
+    if (!is_rules && config_.empty() && camera_.empty()) {
+        // Look at the model from the front-right, a little above.
+        const Box3 b = model.bounds();
+        const vec3 c = (b.min + b.max) * 0.5, s = b.size();
+        const double d = std::max({s.x, s.y, s.z}) * 1.6 + 1.0;
+        cam.position = c + glm::normalize(vec3(0.8, 0.45, 1.0)) * d;
+        cam.look_at = c;
+    }
+    if (!size_.empty() && !parse_size(size_, cam.width, cam.height)) {
+        std::cerr << "proclod: error: --size expects WIDTHxHEIGHT (got '" << size_ << "')\n";
+        return 2;
+    }
+    if (mark_camera_ && !marker) {
+        std::cerr << "proclod: error: --mark-camera needs --config (the camera to mark)\n";
+        return 2;
+    }
+    RenderOptions options = render_options(cam);
+    options.marker = marker;
+    Image img = render_model(*ctx, model, cam, options, diags);
+    if (img.empty()) return 1;
+    if (diags.has_errors()) return nothing_written(diags);
+    if (!write_png(img, out_, diags)) return 1;
+    std::printf("wrote %s (%dx%d, %llu triangles)\n", out_.c_str(), img.width, img.height,
+                (unsigned long long)model.triangle_count());
+    return finish(diags);
+}
+
+class CompareCommand : public PictureCommand {
+public:
+    CLI::App* add(CLI::App& app) override {
+        auto* cmd = app.add_subcommand("compare", "fidelity of the LoD model against the full model, per frame");
+        cmd->add_option("rules", input_, "CGA rule file")->required()->check(CLI::ExistingFile);
+        cmd->add_option("--config", config_, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
+        cmd->add_option("--frames", frames_, "frames A:B or A:B:STEP (default: all)");
+        cmd->add_option("--json", json_, "write per-frame and mean figures as JSON");
+        add_lot_options(cmd, lots_);
+        add_common(cmd);
+        return cmd;
+    }
+
+    int run(Diagnostics& diags) override;
+
+private:
+    std::string json_;
+};
+
+int CompareCommand::run(Diagnostics& diags) {
+    if (!finish_derive_args(derive_)) return 2;
+    if (!output_writable("--json", json_)) return 1;
+    GlContext* ctx = gl_context(diags);
+    if (!ctx) {
+        diags.error({}, "proclod compare needs offscreen OpenGL (EGL); none is available");
+        return 1;
+    }
+    LodInputs in;
+    if (int rc = prepare_inputs(in, diags)) return rc;
+    int first = 0, last = in.lp.config.frame_count() - 1;
+    int step = 1;
+    if (!frames_.empty() && !parse_frames(frames_, in.lp.config.frame_count(), first, last, &step)) {
+        std::cerr << "proclod: error: --frames expects N, A:B or A:B:STEP within the camera path's "
+                  << in.lp.config.frame_count() << " frame(s)\n";
+        return 2;
+    }
+    int width = 0, height = 0;
+    if (!size_.empty() && !parse_size(size_, width, height)) {
+        std::cerr << "proclod: error: --size expects WIDTHxHEIGHT (got '" << size_ << "')\n";
+        return 2;
+    }
+    const Model full = derive(*in.lp.original, in.lots, derive_.options, diags);
+    const std::uint64_t full_tris = full.triangle_count();
+    std::printf("%6s %10s %8s %8s %8s %10s\n", "frame", "PSNR dB", "SSIM", "IoU", "tri %", "triangles");
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+    double sum_psnr = 0, sum_ssim = 0, sum_iou = 0, sum_ratio = 0;
+    int finite = 0, n = 0;
+    for (int i = first; i <= last; i += step) {
+        Camera cam = in.lp.config.camera_at_frame(i);
+        if (width > 0) {
+            cam.width = width;
+            cam.height = height;
+        }
+        FrameChoice c = in.scene->evaluate(*in.lp.keep, cam, diags);
+        const Model lod = in.scene->build(c, diags);
+        RenderOptions o = render_options(cam);
+        o.background = {0, 0, 0, 0};
+        const Image a = render_model(*ctx, full, cam, o, diags), b = render_model(*ctx, lod, cam, o, diags);
+        const ImageDiff d = compare_images(a, b);
+        const double ratio = full_tris ? double(c.stats.triangles) / double(full_tris) : 0.0;
+        std::printf("%6d %10.2f %8.4f %8.4f %8.2f %10llu\n", i, d.psnr, d.ssim, d.coverage_iou, ratio * 100,
+                    (unsigned long long)c.stats.triangles);
+        frames.push_back({{"frame", i}, {"psnr", std::isfinite(d.psnr) ? nlohmann::ordered_json(d.psnr) : nullptr},
+                          {"ssim", d.ssim}, {"iou", d.coverage_iou}, {"triangle_ratio", ratio},
+                          {"triangles", c.stats.triangles}, {"full_triangles", full_tris}});
+        if (std::isfinite(d.psnr)) {
+            sum_psnr += d.psnr;
+            ++finite;
+        }
+        sum_ssim += d.ssim;
+        sum_iou += d.coverage_iou;
+        sum_ratio += ratio;
+        ++n;
+    }
+    if (n > 0)
+        std::printf("%6s %10.2f %8.4f %8.4f %8.2f   (PSNR mean over %d finite frames)\n", "mean",
+                    finite ? sum_psnr / finite : INFINITY, sum_ssim / n, sum_iou / n, sum_ratio / n * 100, finite);
+    if (diags.has_errors()) return nothing_written(diags);
+    if (!json_.empty()) {
+        nlohmann::ordered_json j;
+        j["frames"] = frames;
+        j["mean"] = {{"psnr", finite ? nlohmann::ordered_json(sum_psnr / finite) : nullptr},
+                     {"ssim", n ? sum_ssim / n : 0.0}, {"iou", n ? sum_iou / n : 0.0},
+                     {"triangle_ratio", n ? sum_ratio / n : 0.0}};
+        if (!write_file_atomic(json_, j.dump(2) + "\n", diags)) return 1;
+    }
+    return finish(diags);
+}
+
+class BakeCommand : public Command {
+public:
+    CLI::App* add(CLI::App& app) override {
+        auto* cmd = app.add_subcommand("bake", "bake the impostor images of every asset the rules insert");
+        cmd->add_option("rules", rules_, "CGA rule file")->required()->check(CLI::ExistingFile);
+        add_lot_options(cmd, lots_);
+        cmd->add_option("--cache", cache_, "cache folder (default $XDG_CACHE_HOME/proclod)");
+        cmd->add_option("--size", size_, "image size in texels (default 256)")->check(CLI::Range(8, 4096));
+        cmd->add_flag("--force", force_, "bake again images already there");
+        add_derive_options(cmd, derive_, kAllDeriveOptions);
+        return cmd;
+    }
+
+    int run(Diagnostics& diags) override {
+        if (!finish_derive_args(derive_)) return 2;
+        const DeriveOptions& o = derive_.options;
+        int rc = 0;
+        const std::vector<Lot> lots = make_lots(lots_, diags, rc);
+        if (rc) return rc;
+        auto original = load_program(rules_, diags, o.allowed_roots);
+        if (!original || diags.has_errors()) return 1;
+        // The assets an InsertLoD may replace: every i() once rewritten for LoD.
+        LodRewrite rw;
+        if (!rewrite_for_lod(*original, LodRewriteOptions{}, rw, diags)) return 1;
+        auto program = build_program(std::move(rw.file), diags, o.allowed_roots, std::move(rw.imports));
+        if (!program || diags.has_errors()) return 1;
+        const Model model = derive(*program, lots, o, diags);
+        GlContext* ctx = gl_context(diags);
+        if (!ctx) {
+            diags.error({}, "proclod bake needs offscreen OpenGL (EGL); none is available");
+            return 1;
+        }
+        const std::string dir = impostor_folder(cache_.empty() ? default_cache_dir() : cache_, "x");
+        ImpostorOptions io;
+        io.size = size_;
+        const int n = bake_impostors(*ctx, model, dir, io, diags, force_);
+        std::printf("baked %d impostor image(s) of %zu asset(s) into %s\n", n, model.assets.size(), dir.c_str());
+        return finish(diags);
+    }
+
+private:
+    std::string rules_, cache_;
+    int size_ = 256;
+    bool force_ = false;
+    LotOptions lots_;
+    DeriveArgs derive_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> render_command() { return std::make_unique<RenderCommand>(); }
+std::unique_ptr<Command> compare_command() { return std::make_unique<CompareCommand>(); }
+std::unique_ptr<Command> bake_command() { return std::make_unique<BakeCommand>(); }
+
+}  // namespace proclod::cli
