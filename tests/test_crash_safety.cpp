@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -159,6 +160,9 @@ TEST(CrashSafety, CacheWriterKilledMidWriteLeavesNoEntry) {
     ASSERT_EQ(temps.size(), 1u) << "one half-written temporary file";
     const std::string partial = read_bytes(temps[0]);
     EXPECT_GT(partial.size(), 0u);
+    // A fresh temporary file may belong to a live writer: opening the cache keeps it.
+    { LevelCache reopened(dir.str()); }
+    ASSERT_TRUE(fs::exists(temps[0]));
 
     // A later run builds the level (the temporary file is not an entry) ...
     const ReducedMesh expected = reduce_mesh(full, 25.0f);
@@ -193,6 +197,37 @@ TEST(CrashSafety, CacheWriterKilledMidWriteLeavesNoEntry) {
         EXPECT_EQ(cache.stats().disk_hits, 1u);
     }
     EXPECT_EQ(diags.warning_count() + diags.error_count(), 0);
+    // Once the killed writer's file has gone unmodified for kStaleTempSeconds,
+    // the next run that opens the cache removes it, and only it.
+    fs::last_write_time(temps[0], fs::file_time_type::clock::now() - std::chrono::seconds(kStaleTempSeconds + 60));
+    { LevelCache reopened(dir.str()); }
+    EXPECT_FALSE(fs::exists(temps[0]));
+    EXPECT_TRUE(fs::exists(entry));
+}
+
+TEST(CrashSafety, OnlyStaleTemporaryFilesOfTheAtomicWriterAreRemoved) {
+    TempDir dir("stale_temps");
+    const auto age = [&](const std::string& name, int seconds) {
+        write_bytes(dir.path / name, "x");
+        fs::last_write_time(dir.path / name, fs::file_time_type::clock::now() - std::chrono::seconds(seconds));
+    };
+    const int old = kStaleTempSeconds + 60;
+    age("a.lvl.tmp.1234.0", old);     // a killed writer's: removed
+    age("b.png.tmp.99.17", old);      // removed
+    age("c.lvl.tmp.1234.1", 5);       // recent: its writer may be alive
+    age("d.lvl", old);                // an entry
+    age("e.tmp.x.1", old);            // not the writer's pattern
+    age("f.tmp.12", old);
+    age(".tmp.1.2", old);
+    age("g.tmp.1.2.png", old);
+    fs::create_directory(dir.path / "h.tmp.3.4");
+    EXPECT_EQ(remove_stale_temp_files(dir.str()), 2);
+    std::vector<std::string> left;
+    for (const fs::path& f : files_in(dir.path)) left.push_back(f.filename().string());
+    std::sort(left.begin(), left.end());
+    EXPECT_EQ(left, (std::vector<std::string>{".tmp.1.2", "c.lvl.tmp.1234.1", "d.lvl", "e.tmp.x.1", "f.tmp.12",
+                                              "g.tmp.1.2.png", "h.tmp.3.4"}));
+    EXPECT_EQ(remove_stale_temp_files((dir.path / "missing").string()), 0);
 }
 
 TEST(CrashSafety, CacheWritersKilledAtRandomNeverLeaveABadEntry) {

@@ -68,6 +68,16 @@ std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSourc
 /// Writes `bytes` to `path` atomically. Returns false (and reports) on failure.
 bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags);
 
+/// A temporary file of write_file_atomic ("NAME.tmp.PID.N") that has not been
+/// modified for this long has no live writer: writers write without pause.
+inline constexpr int kStaleTempSeconds = 600;
+
+/// Removes the temporary files of write_file_atomic directly in `dir` that
+/// were left by writers killed mid-write (not modified for `min_age_seconds`;
+/// live writers elsewhere, even on other hosts, are never touched). Returns
+/// how many were removed; a missing or unreadable folder removes nothing.
+int remove_stale_temp_files(const std::string& dir, int min_age_seconds = kStaleTempSeconds);
+
 /// glTF 2.0: binary GLB when `path` ends in .glb, JSON + embedded buffer for .gltf.
 bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags);
 /// Wavefront OBJ with a MTL file beside it (same stem).

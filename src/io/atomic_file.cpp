@@ -9,6 +9,7 @@
 #include "write_hooks.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
@@ -106,6 +107,40 @@ bool write_file_atomic_parts(const std::string& path, const std::vector<std::str
 
 bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags) {
     return write_file_atomic_parts(path, {bytes}, diags);
+}
+
+namespace {
+
+// NAME.tmp.PID.N, as temp_path_for makes them.
+bool is_temp_name(const std::string& name) {
+    const std::size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || at == 0) return false;
+    const std::string rest = name.substr(at + 5);
+    const std::size_t dot = rest.find('.');
+    if (dot == 0 || dot == std::string::npos || dot + 1 == rest.size()) return false;
+    for (std::size_t i = 0; i < rest.size(); ++i)
+        if (i != dot && !std::isdigit(static_cast<unsigned char>(rest[i]))) return false;
+    return true;
+}
+
+}  // namespace
+
+int remove_stale_temp_files(const std::string& dir, int min_age_seconds) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::directory_iterator it(dir.empty() ? "." : dir, ec);
+    if (ec) return 0;
+    const auto now = fs::file_time_type::clock::now();
+    int removed = 0;
+    for (const fs::directory_iterator end; it != end; it.increment(ec)) {
+        if (ec) break;
+        const fs::path& p = it->path();
+        if (!is_temp_name(p.filename().string()) || !it->is_regular_file(ec)) continue;
+        const fs::file_time_type t = fs::last_write_time(p, ec);
+        if (ec || now - t < std::chrono::seconds(min_age_seconds)) continue;
+        if (fs::remove(p, ec)) ++removed;
+    }
+    return removed;
 }
 
 bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {

@@ -289,6 +289,9 @@ LevelCache::LevelCache(std::string directory, ReduceOptions options) : impl_(std
     impl_->dir = std::move(directory);
     impl_->options = options;
     impl_->options_fp = options_fingerprint(options);
+    // Writers killed mid-write leave temporary files that are never entries;
+    // clear the old ones so they do not pile up.
+    if (!impl_->dir.empty()) remove_stale_temp_files(impl_->dir);
 }
 
 LevelCache::~LevelCache() = default;

@@ -170,6 +170,7 @@ int bake_impostors(GlContext& ctx, const Model& model, const std::string& dir, c
         diags.error({}, "impostor: cannot create '" + dir + "': " + ec.message());
         return 0;
     }
+    remove_stale_temp_files(dir);  // left by bakers killed mid-write
     int written = 0;
     for (const auto& [asset, parts] : asset_parts(model)) {
         // The file LodScene::impostor_image reads (impostor_file).
