@@ -1,8 +1,8 @@
 // Derivation of small fuzzed grammars under tight limits (2000 shapes, depth
-// 30, 200k triangles, 200k evaluation steps, one thread, a 10 x 8 lot or an
-// L-shaped one), then the
-// model's invariants, the stats JSON and the glTF writer. Rule files that do
-// not parse or resolve cleanly are skipped (fuzz_check covers those).
+// 30, 200k triangles, 65536 vertices per shape, 200k evaluation steps, one
+// thread, a 10 x 8 lot or an L-shaped one), then the model's invariants, the
+// stats JSON and the glTF writer. Rule files that do not parse or resolve
+// cleanly are skipped (fuzz_check covers those).
 #include "fuzz_common.hpp"
 
 #include "proclod/derive.hpp"
@@ -35,6 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     opt.max_shapes = 2000;
     opt.max_depth = 30;
     opt.max_triangles = 200'000;
+    // An extruded solid grows six-fold per step (A --> extrude(2) A): at the
+    // default 2^22 vertices per shape one input took 13 s.
+    opt.max_shape_vertices = 1 << 16;
     opt.max_eval_steps = 200'000;  // recursive functions (f(n) = f(n-1) + f(n-1)) stop fast
     opt.max_string_length = 1 << 16;
     opt.max_array_size = 1 << 14;
