@@ -63,6 +63,31 @@ TEST(Lexer, Latin1AndUtf8Columns) {
     EXPECT_EQ(grammar::to_utf8("\xEF\xBB\xBFok"), "ok");  // BOM dropped
 }
 
+TEST(Lexer, NoBreakSpacesAndByteOrderMarksInsideAreSpace) {
+    // U+00A0 (pasted from a web page) and U+FEFF (files joined after their
+    // BOM) are space, one column each, and never part of a name.
+    Diagnostics d;
+    auto toks = grammar::tokenize("\n\xEF\xBB\xBF" "Lot\xC2\xA0-->\xC2\xA0" "A\xEF\xBB\xBF.\xC2\xA0" "B.C\xEF\xBB\xBF",
+                                  intern_path("x"), d);
+    ASSERT_FALSE(d.has_errors());
+    ASSERT_EQ(toks.size(), 6u);
+    EXPECT_EQ(toks[0].text, "Lot");
+    EXPECT_EQ(toks[0].loc.column, 2);
+    EXPECT_EQ(toks[1].kind, grammar::Tok::Arrow);
+    EXPECT_EQ(toks[2].text, "A");
+    EXPECT_EQ(toks[2].loc.column, 10);
+    EXPECT_EQ(toks[3].kind, grammar::Tok::Dot);
+    EXPECT_EQ(toks[4].text, "B.C");
+    EXPECT_EQ(toks[5].kind, grammar::Tok::End);
+    // The text prints without the marks and parses back to the same rules.
+    auto f = parse("\n\xEF\xBB\xBF" "aX --> e", d);
+    ASSERT_FALSE(d.has_errors());
+    const std::string printed = print_file(*f);
+    EXPECT_EQ(printed.find("\xEF\xBB\xBF"), std::string::npos) << printed;
+    auto again = parse(printed, d);
+    EXPECT_TRUE(same_ast(*f, *again)) << printed;
+}
+
 TEST(Lexer, ErrorsHavePositions) {
     Diagnostics d;
     grammar::tokenize("a\n  $ \"open", intern_path("f.cga"), d);

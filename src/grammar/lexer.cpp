@@ -131,6 +131,17 @@ private:
     }
     char peek(std::size_t k = 0) const { return i_ + k < s_.size() ? s_[i_ + k] : '\0'; }
 
+    /// Bytes of a no-break space at `at`: U+00A0 (text pasted from web pages)
+    /// or U+FEFF (a byte order mark left where files were joined); 0 if none.
+    /// Both are space, and end a name: inside one they would print as
+    /// invisible parts of it.
+    std::size_t space_mark_at(std::size_t at) const {
+        const auto b = [&](std::size_t k) { return at + k < s_.size() ? static_cast<unsigned char>(s_[at + k]) : 0u; };
+        if (b(0) == 0xC2 && b(1) == 0xA0) return 2;
+        if (b(0) == 0xEF && b(1) == 0xBB && b(2) == 0xBF) return 3;
+        return 0;
+    }
+
     void skip_space_and_comments() {
         for (;;) {
             char c = peek();
@@ -151,9 +162,8 @@ private:
                     advance();
                     advance();
                 }
-            } else if (static_cast<unsigned char>(c) == 0xC2 && static_cast<unsigned char>(peek(1)) == 0xA0) {
-                advance();  // no-break space
-                advance();
+            } else if (const std::size_t n = space_mark_at(i_)) {
+                for (std::size_t k = 0; k < n; ++k) advance();
             } else {
                 return;
             }
@@ -226,9 +236,9 @@ private:
         t.kind = Tok::Ident;
         std::size_t start = i_;
         for (;;) {
-            while (ident_char(peek())) advance();
+            while (ident_char(peek()) && !space_mark_at(i_)) advance();
             // A dot continues the name only when an identifier follows it.
-            if (peek() == '.' && ident_start(peek(1))) {
+            if (peek() == '.' && ident_start(peek(1)) && !space_mark_at(i_ + 1)) {
                 advance();
                 continue;
             }
