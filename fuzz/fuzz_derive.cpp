@@ -1,5 +1,5 @@
-// Derivation of small fuzzed grammars under tight limits (2000 shapes, depth
-// 30, 200k triangles, 65536 vertices per shape, 200k evaluation steps, one
+// Derivation of small fuzzed grammars under tight limits (1000 shapes, depth
+// 30, 50k triangles, 65536 vertices per shape, 200k evaluation steps, one
 // thread, a 10 x 8 lot or an L-shaped one), then the model's invariants, the
 // stats JSON and the glTF writer. Rule files that do not parse or resolve
 // cleanly are skipped (fuzz_check covers those).
@@ -32,9 +32,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!program || diags.has_errors()) return 0;
 
     DeriveOptions opt;
-    opt.max_shapes = 2000;
+    opt.max_shapes = 1000;
     opt.max_depth = 30;
-    opt.max_triangles = 200'000;
+    opt.max_triangles = 50'000;  // the grown corpus's heaviest inputs took seconds each at 200k
     // An extruded solid grows six-fold per step (A --> extrude(2) A): at the
     // default 2^22 vertices per shape one input took 13 s.
     opt.max_shape_vertices = 1 << 16;
