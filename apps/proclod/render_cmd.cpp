@@ -74,6 +74,13 @@ protected:
     DeriveArgs derive_;
 };
 
+/// The GL context `command` cannot run without; nullptr after an error.
+GlContext* required_gl_context(const char* command, Diagnostics& diags) {
+    GlContext* ctx = gl_context(diags);
+    if (!ctx) diags.error({}, std::string("proclod ") + command + " needs offscreen OpenGL (EGL); none is available");
+    return ctx;
+}
+
 /// The camera of a config's frame, marked with the config's whole path.
 CameraMarker camera_marker_of(const LodConfig& config, const Camera& camera) {
     CameraMarker m;
@@ -115,11 +122,8 @@ private:
 int RenderCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
     if (!output_writable("-o", out_)) return 1;
-    GlContext* ctx = gl_context(diags);
-    if (!ctx) {
-        diags.error({}, "proclod render needs offscreen OpenGL (EGL); none is available");
-        return 1;
-    }
+    GlContext* ctx = required_gl_context("render", diags);
+    if (!ctx) return 1;
     Camera cam;
     Model model;
     std::optional<CameraMarker> marker;  // --mark-camera: the config's camera (and path)
@@ -210,11 +214,8 @@ private:
 int CompareCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
     if (!output_writable("--json", json_)) return 1;
-    GlContext* ctx = gl_context(diags);
-    if (!ctx) {
-        diags.error({}, "proclod compare needs offscreen OpenGL (EGL); none is available");
-        return 1;
-    }
+    GlContext* ctx = required_gl_context("compare", diags);
+    if (!ctx) return 1;
     LodInputs in;
     if (int rc = prepare_inputs(in, diags)) return rc;
     int first = 0, last = in.lp.config.frame_count() - 1;
@@ -304,11 +305,8 @@ public:
         auto program = build_program(std::move(rw.file), diags, o.allowed_roots, std::move(rw.imports));
         if (!program || diags.has_errors()) return 1;
         const Model model = derive(*program, lots, o, diags);
-        GlContext* ctx = gl_context(diags);
-        if (!ctx) {
-            diags.error({}, "proclod bake needs offscreen OpenGL (EGL); none is available");
-            return 1;
-        }
+        GlContext* ctx = required_gl_context("bake", diags);
+        if (!ctx) return 1;
         const std::string dir = impostor_folder(cache_.empty() ? default_cache_dir() : cache_, "x");
         ImpostorOptions io;
         io.size = size_;
