@@ -42,16 +42,80 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND PROCLOD_WARNINGS -Wno-restrict)
 endif()
 
-file(GLOB_RECURSE PROCLOD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(proclod STATIC ${PROCLOD_SOURCES})
-target_include_directories(proclod PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_options(proclod PRIVATE ${PROCLOD_WARNINGS})
+# ---- the library: one object library per room of the pipeline -----------------
+# Each room (src/NAME) sees only the rooms it may use: its include path is a
+# folder of links to those rooms' source folders and to the public headers they
+# own, so an include that goes up the pipeline fails the build. Rooms also link
+# only the third-party libraries they use. docs/ARCHITECTURE.md describes them.
+set(PROCLOD_ROOMS "")
+set(PROCLOD_ROOM_INCLUDES ${CMAKE_CURRENT_BINARY_DIR}/rooms)
+# Public headers (include/proclod/) by the room that owns them.
+set(PROCLOD_PUBLIC_core diagnostics.hpp)
+set(PROCLOD_PUBLIC_geometry geometry.hpp model.hpp camera.hpp lot.hpp)
+set(PROCLOD_PUBLIC_io io.hpp lot_map.hpp)
+set(PROCLOD_PUBLIC_render render.hpp image.hpp image_metrics.hpp)
+
+# proclod_room(NAME [DEPS room...] [LIBS target...]): DEPS are the rooms NAME
+# includes directly; the rooms below them come along.
+function(proclod_room name)
+  cmake_parse_arguments(R "" "" "DEPS;LIBS" ${ARGN})
+  set(allowed ${name})
+  foreach(dep ${R_DEPS})
+    get_property(below GLOBAL PROPERTY PROCLOD_ROOM_SEES_${dep})
+    if(NOT below)
+      message(FATAL_ERROR "room ${name} depends on ${dep}, which is not defined before it")
+    endif()
+    list(APPEND allowed ${below})
+  endforeach()
+  list(REMOVE_DUPLICATES allowed)
+  set_property(GLOBAL PROPERTY PROCLOD_ROOM_SEES_${name} ${allowed})
+  set(inc ${PROCLOD_ROOM_INCLUDES}/${name})
+  file(REMOVE_RECURSE ${inc})
+  file(MAKE_DIRECTORY ${inc}/proclod)
+  foreach(room ${allowed})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/src/${room} ${inc}/${room} SYMBOLIC)
+    foreach(header ${PROCLOD_PUBLIC_${room}})
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/include/proclod/${header} ${inc}/proclod/${header} SYMBOLIC)
+    endforeach()
+  endforeach()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(proclod_${name} OBJECT ${sources})
+  target_include_directories(proclod_${name} PRIVATE ${inc})
+  target_compile_options(proclod_${name} PRIVATE ${PROCLOD_WARNINGS})
+  target_compile_definitions(proclod_${name} PRIVATE GLM_ENABLE_EXPERIMENTAL)
+  target_link_libraries(proclod_${name} PRIVATE glm::glm ${R_LIBS})
+  set(PROCLOD_ROOMS ${PROCLOD_ROOMS} ${name} PARENT_SCOPE)
+endfunction()
+
+proclod_room(core LIBS fmt::fmt)
+proclod_room(geometry DEPS core LIBS PkgConfig::POLYCLIPPING)
+proclod_room(grammar DEPS geometry LIBS fmt::fmt tomlplusplus::tomlplusplus)
+proclod_room(resolve DEPS grammar LIBS fmt::fmt)
+proclod_room(graph DEPS resolve LIBS fmt::fmt)
+proclod_room(rewrite DEPS graph LIBS fmt::fmt)
+proclod_room(assets DEPS geometry LIBS tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+proclod_room(interp DEPS resolve assets LIBS fmt::fmt TBB::tbb)
+proclod_room(simplify DEPS geometry LIBS meshoptimizer::meshoptimizer)
+proclod_room(lod DEPS rewrite interp simplify LIBS fmt::fmt TBB::tbb)
+proclod_room(io DEPS assets LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader tomlplusplus::tomlplusplus)
+proclod_room(render DEPS lod io LIBS TBB::tbb PkgConfig::EPOXY PkgConfig::EGL PkgConfig::SPNG)
+
+set(PROCLOD_OBJECTS "")
+foreach(room ${PROCLOD_ROOMS})
+  list(APPEND PROCLOD_OBJECTS $<TARGET_OBJECTS:proclod_${room}>)
+endforeach()
+add_library(proclod STATIC ${PROCLOD_OBJECTS})
+target_include_directories(proclod PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(proclod PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
                                       meshoptimizer::meshoptimizer tomlplusplus::tomlplusplus TinyGLTF::TinyGLTF
                                       PkgConfig::POLYCLIPPING PkgConfig::EPOXY PkgConfig::EGL PkgConfig::SPNG)
+# The project's own programs (CLI, tests, fuzzers, benchmarks) also use the
+# internal headers of every room.
+add_library(proclod_internal INTERFACE)
+target_include_directories(proclod_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(proclod_internal INTERFACE proclod)
 # Every executable of a sanitizer or fuzzing build gets the project's default
 # sanitizer options (see the file).
 if(PROCLOD_SANITIZE OR PROCLOD_FUZZ)
@@ -62,7 +126,7 @@ file(GLOB PROCLOD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps
 add_executable(proclod_cli ${PROCLOD_CLI_SOURCES})
 set_target_properties(proclod_cli PROPERTIES OUTPUT_NAME proclod RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(proclod_cli PRIVATE ${PROCLOD_WARNINGS})
-target_link_libraries(proclod_cli PRIVATE proclod CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(proclod_cli PRIVATE proclod_internal CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 
 # Generators of the examples' assets and inputs: tools/gen_NAME.cpp -> gen_NAME.
 file(GLOB PROCLOD_GENERATORS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/gen_*.cpp)
@@ -78,13 +142,12 @@ if(PROCLOD_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB PROCLOD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(proclod_tests ${PROCLOD_TEST_SOURCES})
-  target_include_directories(proclod_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(proclod_tests PRIVATE ${PROCLOD_WARNINGS})
   target_compile_definitions(proclod_tests PRIVATE
       PROCLOD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       PROCLOD_CLI="$<TARGET_FILE:proclod_cli>"
       PROCLOD_GEN_ASSETS="$<TARGET_FILE:gen_assets>")
-  target_link_libraries(proclod_tests PRIVATE proclod GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(proclod_tests PRIVATE proclod_internal GTest::gtest_main nlohmann_json::nlohmann_json)
   # The tests run the CLI and the example generators.
   foreach(gen ${PROCLOD_GENERATORS})
     get_filename_component(gen_name ${gen} NAME_WE)
@@ -113,7 +176,7 @@ if(PROCLOD_BUILD_BENCH)
     add_executable(proclod_bench ${PROCLOD_BENCH_SOURCES})
     target_compile_options(proclod_bench PRIVATE ${PROCLOD_WARNINGS})
     target_compile_definitions(proclod_bench PRIVATE PROCLOD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-    target_link_libraries(proclod_bench PRIVATE proclod benchmark::benchmark)
+    target_link_libraries(proclod_bench PRIVATE proclod_internal benchmark::benchmark)
   endif()
 endif()
 
@@ -129,16 +192,18 @@ if(PROCLOD_FUZZ)
     message(FATAL_ERROR "PROCLOD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
   endif()
   set(PROCLOD_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
-  target_compile_options(proclod PRIVATE -fsanitize=fuzzer-no-link ${PROCLOD_FUZZ_SAN})
+  foreach(room ${PROCLOD_ROOMS})
+    target_compile_options(proclod_${room} PRIVATE -fsanitize=fuzzer-no-link ${PROCLOD_FUZZ_SAN})
+  endforeach()
   target_link_options(proclod INTERFACE -fsanitize=address,undefined)
   file(GLOB PROCLOD_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
   foreach(src ${PROCLOD_FUZZ_SOURCES})
     get_filename_component(fuzz_name ${src} NAME_WE)
     add_executable(${fuzz_name} ${src})
-    target_include_directories(${fuzz_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+    target_include_directories(${fuzz_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
     target_compile_options(${fuzz_name} PRIVATE -fsanitize=fuzzer ${PROCLOD_FUZZ_SAN})
     target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(${fuzz_name} PRIVATE proclod)
+    target_link_libraries(${fuzz_name} PRIVATE proclod_internal)
   endforeach()
 endif()
 # ---- end of fuzzing -------------------------------------------------------------

@@ -2,8 +2,8 @@
 // the number of shapes (lot width doubled per step).
 //
 //   ./build/proclod_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include "proclod/derive.hpp"
-#include "proclod/parser.hpp"
+#include "interp/derive.hpp"
+#include "grammar/parser.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -5,10 +5,10 @@
 //
 //   ./build/proclod_bench --benchmark_filter=Lod --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true   (one line)
-#include "proclod/derive.hpp"
+#include "interp/derive.hpp"
 #include "proclod/io.hpp"
-#include "proclod/lod_frame.hpp"
-#include "proclod/lod_pipeline.hpp"
+#include "lod/scene.hpp"
+#include "lod/lod_pipeline.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -3,7 +3,7 @@
 // parses, again without error, to the same AST (same_ast). A mismatch traps.
 #include "fuzz_common.hpp"
 
-#include "proclod/parser.hpp"
+#include "grammar/parser.hpp"
 
 namespace {
 constexpr std::size_t kMaxInput = 8 * 1024;

@@ -3,9 +3,9 @@
 // a folder that does not exist, so imports resolve to nothing on disk.
 #include "fuzz_common.hpp"
 
-#include "proclod/graph.hpp"
-#include "proclod/parser.hpp"
-#include "proclod/program.hpp"
+#include "graph/graph.hpp"
+#include "grammar/parser.hpp"
+#include "resolve/program.hpp"
 
 namespace {
 constexpr std::size_t kMaxInput = 8 * 1024;

@@ -5,9 +5,9 @@
 // cleanly are skipped (fuzz_check covers those).
 #include "fuzz_common.hpp"
 
-#include "proclod/derive.hpp"
-#include "proclod/parser.hpp"
-#include "proclod/program.hpp"
+#include "interp/derive.hpp"
+#include "grammar/parser.hpp"
+#include "resolve/program.hpp"
 
 namespace {
 constexpr std::size_t kMaxInput = 2 * 1024;

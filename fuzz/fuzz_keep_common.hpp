@@ -2,7 +2,7 @@
 // of tags, three products (one per focus, one with neither) and a camera.
 #pragma once
 
-#include "proclod/keep.hpp"
+#include "lod/keep.hpp"
 
 #include <array>
 #include <string>

@@ -5,8 +5,8 @@
 #include "fuzz_common.hpp"
 #include "fuzz_keep_common.hpp"
 
-#include "proclod/lod_config.hpp"
-#include "proclod/tag_expr.hpp"
+#include "grammar/lod_config.hpp"
+#include "grammar/tag_expr.hpp"
 
 #include <cmath>
 

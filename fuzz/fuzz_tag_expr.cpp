@@ -2,8 +2,9 @@
 // parses is bound, evaluated against a few tag sets and expanded to its
 // positive conjuncts. A parse error must point inside the text.
 #include "fuzz_common.hpp"
+#include "core/names.hpp"
 
-#include "proclod/tag_expr.hpp"
+#include "grammar/tag_expr.hpp"
 
 #include <algorithm>
 

@@ -4,7 +4,7 @@
 // count inserts.
 #pragma once
 
-#include "proclod/ast.hpp"
+#include "grammar/ast.hpp"
 #include "proclod/model.hpp"
 
 #include <map>

@@ -4,11 +4,11 @@
 //
 // The generators are built next to the CLI (PROCLOD_CLI's folder) by the default
 // build target; these tests run them on a small city (40 lots).
-#include "proclod/derive.hpp"
+#include "interp/derive.hpp"
 #include "proclod/io.hpp"
-#include "proclod/lod_config.hpp"
-#include "proclod/lod_pipeline.hpp"
-#include "proclod/program.hpp"
+#include "grammar/lod_config.hpp"
+#include "lod/lod_pipeline.hpp"
+#include "resolve/program.hpp"
 
 #include "test_support.hpp"
 

@@ -5,10 +5,11 @@
 // (src/io/write_hooks.hpp) stops it halfway through the temporary file and
 // tells the parent, which kills it there. A second test kills writers at
 // random moments, without the hook.
-#include "io/write_hooks.hpp"
+#include "core/write_hooks.hpp"
+#include "core/files.hpp"
 #include "proclod/diagnostics.hpp"
 #include "proclod/io.hpp"
-#include "proclod/reduce.hpp"
+#include "simplify/level_cache.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Derivation tests: operations on hand-computed cases, tags, seeds, limits.
 #include "assets/assets.hpp"
-#include "proclod/derive.hpp"
-#include "proclod/parser.hpp"
+#include "interp/derive.hpp"
+#include "grammar/parser.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,10 +3,10 @@
 // grammars (lot_map.hpp), and the city's rules run on the bundled district
 // examples/city/footprints.geojson (tools/gen_footprints.cpp) with
 // examples/city/osm.toml.
-#include "proclod/derive.hpp"
+#include "interp/derive.hpp"
 #include "proclod/io.hpp"
 #include "proclod/lot_map.hpp"
-#include "proclod/program.hpp"
+#include "resolve/program.hpp"
 
 #include "test_support.hpp"
 

@@ -3,9 +3,9 @@
 // writer read back the same; a hand-written glTF's node hierarchy composes;
 // a .glb asset is fitted like the same geometry as OBJ; broken files are
 // errors, never crashes; the example house reads back with its triangles.
-#include "proclod/derive.hpp"
+#include "interp/derive.hpp"
 #include "proclod/io.hpp"
-#include "proclod/program.hpp"
+#include "resolve/program.hpp"
 
 #include "assets/assets.hpp"
 

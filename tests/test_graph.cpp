@@ -3,9 +3,9 @@
 // order, may/must tag sets, Focus placement queries, and DOT output. The
 // expected values are worked out by hand from the grammars below (the main
 // one is the paper's Fig. 1 building written in CGA).
-#include "proclod/graph.hpp"
-#include "proclod/parser.hpp"
-#include "proclod/program.hpp"
+#include "graph/graph.hpp"
+#include "grammar/parser.hpp"
+#include "resolve/program.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,12 +5,12 @@
 //
 // gen_hotel_assets is built next to the CLI (PROCLOD_CLI's folder) by the default
 // build target.
-#include "proclod/derive.hpp"
+#include "interp/derive.hpp"
 #include "proclod/io.hpp"
-#include "proclod/lod_frame.hpp"
-#include "proclod/lod_pipeline.hpp"
-#include "proclod/program.hpp"
-#include "proclod/reduce.hpp"
+#include "lod/scene.hpp"
+#include "lod/lod_pipeline.hpp"
+#include "resolve/program.hpp"
+#include "simplify/reduce.hpp"
 
 #include "test_support.hpp"
 

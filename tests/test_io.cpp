@@ -2,6 +2,7 @@
 // atomic writes, and lots from GeoJSON and OBJ. Expected values are worked
 // out by hand from the small fixtures below.
 #include "proclod/io.hpp"
+#include "core/files.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 // Keep expression language (compile errors, semantics, laziness) and LoD
 // criteria, on hand-computed cases.
-#include "proclod/keep.hpp"
+#include "lod/keep.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 // are not numbers, and the files an asset names (OBJ mtllib and map_Kd, glTF
 // buffers and images), which are read only from under the allowed folders.
 #include "assets/assets.hpp"
-#include "proclod/derive.hpp"
+#include "interp/derive.hpp"
 #include "proclod/io.hpp"
-#include "proclod/limits.hpp"
-#include "proclod/parser.hpp"
+#include "core/files.hpp"
+#include "grammar/parser.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -3,7 +3,7 @@
 // mapping, camera path sampling and glob matching. Line and column numbers
 // below are counted by hand in the literal configs (line numbers are noted
 // at the end of each line of text).
-#include "proclod/lod_config.hpp"
+#include "grammar/lod_config.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // LoD frames: the rewritten rules derived once, keep evaluated per camera,
 // InsertLoD products made full, reduced, impostor or culled (paper §5.1).
-#include "proclod/derive.hpp"
-#include "proclod/lod_frame.hpp"
-#include "proclod/lod_pipeline.hpp"
+#include "interp/derive.hpp"
+#include "lod/scene.hpp"
+#include "lod/lod_pipeline.hpp"
 
 #include "lod_facade.hpp"
 

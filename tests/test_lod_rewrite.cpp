@@ -1,11 +1,12 @@
 // LoD rewriting (paper §5.2) and the LoD commands in derivation: insert
 // grouping (Fig. 4), focus placement (Fig. 5), the print/parse round trip,
 // and identical geometry when every keep is 100.
-#include "proclod/derive.hpp"
-#include "proclod/graph.hpp"
-#include "proclod/parser.hpp"
-#include "proclod/rewrite.hpp"
-#include "proclod/tag_expr.hpp"
+#include "interp/derive.hpp"
+#include "core/names.hpp"
+#include "graph/graph.hpp"
+#include "grammar/parser.hpp"
+#include "rewrite/rewrite.hpp"
+#include "grammar/tag_expr.hpp"
 #include "lod_facade.hpp"
 
 #include <gtest/gtest.h>

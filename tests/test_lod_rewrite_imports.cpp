@@ -2,11 +2,11 @@
 // an imported grammar are rewritten in that file, the rewritten files resolve
 // together, derive the original geometry at keep 100, and are written as a
 // rule set that runs on its own (write_rewritten_rules).
-#include "proclod/derive.hpp"
-#include "proclod/graph.hpp"
-#include "proclod/lod_pipeline.hpp"
-#include "proclod/parser.hpp"
-#include "proclod/rewrite.hpp"
+#include "interp/derive.hpp"
+#include "graph/graph.hpp"
+#include "lod/lod_pipeline.hpp"
+#include "grammar/parser.hpp"
+#include "rewrite/rewrite.hpp"
 #include "lod_facade.hpp"
 
 #include <gtest/gtest.h>

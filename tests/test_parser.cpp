@@ -1,7 +1,7 @@
 // Lexer, parser, pretty-printer and resolver tests.
 #include "grammar/lexer.hpp"
-#include "proclod/parser.hpp"
-#include "proclod/program.hpp"
+#include "grammar/parser.hpp"
+#include "resolve/program.hpp"
 
 #include <gtest/gtest.h>
 

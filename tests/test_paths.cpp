@@ -1,8 +1,8 @@
 // Confined paths: imports and assets are read only from the rule file's
 // folder and the folders the user allowed.
-#include "proclod/derive.hpp"
-#include "proclod/paths.hpp"
-#include "proclod/program.hpp"
+#include "interp/derive.hpp"
+#include "core/paths.hpp"
+#include "resolve/program.hpp"
 
 #include <gtest/gtest.h>
 

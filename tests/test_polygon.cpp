@@ -3,7 +3,7 @@
 // extrusion and offsetting. Expected values are worked out by hand from the
 // fixtures' dimensions; volumes use the divergence theorem,
 // V = 1/3 * sum over faces of (point on face) . (vector area of face).
-#include "proclod/polygon.hpp"
+#include "geometry/polygon.hpp"
 
 #include <gtest/gtest.h>
 

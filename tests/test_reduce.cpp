@@ -2,7 +2,7 @@
 // built here with integer coordinates, so every expected count and position
 // below follows from the construction, not from a previous run.
 
-#include "proclod/reduce.hpp"
+#include "simplify/level_cache.hpp"
 
 #include <gtest/gtest.h>
 

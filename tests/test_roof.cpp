@@ -4,7 +4,7 @@
 // Expected values are worked out by hand in the comments; the sweep at the end
 // checks the invariants every hip roof has (planar faces at the roof slope
 // tiling the footprint, neighbouring faces sharing their edges).
-#include "proclod/roof.hpp"
+#include "geometry/roof.hpp"
 
 #include <gtest/gtest.h>
 

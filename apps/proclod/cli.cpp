@@ -1,9 +1,10 @@
 #include "cli.hpp"
+#include "core/names.hpp"
 
-#include "proclod/limits.hpp"
+#include "core/files.hpp"
 #include "proclod/lot_map.hpp"
-#include "proclod/reduce.hpp"
-#include "proclod/tag_expr.hpp"
+#include "simplify/level_cache.hpp"
+#include "grammar/tag_expr.hpp"
 
 #include <cctype>
 #include <cerrno>

@@ -6,12 +6,13 @@
 // 2 wrong command-line usage.
 #pragma once
 
-#include "proclod/derive.hpp"
+#include "interp/derive.hpp"
+#include "core/files.hpp"
 #include "proclod/diagnostics.hpp"
 #include "proclod/geometry.hpp"
 #include "proclod/io.hpp"
-#include "proclod/lod_frame.hpp"
-#include "proclod/lod_pipeline.hpp"
+#include "lod/scene.hpp"
+#include "lod/lod_pipeline.hpp"
 #include "proclod/render.hpp"
 
 #include <CLI/CLI.hpp>

@@ -1,9 +1,10 @@
 // proclod derive, check, graph and tags: the rules without LoD (graph also
 // shows the LoD-rewritten rules).
 #include "cli.hpp"
+#include "core/files.hpp"
 
-#include "proclod/graph.hpp"
-#include "proclod/program.hpp"
+#include "graph/graph.hpp"
+#include "resolve/program.hpp"
 
 #include <cstdio>
 #include <map>

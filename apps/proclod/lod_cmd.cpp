@@ -1,8 +1,9 @@
 // proclod lod and bench: the LoD-rewritten rules derived once and
 // re-evaluated per camera frame, and the LoD strategies side by side.
 #include "cli.hpp"
+#include "core/files.hpp"
 
-#include "proclod/lod_bench.hpp"
+#include "lod_bench.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -2,9 +2,10 @@
 // frames, the fidelity of LoD frames against the full model, and impostor
 // images.
 #include "cli.hpp"
+#include "core/files.hpp"
 
 #include "proclod/image_metrics.hpp"
-#include "proclod/program.hpp"
+#include "resolve/program.hpp"
 
 #include <nlohmann/json.hpp>
 

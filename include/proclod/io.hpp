@@ -5,6 +5,7 @@
 
 #include "proclod/diagnostics.hpp"
 #include "proclod/geometry.hpp"
+#include "proclod/lot.hpp"
 #include "proclod/model.hpp"
 
 #include <map>
@@ -13,19 +14,6 @@
 #include <vector>
 
 namespace proclod {
-
-/// A lot: a planar polygon (outer loop CCW seen from above, +y) with optional
-/// holes, plus per-lot attribute overrides and start rule.
-struct Lot {
-    Face polygon;
-    std::map<std::string, std::string> attributes;  ///< name -> value text (as given to --attr)
-    std::string start_rule;                          ///< empty = default start rule
-    std::string name;                                ///< for diagnostics, e.g. "lots.geojson:feature 3"
-};
-
-/// A W x D rectangle in the xz-plane, first edge from the origin along +x,
-/// the lot lying on the -z side so that its normal points up.
-Lot rectangle_lot(double width, double depth);
 
 /// A longitude and latitude in degrees (WGS84).
 struct GeoOrigin {
@@ -64,19 +52,6 @@ vec2 geo_to_local(double lon, double lat, const GeoOrigin& origin);
 /// Problems are reported to `diags`; returns the lots read. `source`, when
 /// given, tells how the coordinates were placed.
 std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSource* source = nullptr);
-
-/// Writes `bytes` to `path` atomically. Returns false (and reports) on failure.
-bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags);
-
-/// A temporary file of write_file_atomic ("NAME.tmp.PID.N") that has not been
-/// modified for this long has no live writer: writers write without pause.
-inline constexpr int kStaleTempSeconds = 600;
-
-/// Removes the temporary files of write_file_atomic directly in `dir` that
-/// were left by writers killed mid-write (not modified for `min_age_seconds`;
-/// live writers elsewhere, even on other hosts, are never touched). Returns
-/// how many were removed; a missing or unreadable folder removes nothing.
-int remove_stale_temp_files(const std::string& dir, int min_age_seconds = kStaleTempSeconds);
 
 /// glTF 2.0: binary GLB when `path` ends in .glb, JSON + embedded buffer for .gltf.
 bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags);

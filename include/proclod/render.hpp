@@ -15,7 +15,7 @@
 
 #include "proclod/diagnostics.hpp"
 #include "proclod/image.hpp"
-#include "proclod/lod.hpp"
+#include "proclod/camera.hpp"
 #include "proclod/model.hpp"
 
 #include <glm/glm.hpp>

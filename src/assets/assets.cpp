@@ -1,7 +1,8 @@
 // Asset loading (OBJ through tinyobjloader) and the shared asset cache.
-#include "assets.hpp"
+#include "assets/assets.hpp"
+#include "assets/gltf_reader.hpp"
 
-#include "proclod/paths.hpp"
+#include "core/paths.hpp"
 
 #include <tiny_obj_loader.h>
 
@@ -19,14 +20,6 @@
 namespace proclod {
 
 namespace fs = std::filesystem;
-
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h) {
-    for (unsigned char c : bytes) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
-    return h;
-}
 
 static void compute_normals(TriMesh& m) {
     m.normals.assign(m.positions.size(), glm::vec3(0.0f));
@@ -420,13 +413,6 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
     return true;
 }
 
-// Defined in io/gltf_reader.cpp: read_gltf, also giving the Model material
-// that stands for glTF's default material (-1: none used), within `options`
-// (file sizes; external files only from under the allowed folders, a
-// refusal setting `refused`).
-bool read_gltf_model(const std::string& path, Model& out, int& default_material, Diagnostics& diags,
-                     const AssetReadOptions& options, bool& refused);
-
 bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, AssetError& error,
                      const AssetReadOptions& options) {
     Model model;
@@ -569,8 +555,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         return cache_.emplace(path, nullptr).first->second;
     } else {
         std::ifstream in(asset->path, std::ios::binary);
-        std::string ext = fs::path(asset->path).extension().string();
-        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        const std::string ext = lower_extension(asset->path);
         AssetReadOptions options;
         options.max_bytes = max_bytes_;
         options.max_vertices = max_vertices_;

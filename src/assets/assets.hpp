@@ -2,6 +2,7 @@
 // shares it between every instance and thread.
 #pragma once
 
+#include "core/hash.hpp"
 #include "proclod/diagnostics.hpp"
 #include "proclod/geometry.hpp"
 #include "proclod/model.hpp"
@@ -110,7 +111,5 @@ bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPar
 /// PATH:LINE:COLUMN.
 bool check_obj_vertices(const std::string& path, std::string_view text, std::uint64_t max_vertices,
                         AssetError& error);
-
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 1469598103934665603ull);
 
 }  // namespace proclod

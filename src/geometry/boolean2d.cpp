@@ -1,7 +1,7 @@
 // 2D polygon booleans on top of Clipper (Vatti's clipping algorithm), and
 // the largest inner axis-aligned rectangle (maximal rectangle in a raster,
 // by the histogram-stack method, refined by bisection on each side).
-#include "proclod/boolean2d.hpp"
+#include "geometry/boolean2d.hpp"
 
 #include <polyclipping/clipper.hpp>
 

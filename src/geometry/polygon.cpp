@@ -22,7 +22,7 @@
 //   loops by planar face tracing (at a vertex take the leftmost turn), then
 //   nested by containment: even depth is an outer loop, odd depth a hole.
 // - Offsetting: Clipper by A. Johnson (libpolyclipping), mitred joins.
-#include "proclod/polygon.hpp"
+#include "geometry/polygon.hpp"
 
 #include <polyclipping/clipper.hpp>
 

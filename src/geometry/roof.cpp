@@ -32,7 +32,7 @@
 //
 // All of it works relative to the footprint's bounding-box centre, so map
 // coordinates keep their precision.
-#include "proclod/roof.hpp"
+#include "geometry/roof.hpp"
 
 #include <algorithm>
 #include <cmath>

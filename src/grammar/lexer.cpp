@@ -4,7 +4,7 @@
 // (scope.sx, alias.Rule); a dot that is not followed by an identifier
 // character is its own token (the leaf marker in `Volume.`). Columns count
 // Unicode code points, so positions match what an editor shows.
-#include "lexer.hpp"
+#include "grammar/lexer.hpp"
 
 #include <cmath>
 #include <cstdlib>

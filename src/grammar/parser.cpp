@@ -19,10 +19,10 @@
 // to kMaxNesting levels and an expression's tree to kMaxExprHeight levels, so
 // a generated or corrupted file is an error, not a stack overflow here or in
 // the passes that walk the tree.
-#include "proclod/parser.hpp"
-#include "proclod/limits.hpp"
+#include "grammar/parser.hpp"
+#include "core/files.hpp"
 
-#include "lexer.hpp"
+#include "grammar/lexer.hpp"
 
 #include <algorithm>
 #include <fstream>

@@ -3,7 +3,7 @@
 // The printer is the inverse of the parser up to layout and comments:
 // parse(print(f)) is the same AST as f (tested). Expressions are printed
 // with the minimal parentheses the parser's precedence needs.
-#include "proclod/parser.hpp"
+#include "grammar/parser.hpp"
 
 #include <cmath>
 #include <cstdio>

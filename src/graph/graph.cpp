@@ -12,10 +12,10 @@
 //    (gen-only, hence distributive, so the maximal fixpoint equals the
 //    meet over all paths), solved per SCC with a worklist from an optimistic
 //    "all tags" start, the roots fixed at their own name.
-#include "proclod/graph.hpp"
+#include "graph/graph.hpp"
 
-#include "derive/builtins.hpp"
-#include "proclod/parser.hpp"
+#include "resolve/builtins.hpp"
+#include "grammar/parser.hpp"
 
 #include <algorithm>
 #include <cassert>

@@ -22,6 +22,8 @@
 // once and reused; every leaf costs O(1) apart from the mesh it first uses.
 // The file is written as a list of pieces, so the binary data is not copied.
 #include "proclod/io.hpp"
+#include "core/paths.hpp"
+#include "core/files.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -95,12 +97,6 @@ struct JsonArray {
         return text;
     }
 };
-
-std::string lower_extension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
 
 // Base64 (RFC 4648) of a byte stream given in pieces.
 class Base64Writer {

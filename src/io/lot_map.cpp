@@ -1,6 +1,6 @@
 // Lot maps (lot_map.hpp): a lot file's properties -> start rules and attributes.
 #include "proclod/lot_map.hpp"
-#include "proclod/limits.hpp"
+#include "core/files.hpp"
 
 #include <toml++/toml.h>
 

@@ -17,7 +17,8 @@
 // taken to be metric. LineStrings with a "highway" property are street centre
 // lines (LotSource::streets), not lots.
 #include "proclod/io.hpp"
-#include "proclod/limits.hpp"
+#include "core/paths.hpp"
+#include "core/files.hpp"
 #include "assets/assets.hpp"
 
 #include <nlohmann/json.hpp>
@@ -41,12 +42,6 @@ using nlohmann::json;
 
 SourceLoc file_loc(const std::string& path, int line = 0, int column = 0) {
     return SourceLoc{intern_path(path), line, column};
-}
-
-std::string lower_extension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
 }
 
 bool read_text(const std::string& path, std::string& text, Diagnostics& diags) {
@@ -573,15 +568,6 @@ std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags) {
 }
 
 }  // namespace
-
-Lot rectangle_lot(double width, double depth) {
-    Lot lot;
-    lot.polygon.outer = {vec3(0.0, 0.0, 0.0), vec3(width, 0.0, 0.0), vec3(width, 0.0, -depth), vec3(0.0, 0.0, -depth)};
-    std::ostringstream name;
-    name << "lot " << width << "x" << depth;
-    lot.name = name.str();
-    return lot;
-}
 
 vec2 geo_to_local(double lon, double lat, const GeoOrigin& origin) {
     // WGS84: semi-major axis and first eccentricity squared.

@@ -12,6 +12,7 @@
 // absolute; alpha-tested materials also get it as map_d. Without one, map_Kd
 // is the colormap path as written in the rules.
 #include "proclod/io.hpp"
+#include "core/files.hpp"
 
 #include <charconv>
 #include <cmath>

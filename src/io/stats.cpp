@@ -1,6 +1,7 @@
 // Stats JSON: what a derivation produced, for people and for scripts that
 // track model size across LoD settings. Keys keep a fixed, documented order.
 #include "proclod/io.hpp"
+#include "core/files.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -5,7 +5,7 @@
 // Environments" (SIGGRAPH 1997); the cone model is documented in keep.hpp.
 // FocusIndex is a plain median-split bounding volume hierarchy with
 // branch-and-bound nearest search.
-#include "proclod/keep.hpp"
+#include "lod/keep.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +13,8 @@
 #include <numbers>
 
 namespace proclod {
+
+double LodProduct::radius() const { return glm::length(half_size); }
 
 namespace {
 

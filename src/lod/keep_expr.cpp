@@ -7,8 +7,9 @@
 // stack (the result of a sub-expression lands in the lowest free slot), and
 // resolves every name, type and criterion parameter, so the interpreter is a
 // plain switch over instructions with no checks left.
-#include "proclod/tag_expr.hpp"
-#include "proclod/keep.hpp"
+#include "grammar/tag_expr.hpp"
+#include "core/names.hpp"
+#include "lod/keep.hpp"
 
 #include <fmt/format.h>
 

@@ -1,9 +1,9 @@
-#include "proclod/lod_pipeline.hpp"
+#include "lod/lod_pipeline.hpp"
+#include "core/files.hpp"
 
-#include "proclod/graph.hpp"
-#include "proclod/parser.hpp"
+#include "graph/graph.hpp"
+#include "grammar/parser.hpp"
 
-#include "proclod/io.hpp"
 
 #include <algorithm>
 #include <filesystem>

@@ -11,7 +11,8 @@
 // with applications to Voronoi diagram and distance transform", I3D 2006),
 // here on the CPU with a final step-1 pass (their "JFA+1") for accuracy.
 #include "proclod/io.hpp"
-#include "proclod/lod_frame.hpp"
+#include "core/files.hpp"
+#include "lod/scene.hpp"
 #include "render/gl_internal.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>

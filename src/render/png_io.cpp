@@ -2,6 +2,7 @@
 // Inputs are untrusted (texture files named by rules), so sizes are capped
 // before anything is allocated and every libspng error becomes a message.
 #include "proclod/io.hpp"
+#include "core/files.hpp"
 #include "proclod/render.hpp"
 
 #include <spng.h>

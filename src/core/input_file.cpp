@@ -1,0 +1,66 @@
+// Whole-file reads of inputs under the process-wide size limit (limits.hpp).
+#include "core/files.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace proclod {
+
+namespace {
+
+std::atomic<std::uint64_t>& limit() {
+    static std::atomic<std::uint64_t> bytes{kDefaultMaxInputBytes};
+    return bytes;
+}
+
+std::string too_large(std::uint64_t size, std::uint64_t max) {
+    return "is " + (size > max ? std::to_string(size) + " bytes, more" : std::string("more")) +
+           " than the input size limit of " + std::to_string(max) + " bytes (raise it with --max-input-bytes)";
+}
+
+}  // namespace
+
+std::uint64_t max_input_bytes() { return limit().load(std::memory_order_relaxed); }
+
+void set_max_input_bytes(std::uint64_t bytes) { limit().store(bytes, std::memory_order_relaxed); }
+
+bool read_input_file(const std::string& path, std::string& text, std::string& error) {
+    namespace fs = std::filesystem;
+    const std::uint64_t max = max_input_bytes();
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+        error = "is a directory";
+        return false;
+    }
+    // A regular file says its size; a pipe or device is read up to the limit.
+    if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > max) {
+        error = too_large(size, max);
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        error = std::string("cannot be opened: ") + std::strerror(errno);
+        return false;
+    }
+    text.clear();
+    std::vector<char> buf(1 << 16);
+    while (in.read(buf.data(), std::streamsize(buf.size())) || in.gcount() > 0) {
+        text.append(buf.data(), std::size_t(in.gcount()));
+        if (text.size() > max) {
+            error = too_large(0, max);
+            text.clear();
+            return false;
+        }
+    }
+    if (in.bad()) {
+        error = std::string("cannot be read: ") + std::strerror(errno);
+        return false;
+    }
+    return true;
+}
+
+}  // namespace proclod

@@ -1,0 +1,208 @@
+// Tag expressions: a small recursive-descent parser into a node array, and
+// evaluation by binary search in a product's sorted tag ids.
+#include "grammar/tag_expr.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+namespace proclod {
+
+class TagExprParser {
+public:
+    TagExprParser(std::string_view text, TagExpr& out) : text_(text), out_(out) {}
+
+    bool run(std::string& error, std::size_t& offset) {
+        skip();
+        if (pos_ >= text_.size()) return fail("empty tag expression", error, offset);
+        if (parse_or(0) < 0) {
+            error = error_;
+            offset = error_pos_;
+            return false;
+        }
+        skip();
+        if (pos_ < text_.size()) return fail("unexpected '" + std::string(1, text_[pos_]) + "' in tag expression", error, offset);
+        return true;
+    }
+
+private:
+    static constexpr int kMaxDepth = 100;
+    std::string_view text_;
+    TagExpr& out_;
+    std::size_t pos_ = 0;
+    std::string error_;
+    std::size_t error_pos_ = 0;
+
+    bool fail(std::string msg, std::string& error, std::size_t& offset) {
+        error = std::move(msg);
+        offset = pos_;
+        return false;
+    }
+    int set_error(std::string msg) {
+        if (error_.empty()) {
+            error_ = std::move(msg);
+            error_pos_ = pos_;
+        }
+        return -1;
+    }
+    void skip() {
+        while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    }
+    static bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; }
+    /// The identifier at pos_ (not consumed), or empty.
+    std::string_view peek_word() {
+        std::size_t e = pos_;
+        while (e < text_.size() && ident_char(text_[e])) ++e;
+        return text_.substr(pos_, e - pos_);
+    }
+    static bool word_is(std::string_view w, std::string_view kw) {
+        if (w.size() != kw.size()) return false;
+        for (std::size_t i = 0; i < w.size(); ++i)
+            if (std::tolower(static_cast<unsigned char>(w[i])) != kw[i]) return false;
+        return true;
+    }
+    bool accept(std::string_view word, std::string_view symbol) {
+        skip();
+        if (text_.substr(pos_, symbol.size()) == symbol) {
+            pos_ += symbol.size();
+            return true;
+        }
+        std::string_view w = peek_word();
+        if (word_is(w, word)) {
+            pos_ += w.size();
+            return true;
+        }
+        return false;
+    }
+    int add(TagExpr::Op op, int a, int b, int name = -1) {
+        out_.nodes_.push_back({op, a, b, name});
+        return int(out_.nodes_.size()) - 1;
+    }
+    int parse_or(int depth) {
+        int lhs = parse_and(depth);
+        while (lhs >= 0 && accept("or", "||")) {
+            int rhs = parse_and(depth);
+            if (rhs < 0) return -1;
+            lhs = add(TagExpr::Op::Or, lhs, rhs);
+        }
+        return lhs;
+    }
+    int parse_and(int depth) {
+        int lhs = parse_not(depth);
+        while (lhs >= 0 && accept("and", "&&")) {
+            int rhs = parse_not(depth);
+            if (rhs < 0) return -1;
+            lhs = add(TagExpr::Op::And, lhs, rhs);
+        }
+        return lhs;
+    }
+    int parse_not(int depth) {
+        if (depth > kMaxDepth) return set_error("tag expression nested too deeply");
+        skip();
+        if (pos_ < text_.size() && text_[pos_] == '!' ) {
+            ++pos_;
+            int a = parse_not(depth + 1);
+            return a < 0 ? -1 : add(TagExpr::Op::Not, a, -1);
+        }
+        if (word_is(peek_word(), "not")) {
+            pos_ += 3;
+            int a = parse_not(depth + 1);
+            return a < 0 ? -1 : add(TagExpr::Op::Not, a, -1);
+        }
+        return parse_atom(depth);
+    }
+    int parse_atom(int depth) {
+        skip();
+        if (pos_ >= text_.size()) return set_error("expected a tag name at the end of the tag expression");
+        if (text_[pos_] == '(') {
+            ++pos_;
+            int inner = parse_or(depth + 1);
+            if (inner < 0) return -1;
+            skip();
+            if (pos_ >= text_.size() || text_[pos_] != ')') return set_error("expected ')' in tag expression");
+            ++pos_;
+            return inner;
+        }
+        std::string_view w = peek_word();
+        if (w.empty() || std::isdigit(static_cast<unsigned char>(w[0])))
+            return set_error("expected a tag name, found '" + std::string(1, text_[pos_]) + "'");
+        if (word_is(w, "and") || word_is(w, "or"))
+            return set_error("expected a tag name before '" + std::string(w) + "'");
+        pos_ += w.size();
+        auto it = std::find(out_.names_.begin(), out_.names_.end(), w);
+        int name = int(it - out_.names_.begin());
+        if (it == out_.names_.end()) out_.names_.emplace_back(w);
+        return add(TagExpr::Op::Tag, -1, -1, name);
+    }
+};
+
+std::optional<TagExpr> TagExpr::parse(std::string_view text, std::string& error, std::size_t& error_offset) {
+    TagExpr e;
+    TagExprParser p(text, e);
+    if (!p.run(error, error_offset)) return std::nullopt;
+    e.ids_.assign(e.names_.size(), -1);
+    return e;
+}
+
+void TagExpr::bind(const std::function<std::int64_t(std::string_view)>& id_of) {
+    for (std::size_t i = 0; i < names_.size(); ++i) ids_[i] = id_of(names_[i]);
+}
+
+bool TagExpr::eval_node(int i, std::span<const std::uint32_t> tags) const {
+    const Node& n = nodes_[std::size_t(i)];
+    switch (n.op) {
+    case Op::Tag: {
+        std::int64_t id = ids_[std::size_t(n.name)];
+        return id >= 0 && std::binary_search(tags.begin(), tags.end(), std::uint32_t(id));
+    }
+    case Op::And: return eval_node(n.a, tags) && eval_node(n.b, tags);
+    case Op::Or: return eval_node(n.a, tags) || eval_node(n.b, tags);
+    case Op::Not: return !eval_node(n.a, tags);
+    }
+    return false;
+}
+
+bool TagExpr::eval(std::span<const std::uint32_t> tags) const {
+    return !nodes_.empty() && eval_node(int(nodes_.size()) - 1, tags);
+}
+
+std::vector<std::vector<int>> TagExpr::conjuncts(int i) const {
+    constexpr std::size_t kMax = 64;
+    const Node& n = nodes_[std::size_t(i)];
+    switch (n.op) {
+    case Op::Tag: return {{n.name}};
+    case Op::Not: return {{}};
+    case Op::Or: {
+        auto a = conjuncts(n.a);
+        for (auto& c : conjuncts(n.b))
+            if (a.size() < kMax) a.push_back(std::move(c));
+        return a;
+    }
+    case Op::And: {
+        auto a = conjuncts(n.a), b = conjuncts(n.b);
+        std::vector<std::vector<int>> out;
+        for (const auto& x : a)
+            for (const auto& y : b) {
+                if (out.size() >= kMax) return out;
+                std::vector<int> c = x;
+                for (int t : y)
+                    if (std::find(c.begin(), c.end(), t) == c.end()) c.push_back(t);
+                out.push_back(std::move(c));
+            }
+        return out;
+    }
+    }
+    return {};
+}
+
+std::vector<std::vector<std::string>> TagExpr::positive_conjuncts() const {
+    std::vector<std::vector<std::string>> out;
+    if (nodes_.empty()) return out;
+    for (const auto& c : conjuncts(int(nodes_.size()) - 1)) {
+        std::vector<std::string> names;
+        for (int t : c) names.push_back(names_[std::size_t(t)]);
+        if (std::find(out.begin(), out.end(), names) == out.end()) out.push_back(std::move(names));
+    }
+    return out;
+}
+
+}  // namespace proclod

@@ -1,0 +1,30 @@
+// Model files by extension: written as glTF or OBJ, read back from glTF
+// (the glTF reader itself is the asset room's).
+#include "proclod/io.hpp"
+
+#include "assets/gltf_reader.hpp"
+#include "core/paths.hpp"
+
+namespace proclod {
+
+bool read_gltf(const std::string& path, Model& out, Diagnostics& diags) {
+    int default_material = -1;
+    bool refused = false;
+    AssetReadOptions options;  // external files from the file's own folder
+    options.max_bytes = kMaxGltfFileBytes;
+    options.max_vertices = kMaxGltfVertices;
+    return read_gltf_model(path, out, default_material, diags, options, refused);
+}
+
+bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".glb" || ext == ".gltf") return write_gltf(model, path, diags);
+    if (ext == ".obj") return write_obj(model, path, diags);
+    if (ext.empty())
+        diags.error({}, "output file '" + path + "' has no extension (use .glb, .gltf or .obj)");
+    else
+        diags.error({}, "unknown output format '" + ext + "' (use .glb, .gltf or .obj)");
+    return false;
+}
+
+}  // namespace proclod

@@ -1,0 +1,372 @@
+// LoD scene: products of the ConditionalLoD groups, per-frame keep
+// evaluation, and assembly of a frame's model from full, reduced and
+// impostor meshes.
+#include "lod/scene.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+namespace proclod {
+
+namespace {
+
+/// Levels used internally when the configuration asks for continuous keep
+/// (levels = 0): keep in hundredths of a percent.
+constexpr int kContinuousSteps = 10000;
+
+double max_scale(const glm::mat4& m) {
+    return std::max({glm::length(glm::vec3(m[0])), glm::length(glm::vec3(m[1])), glm::length(glm::vec3(m[2]))});
+}
+
+/// A quad on the front (+z) face of the box lo..hi, uv 0..1.
+TriMesh front_quad(const glm::vec3& lo, const glm::vec3& hi) {
+    TriMesh q;
+    if (lo.x > hi.x) return q;
+    q.positions = {{lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+    q.normals.assign(4, glm::vec3(0, 0, 1));
+    q.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    q.indices = {0, 1, 2, 0, 2, 3};
+    return q;
+}
+
+}  // namespace
+
+std::string impostor_file(const std::string& dir, std::uint64_t asset_hash) {
+    char name[24];
+    std::snprintf(name, sizeof name, "%016llx.png", static_cast<unsigned long long>(asset_hash));
+    return (std::filesystem::path(dir) / name).string();
+}
+
+std::vector<FocusIndex> focus_indices(const Model& model, const std::vector<std::string>& focus) {
+    std::vector<FocusIndex> out;
+    for (const std::string& name : focus) {
+        const int tag = model.find_name_id(name);
+        std::vector<LodProduct> hits;
+        for (const FocusHit& h : model.focus_hits) {
+            if (int(h.tag) != tag || h.box.empty()) continue;
+            LodProduct fp;
+            fp.center = (h.box.min + h.box.max) * 0.5;
+            fp.half_size = (h.box.max - h.box.min) * 0.5;
+            hits.push_back(fp);
+        }
+        out.emplace_back(hits);
+    }
+    return out;
+}
+
+std::int32_t keep_level(double keep, int levels) {
+    if (levels <= 0) levels = kContinuousSteps;
+    if (!(keep > 0.0)) return 0;
+    if (keep >= 100.0) return levels;
+    // Round up, with a little slack so that 25.000000001 % of 20 levels is 5.
+    double l = std::ceil(keep * levels / 100.0 - 1e-9);
+    return std::int32_t(std::clamp(l, 0.0, double(levels)));
+}
+
+LodScene::LodScene(Model model, LodSettings settings, LevelCache& cache, Diagnostics& diags)
+    : model_(std::move(model)), settings_(std::move(settings)), cache_(cache) {
+    const std::size_t meshes = model_.meshes.size();
+    mesh_hash_.assign(meshes, 0);
+    // The impostor stands for the whole asset (every material part): a quad
+    // on the front of the box around all its parts.
+    std::vector<glm::vec3> lo(model_.assets.size(), glm::vec3(1e30f)), hi(model_.assets.size(), glm::vec3(-1e30f));
+    std::vector<char> seen(meshes, 0);
+    for (const Leaf& l : model_.leaves) {
+        if (l.lod_group < 0 || l.mesh < 0 || l.asset < 0) continue;
+        const std::size_t m = std::size_t(l.mesh);
+        if (seen[m]) continue;
+        seen[m] = 1;
+        mesh_hash_[m] = m < model_.mesh_keys.size() && model_.mesh_keys[m] != 0
+                            ? model_.mesh_keys[m]
+                            : std::max<std::uint64_t>(1, model_.asset_hashes[std::size_t(l.asset)]);
+        for (const glm::vec3& p : model_.meshes[m].positions) {
+            lo[std::size_t(l.asset)] = glm::min(lo[std::size_t(l.asset)], p);
+            hi[std::size_t(l.asset)] = glm::max(hi[std::size_t(l.asset)], p);
+        }
+    }
+    impostor_quads_.resize(model_.assets.size());
+    for (std::size_t a = 0; a < model_.assets.size(); ++a) impostor_quads_[a] = front_quad(lo[a], hi[a]);
+    const int steps = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
+    const std::size_t slots = settings_.levels > 0 ? meshes * std::size_t(steps + 1) : 0;
+    level_tris_ = std::make_unique<std::atomic<std::int64_t>[]>(slots);
+    for (std::size_t i = 0; i < slots; ++i) level_tris_[i].store(-1, std::memory_order_relaxed);
+    build_products();
+    for (const Leaf& l : model_.leaves) {
+        if (l.mesh < 0) continue;
+        const std::uint32_t tris = std::uint32_t(model_.meshes[std::size_t(l.mesh)].triangle_count());
+        if (l.lod_group < 0) static_tris_ += tris;
+        else lod_leaves_.push_back({l.mesh, l.lod_group, tris, l.part == 0});
+    }
+    if (settings_.need_level_errors && settings_.levels > 0) build_level_errors(diags);
+}
+
+void LodScene::build_products() {
+    const std::size_t n = model_.lod_groups.size();
+    group_leaves_.assign(n, {});
+    for (std::size_t i = 0; i < model_.leaves.size(); ++i) {
+        const Leaf& l = model_.leaves[i];
+        if (l.lod_group >= 0 && std::size_t(l.lod_group) < n) group_leaves_[std::size_t(l.lod_group)].push_back(std::int32_t(i));
+    }
+    // Focus tag ids, by focus bit.
+    std::vector<int> focus_tag;
+    for (const std::string& f : settings_.focus) focus_tag.push_back(model_.find_name_id(f));
+
+    products_.resize(n);
+    product_tags_.resize(n);
+    for (std::size_t g = 0; g < n; ++g) {
+        const LodGroup& grp = model_.lod_groups[g];
+        // A group carries its shape's tags and those of its products (a
+        // Focus may sit below the ConditionalLoD).
+        std::vector<std::uint32_t> tags = model_.tag_sets[grp.tags];
+        for (std::int32_t li : group_leaves_[g]) {
+            const auto& t = model_.tag_sets[model_.leaves[std::size_t(li)].tags];
+            tags.insert(tags.end(), t.begin(), t.end());
+        }
+        std::sort(tags.begin(), tags.end());
+        tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+        product_tags_[g] = std::move(tags);
+
+        LodProduct& p = products_[g];
+        p.center = grp.center;
+        for (int a = 0; a < 3; ++a) p.axes[a] = grp.axes[a];
+        p.half_size = grp.half_size;
+        p.tags = product_tags_[g];
+        for (std::size_t f = 0; f < focus_tag.size() && f < 64; ++f)
+            if (focus_tag[f] >= 0 && std::binary_search(p.tags.begin(), p.tags.end(), std::uint32_t(focus_tag[f])))
+                p.focus_mask |= std::uint64_t(1) << f;
+    }
+
+    focus_ = proclod::focus_indices(model_, settings_.focus);
+}
+
+void LodScene::build_level_errors(Diagnostics& diags) {
+    (void)diags;
+    const int levels = settings_.levels;
+    const std::size_t stride = std::size_t(levels + 1);
+    std::map<std::int32_t, std::vector<float>> per_mesh;
+    for (std::size_t m = 0; m < mesh_hash_.size(); ++m)
+        if (mesh_hash_[m] != 0) per_mesh[std::int32_t(m)] = level_errors(model_.meshes[m], levels);
+    level_error_.assign(products_.size() * stride, 0.0f);
+    for (std::size_t g = 0; g < products_.size(); ++g) {
+        float* row = &level_error_[g * stride];
+        for (std::int32_t li : group_leaves_[g]) {
+            const Leaf& l = model_.leaves[std::size_t(li)];
+            auto it = per_mesh.find(l.mesh);
+            if (it == per_mesh.end() || it->second.size() != stride) continue;
+            const double s = max_scale(l.transform);
+            for (std::size_t k = 0; k < stride; ++k) row[k] = std::max(row[k], float(it->second[k] * s));
+        }
+        products_[g].level_error = std::span<const float>(row, stride);
+    }
+}
+
+LodSettings lod_settings(const LodConfig& config) {
+    LodSettings s;
+    s.min_keep = config.min_keep;
+    s.levels = config.levels;
+    for (const FocusSpec& f : config.focus) s.focus.push_back(f.name);
+    s.need_level_errors = config.keep.find("ScreenError_LoD") != std::string::npos;
+    return s;
+}
+
+FrameStats standard_lod_frame(const Program& rewritten, const std::vector<Lot>& lots, const DeriveOptions& options,
+                              const KeepProgram& keep, const Camera& camera, const LodSettings& settings,
+                              Diagnostics& diags, Model* model_out) {
+    const auto t0 = std::chrono::steady_clock::now();
+    LevelCache unused;  // the scene only decides; nothing is fetched from it
+    LodSettings s = settings;
+    s.need_level_errors = settings.need_level_errors;
+    LodScene scene(derive(rewritten, lots, options, diags), s, unused, diags);
+    FrameChoice choice = scene.choose(keep, camera);
+    const Model& m = scene.model();
+    const int levels = settings.levels > 0 ? settings.levels : kContinuousSteps;
+    FrameStats st = choice.stats;
+    if (model_out) *model_out = scene.build(choice, diags);  // for writing; not part of the baseline's work
+    for (const Leaf& l : m.leaves) {
+        if (l.mesh < 0) continue;
+        const TriMesh& full = m.meshes[std::size_t(l.mesh)];
+        if (l.lod_group < 0) {
+            st.triangles += full.triangle_count();
+            continue;
+        }
+        const std::int32_t level = choice.level[std::size_t(l.lod_group)];
+        std::uint64_t tris = 0;
+        if (level == LodScene::kCulled) ++st.culled;
+        else if (level == LodScene::kImpostor) {
+            if (l.part != 0) continue;
+            ++st.impostor;
+            tris = 2;
+        } else if (level >= levels) {
+            ++st.full;
+            tris = full.triangle_count();
+        } else {
+            // Every instance reduced from scratch: what LoD costs without the cache.
+            ++st.reduced;
+            tris = reduce_mesh(full, level_keep(level, settings.levels)).mesh.triangle_count();
+        }
+        st.triangles += tris;
+        st.lod_triangles += tris;
+    }
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return st;
+}
+
+std::shared_ptr<const ReducedMesh> LodScene::reduced(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const {
+    const TriMesh& full = model_.meshes[std::size_t(mesh)];
+    if (settings_.levels > 0)
+        return cache_.get(mesh_hash_[std::size_t(mesh)], full, level, settings_.levels, diags);
+    // Continuous keep bypasses the cache (a level per frame would flood it).
+    return std::make_shared<const ReducedMesh>(reduce_mesh(full, level_keep(level, 0)));
+}
+
+std::int64_t LodScene::level_triangles(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const {
+    const std::size_t m = std::size_t(mesh);
+    if (settings_.levels <= 0) {
+        // Continuous: the simplifier meets its target unless the locked
+        // border stops it; count exactly only when building the frame.
+        return std::int64_t(std::ceil(double(model_.meshes[m].triangle_count()) * level / kContinuousSteps));
+    }
+    const std::size_t slot = m * std::size_t(settings_.levels + 1) + std::size_t(level);
+    const std::int64_t known = level_tris_[slot].load(std::memory_order_acquire);
+    if (known >= 0) return known;
+    // The cache builds each level once, so two threads racing here agree.
+    const std::int64_t tris = std::int64_t(reduced(mesh, level, diags)->mesh.triangle_count());
+    level_tris_[slot].store(tris, std::memory_order_release);
+    return tris;
+}
+
+const TriMesh& LodScene::impostor_quad(std::int32_t asset) const { return impostor_quads_[std::size_t(asset)]; }
+
+std::string LodScene::impostor_image(std::int32_t asset) const {
+    const std::uint64_t hash = model_.asset_hashes[std::size_t(asset)];
+    return impostor_file(settings_.impostor_dir, hash);
+}
+
+float level_keep(std::int32_t level, int levels) {
+    if (levels <= 0) return float(100.0 * level / kContinuousSteps);
+    return float(100.0 * level / levels);
+}
+
+FrameChoice LodScene::evaluate(const KeepProgram& keep, const Camera& camera, Diagnostics& diags) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    FrameChoice out = choose(keep, camera);
+    const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
+    FrameStats& st = out.stats;
+    st.triangles = static_tris_;
+    for (const LodLeaf& l : lod_leaves_) {
+        const std::int32_t level = out.level[std::size_t(l.group)];
+        std::uint64_t tris = 0;
+        if (level == kCulled) ++st.culled;
+        else if (level == kImpostor) {
+            // One quad per asset instance, carried by its first part.
+            if (!l.first_part) continue;
+            ++st.impostor;
+            tris = 2;
+        }
+        else if (level >= levels) { ++st.full; tris = l.full_tris; }
+        else { ++st.reduced; tris = std::uint64_t(level_triangles(l.mesh, level, diags)); }
+        st.triangles += tris;
+        st.lod_triangles += tris;
+    }
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+FrameChoice LodScene::choose(const KeepProgram& keep, const Camera& camera) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    FrameChoice out;
+    const std::size_t n = products_.size();
+    out.keep.resize(n);
+    out.level.resize(n);
+    const KeepEnv env(&camera, focus_);
+    const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t g = r.begin(); g != r.end(); ++g) {
+            const double k = keep.eval(products_[g], env);
+            out.keep[g] = float(k);
+            if (k < 0.0) out.level[g] = kCulled;
+            else if (k >= 100.0) out.level[g] = levels;
+            else if (k < settings_.min_keep) out.level[g] = kImpostor;
+            else out.level[g] = keep_level(k, settings_.levels);
+        }
+    });
+    out.stats.groups = n;
+    out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+Model LodScene::build(const FrameChoice& choice, Diagnostics& diags) const {
+    Model out;
+    out.names = model_.names;
+    out.tag_sets = model_.tag_sets;
+    out.meshes = model_.meshes;
+    out.mesh_keys = model_.mesh_keys;
+    out.mesh_keys.resize(out.meshes.size(), 0);
+    out.materials = model_.materials;
+    out.assets = model_.assets;
+    out.asset_hashes = model_.asset_hashes;
+    out.lod_groups = model_.lod_groups;
+    out.focus_hits = model_.focus_hits;
+    out.stats = model_.stats;
+    const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
+
+    std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> reduced_mesh;  // (mesh, level) -> out mesh
+    std::map<std::int32_t, std::int32_t> quad_mesh;                              // mesh -> out mesh
+    std::map<std::int32_t, std::uint32_t> impostor_material;                     // mesh -> material
+    out.leaves.reserve(model_.leaves.size());
+    for (const Leaf& src : model_.leaves) {
+        Leaf l = src;
+        if (l.lod_group < 0 || l.mesh < 0) {
+            out.leaves.push_back(l);
+            continue;
+        }
+        const std::size_t g = std::size_t(l.lod_group);
+        const std::int32_t level = choice.level[g];
+        l.keep = choice.keep[g];
+        if (level == kCulled) continue;
+        if (level == kImpostor) {
+            if (l.part != 0) continue;
+            auto [qi, fresh] = quad_mesh.emplace(l.asset, std::int32_t(out.meshes.size()));
+            if (fresh) {
+                out.meshes.push_back(impostor_quad(l.asset));
+                out.mesh_keys.push_back(0);
+            }
+            auto [mi, mfresh] = impostor_material.emplace(l.asset, std::uint32_t(out.materials.size()));
+            if (mfresh) {
+                Material m;
+                m.texture = impostor_image(l.asset);
+                if (std::filesystem::exists(m.texture)) m.texture_file = m.texture;
+                m.alpha_mask = true;
+                out.materials.push_back(m);
+            }
+            l.mesh = qi->second;
+            l.material = mi->second;
+            l.level = kImpostor;
+            l.lod_kind = Leaf::LodKind::Impostor;
+            l.part = 0;
+            l.parts = 1;
+        } else if (level >= levels) {
+            l.level = settings_.levels > 0 ? level : 100;
+            l.lod_kind = Leaf::LodKind::Full;
+        } else {
+            auto [ri, fresh] = reduced_mesh.emplace(std::make_pair(l.mesh, level), std::int32_t(out.meshes.size()));
+            if (fresh) {
+                out.meshes.push_back(reduced(l.mesh, level, diags)->mesh);
+                out.mesh_keys.push_back(0);
+            }
+            l.mesh = ri->second;
+            l.level = level;
+            l.lod_kind = Leaf::LodKind::Reduced;
+        }
+        out.leaves.push_back(l);
+    }
+    return out;
+}
+
+}  // namespace proclod

@@ -1,0 +1,148 @@
+// A LoD scene: the model derived once from the rewritten rules, with the
+// camera-independent data the criteria need (paper §6: "derive once, then
+// re-evaluate ConditionalLoD per frame"). Per frame, each ConditionalLoD
+// group gets a keep factor from the keep expression and each InsertLoD
+// product the matching form of its asset (paper §5.1, InsertLoD):
+//
+//   keep >= 100            the full asset
+//   min_keep <= keep < 100 the asset reduced to the level keep selects
+//                          (quantized to `levels` steps, rounded up; levels
+//                          = 0: reduced to exactly keep %, bypassing the cache)
+//   0 <= keep < min_keep   an impostor: a quad on the asset's front face
+//                          textured with the asset's image
+//   keep < 0               nothing (culled)
+#pragma once
+
+#include "interp/derive.hpp"
+#include "proclod/diagnostics.hpp"
+#include "lod/keep.hpp"
+#include "lod/product.hpp"
+#include "grammar/lod_config.hpp"
+#include "proclod/model.hpp"
+#include "simplify/level_cache.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace proclod {
+
+struct LodSettings {
+    double min_keep = 10.0;
+    int levels = 20;
+    std::vector<std::string> focus;   ///< focus names; index = focus bit
+    /// Folder where impostor images are looked for, as <hex hash>.png
+    /// ("impostors" beside the output by default; set by the caller).
+    std::string impostor_dir = "impostors";
+    bool need_level_errors = false;   ///< fill LodProduct::level_error (ScreenError_LoD)
+};
+
+/// The settings a LoD configuration asks for: its min_keep, levels and focus
+/// names, and level errors when the keep expression uses ScreenError_LoD.
+/// The impostor folder is left to the caller.
+LodSettings lod_settings(const LodConfig& config);
+
+/// What one frame made.
+struct FrameStats {
+    std::uint64_t triangles = 0;   ///< of every leaf shown, LoD or not
+    std::uint64_t lod_triangles = 0;  ///< of InsertLoD products only
+    std::uint64_t full = 0, reduced = 0, impostor = 0, culled = 0;  ///< InsertLoD products by form
+    std::uint64_t groups = 0;      ///< ConditionalLoD groups evaluated
+    double seconds = 0.0;          ///< wall time of evaluate()
+};
+
+/// Per-frame choices: keep per group, level per group (levels = full,
+/// -2 impostor, -3 culled).
+struct FrameChoice {
+    std::vector<float> keep;
+    std::vector<std::int32_t> level;
+    FrameStats stats;
+};
+
+class LodScene {
+public:
+    static constexpr std::int32_t kImpostor = -2;
+    static constexpr std::int32_t kCulled = -3;
+
+    /// Takes the model derived from rewritten rules. `cache` must outlive the scene.
+    LodScene(Model model, LodSettings settings, LevelCache& cache, Diagnostics& diags);
+
+    const Model& model() const { return model_; }
+    const LodSettings& settings() const { return settings_; }
+    const std::vector<LodProduct>& products() const { return products_; }
+    const std::vector<FocusIndex>& focus_indices() const { return focus_; }
+
+    /// Keeps and levels for one camera, and what they make (triangles from
+    /// the level cache). Thread safe; parallel over groups.
+    FrameChoice evaluate(const KeepProgram& keep, const Camera& camera, Diagnostics& diags) const;
+    /// Keeps and levels only (stats.groups and seconds set).
+    FrameChoice choose(const KeepProgram& keep, const Camera& camera) const;
+
+    /// The frame as a model for the writers: InsertLoD products get their
+    /// full, reduced or impostor mesh (shared between instances), culled ones
+    /// are left out; Leaf::keep, level and lod_kind are set.
+    Model build(const FrameChoice& choice, Diagnostics& diags) const;
+
+    /// The reduced mesh of model mesh `mesh` at `level` (of settings().levels).
+    std::shared_ptr<const ReducedMesh> reduced(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const;
+    /// The impostor quad of Model::assets entry `asset`, in the asset's frame.
+    const TriMesh& impostor_quad(std::int32_t asset) const;
+    /// The impostor image path of Model::assets entry `asset`:
+    /// impostor_dir/<16 hex digits of its content hash>.png.
+    std::string impostor_image(std::int32_t asset) const;
+
+private:
+    Model model_;
+    LodSettings settings_;
+    LevelCache& cache_;
+    std::vector<LodProduct> products_;
+    std::vector<std::vector<std::uint32_t>> product_tags_;
+    std::vector<float> level_error_;          ///< products_.size() x (levels + 1)
+    std::vector<FocusIndex> focus_;
+    std::vector<std::vector<std::int32_t>> group_leaves_;  ///< leaf indices per group
+    /// What a frame walks: the InsertLoD leaves only; the rest is a constant.
+    struct LodLeaf {
+        std::int32_t mesh, group;
+        std::uint32_t full_tris;
+        bool first_part;
+    };
+    std::vector<LodLeaf> lod_leaves_;
+    std::uint64_t static_tris_ = 0;
+    std::vector<std::uint64_t> mesh_hash_;    ///< content key per model mesh (0: not an InsertLoD asset)
+    std::vector<TriMesh> impostor_quads_;     ///< per Model::assets entry
+    /// Triangles per (mesh, level) once known, -1 before (lock-free reads:
+    /// evaluate() consults it for every leaf of every frame).
+    mutable std::unique_ptr<std::atomic<std::int64_t>[]> level_tris_;
+
+    void build_products();
+    void build_level_errors(Diagnostics& diags);
+    std::int64_t level_triangles(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const;
+};
+
+/// Where the impostor image of the asset with content hash `asset_hash` lives
+/// in `dir`: dir/<16 hex digits>.png (LodScene reads it, the baker writes it).
+std::string impostor_file(const std::string& dir, std::uint64_t asset_hash);
+
+/// One spatial index per focus name (the shapes its Focus labelled, as boxes),
+/// for SemanticDist_LoD.
+std::vector<FocusIndex> focus_indices(const Model& model, const std::vector<std::string>& focus);
+
+/// Quantizes keep (0..100) to a level of `levels`, rounding up.
+std::int32_t keep_level(double keep, int levels);
+
+/// The keep percentage a level stands for (100 level / levels; levels = 0:
+/// continuous, level in hundredths of a percent).
+float level_keep(std::int32_t level, int levels);
+
+/// The paper's "standard LoD" baseline for one frame: derive the whole model
+/// from the rules, take the same keep decisions as LodScene, and reduce every
+/// inserted instance from scratch (no cache). Same triangles as
+/// LodScene::evaluate for the same frame. With `model_out`, also returns the
+/// frame's model.
+FrameStats standard_lod_frame(const Program& rewritten, const std::vector<Lot>& lots, const DeriveOptions& options,
+                              const KeepProgram& keep, const Camera& camera, const LodSettings& settings,
+                              Diagnostics& diags, Model* model_out = nullptr);
+
+}  // namespace proclod

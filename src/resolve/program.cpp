@@ -1,0 +1,524 @@
+// Loading a rule program: imports, name registration and resolution.
+//
+// Every namespace (the main file, each import under its prefix) registers its
+// rules, attributes and functions under "prefix + name". A rule the importer
+// defines as `alias.Name` has the same key as the imported file's `Name` and
+// replaces it, as CGA's rule extension does. An imported attribute takes the
+// value of the importer's attribute of the same name unless protected in
+// the import's parenthesised list, or overridden there with `= value`.
+#include "resolve/program.hpp"
+
+#include "core/paths.hpp"
+
+#include "resolve/builtins.hpp"
+#include "grammar/parser.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <set>
+
+namespace proclod {
+
+using namespace ast;
+namespace fs = std::filesystem;
+
+static std::string key(const std::string& qname, int arity) { return qname + "/" + std::to_string(arity); }
+
+int Program::find_rule(const std::string& qname, int arity) const {
+    auto it = rule_index.find(key(qname, arity));
+    return it == rule_index.end() ? -1 : it->second;
+}
+
+int Program::find_rule_any_arity(const std::string& qname) const {
+    for (int a = 0; a < 16; ++a)
+        if (int r = find_rule(qname, a); r >= 0) return r;
+    return -1;
+}
+
+int Program::find_attr(const std::string& qname) const {
+    auto it = attr_index.find(qname);
+    return it == attr_index.end() ? -1 : it->second;
+}
+
+int Program::find_function(const std::string& qname, int arity) const {
+    auto it = function_index.find(key(qname, arity));
+    return it == function_index.end() ? -1 : it->second;
+}
+
+std::uint32_t Program::intern_name(const std::string& name) {
+    auto [it, inserted] = name_index.emplace(name, std::uint32_t(names.size()));
+    if (inserted) names.push_back(name);
+    return it->second;
+}
+
+int Program::find_name(const std::string& name) const {
+    auto it = name_index.find(name);
+    return it == name_index.end() ? -1 : int(it->second);
+}
+
+int Program::start_rule(const std::string& start, Diagnostics& diags) const {
+    if (!start.empty()) {
+        int r = find_rule(start, 0);
+        if (r < 0) r = find_rule_any_arity(start);
+        if (r < 0)
+            diags.error(SourceLoc{intern_path(main_path), 0, 0}, "start rule '" + start + "' is not defined");
+        return r;
+    }
+    if (files.empty()) return -1;
+    const File& main = *files.front();
+    for (const Rule& r : main.rules)
+        for (const Annotation& a : r.annotations)
+            if (a.name == "StartRule") return find_rule(r.name, int(r.params.size()));
+    if (int r = find_rule("Lot", 0); r >= 0) return r;
+    for (const Rule& r : main.rules)
+        if (r.params.empty()) return find_rule(r.name, 0);
+    return main.rules.empty() ? -1 : find_rule(main.rules.front().name, int(main.rules.front().params.size()));
+}
+
+namespace {
+
+std::string unqualified(const std::string& qname) {
+    auto dot = qname.rfind('.');
+    return dot == std::string::npos ? qname : qname.substr(dot + 1);
+}
+
+/// Identifiers that operations take as keywords (axes, selectors, modes).
+bool is_keyword_symbol(const std::string& s) {
+    static const std::set<std::string, std::less<>> words = {
+        "x", "y", "z", "xy", "xz", "yx", "yz", "zx", "zy", "xyz", "f", "e", "v", "fe", "u",
+        "adjust", "noAdjust", "front", "back", "left", "right", "top", "bottom", "side",
+        "all", "vertical", "horizontal", "aslant", "nutant", "inside", "border", "remainder",
+        "shape", "edge", "edges", "faces", "vertices", "uvSpace", "unitSpace", "uniform",
+        "gaussian", "random", "byHeight", "byAngle", "scopeCenter", "scopeOrigin", "abs", "rel",
+        "keepSizeAdjustSize", "keepSizeAndPosition", "keepSize", "fitSize", "zeroScope",
+        "zeroScopeCenter", "lowest", "highest", "world", "object", "scope", "pivot", "xyCenter",
+        "both", "none", "seedian", "isConcave", "strict", "merge", "mergeAll", "cut", "keep",
+        "straight", "curved", "orientation", "distance", "intra", "inter", "normal", "up",
+        "sx", "sy", "sz", "first", "last", "even", "odd", "length", "width", "height", "area",
+        "true", "false", "yUp", "zUp", "xUp", "max", "min", "doubled", "exact", "position",
+        "rgb", "hsv", "triangle", "quad", "upAxis", "unit", "inherit", "nearest", "farthest",
+        "center", "origin", "elevation", "street", "streetSide", "streetSides", "noStreetSide",
+        "byLongestEdge", "byStreetWidth", "flatTop", "centered", "everyVertex", "extend",
+        "longest", "shortest", "occlude", "intersect", "line", "auto", "segment", "corner",
+        "ridge", "gable", "hip", "xzUp", "surface", "volume", "largestArea", "any", "zDown",
+        "noStreetSides", "yDown", "scopeOrigin.x", "cornerCenter", "localScope", "largest",
+        "smallest", "collectiveAllFaces", "separatePerFace", "uv", "uvUniform", "maxSlope", "azimuth",
+        "zenith", "pos", "dir", "orient", "nonManifold", "kept", "trimmed"};
+    if (words.count(s)) return true;
+    for (const char* prefix : {"world.", "object.", "scope.", "face.", "vertex.", "material.",
+                               "street.", "geometry.", "initialShape.", "comp.", "split.", "edge.",
+                               "horizontal.", "vertical.", "pivot.", "trim.", "uv.", "UV."})
+        if (s.rfind(prefix, 0) == 0) return true;
+    return false;
+}
+
+class Resolver {
+public:
+    Resolver(Program& p, Diagnostics& d, std::vector<std::string> roots, ImportOverrides overrides)
+        : p_(p), d_(d), roots_(std::move(roots)), overrides_(std::move(overrides)) {}
+
+    void load(std::unique_ptr<File> main) {
+        p_.main_path = main->path;
+        // Imports are read from the main file's folder and the allowed roots only.
+        roots_.insert(roots_.begin(), fs::path(main->path).parent_path().string());
+        add_namespace(std::move(main), "", -1, nullptr, 0);
+        register_names();
+        link_attrs();
+        for (std::size_t i = 0; i < p_.rules.size(); ++i) resolve_rule(int(i));
+        for (std::size_t i = 0; i < p_.functions.size(); ++i) resolve_function(int(i));
+        for (std::size_t i = 0; i < p_.attrs.size(); ++i) resolve_attr(int(i));
+        for (std::size_t n = 0; n < p_.namespaces.size(); ++n) resolve_import_overrides(int(n));
+    }
+
+private:
+    // ---- loading -----------------------------------------------------------
+    void add_namespace(std::unique_ptr<File> file, std::string prefix, int parent, const Import* im, int depth) {
+        int id = int(p_.namespaces.size());
+        p_.namespaces.push_back(Namespace{prefix, file.get(), parent, im});
+        const File* f = file.get();
+        p_.files.push_back(std::move(file));
+        for (const Import& sub : f->imports) {
+            if (depth > 16) {
+                d_.error(sub.loc, "imports nested too deeply (cyclic import?)");
+                continue;
+            }
+            std::string path = resolve_path(f->path, sub.path);
+            if (!path_within(path, roots_)) {
+                d_.error(sub.loc, "import '" + sub.path + "' is outside the folders rule files may be read from (" +
+                                      roots_text(roots_) + "); refused");
+                missing_.insert(prefix + sub.alias + ".");
+                continue;
+            }
+            bool cyclic = false;
+            for (int a = id; a >= 0; a = p_.namespaces[a].parent)
+                if (fs::weakly_canonical(p_.namespaces[a].file->path) == fs::weakly_canonical(path)) cyclic = true;
+            if (cyclic) {
+                d_.error(sub.loc, "cyclic import of '" + sub.path + "'");
+                continue;
+            }
+            std::error_code ec;
+            if (!fs::exists(path, ec)) {
+                // Like a missing asset: a warning; references into it evaluate to 0 / leaves.
+                d_.warning(sub.loc, "imported rule file '" + sub.path + "' not found (looked for " + path +
+                                        "); its rules, attributes and functions are unavailable");
+                missing_.insert(prefix + sub.alias + ".");
+                continue;
+            }
+            std::unique_ptr<File> child;
+            if (auto ov = overrides_.find(int(p_.namespaces.size())); ov != overrides_.end()) {
+                if (ov->second && ov->second->path == path) child = std::move(ov->second);
+                else d_.error(sub.loc, "internal: the rewritten copy of '" + sub.path + "' does not match its import");
+            } else {
+                child = parse_file(path, d_);
+            }
+            if (!child) continue;
+            add_namespace(std::move(child), prefix + sub.alias + ".", id, &sub, depth + 1);
+        }
+    }
+
+    static std::string resolve_path(const std::string& from, const std::string& rel) {
+        fs::path r(rel);
+        if (r.is_absolute()) return rel;
+        return (fs::path(from).parent_path() / r).lexically_normal().string();
+    }
+
+    // ---- registration ------------------------------------------------------
+    void register_names() {
+        // Main file first, so an importer's `alias.Rule` wins over the import's `Rule`.
+        for (std::size_t n = 0; n < p_.namespaces.size(); ++n) {
+            const Namespace& ns = p_.namespaces[n];
+            for (const Rule& r : ns.file->rules) {
+                std::string q = ns.prefix + r.name;
+                std::string k = key(q, int(r.params.size()));
+                auto it = p_.rule_index.find(k);
+                if (it != p_.rule_index.end()) {
+                    RuleInfo& old = p_.rules[it->second];
+                    if (old.ns == int(n)) {
+                        // Same file: the later definition wins (as in CityEngine, with a warning).
+                        d_.warning(r.loc, "rule '" + r.name + "' with " + std::to_string(r.params.size()) +
+                                              " parameter(s) redefined; this definition replaces the one at " +
+                                              old.rule->loc.str());
+                        old.rule = &r;
+                    }
+                    continue;  // an importer's extension keeps precedence
+                }
+                p_.rule_index.emplace(k, int(p_.rules.size()));
+                p_.rules.push_back(RuleInfo{&r, int(n), q, p_.intern_name(unqualified(r.name))});
+            }
+            for (const Attr& a : ns.file->attrs) {
+                std::string q = ns.prefix + a.name;
+                auto it = p_.attr_index.find(q);
+                if (it != p_.attr_index.end()) {
+                    AttrInfo& old = p_.attrs[it->second];
+                    if (old.ns == int(n)) {
+                        d_.warning(a.loc, "'" + a.name + "' redefined; this definition replaces the one at " +
+                                              old.attr->loc.str());
+                        old.attr = &a;
+                        old.value = a.value.get();
+                        old.is_const = a.is_const;
+                    }
+                    continue;
+                }
+                p_.attr_index.emplace(q, int(p_.attrs.size()));
+                p_.attrs.push_back(AttrInfo{&a, int(n), q, a.value.get(), int(n), -1, a.is_const});
+            }
+            for (const Function& f : ns.file->functions) {
+                std::string q = ns.prefix + f.name;
+                std::string k = key(q, int(f.params.size()));
+                auto it = p_.function_index.find(k);
+                if (it != p_.function_index.end()) {
+                    FunctionInfo& old = p_.functions[it->second];
+                    if (old.ns == int(n)) {
+                        d_.warning(f.loc, "function '" + f.name + "' redefined; this definition replaces the one at " +
+                                              old.fn->loc.str());
+                        old.fn = &f;
+                    }
+                    continue;
+                }
+                p_.function_index.emplace(k, int(p_.functions.size()));
+                p_.functions.push_back(FunctionInfo{&f, int(n), q});
+            }
+        }
+    }
+
+    /// Attribute forwarding from importer to import, and `attr = value` overrides.
+    void link_attrs() {
+        for (std::size_t n = 1; n < p_.namespaces.size(); ++n) {
+            const Namespace& ns = p_.namespaces[n];
+            const Namespace& parent = p_.namespaces[ns.parent];
+            const Import& im = *ns.import;
+            for (const Attr& a : ns.file->attrs) {
+                if (a.is_const) continue;
+                int id = p_.find_attr(ns.prefix + a.name);
+                if (id < 0) continue;
+                const ImportOverride* ov = nullptr;
+                for (const ImportOverride& o : im.overrides)
+                    if (!o.is_rule && o.name == a.name) ov = &o;
+                if (ov && ov->value) {
+                    p_.attrs[id].value = ov->value.get();
+                    p_.attrs[id].value_ns = ns.parent;
+                    continue;
+                }
+                if (ov || (im.has_overrides && im.overrides.empty())) continue;  // protected
+                int from = p_.find_attr(parent.prefix + a.name);
+                if (from >= 0 && !p_.attrs[from].is_const) p_.attrs[id].forward = from;
+            }
+            for (const ImportOverride& o : im.overrides) {
+                if (o.is_rule || p_.find_attr(ns.prefix + o.name) >= 0) continue;
+                d_.warning(o.loc, "'" + o.name + "' is not an attribute of '" + im.path + "'");
+            }
+        }
+    }
+
+    // ---- resolution --------------------------------------------------------
+    struct Scope {
+        int ns = 0;
+        const std::vector<Param>* params = nullptr;
+    };
+
+    void resolve_rule(int id) {
+        const RuleInfo& ri = p_.rules[id];
+        Scope sc{ri.ns, &ri.rule->params};
+        check_params(ri.rule->params);
+        resolve_seq(const_cast<Seq&>(ri.rule->body), sc);
+    }
+
+    void resolve_function(int id) {
+        const FunctionInfo& fi = p_.functions[id];
+        Scope sc{fi.ns, &fi.fn->params};
+        check_params(fi.fn->params);
+        resolve_expr(*const_cast<Function*>(fi.fn)->body, sc, false);
+    }
+
+    void resolve_attr(int id) {
+        const AttrInfo& ai = p_.attrs[id];
+        Scope sc{ai.value_ns, nullptr};
+        if (ai.value) resolve_expr(*const_cast<Expr*>(ai.value), sc, false);
+    }
+
+    void resolve_import_overrides(int n) {
+        const Namespace& ns = p_.namespaces[n];
+        if (!ns.import) return;
+        for (const ImportOverride& o : ns.import->overrides)
+            if (o.is_rule) resolve_seq(const_cast<Seq&>(o.seq), Scope{ns.parent, nullptr});
+    }
+
+    void check_params(const std::vector<Param>& ps) {
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            for (std::size_t j = 0; j < i; ++j)
+                if (ps[i].name == ps[j].name) d_.error(ps[i].loc, "duplicate parameter '" + ps[i].name + "'");
+    }
+
+    void resolve_seq(Seq& seq, const Scope& sc) {
+        for (Stmt& s : seq) resolve_stmt(s, sc);
+    }
+
+    void resolve_stmt(Stmt& s, const Scope& sc) {
+        switch (s.kind) {
+        case StmtKind::Nil: return;
+        case StmtKind::Push: resolve_seq(s.body, sc); return;
+        case StmtKind::Case:
+        case StmtKind::Stochastic:
+            for (Branch& b : s.branches) {
+                if (b.cond) resolve_expr(*b.cond, sc, false);
+                resolve_seq(b.seq, sc);
+            }
+            return;
+        case StmtKind::Call: break;
+        }
+        const Namespace& ns = p_.namespaces[sc.ns];
+        int arity = int(s.args.size());
+        int op = s.name.find('.') == std::string::npos && !s.dot ? builtins::find_op(s.name) : -1;
+        if (op >= 0) {
+            const builtins::OpInfo& info = builtins::op_info(op);
+            s.res_kind = CallKind::Operation;
+            s.res_index = op;
+            if (arity < info.min_args || (info.max_args >= 0 && arity > info.max_args)) {
+                std::string want = info.min_args == info.max_args ? std::to_string(info.min_args)
+                                   : info.max_args < 0 ? std::to_string(info.min_args) + " or more"
+                                   : std::to_string(info.min_args) + " to " + std::to_string(info.max_args);
+                d_.error(s.loc, "operation '" + s.name + "' takes " + want + " argument(s), got " +
+                                    std::to_string(arity));
+            }
+            if (s.has_block && !info.block) d_.error(s.loc, "operation '" + s.name + "' takes no { } block");
+            for (auto& a : s.args) resolve_expr(*a, sc, true);
+            for (Part& part : s.parts) resolve_part(part, sc, info.op == builtins::Op::Split);
+            // A Focus label becomes a tag: give it a name id before derivation.
+            if (info.op == builtins::Op::Focus && arity == 2 && s.args[1]->kind == ExprKind::String)
+                p_.intern_name(s.args[1]->text);
+            return;
+        }
+        if (s.has_block) d_.error(s.loc, "'" + s.name + "' is not an operation that takes a { } block");
+        for (auto& a : s.args) resolve_expr(*a, sc, false);
+        if (s.dot) {
+            s.res_kind = CallKind::Leaf;
+            s.res_index = int(p_.intern_name(unqualified(s.name)));
+            return;
+        }
+        int r = p_.find_rule(ns.prefix + s.name, arity);
+        if (!s.import_args.empty()) resolve_import_args(s, sc, r);
+        if (r >= 0) {
+            s.res_kind = CallKind::Rule;
+            s.res_index = r;
+            return;
+        }
+        int other = p_.find_rule_any_arity(ns.prefix + s.name);
+        if (other >= 0) {
+            d_.error(s.loc, "rule '" + s.name + "' takes " + std::to_string(p_.rules[other].rule->params.size()) +
+                                " argument(s), got " + std::to_string(arity) + " (defined at " +
+                                p_.rules[other].rule->loc.str() + ")");
+        } else if (builtins::find_fn(s.name) >= 0) {
+            d_.error(s.loc, "'" + s.name + "' is a function, not a shape operation or rule");
+        } else if (!in_missing_import(ns.prefix + s.name, s.loc, "rule")) {
+            d_.warning(s.loc, "undefined rule '" + s.name + "'; the shape is kept as a leaf");
+        }
+        s.res_kind = CallKind::Leaf;
+        s.res_index = int(p_.intern_name(unqualified(s.name)));
+    }
+
+    /// alias(attr = value, ...).Rule: each attr must be one of the import's.
+    void resolve_import_args(Stmt& s, const Scope& sc, int rule) {
+        const Namespace& ns = p_.namespaces[sc.ns];
+        const std::string alias = s.import_alias.empty() ? s.name.substr(0, s.name.rfind('.')) : s.import_alias;
+        s.import_arg_attrs.clear();
+        for (auto& [name, value] : s.import_args) {
+            resolve_expr(*value, sc, false);
+            int a = p_.find_attr(ns.prefix + alias + "." + name);
+            if (a < 0 && rule >= 0)
+                d_.error(value->loc, "import '" + alias + "' has no attribute '" + name + "'");
+            s.import_arg_attrs.push_back(a);
+        }
+    }
+
+    void resolve_part(Part& part, const Scope& sc, bool is_split) {
+        // Split sizes are expressions; comp/setback selectors are keywords.
+        if (part.key) resolve_expr(*part.key, sc, !is_split);
+        resolve_seq(part.seq, sc);
+        for (Part& p : part.parts) resolve_part(p, sc, is_split);
+    }
+
+    void resolve_expr(Expr& e, const Scope& sc, bool keyword_ok) {
+        switch (e.kind) {
+        case ExprKind::Ident: resolve_ident(e, sc, keyword_ok); return;
+        case ExprKind::Call: resolve_call(e, sc); return;
+        case ExprKind::Binary:
+        case ExprKind::Unary:
+        case ExprKind::Relative:
+        case ExprKind::Floating:
+            for (auto& k : e.kids) resolve_expr(*k, sc, keyword_ok);
+            return;
+        default:
+            for (auto& k : e.kids) resolve_expr(*k, sc, false);
+            return;
+        }
+    }
+
+    void resolve_ident(Expr& e, const Scope& sc, bool keyword_ok) {
+        if (sc.params) {
+            for (std::size_t i = 0; i < sc.params->size(); ++i)
+                if ((*sc.params)[i].name == e.text) {
+                    e.res_kind = RefKind::Param;
+                    e.res_index = int(i);
+                    return;
+                }
+        }
+        const Namespace& ns = p_.namespaces[sc.ns];
+        if (int a = p_.find_attr(ns.prefix + e.text); a >= 0) {
+            e.res_kind = RefKind::Attr;
+            e.res_index = a;
+            return;
+        }
+        if (int f = p_.find_function(ns.prefix + e.text, 0); f >= 0) {
+            e.res_kind = RefKind::Function;
+            e.res_index = f;
+            return;
+        }
+        if (int q = builtins::find_query(e.text); q >= 0) {
+            e.res_kind = RefKind::Builtin;
+            e.res_index = q;
+            return;
+        }
+        // In operation arguments and block selectors, keywords come before
+        // built-in functions of the same name (`inside`, `border`).
+        if (keyword_ok && is_keyword_symbol(e.text)) return;
+        // A zero-argument built-in function written without parentheses (geometry.area).
+        if (int fn = builtins::find_fn(e.text); fn >= 0 && builtins::fn_info(fn).min_args == 0) {
+            e.kind = ExprKind::Call;
+            resolve_call(e, sc);
+            return;
+        }
+        if (is_keyword_symbol(e.text)) return;  // evaluates to its own name
+        if (in_missing_import(ns.prefix + e.text, e.loc, "attribute")) {
+            e.res_kind = RefKind::Missing;
+            return;
+        }
+        d_.error(e.loc, "unknown identifier '" + e.text + "'");
+    }
+
+    void resolve_call(Expr& e, const Scope& sc) {
+        for (auto& k : e.kids) resolve_expr(*k, sc, false);
+        const Namespace& ns = p_.namespaces[sc.ns];
+        int arity = int(e.kids.size());
+        if (int f = p_.find_function(ns.prefix + e.text, arity); f >= 0) {
+            e.res_kind = RefKind::Function;
+            e.res_index = f;
+            return;
+        }
+        if (int fn = builtins::find_fn(e.text); fn >= 0) {
+            const builtins::FnInfo& info = builtins::fn_info(fn);
+            e.res_kind = RefKind::Builtin;
+            e.res_index = fn;
+            if (arity < info.min_args || (info.max_args >= 0 && arity > info.max_args))
+                d_.error(e.loc, "function '" + e.text + "' takes " + std::to_string(info.min_args) +
+                                    (info.max_args == info.min_args ? "" :
+                                     info.max_args < 0 ? " or more" : " to " + std::to_string(info.max_args)) +
+                                    " argument(s), got " + std::to_string(arity));
+            return;
+        }
+        for (int a = 0; a < 12; ++a)
+            if (a != arity && p_.find_function(ns.prefix + e.text, a) >= 0) {
+                d_.error(e.loc, "function '" + e.text + "' takes " + std::to_string(a) + " argument(s), got " +
+                                    std::to_string(arity));
+                return;
+            }
+        if (in_missing_import(ns.prefix + e.text, e.loc, "function")) {
+            e.res_kind = RefKind::Missing;
+            return;
+        }
+        d_.error(e.loc, "unknown function '" + e.text + "'");
+    }
+
+    /// True (and warns) when `qname` refers into an import whose file is missing.
+    bool in_missing_import(const std::string& qname, SourceLoc loc, const char* what) {
+        for (const std::string& m : missing_)
+            if (qname.rfind(m, 0) == 0) {
+                d_.warning(loc, std::string(what) + " '" + qname + "' belongs to a missing import; using 0");
+                return true;
+            }
+        return false;
+    }
+
+    Program& p_;
+    Diagnostics& d_;
+    std::vector<std::string> roots_;  ///< folders imports may be read from
+    std::set<std::string> missing_;  ///< prefixes of imports whose files are missing
+    ImportOverrides overrides_;      ///< pre-parsed imports by namespace index
+};
+
+}  // namespace
+
+std::unique_ptr<Program> build_program(std::unique_ptr<File> main, Diagnostics& diags,
+                                       const std::vector<std::string>& allowed_roots, ImportOverrides overrides) {
+    auto p = std::make_unique<Program>();
+    Resolver(*p, diags, allowed_roots, std::move(overrides)).load(std::move(main));
+    return p;
+}
+
+std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
+                                      const std::vector<std::string>& allowed_roots) {
+    auto f = parse_file(path, diags);
+    if (!f) return nullptr;
+    return build_program(std::move(f), diags, allowed_roots);
+}
+
+}  // namespace proclod
