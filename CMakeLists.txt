@@ -9,9 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(PROCLOD_BUILD_TESTS "Build the test suite" ON)
-option(PROCLOD_BUILD_BENCH "Build the benchmarks" ON)
+# Tests and benchmarks by default only when proclod is the top-level project
+# (not when a consumer adds it with add_subdirectory or FetchContent).
+option(PROCLOD_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(PROCLOD_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(PROCLOD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PROCLOD_WERROR "Treat compiler warnings as errors" OFF)
+include(GNUInstallDirs)
 
 if(PROCLOD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -41,6 +45,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # at -O2 (GCC bug 105329); nothing in our code is affected.
   list(APPEND PROCLOD_WARNINGS -Wno-restrict)
 endif()
+if(PROCLOD_WERROR)
+  list(APPEND PROCLOD_WARNINGS -Werror)
+endif()
+
+# proclod/version.hpp, generated.
+set(PROCLOD_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
+configure_file(cmake/version.hpp.in ${PROCLOD_GENERATED_INCLUDE}/proclod/version.hpp @ONLY)
 
 # ---- the library: one object library per room of the pipeline -----------------
 # Each room (src/NAME) sees only the rooms it may use: its include path is a
@@ -50,8 +61,11 @@ endif()
 set(PROCLOD_ROOMS "")
 set(PROCLOD_ROOM_INCLUDES ${CMAKE_CURRENT_BINARY_DIR}/rooms)
 # Public headers (include/proclod/) by the room that owns them.
-set(PROCLOD_PUBLIC_core diagnostics.hpp)
+set(PROCLOD_PUBLIC_core diagnostics.hpp limits.hpp)  # and the generated version.hpp
 set(PROCLOD_PUBLIC_geometry geometry.hpp model.hpp camera.hpp lot.hpp)
+set(PROCLOD_PUBLIC_resolve rules.hpp)
+set(PROCLOD_PUBLIC_interp derive.hpp)
+set(PROCLOD_PUBLIC_lod lod.hpp)
 set(PROCLOD_PUBLIC_io io.hpp lot_map.hpp)
 set(PROCLOD_PUBLIC_render render.hpp image.hpp image_metrics.hpp)
 
@@ -80,7 +94,7 @@ function(proclod_room name)
   endforeach()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
   add_library(proclod_${name} OBJECT ${sources})
-  target_include_directories(proclod_${name} PRIVATE ${inc})
+  target_include_directories(proclod_${name} PRIVATE ${inc} ${PROCLOD_GENERATED_INCLUDE})
   target_compile_options(proclod_${name} PRIVATE ${PROCLOD_WARNINGS})
   target_compile_definitions(proclod_${name} PRIVATE GLM_ENABLE_EXPERIMENTAL)
   target_link_libraries(proclod_${name} PRIVATE glm::glm ${R_LIBS})
@@ -105,7 +119,11 @@ foreach(room ${PROCLOD_ROOMS})
   list(APPEND PROCLOD_OBJECTS $<TARGET_OBJECTS:proclod_${room}>)
 endforeach()
 add_library(proclod STATIC ${PROCLOD_OBJECTS})
-target_include_directories(proclod PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(proclod::proclod ALIAS proclod)
+target_include_directories(proclod PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<BUILD_INTERFACE:${PROCLOD_GENERATED_INCLUDE}>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(proclod PUBLIC cxx_std_20)
 target_compile_definitions(proclod PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
@@ -119,8 +137,29 @@ target_link_libraries(proclod_internal INTERFACE proclod)
 # Every executable of a sanitizer or fuzzing build gets the project's default
 # sanitizer options (see the file).
 if(PROCLOD_SANITIZE OR PROCLOD_FUZZ)
-  target_sources(proclod INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cmake/sanitizer_defaults.cpp)
+  target_sources(proclod INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cmake/sanitizer_defaults.cpp>)
 endif()
+
+# ---- install: headers, the library, a CMake package and a pkg-config file -------
+include(CMakePackageConfigHelpers)
+install(TARGETS proclod EXPORT proclodTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/proclod DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROCLOD_GENERATED_INCLUDE}/proclod/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/proclod)
+set(PROCLOD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/proclod)
+install(EXPORT proclodTargets NAMESPACE proclod:: DESTINATION ${PROCLOD_CMAKE_DIR})
+configure_package_config_file(cmake/proclodConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/proclodConfig.cmake
+                              INSTALL_DESTINATION ${PROCLOD_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/proclodConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/proclodConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/proclodConfigVersion.cmake
+        DESTINATION ${PROCLOD_CMAKE_DIR})
+# The .pc file finds its prefix from its own folder, so the tree can move.
+file(RELATIVE_PATH PROCLOD_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" PROCLOD_PC_TO_PREFIX "${PROCLOD_PC_TO_PREFIX}")
+configure_file(cmake/proclod.pc.in ${CMAKE_CURRENT_BINARY_DIR}/proclod.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/proclod.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 file(GLOB PROCLOD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/proclod/*.cpp)
 add_executable(proclod_cli ${PROCLOD_CLI_SOURCES})
@@ -167,6 +206,15 @@ if(PROCLOD_BUILD_TESTS)
                    --config ${CMAKE_CURRENT_SOURCE_DIR}/examples/hotel/hotel_path.toml --frames 0:19
                    --json ${CMAKE_CURRENT_BINARY_DIR}/bench_hotel_path.json)
   set_tests_properties(bench_house_path bench_hotel_path PROPERTIES LABELS bench TIMEOUT 300)
+  # The installed tree, used by a project of its own (find_package and
+  # pkg-config). Not in sanitizer builds: the consumer is built without them.
+  if(NOT PROCLOD_SANITIZE AND NOT PROCLOD_FUZZ)
+    add_test(NAME install_consumer
+             COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                     -DCLI=$<TARGET_FILE:proclod_cli> -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run.cmake)
+    set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
+  endif()
 endif()
 
 if(PROCLOD_BUILD_BENCH)

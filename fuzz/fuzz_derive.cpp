@@ -32,15 +32,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!program || diags.has_errors()) return 0;
 
     DeriveOptions opt;
-    opt.max_shapes = 1000;
-    opt.max_depth = 30;
-    opt.max_triangles = 50'000;  // the grown corpus's heaviest inputs took seconds each at 200k
+    opt.limits.max_shapes = 1000;
+    opt.limits.max_depth = 30;
+    opt.limits.max_triangles = 50'000;  // the grown corpus's heaviest inputs took seconds each at 200k
     // An extruded solid grows six-fold per step (A --> extrude(2) A): at the
     // default 2^22 vertices per shape one input took 13 s.
-    opt.max_shape_vertices = 1 << 16;
-    opt.max_eval_steps = 200'000;  // recursive functions (f(n) = f(n-1) + f(n-1)) stop fast
-    opt.max_string_length = 1 << 16;
-    opt.max_array_size = 1 << 14;
+    opt.limits.max_shape_vertices = 1 << 16;
+    opt.limits.max_eval_steps = 200'000;  // recursive functions (f(n) = f(n-1) + f(n-1)) stop fast
+    opt.limits.max_string_length = 1 << 16;
+    opt.limits.max_array_size = 1 << 14;
     opt.threads = 1;
     opt.seed = size;
     Model model = derive(*program, lots_for(size), opt, diags);

@@ -248,7 +248,7 @@ TEST(Seeds, SameSeedSameResultDifferentSeedDifferent) {
 
 TEST(Limits, RunawayRecursionIsStoppedAndTheRestIsKept) {
     DeriveOptions o;
-    o.max_depth = 50;
+    o.limits.max_depth = 50;
     Result r = run("Lot --> [ Grow ] Keep.\nGrow --> t(0, 1, 0) Grow", {rectangle_lot(20, 30)}, o);
     EXPECT_EQ(r.errors, 1);
     bool named = false;
@@ -260,7 +260,7 @@ TEST(Limits, RunawayRecursionIsStoppedAndTheRestIsKept) {
 
 TEST(Limits, ShapeExplosionIsStopped) {
     DeriveOptions o;
-    o.max_shapes = 1000;
+    o.limits.max_shapes = 1000;
     Result r = run("Lot --> split(x) { ~0.1 : A }*\nA --> split(z) { ~0.1 : B }*\nB --> X.", {rectangle_lot(20, 30)}, o);
     EXPECT_EQ(r.errors, 1);
     EXPECT_LE(r.model.stats.shapes, 1001u);

@@ -82,7 +82,7 @@ const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n";
 
 TEST(InterpreterLimits, EvaluationStepsStopARunawayFunction) {
     DeriveOptions o;
-    o.max_eval_steps = 5000;
+    o.limits.max_eval_steps = 5000;
     // 2^60 calls without the limit.
     const Result r = run("f(n) = case n > 0 : f(n - 1) + f(n - 1) else : 1\nLot --> t(0, f(60), 0) X\n", o);
     EXPECT_EQ(r.errors, 1) << r.messages;
@@ -100,14 +100,14 @@ TEST(InterpreterLimits, DefaultStepLimitLeavesOrdinaryRulesAlone) {
 
 TEST(InterpreterLimits, StringLengthIsBounded) {
     DeriveOptions o;
-    o.max_string_length = 1000;
+    o.limits.max_string_length = 1000;
     const Result r = run("f(n) = case n > 0 : f(n - 1) + f(n - 1) else : \"ab\"\nLot --> t(0, len(f(30)), 0) X\n", o);
     EXPECT_EQ(r.errors, 1) << r.messages;
     EXPECT_TRUE(contains(r.messages, "string of 1024 bytes exceeds the string length limit of 1000")) << r.messages;
     EXPECT_TRUE(contains(r.messages, "--max-string-length")) << r.messages;
 
     // Strings that fit pass; replace() and listAdd() are bounded too.
-    o.max_string_length = 64;
+    o.limits.max_string_length = 64;
     EXPECT_EQ(run("Lot --> t(0, len(\"abc\" + \"def\"), 0) X\n", o).errors, 0);
     const Result rep = run("Lot --> t(0, len(replace(\"aaaaaaaa\", \"a\", \"0123456789\")), 0) X\n", o);
     EXPECT_EQ(rep.errors, 1) << rep.messages;
@@ -118,7 +118,7 @@ TEST(InterpreterLimits, StringLengthIsBounded) {
 
 TEST(InterpreterLimits, ArraySizeIsBounded) {
     DeriveOptions o;
-    o.max_array_size = 3;
+    o.limits.max_array_size = 3;
     const Result r = run("Lot -->\n\tt(0, size([1, 2, 3, 4]), 0) X\n", o);
     EXPECT_EQ(r.errors, 1) << r.messages;
     EXPECT_TRUE(contains(r.messages, "limits.cga:2:12: error: array of 4 elements exceeds the array size limit of 3"))
@@ -130,7 +130,7 @@ TEST(InterpreterLimits, ArraySizeIsBounded) {
 // recursive interpreter reaches the highest depth the CLI accepts.
 TEST(InterpreterLimits, HighestDepthLimitIsReachedWithoutOverflow) {
     DeriveOptions o;
-    o.max_depth = 100000;
+    o.limits.max_depth = 100000;
     const Result r = run("Lot --> Lot\n", o);
     EXPECT_EQ(r.errors, 1) << r.messages;
     EXPECT_TRUE(contains(r.messages, "derivation depth limit of 100000 reached in rule 'Lot'")) << r.messages;
@@ -244,7 +244,7 @@ TEST_F(ConfinedSideFiles, AssetLimitsInADerivationAreErrorsAtTheInsert) {
     auto p = load_program(rules, d);
     ASSERT_TRUE(p);
     DeriveOptions o;
-    o.max_asset_vertices = 2;
+    o.limits.max_asset_vertices = 2;
     derive(*p, {rectangle_lot(5, 5)}, o, d);
     ASSERT_EQ(d.error_count(), 1);
     EXPECT_TRUE(contains(d.all()[0].str(), "r.cga:2:2: error: asset 'assets/t.obj' cannot be read: more than 2 vertices"))
@@ -252,7 +252,7 @@ TEST_F(ConfinedSideFiles, AssetLimitsInADerivationAreErrorsAtTheInsert) {
 
     Diagnostics d2;
     o = {};
-    o.max_asset_bytes = 16;
+    o.limits.max_asset_bytes = 16;
     derive(*p, {rectangle_lot(5, 5)}, o, d2);
     ASSERT_EQ(d2.error_count(), 1);
     const std::string size = std::to_string(fs::file_size(base_ / "root" / "assets" / "t.obj"));

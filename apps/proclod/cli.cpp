@@ -97,24 +97,24 @@ void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
         cmd->add_option("--start", o.start_rule, "start rule (default: @StartRule, else Lot, else the first rule)");
     if (set & kAttr) cmd->add_option("--attr", args.attrs, "override an attribute: name=value (repeatable)");
     if (set & kLimits) {
-        cmd->add_option("--max-depth", o.max_depth, "limit of nested rule applications (default 200)")
+        cmd->add_option("--max-depth", o.limits.max_depth, "limit of nested rule applications (default 200)")
             ->check(CLI::Range(1, 100000));
-        cmd->add_option("--max-shapes", o.max_shapes, "limit of shapes per run (default 20000000)")
+        cmd->add_option("--max-shapes", o.limits.max_shapes, "limit of shapes per run (default 20000000)")
             ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
         const auto range = CLI::Range(std::uint64_t(1), std::uint64_t(1) << 62);
-        cmd->add_option("--max-shape-vertices", o.max_shape_vertices,
+        cmd->add_option("--max-shape-vertices", o.limits.max_shape_vertices,
                         "limit of one shape's geometry vertices (default 4194304)")->check(range);
-        cmd->add_option("--max-triangles", o.max_triangles,
+        cmd->add_option("--max-triangles", o.limits.max_triangles,
                         "limit of triangles per run, inserted assets included (default 1000000000)")->check(range);
-        cmd->add_option("--max-eval-steps", o.max_eval_steps,
+        cmd->add_option("--max-eval-steps", o.limits.max_eval_steps,
                         "limit of expression evaluation steps per lot (default 1000000000)")->check(range);
-        cmd->add_option("--max-string-length", o.max_string_length,
+        cmd->add_option("--max-string-length", o.limits.max_string_length,
                         "limit of a string value's length in bytes (default 16777216)")->check(range);
-        cmd->add_option("--max-array-size", o.max_array_size,
+        cmd->add_option("--max-array-size", o.limits.max_array_size,
                         "limit of an array value's elements (default 16777216)")->check(range);
-        cmd->add_option("--max-asset-bytes", o.max_asset_bytes,
+        cmd->add_option("--max-asset-bytes", o.limits.max_asset_bytes,
                         "limit of an asset file's size, and of each file it names (default 268435456)")->check(range);
-        cmd->add_option("--max-asset-vertices", o.max_asset_vertices,
+        cmd->add_option("--max-asset-vertices", o.limits.max_asset_vertices,
                         "limit of an asset's vertices (default 16777216)")->check(range);
         cmd->add_option_function<std::uint64_t>(
                "--max-input-bytes", [](const std::uint64_t& v) { set_max_input_bytes(v); },

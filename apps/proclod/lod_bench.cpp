@@ -51,6 +51,34 @@ StrategyResult run_ours(const LodPipeline& lp, const std::vector<Lot>& lots, con
     return r;
 }
 
+/// What an engine or a writer does with a frame of ours: "draw" makes the
+/// frame's draw list (reusing one list: no mesh copied), "build" the frame's
+/// self-contained Model (every mesh copied, as the writers need).
+StrategyResult run_frames_as(const std::string& name, const LodPipeline& lp, const std::vector<Lot>& lots,
+                             const DeriveOptions& dopt, const LodSettings& settings, LevelCache& cache, int first,
+                             int last, Diagnostics& diags) {
+    StrategyResult r;
+    r.name = name;
+    const auto t0 = Clock::now();
+    LodScene scene(derive(*lp.rewritten, lots, dopt, diags), settings, cache, diags);
+    r.setup_seconds = since(t0);
+    DrawList list;
+    for (int i = first; i <= last; ++i) {
+        const auto t = Clock::now();
+        const FrameChoice c = scene.choose(*lp.keep, lp.config.camera_at_frame(i));
+        std::uint64_t tris = 0;
+        if (name == "draw") {
+            scene.draw(c, list, diags);
+            tris = list.stats.triangles;
+        } else {
+            tris = scene.build(c, diags).triangle_count();
+        }
+        r.frame_seconds.push_back(since(t));
+        r.frame_triangles.push_back(tris);
+    }
+    return r;
+}
+
 StrategyResult run_standard(const LodPipeline& lp, const std::vector<Lot>& lots, const DeriveOptions& dopt,
                             const LodSettings& settings, int first, int last, Diagnostics& diags) {
     StrategyResult r;
@@ -212,6 +240,8 @@ std::vector<StrategyResult> run_lod_bench(const LodPipeline& lp, const std::vect
             const int n = options.standard_frames;
             r = run_standard(lp, lots, derive_options, settings, first, n >= 0 ? std::min(last, first + n - 1) : last,
                              diags);
+        } else if (s == "draw" || s == "build") {
+            r = run_frames_as(s, lp, lots, derive_options, settings, cache, first, last, diags);
         } else if (s == "engine") {
             r = run_engine(lp, lots, derive_options, settings, first, last, diags);
         } else {

@@ -200,7 +200,9 @@ public:
         cmd->add_option("--config", config_, "LoD configuration (TOML)")->required()->check(CLI::ExistingFile);
         add_lot_options(cmd, lots_);
         cmd->add_option("--frames", frames_, "frames A:B of the camera path (default: all)");
-        cmd->add_option("--strategies", strategies_, "comma-separated: ours,standard,engine (default: all)");
+        cmd->add_option("--strategies", strategies_,
+                        "comma-separated: ours,standard,engine (default), and draw (a frame's draw list) or build "
+                        "(a frame's model, meshes copied)");
         cmd->add_option("--standard-frames", standard_frames_, "frames the standard strategy runs (default: all)")
             ->check(CLI::Range(1, 1000000));
         cmd->add_option("--json", json_, "write the figures as JSON");
@@ -233,8 +235,9 @@ int BenchCommand::run(Diagnostics& diags) {
         std::size_t b = strategies_.find(',', a);
         if (b == std::string::npos) b = strategies_.size();
         const std::string s = strategies_.substr(a, b - a);
-        if (s != "ours" && s != "standard" && s != "engine") {
-            std::cerr << "proclod: error: --strategies takes ours, standard and engine (got '" << s << "')\n";
+        if (s != "ours" && s != "standard" && s != "engine" && s != "draw" && s != "build") {
+            std::cerr << "proclod: error: --strategies takes ours, standard, engine, draw and build (got '" << s
+                      << "')\n";
             return 2;
         }
         bo.strategies.push_back(s);

@@ -18,6 +18,7 @@
 // Exit codes: 0 success, 1 errors in the input (diagnostics printed),
 // 2 wrong command-line usage.
 #include "cli.hpp"
+#include "proclod/version.hpp"
 
 #include <algorithm>
 #include <iostream>
@@ -27,7 +28,7 @@ using namespace proclod;
 int main(int argc, char** argv) {
     CLI::App app{"proclod: procedural architecture with customizable level of detail"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "proclod 0.1.0");
+    app.set_version_flag("--version", "proclod " PROCLOD_VERSION);
 
     std::vector<std::unique_ptr<cli::Command>> commands;
     commands.push_back(cli::derive_command());

@@ -16,6 +16,7 @@
 #include "proclod/diagnostics.hpp"
 #include "proclod/image.hpp"
 #include "proclod/camera.hpp"
+#include "proclod/lod.hpp"
 #include "proclod/model.hpp"
 
 #include <glm/glm.hpp>
@@ -249,5 +250,12 @@ void bleed_colors(Image& image);
 /// go to `diags`.
 int bake_impostors(GlContext& ctx, const Model& model, const std::string& dir, const ImpostorOptions& options,
                    Diagnostics& diags, bool overwrite = false);
+
+/// Bakes the images `runtime` lacks (LodRuntime::missing_impostors) into its
+/// impostor folder with an offscreen context of its own, then reloads them.
+/// Returns the number of images written. Without an OpenGL context, or
+/// without an impostor folder, a warning says why and the impostors stay
+/// untextured. Not to be called while the runtime draws.
+int bake_impostors(LodRuntime& runtime, Diagnostics& diags, const ImpostorOptions& options = {});
 
 }  // namespace proclod

@@ -13,6 +13,7 @@
 #include <pthread.h>
 
 #include <algorithm>
+#include <cassert>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -142,20 +143,20 @@ bool Deriver::stack_exhausted(const SourceLoc& loc, bool rule) {
 }
 
 bool Deriver::string_fits(std::size_t size, const SourceLoc& loc) {
-    if (size <= shared_.options.max_string_length) return true;
+    if (size <= shared_.options.limits.max_string_length) return true;
     if (!aborted_)
         shared_.diags.error(loc, "string of " + std::to_string(size) + " bytes exceeds the string length limit of " +
-                                     std::to_string(shared_.options.max_string_length) +
+                                     std::to_string(shared_.options.limits.max_string_length) +
                                      " (raise it with --max-string-length); derivation of this lot stopped");
     aborted_ = true;
     return false;
 }
 
 bool Deriver::array_fits(std::size_t size, const SourceLoc& loc) {
-    if (size <= shared_.options.max_array_size) return true;
+    if (size <= shared_.options.limits.max_array_size) return true;
     if (!aborted_)
         shared_.diags.error(loc, "array of " + std::to_string(size) + " elements exceeds the array size limit of " +
-                                     std::to_string(shared_.options.max_array_size) +
+                                     std::to_string(shared_.options.limits.max_array_size) +
                                      " (raise it with --max-array-size); derivation of this lot stopped");
     aborted_ = true;
     return false;
@@ -274,19 +275,19 @@ void Deriver::op_focus(const ast::Stmt& st, Shape& cur, const Frame& f) {
 
 bool Deriver::count_triangles(std::uint64_t n, const SourceLoc& at) {
     const std::uint64_t total = shared_.triangles.fetch_add(n, std::memory_order_relaxed) + n;
-    if (total <= shared_.options.max_triangles) return true;
+    if (total <= shared_.options.limits.max_triangles) return true;
     if (!shared_.triangle_limit_hit.exchange(true))
-        shared_.diags.error(at, "triangle limit of " + std::to_string(shared_.options.max_triangles) +
+        shared_.diags.error(at, "triangle limit of " + std::to_string(shared_.options.limits.max_triangles) +
                                     " triangles reached (raise it with --max-triangles); derivation stopped");
     aborted_ = true;
     return false;
 }
 
 bool Deriver::shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, const char* what) {
-    if (vertices <= shared_.options.max_shape_vertices) return true;
+    if (vertices <= shared_.options.limits.max_shape_vertices) return true;
     shared_.diags.error(at, std::string(what) + " makes a shape of " + std::to_string(vertices) +
                                 " vertices, more than the limit of " +
-                                std::to_string(shared_.options.max_shape_vertices) +
+                                std::to_string(shared_.options.limits.max_shape_vertices) +
                                 " (raise it with --max-shape-vertices); derivation of this lot stopped");
     aborted_ = true;
     return false;
@@ -295,9 +296,9 @@ bool Deriver::shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, con
 bool Deriver::count_shape(const SourceLoc& loc, const std::string& rule) {
     ++out_.shapes;
     std::uint64_t n = shared_.shapes.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (n > shared_.options.max_shapes) {
+    if (n > shared_.options.limits.max_shapes) {
         if (!shared_.shape_limit_hit.exchange(true))
-            shared_.diags.error(loc, "shape limit of " + std::to_string(shared_.options.max_shapes) +
+            shared_.diags.error(loc, "shape limit of " + std::to_string(shared_.options.limits.max_shapes) +
                                          " shapes reached in rule '" + rule +
                                          "' (raise it with --max-shapes); derivation stopped");
         aborted_ = true;
@@ -327,8 +328,8 @@ void Deriver::run(int start_rule) {
 void Deriver::apply_rule(int rule, Shape& s, std::vector<Value> args, int depth, SourceLoc call) {
     const RuleInfo& r = shared_.program.rules[rule];
     if (aborted_ || !count_shape(call, r.qname)) return;
-    if (depth >= shared_.options.max_depth) {
-        shared_.diags.error(call, "derivation depth limit of " + std::to_string(shared_.options.max_depth) +
+    if (depth >= shared_.options.limits.max_depth) {
+        shared_.diags.error(call, "derivation depth limit of " + std::to_string(shared_.options.limits.max_depth) +
                                       " reached in rule '" + r.qname +
                                       "' (runaway recursion? raise it with --max-depth); this branch stops here");
         return;
@@ -535,7 +536,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::vector<std::string> roots{std::filesystem::path(program.main_path).parent_path().string(), root};
     roots.insert(roots.end(), options.allowed_roots.begin(), options.allowed_roots.end());
     AssetLibrary assets(root, roots);
-    assets.set_limits(options.max_asset_bytes, options.max_asset_vertices);
+    assets.set_limits(options.limits.max_asset_bytes, options.limits.max_asset_vertices);
     Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}, {}, {}};
     shared.attr_overrides.resize(program.attrs.size());
     shared.attr_overridden.assign(program.attrs.size(), false);
@@ -575,7 +576,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         const int wanted = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
         const int workers = int(std::min<std::size_t>(lots.size(), std::size_t(std::max(wanted, 1))));
         std::atomic<std::size_t> next{0};
-        run_on_big_stacks(workers, derivation_stack_bytes(options.max_depth), [&] {
+        run_on_big_stacks(workers, derivation_stack_bytes(options.limits.max_depth), [&] {
             for (std::size_t i; (i = next.fetch_add(1)) < lots.size();) derive_lot(i);
         });
     }
@@ -647,6 +648,19 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     }
     model.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return model;
+}
+
+}  // namespace proclod
+
+namespace proclod {
+
+Model derive(const Rules& rules, const std::vector<Lot>& lots, const DeriveOptions& options, Diagnostics& diags) {
+    assert(rules.valid() && "derive() of rules that did not load");
+    if (!rules.valid()) {
+        diags.error(SourceLoc{intern_path(rules.path()), 0, 0}, "the rules did not load; nothing derived");
+        return {};
+    }
+    return derive(rules.program(), lots, options, diags);
 }
 
 }  // namespace proclod

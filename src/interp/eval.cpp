@@ -132,8 +132,8 @@ Value Deriver::attr_value(int id, Shape& s) {
 
 Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
     if (aborted_) return Value(0.0);
-    if (++eval_steps_ > shared_.options.max_eval_steps) {
-        shared_.diags.error(e.loc, "expression evaluation limit of " + std::to_string(shared_.options.max_eval_steps) +
+    if (++eval_steps_ > shared_.options.limits.max_eval_steps) {
+        shared_.diags.error(e.loc, "expression evaluation limit of " + std::to_string(shared_.options.limits.max_eval_steps) +
                                        " steps reached for this lot (runaway recursion? raise it with "
                                        "--max-eval-steps); derivation of this lot stopped");
         aborted_ = true;

@@ -254,7 +254,7 @@ static bool op_split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int
         if (m == "noAdjust") adjust = false;
     }
     double length = cur.size[axis];
-    const std::uint64_t max_shapes = d.shared_.options.max_shapes;
+    const std::uint64_t max_shapes = d.shared_.options.limits.max_shapes;
     SplitPlanner planner{d, cur, f, length, double(max_shapes)};
     std::vector<SplitItem> items = planner.plan(st.parts, st.repeat, length);
     if (planner.over) {

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <unordered_map>
 
 namespace proclod {
 
@@ -96,14 +97,133 @@ LodScene::LodScene(Model model, LodSettings settings, LevelCache& cache, Diagnos
     const std::size_t slots = settings_.levels > 0 ? meshes * std::size_t(steps + 1) : 0;
     level_tris_ = std::make_unique<std::atomic<std::int64_t>[]>(slots);
     for (std::size_t i = 0; i < slots; ++i) level_tris_[i].store(-1, std::memory_order_relaxed);
+    level_mesh_ = std::make_unique<std::atomic<std::shared_ptr<const ReducedMesh>>[]>(slots);
     build_products();
-    for (const Leaf& l : model_.leaves) {
+    std::map<std::pair<std::int32_t, std::uint32_t>, std::uint32_t> pair_ids;
+    shows_asset_.assign(model_.assets.size(), 0);
+    for (std::size_t i = 0; i < model_.leaves.size(); ++i) {
+        const Leaf& l = model_.leaves[i];
         if (l.mesh < 0) continue;
         const std::uint32_t tris = std::uint32_t(model_.meshes[std::size_t(l.mesh)].triangle_count());
-        if (l.lod_group < 0) static_tris_ += tris;
-        else lod_leaves_.push_back({l.mesh, l.lod_group, tris, l.part == 0});
+        if (l.lod_group < 0) {
+            static_tris_ += tris;
+            static_leaves_.push_back(std::uint32_t(i));
+            continue;
+        }
+        const auto [at, fresh] = pair_ids.emplace(std::make_pair(l.mesh, l.material), std::uint32_t(pairs_.size()));
+        if (fresh) pairs_.push_back(at->first);
+        lod_leaves_.push_back({l.mesh, l.lod_group, tris, std::uint32_t(i), at->second, l.asset, l.part == 0});
+        if (l.asset >= 0) shows_asset_[std::size_t(l.asset)] = 1;
     }
+    impostor_materials_.resize(model_.assets.size());
+    for (Material& m : impostor_materials_) m.alpha_mask = true;
+    reload_impostor_images();
     if (settings_.need_level_errors && settings_.levels > 0) build_level_errors(diags);
+}
+
+void LodScene::reload_impostor_images() {
+    for (std::size_t a = 0; a < impostor_materials_.size(); ++a) {
+        Material& m = impostor_materials_[a];
+        m.texture = settings_.impostor_dir.empty() ? std::string() : impostor_image(std::int32_t(a));
+        std::error_code ec;
+        m.texture_file = !m.texture.empty() && std::filesystem::exists(m.texture, ec) ? m.texture : std::string();
+    }
+}
+
+int LodScene::missing_impostor_images() const {
+    int missing = 0;
+    for (std::size_t a = 0; a < impostor_materials_.size(); ++a)
+        if (shows_asset_[a] && impostor_materials_[a].texture_file.empty()) ++missing;
+    return missing;
+}
+
+std::shared_ptr<const ReducedMesh> LodScene::level_mesh(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const {
+    if (settings_.levels <= 0) return reduced(mesh, level, diags);
+    std::atomic<std::shared_ptr<const ReducedMesh>>& slot =
+        level_mesh_[std::size_t(mesh) * std::size_t(settings_.levels + 1) + std::size_t(level)];
+    std::shared_ptr<const ReducedMesh> r = slot.load(std::memory_order_acquire);
+    if (!r) {
+        // The cache builds each level once, so two threads racing here agree.
+        r = reduced(mesh, level, diags);
+        slot.store(r, std::memory_order_release);
+    }
+    return r;
+}
+
+void LodScene::draw(const FrameChoice& choice, DrawList& out, Diagnostics& diags) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
+    out.static_leaves = static_leaves_;
+    FrameStats& st = out.stats;
+    st = choice.stats;
+    st.triangles = static_tris_;
+    st.lod_triangles = st.full = st.reduced = st.impostor = st.culled = 0;
+    // Batch of each (pair, level) and of each asset's impostor: dense when
+    // the levels are quantized, hashed for continuous keep.
+    const std::size_t stride = std::size_t(levels) + 1;
+    const bool dense = settings_.levels > 0;
+    std::vector<std::int32_t> slot(dense ? pairs_.size() * stride : 0, -1);
+    std::unordered_map<std::uint64_t, std::int32_t> sparse;
+    std::vector<std::int32_t> impostor_slot(model_.assets.size(), -1);
+    std::vector<std::uint64_t> batch_tris;  // triangles of each batch's mesh
+    std::size_t used = 0;
+    auto batch_for = [&](std::int32_t& index, auto&& fill) -> std::size_t {
+        if (index < 0) {
+            index = std::int32_t(used);
+            if (used == out.batches.size()) out.batches.emplace_back();
+            DrawBatch& b = out.batches[used++];
+            b.instances.clear();
+            fill(b);
+            batch_tris.push_back(b.mesh->triangle_count());
+        }
+        return std::size_t(index);
+    };
+    for (const LodLeaf& l : lod_leaves_) {
+        const std::int32_t level = choice.level[std::size_t(l.group)];
+        if (level == kCulled) {
+            ++st.culled;
+            continue;
+        }
+        std::size_t b = 0;
+        if (level == kImpostor) {
+            // One quad per asset instance, carried by its first part.
+            if (!l.first_part) continue;
+            ++st.impostor;
+            b = batch_for(impostor_slot[std::size_t(l.asset)], [&](DrawBatch& nb) {
+                nb.kind = Leaf::LodKind::Impostor;
+                nb.level = -1;
+                nb.asset = l.asset;
+                nb.mesh = std::shared_ptr<const TriMesh>(std::shared_ptr<const TriMesh>(),
+                                                         &impostor_quads_[std::size_t(l.asset)]);
+                nb.material = &impostor_materials_[std::size_t(l.asset)];
+            });
+        } else {
+            const bool full = level >= levels;
+            if (full) ++st.full;
+            else ++st.reduced;
+            std::int32_t& index = dense ? slot[std::size_t(l.pair) * stride + std::size_t(std::min(level, levels))]
+                                        : sparse.try_emplace(std::uint64_t(l.pair) * stride + std::uint64_t(level), -1)
+                                              .first->second;
+            b = batch_for(index, [&](DrawBatch& nb) {
+                nb.kind = full ? Leaf::LodKind::Full : Leaf::LodKind::Reduced;
+                nb.level = full ? -1 : level;
+                nb.asset = l.asset;
+                nb.material = &model_.materials[pairs_[l.pair].second];
+                if (full) {
+                    nb.mesh = std::shared_ptr<const TriMesh>(std::shared_ptr<const TriMesh>(),
+                                                             &model_.meshes[std::size_t(l.mesh)]);
+                } else {
+                    std::shared_ptr<const ReducedMesh> r = level_mesh(l.mesh, level, diags);
+                    nb.mesh = std::shared_ptr<const TriMesh>(r, &r->mesh);
+                }
+            });
+        }
+        out.batches[b].instances.push_back(l.leaf);
+        st.triangles += batch_tris[b];
+        st.lod_triangles += batch_tris[b];
+    }
+    out.batches.resize(used);
+    st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void LodScene::build_products() {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "interp/derive.hpp"
+#include "proclod/lod.hpp"
 #include "proclod/diagnostics.hpp"
 #include "lod/keep.hpp"
 #include "lod/product.hpp"
@@ -44,15 +45,6 @@ struct LodSettings {
 /// The impostor folder is left to the caller.
 LodSettings lod_settings(const LodConfig& config);
 
-/// What one frame made.
-struct FrameStats {
-    std::uint64_t triangles = 0;   ///< of every leaf shown, LoD or not
-    std::uint64_t lod_triangles = 0;  ///< of InsertLoD products only
-    std::uint64_t full = 0, reduced = 0, impostor = 0, culled = 0;  ///< InsertLoD products by form
-    std::uint64_t groups = 0;      ///< ConditionalLoD groups evaluated
-    double seconds = 0.0;          ///< wall time of evaluate()
-};
-
 /// Per-frame choices: keep per group, level per group (levels = full,
 /// -2 impostor, -3 culled).
 struct FrameChoice {
@@ -80,6 +72,18 @@ public:
     /// Keeps and levels only (stats.groups and seconds set).
     FrameChoice choose(const KeepProgram& keep, const Camera& camera) const;
 
+    /// The frame as a draw list that references the scene's own meshes (see
+    /// DrawList): one batch per (mesh, level, material) in use, in the order
+    /// the leaves first use them; stats count the meshes drawn. `out`'s
+    /// vectors are reused. Thread safe.
+    void draw(const FrameChoice& choice, DrawList& out, Diagnostics& diags) const;
+
+    /// Looks again for the impostor images of the scene's assets (after they
+    /// were baked); draw() gives impostor materials the images found.
+    void reload_impostor_images();
+    /// Assets shown by InsertLoD products that have no impostor image.
+    int missing_impostor_images() const;
+
     /// The frame as a model for the writers: InsertLoD products get their
     /// full, reduced or impostor mesh (shared between instances), culled ones
     /// are left out; Leaf::keep, level and lod_kind are set.
@@ -106,19 +110,33 @@ private:
     struct LodLeaf {
         std::int32_t mesh, group;
         std::uint32_t full_tris;
+        std::uint32_t leaf;   ///< Model::leaves index
+        std::uint32_t pair;   ///< pairs_ index of its (mesh, material)
+        std::int32_t asset;   ///< Model::assets index
         bool first_part;
     };
     std::vector<LodLeaf> lod_leaves_;
+    /// Model::leaves indices of the leaves with geometry and no LoD group.
+    std::vector<std::uint32_t> static_leaves_;
+    /// The (mesh, material) pairs of the LoD leaves, numbered densely: draw()
+    /// finds a batch by (pair, level) without hashing.
+    std::vector<std::pair<std::int32_t, std::uint32_t>> pairs_;
+    std::vector<Material> impostor_materials_;    ///< per Model::assets entry
+    std::vector<char> shows_asset_;               ///< per Model::assets entry: an InsertLoD product shows it
     std::uint64_t static_tris_ = 0;
     std::vector<std::uint64_t> mesh_hash_;    ///< content key per model mesh (0: not an InsertLoD asset)
     std::vector<TriMesh> impostor_quads_;     ///< per Model::assets entry
     /// Triangles per (mesh, level) once known, -1 before (lock-free reads:
     /// evaluate() consults it for every leaf of every frame).
     mutable std::unique_ptr<std::atomic<std::int64_t>[]> level_tris_;
+    /// The reduced mesh per (mesh, level) once fetched (draw() asks for it
+    /// on every frame; the cache would lock for each).
+    mutable std::unique_ptr<std::atomic<std::shared_ptr<const ReducedMesh>>[]> level_mesh_;
 
     void build_products();
     void build_level_errors(Diagnostics& diags);
     std::int64_t level_triangles(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const;
+    std::shared_ptr<const ReducedMesh> level_mesh(std::int32_t mesh, std::int32_t level, Diagnostics& diags) const;
 };
 
 /// Where the impostor image of the asset with content hash `asset_hash` lives

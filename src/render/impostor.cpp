@@ -183,4 +183,22 @@ int bake_impostors(GlContext& ctx, const Model& model, const std::string& dir, c
     return written;
 }
 
+int bake_impostors(LodRuntime& runtime, Diagnostics& diags, const ImpostorOptions& options) {
+    if (runtime.missing_impostors() == 0) return 0;
+    if (runtime.impostor_dir().empty()) {
+        diags.warning({}, "impostor: no impostor folder (LodOptions::impostor_dir or cache_dir); impostors stay "
+                          "untextured");
+        return 0;
+    }
+    std::string error;
+    const std::unique_ptr<GlContext> ctx = GlContext::create(&error);
+    if (!ctx) {
+        diags.warning({}, "impostor: no offscreen OpenGL (" + error + "); impostors stay untextured");
+        return 0;
+    }
+    const int written = bake_impostors(*ctx, runtime.model(), runtime.impostor_dir(), options, diags);
+    runtime.reload_impostors();
+    return written;
+}
+
 }  // namespace proclod
