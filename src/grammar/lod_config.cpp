@@ -1,4 +1,4 @@
-// Reader for the LoD configuration (DESIGN.md §4). toml++ parses the file;
+// Reader for the LoD configuration (docs/LOD_CONFIG.md). toml++ parses the file;
 // this checks its structure and values, reporting every problem it finds with
 // file:line:col, and records where the text of the keep expression and of the
 // focus selects sits in the file so later compilers can point into it.

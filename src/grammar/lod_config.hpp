@@ -1,4 +1,4 @@
-// The LoD configuration (DESIGN.md §4, the paper's "LoD user configuration
+// The LoD configuration (docs/LOD_CONFIG.md, the paper's "LoD user configuration
 // script"): a TOML file beside the rules holding the camera (one view or a
 // path), the Focus definitions, which Insert rules get LoD and the keep
 // expression. This reader only checks the file's structure and values; the

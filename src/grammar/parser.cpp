@@ -1,4 +1,4 @@
-// Recursive-descent parser for the CGA dialect (DESIGN.md §3).
+// Recursive-descent parser for CGA, the CityEngine rule language.
 //
 // Grammar sketch (CityEngine CGA):
 //   file     := { annotation* decl }

@@ -1,5 +1,11 @@
 // Shape operations with CityEngine CGA semantics: extrude, comp, split,
 // insert, scope transformations, roofs, setback/offset, materials.
+//
+// Split (with absolute, floating ~ and relative ' sizes and repeat groups),
+// comp (component split into faces, edges and vertices with selectors) and
+// the scope they work in follow P. Müller, P. Wonka, S. Haegler, A. Ulmer,
+// L. Van Gool, "Procedural Modeling of Buildings", ACM SIGGRAPH 2006
+// (sections 3-5), as CityEngine's CGA defines them today.
 #include "interp/interp.hpp"
 
 #include "geometry/boolean2d.hpp"
