@@ -167,11 +167,10 @@ TEST(InterpreterLimits, SeveralLotsOnSeveralThreadsStillDerive) {
 TEST(InputLimits, LotFileLargerThanTheLimitIsAnError) {
     const fs::path file = fs::temp_directory_path() / ("proclod_limits_lots_" + std::to_string(::getpid()) + ".geojson");
     std::ofstream(file) << R"({"type": "Polygon", "coordinates": [[[0, 0], [10, 0], [10, 10], [0, 10], [0, 0]]]})";
-    const std::uint64_t saved = max_input_bytes();
-    set_max_input_bytes(20);
+    Limits small;
+    small.max_input_bytes = 20;
     Diagnostics d;
-    EXPECT_TRUE(read_lots(file.string(), d).empty());
-    set_max_input_bytes(saved);
+    EXPECT_TRUE(read_lots(file.string(), d, nullptr, small).empty());
     ASSERT_EQ(d.error_count(), 1);
     EXPECT_TRUE(contains(d.all()[0].str(), "more than the input size limit of 20 bytes (raise it with --max-input-bytes)"))
         << d.all()[0].str();

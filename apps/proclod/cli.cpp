@@ -59,14 +59,14 @@ bool parse_lot_size(const std::string& text, double& w, double& d) {
 
 }  // namespace
 
-std::vector<Lot> make_lots(const LotOptions& lo, Diagnostics& diags, int& exit_code) {
+std::vector<Lot> make_lots(const LotOptions& lo, const Limits& limits, Diagnostics& diags, int& exit_code) {
     exit_code = 0;
     if (!lo.lots_file.empty()) {
         LotSource source;
-        std::vector<Lot> lots = read_lots(lo.lots_file, diags, &source);
+        std::vector<Lot> lots = read_lots(lo.lots_file, diags, &source, limits);
         if (!lo.lot_map.empty()) {
             LotMap map;
-            if (!load_lot_map(lo.lot_map, map, diags)) {
+            if (!load_lot_map(lo.lot_map, map, diags, limits)) {
                 exit_code = 1;
                 return {};
             }
@@ -116,9 +116,8 @@ void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
                         "limit of an asset file's size, and of each file it names (default 268435456)")->check(range);
         cmd->add_option("--max-asset-vertices", o.limits.max_asset_vertices,
                         "limit of an asset's vertices (default 16777216)")->check(range);
-        cmd->add_option_function<std::uint64_t>(
-               "--max-input-bytes", [](const std::uint64_t& v) { set_max_input_bytes(v); },
-               "limit of an input file's size: rule files, lots, lot maps (default 268435456)")->check(range);
+        cmd->add_option("--max-input-bytes", o.limits.max_input_bytes,
+                        "limit of an input file's size: rule files, lots, lot maps (default 268435456)")->check(range);
     }
     if (set & kThreads)
         cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::Range(0, 1024));

@@ -62,7 +62,7 @@ void add_lot_options(CLI::App* cmd, LotOptions& lots, const std::string& note = 
 
 /// The lots the options name. On failure `exit_code` is 2 for a bad --lot
 /// (usage) and 1 for a bad lot file (input), and the result is empty.
-std::vector<Lot> make_lots(const LotOptions& lo, Diagnostics& diags, int& exit_code);
+std::vector<Lot> make_lots(const LotOptions& lo, const Limits& limits, Diagnostics& diags, int& exit_code);
 
 /// A derivation's options as the command line gives them.
 struct DeriveArgs {

@@ -45,10 +45,10 @@ public:
         if (out_.empty()) out_ = "out.glb";
         if (!output_writable("-o", out_, true) || !output_writable("--stats", stats_)) return 1;
         int rc = 0;
-        const std::vector<Lot> lots = make_lots(lots_, diags, rc);
+        const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
         if (rc) return rc;
         const DeriveOptions& o = derive_.options;
-        auto program = load_program(rules_, diags, o.allowed_roots);
+        auto program = load_program(rules_, diags, o.allowed_roots, o.limits);
         if (!program || diags.has_errors()) {
             std::fprintf(stderr, "proclod: %d error(s); nothing derived\n", diags.error_count());
             return 1;

@@ -92,10 +92,10 @@ int LodCommand::run(Diagnostics& diags) {
     const DeriveOptions& o = derive_.options;
     diags.set_strict(strict_);
     int rc = 0;
-    const std::vector<Lot> lots = make_lots(lots_, diags, rc);
+    const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
     if (rc) return rc;
     LodPipeline lp;
-    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots)) {
+    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots, o.limits)) {
         std::fprintf(stderr, "proclod: %d error(s); nothing derived\n", diags.error_count());
         return 1;
     }
@@ -225,10 +225,10 @@ int BenchCommand::run(Diagnostics& diags) {
     const DeriveOptions& o = derive_.options;
     if (!output_writable("--json", json_)) return 1;
     int rc = 0;
-    const std::vector<Lot> lots = make_lots(lots_, diags, rc);
+    const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
     if (rc) return rc;
     LodPipeline lp;
-    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots)) return 1;
+    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots, o.limits)) return 1;
     BenchOptions bo;
     bo.strategies.clear();
     for (std::size_t a = 0; a <= strategies_.size();) {

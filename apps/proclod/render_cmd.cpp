@@ -55,10 +55,10 @@ protected:
     /// code, 0 when everything is ready.
     int prepare_inputs(LodInputs& in, Diagnostics& diags) {
         int rc = 0;
-        in.lots = make_lots(lots_, diags, rc);
+        in.lots = make_lots(lots_, derive_.options.limits, diags, rc);
         if (rc) return rc;
         const DeriveOptions& o = derive_.options;
-        if (!prepare_lod(input_, config_, o.start_rule, in.lp, diags, o.allowed_roots)) return 1;
+        if (!prepare_lod(input_, config_, o.start_rule, in.lp, diags, o.allowed_roots, o.limits)) return 1;
         LodSettings settings = lod_settings(in.lp.config);
         const std::string cache_dir = cache_folder(cache_, in.lp.config);
         settings.impostor_dir = impostor_folder(cache_dir, out_.empty() ? std::string("x") : out_);
@@ -296,14 +296,14 @@ public:
         if (!finish_derive_args(derive_)) return 2;
         const DeriveOptions& o = derive_.options;
         int rc = 0;
-        const std::vector<Lot> lots = make_lots(lots_, diags, rc);
+        const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
         if (rc) return rc;
-        auto original = load_program(rules_, diags, o.allowed_roots);
+        auto original = load_program(rules_, diags, o.allowed_roots, o.limits);
         if (!original || diags.has_errors()) return 1;
         // The assets an InsertLoD may replace: every i() once rewritten for LoD.
         LodRewrite rw;
         if (!rewrite_for_lod(*original, LodRewriteOptions{}, rw, diags)) return 1;
-        auto program = build_program(std::move(rw.file), diags, o.allowed_roots, std::move(rw.imports));
+        auto program = build_program(std::move(rw.file), diags, o.allowed_roots, std::move(rw.imports), o.limits);
         if (!program || diags.has_errors()) return 1;
         const Model model = derive(*program, lots, o, diags);
         GlContext* ctx = required_gl_context("bake", diags);

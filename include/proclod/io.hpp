@@ -5,6 +5,7 @@
 
 #include "proclod/diagnostics.hpp"
 #include "proclod/geometry.hpp"
+#include "proclod/limits.hpp"
 #include "proclod/lot.hpp"
 #include "proclod/model.hpp"
 
@@ -50,8 +51,10 @@ vec2 geo_to_local(double lon, double lat, const GeoOrigin& origin);
 /// attribute override, as text (start_rule / startRule: the start rule); see
 /// lot_map.hpp to map other names (OpenStreetMap tags) onto a grammar's.
 /// Problems are reported to `diags`; returns the lots read. `source`, when
-/// given, tells how the coordinates were placed.
-std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSource* source = nullptr);
+/// given, tells how the coordinates were placed. The file is read within
+/// `limits` (max_input_bytes; an OBJ file's vertices within max_asset_vertices).
+std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSource* source = nullptr,
+                           const Limits& limits = {});
 
 /// glTF 2.0: binary GLB when `path` ends in .glb, JSON + embedded buffer for .gltf.
 bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags);

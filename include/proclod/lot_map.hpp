@@ -88,7 +88,7 @@ inline constexpr double kStreetFrontReach = 60.0;
 
 /// Reads and checks a lot map; problems go to `diags` (file:line:col).
 /// Returns false when the file is unreadable or has errors.
-bool load_lot_map(const std::string& path, LotMap& out, Diagnostics& diags);
+bool load_lot_map(const std::string& path, LotMap& out, Diagnostics& diags, const Limits& limits = {});
 
 /// Applies `map` to each lot: start rule (when the lot has none), attributes
 /// (when the lot has none of that name), first edge (street fronts from

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "proclod/diagnostics.hpp"
+#include "proclod/limits.hpp"
 
 #include <memory>
 #include <string>
@@ -16,6 +17,8 @@ struct RulesOptions {
     /// Folders imports may be read from besides the rule file's own folder
     /// (which is always allowed); a path that leaves them is refused.
     std::vector<std::string> allowed_roots;
+    /// Limits::max_input_bytes bounds every rule file read.
+    Limits limits;
 };
 
 /// A loaded rule set. Immutable once loaded: copies share it, and any number

@@ -1,7 +1,6 @@
-// Whole-file reads of inputs under the process-wide size limit (limits.hpp).
+// Whole-file reads of inputs under a size limit (Limits::max_input_bytes).
 #include "core/files.hpp"
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -12,11 +11,6 @@ namespace proclod {
 
 namespace {
 
-std::atomic<std::uint64_t>& limit() {
-    static std::atomic<std::uint64_t> bytes{kDefaultMaxInputBytes};
-    return bytes;
-}
-
 std::string too_large(std::uint64_t size, std::uint64_t max) {
     return "is " + (size > max ? std::to_string(size) + " bytes, more" : std::string("more")) +
            " than the input size limit of " + std::to_string(max) + " bytes (raise it with --max-input-bytes)";
@@ -24,13 +18,8 @@ std::string too_large(std::uint64_t size, std::uint64_t max) {
 
 }  // namespace
 
-std::uint64_t max_input_bytes() { return limit().load(std::memory_order_relaxed); }
-
-void set_max_input_bytes(std::uint64_t bytes) { limit().store(bytes, std::memory_order_relaxed); }
-
-bool read_input_file(const std::string& path, std::string& text, std::string& error) {
+bool read_input_file(const std::string& path, std::string& text, std::string& error, std::uint64_t max) {
     namespace fs = std::filesystem;
-    const std::uint64_t max = max_input_bytes();
     std::error_code ec;
     if (fs::is_directory(path, ec)) {
         error = "is a directory";

@@ -836,9 +836,9 @@ std::unique_ptr<File> parse_source(std::string_view text, const std::string& pat
     return file;
 }
 
-std::unique_ptr<File> parse_file(const std::string& path, Diagnostics& diags) {
-    std::string text, why;  // at most max_input_bytes() (limits.hpp)
-    if (!read_input_file(path, text, why)) {
+std::unique_ptr<File> parse_file(const std::string& path, Diagnostics& diags, std::uint64_t max_input_bytes) {
+    std::string text, why;
+    if (!read_input_file(path, text, why, max_input_bytes)) {
         diags.error(SourceLoc{intern_path(path), 0, 0}, "rule file " + why);
         return nullptr;
     }

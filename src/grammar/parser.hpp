@@ -3,7 +3,9 @@
 
 #include "grammar/ast.hpp"
 #include "proclod/diagnostics.hpp"
+#include "proclod/limits.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -15,8 +17,10 @@ namespace proclod {
 /// run reports several errors. Always returns a File (possibly partial).
 std::unique_ptr<ast::File> parse_source(std::string_view text, const std::string& path, Diagnostics& diags);
 
-/// Reads and parses a file; an unreadable file is reported and gives null.
-std::unique_ptr<ast::File> parse_file(const std::string& path, Diagnostics& diags);
+/// Reads (at most `max_input_bytes`) and parses a file; an unreadable file is
+/// reported and gives null.
+std::unique_ptr<ast::File> parse_file(const std::string& path, Diagnostics& diags,
+                                      std::uint64_t max_input_bytes = Limits{}.max_input_bytes);
 
 /// Prints a file back as CGA text that parses to the same AST.
 std::string print_file(const ast::File& file);

@@ -29,7 +29,8 @@ std::string number_text(double v) {
 
 class MapReader {
 public:
-    MapReader(const std::string& path, Diagnostics& diags) : path_(path), diags_(diags) {}
+    MapReader(const std::string& path, Diagnostics& diags, std::uint64_t max_bytes)
+        : path_(path), diags_(diags), max_bytes_(max_bytes) {}
     bool read(LotMap& out);
 
 private:
@@ -50,6 +51,7 @@ private:
 
     const std::string& path_;
     Diagnostics& diags_;
+    std::uint64_t max_bytes_;
     bool ok_ = true;
 };
 
@@ -155,8 +157,8 @@ void MapReader::read_footprint(const toml::node& n, LotMap& out) {
 }
 
 bool MapReader::read(LotMap& out) {
-    std::string content, why;  // at most max_input_bytes() (limits.hpp)
-    if (!read_input_file(path_, content, why)) {
+    std::string content, why;
+    if (!read_input_file(path_, content, why, max_bytes_)) {
         diags_.error(SourceLoc{intern_path(path_), 0, 0}, "lot map " + why);
         return false;
     }
@@ -303,9 +305,9 @@ std::optional<double> parse_osm_number(const std::string& text) {
     return std::nullopt;
 }
 
-bool load_lot_map(const std::string& path, LotMap& out, Diagnostics& diags) {
+bool load_lot_map(const std::string& path, LotMap& out, Diagnostics& diags, const Limits& limits) {
     try {
-        return MapReader(path, diags).read(out);
+        return MapReader(path, diags, limits.max_input_bytes).read(out);
     } catch (const std::exception& e) {
         diags.error(SourceLoc{intern_path(path), 0, 0}, std::string("internal error while reading the lot map: ") + e.what());
         return false;

@@ -44,9 +44,9 @@ SourceLoc file_loc(const std::string& path, int line = 0, int column = 0) {
     return SourceLoc{intern_path(path), line, column};
 }
 
-bool read_text(const std::string& path, std::string& text, Diagnostics& diags) {
-    std::string why;  // at most max_input_bytes() (limits.hpp)
-    if (!read_input_file(path, text, why)) {
+bool read_text(const std::string& path, std::string& text, Diagnostics& diags, std::uint64_t max_bytes) {
+    std::string why;
+    if (!read_input_file(path, text, why, max_bytes)) {
         diags.error(file_loc(path), "cannot read lot file: it " + why);
         return false;
     }
@@ -134,7 +134,8 @@ struct Origin {
 
 class GeoJsonReader {
 public:
-    GeoJsonReader(const std::string& path, Diagnostics& diags) : path_(path), diags_(diags) {}
+    GeoJsonReader(const std::string& path, Diagnostics& diags, const Limits& limits)
+        : path_(path), diags_(diags), limits_(limits) {}
     std::vector<Lot> read();
     const LotSource& source() const { return source_; }
 
@@ -153,6 +154,7 @@ private:
 
     const std::string& path_;
     Diagnostics& diags_;
+    const Limits& limits_;
     std::vector<Lot> lots_;
     LotSource source_;
     enum class Crs { Unknown, Geographic, WebMercator, Metric } crs_ = Crs::Unknown;
@@ -187,7 +189,7 @@ std::string parse_error_text(const std::string& what) {
 
 std::vector<Lot> GeoJsonReader::read() {
     std::string text;
-    if (!read_text(path_, text, diags_)) return {};
+    if (!read_text(path_, text, diags_, limits_.max_input_bytes)) return {};
     json root;
     try {
         root = json::parse(text);
@@ -490,15 +492,15 @@ vec3 newell_normal(const std::vector<vec3>& loop) {
     return n;
 }
 
-std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags) {
-    std::string text, why;  // at most max_input_bytes() (limits.hpp)
-    if (!read_input_file(path, text, why)) {
+std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags, const Limits& limits) {
+    std::string text, why;
+    if (!read_input_file(path, text, why, limits.max_input_bytes)) {
         diags.error(file_loc(path), "cannot read lot file: it " + why);
         return {};
     }
     // tinyobjloader reads bad numbers as 0 (or undefined behaviour): checked first.
     AssetError bad;
-    if (!check_obj_vertices(path, text, std::uint64_t(1) << 24, bad)) {
+    if (!check_obj_vertices(path, text, limits.max_asset_vertices, bad)) {
         diags.error(file_loc(path), "cannot read OBJ lots: " + bad.message);
         return {};
     }
@@ -585,17 +587,17 @@ vec2 geo_to_local(double lon, double lat, const GeoOrigin& origin) {
     return {east, north};
 }
 
-std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSource* source) {
+std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSource* source, const Limits& limits) {
     if (source) *source = LotSource{};
     try {
         const std::string ext = lower_extension(path);
         if (ext == ".geojson" || ext == ".json") {
-            GeoJsonReader reader(path, diags);
+            GeoJsonReader reader(path, diags, limits);
             std::vector<Lot> lots = reader.read();
             if (source) *source = reader.source();
             return lots;
         }
-        if (ext == ".obj") return read_obj_lots(path, diags);
+        if (ext == ".obj") return read_obj_lots(path, diags, limits);
         diags.error(file_loc(path), "unknown lot format '" + ext + "' (use .geojson, .json or .obj)");
     } catch (const std::exception& e) {
         // Nothing above should throw; this keeps a bug from ending the run.

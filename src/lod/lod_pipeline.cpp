@@ -13,18 +13,19 @@
 namespace proclod {
 
 bool prepare_lod(const std::string& rules, const std::string& config_path, const std::string& start_rule,
-                 LodPipeline& out, Diagnostics& diags, const std::vector<std::string>& allowed_roots) {
+                 LodPipeline& out, Diagnostics& diags, const std::vector<std::string>& allowed_roots,
+                 const Limits& limits) {
     LodConfig config;
     if (!load_lod_config(config_path, config, diags)) return false;
-    return prepare_lod(rules, std::move(config), start_rule, out, diags, allowed_roots);
+    return prepare_lod(rules, std::move(config), start_rule, out, diags, allowed_roots, limits);
 }
 
 bool prepare_lod(const std::string& rules, LodConfig config, const std::string& start_rule, LodPipeline& out,
-                 Diagnostics& diags, const std::vector<std::string>& allowed_roots) {
+                 Diagnostics& diags, const std::vector<std::string>& allowed_roots, const Limits& limits) {
     out = LodPipeline{};
     out.config = std::move(config);
     const int errors_before = diags.error_count();
-    out.original = load_program(rules, diags, allowed_roots);
+    out.original = load_program(rules, diags, allowed_roots, limits);
     if (!out.original || diags.error_count() > errors_before) return false;
 
     LodRewriteOptions ro;
@@ -46,7 +47,7 @@ bool prepare_lod(const std::string& rules, LodConfig config, const std::string& 
         auto [at, added] = out.rewritten_imports.emplace(out.original->namespaces[n].file->path, text);
         if (!added && at->second != text) out.rewrite_conflicts.insert(at->first);
     }
-    out.rewritten = build_program(std::move(rw.file), diags, allowed_roots, std::move(rw.imports));
+    out.rewritten = build_program(std::move(rw.file), diags, allowed_roots, std::move(rw.imports), limits);
     if (!out.rewritten || diags.error_count() > errors_before) return false;
 
     // Tags the keep expression may ask about: every tag of the rewritten

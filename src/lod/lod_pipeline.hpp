@@ -37,11 +37,13 @@ struct LodPipeline {
 /// Loads `rules` and `config_path`, rewrites and compiles. Every problem goes
 /// to `diags`; returns false when anything failed (then `out` is partial).
 bool prepare_lod(const std::string& rules, const std::string& config_path, const std::string& start_rule,
-                 LodPipeline& out, Diagnostics& diags, const std::vector<std::string>& allowed_roots = {});
+                 LodPipeline& out, Diagnostics& diags, const std::vector<std::string>& allowed_roots = {},
+                 const Limits& limits = {});
 
 /// The same with a configuration already loaded (used by prepare_lod).
 bool prepare_lod(const std::string& rules, LodConfig config, const std::string& start_rule, LodPipeline& out,
-                 Diagnostics& diags, const std::vector<std::string>& allowed_roots = {});
+                 Diagnostics& diags, const std::vector<std::string>& allowed_roots = {},
+                 const Limits& limits = {});
 
 /// Writes the rewritten rules as a rule set that runs on its own: the main
 /// file to `out_main`, and every imported file at its path relative to the

@@ -15,7 +15,8 @@ std::unique_ptr<LodRuntime> LodRuntime::create(const std::string& rules_path, co
     const int errors = diags.error_count();
     auto impl = std::make_unique<Impl>();
     const DeriveOptions& d = options.derive;
-    if (!prepare_lod(rules_path, config_path, d.start_rule, impl->pipeline, diags, d.allowed_roots)) return nullptr;
+    if (!prepare_lod(rules_path, config_path, d.start_rule, impl->pipeline, diags, d.allowed_roots, d.limits))
+        return nullptr;
     const LodConfig& config = impl->pipeline.config;
     std::string cache_dir = options.cache_dir;
     if (cache_dir.empty() && config.cache_dir) cache_dir = *config.cache_dir;

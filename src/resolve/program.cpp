@@ -169,7 +169,7 @@ private:
                 if (ov->second && ov->second->path == path) child = std::move(ov->second);
                 else d_.error(sub.loc, "internal: the rewritten copy of '" + sub.path + "' does not match its import");
             } else {
-                child = parse_file(path, d_);
+                child = parse_file(path, d_, p_.max_input_bytes);
             }
             if (!child) continue;
             add_namespace(std::move(child), prefix + sub.alias + ".", id, &sub, depth + 1);
@@ -508,17 +508,19 @@ private:
 }  // namespace
 
 std::unique_ptr<Program> build_program(std::unique_ptr<File> main, Diagnostics& diags,
-                                       const std::vector<std::string>& allowed_roots, ImportOverrides overrides) {
+                                       const std::vector<std::string>& allowed_roots, ImportOverrides overrides,
+                                       const Limits& limits) {
     auto p = std::make_unique<Program>();
+    p->max_input_bytes = limits.max_input_bytes;
     Resolver(*p, diags, allowed_roots, std::move(overrides)).load(std::move(main));
     return p;
 }
 
 std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
-                                      const std::vector<std::string>& allowed_roots) {
-    auto f = parse_file(path, diags);
+                                      const std::vector<std::string>& allowed_roots, const Limits& limits) {
+    auto f = parse_file(path, diags, limits.max_input_bytes);
     if (!f) return nullptr;
-    return build_program(std::move(f), diags, allowed_roots);
+    return build_program(std::move(f), diags, allowed_roots, {}, limits);
 }
 
 }  // namespace proclod

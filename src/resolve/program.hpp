@@ -4,7 +4,9 @@
 
 #include "grammar/ast.hpp"
 #include "proclod/diagnostics.hpp"
+#include "proclod/limits.hpp"
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -53,6 +55,9 @@ public:
     std::vector<FunctionInfo> functions;
     std::vector<std::string> names;  ///< tag and shape-symbol names
     std::string main_path;
+    /// The largest rule file read (Limits::max_input_bytes), for the imports
+    /// and for every later re-read (the LoD rewrite).
+    std::uint64_t max_input_bytes = Limits{}.max_input_bytes;
 
     /// Rule id for a qualified name and arity, or -1.
     int find_rule(const std::string& qname, int arity) const;
@@ -80,8 +85,10 @@ public:
 /// when the main file cannot be read.
 /// Imports are read only from under the main file's folder and
 /// `allowed_roots` (path_within); others are refused with an error.
+/// Every file is read within `limits` (max_input_bytes).
 std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
-                                      const std::vector<std::string>& allowed_roots = {});
+                                      const std::vector<std::string>& allowed_roots = {},
+                                      const Limits& limits = {});
 
 /// Imported files given already parsed, keyed by the index their namespace
 /// gets in Program::namespaces (the main file is 0; imports follow depth
@@ -93,6 +100,6 @@ using ImportOverrides = std::map<int, std::unique_ptr<ast::File>>;
 /// of reading its path, provided the override was parsed from the same path.
 std::unique_ptr<Program> build_program(std::unique_ptr<ast::File> main, Diagnostics& diags,
                                        const std::vector<std::string>& allowed_roots = {},
-                                       ImportOverrides overrides = {});
+                                       ImportOverrides overrides = {}, const Limits& limits = {});
 
 }  // namespace proclod

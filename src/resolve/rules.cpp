@@ -15,7 +15,7 @@ Rules& Rules::operator=(const Rules&) = default;
 Rules Rules::load(const std::string& path, Diagnostics& diags, const RulesOptions& options) {
     Rules r;
     const int errors = diags.error_count();
-    std::unique_ptr<Program> p = load_program(path, diags, options.allowed_roots);
+    std::unique_ptr<Program> p = load_program(path, diags, options.allowed_roots, options.limits);
     r.valid_ = p != nullptr && diags.error_count() == errors;
     r.program_ = std::move(p);
     return r;

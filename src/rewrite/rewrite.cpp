@@ -99,7 +99,7 @@ public:
             const File& orig = *p_.namespaces[n].file;
             const std::string& path = n == 0 ? p_.main_path : orig.path;
             Diagnostics scratch;  // the file was checked when the program was loaded
-            fresh_[n] = parse_file(path, scratch);
+            fresh_[n] = parse_file(path, scratch, p_.max_input_bytes);
             if (!fresh_[n]) {
                 d_.error(SourceLoc{intern_path(path), 0, 0}, "cannot re-read '" + path + "' to rewrite it");
                 return false;
