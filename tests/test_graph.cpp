@@ -367,6 +367,26 @@ Window --> color("#ff0000")
     EXPECT_EQ(g.nodes()[n("R3")].ops, "extrude(1)");
 }
 
+// insert() is i() under its long name: both mark the rule as inserting, and
+// no other operation does (the flag once compared a table index with an
+// operation id, which only i's index happened to equal).
+TEST(RuleGraph, InsertUnderEitherNameMarksTheRule) {
+    auto b = build(R"(
+Lot --> Short Long Scaled Box
+Short --> i("x.obj")
+Long --> insert("x.obj")
+Scaled --> s(1, 1, 1) t(0, 0, 0) r(0, 0, 0) Box.
+Box --> extrude(1) comp(f) { all: X. }
+)");
+    RuleGraph g = RuleGraph::build(*b->program, b->rule("Lot"));
+    auto inserts = [&](const char* r) { return g.nodes()[std::size_t(g.node_of_rule(b->rule(r)))].inserts; };
+    EXPECT_TRUE(inserts("Short"));
+    EXPECT_TRUE(inserts("Long"));
+    EXPECT_FALSE(inserts("Scaled"));
+    EXPECT_FALSE(inserts("Box"));
+    EXPECT_FALSE(inserts("Lot"));
+}
+
 // ------------------------------------------------------------------ DOT
 
 // Braces and brackets balance outside quoted strings, strings close, and

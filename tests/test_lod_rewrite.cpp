@@ -129,6 +129,31 @@ TEST_F(LodRewriteTest, InsertsOfOneShapeInOneRuleShareAGroup) {
     EXPECT_EQ(out.inserts_replaced, 2);
 }
 
+TEST_F(LodRewriteTest, InsertIsRewrittenLikeI) {
+    // insert() is the long name of i(): the same groups, the same InsertLoD
+    // calls, the same ConditionalLoD placements.
+    std::string long_names = kFacadeRules;
+    for (std::size_t at = long_names.find(" i(\""); at != std::string::npos; at = long_names.find(" i(\"", at))
+        long_names.replace(at, 3, " insert(");
+    ASSERT_NE(long_names.find("insert(\"glass.obj\")"), std::string::npos);
+    Diagnostics d;
+    auto short_p = load(write("short.cga", kFacadeRules), d);
+    auto long_p = load(write("long.cga", long_names), d);
+    LodRewrite a, b;
+    ASSERT_TRUE(rewrite_for_lod(*short_p, {}, a, d));
+    ASSERT_TRUE(rewrite_for_lod(*long_p, {}, b, d));
+    EXPECT_EQ(b.inserts_replaced, 3);
+    EXPECT_EQ(b.inserts_replaced, a.inserts_replaced);
+    ASSERT_EQ(b.groups.size(), a.groups.size());
+    for (std::size_t k = 0; k < a.groups.size(); ++k) {
+        EXPECT_EQ(b.groups[k].at, a.groups[k].at);
+        EXPECT_EQ(b.groups[k].inserts, a.groups[k].inserts);
+    }
+    for (const char* r : {"Lot", "Facade", "Bottom", "Upper", "Window", "Glass", "Frame", "Door"})
+        EXPECT_EQ(call_names(find_rule(*b.file, r)->body), call_names(find_rule(*a.file, r)->body)) << r;
+    EXPECT_EQ(call_names(find_rule(*b.file, "Door")->body), (Names{"ConditionalLoD", "InsertLoD"}));
+}
+
 TEST_F(LodRewriteTest, TargetsLimitWhichInsertsChange) {
     Diagnostics d;
     auto p = load(write("facade.cga", kFacadeRules), d);

@@ -27,8 +27,11 @@ struct OpInfo {
     bool block;    ///< takes a { ... } block
 };
 
-/// Operation id for a name, or -1. Names accepted without effect map to
-/// Op::NoEffect entries (setupProjection, projectUV, report, print, ...).
+/// Operation id for a name, or -1: the name's row in the operation table,
+/// not an Op value (several names share an Op: i and insert, setback and
+/// setbackPerEdge); compare op_info(id).op with an Op. Names accepted
+/// without effect map to Op::NoEffect entries (setupProjection, projectUV,
+/// report, print, ...).
 int find_op(std::string_view name);
 const OpInfo& op_info(int id);
 
@@ -53,6 +56,8 @@ struct FnInfo {
     int max_args;
 };
 
+/// Function id for a name, or -1: a row of the function table, not an Fn
+/// value; compare fn_info(id).fn with an Fn.
 int find_fn(std::string_view name);
 const FnInfo& fn_info(int id);
 
@@ -67,6 +72,7 @@ enum class Query : int {
     Count_
 };
 
+/// Query for a name as an int(Query), or -1.
 int find_query(std::string_view name);
 
 }  // namespace proclod::builtins

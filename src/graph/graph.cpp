@@ -199,7 +199,9 @@ private:
             if (int leaf = leaf_node(s.res_index, s.loc); leaf >= 0) refs.push_back(leaf);
             break;
         case ast::CallKind::Operation:
-            if (s.res_index == int(builtins::Op::Insert)) inserts = true;
+            // res_index is the operation's row in the built-in table (i and
+            // insert are two rows), not an Op value.
+            if (s.res_index >= 0 && builtins::op_info(s.res_index).op == builtins::Op::Insert) inserts = true;
             break;
         case ast::CallKind::Unresolved: break;  // already reported by the resolver
         }
