@@ -83,6 +83,33 @@ Lot l_shaped_lot() {
     return lot;
 }
 
+/// A 10 x 8 lot with a 4 x 2 courtyard (80 - 8 = 72 m2): outer loop
+/// counter-clockwise seen from above, the hole clockwise.
+Lot holed_lot() {
+    Lot lot;
+    for (auto [x, y] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0}, {10, 8}, {0, 8}})
+        lot.polygon.outer.push_back(vec3(x, 0, -y));
+    std::vector<vec3> hole;
+    for (auto [x, y] : std::vector<std::pair<double, double>>{{3, 3}, {3, 5}, {7, 5}, {7, 3}}) hole.push_back(vec3(x, 0, -y));
+    lot.polygon.holes.push_back(hole);
+    lot.name = "holed";
+    return lot;
+}
+
+/// Signed volume enclosed by the triangles of the leaves named `name`, in
+/// world space (> 0 when they face outwards).
+double signed_volume(const Model& m, const std::string& name) {
+    double v = 0.0;
+    for (const Leaf* l : leaves_named(m, name)) {
+        if (l->mesh < 0) continue;
+        const TriMesh& t = m.meshes[std::size_t(l->mesh)];
+        auto at = [&](std::uint32_t i) { return vec3(l->transform * glm::vec4(t.positions[i], 1.0f)); };
+        for (std::size_t k = 0; k + 2 < t.indices.size(); k += 3)
+            v += glm::dot(at(t.indices[k]), glm::cross(at(t.indices[k + 1]), at(t.indices[k + 2]))) / 6.0;
+    }
+    return v;
+}
+
 }  // namespace
 
 TEST(Split, FloatingRepeatChoosesLeastStretching) {
@@ -419,4 +446,38 @@ TEST(FuzzRegressionsObj, HugeFaceIndexIsAnError) {
     EXPECT_FALSE(proclod::load_obj(path.string(), m, error));
     EXPECT_FALSE(error.empty());
     std::filesystem::remove(path);
+}
+
+TEST(ReverseNormals, HoledLotExtrudesToTheSameVolume) {
+    // reverseNormals turns the lot over, holes included (a face's holes run
+    // against its outer loop), so the extrusion grows downwards and encloses
+    // 72 m2 x 3.5 m, with every face pointing out of the solid.
+    Result plain = run("Lot --> extrude(3.5) Mass.", {holed_lot()});
+    Result flipped = run("Lot --> reverseNormals extrude(3.5) Mass.", {holed_lot()});
+    ASSERT_EQ(plain.errors + flipped.errors, 0);
+    EXPECT_NEAR(signed_volume(plain.model, "Mass"), 252.0, 1e-3);
+    EXPECT_NEAR(signed_volume(flipped.model, "Mass"), 252.0, 1e-3);
+    EXPECT_NEAR(leaf_box(flipped.model, one_leaf(flipped.model, "Mass")).min.y, -3.5, 1e-5);
+    Result twice = run("Lot --> reverseNormals reverseNormals extrude(3.5) Mass.", {holed_lot()});
+    EXPECT_NEAR(signed_volume(twice.model, "Mass"), 252.0, 1e-3);
+    EXPECT_NEAR(leaf_box(twice.model, one_leaf(twice.model, "Mass")).max.y, 3.5, 1e-5);
+}
+
+TEST(ReverseNormals, FlippedFaceKeepsItsCourtyardOpen) {
+    // Triangulated, the turned-over lot covers 72 m2, not 80 + 8.
+    Result r = run("Lot --> reverseNormals Top.", {holed_lot()});
+    ASSERT_EQ(r.errors, 0);
+    const Leaf& l = one_leaf(r.model, "Top");
+    ASSERT_GE(l.mesh, 0);
+    const TriMesh& t = r.model.meshes[std::size_t(l.mesh)];
+    double area = 0.0, down = 0.0;
+    for (std::size_t k = 0; k + 2 < t.indices.size(); k += 3) {
+        const vec3 a(t.positions[t.indices[k]]), b(t.positions[t.indices[k + 1]]), c(t.positions[t.indices[k + 2]]);
+        const vec3 n = glm::cross(vec3(l.transform * glm::vec4(glm::vec3(b - a), 0.0f)),
+                                  vec3(l.transform * glm::vec4(glm::vec3(c - a), 0.0f)));
+        area += glm::length(n) / 2.0;
+        down += -n.y / 2.0;
+    }
+    EXPECT_NEAR(area, 72.0, 1e-3);
+    EXPECT_NEAR(down, 72.0, 1e-3);  // every triangle faces down
 }

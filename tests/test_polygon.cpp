@@ -541,6 +541,27 @@ TEST(PolygonExtrude, HolesGetInwardWalls) {
     }
 }
 
+TEST(PolygonFlip, TurnsOuterLoopsAndHolesOver) {
+    const PolyMesh m = prism({{0, 0}, {0, 4}, {4, 4}, {4, 0}}, 3.0, {{{1, 1}, {3, 1}, {3, 3}, {1, 3}}});
+    const double v = volume(m);
+    ASSERT_NEAR(v, 12.0 * 3.0, kTol);
+    PolyMesh f = m;
+    poly::flip(f);
+    EXPECT_NEAR(volume(f), -v, kTol);  // inside out, the courtyard still a hole
+    EXPECT_TRUE(edges_matched(f));
+    for (std::size_t i = 0; i < f.faces.size(); ++i) {
+        const vec3 n = poly::normal(f.faces[i].outer);
+        EXPECT_NEAR(glm::dot(n, poly::normal(m.faces[i].outer)), -1.0, kTol) << i;
+        for (const auto& h : f.faces[i].holes) EXPECT_NEAR(glm::dot(poly::normal(h), n), -1.0, kTol) << i;
+        EXPECT_NEAR(poly::area(f.faces[i]), poly::area(m.faces[i]), kTol) << i;
+    }
+    poly::flip(f);
+    for (std::size_t i = 0; i < f.faces.size(); ++i) {
+        EXPECT_EQ(f.faces[i].outer, m.faces[i].outer) << i;
+        EXPECT_EQ(f.faces[i].holes, m.faces[i].holes) << i;
+    }
+}
+
 TEST(PolygonExtrude, ClosedWithOutwardNormals) {
     const PolyMesh l = prism(kLShapeXZ, 3.0);
     ASSERT_EQ(l.faces.size(), 8u);

@@ -16,6 +16,19 @@ double area(const Face& face);
 /// Signed area of a 2D loop (> 0 when counter-clockwise).
 double signed_area(const std::vector<vec2>& loop);
 
+/// The loop run the other way round: (vn-1, ..., v1, v0).
+std::vector<vec3> reversed(const std::vector<vec3>& loop);
+/// Turns a face over: its normal flips. The outer loop and every hole are
+/// reversed alike, in the order of `reversed`, so the outer stays
+/// counter-clockwise and the holes clockwise seen from the new normal side.
+/// Every operation that turns faces over (reverseNormals, mirror, the caps
+/// of clip_slab) uses it: the first vertex is observable in CGA (comp(f)
+/// takes a face's scope x from its first edge). extrude's bottom is the one
+/// exception, documented there: it keeps the base's first vertex.
+void flip(Face& face);
+/// Turns every face of the mesh over (a closed mesh turns inside out).
+void flip(PolyMesh& mesh);
+
 /// Removes consecutive duplicate vertices (within eps) and collinear
 /// vertices; returns false if fewer than 3 vertices remain.
 bool clean_loop(std::vector<vec3>& loop, double eps = 1e-9);
@@ -34,7 +47,8 @@ void triangulate(const Face& face, std::vector<vec3>& verts_out, std::vector<std
 PolyMesh clip_slab(const PolyMesh& mesh, int axis, double lo, double hi, bool cap);
 
 /// Extrudes each face by `dir * distance` (dir unit): returns the closed
-/// prism: bottom (reversed original), side quads (one per edge, in loop order,
+/// prism: bottom (the original reversed from its first vertex: v0, vn-1,
+/// ..., v1, holes alike), side quads (one per edge, in loop order,
 /// first edge first, x along the edge and up along dir), then the top.
 PolyMesh extrude(const PolyMesh& mesh, const vec3& dir, double distance);
 /// Vertices of every face's outer loop and holes.

@@ -643,7 +643,7 @@ static bool op_offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, in
         if (mode == "border" && dist < 0) {
             keep.faces.clear();
             Face fc = face;
-            for (const Face& in : inside.faces) fc.holes.push_back(std::vector<vec3>(in.outer.rbegin(), in.outer.rend()));
+            for (const Face& in : inside.faces) fc.holes.push_back(poly::reversed(in.outer));
             keep.faces.push_back(std::move(fc));
         }
         cur.geom = make_poly(std::move(keep));
@@ -657,7 +657,7 @@ static bool op_offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, in
             c.geom = make_poly(inside);
         } else if (sel == "border") {
             Face fc = face;
-            for (const Face& in : inside.faces) fc.holes.push_back(std::vector<vec3>(in.outer.rbegin(), in.outer.rend()));
+            for (const Face& in : inside.faces) fc.holes.push_back(poly::reversed(in.outer));
             PolyMesh pm;
             pm.faces.push_back(std::move(fc));
             c.geom = make_poly(std::move(pm));
@@ -901,10 +901,7 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
         transform_geometry(cur, m);
         if (k.x * k.y * k.z < 0 && cur.geom && !cur.geom->asset) {
             auto g = std::make_shared<Geometry>(*cur.geom);
-            for (Face& fc : g->poly.faces) {
-                std::reverse(fc.outer.begin(), fc.outer.end());
-                for (auto& h : fc.holes) std::reverse(h.begin(), h.end());
-            }
+            poly::flip(g->poly);
             cur.geom = g;
         }
         return false;
@@ -1041,7 +1038,7 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
         if (info.op == Op::PrimitiveCone) {
             vec3 apex(0.5 * sz.x, sz.y, 0.5 * sz.z);
             m.faces.clear();
-            m.faces.push_back(Face{std::vector<vec3>(disk.outer.rbegin(), disk.outer.rend()), {}});
+            m.faces.push_back(Face{poly::reversed(disk.outer), {}});
             for (int k = 0; k < nseg; ++k) m.faces.push_back(Face{{disk.outer[k], disk.outer[(k + 1) % nseg], apex}, {}});
         }
         cur.geom = make_poly(std::move(m));
@@ -1051,7 +1048,7 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
     case Op::ReverseNormals: {
         if (!cur.geom || cur.geom->asset) return false;
         auto g = std::make_shared<Geometry>(*cur.geom);
-        for (Face& fc : g->poly.faces) std::reverse(fc.outer.begin(), fc.outer.end());
+        poly::flip(g->poly);
         cur.geom = g;
         return false;
     }

@@ -1012,10 +1012,7 @@ void build_caps(const std::vector<Face>& kept, const std::vector<char>& in_plane
         caps = subtract_faces(caps, plane_faces, axis, c, area_eps);
     }
     for (Face& f : caps) {
-        if (!top) {  // stored counter-clockwise seen from +axis; the bottom faces -axis
-            std::reverse(f.outer.begin(), f.outer.end());
-            for (auto& h : f.holes) std::reverse(h.begin(), h.end());
-        }
+        if (!top) flip(f);  // stored counter-clockwise seen from +axis; the bottom faces -axis
         out.push_back(std::move(f));
     }
 }
@@ -1236,6 +1233,17 @@ std::uint64_t vertex_count(const PolyMesh& mesh) {
         for (const auto& h : f.holes) n += h.size();
     }
     return n;
+}
+
+std::vector<vec3> reversed(const std::vector<vec3>& loop) { return {loop.rbegin(), loop.rend()}; }
+
+void flip(Face& face) {
+    std::reverse(face.outer.begin(), face.outer.end());
+    for (auto& h : face.holes) std::reverse(h.begin(), h.end());
+}
+
+void flip(PolyMesh& mesh) {
+    for (Face& f : mesh.faces) flip(f);
 }
 
 PolyMesh extrude(const PolyMesh& mesh, const vec3& dir, double distance) {
