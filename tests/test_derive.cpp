@@ -481,3 +481,41 @@ TEST(ReverseNormals, FlippedFaceKeepsItsCourtyardOpen) {
     EXPECT_NEAR(area, 72.0, 1e-3);
     EXPECT_NEAR(down, 72.0, 1e-3);  // every triangle faces down
 }
+
+TEST(MaterialQueries, ColourReadsBackAsSet) {
+    // CGA's material.color.* are the colour as set (sRGB): "#rrggbb" and
+    // 0..1 components, not the linear values kept for rendering.
+    Result r = run(R"(
+Lot --> color("#808080") Rgb R G B
+Rgb --> case material.color.rgb == "#808080" : Yes. else : No.
+R --> case abs(material.color.r - 128 / 255) < 1e-6 : Yes. else : No.
+G --> case abs(material.color.g - 128 / 255) < 1e-6 : Yes. else : No.
+B --> case abs(material.color.b - 128 / 255) < 1e-6 : Yes. else : No.
+)");
+    ASSERT_EQ(r.errors, 0);
+    EXPECT_EQ(leaves_named(r.model, "Yes").size(), 4u);
+    EXPECT_EQ(leaves_named(r.model, "No").size(), 0u);
+    // The model keeps the linear colour (glTF baseColorFactor).
+    const Leaf& l = *leaves_named(r.model, "Yes").at(0);
+    EXPECT_NEAR(r.model.materials.at(l.material).color.r, 0.2158605, 1e-6);
+}
+
+TEST(MaterialQueries, ComponentsSetOneByOneReadBack) {
+    Result r = run(R"(
+Lot --> color(0.25, 0.5, 1) set(material.color.g, 0.75) Check
+Check --> case material.color.r == 0.25 && material.color.g == 0.75 && material.color.b == 1
+                   && material.color.rgb == "#40bfff" : Yes.
+          else : No.
+)");
+    ASSERT_EQ(r.errors, 0);
+    EXPECT_EQ(leaves_named(r.model, "Yes").size(), 1u);
+    Result hex = run(R"(
+Lot --> set(material.color.rgb, "#336699") Check
+Check --> case material.color.rgb == "#336699" && abs(material.color.b - 0.6) < 1e-6 : Yes. else : No.
+)");
+    ASSERT_EQ(hex.errors, 0);
+    EXPECT_EQ(leaves_named(hex.model, "Yes").size(), 1u);
+    // No colour set: white.
+    Result white = run("Lot --> case material.color.rgb == \"#ffffff\" && material.color.r == 1 : Yes. else : No.");
+    EXPECT_EQ(leaves_named(white.model, "Yes").size(), 1u);
+}

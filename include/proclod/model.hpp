@@ -11,6 +11,12 @@
 
 namespace proclod {
 
+/// An sRGB-encoded component (0..1, as colours are written in rules and
+/// images) as linear light: the piecewise IEC 61966-2-1 curve. The one
+/// conversion of the project: Material::color, the renderer's overrides and
+/// markers all use it (the render shader encodes its output with the inverse).
+float srgb_to_linear(float c);
+
 struct Material {
     glm::vec4 color{1.0f, 1.0f, 1.0f, 1.0f};  ///< linear RGBA, alpha = opacity
     float metallic = 0.0f;

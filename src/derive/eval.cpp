@@ -272,14 +272,15 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
         case Query::InitialShapeOrigin: return Value(0.0);
         case Query::InitialShapeName: return Value(lot_.name);
         case Query::MaterialName: return Value(s.material ? s.material->name : std::string());
-        case Query::MaterialColorR: return Value(s.material ? double(s.material->mat.color.r) : 1.0);
-        case Query::MaterialColorG: return Value(s.material ? double(s.material->mat.color.g) : 1.0);
-        case Query::MaterialColorB: return Value(s.material ? double(s.material->mat.color.b) : 1.0);
+        // The colour as set (sRGB), not the linear one kept for rendering.
+        case Query::MaterialColorR: return Value(s.material ? s.material->srgb.r : 1.0);
+        case Query::MaterialColorG: return Value(s.material ? s.material->srgb.g : 1.0);
+        case Query::MaterialColorB: return Value(s.material ? s.material->srgb.b : 1.0);
         case Query::MaterialColorRgb: {
-            glm::vec4 c = s.material ? s.material->mat.color : glm::vec4(1.0f);
+            const glm::dvec3 c = s.material ? s.material->srgb : glm::dvec3(1.0);
+            auto byte = [](double v) { return int(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
             char buf[16];
-            std::snprintf(buf, sizeof buf, "#%02x%02x%02x", int(std::lround(c.r * 255)),
-                          int(std::lround(c.g * 255)), int(std::lround(c.b * 255)));
+            std::snprintf(buf, sizeof buf, "#%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b));
             return Value(std::string(buf));
         }
         case Query::MaterialOpacity: return Value(s.material ? double(s.material->mat.color.a) : 1.0);

@@ -32,8 +32,18 @@ struct Geometry {
 using GeometryPtr = std::shared_ptr<const Geometry>;
 
 struct MaterialState {
-    Material mat;
+    Material mat;  ///< mat.color: the colour below, linear (set it with set_color)
     std::string name;
+    /// The colour as the rules set it (sRGB, 0..1): what material.color.r,
+    /// .g, .b and .rgb read back, as in CityEngine.
+    glm::dvec3 srgb{1.0};
+
+    /// Sets the colour (sRGB components as written in the rules) and its
+    /// linear form in mat.color; alpha is left alone.
+    void set_color(const glm::dvec3& c) {
+        srgb = c;
+        for (int k = 0; k < 3; ++k) mat.color[k] = srgb_to_linear(float(c[k]));
+    }
 };
 
 /// Attribute values set with set(attr, value) for a shape and its descendants.

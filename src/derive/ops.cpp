@@ -34,11 +34,7 @@ double size_arg(Deriver& d, const Expr& e, Shape& s, const Frame& f, double ref)
 
 bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-float srgb_to_linear(float c) {
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-bool parse_hex_color(const std::string& s, glm::vec3& out) {
+bool parse_hex_color(const std::string& s, glm::dvec3& out) {
     if (s.size() != 7 || s[0] != '#') return false;
     unsigned v = 0;
     for (std::size_t i = 1; i < 7; ++i) {
@@ -47,7 +43,7 @@ bool parse_hex_color(const std::string& s, glm::vec3& out) {
         if (d < 0) return false;
         v = v * 16 + unsigned(d);
     }
-    out = glm::vec3(float((v >> 16) & 255) / 255.0f, float((v >> 8) & 255) / 255.0f, float(v & 255) / 255.0f);
+    out = glm::dvec3(double((v >> 16) & 255), double((v >> 8) & 255), double(v & 255)) / 255.0;
     return true;
 }
 
@@ -951,22 +947,19 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
     case Op::RoofShed: return op_roof(*this, st, cur, f, RoofKind::Shed);
     case Op::RoofPyramid: return op_roof(*this, st, cur, f, RoofKind::Pyramid);
     case Op::Color: {
-        glm::vec4 c(1.0f);
+        glm::dvec3 rgb(1.0);
         if (st.args.size() == 1) {
-            glm::vec3 rgb;
             std::string hex = arg(0).as_string();
             if (!parse_hex_color(hex, rgb)) {
                 shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\"");
                 return false;
             }
-            c = glm::vec4(rgb, 1.0f);
         } else {
-            for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i) c[int(i)] = float(std::clamp(num(i), 0.0, 1.0));
-            if (st.args.size() > 3) c.a = float(std::clamp(num(3), 0.0, 1.0));
+            for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i) rgb[int(i)] = std::clamp(num(i), 0.0, 1.0);
         }
         MaterialState& m = edit_material(cur);
-        float alpha = m.mat.color.a;
-        m.mat.color = glm::vec4(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b), st.args.size() > 3 ? c.a : alpha);
+        m.set_color(rgb);
+        if (st.args.size() > 3) m.mat.color.a = float(std::clamp(num(3), 0.0, 1.0));
         return false;
     }
     case Op::Set: {
@@ -984,13 +977,17 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
         const std::string& name = target.text;
         if (name.rfind("material.", 0) != 0) return false;
         MaterialState& m = edit_material(cur);
-        if (name == "material.color.r") m.mat.color.r = srgb_to_linear(float(v.as_float()));
-        else if (name == "material.color.g") m.mat.color.g = srgb_to_linear(float(v.as_float()));
-        else if (name == "material.color.b") m.mat.color.b = srgb_to_linear(float(v.as_float()));
+        auto component = [&](int k) {
+            glm::dvec3 rgb = m.srgb;
+            rgb[k] = v.as_float();
+            m.set_color(rgb);
+        };
+        if (name == "material.color.r") component(0);
+        else if (name == "material.color.g") component(1);
+        else if (name == "material.color.b") component(2);
         else if (name == "material.color.rgb" || name == "material.color") {
-            glm::vec3 rgb;
-            if (parse_hex_color(v.as_string(), rgb))
-                m.mat.color = glm::vec4(srgb_to_linear(rgb.r), srgb_to_linear(rgb.g), srgb_to_linear(rgb.b), m.mat.color.a);
+            glm::dvec3 rgb;
+            if (parse_hex_color(v.as_string(), rgb)) m.set_color(rgb);
         } else if (name == "material.opacity") m.mat.color.a = float(std::clamp(v.as_float(), 0.0, 1.0));
         else if (name == "material.colormap" || name == "material.map") m.mat.texture = v.as_string();
         else if (name == "material.name") m.name = v.as_string();

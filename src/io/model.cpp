@@ -2,7 +2,13 @@
 // world-space bounding box of all leaves.
 #include "proclod/model.hpp"
 
+#include <cmath>
+
 namespace proclod {
+
+float srgb_to_linear(float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
 
 namespace {
 

@@ -116,7 +116,7 @@ std::string egl_error_name(EGLint error);
 /// A GL error as text, or "" when glGetError reports none (drains the queue).
 std::string gl_error_text();
 
-/// sRGB 8-bit -> linear (the piecewise IEC 61966-2-1 curve; the shader
+/// sRGB 8-bit -> linear (proclod::srgb_to_linear of v / 255; the shader
 /// encodes the output with its inverse).
 float srgb_to_linear(std::uint8_t v);
 

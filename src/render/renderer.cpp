@@ -11,10 +11,7 @@ namespace proclod {
 
 namespace render {
 
-float srgb_to_linear(std::uint8_t v) {
-    const float c = v / 255.0f;
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
+float srgb_to_linear(std::uint8_t v) { return proclod::srgb_to_linear(v / 255.0f); }
 
 void unpremultiply(std::vector<std::uint8_t>& rgba) {
     for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
