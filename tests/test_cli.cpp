@@ -322,6 +322,37 @@ TEST(CliLod, RewrittenCityCarriesItsImportedGrammars) {
     }
 }
 
+TEST(CliLod, ObjFramesEachGetTheirOwnMtlAndNoTemporaryFiles) {
+    // Frames are staged and renamed into place once all succeed; an OBJ's
+    // MTL must be staged with it and named after the OBJ it ends up as.
+    fs::path d = temp_dir("lodobj");
+    const std::string cfg = std::string(PROCLOD_SOURCE_DIR) + "/examples/house/lod_path.toml";
+    CliRun r = sh("lod " + example() + " --lot 20x14 --config " + cfg + " --no-cache --out-pattern " +
+                  (d / "out_%04d.obj").string() + " --frames 0:2");
+    ASSERT_EQ(r.code, 0) << r.out;
+    for (int i = 0; i <= 2; ++i) {
+        const std::string stem = "out_000" + std::to_string(i);
+        const std::string obj = proclod::test::read_file(d / (stem + ".obj"));
+        ASSERT_FALSE(obj.empty()) << stem;
+        std::istringstream lines(obj);
+        std::string line, mtllib;
+        while (std::getline(lines, line))
+            if (line.rfind("mtllib ", 0) == 0) mtllib = line.substr(7);
+        EXPECT_EQ(mtllib, stem + ".mtl");
+        const std::string mtl = proclod::test::read_file(d / (stem + ".mtl"));
+        EXPECT_NE(mtl.find("newmtl "), std::string::npos) << stem;
+        // Every material the OBJ uses is in its MTL.
+        std::istringstream uses(obj);
+        while (std::getline(uses, line))
+            if (line.rfind("usemtl ", 0) == 0) EXPECT_NE(mtl.find("newmtl " + line.substr(7) + "\n"), std::string::npos) << line;
+    }
+    for (const auto& e : fs::directory_iterator(d)) {
+        const std::string name = e.path().filename().string();
+        EXPECT_NE(name.rfind(".proclod-", 0), 0u) << name;
+        EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+    }
+}
+
 TEST(CliLod, ConfigErrorsNameTheLine) {
     fs::path d = temp_dir("lodbad");
     write(d / "bad.toml", "[camera]\nposition = [0, 1, 2]\nlook_at = [0, 0, 0]\n[lod]\nkeep = \"Distanse_LoD(camera, prod, 1, 2)\"\n");

@@ -251,32 +251,16 @@ bool output_writable(const std::string& option, const std::string& path, bool mo
     return false;
 }
 
-StagedModels::~StagedModels() {
-    for (const auto& f : files_) ::unlink(f.first.c_str());
-}
-
 bool StagedModels::write(const Model& model, const std::string& target, Diagnostics& diags) {
-    const std::filesystem::path t(target);
-    // Same folder (rename cannot copy) and same extension (it picks the format).
-    const std::string temp = (t.parent_path() / (".proclod-" + std::to_string(::getpid()) + "-" +
-                                                 std::to_string(files_.size()) + "-" + t.filename().string()))
-                                 .string();
-    if (!write_model(model, temp, diags)) return false;
-    files_.emplace_back(temp, target);
+    if (!stage_model(model, target, files_, diags)) return false;
+    targets_.push_back(target);
     return true;
 }
 
-bool StagedModels::commit() {
-    for (std::size_t i = 0; i < files_.size(); ++i) {
-        const auto& [temp, target] = files_[i];
-        if (std::rename(temp.c_str(), target.c_str()) != 0) {
-            std::cerr << "proclod: error: cannot write '" << target << "': rename: " << std::strerror(errno) << "\n";
-            files_.erase(files_.begin(), files_.begin() + std::ptrdiff_t(i));
-            return false;
-        }
-        std::printf("wrote %s\n", target.c_str());
-    }
-    files_.clear();
+bool StagedModels::commit(Diagnostics& diags) {
+    if (!files_.commit(diags)) return false;
+    for (const std::string& t : targets_) std::printf("wrote %s\n", t.c_str());
+    targets_.clear();
     return true;
 }
 

@@ -117,20 +117,19 @@ void print_counts(const Diagnostics& diags);
 /// and reported as the command's own error: no input is at fault.
 bool output_writable(const std::string& option, const std::string& path, bool model = false);
 
-/// Models written under temporary names beside their targets and renamed
-/// over them by commit(), once the whole run succeeded; dropped otherwise.
+/// Models written under temporary names beside their targets (with the
+/// files that go with them, an OBJ's MTL) and renamed over them by commit(),
+/// once the whole run succeeded; removed otherwise.
 class StagedModels {
 public:
-    StagedModels() = default;
-    StagedModels(const StagedModels&) = delete;
-    StagedModels& operator=(const StagedModels&) = delete;
-    ~StagedModels();
-
     bool write(const Model& model, const std::string& target, Diagnostics& diags);
-    bool commit();
+    /// Renames everything into place and says what was written; false
+    /// (reported to `diags`) when a rename fails.
+    bool commit(Diagnostics& diags);
 
 private:
-    std::vector<std::pair<std::string, std::string>> files_;  ///< temporary, target
+    StagedFiles files_;
+    std::vector<std::string> targets_;  ///< the models, for the report
 };
 
 // ---- LoD and rendering -----------------------------------------------------------

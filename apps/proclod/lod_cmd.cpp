@@ -180,7 +180,7 @@ int LodCommand::run(Diagnostics& diags) {
     }
     // The rewritten rules too only once every frame succeeded.
     if (!rewritten_.empty() && !write_rewritten_rules(lp, rewritten_, diags)) return nothing_written(diags);
-    if (!staged.commit()) return 1;
+    if (!staged.commit(diags)) return 1;
     if (scene) {
         const LevelCacheStats cs = cache.stats();
         std::printf("reduction cache: %llu built, %llu from disk, %llu from memory%s%s\n",

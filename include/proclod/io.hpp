@@ -68,6 +68,36 @@ std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSourc
 /// Writes `bytes` to `path` atomically. Returns false (and reports) on failure.
 bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags);
 
+/// Files written in full (and fsynced) under temporary names beside their
+/// targets, the names of write_file_atomic ("NAME.tmp.PID.N"), then renamed
+/// over their targets together by commit(): the files of one output (an OBJ
+/// and its MTL) or of a whole run appear only once all of them are written.
+/// What is not committed is removed by discard() or the destructor.
+class StagedFiles {
+public:
+    StagedFiles() = default;
+    StagedFiles(const StagedFiles&) = delete;
+    StagedFiles& operator=(const StagedFiles&) = delete;
+    ~StagedFiles();
+
+    /// Writes `parts`, one after the other, to a temporary file for `target`.
+    /// False (reported) on failure; nothing is left behind then.
+    bool add(const std::string& target, const std::vector<std::string_view>& parts, Diagnostics& diags);
+    /// Renames every staged file over its target, in the order they were
+    /// added. Stops at the first failure (reported; the files not renamed
+    /// stay staged) and returns false.
+    bool commit(Diagnostics& diags);
+    /// Removes the staged files.
+    void discard();
+    bool empty() const { return files_.empty(); }
+
+private:
+    struct Staged {
+        std::string temp, target;
+    };
+    std::vector<Staged> files_;
+};
+
 /// A temporary file of write_file_atomic ("NAME.tmp.PID.N") that has not been
 /// modified for this long has no live writer: writers write without pause.
 inline constexpr int kStaleTempSeconds = 600;
@@ -80,8 +110,13 @@ int remove_stale_temp_files(const std::string& dir, int min_age_seconds = kStale
 
 /// glTF 2.0: binary GLB when `path` ends in .glb, JSON + embedded buffer for .gltf.
 bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags);
-/// Wavefront OBJ with a MTL file beside it (same stem).
+/// Wavefront OBJ with a MTL file beside it (same stem), the MTL first.
 bool write_obj(const Model& model, const std::string& path, Diagnostics& diags);
+/// write_gltf and write_obj, staged in `out` instead of written: every file
+/// refers to the others by their target names (an OBJ's mtllib names the
+/// MTL it is staged with), so they are right once `out` is committed.
+bool stage_gltf(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags);
+bool stage_obj(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags);
 
 /// Stats JSON: triangles, shapes, leaves, inserts, tags, bbox, warnings, errors, seconds.
 std::string stats_json(const Model& model, const Diagnostics& diags);
@@ -90,6 +125,8 @@ bool write_stats(const Model& model, const Diagnostics& diags, const std::string
 /// Dispatches on the extension: .glb/.gltf -> glTF, .obj -> OBJ. Reports an
 /// unknown extension as an error.
 bool write_model(const Model& model, const std::string& path, Diagnostics& diags);
+/// write_model, staged in `out` (see stage_obj).
+bool stage_model(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags);
 
 /// Reads a glTF 2.0 file (.glb or .gltf) into a Model: one leaf per mesh
 /// primitive of every node (node transforms composed), materials from

@@ -5,9 +5,13 @@
 // file in the target's directory (same file system, so rename cannot copy),
 // fsync it, then rename(2) it over the target, which replaces the directory
 // entry in one step. Readers see the old file or the new one, never a part.
+// StagedFiles splits the recipe in two so that the files of one output (an
+// OBJ and its MTL) or of one run (every frame) are all written before any is
+// renamed into place.
 #include "proclod/io.hpp"
 #include "write_hooks.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cctype>
@@ -54,8 +58,7 @@ int write_all(int fd, std::string_view bytes) {
 
 // Makes the rename durable too; failure here loses nothing already visible,
 // so it is not reported.
-void sync_directory_of(const std::string& path) {
-    std::string dir = std::filesystem::path(path).parent_path().string();
+void sync_directory(std::string dir) {
     if (dir.empty()) dir = ".";
     const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) return;
@@ -71,15 +74,20 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
+StagedFiles::~StagedFiles() { discard(); }
+
+void StagedFiles::discard() {
+    for (const auto& f : files_) ::unlink(f.temp.c_str());
+    files_.clear();
+}
+
 // The pieces are written one after the other, so a writer with a large
 // binary part (GLB) need not copy everything into one buffer first.
-// Declared where it is used (gltf_writer.cpp): it is internal to src/io.
-bool write_file_atomic_parts(const std::string& path, const std::vector<std::string_view>& parts,
-                             Diagnostics& diags) {
-    const std::string temp = temp_path_for(path);
+bool StagedFiles::add(const std::string& target, const std::vector<std::string_view>& parts, Diagnostics& diags) {
+    const std::string temp = temp_path_for(target);
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) {
-        report_os_error(diags, path, "", errno);
+        report_os_error(diags, target, "", errno);
         return false;
     }
     int err = 0;
@@ -95,18 +103,37 @@ bool write_file_atomic_parts(const std::string& path, const std::vector<std::str
     const char* stage = "";
     if (err == 0 && ::fsync(fd) != 0) { err = errno; stage = "fsync: "; }
     if (::close(fd) != 0 && err == 0) { err = errno; stage = "close: "; }
-    if (err == 0 && ::rename(temp.c_str(), path.c_str()) != 0) { err = errno; stage = "rename: "; }
     if (err != 0) {
         ::unlink(temp.c_str());
-        report_os_error(diags, path, stage, err);
+        report_os_error(diags, target, stage, err);
         return false;
     }
-    sync_directory_of(path);
+    files_.push_back({temp, target});
     return true;
 }
 
+bool StagedFiles::commit(Diagnostics& diags) {
+    std::vector<std::string> dirs;
+    bool ok = true;
+    std::size_t done = 0;
+    for (; done < files_.size(); ++done) {
+        const Staged& f = files_[done];
+        if (::rename(f.temp.c_str(), f.target.c_str()) != 0) {
+            report_os_error(diags, f.target, "rename: ", errno);
+            ok = false;
+            break;
+        }
+        std::string dir = std::filesystem::path(f.target).parent_path().string();
+        if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) dirs.push_back(std::move(dir));
+    }
+    files_.erase(files_.begin(), files_.begin() + std::ptrdiff_t(done));
+    for (const std::string& dir : dirs) sync_directory(dir);
+    return ok;
+}
+
 bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags) {
-    return write_file_atomic_parts(path, {bytes}, diags);
+    StagedFiles staged;
+    return staged.add(path, {bytes}, diags) && staged.commit(diags);
 }
 
 namespace {
@@ -143,15 +170,20 @@ int remove_stale_temp_files(const std::string& dir, int min_age_seconds) {
     return removed;
 }
 
-bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {
+bool stage_model(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags) {
     const std::string ext = lower_extension(path);
-    if (ext == ".glb" || ext == ".gltf") return write_gltf(model, path, diags);
-    if (ext == ".obj") return write_obj(model, path, diags);
+    if (ext == ".glb" || ext == ".gltf") return stage_gltf(model, path, out, diags);
+    if (ext == ".obj") return stage_obj(model, path, out, diags);
     if (ext.empty())
         diags.error({}, "output file '" + path + "' has no extension (use .glb, .gltf or .obj)");
     else
         diags.error({}, "unknown output format '" + ext + "' (use .glb, .gltf or .obj)");
     return false;
+}
+
+bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {
+    StagedFiles staged;
+    return stage_model(model, path, staged, diags) && staged.commit(diags);
 }
 
 }  // namespace proclod

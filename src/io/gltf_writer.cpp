@@ -822,20 +822,21 @@ std::vector<std::string_view> GltfBuilder::finish(const std::string& path) {
 
 }  // namespace
 
-// Defined in atomic_file.cpp: write_file_atomic for a file given in pieces.
-bool write_file_atomic_parts(const std::string& path, const std::vector<std::string_view>& parts,
-                             Diagnostics& diags);
-
-bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags) {
+bool stage_gltf(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags) {
     try {
         GltfBuilder builder(model, diags, lower_extension(path) == ".glb");
         builder.add_leaves();
         const std::vector<std::string_view> parts = builder.finish(path);
-        return !parts.empty() && write_file_atomic_parts(path, parts, diags);
+        return !parts.empty() && out.add(path, parts, diags);
     } catch (const std::bad_alloc&) {
         diags.error({}, "cannot write '" + path + "': out of memory");
         return false;
     }
+}
+
+bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags) {
+    StagedFiles staged;
+    return stage_gltf(model, path, staged, diags) && staged.commit(diags);
 }
 
 }  // namespace proclod

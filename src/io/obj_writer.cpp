@@ -205,19 +205,26 @@ std::string obj_text(const Model& model, const std::string& mtl_file, Diagnostic
 
 }  // namespace
 
-bool write_obj(const Model& model, const std::string& path, Diagnostics& diags) {
+bool stage_obj(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags) {
     try {
+        // Named after the OBJ's own target, whatever temporary name the OBJ
+        // is written under first.
         const std::filesystem::path mtl_path = std::filesystem::path(path).replace_extension(".mtl");
         bool needs_default = false;
         for (const Leaf& leaf : model.leaves) needs_default = needs_default || leaf.material >= model.materials.size();
         const std::string obj = obj_text(model, mtl_path.filename().string(), diags);
         const std::string mtl = mtl_text(model, needs_default, mtl_path.parent_path(), diags);
-        return write_file_atomic(mtl_path.string(), mtl, diags) &&
-               write_file_atomic(path, obj, diags);
+        // The MTL first: it is renamed into place before the OBJ that names it.
+        return out.add(mtl_path.string(), {mtl}, diags) && out.add(path, {obj}, diags);
     } catch (const std::bad_alloc&) {
         diags.error({}, "cannot write '" + path + "': out of memory");
         return false;
     }
+}
+
+bool write_obj(const Model& model, const std::string& path, Diagnostics& diags) {
+    StagedFiles staged;
+    return stage_obj(model, path, staged, diags) && staged.commit(diags);
 }
 
 }  // namespace proclod
