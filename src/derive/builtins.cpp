@@ -9,52 +9,57 @@ namespace proclod::builtins {
 
 namespace {
 
+// CGA's insert modes and up axes (i, insert, InsertLoD).
+constexpr std::string_view kInsertKeywords =
+    "yUp zUp keepSizeAndPosition keepSizeAlignPosition alignSizeAndPosition alignSizeKeepPosition "
+    "keepSizeAdjustSize keepSize fitSize zeroScope zeroScopeCenter";
+
 constexpr OpInfo kOps[] = {
-    {"extrude", Op::Extrude, 1, 2, false},
-    {"comp", Op::Comp, 1, 1, true},
-    {"split", Op::Split, 1, 3, true},
-    {"i", Op::Insert, 1, 3, false},
-    {"insert", Op::Insert, 1, 3, false},
-    {"s", Op::Scale, 3, 3, false},
-    {"t", Op::Translate, 3, 3, false},
-    {"r", Op::Rotate, 3, 4, false},
-    {"center", Op::Center, 1, 1, false},
-    {"translate", Op::TranslateCS, 5, 5, false},
-    {"rotate", Op::RotateCS, 5, 5, false},
-    {"rotateScope", Op::RotateScope, 3, 3, false},
-    {"setPivot", Op::SetPivot, 2, 2, false},
-    {"mirror", Op::Mirror, 3, 3, false},
-    {"mirrorScope", Op::MirrorScope, 3, 3, false},
-    {"alignScopeToAxes", Op::AlignScopeToAxes, 0, 1, false},
-    {"alignScopeToGeometry", Op::AlignScopeToGeometry, 2, 3, false},
-    {"offset", Op::Offset, 1, 2, true},
-    {"setback", Op::Setback, 1, 2, true},
-    {"setbackPerEdge", Op::Setback, 1, 2, true},
-    {"setbackToArea", Op::Setback, 1, 3, true},
-    {"innerRectangle", Op::InnerRectangle, 0, 2, true},
-    {"innerRect", Op::InnerRectangle, 0, 1, true},
-    {"shapeL", Op::ShapeL, 2, 2, true},
-    {"shapeU", Op::ShapeU, 3, 3, true},
-    {"shapeO", Op::ShapeO, 4, 4, true},
-    {"roofGable", Op::RoofGable, 1, 5, false},
-    {"roofHip", Op::RoofHip, 1, 3, false},
-    {"roofShed", Op::RoofShed, 1, 2, false},
-    {"roofPyramid", Op::RoofPyramid, 1, 2, false},
-    {"color", Op::Color, 1, 4, false},
+    {"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
+    {"comp", Op::Comp, 1, 1, true, "f e v fe fv g"},
+    {"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
+    {"i", Op::Insert, 1, 3, false, kInsertKeywords},
+    {"insert", Op::Insert, 1, 3, false, kInsertKeywords},
+    {"s", Op::Scale, 3, 3, false, ""},
+    {"t", Op::Translate, 3, 3, false, ""},
+    {"r", Op::Rotate, 3, 4, false, "scopeCenter scopeOrigin"},
+    {"center", Op::Center, 1, 1, false, "x y z xy xz yz xyz"},
+    {"translate", Op::TranslateCS, 5, 5, false, "abs rel world object scope pivot"},
+    {"rotate", Op::RotateCS, 5, 5, false, "abs rel world object scope pivot"},
+    {"rotateScope", Op::RotateScope, 3, 3, false, ""},
+    {"setPivot", Op::SetPivot, 2, 2, false, "xyz xzy yxz yzx zxy zyx"},
+    {"mirror", Op::Mirror, 3, 3, false, ""},
+    {"mirrorScope", Op::MirrorScope, 3, 3, false, ""},
+    {"alignScopeToAxes", Op::AlignScopeToAxes, 0, 1, false, "x y z"},
+    {"alignScopeToGeometry", Op::AlignScopeToGeometry, 2, 3, false, "xUp yUp zUp largestArea largest smallest any lowest highest longest shortest world. object."},
+    {"offset", Op::Offset, 1, 2, true, "inside border all"},
+    {"setback", Op::Setback, 1, 2, true, ""},
+    {"setbackPerEdge", Op::Setback, 1, 2, true, ""},
+    {"setbackToArea", Op::Setback, 1, 3, true, ""},
+    {"innerRectangle", Op::InnerRectangle, 0, 2, true, "edge scope"},
+    {"innerRect", Op::InnerRectangle, 0, 1, true, "edge scope"},
+    {"shapeL", Op::ShapeL, 2, 2, true, ""},
+    {"shapeU", Op::ShapeU, 3, 3, true, ""},
+    {"shapeO", Op::ShapeO, 4, 4, true, ""},
+    {"roofGable", Op::RoofGable, 1, 5, false, "byAngle byHeight"},
+    {"roofHip", Op::RoofHip, 1, 3, false, "byAngle byHeight"},
+    {"roofShed", Op::RoofShed, 1, 2, false, "byAngle byHeight"},
+    {"roofPyramid", Op::RoofPyramid, 1, 2, false, "byAngle byHeight"},
+    {"color", Op::Color, 1, 4, false, ""},
     {"set", Op::Set, 2, 2, false},
-    {"texture", Op::Texture, 1, 1, false},
-    {"primitiveCube", Op::PrimitiveCube, 0, 3, false},
-    {"primitiveQuad", Op::PrimitiveQuad, 0, 2, false},
-    {"primitiveCylinder", Op::PrimitiveCylinder, 0, 3, false},
-    {"primitiveSphere", Op::PrimitiveSphere, 0, 3, false},
-    {"primitiveCone", Op::PrimitiveCone, 0, 3, false},
-    {"primitiveDisk", Op::PrimitiveDisk, 0, 1, false},
-    {"reverseNormals", Op::ReverseNormals, 0, 0, false},
+    {"texture", Op::Texture, 1, 1, false, ""},
+    {"primitiveCube", Op::PrimitiveCube, 0, 3, false, ""},
+    {"primitiveQuad", Op::PrimitiveQuad, 0, 2, false, ""},
+    {"primitiveCylinder", Op::PrimitiveCylinder, 0, 3, false, ""},
+    {"primitiveSphere", Op::PrimitiveSphere, 0, 3, false, ""},
+    {"primitiveCone", Op::PrimitiveCone, 0, 3, false, ""},
+    {"primitiveDisk", Op::PrimitiveDisk, 0, 1, false, ""},
+    {"reverseNormals", Op::ReverseNormals, 0, 0, false, ""},
     {"footprint", Op::Footprint, 0, 1, false},
     {"envelope", Op::Envelope, 1, 8, false},
-    {"Focus", Op::Focus, 2, 2, false},
-    {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false},
-    {"InsertLoD", Op::InsertLoD, 1, 3, false},
+    {"Focus", Op::Focus, 2, 2, false, ""},
+    {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false, ""},
+    {"InsertLoD", Op::InsertLoD, 1, 3, false, kInsertKeywords},
     // Accepted without geometric effect (texturing, reporting, cleanup).
     {"setupProjection", Op::NoEffect, 1, 8, false},
     {"projectUV", Op::NoEffect, 1, 1, false},
@@ -110,24 +115,24 @@ constexpr FnInfo kFns[] = {
     {"fileRandom", Fn::FileRandom, 1, 1}, {"fileExists", Fn::FileExists, 1, 1},
     {"fileSearch", Fn::FileSearch, 1, 1}, {"fileBasename", Fn::FileBasename, 1, 1},
     {"fileName", Fn::FileName, 1, 1}, {"fileDirectory", Fn::FileDirectory, 1, 1},
-    {"fileExtension", Fn::FileExtension, 1, 1}, {"assetInfo", Fn::AssetInfo, 2, 3},
+    {"fileExtension", Fn::FileExtension, 1, 1}, {"assetInfo", Fn::AssetInfo, 2, 3, kAnyKeyword},
     {"listSize", Fn::ListSize, 1, 1}, {"listItem", Fn::ListItem, 2, 2},
     {"listIndex", Fn::ListIndex, 2, 2}, {"listRandom", Fn::ListRandom, 1, 1},
     {"listAdd", Fn::ListAdd, 2, 2}, {"listRange", Fn::ListRange, 3, 3},
     {"listRemove", Fn::ListRemove, 2, 2}, {"size", Fn::Size, 1, 1},
     {"index", Fn::Index, 2, 2}, {"transpose", Fn::Transpose, 1, 1},
     {"colorRamp", Fn::ColorRamp, 2, 2}, {"getHue", Fn::GetHue, 1, 1},
-    {"geometry.area", Fn::GeometryArea, 0, 1}, {"geometry.height", Fn::GeometryHeight, 0, 1},
-    {"geometry.du", Fn::GeometryDu, 0, 2}, {"geometry.dv", Fn::GeometryDv, 0, 2},
-    {"geometry.nVertices", Fn::GeometryNVertices, 0, 1}, {"geometry.nFaces", Fn::GeometryNFaces, 0, 1},
-    {"geometry.isRectangular", Fn::GeometryIsRectangular, 0, 1},
-    {"geometry.isPlanar", Fn::GeometryIsPlanar, 0, 1}, {"geometry.isClosed", Fn::GeometryIsClosed, 0, 1},
-    {"geometry.angle", Fn::GeometryAngle, 1, 1},
-    {"inside", Fn::InsideQuery, 0, 3}, {"overlaps", Fn::OverlapsQuery, 0, 3},
-    {"touches", Fn::TouchesQuery, 0, 3}, {"contextCount", Fn::ContextCount, 0, 3},
-    {"occlusionQuery", Fn::OcclusionQuery, 0, 3}, {"imageInfo", Fn::ImageInfo, 2, 2},
-    {"print", Fn::PrintFn, 1, 1}, {"convert", Fn::ConvertFn, 4, 7},
-    {"findFirst", Fn::FindFirst, 2, 2}, {"minimumDistance", Fn::MinimumDistance, 0, 3},
+    {"geometry.area", Fn::GeometryArea, 0, 1, kAnyKeyword}, {"geometry.height", Fn::GeometryHeight, 0, 1, kAnyKeyword},
+    {"geometry.du", Fn::GeometryDu, 0, 2, kAnyKeyword}, {"geometry.dv", Fn::GeometryDv, 0, 2, kAnyKeyword},
+    {"geometry.nVertices", Fn::GeometryNVertices, 0, 1, kAnyKeyword}, {"geometry.nFaces", Fn::GeometryNFaces, 0, 1, kAnyKeyword},
+    {"geometry.isRectangular", Fn::GeometryIsRectangular, 0, 1, kAnyKeyword},
+    {"geometry.isPlanar", Fn::GeometryIsPlanar, 0, 1, kAnyKeyword}, {"geometry.isClosed", Fn::GeometryIsClosed, 0, 1, kAnyKeyword},
+    {"geometry.angle", Fn::GeometryAngle, 1, 1, kAnyKeyword},
+    {"inside", Fn::InsideQuery, 0, 3, kAnyKeyword}, {"overlaps", Fn::OverlapsQuery, 0, 3, kAnyKeyword},
+    {"touches", Fn::TouchesQuery, 0, 3, kAnyKeyword}, {"contextCount", Fn::ContextCount, 0, 3, kAnyKeyword},
+    {"occlusionQuery", Fn::OcclusionQuery, 0, 3, kAnyKeyword}, {"imageInfo", Fn::ImageInfo, 2, 2, kAnyKeyword},
+    {"print", Fn::PrintFn, 1, 1}, {"convert", Fn::ConvertFn, 4, 7, kAnyKeyword},
+    {"findFirst", Fn::FindFirst, 2, 2}, {"minimumDistance", Fn::MinimumDistance, 0, 3, kAnyKeyword},
     {"listLast", Fn::ListLast, 1, 1}, {"listFirst", Fn::ListFirst, 1, 1},
     {"nRows", Fn::NRows, 1, 1}, {"nColumns", Fn::NColumns, 1, 1},
     {"readTextFile", Fn::ReadTextFile, 1, 1}, {"readStringTable", Fn::ReadStringTable, 1, 1},
@@ -170,6 +175,18 @@ std::unordered_map<std::string, int> index_of(const T& table) {
 
 }  // namespace
 
+bool keyword_listed(std::string_view keywords, std::string_view word) {
+    for (std::size_t at = 0; at < keywords.size();) {
+        std::size_t end = keywords.find(' ', at);
+        if (end == std::string_view::npos) end = keywords.size();
+        const std::string_view k = keywords.substr(at, end - at);
+        if (k == word || (k.size() > 1 && k.back() == '.' && word.size() > k.size() && word.substr(0, k.size()) == k))
+            return true;
+        at = end + 1;
+    }
+    return false;
+}
+
 int find_op(std::string_view name) {
     static const auto m = index_of(kOps);
     auto it = m.find(std::string(name));
@@ -183,6 +200,7 @@ int find_fn(std::string_view name) {
     return it == m.end() ? -1 : it->second;
 }
 const FnInfo& fn_info(int id) { return kFns[id]; }
+int fn_count() { return int(std::size(kFns)); }
 
 int find_query(std::string_view name) {
     static const auto m = [] {
@@ -192,6 +210,12 @@ int find_query(std::string_view name) {
     }();
     auto it = m.find(std::string(name));
     return it == m.end() ? -1 : it->second;
+}
+
+std::vector<std::string_view> query_names() {
+    std::vector<std::string_view> out;
+    for (const auto& q : kQueries) out.push_back(q.name);
+    return out;
 }
 
 }  // namespace proclod::builtins

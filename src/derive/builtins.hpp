@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string_view>
+#include <vector>
 
 namespace proclod::builtins {
 
@@ -19,12 +20,22 @@ enum class Op : int {
     Count
 };
 
+/// The keyword symbols an operation or function takes as bare arguments
+/// (split(x), extrude(world.up, 3), i(path, yUp, keepSizeAndPosition)):
+/// space-separated names, a trailing '.' for a namespace of keywords
+/// ("world." takes world.up, world.lowest, ...). "*" takes every keyword the
+/// resolver knows (operations proclod accepts without effect, whose
+/// arguments it does not check); "" none, so a bare name there must be a
+/// parameter, attribute, function or shape attribute.
+inline constexpr std::string_view kAnyKeyword = "*";
+
 struct OpInfo {
     std::string_view name;
     Op op;
     int min_args;
     int max_args;  ///< -1 = any
     bool block;    ///< takes a { ... } block
+    std::string_view keywords = kAnyKeyword;
 };
 
 /// Operation id for a name, or -1: the name's row in the operation table,
@@ -54,12 +65,19 @@ struct FnInfo {
     Fn fn;
     int min_args;
     int max_args;
+    std::string_view keywords = "";  ///< as OpInfo::keywords
 };
+
+/// Does `keywords` (an OpInfo/FnInfo list) name `word`? "*" is not handled
+/// here (the resolver's own list).
+bool keyword_listed(std::string_view keywords, std::string_view word);
 
 /// Function id for a name, or -1: a row of the function table, not an Fn
 /// value; compare fn_info(id).fn with an Fn.
 int find_fn(std::string_view name);
 const FnInfo& fn_info(int id);
+/// Number of rows of the function table (ids 0 .. fn_count() - 1).
+int fn_count();
 
 enum class Query : int {
     ScopeSx, ScopeSy, ScopeSz, ScopeTx, ScopeTy, ScopeTz, ScopeRx, ScopeRy, ScopeRz, ScopeElevation,
@@ -74,5 +92,7 @@ enum class Query : int {
 
 /// Query for a name as an int(Query), or -1.
 int find_query(std::string_view name);
+/// Every query name (scope.sx, split.index, material.color.rgb, pi, ...).
+std::vector<std::string_view> query_names();
 
 }  // namespace proclod::builtins

@@ -12,6 +12,7 @@
 
 #include "builtins.hpp"
 #include "proclod/parser.hpp"
+#include "proclod/tag_expr.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -103,13 +104,72 @@ bool is_keyword_symbol(const std::string& s) {
         "ridge", "gable", "hip", "xzUp", "surface", "volume", "largestArea", "any", "zDown",
         "noStreetSides", "yDown", "scopeOrigin.x", "cornerCenter", "localScope", "largest",
         "smallest", "collectiveAllFaces", "separatePerFace", "uv", "uvUniform", "maxSlope", "azimuth",
-        "zenith", "pos", "dir", "orient", "nonManifold", "kept", "trimmed"};
+        "zenith", "pos", "dir", "orient", "nonManifold", "kept", "trimmed",
+        // setupProjection's axes in the scope (scope.* is otherwise shape attributes)
+        "scope.xy", "scope.xz", "scope.yx", "scope.yz", "scope.zx", "scope.zy"};
     if (words.count(s)) return true;
-    for (const char* prefix : {"world.", "object.", "scope.", "face.", "vertex.", "material.",
-                               "street.", "geometry.", "initialShape.", "comp.", "split.", "edge.",
-                               "horizontal.", "vertical.", "pivot.", "trim.", "uv.", "UV."})
+    // Namespaces of keywords; scope., split., comp., material., pivot., trim.
+    // and initialShape. hold shape attributes instead (is_shape_attribute).
+    for (const char* prefix : {"world.", "object.", "face.", "vertex.", "street.", "edge.",
+                               "horizontal.", "vertical.", "uv.", "UV."})
         if (s.rfind(prefix, 0) == 0) return true;
     return false;
+}
+
+/// The namespaces of CGA's shape attributes: a name in one of them that is
+/// not a known attribute is a typo, not a keyword.
+bool in_shape_attribute_namespace(const std::string& s) {
+    for (const char* prefix : {"scope.", "split.", "comp.", "material.", "pivot.", "trim.", "initialShape."})
+        if (s.rfind(prefix, 0) == 0) return true;
+    return false;
+}
+
+/// Names CGA defines that the interpreter does not model: shape attributes
+/// it has no query for (builtins has the rest) and geometry functions it
+/// lacks. Rules that read them still check, as in CityEngine; they read as
+/// their own name.
+const std::vector<std::string>& unmodelled_cga_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n = {
+            "pivot.px", "pivot.py", "pivot.pz", "pivot.ox", "pivot.oy", "pivot.oz",
+            "initialShape.origin.px", "initialShape.origin.py", "initialShape.origin.pz",
+            "initialShape.origin.ox", "initialShape.origin.oy", "initialShape.origin.oz",
+            "initialShape.startRule", "trim.horizontal", "trim.vertical",
+            "material.shader", "material.shininess", "material.reflectivity", "material.bumpValue",
+            "material.opacitymap.mode", "material.opacitymap.cutoff",
+            "material.ambient.r", "material.ambient.g", "material.ambient.b",
+            "material.diffuse.r", "material.diffuse.g", "material.diffuse.b",
+            "material.specular.r", "material.specular.g", "material.specular.b",
+            "material.emissive.r", "material.emissive.g", "material.emissive.b", "material.color", "material.map",
+            // CGA's geometry functions that the interpreter does not have,
+            // written without parentheses (the others are built-ins).
+            "geometry.uMin", "geometry.uMax", "geometry.vMin", "geometry.vMax", "geometry.volume",
+            "geometry.nEdges", "geometry.nHoles", "geometry.isOriented", "geometry.isInside",
+            "geometry.isClosedSurface", "geometry.boundaryLength"};
+        for (const char* map : {"colormap", "bumpmap", "dirtmap", "specularmap", "opacitymap", "normalmap",
+                                "emissivemap", "occlusionmap", "roughnessmap", "metallicmap"}) {
+            const std::string m = std::string("material.") + map;
+            if (m != "material.colormap") n.push_back(m);  // material.colormap is a query
+            for (const char* t : {".su", ".sv", ".tu", ".tv", ".rw"}) n.push_back(m + t);
+        }
+        return n;
+    }();
+    return names;
+}
+
+bool is_unmodelled_cga_name(const std::string& s) {
+    static const std::set<std::string, std::less<>> known(unmodelled_cga_names().begin(),
+                                                           unmodelled_cga_names().end());
+    return known.count(s) > 0;
+}
+
+/// The nearest name of `pool` (nearest_names) as "; did you mean 'x'?",
+/// when it keeps most of `name` (fewer edits than half its length: no
+/// 'pi' for 'x'); else "".
+std::string did_you_mean(const std::string& name, const std::vector<std::string>& pool) {
+    for (const std::string& n : nearest_names(name, pool, 1))
+        if (2 * edit_distance(name, n) < name.size()) return "; did you mean '" + n + "'?";
+    return {};
 }
 
 class Resolver {
@@ -287,13 +347,13 @@ private:
         const FunctionInfo& fi = p_.functions[id];
         Scope sc{fi.ns, &fi.fn->params};
         check_params(fi.fn->params);
-        resolve_expr(*const_cast<Function*>(fi.fn)->body, sc, false);
+        resolve_expr(*const_cast<Function*>(fi.fn)->body, sc);
     }
 
     void resolve_attr(int id) {
         const AttrInfo& ai = p_.attrs[id];
         Scope sc{ai.value_ns, nullptr};
-        if (ai.value) resolve_expr(*const_cast<Expr*>(ai.value), sc, false);
+        if (ai.value) resolve_expr(*const_cast<Expr*>(ai.value), sc);
     }
 
     void resolve_import_overrides(int n) {
@@ -320,7 +380,7 @@ private:
         case StmtKind::Case:
         case StmtKind::Stochastic:
             for (Branch& b : s.branches) {
-                if (b.cond) resolve_expr(*b.cond, sc, false);
+                if (b.cond) resolve_expr(*b.cond, sc);
                 resolve_seq(b.seq, sc);
             }
             return;
@@ -341,7 +401,8 @@ private:
                                     std::to_string(arity));
             }
             if (s.has_block && !info.block) d_.error(s.loc, "operation '" + s.name + "' takes no { } block");
-            for (auto& a : s.args) resolve_expr(*a, sc, true);
+            // Keywords are bare arguments (split(x)), each operation its own.
+            for (auto& a : s.args) resolve_expr(*a, sc, info.keywords);
             for (Part& part : s.parts) resolve_part(part, sc, info.op == builtins::Op::Split);
             // A Focus label becomes a tag: give it a name id before derivation.
             if (info.op == builtins::Op::Focus && arity == 2 && s.args[1]->kind == ExprKind::String)
@@ -349,13 +410,15 @@ private:
             return;
         }
         if (s.has_block) d_.error(s.loc, "'" + s.name + "' is not an operation that takes a { } block");
-        for (auto& a : s.args) resolve_expr(*a, sc, false);
+        int r = s.dot ? -1 : p_.find_rule(ns.prefix + s.name, arity);
+        // Arguments of a rule are values; of a leaf or an undefined rule
+        // (an operation proclod does not know, say), they may be keywords.
+        for (auto& a : s.args) resolve_expr(*a, sc, r >= 0 ? std::string_view() : builtins::kAnyKeyword);
         if (s.dot) {
             s.res_kind = CallKind::Leaf;
             s.res_index = int(p_.intern_name(unqualified(s.name)));
             return;
         }
-        int r = p_.find_rule(ns.prefix + s.name, arity);
         if (!s.import_args.empty()) resolve_import_args(s, sc, r);
         if (r >= 0) {
             s.res_kind = CallKind::Rule;
@@ -382,7 +445,7 @@ private:
         const std::string alias = s.import_alias.empty() ? s.name.substr(0, s.name.rfind('.')) : s.import_alias;
         s.import_arg_attrs.clear();
         for (auto& [name, value] : s.import_args) {
-            resolve_expr(*value, sc, false);
+            resolve_expr(*value, sc);
             int a = p_.find_attr(ns.prefix + alias + "." + name);
             if (a < 0 && rule >= 0)
                 d_.error(value->loc, "import '" + alias + "' has no attribute '" + name + "'");
@@ -392,28 +455,37 @@ private:
 
     void resolve_part(Part& part, const Scope& sc, bool is_split) {
         // Split sizes are expressions; comp/setback selectors are keywords.
-        if (part.key) resolve_expr(*part.key, sc, !is_split);
+        if (part.key) resolve_expr(*part.key, sc, is_split ? std::string_view() : builtins::kAnyKeyword);
         resolve_seq(part.seq, sc);
         for (Part& p : part.parts) resolve_part(p, sc, is_split);
     }
 
-    void resolve_expr(Expr& e, const Scope& sc, bool keyword_ok) {
+    /// `keywords`: the keyword symbols `e` may be when it is a name (an
+    /// argument of an operation or built-in function that takes keywords,
+    /// see builtins::OpInfo::keywords, or an operand of one); arrays, indices,
+    /// case values and call arguments inside it take their own.
+    void resolve_expr(Expr& e, const Scope& sc, std::string_view keywords = {}) {
         switch (e.kind) {
-        case ExprKind::Ident: resolve_ident(e, sc, keyword_ok); return;
+        case ExprKind::Ident: resolve_ident(e, sc, keywords); return;
         case ExprKind::Call: resolve_call(e, sc); return;
         case ExprKind::Binary:
         case ExprKind::Unary:
         case ExprKind::Relative:
-        case ExprKind::Floating:
-            for (auto& k : e.kids) resolve_expr(*k, sc, keyword_ok);
+        case ExprKind::Floating:  // setback(d) { !street.front : ... }
+            for (auto& k : e.kids) resolve_expr(*k, sc, keywords);
             return;
         default:
-            for (auto& k : e.kids) resolve_expr(*k, sc, false);
+            for (auto& k : e.kids) resolve_expr(*k, sc);
             return;
         }
     }
 
-    void resolve_ident(Expr& e, const Scope& sc, bool keyword_ok) {
+    static bool takes_keyword(std::string_view keywords, const std::string& name) {
+        if (keywords == builtins::kAnyKeyword) return is_keyword_symbol(name);
+        return builtins::keyword_listed(keywords, name);
+    }
+
+    void resolve_ident(Expr& e, const Scope& sc, std::string_view keywords) {
         if (sc.params) {
             for (std::size_t i = 0; i < sc.params->size(); ++i)
                 if ((*sc.params)[i].name == e.text) {
@@ -440,32 +512,69 @@ private:
         }
         // In operation arguments and block selectors, keywords come before
         // built-in functions of the same name (`inside`, `border`).
-        if (keyword_ok && is_keyword_symbol(e.text)) return;
+        if (takes_keyword(keywords, e.text)) return;  // evaluates to its own name
         // A zero-argument built-in function written without parentheses (geometry.area).
         if (int fn = builtins::find_fn(e.text); fn >= 0 && builtins::fn_info(fn).min_args == 0) {
             e.kind = ExprKind::Call;
             resolve_call(e, sc);
             return;
         }
-        if (is_keyword_symbol(e.text)) return;  // evaluates to its own name
+        if (is_unmodelled_cga_name(e.text)) return;  // known to CGA, not modelled: its own name
         if (in_missing_import(ns.prefix + e.text, e.loc, "attribute")) {
             e.res_kind = RefKind::Missing;
             return;
         }
-        d_.error(e.loc, "unknown identifier '" + e.text + "'");
+        const bool shape_attr = in_shape_attribute_namespace(e.text);
+        std::vector<std::string> pool = names_in_scope(sc);
+        if (!shape_attr && !keywords.empty() && keywords != builtins::kAnyKeyword)
+            for (std::size_t at = 0; at < keywords.size();) {
+                std::size_t end = std::min(keywords.find(' ', at), keywords.size());
+                if (keywords[end - 1] != '.') pool.emplace_back(keywords.substr(at, end - at));
+                at = end + 1;
+            }
+        d_.error(e.loc, std::string(shape_attr ? "unknown shape attribute '" : "unknown identifier '") + e.text +
+                            "'" + did_you_mean(e.text, pool));
+    }
+
+    /// Every shape attribute and query a rule can read.
+    static std::vector<std::string> shape_attribute_names() {
+        std::vector<std::string> pool = unmodelled_cga_names();
+        for (std::string_view q : builtins::query_names()) pool.emplace_back(q);
+        return pool;
+    }
+
+    /// The names a bare identifier in `sc` can refer to, for suggestions:
+    /// parameters, attributes and functions (imported ones as alias.name),
+    /// shape attributes and zero-argument built-in functions.
+    std::vector<std::string> names_in_scope(const Scope& sc) const {
+        std::vector<std::string> pool;
+        if (sc.params)
+            for (const Param& prm : *sc.params) pool.push_back(prm.name);
+        const std::string& prefix = p_.namespaces[sc.ns].prefix;
+        auto visible = [&](const std::string& qname) {
+            if (qname.size() > prefix.size() && qname.compare(0, prefix.size(), prefix) == 0)
+                pool.push_back(qname.substr(prefix.size()));
+        };
+        for (const AttrInfo& a : p_.attrs) visible(a.qname);
+        for (const FunctionInfo& f : p_.functions) visible(f.qname);
+        for (std::string& n : shape_attribute_names()) pool.push_back(std::move(n));
+        for (int i = 0; i < builtins::fn_count(); ++i)
+            if (builtins::fn_info(i).min_args == 0) pool.emplace_back(builtins::fn_info(i).name);
+        return pool;
     }
 
     void resolve_call(Expr& e, const Scope& sc) {
-        for (auto& k : e.kids) resolve_expr(*k, sc, false);
         const Namespace& ns = p_.namespaces[sc.ns];
         int arity = int(e.kids.size());
         if (int f = p_.find_function(ns.prefix + e.text, arity); f >= 0) {
+            for (auto& k : e.kids) resolve_expr(*k, sc);
             e.res_kind = RefKind::Function;
             e.res_index = f;
             return;
         }
         if (int fn = builtins::find_fn(e.text); fn >= 0) {
             const builtins::FnInfo& info = builtins::fn_info(fn);
+            for (auto& k : e.kids) resolve_expr(*k, sc, info.keywords);
             e.res_kind = RefKind::Builtin;
             e.res_index = fn;
             if (arity < info.min_args || (info.max_args >= 0 && arity > info.max_args))
@@ -475,6 +584,7 @@ private:
                                     " argument(s), got " + std::to_string(arity));
             return;
         }
+        for (auto& k : e.kids) resolve_expr(*k, sc);
         for (int a = 0; a < 12; ++a)
             if (a != arity && p_.find_function(ns.prefix + e.text, a) >= 0) {
                 d_.error(e.loc, "function '" + e.text + "' takes " + std::to_string(a) + " argument(s), got " +
@@ -485,7 +595,17 @@ private:
             e.res_kind = RefKind::Missing;
             return;
         }
-        d_.error(e.loc, "unknown function '" + e.text + "'");
+        if (is_unmodelled_cga_name(e.text)) {  // geometry.vMax(): CGA has it, the interpreter does not
+            d_.error(e.loc, "function '" + e.text + "' is not supported");
+            return;
+        }
+        std::vector<std::string> pool;
+        const std::string& prefix = ns.prefix;
+        for (const FunctionInfo& f : p_.functions)
+            if (f.qname.size() > prefix.size() && f.qname.compare(0, prefix.size(), prefix) == 0)
+                pool.push_back(f.qname.substr(prefix.size()));
+        for (int i = 0; i < builtins::fn_count(); ++i) pool.emplace_back(builtins::fn_info(i).name);
+        d_.error(e.loc, "unknown function '" + e.text + "'" + did_you_mean(e.text, pool));
     }
 
     /// True (and warns) when `qname` refers into an import whose file is missing.
