@@ -467,6 +467,31 @@ TEST(Criteria, SemanticUsesTheFocusBit) {
     EXPECT_DOUBLE_EQ(semantic_lod(p, 0, 80), 0.0);
 }
 
+TEST(Criteria, FocusIndexBeyondTheMaskIsNoFocus) {
+    // focus_mask has 64 bits: index 64 names no focus. Shifting by it was
+    // undefined behaviour (on x86 a shift by 64 is a shift by 0, so bit 0
+    // answered). Now it is a debug assertion and, without one, no focus.
+    LodProduct p = product({0, 0, 0}, {1, 1, 1});
+    p.focus_mask = ~std::uint64_t(0);
+    EXPECT_TRUE(p.has_focus(63));
+    EXPECT_EQ(focus_bit(63), std::uint64_t(1) << 63);
+    double semantic = -1.0, dist = -1.0;
+    bool has = true;
+    std::uint64_t bit = 1;
+    EXPECT_DEBUG_DEATH(semantic = semantic_lod(p, 64, 80), "focus");
+    EXPECT_DEBUG_DEATH(dist = semantic_dist_lod(p, 64, nullptr, 2, 25), "focus");
+    EXPECT_DEBUG_DEATH(has = p.has_focus(200), "focus");
+    EXPECT_DEBUG_DEATH(bit = focus_bit(64), "focus");
+#ifdef NDEBUG
+    EXPECT_DOUBLE_EQ(semantic, 0.0);
+    EXPECT_DOUBLE_EQ(dist, 0.0);
+    EXPECT_FALSE(has);
+    EXPECT_EQ(bit, 0u);
+#endif
+    // build_all makes at most one index per bit.
+    EXPECT_EQ(FocusIndex::build_all(std::span(&p, 1), 70).size(), kFocusBits);
+}
+
 TEST(Criteria, SemanticDistToTheNearestFocusedBox) {
     const LodProduct door = product({10, 0, 0}, {1, 1, 1});
     const FocusIndex index(std::span(&door, 1));

@@ -4,6 +4,8 @@
 
 #include "proclod/geometry.hpp"
 
+#include <cassert>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -27,6 +29,17 @@ struct Camera {
     double focal_px() const;
 };
 
+/// Bits of LodProduct::focus_mask, one per focus: the most foci a
+/// configuration may define (lod_config.hpp: kMaxFocus).
+inline constexpr std::size_t kFocusBits = 64;
+
+/// The focus_mask bit of focus `index`. No focus has an index of kFocusBits
+/// or more: a debug assertion, else 0 (a shift that far is undefined).
+inline std::uint64_t focus_bit(std::size_t index) {
+    assert(index < kFocusBits && "focus index beyond the bits of focus_mask");
+    return index < kFocusBits ? std::uint64_t(1) << index : 0;
+}
+
 /// What the criteria see of one product: the shape a ConditionalLoD runs on
 /// (its oriented scope box in world space), its tags, and per-level
 /// simplification errors of the assets it inserts. Camera-independent: made
@@ -44,6 +57,9 @@ struct LodProduct {
 
     /// Radius of the bounding sphere of the scope box.
     double radius() const;
+    /// Whether the product carries focus `index`'s tag (false for an index
+    /// of kFocusBits or more, with focus_bit's debug assertion).
+    bool has_focus(std::size_t index) const { return (focus_mask & focus_bit(index)) != 0; }
 };
 
 }  // namespace proclod

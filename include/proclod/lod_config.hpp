@@ -21,7 +21,7 @@ namespace proclod {
 /// Largest config file accepted, in bytes (16 MiB).
 inline constexpr std::size_t kMaxLodConfigBytes = std::size_t(16) << 20;
 /// Most focus entries: LodProduct::focus_mask has one bit per focus.
-inline constexpr int kMaxFocus = 64;
+inline constexpr int kMaxFocus = int(kFocusBits);
 
 /// A line and column (1-based, columns counted in characters) in the config.
 struct TextPos {

@@ -137,12 +137,12 @@ double frustum_lod(const CameraView& view, const LodProduct& prod) {
 // Semantic criteria
 
 double semantic_lod(const LodProduct& prod, unsigned focus, double keep_max) {
-    return (prod.focus_mask >> focus) & 1u ? keep_max : 0.0;
+    return prod.has_focus(focus) ? keep_max : 0.0;
 }
 
 double semantic_dist_lod(const LodProduct& prod, unsigned focus, const FocusIndex* index, double near,
                          double far) {
-    if ((prod.focus_mask >> focus) & 1u) return ramp_down(0.0, near, far);
+    if (prod.has_focus(focus)) return ramp_down(0.0, near, far);
     if (!index || index->empty()) return 0.0;
     // Beyond both thresholds the answer is 0 whatever the distance, so the
     // search may stop there (most products of a city are far from any focus).
@@ -234,11 +234,11 @@ std::uint32_t FocusIndex::build(std::uint32_t first, std::uint32_t count, std::v
 }
 
 std::vector<FocusIndex> FocusIndex::build_all(std::span<const LodProduct> products, std::size_t focus_count) {
-    focus_count = std::min<std::size_t>(focus_count, 64);
+    focus_count = std::min(focus_count, kFocusBits);
     std::vector<std::vector<LodProduct>> members(focus_count);
     for (const LodProduct& p : products)
         for (std::size_t f = 0; f < focus_count; ++f)
-            if ((p.focus_mask >> f) & 1u) members[f].push_back(p);
+            if (p.has_focus(f)) members[f].push_back(p);
     std::vector<FocusIndex> out;
     out.reserve(focus_count);
     for (auto& m : members) out.emplace_back(m);

@@ -1230,9 +1230,9 @@ private:
             error(node.pos, fmt::format("{}: 'focus' must be a focus name, got {}", c.name, type_name(v.ty)));
             return Val{};
         }
-        if (v.ty == Ty::Focus && v.sym >= 64) {
-            error(node.pos, fmt::format("focus '{}' is number {}; at most 64 foci can be used", sym_.focus[v.sym],
-                                        v.sym + 1));
+        if (v.ty == Ty::Focus && std::size_t(v.sym) >= kFocusBits) {
+            error(node.pos, fmt::format("focus '{}' is number {}; at most {} foci can be used", sym_.focus[v.sym],
+                                        v.sym + 1, kFocusBits));
             return Val{};
         }
         return v;
@@ -1377,7 +1377,7 @@ private:
             error(arg.pos, fmt::format("prod.has() takes a tag name string, got {}{}", type_name(v.ty), hint));
             return Val{};
         }
-        if (int f = find_focus(v.str); f >= 0 && f < 64) return load(Op::HasFocus, std::uint32_t(f));
+        if (int f = find_focus(v.str); f >= 0 && std::size_t(f) < kFocusBits) return load(Op::HasFocus, std::uint32_t(f));
         const int id = tag_id(v.str, arg.pos);
         if (id < 0) return Val::constant(0.0, Ty::Bool);  // no product carries an unknown tag
         return load(Op::HasTag, std::uint32_t(id));
@@ -1428,7 +1428,7 @@ private:
             in.c = remap(in.c);
             const Op op = Op(in.op);
             prog_.uses_camera_ = prog_.uses_camera_ || uses_camera_op(op);
-            if (op == Op::SemanticDistLoD) prog_.focus_used_ |= std::uint64_t(1) << in.aux;
+            if (op == Op::SemanticDistLoD) prog_.focus_used_ |= focus_bit(in.aux);
         }
         prog_.result_ = remap(result);
         prog_.slot_count_ = std::uint16_t(nc + max_reg_);
@@ -1486,7 +1486,7 @@ double KeepProgram::run(const LodProduct& p, const KeepEnv& env, std::size_t* st
         case Op::CamX: case Op::CamY: case Op::CamZ: r = view.position[in.op - int(Op::CamX)]; break;
         case Op::CamDist: r = view.valid ? glm::length(p.center - view.position) : 0.0; break;
         case Op::HasTag: r = has_tag(p.tags, in.aux) ? 1.0 : 0.0; break;
-        case Op::HasFocus: r = double((p.focus_mask >> in.aux) & 1u); break;
+        case Op::HasFocus: r = p.has_focus(in.aux) ? 1.0 : 0.0; break;
         case Op::DistanceLoD: r = distance_lod(view, p, a, b); break;
         case Op::ScreenSizeLoD: r = screen_size_lod(view, p, a, b); break;
         case Op::SilhouetteLoD: r = silhouette_lod(view, p, a, b, c); break;

@@ -189,9 +189,9 @@ std::vector<LodProduct> instance_products(const Model& model, std::vector<std::v
             p.half_size[a] = double(h[a]) * len;
         }
         p.tags = tag_storage[k++];
-        for (std::size_t f = 0; f < focus_tag.size() && f < 64; ++f)
+        for (std::size_t f = 0; f < focus_tag.size() && f < kFocusBits; ++f)
             if (focus_tag[f] >= 0 && std::binary_search(p.tags.begin(), p.tags.end(), std::uint32_t(focus_tag[f])))
-                p.focus_mask |= std::uint64_t(1) << f;
+                p.focus_mask |= focus_bit(f);
         out.push_back(p);
     }
     return out;

@@ -137,9 +137,9 @@ void LodScene::build_products() {
         for (int a = 0; a < 3; ++a) p.axes[a] = grp.axes[a];
         p.half_size = grp.half_size;
         p.tags = product_tags_[g];
-        for (std::size_t f = 0; f < focus_tag.size() && f < 64; ++f)
+        for (std::size_t f = 0; f < focus_tag.size() && f < kFocusBits; ++f)
             if (focus_tag[f] >= 0 && std::binary_search(p.tags.begin(), p.tags.end(), std::uint32_t(focus_tag[f])))
-                p.focus_mask |= std::uint64_t(1) << f;
+                p.focus_mask |= focus_bit(f);
     }
 
     focus_ = proclod::focus_indices(model_, settings_.focus);
