@@ -1,6 +1,7 @@
 // Readers and writers: lots in, models out. Every writer is atomic: it writes
 // a temporary file beside the target and renames it over the target, so the
-// target path either holds a complete file or is untouched.
+// target path either holds a complete file or is untouched; the files of one
+// output (an OBJ and its MTL) appear together.
 #pragma once
 
 #include "proclod/diagnostics.hpp"
@@ -58,7 +59,7 @@ std::vector<Lot> read_lots(const std::string& path, Diagnostics& diags, LotSourc
 
 /// glTF 2.0: binary GLB when `path` ends in .glb, JSON + embedded buffer for .gltf.
 bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags);
-/// Wavefront OBJ with a MTL file beside it (same stem).
+/// Wavefront OBJ with a MTL file beside it (same stem), the MTL first.
 bool write_obj(const Model& model, const std::string& path, Diagnostics& diags);
 
 /// Stats JSON: triangles, shapes, leaves, inserts, tags, bbox, warnings, errors, seconds.

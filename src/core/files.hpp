@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace proclod {
 
@@ -27,6 +28,36 @@ bool read_input_file(const std::string& path, std::string& text, std::string& er
 
 /// Writes `bytes` to `path` atomically. Returns false (and reports) on failure.
 bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags);
+
+/// Files written in full (and fsynced) under temporary names beside their
+/// targets, the names of write_file_atomic ("NAME.tmp.PID.N"), then renamed
+/// over their targets together by commit(): the files of one output (an OBJ
+/// and its MTL) or of a whole run appear only once all of them are written.
+/// What is not committed is removed by discard() or the destructor.
+class StagedFiles {
+public:
+    StagedFiles() = default;
+    StagedFiles(const StagedFiles&) = delete;
+    StagedFiles& operator=(const StagedFiles&) = delete;
+    ~StagedFiles();
+
+    /// Writes `parts`, one after the other, to a temporary file for `target`.
+    /// False (reported) on failure; nothing is left behind then.
+    bool add(const std::string& target, const std::vector<std::string_view>& parts, Diagnostics& diags);
+    /// Renames every staged file over its target, in the order they were
+    /// added. Stops at the first failure (reported; the files not renamed
+    /// stay staged) and returns false.
+    bool commit(Diagnostics& diags);
+    /// Removes the staged files.
+    void discard();
+    bool empty() const { return files_.empty(); }
+
+private:
+    struct Staged {
+        std::string temp, target;
+    };
+    std::vector<Staged> files_;
+};
 
 /// A temporary file of write_file_atomic ("NAME.tmp.PID.N") that has not been
 /// modified for this long has no live writer: writers write without pause.

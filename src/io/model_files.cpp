@@ -1,6 +1,7 @@
 // Model files by extension: written as glTF or OBJ, read back from glTF
 // (the glTF reader itself is the asset room's).
 #include "proclod/io.hpp"
+#include "io/stage.hpp"
 
 #include "assets/gltf_reader.hpp"
 #include "core/paths.hpp"
@@ -16,15 +17,20 @@ bool read_gltf(const std::string& path, Model& out, Diagnostics& diags) {
     return read_gltf_model(path, out, default_material, diags, options, refused);
 }
 
-bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {
+bool stage_model(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags) {
     const std::string ext = lower_extension(path);
-    if (ext == ".glb" || ext == ".gltf") return write_gltf(model, path, diags);
-    if (ext == ".obj") return write_obj(model, path, diags);
+    if (ext == ".glb" || ext == ".gltf") return stage_gltf(model, path, out, diags);
+    if (ext == ".obj") return stage_obj(model, path, out, diags);
     if (ext.empty())
         diags.error({}, "output file '" + path + "' has no extension (use .glb, .gltf or .obj)");
     else
         diags.error({}, "unknown output format '" + ext + "' (use .glb, .gltf or .obj)");
     return false;
+}
+
+bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {
+    StagedFiles staged;
+    return stage_model(model, path, staged, diags) && staged.commit(diags);
 }
 
 }  // namespace proclod
