@@ -179,22 +179,38 @@ endforeach()
 if(PROCLOD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  file(GLOB PROCLOD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
-  add_executable(proclod_tests ${PROCLOD_TEST_SOURCES})
-  target_compile_options(proclod_tests PRIVATE ${PROCLOD_WARNINGS})
-  target_compile_definitions(proclod_tests PRIVATE
-      PROCLOD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-      PROCLOD_CLI="$<TARGET_FILE:proclod_cli>"
-      PROCLOD_GEN_ASSETS="$<TARGET_FILE:gen_assets>")
-  target_link_libraries(proclod_tests PRIVATE proclod_internal GTest::gtest_main nlohmann_json::nlohmann_json)
-  # The tests run the CLI and the example generators.
-  foreach(gen ${PROCLOD_GENERATORS})
-    get_filename_component(gen_name ${gen} NAME_WE)
-    add_dependencies(proclod_tests ${gen_name})
-  endforeach()
-  add_dependencies(proclod_tests proclod_cli)
   include(GoogleTest)
-  gtest_discover_tests(proclod_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  # tests/ROOM/ tests src/ROOM (cli: the CLI; examples: the bundled examples
+  # end to end): one test program per folder, its tests labelled with the
+  # folder's name (`ctest -L interp`). Shared helpers are tests/*.hpp.
+  file(GLOB PROCLOD_STRAY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  if(PROCLOD_STRAY_TESTS)
+    message(FATAL_ERROR "tests belong in the folder of the room they test (tests/ROOM/): ${PROCLOD_STRAY_TESTS}")
+  endif()
+  set(PROCLOD_TEST_FOLDERS ${PROCLOD_ROOMS} cli examples)
+  foreach(folder ${PROCLOD_TEST_FOLDERS})
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${folder}/*.cpp)
+    if(NOT sources)
+      continue()
+    endif()
+    set(target proclod_tests_${folder})
+    add_executable(${target} ${sources})
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    target_compile_options(${target} PRIVATE ${PROCLOD_WARNINGS})
+    target_compile_definitions(${target} PRIVATE
+        PROCLOD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+        PROCLOD_CLI="$<TARGET_FILE:proclod_cli>"
+        PROCLOD_GEN_ASSETS="$<TARGET_FILE:gen_assets>")
+    target_link_libraries(${target} PRIVATE proclod_internal GTest::gtest_main nlohmann_json::nlohmann_json)
+    # The tests run the CLI and the example generators.
+    foreach(gen ${PROCLOD_GENERATORS})
+      get_filename_component(gen_name ${gen} NAME_WE)
+      add_dependencies(${target} ${gen_name})
+    endforeach()
+    add_dependencies(${target} proclod_cli)
+    gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${folder})
+  endforeach()
   # Reduced side-by-side benchmarks, so the published numbers cannot silently
   # rot: `ctest -L bench` (they also run with the rest; each takes seconds).
   add_test(NAME bench_house_path

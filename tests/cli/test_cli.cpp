@@ -17,23 +17,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-    int code = -1;
-    std::string out;  ///< stdout and stderr
-};
+using CliRun = proclod::test::CommandResult;
 
-CliRun sh(const std::string& args) {
-    std::string cmd = std::string(PROCLOD_CLI) + " " + args + " 2>&1";
-    CliRun r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    std::array<char, 4096> buf;
-    std::size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-    int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+CliRun sh(const std::string& args) { return proclod::test::run_cli(args); }
 
 fs::path temp_dir(const std::string& name) { return proclod::test::fresh_temp_dir("cli", name); }
 
@@ -344,7 +330,9 @@ TEST(CliLod, ObjFramesEachGetTheirOwnMtlAndNoTemporaryFiles) {
         // Every material the OBJ uses is in its MTL.
         std::istringstream uses(obj);
         while (std::getline(uses, line))
-            if (line.rfind("usemtl ", 0) == 0) EXPECT_NE(mtl.find("newmtl " + line.substr(7) + "\n"), std::string::npos) << line;
+            if (line.rfind("usemtl ", 0) == 0) {
+                EXPECT_NE(mtl.find("newmtl " + line.substr(7) + "\n"), std::string::npos) << line;
+            }
     }
     for (const auto& e : fs::directory_iterator(d)) {
         const std::string name = e.path().filename().string();

@@ -5,6 +5,8 @@
 // hung. Cases marked `known_bad` describe what the tool should do but does
 // not yet; they are reported as skipped (set PROCLOD_RUN_KNOWN_BAD=1 to run
 // them and see whether they pass now).
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -106,32 +108,10 @@ std::vector<std::string> case_names() {
     return names;
 }
 
-struct CliResult {
-    int code = -1;       ///< exit code; 128 + N for a death by signal N (as a shell reports it)
-    std::string output;  ///< standard output and standard error
-};
-
-std::string shell_quote(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
+using CliResult = proclod::test::CommandResult;
 
 /// Runs `proclod ARGS` in `dir` under a 20 s timeout (then SIGKILL 5 s later).
-CliResult run_cli(const fs::path& dir, const std::string& args) {
-    const std::string cmd = "cd " + shell_quote(dir.string()) + " && exec timeout -k 5 20 " +
-                            shell_quote(PROCLOD_CLI) + " " + args + " 2>&1";
-    CliResult r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    std::array<char, 4096> buf;
-    std::size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-    const int status = pclose(p);
-    if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
-    else if (WIFSIGNALED(status)) r.code = 128 + WTERMSIG(status);
-    return r;
-}
+CliResult run_cli(const fs::path& dir, const std::string& args) { return proclod::test::run_cli(args, dir, 20); }
 
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> lines;
@@ -164,7 +144,7 @@ std::vector<std::string> check_case(const std::string& name, const Expectation& 
     fs::create_directories(out);
 
     std::string args = trim(read_text(dir / "cmd"));
-    replace_all(args, "$OUT", shell_quote(out.string()));
+    replace_all(args, "$OUT", proclod::test::shell_quote(out.string()));
     got = run_cli(dir, args);
 
     std::vector<std::string> failures;
@@ -177,7 +157,7 @@ std::vector<std::string> check_case(const std::string& name, const Expectation& 
     if (got.code != want.exit)
         failures.push_back("exit code " + std::to_string(got.code) + ", expected " + std::to_string(want.exit));
 
-    const std::vector<std::string> lines = lines_of(got.output);
+    const std::vector<std::string> lines = lines_of(got.out);
     for (std::size_t i = 0; i < want.messages.size(); ++i) {
         std::string message = want.messages[i];
         replace_all(message, "$OUT", out.string());
@@ -224,7 +204,7 @@ TEST_P(Catalogue, Case) {
         GTEST_SKIP() << "known bad: " << want.known_bad << "\n  still: " << joined(failures);
     }
     for (const std::string& f : failures) ADD_FAILURE() << f;
-    if (!failures.empty()) std::cerr << "--- proclod output (exit " << got.code << ") ---\n" << got.output << "---\n";
+    if (!failures.empty()) std::cerr << "--- proclod output (exit " << got.code << ") ---\n" << got.out << "---\n";
 }
 
 std::string test_name(const ::testing::TestParamInfo<std::string>& info) {

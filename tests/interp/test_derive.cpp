@@ -1,5 +1,6 @@
 // Derivation tests: operations on hand-computed cases, tags, seeds, limits.
 #include "assets/assets.hpp"
+#include "test_support.hpp"
 #include "interp/derive.hpp"
 #include "grammar/parser.hpp"
 
@@ -15,23 +16,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    Model model;
-    std::vector<Diagnostic> diags;
-    int errors = 0, warnings = 0;
-};
+using Result = test::Derived;
 
 Result run(const std::string& src, std::vector<Lot> lots = {rectangle_lot(20, 30)}, DeriveOptions opt = {},
            const std::string& path = "test.cga") {
-    Diagnostics d;
-    auto f = parse_source(src, path, d);
-    auto p = build_program(std::move(f), d);
-    Result r;
-    r.model = derive(*p, lots, opt, d);
-    r.diags = d.all();
-    r.errors = d.error_count();
-    r.warnings = d.warning_count();
-    return r;
+    return test::derive_text(src, lots, opt, path);
 }
 
 std::string rule_of(const Model& m, const Leaf& l) { return m.names[l.rule]; }

@@ -257,22 +257,6 @@ TEST(MetricsSsim, SmallerThanWindowUsesOneGlobalWindow) {
     EXPECT_NEAR(proclod::ssim(make_image(1, 1, 9, 9, 9), make_image(1, 1, 9, 9, 9)), 1.0, 1e-12);
 }
 
-TEST(MetricsSsim, Timing1080p) {
-    const Image a = pattern(1920, 1080);
-    const Image b = add_noise(a, 20, 5);
-    (void)proclod::ssim(a, b);  // warm up (thread pool, pages)
-    const int reps = 5;
-    double s = 0.0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < reps; ++i) s = proclod::ssim(a, b);
-    const auto t1 = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count() / reps;
-    std::printf("[ metrics  ] ssim 1920x1080: %.1f ms (value %.6f)\n", ms, s);
-    RecordProperty("ssim_1080p_ms", std::to_string(ms));
-    EXPECT_GT(s, 0.0);
-    EXPECT_LT(s, 1.0);
-}
-
 // --- coverage IoU -----------------------------------------------------------
 
 void fill_rect(Image& img, int x0, int y0, int x1, int y1, std::uint8_t r, std::uint8_t g, std::uint8_t b,

@@ -4,6 +4,7 @@
 // are not numbers, and the files an asset names (OBJ mtllib and map_Kd, glTF
 // buffers and images), which are read only from under the allowed folders.
 #include "assets/assets.hpp"
+#include "test_support.hpp"
 #include "interp/derive.hpp"
 #include "proclod/io.hpp"
 #include "core/files.hpp"
@@ -24,22 +25,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    Model model;
-    std::string messages;
-    int errors = 0, warnings = 0;
-};
+using Result = test::Derived;
 
 Result run(const std::string& src, DeriveOptions opt = {}, const std::string& path = "limits.cga") {
-    Diagnostics d;
-    auto f = parse_source(src, path, d);
-    auto p = build_program(std::move(f), d);
-    Result r;
-    r.model = derive(*p, {rectangle_lot(10, 10)}, opt, d);
-    for (const Diagnostic& x : d.all()) r.messages += x.str() + "\n";
-    r.errors = d.error_count();
-    r.warnings = d.warning_count();
-    return r;
+    return test::derive_text(src, {rectangle_lot(10, 10)}, opt, path);
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }

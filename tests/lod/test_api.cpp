@@ -135,7 +135,9 @@ TEST(LodRuntime, DrawListsAgreeWithTheFrameEvaluationAndTheBuiltModel) {
                 EXPECT_EQ(b.mesh.get(), &model.meshes[std::size_t(first.mesh)]);
                 EXPECT_EQ(b.level, -1);
             }
-            if (b.kind == Leaf::LodKind::Reduced) EXPECT_GE(b.level, 0);
+            if (b.kind == Leaf::LodKind::Reduced) {
+                EXPECT_GE(b.level, 0);
+            }
             for (std::uint32_t i : b.instances) {
                 const Leaf& l = model.leaves[i];
                 EXPECT_GE(l.lod_group, 0);
