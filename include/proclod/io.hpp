@@ -2,6 +2,10 @@
 // a temporary file beside the target and renames it over the target, so the
 // target path either holds a complete file or is untouched; the files of one
 // output (an OBJ and its MTL) appear together.
+//
+// Thread safety: every function here keeps no state between calls, so any
+// number may run at once on different files. Problems are reported to the
+// Diagnostics given (each is thread safe); none throws for bad input.
 #pragma once
 
 #include "proclod/diagnostics.hpp"

@@ -114,12 +114,12 @@ public:
     /// copied; culled products left out, Leaf::lod_kind, keep and level set).
     Model build(const Camera& camera, Diagnostics& diags) const;
 
-    struct Impl;  ///< internal (src/lod)
-    const Impl& impl() const { return *impl_; }
+    struct Impl;  ///< internal (src/lod/runtime.hpp)
 
 private:
     explicit LodRuntime(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
+    friend struct LodRuntimeAccess;
 };
 
 }  // namespace proclod

@@ -92,12 +92,13 @@ public:
     /// supersampled image; larger samples are reduced to fit).
     int max_size() const;
 
-    struct Impl;  ///< internal (src/render)
-    Impl& impl() { return *impl_; }
+    struct Impl;  ///< internal (src/render/gl_internal.hpp)
+
 
 private:
     explicit GlContext(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
+    friend struct GlContextAccess;
 };
 
 // ---------------------------------------------------------------- rendering

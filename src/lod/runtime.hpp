@@ -10,6 +10,11 @@
 
 namespace proclod {
 
+/// For the project's own code above lod (the CLI, tests): the runtime's parts.
+struct LodRuntimeAccess {
+    static const LodRuntime::Impl& impl(const LodRuntime& rt) { return *rt.impl_; }
+};
+
 struct LodRuntime::Impl {
     LodPipeline pipeline;
     std::unique_ptr<LevelCache> cache;  ///< before scene: the scene refers to it

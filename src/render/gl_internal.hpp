@@ -75,6 +75,11 @@ struct DepthMode {
 
 namespace proclod {
 
+/// The renderer's way in to a context's state.
+struct GlContextAccess {
+    static GlContext::Impl& impl(GlContext& ctx) { return *ctx.impl_; }
+};
+
 struct GlContext::Impl {
     EGLDisplay display = EGL_NO_DISPLAY;
     EGLContext context = EGL_NO_CONTEXT;

@@ -148,7 +148,7 @@ Image bake_impostor(GlContext& ctx, std::span<const TriMesh> meshes, std::span<c
         in.world_space = true;
         scene.instances.push_back(in);
     }
-    GlContext::Impl& impl = ctx.impl();
+    GlContext::Impl& impl = GlContextAccess::impl(ctx);
     render::DrawSettings set;
     set.width = set.height = options.size;
     set.supersample = render::supersample_factor(options.samples, options.size, options.size, ctx.max_size());

@@ -337,7 +337,7 @@ Image render_model(GlContext& ctx, const Model& model, const Camera& camera, con
     Box3 box;
     std::vector<Box3> boxes;
     render::SceneInput scene = scene_of(model, options, camera.position, boxes, box);
-    GlContext::Impl& impl = ctx.impl();
+    GlContext::Impl& impl = GlContextAccess::impl(ctx);
     if (options.marker) {
         // Depth planes that hold the marker too (its path may leave the model).
         box.extend(options.marker->camera.position);
