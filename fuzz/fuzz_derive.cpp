@@ -7,6 +7,7 @@
 
 #include "interp/derive.hpp"
 #include "grammar/parser.hpp"
+#include "proclod/io.hpp"
 #include "resolve/program.hpp"
 
 namespace {
