@@ -171,6 +171,14 @@ bool create_on(GlContext::Impl& impl, const Candidate& c, const GlContextOptions
     return true;
 }
 
+// eglInitialize, with the allocations Mesa keeps from it out of LeakSanitizer's
+// reports (gl_internal.hpp: DriverAllocations).
+bool initialize_display(EGLDisplay display) {
+    [[maybe_unused]] const render::DriverAllocations driver;
+    EGLint major = 0, minor = 0;
+    return eglInitialize(display, &major, &minor) == EGL_TRUE;
+}
+
 // Tries the candidates in order; on success impl.display/context are set and
 // current. `why` collects every failure.
 bool open_context(GlContext::Impl& impl, const GlContextOptions& options, std::string& platform, std::string& why) {
@@ -178,7 +186,7 @@ bool open_context(GlContext::Impl& impl, const GlContextOptions& options, std::s
         std::string reason;
         if (c.display == EGL_NO_DISPLAY) {
             reason = failed(c.name, "eglGetPlatformDisplay");
-        } else if (EGLint major = 0, minor = 0; !eglInitialize(c.display, &major, &minor)) {
+        } else if (!initialize_display(c.display)) {
             reason = failed(c.name, "eglInitialize");
         } else {
             retain_display(c.display);

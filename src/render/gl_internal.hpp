@@ -27,10 +27,12 @@
 namespace proclod::render {
 
 /// Mesa 22.3's llvmpipe leaks 112 bytes on the first draw of a process (its
-/// shader variant code; a 30-line EGL program shows it), which
-/// LeakSanitizer reports in the sanitizer build. Draw calls, which allocate
-/// nothing of ours, run inside one of these: LeakSanitizer then ignores
-/// what the driver allocates. Nothing in other builds.
+/// shader variant code; a 30-line EGL program shows it), and Debian 12's
+/// 22.3.6-1+deb12u2 another 128 bytes in eglInitialize (a 10-line program
+/// shows it), which LeakSanitizer reports in the sanitizer build. Draw calls
+/// and eglInitialize, which allocate nothing of ours, run inside one of
+/// these: LeakSanitizer then ignores what the driver allocates. Nothing in
+/// other builds.
 struct DriverAllocations {
 #ifdef PROCLOD_LSAN
     DriverAllocations() { __lsan_disable(); }
