@@ -559,7 +559,7 @@ TEST(Footprints, OneAndTwoThreadsWriteTheSameModel) {
         bytes[threads - 1] = read_file(out);
     }
     EXPECT_EQ(diags.error_count() + diags.warning_count(), 0) << text(diags);
-    EXPECT_GT(bytes[0].size(), 1'000'000u);
+    EXPECT_GT(bytes[0].size(), 900'000u);  // the district: about 1 MB
     EXPECT_TRUE(bytes[0] == bytes[1]) << "1 and 2 threads wrote different GLBs";
 }
 

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -750,6 +751,209 @@ TEST_F(GltfReader, GlbAssetIsFittedLikeTheSameObj) {
     EXPECT_EQ(broken.warning_count(), 1) << messages(broken);
     EXPECT_NE(messages(broken).find("broken.glb"), std::string::npos) << messages(broken);
     EXPECT_EQ(m.triangle_count(), 0u);
+}
+
+// ------------------------------------------------------------- the new layout
+
+// The world-space triangles of each leaf, by rule: what a picture shows.
+std::map<std::string, std::multiset<std::vector<float>>> world_triangles(const Model& m) {
+    std::map<std::string, std::multiset<std::vector<float>>> out;
+    for (const Leaf& l : m.leaves) {
+        if (l.mesh < 0) continue;
+        const TriMesh& t = m.meshes[std::size_t(l.mesh)];
+        for (std::size_t i = 0; i + 2 < t.indices.size(); i += 3) {
+            std::vector<float> tri;
+            for (int c = 0; c < 3; ++c) {
+                const glm::vec4 p = l.transform * glm::vec4(t.positions[t.indices[i + std::size_t(c)]], 1.0f);
+                // Rounded: merged vertices went through the transform in the
+                // writer, instanced ones go through it here.
+                for (int k = 0; k < 3; ++k) tri.push_back(std::round(p[k] * 1e3f) / 1e3f);
+            }
+            out[rule_of(m, l)].insert(tri);
+        }
+    }
+    return out;
+}
+
+// Three lots of a small grammar: walls (merged per lot), a window asset
+// made here (instanced), one lot mirrored by a negative scale.
+Model three_lots(const fs::path& dir) {
+    std::ofstream(dir / "win.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 0.2\n"
+                                      "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n";
+    std::ofstream(dir / "r.cga") << "Lot --> extrude(4) Mass\n"
+                                    "Mass --> comp(f) { side : Wall | top : Roof }\n"
+                                    "Wall --> split(x) { { ~2 : Tile }* }\n"
+                                    "Tile --> [ t(0, 1, 0) s(1, 1, 0.2) i(\"win.obj\") Win ] Brick\n"
+                                    "Win --> color(\"#8899aa\")\n"
+                                    "Brick --> color(\"#aa5533\")\n"
+                                    "Roof --> color(\"#553322\")\n";
+    Diagnostics d;
+    auto program = load_program((dir / "r.cga").string(), d);
+    EXPECT_TRUE(program) << messages(d);
+    std::vector<Lot> lots = {rectangle_lot(6, 4), rectangle_lot(8, 5), rectangle_lot(4, 4)};
+    for (auto& p : lots[1].polygon.outer) p.x += 20;
+    for (auto& p : lots[2].polygon.outer) p.z -= 30;
+    Model m = derive(*program, lots, {}, d);
+    // Lot 2's windows mirrored in their own frame.
+    for (Leaf& l : m.leaves)
+        if (l.lot == 2 && l.asset >= 0) l.transform = glm::scale(l.transform, {-1, 1, 1});
+    EXPECT_EQ(d.error_count(), 0) << messages(d);
+    return m;
+}
+
+TEST_F(GltfReader, EveryMetadataModeGivesTheSamePicture) {
+    const Model in = three_lots(dir_);
+    ASSERT_GT(in.leaves.size(), 20u);
+    // derive numbers the leaves' lots in input order.
+    std::set<std::uint32_t> derived_lots;
+    for (std::size_t i = 0; i < in.leaves.size(); ++i) {
+        derived_lots.insert(in.leaves[i].lot);
+        if (i > 0) EXPECT_GE(in.leaves[i].lot, in.leaves[i - 1].lot);
+    }
+    EXPECT_EQ(derived_lots, (std::set<std::uint32_t>{0, 1, 2}));
+    const auto expected = world_triangles(in);
+    for (const GltfMetadata mode : {GltfMetadata::Lots, GltfMetadata::Leaves, GltfMetadata::None}) {
+        SCOPED_TRACE(int(mode));
+        GltfOptions o;
+        o.metadata = mode;
+        Diagnostics diags;
+        ASSERT_TRUE(write_gltf(in, path("m.glb"), diags, o)) << messages(diags);
+        Model out;
+        ASSERT_TRUE(read_gltf(path("m.glb"), out, diags)) << messages(diags);
+        EXPECT_EQ(diags.error_count() + diags.warning_count(), 0) << messages(diags);
+        EXPECT_EQ(out.triangle_count(), in.triangle_count());
+        expect_near(out.bounds(), in.bounds(), 1e-4);
+        if (mode == GltfMetadata::None) {
+            // No product data: each lot's merged geometry is a leaf per
+            // material named after the lot, instances after their asset.
+            std::multiset<std::vector<float>> all_in, all_out;
+            for (const auto& [rule, tris] : expected) all_in.insert(tris.begin(), tris.end());
+            for (const auto& [rule, tris] : world_triangles(out)) all_out.insert(tris.begin(), tris.end());
+            EXPECT_TRUE(all_out == all_in);
+            std::set<std::string> rules;
+            for (const Leaf& l : out.leaves) rules.insert(rule_of(out, l));
+            EXPECT_EQ(rules, (std::set<std::string>{"lot_0", "lot_1", "lot_2", "win.obj", "win.obj mirrored"}));
+            continue;
+        }
+        // Rules, and the triangles each rule made, come back.
+        EXPECT_TRUE(world_triangles(out) == expected);
+        if (mode == GltfMetadata::Leaves) {
+            // One leaf per leaf, in order, with its lot, tags and asset.
+            ASSERT_EQ(out.leaves.size(), in.leaves.size());
+            for (std::size_t i = 0; i < in.leaves.size(); ++i) {
+                EXPECT_EQ(rule_of(out, out.leaves[i]), rule_of(in, in.leaves[i])) << i;
+                EXPECT_EQ(tags_of(out, out.leaves[i]), tags_of(in, in.leaves[i])) << i;
+                EXPECT_EQ(asset_of(out, out.leaves[i]), asset_of(in, in.leaves[i])) << i;
+                EXPECT_EQ(out.leaves[i].lot, in.leaves[i].lot) << i;
+                if (in.leaves[i].asset >= 0) {
+                    // Instances keep their own transform and mesh, mirrors too.
+                    expect_near(out.leaves[i].transform, in.leaves[i].transform, 1e-5f, "instance");
+                    EXPECT_EQ(out.meshes[std::size_t(out.leaves[i].mesh)].positions,
+                              in.meshes[std::size_t(in.leaves[i].mesh)].positions);
+                }
+            }
+        } else {
+            // lots: leaves with the same lot, rule, tags and asset in a lot's
+            // merged geometry come back as one; every lot is there.
+            std::set<std::uint32_t> lots;
+            for (const Leaf& l : out.leaves) lots.insert(l.lot);
+            EXPECT_EQ(lots, (std::set<std::uint32_t>{0, 1, 2}));
+            for (const Leaf& l : out.leaves)
+                if (rule_of(out, l) == "Win") EXPECT_EQ(asset_of(out, l), "win.obj");
+        }
+    }
+}
+
+TEST_F(GltfReader, LodFormsComeBackForColorByLod) {
+    Model in = sample_model();
+    in.leaves[0].lod_kind = Leaf::LodKind::Reduced;
+    in.leaves[1].lod_kind = Leaf::LodKind::Impostor;
+    in.leaves[2].lot = 7;
+    for (const GltfMetadata mode : {GltfMetadata::Lots, GltfMetadata::Leaves}) {
+        GltfOptions o;
+        o.metadata = mode;
+        Diagnostics diags;
+        ASSERT_TRUE(write_gltf(in, path("m.glb"), diags, o)) << messages(diags);
+        Model out;
+        ASSERT_TRUE(read_gltf(path("m.glb"), out, diags)) << messages(diags);
+        ASSERT_EQ(out.leaves.size(), 3u);
+        EXPECT_EQ(out.leaves[0].lod_kind, Leaf::LodKind::Reduced);
+        EXPECT_EQ(out.leaves[0].keep, 50);
+        EXPECT_EQ(out.leaves[1].lod_kind, Leaf::LodKind::Impostor);
+        EXPECT_EQ(out.leaves[1].keep, 12.5f);
+        EXPECT_EQ(out.leaves[2].lod_kind, Leaf::LodKind::None);
+        EXPECT_EQ(out.leaves[2].lot, 7u);
+        EXPECT_EQ(rule_of(out, out.leaves[2]), "Roof");
+    }
+}
+
+TEST_F(GltfReader, OldNodeExtrasStillRead) {
+    // The layout proclod wrote before product tables: a node per leaf with
+    // its data in extras.
+    nlohmann::json doc = hierarchy_gltf("data:application/octet-stream;base64," + base64(square_buffer()));
+    doc["nodes"][1]["extras"] = nlohmann::json::parse(
+        R"({"rule":"Door","tags":["front","Door"],"asset":"assets/door.obj","keep":20,"level":3})");
+    write_bytes("old.gltf", doc.dump());
+    Diagnostics diags;
+    Model m;
+    ASSERT_TRUE(read_gltf(path("old.gltf"), m, diags)) << messages(diags);
+    ASSERT_EQ(m.leaves.size(), 3u);
+    EXPECT_EQ(rule_of(m, m.leaves[0]), "Door");
+    EXPECT_EQ(tags_of(m, m.leaves[0]), (std::vector<std::string>{"Door", "front"}));
+    EXPECT_EQ(asset_of(m, m.leaves[0]), "assets/door.obj");
+    EXPECT_EQ(m.leaves[0].keep, 20);
+    EXPECT_EQ(m.leaves[0].level, 3);
+    EXPECT_EQ(rule_of(m, m.leaves[2]), "Grandchild");
+}
+
+TEST_F(GltfReader, GpuInstancesOfAnyFileExpand) {
+    // A hand-written file: the square strip instanced three times under a
+    // translated parent (instance transforms apply after the node's).
+    using nlohmann::json;
+    const std::vector<float> t = {0, 0, 0, 5, 0, 0, 0, 0, 5};
+    const std::vector<float> r = {0, 0, 0, 1, 0, 0, 0, 1, 0, std::sqrt(0.5f), 0, std::sqrt(0.5f)};
+    const std::vector<float> sc = {1, 1, 1, 2, 2, 2, 1, 3, 1};
+    const std::string buffer = square_buffer() + raw(t) + raw(r) + raw(sc);
+    json doc = json::parse(R"({
+      "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "extensionsUsed": ["EXT_mesh_gpu_instancing"], "extensionsRequired": ["EXT_mesh_gpu_instancing"],
+      "nodes": [
+        {"translation": [0, 10, 0], "children": [1]},
+        {"name": "grid", "mesh": 0, "extensions": {"EXT_mesh_gpu_instancing":
+          {"attributes": {"TRANSLATION": 2, "ROTATION": 3, "SCALE": 4}}}}
+      ],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "mode": 5}]}],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+        {"bufferView": 1, "componentType": 5121, "count": 4, "type": "SCALAR"},
+        {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC3"},
+        {"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC4"},
+        {"bufferView": 4, "componentType": 5126, "count": 3, "type": "VEC3"}
+      ],
+      "bufferViews": [
+        {"buffer": 0, "byteOffset": 0, "byteLength": 48},
+        {"buffer": 0, "byteOffset": 48, "byteLength": 4},
+        {"buffer": 0, "byteOffset": 56, "byteLength": 36},
+        {"buffer": 0, "byteOffset": 92, "byteLength": 48},
+        {"buffer": 0, "byteOffset": 140, "byteLength": 36}
+      ],
+      "buffers": [{"byteLength": 176}]
+    })");
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(buffer);
+    write_bytes("i.gltf", doc.dump());
+    Diagnostics diags;
+    Model m;
+    ASSERT_TRUE(read_gltf(path("i.gltf"), m, diags)) << messages(diags);
+    EXPECT_EQ(diags.warning_count() + diags.error_count(), 0) << messages(diags);
+    ASSERT_EQ(m.leaves.size(), 3u);
+    EXPECT_EQ(m.meshes.size(), 1u);
+    const glm::mat4 up = glm::translate(glm::mat4(1.0f), {0, 10, 0});
+    expect_near(m.leaves[0].transform, up, 1e-6f, "instance 0");
+    expect_near(m.leaves[1].transform, glm::scale(glm::translate(up, {5, 0, 0}), {2, 2, 2}), 1e-6f, "instance 1");
+    expect_near(m.leaves[2].transform,
+                glm::scale(glm::rotate(glm::translate(up, {0, 0, 5}), glm::radians(90.0f), {0, 1, 0}), {1, 3, 1}),
+                1e-6f, "instance 2");
+    for (const Leaf& l : m.leaves) EXPECT_EQ(rule_of(m, l), "grid");
 }
 
 // ------------------------------------------------------------- the example house

@@ -233,53 +233,336 @@ TEST_F(GltfWriter, GlbContainerIsWellFormed) {
     EXPECT_EQ(files(), std::vector<std::string>{"m.glb"});  // no temp file left
 }
 
-TEST_F(GltfWriter, NodesShareMeshesAndCarryExtras) {
+// The index of the node named `name` (-1: none).
+int node_named(const json& doc, const std::string& name) {
+    for (std::size_t i = 0; i < doc["nodes"].size(); ++i)
+        if (doc["nodes"][i].value("name", std::string()) == name) return static_cast<int>(i);
+    return -1;
+}
+
+// The EXT_mesh_gpu_instancing attributes of a node.
+const json& instancing(const json& doc, int node) {
+    return doc["nodes"][node]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"];
+}
+
+// Column `name` of the product table, decoded as T (values tightly packed).
+template <class T>
+std::vector<T> table_column(const Glb& glb, const std::string& name, const char* part = "values") {
+    const json& table = glb.doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0];
+    const json& view = glb.doc["bufferViews"][table["properties"][name][part].get<int>()];
+    std::vector<T> out(view["byteLength"].get<std::size_t>() / sizeof(T));
+    std::memcpy(out.data(), glb.bin.data() + view["byteOffset"].get<std::size_t>(), out.size() * sizeof(T));
+    return out;
+}
+
+TEST_F(GltfWriter, SharedMeshesAreInstancedTheRestMergedPerLot) {
     Diagnostics diags;
     ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags));
     const Glb glb = parse_glb(read_file(path("m.glb")));
     const json& doc = glb.doc;
     const json& nodes = doc["nodes"];
-    ASSERT_EQ(nodes.size(), 6u);  // root + 5 leaves
+    // Root, the lot's merged geometry (the roof: its mesh is used once), and
+    // one instanced node per (mesh, material): the window with glass (w0, w1)
+    // and with tiles (w2). The facade has no geometry: no node.
+    ASSERT_EQ(nodes.size(), 4u);
     EXPECT_EQ(doc["scenes"][doc["scene"].get<int>()]["nodes"], json::array({0}));
     EXPECT_EQ(nodes[0]["name"], "proclod");
-    EXPECT_EQ(nodes[0]["children"], json::array({1, 2, 3, 4, 5}));
+    EXPECT_EQ(nodes[0]["children"], json::array({1, 2, 3}));
+    EXPECT_EQ(nodes[1]["name"], "lot_0");
+    EXPECT_EQ(nodes[1]["extras"], json::parse(R"({"lot":0})"));
+    EXPECT_EQ(nodes[2]["name"], "assets/window.obj");
+    EXPECT_EQ(nodes[3]["name"], "assets/window.obj");
+    for (const json& node : nodes) EXPECT_FALSE(node.contains("matrix"));
+    EXPECT_FALSE(nodes[1].contains("extensions"));
+    EXPECT_EQ(doc["extensionsUsed"], json::parse(R"(["EXT_mesh_gpu_instancing","EXT_mesh_features",
+                                                     "EXT_instance_features","EXT_structural_metadata"])"));
+    EXPECT_EQ(doc["extensionsRequired"], json::parse(R"(["EXT_mesh_gpu_instancing"])"));
 
-    // Both window instances reference one glTF mesh.
-    EXPECT_EQ(nodes[1]["mesh"], nodes[2]["mesh"]);
-    // The facade has no geometry: a node without mesh.
-    EXPECT_FALSE(nodes[4].contains("mesh"));
-    // Same asset, other material: another glTF mesh, but the same accessors.
-    ASSERT_TRUE(nodes[5].contains("mesh"));
-    EXPECT_NE(nodes[5]["mesh"], nodes[1]["mesh"]);
-    const json& window = doc["meshes"][nodes[1]["mesh"].get<int>()]["primitives"][0];
-    const json& window2 = doc["meshes"][nodes[5]["mesh"].get<int>()]["primitives"][0];
+    // Three meshes of one primitive each; the two window meshes share every
+    // accessor and differ in material only.
+    ASSERT_EQ(doc["meshes"].size(), 3u);
+    EXPECT_EQ(doc["meshes"][0]["name"], "lot_0");
+    ASSERT_EQ(doc["meshes"][0]["primitives"].size(), 1u);
+    const json& window = doc["meshes"][nodes[2]["mesh"].get<int>()]["primitives"][0];
+    const json& window2 = doc["meshes"][nodes[3]["mesh"].get<int>()]["primitives"][0];
+    ASSERT_EQ(doc["meshes"][nodes[2]["mesh"].get<int>()]["primitives"].size(), 1u);
     EXPECT_EQ(window["attributes"], window2["attributes"]);
     EXPECT_EQ(window["indices"], window2["indices"]);
     EXPECT_NE(window["material"], window2["material"]);
-    // (window, glass), (roof, tiles), (window, tiles): three meshes; two
-    // stored geometries: 4 accessors for the window (with uvs), 3 for the roof.
-    EXPECT_EQ(doc["meshes"].size(), 3u);
-    EXPECT_EQ(doc["accessors"].size(), 7u);
-    // One bufferView per kind of data: positions, normals, uvs, 16-bit indices.
-    EXPECT_EQ(doc["bufferViews"].size(), 4u);
-    EXPECT_EQ(doc["meshes"][nodes[1]["mesh"].get<int>()]["name"], "assets/window.obj");
-    EXPECT_FALSE(doc["meshes"][nodes[3]["mesh"].get<int>()].contains("name"));
+    EXPECT_EQ(doc["meshes"][nodes[2]["mesh"].get<int>()]["name"], "assets/window.obj");
+    // Accessors: the roof's POSITION, NORMAL, feature IDs and indices; the
+    // window's POSITION, NORMAL, TEXCOORD_0 and indices once; per instanced
+    // node TRANSLATION, ROTATION, SCALE and feature IDs.
+    EXPECT_EQ(doc["accessors"].size(), 16u);
+    // Views: one per kind of data (positions, normals, uvs, feature IDs,
+    // 16-bit indices, instance vec3 and vec4), one per table column (lot,
+    // rule, tag offsets and values, asset, lod, level, keep).
+    EXPECT_EQ(doc["bufferViews"].size(), 15u);
 
-    // Matrices are column major; identity transforms are left out.
-    EXPECT_EQ(nodes[1]["matrix"], json::array({1.5, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1, 0, 2, 1, 0, 1}));
-    ASSERT_TRUE(nodes[2].contains("matrix"));
-    EXPECT_NEAR(nodes[2]["matrix"][8].get<double>(), 1.0, 1e-6);  // rotated z axis -> +x
-    EXPECT_FALSE(nodes[3].contains("matrix"));
-    EXPECT_FALSE(nodes[5].contains("matrix"));
+    // Instances: T * R * S of each leaf, in leaf order.
+    const json& a = instancing(doc, 2);
+    EXPECT_EQ(doc["accessors"][a["TRANSLATION"].get<int>()]["count"], 2);
+    EXPECT_EQ(accessor_floats(doc, glb.bin, a["TRANSLATION"], 3), (std::vector<float>{2, 1, 0, 5, 1, 0}));
+    const std::vector<float> scale = accessor_floats(doc, glb.bin, a["SCALE"], 3);
+    const std::vector<float> expected_scale{1.5f, 2, 1, 1, 1, 1};
+    ASSERT_EQ(scale.size(), 6u);
+    for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(scale[k], expected_scale[k], 1e-7f) << k;
+    const std::vector<float> rotation = accessor_floats(doc, glb.bin, a["ROTATION"], 4);
+    ASSERT_EQ(rotation.size(), 8u);
+    const std::vector<float> expected{0, 0, 0, 1, 0, std::sqrt(0.5f), 0, std::sqrt(0.5f)};  // x y z w
+    for (std::size_t k = 0; k < 8; ++k) EXPECT_NEAR(rotation[k], expected[k], 1e-7f) << k;
+    const json& b = instancing(doc, 3);
+    EXPECT_EQ(accessor_floats(doc, glb.bin, b["TRANSLATION"], 3), (std::vector<float>{0, 0, 0}));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, b["ROTATION"], 4), (std::vector<float>{0, 0, 0, 1}));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, b["SCALE"], 3), (std::vector<float>{1, 1, 1}));
+    for (const char* key : {"TRANSLATION", "SCALE"}) {
+        const json& acc = doc["accessors"][a[key].get<int>()];
+        EXPECT_EQ(acc["componentType"], 5126);
+        EXPECT_EQ(acc["type"], "VEC3");
+    }
+    EXPECT_EQ(doc["accessors"][a["ROTATION"].get<int>()]["type"], "VEC4");
 
-    EXPECT_EQ(nodes[1]["name"], "Window_0");
-    EXPECT_EQ(nodes[3]["name"], "Roof_2");
-    EXPECT_EQ(nodes[1]["extras"], json::parse(R"({"rule":"Window","tags":["Lot","Facade","Window"],
-                                                 "asset":"assets/window.obj","keep":50,"level":2})"));
-    EXPECT_EQ(nodes[2]["extras"], json::parse(R"({"rule":"Window","tags":["Lot","Facade","Window"],
-                                                 "asset":"assets/window.obj"})"));
-    EXPECT_EQ(nodes[3]["extras"], json::parse(R"({"rule":"Roof","tags":["Lot","Roof"],"asset":null})"));
-    EXPECT_EQ(nodes[4]["extras"], json::parse(R"({"rule":"Facade","tags":["Lot","Facade"],"asset":null})"));
+    // The roof is merged in world space: its vertices as they were.
+    const json& roof = doc["meshes"][0]["primitives"][0];
+    EXPECT_EQ(accessor_floats(doc, glb.bin, roof["attributes"]["POSITION"], 3),
+              (std::vector<float>{0, 5, 0, 4, 5, 0, 4, 5, -3, 0, 5, -3}));
+}
+
+TEST_F(GltfWriter, LotsGetOneNodeAndOnePrimitivePerMaterial) {
+    // Three lots; lot 1 has no geometry of its own. Lot 0: two roofs with
+    // tiles, one with glass and a window quad (used once: merged too), whose
+    // uvs make it a primitive of its own; lot 2: one roof.
+    Model m = sample_model();
+    m.meshes.resize(2);
+    const TriMesh roof = m.meshes[1];
+    m.meshes = {m.meshes[0], roof, roof, roof, roof};
+    m.leaves.clear();
+    const auto leaf = [&](std::int32_t mesh, std::uint32_t material, std::uint32_t lot) {
+        Leaf l;
+        l.rule = 3;
+        l.tags = 1;
+        l.mesh = mesh;
+        l.material = material;
+        l.lot = lot;
+        m.leaves.push_back(l);
+    };
+    leaf(1, 1, 0);
+    leaf(2, 0, 0);
+    leaf(3, 1, 0);
+    leaf(0, 0, 0);
+    m.leaves.back().transform = glm::translate(glm::mat4(1.0f), {0, 0, 7});
+    leaf(4, 1, 2);
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("l.glb"), diags)) << messages(diags);
+    const Glb glb = parse_glb(read_file(path("l.glb")));
+    const json& doc = glb.doc;
+    ASSERT_EQ(doc["nodes"].size(), 3u);
+    EXPECT_EQ(doc["nodes"][1]["name"], "lot_0");
+    EXPECT_EQ(doc["nodes"][2]["name"], "lot_2");
+    EXPECT_EQ(doc["nodes"][2]["extras"]["lot"], 2);
+    EXPECT_FALSE(doc.contains("extensionsRequired"));  // nothing instanced
+    const json& lot0 = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"];
+    ASSERT_EQ(lot0.size(), 3u);  // tiles, glass, glass with uvs
+    EXPECT_NE(lot0[0]["material"], lot0[1]["material"]);
+    EXPECT_EQ(lot0[1]["material"], lot0[2]["material"]);
+    EXPECT_FALSE(lot0[1]["attributes"].contains("TEXCOORD_0"));
+    EXPECT_TRUE(lot0[2]["attributes"].contains("TEXCOORD_0"));
+    // The two tiled roofs in one primitive: 8 vertices, 12 indices, each
+    // vertex with its leaf's row.
+    EXPECT_EQ(doc["accessors"][lot0[0]["attributes"]["POSITION"].get<int>()]["count"], 8);
+    EXPECT_EQ(doc["accessors"][lot0[0]["indices"].get<int>()]["count"], 12);
+    // The window quad moved by its transform.
+    const std::vector<float> quad = accessor_floats(doc, glb.bin, lot0[2]["attributes"]["POSITION"], 3);
+    EXPECT_EQ(quad, (std::vector<float>{0, 0, 7, 1, 0, 7, 1, 1, 7, 0, 1, 7}));
+    const json& lot2 = doc["meshes"][doc["nodes"][2]["mesh"].get<int>()]["primitives"];
+    ASSERT_EQ(lot2.size(), 1u);
+    EXPECT_EQ(doc["accessors"][lot2[0]["attributes"]["POSITION"].get<int>()]["count"], 4);
+}
+
+TEST_F(GltfWriter, ProductRowsFollowTheMetadataMode) {
+    const Model m = sample_model();
+    Diagnostics diags;
+    GltfOptions leaves;
+    leaves.metadata = GltfMetadata::Leaves;
+    GltfOptions none;
+    none.metadata = GltfMetadata::None;
+    ASSERT_TRUE(write_gltf(m, path("lots.glb"), diags));
+    ASSERT_TRUE(write_gltf(m, path("leaves.glb"), diags, leaves));
+    ASSERT_TRUE(write_gltf(m, path("none.glb"), diags, none));
+    EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+
+    // The schema and the enums (names, assets, LoD kinds).
+    const Glb lots = parse_glb(read_file(path("lots.glb")));
+    const json& meta = lots.doc["extensions"]["EXT_structural_metadata"];
+    EXPECT_EQ(meta["schema"]["id"], "proclod");
+    const json& props = meta["schema"]["classes"]["product"]["properties"];
+    for (const char* key : {"lot", "rule", "tags", "asset", "lod", "level", "keep"})
+        EXPECT_TRUE(props.contains(key)) << key;
+    EXPECT_EQ(props["tags"]["array"], true);
+    EXPECT_EQ(props["asset"]["noData"], "(none)");
+    EXPECT_EQ(meta["schema"]["enums"]["name"]["values"],
+              json::parse(R"([{"name":"Lot","value":0},{"name":"Facade","value":1},{"name":"Window","value":2},
+                              {"name":"Roof","value":3}])"));
+    EXPECT_EQ(meta["schema"]["enums"]["asset"]["values"],
+              json::parse(R"J([{"name":"(none)","value":-1},{"name":"assets/window.obj","value":0}])J"));
+
+    // lots: one row per (lot, rule, tags, asset, LoD form) in order of first
+    // leaf: w0 (level 2), w1 and w2 (no LoD), the roof.
+    const json& table = meta["propertyTables"][0];
+    EXPECT_EQ(table["class"], "product");
+    EXPECT_EQ(table["count"], 3);
+    EXPECT_EQ(table_column<std::uint32_t>(lots, "lot"), (std::vector<std::uint32_t>{0, 0, 0}));
+    // UINT16 names: padded to 4 bytes in the view's bytes, not in its length.
+    EXPECT_EQ(table_column<std::uint16_t>(lots, "rule"), (std::vector<std::uint16_t>{2, 2, 3}));
+    EXPECT_EQ(table_column<std::uint32_t>(lots, "tags", "arrayOffsets"), (std::vector<std::uint32_t>{0, 3, 6, 8}));
+    EXPECT_EQ(table_column<std::uint16_t>(lots, "tags"), (std::vector<std::uint16_t>{0, 1, 2, 0, 1, 2, 0, 3}));
+    EXPECT_EQ(table_column<std::int32_t>(lots, "asset"), (std::vector<std::int32_t>{0, 0, -1}));
+    EXPECT_EQ(table_column<std::int32_t>(lots, "level"), (std::vector<std::int32_t>{2, -1, -1}));
+    EXPECT_EQ(table_column<float>(lots, "keep"), (std::vector<float>{50, -1, -1}));
+    // Feature IDs: the roof's vertices row 2, the glass windows rows 0 and
+    // 1, the tiled one row 1.
+    const json& roof = lots.doc["meshes"][0]["primitives"][0];
+    EXPECT_EQ(accessor_floats(lots.doc, lots.bin, roof["attributes"]["_FEATURE_ID_0"], 1),
+              (std::vector<float>{2, 2, 2, 2}));
+    EXPECT_EQ(roof["extensions"]["EXT_mesh_features"],
+              json::parse(R"({"featureIds":[{"featureCount":1,"attribute":0,"propertyTable":0}]})"));
+    EXPECT_EQ(accessor_floats(lots.doc, lots.bin, instancing(lots.doc, 2)["_FEATURE_ID_0"], 1),
+              (std::vector<float>{0, 1}));
+    EXPECT_EQ(lots.doc["nodes"][2]["extensions"]["EXT_instance_features"],
+              json::parse(R"({"featureIds":[{"featureCount":2,"attribute":0,"propertyTable":0}]})"));
+    EXPECT_EQ(accessor_floats(lots.doc, lots.bin, instancing(lots.doc, 3)["_FEATURE_ID_0"], 1),
+              (std::vector<float>{1}));
+
+    // leaves: row i is leaf i, the facade too.
+    const Glb per_leaf = parse_glb(read_file(path("leaves.glb")));
+    EXPECT_EQ(per_leaf.doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0]["count"], 5);
+    EXPECT_EQ(table_column<std::uint16_t>(per_leaf, "rule"), (std::vector<std::uint16_t>{2, 2, 3, 1, 2}));
+    EXPECT_EQ(table_column<std::int32_t>(per_leaf, "level"), (std::vector<std::int32_t>{2, -1, -1, -1, -1}));
+    EXPECT_EQ(accessor_floats(per_leaf.doc, per_leaf.bin, instancing(per_leaf.doc, 2)["_FEATURE_ID_0"], 1),
+              (std::vector<float>{0, 1}));
+    EXPECT_EQ(accessor_floats(per_leaf.doc, per_leaf.bin, instancing(per_leaf.doc, 3)["_FEATURE_ID_0"], 1),
+              (std::vector<float>{4}));
+
+    // none: no table, no feature IDs, the same geometry.
+    const Glb bare = parse_glb(read_file(path("none.glb")));
+    EXPECT_FALSE(bare.doc.contains("extensions"));
+    EXPECT_EQ(bare.doc["extensionsUsed"], json::parse(R"(["EXT_mesh_gpu_instancing"])"));
+    EXPECT_FALSE(bare.doc["meshes"][0]["primitives"][0]["attributes"].contains("_FEATURE_ID_0"));
+    EXPECT_FALSE(bare.doc["meshes"][0]["primitives"][0].contains("extensions"));
+    EXPECT_FALSE(instancing(bare.doc, 2).contains("_FEATURE_ID_0"));
+    EXPECT_FALSE(bare.doc["nodes"][2]["extensions"].contains("EXT_instance_features"));
+    EXPECT_EQ(bare.doc["nodes"].size(), lots.doc["nodes"].size());
+    EXPECT_LT(read_file(path("none.glb")).size(), read_file(path("lots.glb")).size());
+
+    // A model without LoD data has no LoD columns.
+    Model plain = m;
+    for (Leaf& l : plain.leaves) l.keep = -1, l.level = -1;
+    ASSERT_TRUE(write_gltf(plain, path("plain.glb"), diags));
+    const json plain_props = parse_glb(read_file(path("plain.glb")))
+                                 .doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0]["properties"];
+    EXPECT_TRUE(plain_props.contains("rule"));
+    EXPECT_FALSE(plain_props.contains("level"));
+    EXPECT_FALSE(plain_props.contains("lod"));
+    EXPECT_FALSE(plain_props.contains("keep"));
+}
+
+TEST_F(GltfWriter, MetadataModeNamesParse) {
+    GltfMetadata mode = GltfMetadata::None;
+    EXPECT_TRUE(parse_gltf_metadata("leaves", mode));
+    EXPECT_EQ(mode, GltfMetadata::Leaves);
+    EXPECT_TRUE(parse_gltf_metadata("lots", mode));
+    EXPECT_EQ(mode, GltfMetadata::Lots);
+    EXPECT_TRUE(parse_gltf_metadata("none", mode));
+    EXPECT_EQ(mode, GltfMetadata::None);
+    EXPECT_FALSE(parse_gltf_metadata("Lots", mode));
+    EXPECT_FALSE(parse_gltf_metadata("", mode));
+    EXPECT_EQ(GltfOptions{}.metadata, GltfMetadata::Lots);
+}
+
+TEST_F(GltfWriter, MirroredInstancesUseAMirroredCopy) {
+    // Two instances of the window, one mirrored in x: the mirrored one is a
+    // node of its own on a mirrored copy (x negated, triangles flipped) with
+    // a positive scale.
+    Model m = sample_model();
+    m.leaves.resize(2);
+    m.leaves[1].transform = glm::scale(glm::translate(glm::mat4(1.0f), {5, 1, 0}), {-2, 1, 1});
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags)) << messages(diags);
+    const Glb glb = parse_glb(read_file(path("m.glb")));
+    const json& doc = glb.doc;
+    ASSERT_EQ(doc["nodes"].size(), 3u);
+    EXPECT_EQ(doc["nodes"][2]["name"], "assets/window.obj mirrored");
+    const json& mirrored_mesh = doc["meshes"][doc["nodes"][2]["mesh"].get<int>()];
+    EXPECT_EQ(mirrored_mesh["extras"], json::parse(R"({"mirrored":true})"));
+    EXPECT_FALSE(doc["meshes"][doc["nodes"][1]["mesh"].get<int>()].contains("extras"));
+    const json& plain = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
+    const json& flipped = mirrored_mesh["primitives"][0];
+    EXPECT_EQ(accessor_floats(doc, glb.bin, flipped["attributes"]["POSITION"], 3),
+              (std::vector<float>{-0.0f, 0, 0, -1, 0, 0, -1, 1, 0, -0.0f, 1, 0}));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, flipped["attributes"]["NORMAL"], 3),
+              (std::vector<float>{-0.0f, 0, 1, -0.0f, 0, 1, -0.0f, 0, 1, -0.0f, 0, 1}));
+    EXPECT_NE(plain["indices"], flipped["indices"]);
+    const json& idx = doc["accessors"][flipped["indices"].get<int>()];
+    const json& view = doc["bufferViews"][idx["bufferView"].get<int>()];
+    std::uint16_t indices[6];
+    std::memcpy(indices, glb.bin.data() + view["byteOffset"].get<std::size_t>() + idx.value("byteOffset", 0),
+                sizeof indices);
+    EXPECT_EQ(std::vector<std::uint16_t>(indices, indices + 6), (std::vector<std::uint16_t>{0, 2, 1, 0, 3, 2}));
+    // T * S(-2, 1, 1) = (T * S(2, 1, 1)) * mirror: a positive scale.
+    const json& a = instancing(doc, 2);
+    EXPECT_EQ(accessor_floats(doc, glb.bin, a["TRANSLATION"], 3), (std::vector<float>{5, 1, 0}));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, a["SCALE"], 3), (std::vector<float>{2, 1, 1}));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, a["ROTATION"], 4), (std::vector<float>{0, 0, 0, 1}));
+}
+
+TEST_F(GltfWriter, ShearedInstanceGetsABakedNodeOfItsOwn) {
+    Model m = sample_model();
+    m.leaves.resize(2);
+    m.leaves[1].transform = glm::mat4(1.0f);
+    m.leaves[1].transform[1][0] = 1.0f;  // x += y: not TRS
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("s.glb"), diags)) << messages(diags);
+    const Glb glb = parse_glb(read_file(path("s.glb")));
+    const json& doc = glb.doc;
+    ASSERT_EQ(doc["nodes"].size(), 3u);
+    EXPECT_EQ(doc["accessors"][instancing(doc, 1)["TRANSLATION"].get<int>()]["count"], 1);
+    EXPECT_EQ(doc["nodes"][2]["name"], "Window_1");
+    EXPECT_FALSE(doc["nodes"][2].contains("matrix"));
+    EXPECT_FALSE(doc["nodes"][2].contains("extensions"));
+    const json& baked = doc["meshes"][doc["nodes"][2]["mesh"].get<int>()]["primitives"][0];
+    EXPECT_EQ(accessor_floats(doc, glb.bin, baked["attributes"]["POSITION"], 3),
+              (std::vector<float>{0, 0, 0, 1, 0, 0, 2, 1, 0, 1, 1, 0}));
+    EXPECT_EQ(accessor_floats(doc, glb.bin, baked["attributes"]["_FEATURE_ID_0"], 1),
+              (std::vector<float>{1, 1, 1, 1}));
+}
+
+TEST_F(GltfWriter, LevelsOfAnAssetPartShareVertices) {
+    // The window and a "reduced level" of it (its first triangle, the same
+    // vertices) instanced by two leaves each: one vertex set, two index
+    // accessors.
+    Model m = sample_model();
+    TriMesh level = m.meshes[0];
+    level.indices.resize(3);
+    m.meshes.push_back(level);
+    m.leaves.resize(2);
+    m.leaves.push_back(m.leaves[0]);
+    m.leaves.push_back(m.leaves[1]);
+    for (std::size_t i = 2; i < 4; ++i) {
+        m.leaves[i].mesh = 2;
+        m.leaves[i].lod_kind = Leaf::LodKind::Reduced;
+        m.leaves[i].level = 1;
+    }
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("l.glb"), diags)) << messages(diags);
+    const json doc = parse_glb(read_file(path("l.glb"))).doc;
+    ASSERT_EQ(doc["nodes"].size(), 3u);
+    EXPECT_EQ(doc["nodes"][2]["name"], "assets/window.obj level 1");
+    const json& full = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
+    const json& reduced = doc["meshes"][doc["nodes"][2]["mesh"].get<int>()]["primitives"][0];
+    EXPECT_EQ(full["attributes"], reduced["attributes"]);
+    EXPECT_EQ(doc["accessors"][full["attributes"]["POSITION"].get<int>()]["count"], 4);
+    EXPECT_EQ(doc["accessors"][full["indices"].get<int>()]["count"], 6);
+    EXPECT_EQ(doc["accessors"][reduced["indices"].get<int>()]["count"], 3);
 }
 
 TEST_F(GltfWriter, AccessorsHoldTheMeshData) {
@@ -287,9 +570,8 @@ TEST_F(GltfWriter, AccessorsHoldTheMeshData) {
     ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags));
     const Glb glb = parse_glb(read_file(path("m.glb")));
     const json& doc = glb.doc;
-    const json& window = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
-    const json& roof = doc["meshes"][doc["nodes"][3]["mesh"].get<int>()]["primitives"][0];
-
+    const json& window = doc["meshes"][doc["nodes"][2]["mesh"].get<int>()]["primitives"][0];
+    const json& roof = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
     const json& wpos = doc["accessors"][window["attributes"]["POSITION"].get<int>()];
     EXPECT_EQ(wpos["componentType"], 5126);
     EXPECT_EQ(wpos["type"], "VEC3");
@@ -324,7 +606,7 @@ TEST_F(GltfWriter, AccessorsHoldTheMeshData) {
     for (const json& v : doc["bufferViews"]) EXPECT_EQ(v["byteOffset"].get<std::size_t>() % 4, 0u);
     for (const json& a : doc["accessors"]) {
         const std::size_t size = a["componentType"] == 5123 ? 2 : 4;
-        const std::size_t components = a["type"] == "VEC3" ? 3 : a["type"] == "VEC2" ? 2 : 1;
+        const std::size_t components = a["type"] == "VEC4" ? 4 : a["type"] == "VEC3" ? 3 : a["type"] == "VEC2" ? 2 : 1;
         const std::size_t offset = a.value("byteOffset", std::size_t{0});
         EXPECT_EQ(offset % size, 0u);
         EXPECT_LE(offset + a["count"].get<std::size_t>() * components * size,
@@ -336,8 +618,8 @@ TEST_F(GltfWriter, MaterialsFollowTheModel) {
     Diagnostics diags;
     ASSERT_TRUE(write_gltf(sample_model(), path("m.glb"), diags));
     const json doc = parse_glb(read_file(path("m.glb"))).doc;
-    const json& window = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
-    const json& roof = doc["meshes"][doc["nodes"][3]["mesh"].get<int>()]["primitives"][0];
+    const json& window = doc["meshes"][doc["nodes"][2]["mesh"].get<int>()]["primitives"][0];
+    const json& roof = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"][0];
     ASSERT_EQ(doc["materials"].size(), 2u);
     const json& glass = doc["materials"][window["material"].get<int>()];
     EXPECT_EQ(glass["pbrMetallicRoughness"]["baseColorFactor"], json::array({0.25, 0.5, 0.75, 0.5}));
@@ -418,8 +700,11 @@ TEST_F(GltfWriter, BadMeshIndexIsReportedNotFatal) {
     ASSERT_TRUE(write_gltf(m, path("b.glb"), diags));
     EXPECT_EQ(diags.error_count(), 1) << messages(diags);
     const json doc = parse_glb(read_file(path("b.glb"))).doc;
-    EXPECT_FALSE(doc["nodes"][3].contains("mesh"));
+    // The roof was the lot's only merged geometry: no lot node; the windows stay.
+    EXPECT_EQ(node_named(doc, "lot_0"), -1);
+    ASSERT_EQ(doc["nodes"].size(), 3u);
     EXPECT_TRUE(doc["nodes"][1].contains("mesh"));
+    EXPECT_TRUE(doc["nodes"][2].contains("mesh"));
 }
 
 TEST_F(GltfWriter, ManyLeavesWriteQuickly) {
@@ -442,9 +727,19 @@ TEST_F(GltfWriter, ManyLeavesWriteQuickly) {
     ASSERT_TRUE(write_gltf(m, path("big.glb"), diags));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_LT(seconds, 20.0);
-    const json doc = parse_glb(read_file(path("big.glb"))).doc;
-    EXPECT_EQ(doc["nodes"].size(), 100001u);
-    EXPECT_EQ(doc["meshes"].size(), 1001u);
+    const Glb glb = parse_glb(read_file(path("big.glb")));
+    const json& doc = glb.doc;
+    // Root, lot 0 with the 1000 meshes used once merged into one primitive,
+    // and the instanced quad.
+    ASSERT_EQ(doc["nodes"].size(), 3u);
+    ASSERT_EQ(doc["meshes"].size(), 2u);
+    const json& merged = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"];
+    ASSERT_EQ(merged.size(), 1u);
+    EXPECT_EQ(doc["accessors"][merged[0]["attributes"]["POSITION"].get<int>()]["count"], 4000);
+    EXPECT_EQ(doc["accessors"][instancing(doc, 2)["TRANSLATION"].get<int>()]["count"], 99000);
+    const std::vector<float> t = accessor_floats(doc, glb.bin, instancing(doc, 2)["TRANSLATION"], 3);
+    EXPECT_EQ(t[0], 1000 % 300);
+    EXPECT_EQ(t[2], 1000 / 300);
 }
 
 // ------------------------------------------------------------- validator
@@ -527,11 +822,11 @@ TEST_F(GltfValidator, EmptyAndShearedModelsAreValid) {
     }
 }
 
-TEST_F(GltfValidator, RandomTrsTransformsStayMatrices) {
+TEST_F(GltfValidator, RandomTrsTransformsAreInstancesThatReadBack) {
     // Rotation x non-uniform scale (with mirrors) x translation, at city
-    // scales, plus rounding noise: TRS up to rounding, so every node keeps its
-    // matrix (no baking), and the validator's decompose-recompose check must
-    // pass.
+    // scales, plus rounding noise: TRS up to rounding, so every leaf is an
+    // instance (no baking), its transform reads back to float precision, and
+    // the validator finds no error.
     Model m = sample_model();
     m.leaves.clear();
     std::mt19937 rng(7);
@@ -558,12 +853,39 @@ TEST_F(GltfValidator, RandomTrsTransformsStayMatrices) {
         m.leaves.push_back(leaf);
     }
     Diagnostics diags;
-    ASSERT_TRUE(write_gltf(m, path("r.glb"), diags));
+    GltfOptions per_leaf;  // rows in leaf order: the reader restores that order
+    per_leaf.metadata = GltfMetadata::Leaves;
+    ASSERT_TRUE(write_gltf(m, path("r.glb"), diags, per_leaf));
     const json doc = parse_glb(read_file(path("r.glb"))).doc;
-    std::size_t with_matrix = 0;
-    for (const json& node : doc["nodes"]) with_matrix += node.contains("matrix");
-    EXPECT_EQ(with_matrix, 502u);
-    EXPECT_EQ(doc["meshes"].size(), 2u);
+    // Every leaf is an instance (none baked): the two meshes, each plain and
+    // mirrored (every third leaf's x scale is negative).
+    std::size_t instances = 0;
+    for (const json& node : doc["nodes"]) {
+        EXPECT_FALSE(node.contains("matrix"));
+        if (node.contains("extensions"))
+            instances += doc["accessors"][node["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["SCALE"].get<int>()]
+                             ["count"]
+                                 .get<std::size_t>();
+    }
+    EXPECT_EQ(instances, 502u);
+    EXPECT_EQ(doc["nodes"].size(), 5u);
+    EXPECT_EQ(doc["meshes"].size(), 4u);
+    // Read back, each leaf has its transform (to float precision, relative
+    // to its scale) and its mesh's vertices land where they did.
+    Model back;
+    ASSERT_TRUE(read_gltf(path("r.glb"), back, diags)) << messages(diags);
+    ASSERT_EQ(back.leaves.size(), m.leaves.size());
+    for (std::size_t i = 0; i < m.leaves.size(); ++i) {
+        const glm::mat4& a = m.leaves[i].transform;
+        const glm::mat4& b = back.leaves[i].transform;
+        for (int c = 0; c < 4; ++c) {
+            const float scale = c < 3 ? glm::length(glm::vec3(a[c])) : 5000.0f;
+            for (int r = 0; r < 3; ++r) ASSERT_NEAR(b[c][r], a[c][r], 2e-5f * scale + 1e-5f) << i << " " << c << r;
+        }
+        const TriMesh& mesh = m.meshes[std::size_t(m.leaves[i].mesh)];
+        EXPECT_EQ(back.meshes[std::size_t(back.leaves[i].mesh)].positions, mesh.positions) << i;
+        EXPECT_EQ(back.meshes[std::size_t(back.leaves[i].mesh)].indices, mesh.indices) << i;
+    }
     int status = -1;
     const json report = validate(path("r.glb"), status);
     ASSERT_TRUE(report.is_object()) << output_;
@@ -1098,29 +1420,40 @@ const json& primitive_of(const json& doc, int node) {
 
 using GltfTextureWriter = IoTest;
 
+// These tests look at textures and the buffer's layout: without product
+// metadata (its columns would come between the geometry and the images).
+GltfOptions bare() {
+    GltfOptions o;
+    o.metadata = GltfMetadata::None;
+    return o;
+}
+
 TEST_F(GltfTextureWriter, GlbEmbedsTheImpostorImage) {
     const std::string png = tiny_png();
     const std::string file = write_text("impostor.png", png);
     Diagnostics diags;
-    ASSERT_TRUE(write_gltf(textured_model(file), path("m.glb"), diags));
+    ASSERT_TRUE(write_gltf(textured_model(file), path("m.glb"), diags, bare()));
     EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
     const std::string bytes = read_file(path("m.glb"));
     EXPECT_EQ(u32_at(bytes, 8), bytes.size());
     const Glb glb = parse_glb(bytes);
     const json& doc = glb.doc;
 
-    // One image, in its own bufferView after the geometry's four views
-    // (positions, normals, uvs, 16-bit indices). Padded sections: positions
+    // One image, in its own bufferView after the geometry's six views
+    // (positions, normals, uvs, 16-bit indices, instance vec3 and vec4).
+    // The quad (used once) is the lot's merged geometry; the box (twice) is
+    // two instanced nodes, one per material. Padded sections: positions
     // (4 + 8) * 12 = 144, normals 144, uvs 4 * 8 = 32, indices (6 + 36) * 2
-    // = 84: the image starts at 404; the buffer ends at 404 + 88 (86 padded).
+    // = 84, translations and scales 4 * 12 = 48, rotations 2 * 16 = 32: the
+    // image starts at 484; the buffer ends at 484 + 88 (86 padded).
     ASSERT_EQ(doc["images"].size(), 1u);
-    EXPECT_EQ(doc["images"][0], json::parse(R"({"bufferView":4,"mimeType":"image/png"})"));
-    ASSERT_EQ(doc["bufferViews"].size(), 5u);
-    EXPECT_EQ(doc["bufferViews"][4], json::parse(R"({"buffer":0,"byteOffset":404,"byteLength":86})"));
-    EXPECT_EQ(doc["buffers"][0]["byteLength"], 492);
-    EXPECT_EQ(glb.bin.size(), 492u);
-    EXPECT_EQ(glb.bin.substr(404, 86), png);
-    EXPECT_EQ(glb.bin.substr(490), std::string(2, '\0'));
+    EXPECT_EQ(doc["images"][0], json::parse(R"({"bufferView":6,"mimeType":"image/png"})"));
+    ASSERT_EQ(doc["bufferViews"].size(), 7u);
+    EXPECT_EQ(doc["bufferViews"][6], json::parse(R"({"buffer":0,"byteOffset":484,"byteLength":86})"));
+    EXPECT_EQ(doc["buffers"][0]["byteLength"], 572);
+    EXPECT_EQ(glb.bin.size(), 572u);
+    EXPECT_EQ(glb.bin.substr(484, 86), png);
+    EXPECT_EQ(glb.bin.substr(570), std::string(2, '\0'));
 
     ASSERT_EQ(doc["samplers"].size(), 1u);  // alpha-tested: clamp to edge, trilinear
     EXPECT_EQ(doc["samplers"][0],
@@ -1149,8 +1482,9 @@ TEST_F(GltfTextureWriter, GlbEmbedsTheImpostorImage) {
     EXPECT_FALSE(untextured["pbrMetallicRoughness"].contains("baseColorTexture"));
     EXPECT_EQ(untextured["name"], impostor["name"]);
     EXPECT_EQ(untextured["alphaMode"], "MASK");
-    // The two box leaves share the stored box: 4 + 3 accessors.
-    EXPECT_EQ(doc["accessors"].size(), 7u);
+    // The two box nodes share the stored box: 4 + 3 accessors, and each
+    // node's TRANSLATION, ROTATION and SCALE.
+    EXPECT_EQ(doc["accessors"].size(), 13u);
     EXPECT_EQ(box["attributes"], primitive_of(doc, 2)["attributes"]);
 }
 
@@ -1158,8 +1492,8 @@ TEST_F(GltfTextureWriter, GltfCarriesTheImageInTheDataUri) {
     const std::string png = tiny_png();
     const Model m = textured_model(write_text("impostor.png", png));
     Diagnostics diags;
-    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
-    ASSERT_TRUE(write_gltf(m, path("m.gltf"), diags));
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags, bare()));
+    ASSERT_TRUE(write_gltf(m, path("m.gltf"), diags, bare()));
     EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
     const Glb glb = parse_glb(read_file(path("m.glb")));
     const json doc = json::parse(read_file(path("m.gltf")));
@@ -1168,7 +1502,7 @@ TEST_F(GltfTextureWriter, GltfCarriesTheImageInTheDataUri) {
     ASSERT_EQ(uri.substr(0, prefix.size()), prefix);
     const std::string bin = base64_decode(uri.substr(prefix.size()));
     EXPECT_EQ(bin, glb.bin);
-    EXPECT_EQ(bin.substr(404, 86), png);
+    EXPECT_EQ(bin.substr(484, 86), png);
     for (const char* key : {"images", "samplers", "textures", "materials", "bufferViews"})
         EXPECT_EQ(doc[key], glb.doc[key]) << key;
 }
@@ -1196,15 +1530,16 @@ TEST_F(GltfTextureWriter, OneFileIsEmbeddedOnce) {
         m.leaves[i].transform = glm::translate(glm::mat4(1.0f), {3.0f * float(i), 0, 0});
     }
     Diagnostics diags;
-    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags, bare()));
     EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
     const Glb glb = parse_glb(read_file(path("m.glb")));
     const json& doc = glb.doc;
-    // Quad only: positions 48, normals 48, uvs 32, indices 12 -> image at 140.
+    // Quad only, three instanced nodes: positions 48, normals 48, uvs 32,
+    // indices 12, translations and scales 72, rotations 48 -> image at 260.
     ASSERT_EQ(doc["images"].size(), 1u);
-    EXPECT_EQ(doc["bufferViews"][4], json::parse(R"({"buffer":0,"byteOffset":140,"byteLength":86})"));
-    EXPECT_EQ(glb.bin.size(), 228u);
-    EXPECT_EQ(glb.bin.substr(140, 86), png);
+    EXPECT_EQ(doc["bufferViews"][6], json::parse(R"({"buffer":0,"byteOffset":260,"byteLength":86})"));
+    EXPECT_EQ(glb.bin.size(), 348u);
+    EXPECT_EQ(glb.bin.substr(260, 86), png);
     ASSERT_EQ(doc["samplers"].size(), 2u);
     EXPECT_EQ(doc["samplers"][0]["wrapS"], 33071);
     EXPECT_EQ(doc["samplers"][1]["wrapS"], 10497);
@@ -1225,7 +1560,7 @@ TEST_F(GltfTextureWriter, MissingFileWarnsOnceAndIsLeftOut) {
     quad.material = 1;
     m.leaves.push_back(quad);  // node 4: the quad with material 1
     Diagnostics diags;
-    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags, bare()));
     EXPECT_EQ(diags.error_count(), 0) << messages(diags);
     ASSERT_EQ(diags.warning_count(), 1) << messages(diags);
     EXPECT_EQ(diags.all()[0].message,
@@ -1233,8 +1568,10 @@ TEST_F(GltfTextureWriter, MissingFileWarnsOnceAndIsLeftOut) {
     const Glb glb = parse_glb(read_file(path("m.glb")));
     const json& doc = glb.doc;
     for (const char* key : {"images", "samplers", "textures"}) EXPECT_FALSE(doc.contains(key)) << key;
-    EXPECT_EQ(doc["bufferViews"].size(), 4u);
-    EXPECT_EQ(glb.bin.size(), 404u);
+    EXPECT_EQ(doc["bufferViews"].size(), 6u);
+    // positions 144, normals 144, uvs 32, indices 84, four instanced nodes'
+    // translations and scales 96 and rotations 64.
+    EXPECT_EQ(glb.bin.size(), 564u);
     // Each material is written once, untextured: with uvs or without.
     ASSERT_EQ(doc["materials"].size(), 2u);
     EXPECT_EQ(primitive_of(doc, 1)["material"], 0);
@@ -1265,7 +1602,7 @@ TEST_F(GltfTextureWriter, NonImagesAreWarningsAndJpegIsRecognized) {
         m.leaves.push_back(leaf);
     }
     Diagnostics diags;
-    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags, bare()));
     EXPECT_EQ(diags.error_count(), 0) << messages(diags);
     ASSERT_EQ(diags.warning_count(), 3) << messages(diags);
     const std::vector<Diagnostic> all = diags.all();
@@ -1275,8 +1612,8 @@ TEST_F(GltfTextureWriter, NonImagesAreWarningsAndJpegIsRecognized) {
                                   "' is not a regular file; material written untextured");
     EXPECT_EQ(all[2].message, "texture file '" + huge + "' is larger than 64 MiB; material written untextured");
     const json doc = parse_glb(read_file(path("m.glb"))).doc;
-    EXPECT_EQ(doc["images"], json::parse(R"([{"bufferView":4,"mimeType":"image/jpeg"}])"));
-    EXPECT_EQ(doc["bufferViews"][4]["byteLength"], 11);
+    EXPECT_EQ(doc["images"], json::parse(R"([{"bufferView":6,"mimeType":"image/jpeg"}])"));
+    EXPECT_EQ(doc["bufferViews"][6]["byteLength"], 11);
 }
 
 class GltfTextureValidator : public GltfValidator {};

@@ -78,8 +78,23 @@ inline constexpr int kStaleTempSeconds = 600;
 /// how many were removed; a missing or unreadable folder removes nothing.
 int remove_stale_temp_files(const std::string& dir, int min_age_seconds = kStaleTempSeconds);
 
-/// glTF 2.0: binary GLB when `path` ends in .glb, JSON + embedded buffer for .gltf.
-bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags);
+/// What per-product data a glTF file carries (gltf_writer.cpp's header has
+/// the layout): none; one row per (lot, rule, tags, asset, LoD form) of each
+/// lot; or one row per leaf.
+enum class GltfMetadata : std::uint8_t { None, Lots, Leaves };
+
+/// "none", "lots", "leaves" -> the mode; false for anything else.
+bool parse_gltf_metadata(const std::string& text, GltfMetadata& out);
+
+struct GltfOptions {
+    GltfMetadata metadata = GltfMetadata::Lots;
+};
+
+/// glTF 2.0: binary GLB when `path` ends in .glb, JSON + embedded buffer for
+/// .gltf. Meshes shared by several leaves are GPU instanced
+/// (EXT_mesh_gpu_instancing), the geometry used once is merged into one mesh
+/// per lot, and the product data follows `options.metadata`.
+bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags, const GltfOptions& options = {});
 /// Wavefront OBJ with a MTL file beside it (same stem).
 bool write_obj(const Model& model, const std::string& path, Diagnostics& diags);
 
@@ -88,13 +103,17 @@ std::string stats_json(const Model& model, const Diagnostics& diags);
 bool write_stats(const Model& model, const Diagnostics& diags, const std::string& path);
 
 /// Dispatches on the extension: .glb/.gltf -> glTF, .obj -> OBJ. Reports an
-/// unknown extension as an error.
-bool write_model(const Model& model, const std::string& path, Diagnostics& diags);
+/// unknown extension as an error. `gltf` applies to glTF output only.
+bool write_model(const Model& model, const std::string& path, Diagnostics& diags, const GltfOptions& gltf = {});
 
 /// Reads a glTF 2.0 file (.glb or .gltf) into a Model: one leaf per mesh
-/// primitive of every node (node transforms composed), materials from
-/// baseColorFactor/alphaMode, extras {rule, tags, asset, keep, level} where
-/// present (as proclod writes them). Problems go to `diags`; false on failure.
+/// primitive of every node (node transforms composed) and per GPU instance
+/// (EXT_mesh_gpu_instancing), materials from baseColorFactor/alphaMode. The
+/// product data proclod writes (gltf_writer.cpp) is restored: primitives with
+/// proclod feature IDs are split back into one leaf per feature, each with
+/// its rule, tags, lot, asset and LoD form; node extras {rule, tags, asset,
+/// keep, level} of older files are read too. Problems go to `diags`; false on
+/// failure.
 bool read_gltf(const std::string& path, Model& out, Diagnostics& diags);
 
 }  // namespace proclod

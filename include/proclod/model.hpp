@@ -44,6 +44,9 @@ struct Leaf {
     /// What a LoD frame made of an InsertLoD product.
     enum class LodKind : std::uint8_t { None, Full, Reduced, Impostor };
     LodKind lod_kind = LodKind::None;
+    /// Index of the lot (in the order the lots were given) whose derivation
+    /// made this leaf; the glTF writer merges a lot's geometry by it.
+    std::uint32_t lot = 0;
 };
 
 /// The shape a ConditionalLoD ran on (paper §5.1): the products of the

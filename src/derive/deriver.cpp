@@ -595,7 +595,8 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         if (inserted) model.materials.push_back(m);
         return it->second;
     };
-    for (LotResult& r : results) {
+    for (std::size_t lot = 0; lot < results.size(); ++lot) {
+        LotResult& r = results[lot];
         model.stats.shapes += r.shapes;
         std::vector<std::uint32_t> local_tags(r.tag_sets.size());
         for (std::size_t k = 0; k < r.tag_sets.size(); ++k) {
@@ -614,6 +615,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         model.mesh_keys.resize(model.meshes.size(), 0);
         for (LeafOut& l : r.leaves) {
             Leaf leaf;
+            leaf.lot = std::uint32_t(lot);
             leaf.rule = l.symbol;
             leaf.tags = local_tags[l.tags];
             leaf.material = material_id(l.material);

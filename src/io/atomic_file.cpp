@@ -143,9 +143,9 @@ int remove_stale_temp_files(const std::string& dir, int min_age_seconds) {
     return removed;
 }
 
-bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {
+bool write_model(const Model& model, const std::string& path, Diagnostics& diags, const GltfOptions& gltf) {
     const std::string ext = lower_extension(path);
-    if (ext == ".glb" || ext == ".gltf") return write_gltf(model, path, diags);
+    if (ext == ".glb" || ext == ".gltf") return write_gltf(model, path, diags, gltf);
     if (ext == ".obj") return write_obj(model, path, diags);
     if (ext.empty())
         diags.error({}, "output file '" + path + "' has no extension (use .glb, .gltf or .obj)");

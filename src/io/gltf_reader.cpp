@@ -23,10 +23,25 @@
 // an external image file and empty for an embedded one. A primitive without
 // a material gets glTF's default material (white, metallic 1, roughness 1).
 //
-// Node extras as gltf_writer.cpp writes them restore a leaf's rule, tags,
-// asset, keep and level; a node without a rule in its extras is named after
-// the node (or its mesh). The writer writes no LoD kind, part or group, so
-// none is inferred.
+// GPU instancing (EXT_mesh_gpu_instancing): a node with instance attributes
+// is one leaf per instance and primitive, its transform the node's world
+// transform times the instance's translation * rotation * scale.
+//
+// proclod's own layout (gltf_writer.cpp) is read back: a mesh with extras
+// {"mirrored": true} is a mirrored copy and comes back as the original mesh
+// under a mirroring transform; a node with extras {"lot": N} is lot N's
+// merged geometry. With proclod's product table (EXT_structural_metadata,
+// schema "proclod"), a primitive with feature IDs (EXT_mesh_features) is
+// split into one leaf per product row, and an instance's row comes from its
+// instance feature ID (EXT_instance_features); rows restore the leaf's lot,
+// rule, tags, asset, LoD kind, level and keep, and the leaves are put in row
+// order (metadata "leaves": the order of the model that was written).
+// Unused vertices of a primitive are dropped (the writer shares one vertex
+// set among an asset's levels). Older proclod files, with a node per leaf,
+// have that data in node extras {rule, tags, asset, keep, level}, which are
+// read too; a leaf without a rule is named after its node (or its mesh).
+// Parts and LoD groups are not written, so none is inferred, except that the
+// primitives of one plain node are the parts of one product.
 //
 // Robustness: the file is at most 1 GiB; a GLB's chunk lengths are checked
 // before tinygltf sees them, the JSON's nesting depth too (tinygltf converts
@@ -75,6 +90,7 @@ constexpr std::size_t kMaxTotalVertices = std::size_t{1} << 28;
 constexpr std::size_t kMaxTotalIndices = std::size_t{1} << 28;
 constexpr std::size_t kMaxLeaves = std::size_t{1} << 25;
 constexpr int kMaxJsonDepth = 256;
+constexpr std::uint32_t kNoRow = std::numeric_limits<std::uint32_t>::max();
 
 constexpr int kByte = TINYGLTF_COMPONENT_TYPE_BYTE;
 constexpr int kUnsignedByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
@@ -435,9 +451,28 @@ private:
                       std::size_t& count);
     bool read_indices(int accessor, const std::string& what, std::vector<std::uint32_t>& out);
 
-    /// The Model mesh of a primitive; -1 when it adds nothing (skipped). `ok`
-    /// turns false on a fatal problem (already reported).
-    int mesh_for(int mesh, int primitive, bool& ok);
+    /// The Model mesh of a primitive (un-mirrored when `mirrored`, unused
+    /// vertices dropped); -1 when it adds nothing (skipped). `ok` turns false
+    /// on a fatal problem (already reported).
+    int mesh_for(int mesh, int primitive, bool mirrored, bool& ok);
+    bool read_primitive(int mesh, int primitive, bool mirrored, TriMesh& out, bool& ok);
+    int add_mesh(TriMesh&& m, bool& ok);
+    /// proclod's product table (EXT_structural_metadata, schema "proclod"),
+    /// if the file has one; a malformed one is warned about and ignored.
+    void read_products();
+    bool table_column(const tinygltf::Value& view, const std::string& type, std::size_t count,
+                      std::vector<double>& out, const std::string& what);
+    /// The product-table feature-ID attribute named by an EXT_mesh_features
+    /// or EXT_instance_features object, or "" when there is none to use.
+    std::string feature_attribute(const tinygltf::ExtensionMap& extensions, const char* extension) const;
+    /// Instance transforms (and product rows) of a node: its world transform
+    /// alone, or one per GPU instance. False on a fatal problem.
+    bool instances_of(const tinygltf::Node& node, int index, const glm::dmat4& world, std::vector<glm::dmat4>& out,
+                      std::vector<std::uint32_t>& rows);
+    /// Splits a primitive by its feature IDs (one part per product row).
+    bool split_by_feature(int mesh, int primitive, bool mirrored, const std::string& attribute,
+                          std::vector<std::pair<int, std::uint32_t>>& parts);
+    void apply_row(std::uint32_t row, Leaf& leaf) const;
     std::uint32_t material_for(int material);
     std::uint32_t name_id(const std::string& name);
     std::uint32_t tag_set_id(std::vector<std::uint32_t> tags);
@@ -452,7 +487,20 @@ private:
     Diagnostics& diags_;
     Model& out_;
 
-    std::map<std::tuple<int, int, int, int, int>, int> mesh_of_accessors_;  ///< -1: skipped
+    std::map<std::tuple<int, int, int, int, int, bool>, int> mesh_of_accessors_;  ///< -1: skipped
+    /// A row of proclod's product table, names as Model ids.
+    struct ProductRow {
+        std::uint32_t lot = 0;
+        std::uint32_t rule = 0;
+        bool has_rule = false;
+        std::uint32_t tags = 0;
+        std::int32_t asset = -1;
+        Leaf::LodKind lod_kind = Leaf::LodKind::None;
+        std::int32_t level = -1;
+        float keep = -1.0f;
+    };
+    std::vector<ProductRow> rows_;
+    std::vector<std::uint32_t> leaf_rows_;  ///< per leaf made: its row, or kNoRow
     std::vector<int> material_of_gltf_;  ///< glTF material -> Model material; -1 not yet
     std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool>, std::uint32_t>
         material_ids_;
@@ -586,7 +634,66 @@ bool Converter::read_indices(int accessor, const std::string& what, std::vector<
                   [&](std::size_t i, const unsigned char* p, int type) { out[i] = decode_uint(p, type); });
 }
 
-int Converter::mesh_for(int mesh_index, int primitive_index, bool& ok) {
+// Keeps the vertices the triangles use (a proclod file stores the levels of
+// an asset over one vertex set), in their order.
+void compact(TriMesh& m) {
+    std::vector<std::uint32_t> remap(m.positions.size(), std::numeric_limits<std::uint32_t>::max());
+    for (std::uint32_t i : m.indices) remap[i] = 0;
+    std::uint32_t next = 0;
+    for (std::uint32_t& r : remap)
+        if (r == 0) r = next++;
+    if (next == m.positions.size()) return;
+    TriMesh out;
+    out.positions.reserve(next);
+    for (std::size_t v = 0; v < remap.size(); ++v) {
+        if (remap[v] == std::numeric_limits<std::uint32_t>::max()) continue;
+        out.positions.push_back(m.positions[v]);
+        if (m.normals.size() == m.positions.size()) out.normals.push_back(m.normals[v]);
+        if (m.uvs.size() == m.positions.size()) out.uvs.push_back(m.uvs[v]);
+    }
+    out.indices.reserve(m.indices.size());
+    for (std::uint32_t i : m.indices) out.indices.push_back(remap[i]);
+    m = std::move(out);
+}
+
+int Converter::mesh_for(int mesh_index, int primitive_index, bool mirrored, bool& ok) {
+    const tinygltf::Primitive& p =
+        g_.meshes[static_cast<std::size_t>(mesh_index)].primitives[static_cast<std::size_t>(primitive_index)];
+    const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+    const auto attribute = [&p](const char* name) {
+        const auto it = p.attributes.find(name);
+        return it == p.attributes.end() ? -1 : it->second;
+    };
+    const auto key = std::make_tuple(attribute("POSITION"), attribute("NORMAL"), attribute("TEXCOORD_0"), p.indices,
+                                     mode, mirrored);
+    if (const auto it = mesh_of_accessors_.find(key); it != mesh_of_accessors_.end()) return it->second;
+    int& result = mesh_of_accessors_[key];
+    result = -1;
+    TriMesh m;
+    if (!read_primitive(mesh_index, primitive_index, mirrored, m, ok)) return -1;
+    compact(m);
+    result = add_mesh(std::move(m), ok);
+    return result;
+}
+
+// Adds a mesh to the model within the totals; its index, or -1 (and `ok`
+// false) past them.
+int Converter::add_mesh(TriMesh&& m, bool& ok) {
+    total_vertices_ += m.positions.size();
+    total_indices_ += m.indices.size();
+    if (total_vertices_ > kMaxTotalVertices || total_indices_ > kMaxTotalIndices) {
+        fail("the model has more than 2^28 vertices or indices; refused");
+        return ok = false, -1;
+    }
+    out_.meshes.push_back(std::move(m));
+    out_.mesh_keys.push_back(0);
+    return static_cast<int>(out_.meshes.size() - 1);
+}
+
+// Reads one primitive as triangles, every vertex kept, x negated when
+// `mirrored` (a proclod mirrored copy back to its original). False when it
+// adds nothing (skipped, reported if not simply empty) or failed (`ok` false).
+bool Converter::read_primitive(int mesh_index, int primitive_index, bool mirrored, TriMesh& m, bool& ok) {
     const tinygltf::Primitive& p =
         g_.meshes[static_cast<std::size_t>(mesh_index)].primitives[static_cast<std::size_t>(primitive_index)];
     const std::string what = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(primitive_index);
@@ -596,10 +703,6 @@ int Converter::mesh_for(int mesh_index, int primitive_index, bool& ok) {
         return it == p.attributes.end() ? -1 : it->second;
     };
     const int position = attribute("POSITION"), normal = attribute("NORMAL"), texcoord = attribute("TEXCOORD_0");
-    const auto key = std::make_tuple(position, normal, texcoord, p.indices, mode);
-    if (const auto it = mesh_of_accessors_.find(key); it != mesh_of_accessors_.end()) return it->second;
-    int& result = mesh_of_accessors_[key];
-    result = -1;
 
     if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
         mode != TINYGLTF_MODE_TRIANGLE_FAN) {
@@ -610,29 +713,29 @@ int Converter::mesh_for(int mesh_index, int primitive_index, bool& ok) {
             warn(what + (kind ? std::string(" draws ") + kind : " has unknown mode " + std::to_string(mode)) +
                  "; only triangles are read, skipped (and any more like it)");
         }
-        return -1;
+        return false;
     }
     if (position < 0) {
         warn(what + " has no POSITION attribute; skipped");
-        return -1;
+        return false;
     }
 
-    TriMesh m;
+    m = TriMesh{};
     std::vector<float> values;
     std::size_t vertices = 0;
-    if (!read_vectors(position, 3, what + " POSITION", values, vertices)) return ok = false, -1;
-    if (vertices == 0) return -1;
+    if (!read_vectors(position, 3, what + " POSITION", values, vertices)) return ok = false;
+    if (vertices == 0) return false;
     m.positions.resize(vertices);
     for (std::size_t i = 0; i < vertices; ++i) {
         m.positions[i] = glm::vec3(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
         if (!std::isfinite(values[3 * i]) || !std::isfinite(values[3 * i + 1]) || !std::isfinite(values[3 * i + 2])) {
             fail(what + " has a NaN or infinite vertex position");
-            return ok = false, -1;
+            return ok = false;
         }
     }
     if (normal >= 0) {
         std::size_t count = 0;
-        if (!read_vectors(normal, 3, what + " NORMAL", values, count)) return ok = false, -1;
+        if (!read_vectors(normal, 3, what + " NORMAL", values, count)) return ok = false;
         if (count == vertices) {
             m.normals.resize(vertices);
             for (std::size_t i = 0; i < vertices; ++i)
@@ -644,7 +747,7 @@ int Converter::mesh_for(int mesh_index, int primitive_index, bool& ok) {
     }
     if (texcoord >= 0) {
         std::size_t count = 0;
-        if (!read_vectors(texcoord, 2, what + " TEXCOORD_0", values, count)) return ok = false, -1;
+        if (!read_vectors(texcoord, 2, what + " TEXCOORD_0", values, count)) return ok = false;
         if (count == vertices) {
             m.uvs.resize(vertices);
             for (std::size_t i = 0; i < vertices; ++i) m.uvs[i] = glm::vec2(values[2 * i], values[2 * i + 1]);
@@ -657,12 +760,12 @@ int Converter::mesh_for(int mesh_index, int primitive_index, bool& ok) {
 
     std::vector<std::uint32_t> order;
     if (p.indices >= 0) {
-        if (!read_indices(p.indices, what + " indices", order)) return ok = false, -1;
+        if (!read_indices(p.indices, what + " indices", order)) return ok = false;
         for (std::uint32_t i : order)
             if (i >= vertices) {
                 fail(what + " has vertex index " + std::to_string(i) + " but " + std::to_string(vertices) +
                      " vertices");
-                return ok = false, -1;
+                return ok = false;
             }
     } else {
         order.resize(vertices);
@@ -689,19 +792,14 @@ int Converter::mesh_for(int mesh_index, int primitive_index, bool& ok) {
             m.indices.insert(m.indices.end(), {a, b, c});
         }
     }
-    if (m.indices.empty()) return -1;
+    if (m.indices.empty()) return false;
     if (m.normals.empty()) compute_normals(m);
-
-    total_vertices_ += m.positions.size();
-    total_indices_ += m.indices.size();
-    if (total_vertices_ > kMaxTotalVertices || total_indices_ > kMaxTotalIndices) {
-        fail("the model has more than 2^28 vertices or indices; refused");
-        return ok = false, -1;
+    if (mirrored) {
+        for (glm::vec3& v : m.positions) v.x = -v.x;
+        for (glm::vec3& n : m.normals) n.x = -n.x;
+        for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) std::swap(m.indices[i + 1], m.indices[i + 2]);
     }
-    out_.meshes.push_back(std::move(m));
-    out_.mesh_keys.push_back(0);
-    result = static_cast<int>(out_.meshes.size() - 1);
-    return result;
+    return true;
 }
 
 std::uint32_t Converter::material_for(int material) {
@@ -876,17 +974,287 @@ void Converter::finish_hashes() {
     }
 }
 
+// ---------------------------------------------------------------- products
+
+// Numbers from a product-table bufferView of `count` elements of `type`
+// (exact for the 32-bit integers and floats the table holds).
+bool Converter::table_column(const tinygltf::Value& view, const std::string& type, std::size_t count,
+                             std::vector<double>& out, const std::string& what) {
+    int size = 0;
+    if (type == "UINT8") size = 1;
+    else if (type == "UINT16") size = 2;
+    else if (type == "UINT32" || type == "INT32" || type == "FLOAT32") size = 4;
+    if (size == 0 || !view.IsInt()) return false;
+    Strided span;
+    if (!view_span(view.GetNumberAsInt(), 0, count, static_cast<std::size_t>(size), false, span,
+                   "the product table's " + what))
+        return false;
+    out.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const unsigned char* p = span.data + i * static_cast<std::size_t>(size);
+        if (type == "UINT8") out[i] = p[0];
+        else if (type == "UINT16") out[i] = decode_uint(p, kUnsignedShort);
+        else if (type == "UINT32") out[i] = decode_uint(p, kUnsignedInt);
+        else if (type == "INT32") {
+            std::int32_t v;
+            std::memcpy(&v, p, 4);
+            out[i] = v;
+        } else {
+            float v;
+            std::memcpy(&v, p, 4);
+            out[i] = v;
+        }
+    }
+    return true;
+}
+
+void Converter::read_products() {
+    const auto ext = g_.extensions.find("EXT_structural_metadata");
+    if (ext == g_.extensions.end()) return;
+    const tinygltf::Value& root = ext->second;
+    const tinygltf::Value& schema = root.Get("schema");
+    if (!schema.IsObject() || !schema.Get("id").IsString() || schema.Get("id").Get<std::string>() != "proclod") return;
+    const auto malformed = [&](const std::string& why) {
+        warn("its proclod product table is malformed (" + why + "); product data ignored");
+        rows_.clear();
+    };
+    const tinygltf::Value& tables = root.Get("propertyTables");
+    if (!tables.IsArray() || tables.ArrayLen() == 0) return malformed("no property table");
+    const tinygltf::Value& table = tables.Get(0);
+    const tinygltf::Value& count_value = table.Get("count");
+    if (!count_value.IsNumber() || count_value.GetNumberAsDouble() < 1 ||
+        count_value.GetNumberAsDouble() > double(kMaxLeaves))
+        return malformed("no usable row count");
+    const auto count = static_cast<std::size_t>(count_value.GetNumberAsDouble());
+
+    // Enum values -> names.
+    const auto enum_names = [&](const char* id, std::map<std::int64_t, std::string>& names, std::string& type) {
+        const tinygltf::Value& e = schema.Get("enums").Get(id);
+        type = e.Get("valueType").IsString() ? e.Get("valueType").Get<std::string>() : std::string("UINT16");
+        const tinygltf::Value& values = e.Get("values");
+        for (std::size_t i = 0; values.IsArray() && i < values.ArrayLen(); ++i) {
+            const tinygltf::Value& v = values.Get(static_cast<int>(i));
+            if (v.Get("name").IsString() && v.Get("value").IsNumber())
+                names[static_cast<std::int64_t>(v.Get("value").GetNumberAsDouble())] = v.Get("name").Get<std::string>();
+        }
+    };
+    std::map<std::int64_t, std::string> names, assets;
+    std::string name_type, asset_type;
+    enum_names("name", names, name_type);
+    enum_names("asset", assets, asset_type);
+
+    std::vector<double> lot, rule, asset, kind, level, keep, tag_values, tag_offsets;
+    const tinygltf::Value& props = table.Get("properties");
+    if (!props.IsObject()) return malformed("no properties");
+    // A column of `count` values, when the table has it (false: malformed).
+    const auto column = [&](const char* name, const std::string& type, std::vector<double>& out) {
+        if (!props.Has(name)) return true;
+        return table_column(props.Get(name).Get("values"), type, count, out, std::string("column ") + name);
+    };
+    if (!column("lot", "UINT32", lot) || !column("rule", name_type, rule) || !column("asset", asset_type, asset) ||
+        !column("lod", "UINT8", kind) || !column("level", "INT32", level) || !column("keep", "FLOAT32", keep))
+        return malformed("a column does not fit its type");
+    if (props.Has("tags")) {
+        const tinygltf::Value& tags = props.Get("tags");
+        const std::string offset_type =
+            tags.Get("arrayOffsetType").IsString() ? tags.Get("arrayOffsetType").Get<std::string>() : "UINT32";
+        if (!table_column(tags.Get("arrayOffsets"), offset_type, count + 1, tag_offsets, "tags' array offsets"))
+            return malformed("the tags' array offsets");
+        for (std::size_t i = 0; i < count; ++i)
+            if (tag_offsets[i + 1] < tag_offsets[i]) return malformed("the tags' array offsets decrease");
+        const auto total = static_cast<std::size_t>(tag_offsets[count]);
+        if (total > kMaxElements) return malformed("too many tags");
+        if (!table_column(tags.Get("values"), name_type, total, tag_values, "tags"))
+            return malformed("the tags' values");
+    }
+    const bool has_lot = !lot.empty(), has_rule = !rule.empty(), has_asset = !asset.empty(),
+               has_kind = !kind.empty(), has_level = !level.empty(), has_keep = !keep.empty(),
+               has_tags = !tag_offsets.empty();
+    const auto name_of = [&](double v, std::uint32_t& id) {
+        const auto it = names.find(static_cast<std::int64_t>(v));
+        if (it == names.end()) return false;
+        id = name_id(it->second);
+        return true;
+    };
+    rows_.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        ProductRow& r = rows_[i];
+        if (has_lot) r.lot = static_cast<std::uint32_t>(lot[i]);
+        if (has_rule) r.has_rule = name_of(rule[i], r.rule);
+        if (has_tags) {
+            std::vector<std::uint32_t> ids;
+            for (auto k = static_cast<std::size_t>(tag_offsets[i]); k < static_cast<std::size_t>(tag_offsets[i + 1]); ++k) {
+                std::uint32_t id;
+                if (name_of(tag_values[k], id)) ids.push_back(id);
+            }
+            r.tags = tag_set_id(std::move(ids));
+        }
+        if (has_asset && asset[i] >= 0)
+            if (const auto it = assets.find(static_cast<std::int64_t>(asset[i])); it != assets.end())
+                r.asset = asset_id(it->second);
+        if (has_kind && kind[i] <= 3) r.lod_kind = static_cast<Leaf::LodKind>(static_cast<int>(kind[i]));
+        if (has_level) r.level = static_cast<std::int32_t>(level[i]);
+        if (has_keep && std::isfinite(keep[i])) r.keep = static_cast<float>(keep[i]);
+    }
+}
+
+void Converter::apply_row(std::uint32_t row, Leaf& leaf) const {
+    if (row >= rows_.size()) return;
+    const ProductRow& r = rows_[row];
+    leaf.lot = r.lot;
+    if (r.has_rule) leaf.rule = r.rule;
+    leaf.tags = r.tags;
+    leaf.asset = r.asset;
+    leaf.lod_kind = r.lod_kind;
+    leaf.level = r.level;
+    leaf.keep = r.keep;
+}
+
+std::string Converter::feature_attribute(const tinygltf::ExtensionMap& extensions, const char* extension) const {
+    if (rows_.empty()) return {};
+    const auto it = extensions.find(extension);
+    if (it == extensions.end()) return {};
+    const tinygltf::Value& ids = it->second.Get("featureIds");
+    for (std::size_t i = 0; ids.IsArray() && i < ids.ArrayLen(); ++i) {
+        const tinygltf::Value& f = ids.Get(static_cast<int>(i));
+        if (f.Get("propertyTable").IsInt() && f.Get("propertyTable").GetNumberAsInt() == 0 &&
+            f.Get("attribute").IsInt() && f.Get("attribute").GetNumberAsInt() >= 0)
+            return "_FEATURE_ID_" + std::to_string(f.Get("attribute").GetNumberAsInt());
+    }
+    return {};
+}
+
+// A feature ID value as a product row; kNoRow when it names none.
+std::uint32_t row_of_feature(float v, std::size_t rows) {
+    const double row = std::round(static_cast<double>(v));
+    return row >= 0 && row < static_cast<double>(rows) ? static_cast<std::uint32_t>(row) : kNoRow;
+}
+
+bool Converter::instances_of(const tinygltf::Node& node, int index, const glm::dmat4& world,
+                             std::vector<glm::dmat4>& out, std::vector<std::uint32_t>& rows) {
+    out.assign(1, world);
+    rows.assign(1, kNoRow);
+    const auto ext = node.extensions.find("EXT_mesh_gpu_instancing");
+    if (ext == node.extensions.end()) return true;
+    const tinygltf::Value& attributes = ext->second.Get("attributes");
+    if (!attributes.IsObject()) return true;
+    const std::string what = "node " + std::to_string(index) + " instance ";
+    const std::string feature = feature_attribute(node.extensions, "EXT_instance_features");
+    std::vector<float> t, r, s, f;
+    std::size_t count = 0;
+    bool any = false;
+    const auto read = [&](const std::string& name, int components, std::vector<float>& values) {
+        if (!attributes.Has(name) || !attributes.Get(name).IsInt()) return true;
+        std::size_t n = 0;
+        if (!read_vectors(attributes.Get(name).GetNumberAsInt(), components, what + name, values, n)) return false;
+        if (any && n != count) return fail(what + "attributes have different counts");
+        count = n;
+        any = true;
+        return true;
+    };
+    if (!read("TRANSLATION", 3, t) || !read("ROTATION", 4, r) || !read("SCALE", 3, s) ||
+        (!feature.empty() && !read(feature, 1, f)))
+        return false;
+    if (!any) return true;
+    if (count > kMaxLeaves) return fail(what + "count is more than 2^25");
+    out.resize(count);
+    rows.assign(count, kNoRow);
+    for (std::size_t i = 0; i < count; ++i) {
+        glm::dmat4 m(1.0);
+        if (!t.empty()) m = glm::translate(m, glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]));
+        if (!r.empty()) {
+            glm::dquat q(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2]);  // w, x, y, z
+            const double len = glm::length(q);
+            if (len > 0 && std::isfinite(len)) m = m * glm::mat4_cast(q / len);
+        }
+        if (!s.empty()) m = glm::scale(m, glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
+        if (!all_finite(m)) {
+            warn(what + std::to_string(i) + " has a NaN or infinite transform; identity used");
+            m = glm::dmat4(1.0);
+        }
+        out[i] = world * m;
+        if (!f.empty()) rows[i] = row_of_feature(f[i], rows_.size());
+    }
+    return true;
+}
+
+bool Converter::split_by_feature(int mesh_index, int primitive_index, bool mirrored, const std::string& attribute,
+                                 std::vector<std::pair<int, std::uint32_t>>& parts) {
+    const tinygltf::Primitive& p =
+        g_.meshes[static_cast<std::size_t>(mesh_index)].primitives[static_cast<std::size_t>(primitive_index)];
+    bool ok = true;
+    TriMesh m;
+    if (!read_primitive(mesh_index, primitive_index, mirrored, m, ok)) return ok;
+    std::vector<float> ids;
+    std::size_t count = 0;
+    const std::string what = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(primitive_index) +
+                             " " + attribute;
+    if (!read_vectors(p.attributes.at(attribute), 1, what, ids, count)) return false;
+    if (count != m.positions.size()) {
+        warn(what + " has " + std::to_string(count) + " values for " + std::to_string(m.positions.size()) +
+             " vertices; not split");
+        compact(m);
+        parts.emplace_back(add_mesh(std::move(m), ok), kNoRow);
+        return ok;
+    }
+    // Triangles by the row of their first corner, rows in first-use order.
+    std::map<std::uint32_t, std::size_t> part_of;
+    std::vector<std::vector<std::uint32_t>> triangles;
+    std::vector<std::uint32_t> part_rows;
+    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+        const std::uint32_t row = row_of_feature(ids[m.indices[i]], rows_.size());
+        const auto [it, fresh] = part_of.try_emplace(row, triangles.size());
+        if (fresh) {
+            triangles.emplace_back();
+            part_rows.push_back(row);
+        }
+        triangles[it->second].push_back(static_cast<std::uint32_t>(i));
+    }
+    const bool normals = m.normals.size() == m.positions.size(), uvs = m.uvs.size() == m.positions.size();
+    std::vector<std::uint32_t> remap(m.positions.size(), kNoRow);
+    std::vector<std::uint32_t> used;
+    for (std::size_t k = 0; k < triangles.size(); ++k) {
+        // The part's vertices in their order in the primitive (a leaf's own).
+        used.clear();
+        for (std::uint32_t first : triangles[k])
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                const std::uint32_t v = m.indices[first + c];
+                if (remap[v] == kNoRow) {
+                    remap[v] = 0;
+                    used.push_back(v);
+                }
+            }
+        std::sort(used.begin(), used.end());
+        TriMesh part;
+        for (const std::uint32_t v : used) {
+            remap[v] = static_cast<std::uint32_t>(part.positions.size());
+            part.positions.push_back(m.positions[v]);
+            if (normals) part.normals.push_back(m.normals[v]);
+            if (uvs) part.uvs.push_back(m.uvs[v]);
+        }
+        for (std::uint32_t first : triangles[k])
+            for (std::uint32_t c = 0; c < 3; ++c) part.indices.push_back(remap[m.indices[first + c]]);
+        for (const std::uint32_t v : used) remap[v] = kNoRow;
+        const int index = add_mesh(std::move(part), ok);
+        if (!ok) return false;
+        parts.emplace_back(index, part_rows[k]);
+    }
+    return true;
+}
+
 bool Converter::run() {
     // Compressed geometry has no readable accessors (their fallback, if any,
     // is only there when the extension is not required).
     for (const std::string& ext : g_.extensionsRequired) {
         if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression" || ext == "KHR_meshopt_compression")
             return fail("the file requires " + ext + " (compressed geometry), which is not supported");
-        if (ext != "KHR_mesh_quantization" && ext != "KHR_texture_transform" && ext.rfind("KHR_materials_", 0) != 0)
+        if (ext != "KHR_mesh_quantization" && ext != "KHR_texture_transform" && ext != "EXT_mesh_gpu_instancing" &&
+            ext.rfind("KHR_materials_", 0) != 0)
             warn("the file requires extension " + ext + ", which is ignored");
     }
     out_.tag_sets.push_back({});  // id 0: no tags
     material_of_gltf_.assign(g_.materials.size(), -1);
+    read_products();
 
     std::vector<int> roots;
     if (!g_.scenes.empty()) {
@@ -938,31 +1306,87 @@ bool Converter::run() {
                 return fail("node " + std::to_string(item.node) + " refers to mesh " + std::to_string(node.mesh) +
                             ", which does not exist");
             const tinygltf::Mesh& mesh = g_.meshes[static_cast<std::size_t>(node.mesh)];
+            // A mirrored copy (gltf_writer.cpp) is read back as the original
+            // mesh under a mirroring transform.
+            const bool mirrored = mesh.extras.IsObject() && mesh.extras.Get("mirrored").IsBool() &&
+                                  mesh.extras.Get("mirrored").Get<bool>();
             Leaf proto;
             apply_extras(node, item.node, proto);
-            proto.transform = glm::mat4(world);
-            const std::size_t first = out_.leaves.size();
-            for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-                bool ok = true;
-                const int m = mesh_for(node.mesh, static_cast<int>(p), ok);
-                if (!ok) return false;
-                if (m < 0) continue;
-                if (out_.leaves.size() >= kMaxLeaves) return fail("the model has more than 2^25 mesh instances; refused");
-                Leaf leaf = proto;
-                leaf.mesh = m;
-                leaf.material = material_for(mesh.primitives[p].material);
-                out_.leaves.push_back(leaf);
+            const bool lot_node = node.extras.IsObject() && node.extras.Get("lot").IsNumber();
+            if (lot_node) {
+                const double lot = node.extras.Get("lot").GetNumberAsDouble();
+                if (lot >= 0 && lot <= double(std::numeric_limits<std::uint32_t>::max()))
+                    proto.lot = static_cast<std::uint32_t>(lot);
             }
-            // Several primitives of one node: parts of one product, like a
-            // multi-material asset's.
-            const std::size_t made = out_.leaves.size() - first;
-            if (made > 1 && made <= 65535)
-                for (std::size_t k = 0; k < made; ++k) {
-                    out_.leaves[first + k].part = static_cast<std::uint16_t>(k);
-                    out_.leaves[first + k].parts = static_cast<std::uint16_t>(made);
+            std::vector<glm::dmat4> instances;
+            std::vector<std::uint32_t> instance_rows;
+            if (!instances_of(node, item.node, world, instances, instance_rows)) return false;
+            // The node's (mesh, material, product row) parts: a primitive, or
+            // its pieces by feature ID.
+            struct Part {
+                int mesh;
+                std::uint32_t material;
+                std::uint32_t row;
+            };
+            std::vector<Part> parts;
+            bool has_rows = false;
+            for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+                const std::uint32_t material = material_for(mesh.primitives[p].material);
+                const std::string feature = feature_attribute(mesh.primitives[p].extensions, "EXT_mesh_features");
+                if (!feature.empty() && mesh.primitives[p].attributes.count(feature)) {
+                    std::vector<std::pair<int, std::uint32_t>> pieces;
+                    if (!split_by_feature(node.mesh, static_cast<int>(p), mirrored, feature, pieces)) return false;
+                    for (const auto& [m, row] : pieces)
+                        if (m >= 0) parts.push_back({m, material, row});
+                    has_rows = true;
+                    continue;
                 }
+                bool ok = true;
+                const int m = mesh_for(node.mesh, static_cast<int>(p), mirrored, ok);
+                if (!ok) return false;
+                if (m >= 0) parts.push_back({m, material, kNoRow});
+            }
+            for (std::size_t i = 0; i < instances.size(); ++i) {
+                glm::mat4 transform(instances[i]);
+                if (mirrored) transform = transform * glm::mat4(glm::scale(glm::dmat4(1.0), glm::dvec3(-1, 1, 1)));
+                const std::size_t first = out_.leaves.size();
+                for (const Part& part : parts) {
+                    if (out_.leaves.size() >= kMaxLeaves)
+                        return fail("the model has more than 2^25 mesh instances; refused");
+                    Leaf leaf = proto;
+                    leaf.mesh = part.mesh;
+                    leaf.material = part.material;
+                    leaf.transform = transform;
+                    const std::uint32_t row = part.row != kNoRow ? part.row : instance_rows[i];
+                    apply_row(row, leaf);
+                    has_rows = has_rows || row != kNoRow;
+                    out_.leaves.push_back(leaf);
+                    leaf_rows_.push_back(row);
+                }
+                // Several primitives of one node: parts of one product, like a
+                // multi-material asset's (not so for a proclod lot's merged
+                // geometry, nor for products that have rows of their own).
+                const std::size_t made = out_.leaves.size() - first;
+                if (made > 1 && made <= 65535 && !lot_node && !has_rows)
+                    for (std::size_t k = 0; k < made; ++k) {
+                        out_.leaves[first + k].part = static_cast<std::uint16_t>(k);
+                        out_.leaves[first + k].parts = static_cast<std::uint16_t>(made);
+                    }
+            }
         }
         for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back({*it, world});
+    }
+    // Leaves in product-row order: with one row per leaf (metadata leaves),
+    // the order the model that was written had.
+    if (!rows_.empty()) {
+        std::vector<std::size_t> order(out_.leaves.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return leaf_rows_[a] < leaf_rows_[b]; });
+        std::vector<Leaf> sorted;
+        sorted.reserve(order.size());
+        for (std::size_t i : order) sorted.push_back(out_.leaves[i]);
+        out_.leaves = std::move(sorted);
     }
     finish_hashes();
     return true;
