@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -45,6 +46,16 @@ nlohmann::json read_json(const fs::path& p) {
 }
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+// The JSON chunk of a GLB file.
+nlohmann::json glb_json(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.size() < 20) return {};
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return nlohmann::json::parse(bytes.substr(20, length));
+}
 
 }  // namespace
 
@@ -268,6 +279,38 @@ TEST(CliLod, BundledExampleAtLod) {
                       (d / "cache").string());
     ASSERT_EQ(again.code, 0) << again.out;
     EXPECT_NE(again.out.find("reduction cache: 0 built"), std::string::npos) << again.out;
+}
+
+TEST(CliLod, MetadataOptionOnEveryCommandThatWritesModels) {
+    fs::path d = temp_dir("metadata");
+    const std::string derive = "derive " + example() + " --lot 20x14";
+    const std::string lod = "lod " + example() + " --lot 20x14 --config " + house_config() + " --cache " +
+                            (d / "cache").string();
+    const auto table = [](const nlohmann::json& doc) -> nlohmann::json {
+        if (!doc.contains("extensions")) return nullptr;
+        return doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0];
+    };
+    // Default lots; leaves: a row per leaf (the stats count them); none: no table.
+    for (const std::string& cmd : {derive, lod}) {
+        SCOPED_TRACE(cmd);
+        ASSERT_EQ(sh(cmd + " -o " + (d / "lots.glb").string()).code, 0);
+        CliRun leaves = sh(cmd + " --metadata leaves -o " + (d / "leaves.glb").string() + " --stats " +
+                           (d / "s.json").string());
+        ASSERT_EQ(leaves.code, 0) << leaves.out;
+        ASSERT_EQ(sh(cmd + " --metadata none -o " + (d / "none.glb").string()).code, 0);
+        const nlohmann::json lots_table = table(glb_json(d / "lots.glb"));
+        const nlohmann::json leaves_table = table(glb_json(d / "leaves.glb"));
+        ASSERT_TRUE(lots_table.is_object());
+        ASSERT_TRUE(leaves_table.is_object());
+        EXPECT_EQ(leaves_table["count"], read_json(d / "s.json")["leaves"]);
+        EXPECT_LT(lots_table["count"].get<int>(), leaves_table["count"].get<int>());
+        EXPECT_TRUE(table(glb_json(d / "none.glb")).is_null());
+        EXPECT_EQ(glb_json(d / "none.glb")["nodes"].size(), glb_json(d / "lots.glb")["nodes"].size());
+        CliRun bad = sh(cmd + " --metadata rows -o " + (d / "bad.glb").string());
+        EXPECT_EQ(bad.code, 2) << bad.out;
+        EXPECT_NE(bad.out.find("--metadata"), std::string::npos) << bad.out;
+        EXPECT_FALSE(fs::exists(d / "bad.glb"));
+    }
 }
 
 TEST(CliLod, GraphWithConfigWritesRewrittenRulesAndDot) {

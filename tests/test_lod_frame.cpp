@@ -133,6 +133,8 @@ TEST_F(LodFrameTest, LowKeepGivesImpostorsAndNegativeCulls) {
     ASSERT_TRUE(prepare("if(prod.has(\\\"Door\\\"), -1, 5)", lp, d)) << (d.print(std::cerr), "");
     Model once = derive(*lp.rewritten, {rectangle_lot(14, 10)}, {}, d);
     const std::size_t leaves = once.leaves.size();
+    // Lot numbers to follow through the frame (one lot here: number the leaves).
+    for (std::size_t i = 0; i < once.leaves.size(); ++i) once.leaves[i].lot = std::uint32_t(i);
     LevelCache cache;
     LodSettings s;
     s.impostor_dir = (dir / "impostors").string();
@@ -143,6 +145,9 @@ TEST_F(LodFrameTest, LowKeepGivesImpostorsAndNegativeCulls) {
     EXPECT_EQ(c.stats.lod_triangles, 16u * 2);
     Model frame = scene.build(c, d);
     EXPECT_EQ(frame.leaves.size(), leaves - 1);
+    // Every frame leaf keeps its lot: the numbers in order, the culled one missing.
+    for (std::size_t i = 1; i < frame.leaves.size(); ++i) EXPECT_GT(frame.leaves[i].lot, frame.leaves[i - 1].lot);
+    EXPECT_LE(frame.leaves.back().lot, leaves - 1);
     int impostors = 0;
     for (const Leaf& l : frame.leaves) {
         if (l.lod_kind != Leaf::LodKind::Impostor) continue;

@@ -126,6 +126,14 @@ void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
                     "folders to read assets and imports from");
 }
 
+void add_model_options(CLI::App* cmd, GltfOptions& gltf) {
+    cmd->add_option_function<std::string>(
+           "--metadata", [&gltf](const std::string& v) { parse_gltf_metadata(v, gltf.metadata); },
+           "product data in glTF output: none, lots (default: rule and tags per lot and product kind) or "
+           "leaves (one row per leaf)")
+        ->check(CLI::IsMember({"none", "lots", "leaves"}));
+}
+
 bool finish_derive_args(DeriveArgs& args) {
     for (const std::string& a : args.attrs) {
         const auto eq = a.find('=');
@@ -255,13 +263,13 @@ StagedModels::~StagedModels() {
     for (const auto& f : files_) ::unlink(f.first.c_str());
 }
 
-bool StagedModels::write(const Model& model, const std::string& target, Diagnostics& diags) {
+bool StagedModels::write(const Model& model, const std::string& target, Diagnostics& diags, const GltfOptions& gltf) {
     const std::filesystem::path t(target);
     // Same folder (rename cannot copy) and same extension (it picks the format).
     const std::string temp = (t.parent_path() / (".proclod-" + std::to_string(::getpid()) + "-" +
                                                  std::to_string(files_.size()) + "-" + t.filename().string()))
                                  .string();
-    if (!write_model(model, temp, diags)) return false;
+    if (!write_model(model, temp, diags, gltf)) return false;
     files_.emplace_back(temp, target);
     return true;
 }

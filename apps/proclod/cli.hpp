@@ -80,6 +80,10 @@ enum DeriveOptionSet : unsigned {
     kAllDeriveOptions = kSeed | kStart | kAttr | kLimits | kThreads,
 };
 
+/// Declares --metadata none|lots|leaves (what product data glTF models
+/// carry; default lots), on every command that writes models.
+void add_model_options(CLI::App* cmd, GltfOptions& gltf);
+
 /// Declares --assets and the options in `set`.
 void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set);
 
@@ -126,7 +130,7 @@ public:
     StagedModels& operator=(const StagedModels&) = delete;
     ~StagedModels();
 
-    bool write(const Model& model, const std::string& target, Diagnostics& diags);
+    bool write(const Model& model, const std::string& target, Diagnostics& diags, const GltfOptions& gltf = {});
     bool commit();
 
 private:

@@ -33,6 +33,7 @@ public:
         add_lot_options(cmd, lots_);
         cmd->add_option("-o,--output", out_, "output file: .glb (default), .gltf or .obj");
         cmd->add_option("--stats", stats_, "write statistics as JSON");
+        add_model_options(cmd, gltf_);
         add_derive_options(cmd, derive_, kAllDeriveOptions);
         cmd->add_flag("--strict", strict_, "treat warnings as errors");
         return cmd;
@@ -55,7 +56,7 @@ public:
         Model model = derive(*program, lots, o, diags);
         // Errors in the derivation (limits, assets, --attr, --start) write nothing.
         const bool derived = !diags.has_errors();
-        const bool wrote = derived && write_model(model, out_, diags);
+        const bool wrote = derived && write_model(model, out_, diags, gltf_);
         const bool stats_ok = wrote && (stats_.empty() || write_stats(model, diags, stats_));
         print_summary(model, wrote ? out_ : std::string());
         if (!derived) return nothing_written(diags);
@@ -67,6 +68,7 @@ private:
     std::string rules_, out_, stats_;
     LotOptions lots_;
     DeriveArgs derive_;
+    GltfOptions gltf_;
     bool strict_ = false;
 };
 

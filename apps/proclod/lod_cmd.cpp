@@ -61,6 +61,7 @@ public:
         add_lot_options(cmd, lots_);
         cmd->add_option("-o,--output", out_, "write the frame's model: .glb, .gltf or .obj (one frame)");
         cmd->add_option("--out-pattern", out_pattern_, "write every frame's model, e.g. out_%04d.glb");
+        add_model_options(cmd, gltf_);
         cmd->add_option("--stats", stats_, "write statistics as JSON (per frame figures under lod.frames)");
         cmd->add_option("--frames", frames_, "camera path frame N or range A:B (default: 0)");
         cmd->add_option("--strategy", strategy_,
@@ -83,6 +84,7 @@ private:
     std::string rules_, config_, out_, out_pattern_, stats_, frames_, strategy_ = "ours", cache_, rewritten_;
     LotOptions lots_;
     DeriveArgs derive_;
+    GltfOptions gltf_;
     bool no_cache_ = false, strict_ = false;
 };
 
@@ -159,7 +161,7 @@ int LodCommand::run(Diagnostics& diags) {
         frames.push_back(frame_json(i, s));
         std::string path = out_;
         if (!out_pattern_.empty()) format_pattern(out_pattern_, i, path);
-        if (!path.empty() && !diags.has_errors()) staged.write(frame, path, diags);
+        if (!path.empty() && !diags.has_errors()) staged.write(frame, path, diags, gltf_);
         if (diags.has_errors()) break;
         if (i == last && !stats_.empty()) {
             if (scene) add_frame_detail(detail, frame, choice);
