@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
@@ -311,6 +312,44 @@ TEST(CliLod, MetadataOptionOnEveryCommandThatWritesModels) {
         EXPECT_NE(bad.out.find("--metadata"), std::string::npos) << bad.out;
         EXPECT_FALSE(fs::exists(d / "bad.glb"));
     }
+}
+
+TEST(CliLod, FramesNameNoFileOfTheMachine) {
+    // The impostor images live in the cache: the frame embeds them and names
+    // none of their paths (nor any other absolute path).
+    fs::path d = temp_dir("hostpaths");
+    // The house's configuration with the camera 400 m away: impostors.
+    std::ifstream config_in(house_config());
+    std::string config((std::istreambuf_iterator<char>(config_in)), std::istreambuf_iterator<char>());
+    const std::size_t at = config.find("position = [45.0, 6.0, 30.0]");
+    ASSERT_NE(at, std::string::npos);
+    config.replace(at, std::string("position = [45.0, 6.0, 30.0]").size(), "position = [45.0, 6.0, 400.0]");
+    write(d / "far.toml", config);
+    CliRun r = sh("lod " + example() + " --lot 20x14 --config " + (d / "far.toml").string() + " --cache " +
+                  (d / "cache").string() + " -o " + (d / "lod.gltf").string() + " --metadata leaves");
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream in(d / "lod.gltf");
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    std::vector<std::string> strings;
+    const std::function<void(const nlohmann::json&)> walk = [&](const nlohmann::json& j) {
+        if (j.is_string()) strings.push_back(j.get<std::string>());
+        for (auto it = j.begin(); (j.is_object() || j.is_array()) && it != j.end(); ++it) {
+            if (j.is_object()) strings.push_back(it.key());
+            walk(*it);
+        }
+    };
+    walk(doc);
+    ASSERT_GT(strings.size(), 100u);
+    bool impostor = false;
+    for (const std::string& s : strings) {
+        EXPECT_EQ(s.find(d.string()), std::string::npos) << s;
+        EXPECT_EQ(s.find(PROCLOD_SOURCE_DIR), std::string::npos) << s;
+        if (!s.empty() && s.rfind("data:", 0) != 0) {
+            EXPECT_NE(s.front(), '/') << s;
+        }
+        impostor = impostor || s.rfind("impostor ", 0) == 0;
+    }
+    EXPECT_TRUE(impostor) << "no impostor material in the frame";
 }
 
 TEST(CliLod, GraphWithConfigWritesRewrittenRulesAndDot) {

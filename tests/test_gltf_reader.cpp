@@ -808,7 +808,9 @@ TEST_F(GltfReader, EveryMetadataModeGivesTheSamePicture) {
     std::set<std::uint32_t> derived_lots;
     for (std::size_t i = 0; i < in.leaves.size(); ++i) {
         derived_lots.insert(in.leaves[i].lot);
-        if (i > 0) EXPECT_GE(in.leaves[i].lot, in.leaves[i - 1].lot);
+        if (i > 0) {
+            EXPECT_GE(in.leaves[i].lot, in.leaves[i - 1].lot);
+        }
     }
     EXPECT_EQ(derived_lots, (std::set<std::uint32_t>{0, 1, 2}));
     const auto expected = world_triangles(in);
@@ -858,8 +860,11 @@ TEST_F(GltfReader, EveryMetadataModeGivesTheSamePicture) {
             std::set<std::uint32_t> lots;
             for (const Leaf& l : out.leaves) lots.insert(l.lot);
             EXPECT_EQ(lots, (std::set<std::uint32_t>{0, 1, 2}));
-            for (const Leaf& l : out.leaves)
-                if (rule_of(out, l) == "Win") EXPECT_EQ(asset_of(out, l), "win.obj");
+            for (const Leaf& l : out.leaves) {
+                if (rule_of(out, l) == "Win") {
+                    EXPECT_EQ(asset_of(out, l), "win.obj");
+                }
+            }
         }
     }
 }
@@ -954,6 +959,39 @@ TEST_F(GltfReader, GpuInstancesOfAnyFileExpand) {
                 glm::scale(glm::rotate(glm::translate(up, {0, 0, 5}), glm::radians(90.0f), {0, 1, 0}), {1, 3, 1}),
                 1e-6f, "instance 2");
     for (const Leaf& l : m.leaves) EXPECT_EQ(rule_of(m, l), "grid");
+}
+
+TEST_F(GltfReader, MtlMaterialNamesTravelThroughTheGltf) {
+    // Two MTL materials that look the same but for their names: two materials,
+    // named as the MTL names them, in the glTF and back.
+    write_bytes("two.mtl", "newmtl brick\nKd 0.5 0.2 0.1\nnewmtl mortar\nKd 0.5 0.2 0.1\n");
+    write_bytes("two.obj", "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                           "usemtl brick\nf 1 2 3\nusemtl mortar\nf 1 3 4\n");
+    write_bytes("r.cga", "Lot --> extrude(2) comp(f) { top : T }\nT --> i(\"two.obj\") X\nX --> color(\"#ffffff\")\n");
+    Diagnostics d;
+    auto program = load_program(path("r.cga"), d);
+    ASSERT_TRUE(program) << messages(d);
+    const Model m = derive(*program, {rectangle_lot(4, 4)}, {}, d);
+    ASSERT_EQ(d.error_count(), 0) << messages(d);
+    std::set<std::string> names;
+    for (const Leaf& l : m.leaves)
+        if (l.asset >= 0) names.insert(m.materials[l.material].name);
+    EXPECT_EQ(names, (std::set<std::string>{"brick", "mortar"}));
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), d)) << messages(d);
+    const std::string bytes = read_bytes(path("m.glb"));
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    const nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, length));
+    std::set<std::string> written;
+    for (const auto& mat : doc["materials"]) written.insert(mat["name"].get<std::string>());
+    EXPECT_TRUE(written.count("brick")) << doc["materials"].dump();
+    EXPECT_TRUE(written.count("mortar")) << doc["materials"].dump();
+    Model back;
+    ASSERT_TRUE(read_gltf(path("m.glb"), back, d)) << messages(d);
+    std::set<std::string> read;
+    for (const Leaf& l : back.leaves)
+        if (asset_of(back, l) == "two.obj") read.insert(back.materials[l.material].name);
+    EXPECT_EQ(read, (std::set<std::string>{"brick", "mortar"}));
 }
 
 // ------------------------------------------------------------- the example house

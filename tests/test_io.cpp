@@ -466,6 +466,67 @@ TEST_F(GltfWriter, ProductRowsFollowTheMetadataMode) {
     EXPECT_FALSE(plain_props.contains("keep"));
 }
 
+std::string tiny_png();  // below, with the texture tests
+
+// Every string in a JSON document, keys too.
+void json_strings(const json& j, std::vector<std::string>& out) {
+    if (j.is_string()) {
+        out.push_back(j.get<std::string>());
+    } else if (j.is_object()) {
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            out.push_back(it.key());
+            json_strings(it.value(), out);
+        }
+    } else if (j.is_array()) {
+        for (const json& e : j) json_strings(e, out);
+    }
+}
+
+TEST_F(GltfWriter, NoHostPathInTheFile) {
+    // An impostor material as a LoD frame makes it: its colormap is the
+    // absolute path of the cache image (which is also the file to embed).
+    const std::string image = write_text("0123456789abcdef.png", tiny_png());
+    Model m = sample_model();
+    m.materials[1].texture = image;
+    m.materials[1].texture_file = image;
+    m.materials[1].name = "impostor window.obj";
+    m.assets = {"/abs/assets/window.obj"};  // (the rules cannot name one; a Model can)
+    for (const GltfMetadata mode : {GltfMetadata::Lots, GltfMetadata::Leaves}) {
+        GltfOptions o;
+        o.metadata = mode;
+        Diagnostics diags;
+        ASSERT_TRUE(write_gltf(m, path("m.glb"), diags, o)) << messages(diags);
+        ASSERT_TRUE(write_gltf(m, path("m.gltf"), diags, o)) << messages(diags);
+        EXPECT_EQ(diags.all().size(), 0u) << messages(diags);
+        for (const json& doc : {parse_glb(read_file(path("m.glb"))).doc, json::parse(read_file(path("m.gltf")))}) {
+            std::vector<std::string> strings;
+            json_strings(doc, strings);
+            for (const std::string& s : strings) {
+                EXPECT_EQ(s.find(dir_.string()), std::string::npos) << s;
+                if (!s.empty() && s.rfind("data:", 0) != 0) {
+                    EXPECT_NE(s.front(), '/') << s;
+                }
+            }
+            const json& tiles = doc["materials"][1];
+            EXPECT_EQ(tiles["name"], "impostor window.obj");
+            EXPECT_EQ(tiles["extras"], json::parse(R"({"texture":"0123456789abcdef.png"})"));
+            EXPECT_EQ(doc["images"].size(), 1u);  // still embedded
+            EXPECT_EQ(doc["nodes"][2]["name"], "window.obj");
+        }
+    }
+}
+
+TEST_F(GltfWriter, MaterialsKeepTheirNames) {
+    Model m = sample_model();
+    m.materials[0].name = "glass";
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(m, path("m.glb"), diags));
+    const json doc = parse_glb(read_file(path("m.glb"))).doc;
+    ASSERT_EQ(doc["materials"].size(), 2u);
+    EXPECT_EQ(doc["materials"][0]["name"], "glass");
+    EXPECT_EQ(doc["materials"][1]["name"], "material_1");  // unnamed: its number
+}
+
 TEST_F(GltfWriter, MetadataModeNamesParse) {
     GltfMetadata mode = GltfMetadata::None;
     EXPECT_TRUE(parse_gltf_metadata("leaves", mode));

@@ -12,6 +12,10 @@
 namespace proclod {
 
 struct Material {
+    /// Name from the asset's material library (MTL `newmtl`, glTF material
+    /// name); empty for the materials the rules make. The glTF writer names
+    /// materials after it.
+    std::string name;
     glm::vec4 color{1.0f, 1.0f, 1.0f, 1.0f};  ///< linear RGBA, alpha = opacity
     float metallic = 0.0f;
     float roughness = 0.8f;

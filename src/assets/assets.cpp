@@ -263,6 +263,7 @@ private:
 
 Material from_mtl(const tinyobj::material_t& m, const std::string& folder) {
     Material out;
+    out.name = m.name;
     auto unit = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 1.0f; };
     out.color = glm::vec4(unit(m.diffuse[0]), unit(m.diffuse[1]), unit(m.diffuse[2]), unit(m.dissolve));
     // Blinn-Phong exponent to roughness (the usual sqrt(2 / (Ns + 2)) mapping).

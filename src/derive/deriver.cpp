@@ -586,11 +586,12 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::map<std::pair<const Asset*, int>, int> asset_mesh;
     std::map<std::string, int> asset_index;
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
-    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool>, std::uint32_t>
+    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string>,
+             std::uint32_t>
         material_ids;
     auto material_id = [&](const Material& m) {
         auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
-                                   m.texture_file, m.alpha_mask);
+                                   m.texture_file, m.alpha_mask, m.name);
         auto [it, inserted] = material_ids.emplace(key, std::uint32_t(model.materials.size()));
         if (inserted) model.materials.push_back(m);
         return it->second;

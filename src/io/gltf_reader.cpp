@@ -16,7 +16,7 @@
 // accessors too; indices may be 8, 16 or 32 bit or absent. Normals are
 // computed (area weighted) when a primitive has none.
 //
-// Materials: baseColorFactor, metallicFactor, roughnessFactor, alphaMode MASK,
+// Materials: name, baseColorFactor, metallicFactor, roughnessFactor, alphaMode MASK,
 // and the base colour texture's name: Material::texture is the material's
 // extras.texture (what proclod writes: the colormap as written in the rules),
 // else the image's name, else its URI; texture_file is the resolved path of
@@ -502,7 +502,8 @@ private:
     std::vector<ProductRow> rows_;
     std::vector<std::uint32_t> leaf_rows_;  ///< per leaf made: its row, or kNoRow
     std::vector<int> material_of_gltf_;  ///< glTF material -> Model material; -1 not yet
-    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool>, std::uint32_t>
+    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string>,
+             std::uint32_t>
         material_ids_;
     int default_material_ = -1;
     std::unordered_map<std::string, std::uint32_t> name_ids_;
@@ -825,6 +826,7 @@ std::uint32_t Converter::material_for(int material) {
     const tinygltf::Material& gm = g_.materials[static_cast<std::size_t>(material)];
     const tinygltf::PbrMetallicRoughness& pbr = gm.pbrMetallicRoughness;
     Material m;
+    m.name = gm.name;
     for (int k = 0; k < 4; ++k)
         m.color[k] = static_cast<std::size_t>(k) < pbr.baseColorFactor.size() ? unit(pbr.baseColorFactor[std::size_t(k)], 1.0f)
                                                                              : 1.0f;
@@ -868,7 +870,7 @@ std::uint32_t Converter::material_for(int material) {
         }
     }
     const auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
-                                     m.texture_file, m.alpha_mask);
+                                     m.texture_file, m.alpha_mask, m.name);
     const auto [it, inserted] = material_ids_.emplace(key, static_cast<std::uint32_t>(out_.materials.size()));
     if (inserted) out_.materials.push_back(std::move(m));
     known = static_cast<int>(it->second);

@@ -64,6 +64,13 @@
 // textured material also has an untextured variant, for primitives without
 // uvs (a baseColorTexture needs TEXCOORD_0 on every primitive that uses it).
 //
+// No host paths: the files are self-contained, and no string in them names a
+// file of the machine that wrote them. Material extras.texture (the colormap
+// as written in the rules) is written as it is when relative; an absolute one
+// (an impostor image in the cache) is reduced to its file name; so are asset
+// paths, which the rules can only give relative. Materials keep the names
+// their asset's MTL gives them ("material_N" when they have none).
+//
 // The JSON text is assembled by hand, with nlohmann-json escaping the strings:
 // a city has ~1M leaves and a JSON DOM of that size would cost gigabytes and
 // seconds. Repeated pieces (rule names, asset paths) are escaped once and
@@ -522,7 +529,7 @@ private:
     int sampler_of_wrap_[2] = {-1, -1};                    ///< [clamp] -> glTF sampler
     std::string images_json_;
     std::vector<Blob> blobs_;                              ///< bufferViews after the sections
-    std::vector<std::string> quoted_names_, quoted_assets_;
+    std::vector<std::string> quoted_names_;
 
     // Product rows (metadata) and the layout.
     std::vector<std::uint32_t> row_of_leaf_;  ///< kNoRow: none
@@ -562,8 +569,6 @@ GltfBuilder::GltfBuilder(const Model& model, Diagnostics& diags, bool binary, co
       family_remap_(model.meshes.size()) {
     quoted_names_.reserve(model.names.size());
     for (const std::string& name : model.names) quoted_names_.push_back(json_quoted(name));
-    quoted_assets_.reserve(model.assets.size());
-    for (const std::string& asset : model.assets) quoted_assets_.push_back(json_quoted(portable_path(asset)));
 }
 
 // Whether a model mesh can be written: some triangles, indices in range,
@@ -1143,8 +1148,11 @@ int GltfBuilder::add_material(std::size_t slot, int texture) {
     const Material m = slot < model_.materials.size() ? model_.materials[slot] : Material{};
     const auto unit = [](float v, float fallback) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback; };
     std::string& out = materials_.next();
+    // The material's own name (from the asset's MTL), else its number.
     out += "{\"name\":";
-    out += slot < model_.materials.size() ? json_quoted("material_" + std::to_string(slot)) : json_quoted("default");
+    out += slot == model_.materials.size() ? json_quoted("default")
+           : !m.name.empty()               ? json_quoted(m.name)
+                                           : json_quoted("material_" + std::to_string(slot));
     out += ",\"pbrMetallicRoughness\":{\"baseColorFactor\":[";
     for (int k = 0; k < 4; ++k) {
         if (k) out += ',';
@@ -1164,8 +1172,9 @@ int GltfBuilder::add_material(std::size_t slot, int texture) {
     // Alpha-tested (impostor quads, seen from both sides) wins over blending.
     if (m.alpha_mask) out += ",\"alphaMode\":\"MASK\",\"alphaCutoff\":0.5,\"doubleSided\":true";
     else if (unit(m.color.w, 1.0f) < 1.0f) out += ",\"alphaMode\":\"BLEND\"";
-    // The colormap path as written in the rules is kept for tools.
-    if (!m.texture.empty()) out += ",\"extras\":{\"texture\":" + json_quoted(m.texture) + "}";
+    // The colormap path as written in the rules is kept for tools (as a file
+    // name when it is absolute: no host path in the file).
+    if (!m.texture.empty()) out += ",\"extras\":{\"texture\":" + json_quoted(portable_path(m.texture)) + "}";
     out += '}';
     return static_cast<int>(materials_.size - 1);
 }

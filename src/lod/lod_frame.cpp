@@ -340,6 +340,7 @@ Model LodScene::build(const FrameChoice& choice, Diagnostics& diags) const {
             auto [mi, mfresh] = impostor_material.emplace(l.asset, std::uint32_t(out.materials.size()));
             if (mfresh) {
                 Material m;
+                m.name = "impostor " + std::filesystem::path(model_.assets[std::size_t(l.asset)]).filename().string();
                 m.texture = impostor_image(l.asset);
                 if (std::filesystem::exists(m.texture)) m.texture_file = m.texture;
                 m.alpha_mask = true;
