@@ -869,6 +869,34 @@ TEST_F(GltfReader, EveryMetadataModeGivesTheSamePicture) {
     }
 }
 
+TEST_F(GltfReader, AMeshTwoAssetsShareIsStoredOnce) {
+    // The quad is asset 0 for one leaf and asset 1 for another (with another
+    // material), and asset 1 has a second mesh (the quad moved, used first):
+    // the quad's vertices are numbered within one vertex set only, and every
+    // leaf lands where it was.
+    Model in = sample_model();
+    in.assets = {"assets/window.obj", "assets/other.obj"};
+    in.asset_hashes = {42, 43};
+    TriMesh moved = in.meshes[0];
+    for (glm::vec3& p : moved.positions) p.x += 5;
+    in.meshes.push_back(moved);
+    in.mesh_keys.push_back(44);
+    Leaf c = in.leaves[0], a = in.leaves[0], b = in.leaves[1], d = in.leaves[1];
+    c.mesh = 2, c.asset = 1, c.material = 0;
+    d.mesh = 2, d.asset = 1, d.material = 0;
+    a.material = 0;
+    b.asset = 1, b.material = 1;
+    in.leaves = {c, a, b, d};
+    Diagnostics diags;
+    ASSERT_TRUE(write_gltf(in, path("m.glb"), diags)) << messages(diags);
+    EXPECT_EQ(diags.error_count() + diags.warning_count(), 0) << messages(diags);
+    Model out;
+    ASSERT_TRUE(read_gltf(path("m.glb"), out, diags)) << messages(diags);
+    EXPECT_EQ(diags.error_count() + diags.warning_count(), 0) << messages(diags);
+    EXPECT_TRUE(world_triangles(out) == world_triangles(in));
+    EXPECT_EQ(out.triangle_count(), in.triangle_count());
+}
+
 TEST_F(GltfReader, LodFormsComeBackForColorByLod) {
     Model in = sample_model();
     in.leaves[0].lod_kind = Leaf::LodKind::Reduced;

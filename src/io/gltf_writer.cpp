@@ -681,12 +681,14 @@ void GltfBuilder::classify() {
         const TriMesh& m = model_.meshes[static_cast<std::size_t>(leaf.mesh)];
         return m.uvs.size() == m.positions.size();
     };
-    // Distinct meshes per family.
+    // Distinct meshes per family; a mesh belongs to the family of the first
+    // leaf that uses it (its vertices are numbered within one family).
     std::map<FamilyKey, std::vector<std::int32_t>> members;
+    std::unordered_map<std::int32_t, FamilyKey> family_of_mesh;
     for (const Leaf& leaf : model_.leaves) {
         if (!usable(leaf)) continue;
-        std::vector<std::int32_t>& m = members[family_key(leaf, has_uvs(leaf))];
-        if (std::find(m.begin(), m.end(), leaf.mesh) == m.end()) m.push_back(leaf.mesh);
+        const auto [it, first] = family_of_mesh.try_emplace(leaf.mesh, family_key(leaf, has_uvs(leaf)));
+        if (first) members[it->second].push_back(leaf.mesh);
     }
 
     std::map<std::tuple<std::uint32_t, int, bool>, std::size_t> bucket_of;  // (lot, material, uvs)
@@ -698,7 +700,7 @@ void GltfBuilder::classify() {
         const bool uvs = has_uvs(leaf);
         const int material = material_for(leaf.material, uvs);
         const auto index = static_cast<std::uint32_t>(i);
-        const FamilyKey fkey = family_key(leaf, uvs);
+        const FamilyKey& fkey = family_of_mesh.at(leaf.mesh);
         if (uses_[static_cast<std::size_t>(leaf.mesh)] == 1 && members[fkey].size() == 1) {
             const auto [it, inserted] = bucket_of.try_emplace({leaf.lot, material, uvs}, buckets_.size());
             if (inserted) {
