@@ -6,11 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -311,6 +313,114 @@ TEST(CliLod, MetadataOptionOnEveryCommandThatWritesModels) {
         EXPECT_EQ(bad.code, 2) << bad.out;
         EXPECT_NE(bad.out.find("--metadata"), std::string::npos) << bad.out;
         EXPECT_FALSE(fs::exists(d / "bad.glb"));
+    }
+}
+
+// The accessor's elements as floats (float components, tightly packed).
+std::vector<float> floats_of(const nlohmann::json& doc, const std::string& bin, int accessor, int components) {
+    const nlohmann::json& a = doc["accessors"][accessor];
+    EXPECT_EQ(a["componentType"], 5126);
+    const nlohmann::json& v = doc["bufferViews"][a["bufferView"].get<int>()];
+    std::vector<float> out(a["count"].get<std::size_t>() * std::size_t(components));
+    std::memcpy(out.data(), bin.data() + v["byteOffset"].get<std::size_t>() + a.value("byteOffset", std::size_t{0}),
+                out.size() * 4);
+    return out;
+}
+
+TEST(CliLod, ExtensionDataIsConsistent) {
+    // What glTF-Validator cannot check (it does not know the extensions):
+    // instance attributes of one count, unit rotations, positive scales,
+    // integer feature IDs within the table, exact featureCounts, array
+    // offsets that fit the values, enum values the schema defines.
+    fs::path d = temp_dir("extensions");
+    for (const char* mode : {"lots", "leaves"}) {
+        SCOPED_TRACE(mode);
+        CliRun r = sh("lod " + example() + " --lot 20x14 --config " + house_config() + " --cache " +
+                      (d / "cache").string() + " -o " + (d / "f.glb").string() + " --metadata " + mode);
+        ASSERT_EQ(r.code, 0) << r.out;
+        std::ifstream in(d / "f.glb", std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::uint32_t json_length = 0, bin_length = 0;
+        std::memcpy(&json_length, bytes.data() + 12, 4);
+        std::memcpy(&bin_length, bytes.data() + 20 + json_length, 4);
+        const nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, json_length));
+        const std::string bin = bytes.substr(28 + json_length, bin_length);
+        const nlohmann::json& meta = doc["extensions"]["EXT_structural_metadata"];
+        const nlohmann::json& table = meta["propertyTables"][0];
+        const std::size_t rows = table["count"];
+        ASSERT_GT(rows, 0u);
+        const auto check_ids = [&](const std::vector<float>& ids, const nlohmann::json& feature_ids) {
+            std::set<float> distinct;
+            for (float id : ids) {
+                EXPECT_EQ(id, std::floor(id));
+                EXPECT_GE(id, 0.0f);
+                EXPECT_LT(id, float(rows));
+                distinct.insert(id);
+            }
+            ASSERT_EQ(feature_ids.size(), 1u);
+            EXPECT_EQ(feature_ids[0]["featureCount"], distinct.size());
+            EXPECT_EQ(feature_ids[0]["attribute"], 0);
+            EXPECT_EQ(feature_ids[0]["propertyTable"], 0);
+        };
+        std::size_t instanced = 0, merged = 0;
+        for (const nlohmann::json& node : doc["nodes"]) {
+            if (!node.contains("mesh")) continue;
+            const nlohmann::json& mesh = doc["meshes"][node["mesh"].get<int>()];
+            if (node.contains("extensions")) {
+                ++instanced;
+                const nlohmann::json& at = node["extensions"]["EXT_mesh_gpu_instancing"]["attributes"];
+                const std::vector<float> t = floats_of(doc, bin, at["TRANSLATION"], 3),
+                                         q = floats_of(doc, bin, at["ROTATION"], 4),
+                                         sc = floats_of(doc, bin, at["SCALE"], 3),
+                                         ids = floats_of(doc, bin, at["_FEATURE_ID_0"], 1);
+                const std::size_t n = ids.size();
+                ASSERT_GT(n, 0u);
+                EXPECT_EQ(t.size(), 3 * n);
+                EXPECT_EQ(q.size(), 4 * n);
+                EXPECT_EQ(sc.size(), 3 * n);
+                for (std::size_t i = 0; i < n; ++i)
+                    EXPECT_NEAR(q[4 * i] * q[4 * i] + q[4 * i + 1] * q[4 * i + 1] + q[4 * i + 2] * q[4 * i + 2] +
+                                    q[4 * i + 3] * q[4 * i + 3],
+                                1.0f, 1e-5f);
+                for (float v : sc) EXPECT_GT(v, 0.0f);
+                check_ids(ids, node["extensions"]["EXT_instance_features"]["featureIds"]);
+                for (const nlohmann::json& p : mesh["primitives"]) EXPECT_FALSE(p.contains("extensions"));
+            } else {
+                for (const nlohmann::json& p : mesh["primitives"]) {
+                    ++merged;
+                    const std::vector<float> ids = floats_of(doc, bin, p["attributes"]["_FEATURE_ID_0"], 1);
+                    EXPECT_EQ(ids.size(), doc["accessors"][p["attributes"]["POSITION"].get<int>()]["count"]);
+                    check_ids(ids, p["extensions"]["EXT_mesh_features"]["featureIds"]);
+                }
+            }
+        }
+        EXPECT_GT(instanced, 0u);
+        EXPECT_GT(merged, 0u);
+        // Columns: one value per row; tags' offsets ascend to their values' count.
+        const auto view_length = [&](const nlohmann::json& v) {
+            return doc["bufferViews"][v.get<int>()]["byteLength"].get<std::size_t>();
+        };
+        const nlohmann::json& props = table["properties"];
+        const std::size_t name_size = meta["schema"]["enums"]["name"]["valueType"] == "UINT16" ? 2 : 4;
+        EXPECT_EQ(view_length(props["lot"]["values"]), 4 * rows);
+        EXPECT_EQ(view_length(props["rule"]["values"]), name_size * rows);
+        EXPECT_EQ(view_length(props["asset"]["values"]), 4 * rows);
+        EXPECT_EQ(view_length(props["lod"]["values"]), rows);
+        EXPECT_EQ(view_length(props["level"]["values"]), 4 * rows);
+        EXPECT_EQ(view_length(props["keep"]["values"]), 4 * rows);
+        const nlohmann::json& offsets_view = doc["bufferViews"][props["tags"]["arrayOffsets"].get<int>()];
+        ASSERT_EQ(offsets_view["byteLength"], 4 * (rows + 1));
+        std::vector<std::uint32_t> offsets(rows + 1);
+        std::memcpy(offsets.data(), bin.data() + offsets_view["byteOffset"].get<std::size_t>(), 4 * (rows + 1));
+        EXPECT_EQ(offsets[0], 0u);
+        for (std::size_t i = 0; i < rows; ++i) EXPECT_LE(offsets[i], offsets[i + 1]);
+        EXPECT_GE(view_length(props["tags"]["values"]), name_size * offsets[rows]);
+        const nlohmann::json& names = meta["schema"]["enums"]["name"]["values"];
+        std::set<std::string> unique;
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            EXPECT_EQ(names[i]["value"], i);
+            EXPECT_TRUE(unique.insert(names[i]["name"].get<std::string>()).second);
+        }
     }
 }
 
