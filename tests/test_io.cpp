@@ -367,10 +367,19 @@ TEST_F(GltfWriter, LotsGetOneNodeAndOnePrimitivePerMaterial) {
     EXPECT_EQ(lot0[1]["material"], lot0[2]["material"]);
     EXPECT_FALSE(lot0[1]["attributes"].contains("TEXCOORD_0"));
     EXPECT_TRUE(lot0[2]["attributes"].contains("TEXCOORD_0"));
-    // The two tiled roofs in one primitive: 8 vertices, 12 indices, each
-    // vertex with its leaf's row.
-    EXPECT_EQ(doc["accessors"][lot0[0]["attributes"]["POSITION"].get<int>()]["count"], 8);
+    // The primitives without uvs share their vertex accessors: the three
+    // roofs, 12 vertices; the two tiled ones are one primitive of 12
+    // indices, the glass one 6. The quad with uvs has its own 4.
+    EXPECT_EQ(lot0[0]["attributes"], lot0[1]["attributes"]);
+    EXPECT_NE(lot0[0]["attributes"]["POSITION"], lot0[2]["attributes"]["POSITION"]);
+    EXPECT_EQ(doc["accessors"][lot0[0]["attributes"]["POSITION"].get<int>()]["count"], 12);
     EXPECT_EQ(doc["accessors"][lot0[0]["indices"].get<int>()]["count"], 12);
+    EXPECT_EQ(doc["accessors"][lot0[1]["indices"].get<int>()]["count"], 6);
+    EXPECT_EQ(doc["accessors"][lot0[2]["attributes"]["POSITION"].get<int>()]["count"], 4);
+    // Each vertex carries its leaf's row; in lots mode a row per (lot, rule,
+    // tags, asset, LoD form), which all these leaves share: row 0.
+    EXPECT_EQ(accessor_floats(doc, glb.bin, lot0[0]["attributes"]["_FEATURE_ID_0"], 1), std::vector<float>(12, 0.0f));
+    EXPECT_EQ(lot0[0]["extensions"]["EXT_mesh_features"]["featureIds"][0]["featureCount"], 1);
     // The window quad moved by its transform.
     const std::vector<float> quad = accessor_floats(doc, glb.bin, lot0[2]["attributes"]["POSITION"], 3);
     EXPECT_EQ(quad, (std::vector<float>{0, 0, 7, 1, 0, 7, 1, 1, 7, 0, 1, 7}));

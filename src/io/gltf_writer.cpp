@@ -9,6 +9,8 @@
 //    extras {"lot": N} (N = Leaf::lot, the lot's index in the input). Its
 //    mesh has one primitive per (material, with or without uvs): the lot's
 //    leaves merged in world space, leaf transforms applied to the vertices.
+//    The primitives with uvs share one set of vertex accessors, those without
+//    another, each with indices of its own.
 //  - One node per (mesh, material, mirrored) for the meshes several leaves
 //    share (inserted assets, their reduced levels, impostor quads), GPU
 //    instanced with EXT_mesh_gpu_instancing: TRANSLATION, ROTATION (unit
@@ -436,6 +438,7 @@ struct Geometry {
 // all without uvs.
 struct Bucket {
     int material = -1;
+    bool uvs = false;
     std::vector<std::uint32_t> leaves;
 };
 
@@ -490,13 +493,13 @@ private:
     void write_lot_node(std::uint32_t lot, const std::vector<std::size_t>& buckets);
     void write_instance_node(const InstanceGroup& group);
     void write_baked_node(std::uint32_t leaf);
-    int merged_primitive(const std::vector<std::uint32_t>& leaves, int material, std::string& out);
+    void merged_primitives(const std::vector<const Bucket*>& buckets, std::vector<std::string>& out);
     const VertexSet& family_vertices(std::size_t family, bool mirrored);
     int family_indices(const InstanceGroup& group);
     void append_primitive(std::string& out, const Geometry& g, int material, std::size_t features) const;
     void append_feature_ids(std::string& out, std::size_t features) const;
     int add_positions(const std::vector<glm::vec3>& positions);
-    int add_indices(const std::vector<std::uint32_t>& indices, std::size_t vertex_count);
+    int add_indices(const std::uint32_t* indices, std::size_t count, std::size_t vertex_count);
     int add_accessor(Section section, const void* data, std::size_t bytes, int component, std::size_t count,
                      const char* type, const std::string& min_max = {});
     int add_blob(std::string bytes);
@@ -704,7 +707,7 @@ void GltfBuilder::classify() {
         if (uses_[static_cast<std::size_t>(leaf.mesh)] == 1 && members[fkey].size() == 1) {
             const auto [it, inserted] = bucket_of.try_emplace({leaf.lot, material, uvs}, buckets_.size());
             if (inserted) {
-                buckets_.push_back(Bucket{material, {}});
+                buckets_.push_back(Bucket{material, uvs, {}});
                 lot_buckets_[leaf.lot].push_back(it->second);
             }
             buckets_[it->second].leaves.push_back(index);
@@ -763,10 +766,25 @@ void GltfBuilder::write_lot_node(std::uint32_t lot, const std::vector<std::size_
     mesh += "{\"name\":\"lot_";
     append_uint(mesh, lot);
     mesh += "\",\"primitives\":[";
+    // The primitives with uvs share one set of vertex accessors, those
+    // without another; each has its own indices. In first-use order.
+    std::vector<std::string> primitives(buckets.size());
+    for (const bool uvs : {false, true}) {
+        std::vector<const Bucket*> set;
+        std::vector<std::size_t> at;
+        for (std::size_t k = 0; k < buckets.size(); ++k)
+            if (buckets_[buckets[k]].uvs == uvs) {
+                set.push_back(&buckets_[buckets[k]]);
+                at.push_back(k);
+            }
+        if (set.empty()) continue;
+        std::vector<std::string> made;
+        merged_primitives(set, made);
+        for (std::size_t k = 0; k < made.size(); ++k) primitives[at[k]] = std::move(made[k]);
+    }
     bool first = true;
-    for (std::size_t b : buckets) {
-        std::string primitive;
-        if (merged_primitive(buckets_[b].leaves, buckets_[b].material, primitive) < 0) continue;
+    for (const std::string& primitive : primitives) {
+        if (primitive.empty()) continue;
         if (!first) mesh += ',';
         first = false;
         mesh += primitive;
@@ -784,10 +802,12 @@ void GltfBuilder::write_lot_node(std::uint32_t lot, const std::vector<std::size_
 void GltfBuilder::write_baked_node(std::uint32_t index) {
     const Leaf& leaf = model_.leaves[index];
     const TriMesh& m = model_.meshes[static_cast<std::size_t>(leaf.mesh)];
-    std::string primitive;
-    const bool stored = merged_primitive({index}, material_for(leaf.material, m.uvs.size() == m.positions.size()),
-                                         primitive) >= 0;
-    if (stored) meshes_.next() += "{\"primitives\":[" + primitive + "]}";
+    const bool uvs = m.uvs.size() == m.positions.size();
+    const Bucket alone{material_for(leaf.material, uvs), uvs, {index}};
+    std::vector<std::string> primitive;
+    merged_primitives({&alone}, primitive);
+    const bool stored = !primitive.empty() && !primitive[0].empty();
+    if (stored) meshes_.next() += "{\"primitives\":[" + primitive[0] + "]}";
     // Name "Rule_index": the quoted rule name without its closing quote.
     head_ += ",{\"name\":";
     if (leaf.rule < quoted_names_.size()) head_.append(quoted_names_[leaf.rule], 0, quoted_names_[leaf.rule].size() - 1);
@@ -802,39 +822,44 @@ void GltfBuilder::write_baked_node(std::uint32_t index) {
     head_ += '}';
 }
 
-// Appends the JSON of one primitive that merges `leaves` in world space
-// (their transforms applied), storing its data; returns its position
-// accessor, or -1 when nothing was stored.
-int GltfBuilder::merged_primitive(const std::vector<std::uint32_t>& leaves, int material, std::string& out) {
+// The primitives that merge each bucket's leaves in world space (their
+// transforms applied), all over one set of vertex accessors (the buckets all
+// have uvs or all have none) with indices of their own: out[k] is bucket k's
+// JSON, empty when it stored nothing.
+void GltfBuilder::merged_primitives(const std::vector<const Bucket*>& buckets, std::vector<std::string>& out) {
     scratch_positions_.clear();
     scratch_normals_.clear();
     scratch_uvs_.clear();
     scratch_features_.clear();
     scratch_indices_.clear();
+    out.assign(buckets.size(), std::string());
     const bool features = !row_of_leaf_.empty();
-    bool uvs = false;
+    const bool uvs = !buckets.empty() && buckets.front()->uvs;
     std::vector<glm::vec3> normals;
-    std::size_t distinct_rows = 0;
-    for (std::uint32_t index : leaves) {
-        const Leaf& leaf = model_.leaves[index];
-        const TriMesh& source = model_.meshes[static_cast<std::size_t>(leaf.mesh)];
-        const bool identity = is_identity(leaf.transform);
-        TriMesh baked;
-        if (!identity) baked = bake(source, leaf.transform);
-        const TriMesh& mesh = identity ? source : baked;
-        const std::size_t index_count = mesh.indices.size() / 3 * 3;
-        output_normals(mesh, index_count, normals);
-        const auto base = static_cast<std::uint32_t>(scratch_positions_.size());
-        scratch_positions_.insert(scratch_positions_.end(), mesh.positions.begin(), mesh.positions.end());
-        scratch_normals_.insert(scratch_normals_.end(), normals.begin(), normals.end());
-        uvs = mesh.uvs.size() == mesh.positions.size();
-        if (uvs) scratch_uvs_.insert(scratch_uvs_.end(), mesh.uvs.begin(), mesh.uvs.end());
-        for (std::size_t k = 0; k < index_count; ++k) scratch_indices_.push_back(base + mesh.indices[k]);
-        if (features)
-            scratch_features_.insert(scratch_features_.end(), mesh.positions.size(),
-                                     static_cast<float>(row_of_leaf_[index]));
+    std::vector<std::size_t> first_index(buckets.size() + 1, 0);
+    for (std::size_t b = 0; b < buckets.size(); ++b) {
+        first_index[b] = scratch_indices_.size();
+        for (std::uint32_t index : buckets[b]->leaves) {
+            const Leaf& leaf = model_.leaves[index];
+            const TriMesh& source = model_.meshes[static_cast<std::size_t>(leaf.mesh)];
+            const bool identity = is_identity(leaf.transform);
+            TriMesh baked;
+            if (!identity) baked = bake(source, leaf.transform);
+            const TriMesh& mesh = identity ? source : baked;
+            const std::size_t index_count = mesh.indices.size() / 3 * 3;
+            output_normals(mesh, index_count, normals);
+            const auto base = static_cast<std::uint32_t>(scratch_positions_.size());
+            scratch_positions_.insert(scratch_positions_.end(), mesh.positions.begin(), mesh.positions.end());
+            scratch_normals_.insert(scratch_normals_.end(), normals.begin(), normals.end());
+            if (uvs) scratch_uvs_.insert(scratch_uvs_.end(), mesh.uvs.begin(), mesh.uvs.end());
+            for (std::size_t k = 0; k < index_count; ++k) scratch_indices_.push_back(base + mesh.indices[k]);
+            if (features)
+                scratch_features_.insert(scratch_features_.end(), mesh.positions.size(),
+                                         static_cast<float>(row_of_leaf_[index]));
+        }
     }
-    if (scratch_positions_.empty() || scratch_indices_.empty()) return -1;
+    first_index[buckets.size()] = scratch_indices_.size();
+    if (scratch_positions_.empty() || scratch_indices_.empty()) return;
     const std::size_t n = scratch_positions_.size();
     Geometry g;
     g.position = add_positions(scratch_positions_);
@@ -842,17 +867,25 @@ int GltfBuilder::merged_primitive(const std::vector<std::uint32_t>& leaves, int 
     if (uvs && scratch_uvs_.size() == n)
         g.texcoord = add_accessor(kTexcoords, scratch_uvs_.data(), n * sizeof(glm::vec2), kComponentFloat, n, "VEC2");
     if (features) {
-        // featureCount is the number of distinct IDs: count them exactly.
-        std::vector<float> ids;
-        for (std::uint32_t index : leaves) ids.push_back(static_cast<float>(row_of_leaf_[index]));
-        std::sort(ids.begin(), ids.end());
-        distinct_rows = static_cast<std::size_t>(std::unique(ids.begin(), ids.end()) - ids.begin());
         g.feature = add_accessor(kFeatureIds, scratch_features_.data(), n * sizeof(float), kComponentFloat, n, "SCALAR");
         has_mesh_features_ = true;
     }
-    g.indices = add_indices(scratch_indices_, n);
-    append_primitive(out, g, material, distinct_rows);
-    return g.position;
+    // featureCount is the number of distinct IDs in the attribute, which the
+    // primitives share: count them exactly.
+    std::size_t distinct = 0;
+    if (features) {
+        std::vector<std::uint32_t> ids;
+        for (const Bucket* bucket : buckets)
+            for (std::uint32_t index : bucket->leaves) ids.push_back(row_of_leaf_[index]);
+        std::sort(ids.begin(), ids.end());
+        distinct = static_cast<std::size_t>(std::unique(ids.begin(), ids.end()) - ids.begin());
+    }
+    for (std::size_t b = 0; b < buckets.size(); ++b) {
+        const std::size_t count = first_index[b + 1] - first_index[b];
+        if (count == 0) continue;
+        g.indices = add_indices(scratch_indices_.data() + first_index[b], count, n);
+        append_primitive(out[b], g, buckets[b]->material, distinct);
+    }
 }
 
 // The vertex accessors of a family (all its members' vertices, duplicates
@@ -938,7 +971,7 @@ void GltfBuilder::write_instance_node(const InstanceGroup& group) {
             if (group.mirrored) scratch_indices_.insert(scratch_indices_.end(), {a, c, b});
             else scratch_indices_.insert(scratch_indices_.end(), {a, b, c});
         }
-        cached->second = add_indices(scratch_indices_, set.count);
+        cached->second = add_indices(scratch_indices_.data(), scratch_indices_.size(), set.count);
     }
     g.indices = cached->second;
 
@@ -1075,14 +1108,13 @@ int GltfBuilder::add_positions(const std::vector<glm::vec3>& positions) {
 
 // 16-bit indices halve the index data of small meshes; 65535 is the
 // primitive restart value and must not occur, hence the strict bound.
-int GltfBuilder::add_indices(const std::vector<std::uint32_t>& indices, std::size_t vertex_count) {
+int GltfBuilder::add_indices(const std::uint32_t* indices, std::size_t count, std::size_t vertex_count) {
     if (vertex_count <= 65535) {
-        scratch_indices16_.assign(indices.begin(), indices.end());
-        return add_accessor(kIndices16, scratch_indices16_.data(), indices.size() * sizeof(std::uint16_t),
-                            kComponentUnsignedShort, indices.size(), "SCALAR");
+        scratch_indices16_.assign(indices, indices + count);
+        return add_accessor(kIndices16, scratch_indices16_.data(), count * sizeof(std::uint16_t),
+                            kComponentUnsignedShort, count, "SCALAR");
     }
-    return add_accessor(kIndices32, indices.data(), indices.size() * sizeof(std::uint32_t), kComponentUnsignedInt,
-                        indices.size(), "SCALAR");
+    return add_accessor(kIndices32, indices, count * sizeof(std::uint32_t), kComponentUnsignedInt, count, "SCALAR");
 }
 
 // Appends data to a section and describes it by an accessor. Offsets stay
