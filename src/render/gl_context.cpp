@@ -353,7 +353,16 @@ int GlContext::max_size() const { return impl_->max_size; }
 std::unique_ptr<GlContext> GlContext::create(std::string* error, const GlContextOptions& options) {
     auto impl = std::make_unique<Impl>();
     std::string platform, why;
-    if (!open_context(*impl, options, platform, why)) {
+    bool opened;
+    {
+        // Mesa 22.3's EGL set-up (the driver it loads) keeps 128 bytes that
+        // eglTerminate leaves unreachable when it unloads the driver: seen on
+        // Debian 12 once Chromium's packages are installed, as the test
+        // command does. Like the first draw's (gl_internal.hpp), not ours.
+        [[maybe_unused]] const render::DriverAllocations driver;
+        opened = open_context(*impl, options, platform, why);
+    }
+    if (!opened) {
         if (error) *error = "no OpenGL context: " + why;
         return nullptr;
     }
