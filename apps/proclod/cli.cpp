@@ -126,6 +126,14 @@ void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
                     "folders to read assets and imports from");
 }
 
+void add_model_options(CLI::App* cmd, GltfOptions& gltf) {
+    cmd->add_option_function<std::string>(
+           "--metadata", [&gltf](const std::string& v) { parse_gltf_metadata(v, gltf.metadata); },
+           "product data in glTF output: none, lots (default: rule and tags per lot and product kind) or "
+           "leaves (one row per leaf)")
+        ->check(CLI::IsMember({"none", "lots", "leaves"}));
+}
+
 bool finish_derive_args(DeriveArgs& args) {
     for (const std::string& a : args.attrs) {
         const auto eq = a.find('=');
@@ -251,8 +259,8 @@ bool output_writable(const std::string& option, const std::string& path, bool mo
     return false;
 }
 
-bool StagedModels::write(const Model& model, const std::string& target, Diagnostics& diags) {
-    if (!stage_model(model, target, files_, diags)) return false;
+bool StagedModels::write(const Model& model, const std::string& target, Diagnostics& diags, const GltfOptions& gltf) {
+    if (!stage_model(model, target, files_, diags, gltf)) return false;
     targets_.push_back(target);
     return true;
 }

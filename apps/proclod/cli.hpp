@@ -82,6 +82,10 @@ enum DeriveOptionSet : unsigned {
     kAllDeriveOptions = kSeed | kStart | kAttr | kLimits | kThreads,
 };
 
+/// Declares --metadata none|lots|leaves (what product data glTF models
+/// carry; default lots), on every command that writes models.
+void add_model_options(CLI::App* cmd, GltfOptions& gltf);
+
 /// Declares --assets and the options in `set`.
 void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set);
 
@@ -124,7 +128,7 @@ bool output_writable(const std::string& option, const std::string& path, bool mo
 /// once the whole run succeeded; removed otherwise.
 class StagedModels {
 public:
-    bool write(const Model& model, const std::string& target, Diagnostics& diags);
+    bool write(const Model& model, const std::string& target, Diagnostics& diags, const GltfOptions& gltf = {});
     /// Renames everything into place and says what was written; false
     /// (reported to `diags`) when a rename fails.
     bool commit(Diagnostics& diags);

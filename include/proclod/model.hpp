@@ -18,6 +18,10 @@ namespace proclod {
 float srgb_to_linear(float c);
 
 struct Material {
+    /// Name from the asset's material library (MTL `newmtl`, glTF material
+    /// name); empty for the materials the rules make. The glTF writer names
+    /// materials after it.
+    std::string name;
     glm::vec4 color{1.0f, 1.0f, 1.0f, 1.0f};  ///< linear RGBA, alpha = opacity
     float metallic = 0.0f;
     float roughness = 0.8f;
@@ -50,6 +54,9 @@ struct Leaf {
     /// What a LoD frame made of an InsertLoD product.
     enum class LodKind : std::uint8_t { None, Full, Reduced, Impostor };
     LodKind lod_kind = LodKind::None;
+    /// Index of the lot (in the order the lots were given) whose derivation
+    /// made this leaf; the glTF writer merges a lot's geometry by it.
+    std::uint32_t lot = 0;
 };
 
 /// The shape a ConditionalLoD ran on (paper §5.1): the products of the

@@ -587,16 +587,18 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::map<std::pair<const Asset*, int>, int> asset_mesh;
     std::map<std::string, int> asset_index;
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
-    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool>, std::uint32_t>
+    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string>,
+             std::uint32_t>
         material_ids;
     auto material_id = [&](const Material& m) {
         auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
-                                   m.texture_file, m.alpha_mask);
+                                   m.texture_file, m.alpha_mask, m.name);
         auto [it, inserted] = material_ids.emplace(key, std::uint32_t(model.materials.size()));
         if (inserted) model.materials.push_back(m);
         return it->second;
     };
-    for (LotResult& r : results) {
+    for (std::size_t lot = 0; lot < results.size(); ++lot) {
+        LotResult& r = results[lot];
         model.stats.shapes += r.shapes;
         std::vector<std::uint32_t> local_tags(r.tag_sets.size());
         for (std::size_t k = 0; k < r.tag_sets.size(); ++k) {
@@ -615,6 +617,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         model.mesh_keys.resize(model.meshes.size(), 0);
         for (LeafOut& l : r.leaves) {
             Leaf leaf;
+            leaf.lot = std::uint32_t(lot);
             leaf.rule = l.symbol;
             leaf.tags = local_tags[l.tags];
             leaf.material = material_id(l.material);

@@ -17,9 +17,10 @@ bool read_gltf(const std::string& path, Model& out, Diagnostics& diags) {
     return read_gltf_model(path, out, default_material, diags, options, refused);
 }
 
-bool stage_model(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags) {
+bool stage_model(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags,
+                 const GltfOptions& gltf) {
     const std::string ext = lower_extension(path);
-    if (ext == ".glb" || ext == ".gltf") return stage_gltf(model, path, out, diags);
+    if (ext == ".glb" || ext == ".gltf") return stage_gltf(model, path, out, diags, gltf);
     if (ext == ".obj") return stage_obj(model, path, out, diags);
     if (ext.empty())
         diags.error({}, "output file '" + path + "' has no extension (use .glb, .gltf or .obj)");
@@ -28,9 +29,9 @@ bool stage_model(const Model& model, const std::string& path, StagedFiles& out, 
     return false;
 }
 
-bool write_model(const Model& model, const std::string& path, Diagnostics& diags) {
+bool write_model(const Model& model, const std::string& path, Diagnostics& diags, const GltfOptions& gltf) {
     StagedFiles staged;
-    return stage_model(model, path, staged, diags) && staged.commit(diags);
+    return stage_model(model, path, staged, diags, gltf) && staged.commit(diags);
 }
 
 }  // namespace proclod

@@ -6,9 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,6 +35,16 @@ nlohmann::json read_json(const fs::path& p) {
 }
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+// The JSON chunk of a GLB file.
+nlohmann::json glb_json(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.size() < 20) return {};
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return nlohmann::json::parse(bytes.substr(20, length));
+}
 
 }  // namespace
 
@@ -254,6 +268,184 @@ TEST(CliLod, BundledExampleAtLod) {
                       (d / "cache").string());
     ASSERT_EQ(again.code, 0) << again.out;
     EXPECT_NE(again.out.find("reduction cache: 0 built"), std::string::npos) << again.out;
+}
+
+TEST(CliLod, MetadataOptionOnEveryCommandThatWritesModels) {
+    fs::path d = temp_dir("metadata");
+    const std::string derive = "derive " + example() + " --lot 20x14";
+    const std::string lod = "lod " + example() + " --lot 20x14 --config " + house_config() + " --cache " +
+                            (d / "cache").string();
+    const auto table = [](const nlohmann::json& doc) -> nlohmann::json {
+        if (!doc.contains("extensions")) return nullptr;
+        return doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0];
+    };
+    // Default lots; leaves: a row per leaf (the stats count them); none: no table.
+    for (const std::string& cmd : {derive, lod}) {
+        SCOPED_TRACE(cmd);
+        ASSERT_EQ(sh(cmd + " -o " + (d / "lots.glb").string()).code, 0);
+        CliRun leaves = sh(cmd + " --metadata leaves -o " + (d / "leaves.glb").string() + " --stats " +
+                           (d / "s.json").string());
+        ASSERT_EQ(leaves.code, 0) << leaves.out;
+        ASSERT_EQ(sh(cmd + " --metadata none -o " + (d / "none.glb").string()).code, 0);
+        const nlohmann::json lots_table = table(glb_json(d / "lots.glb"));
+        const nlohmann::json leaves_table = table(glb_json(d / "leaves.glb"));
+        ASSERT_TRUE(lots_table.is_object());
+        ASSERT_TRUE(leaves_table.is_object());
+        EXPECT_EQ(leaves_table["count"], read_json(d / "s.json")["leaves"]);
+        EXPECT_LT(lots_table["count"].get<int>(), leaves_table["count"].get<int>());
+        EXPECT_TRUE(table(glb_json(d / "none.glb")).is_null());
+        EXPECT_EQ(glb_json(d / "none.glb")["nodes"].size(), glb_json(d / "lots.glb")["nodes"].size());
+        CliRun bad = sh(cmd + " --metadata rows -o " + (d / "bad.glb").string());
+        EXPECT_EQ(bad.code, 2) << bad.out;
+        EXPECT_NE(bad.out.find("--metadata"), std::string::npos) << bad.out;
+        EXPECT_FALSE(fs::exists(d / "bad.glb"));
+    }
+}
+
+// The accessor's elements as floats (float components, tightly packed).
+std::vector<float> floats_of(const nlohmann::json& doc, const std::string& bin, int accessor, int components) {
+    const nlohmann::json& a = doc["accessors"][accessor];
+    EXPECT_EQ(a["componentType"], 5126);
+    const nlohmann::json& v = doc["bufferViews"][a["bufferView"].get<int>()];
+    std::vector<float> out(a["count"].get<std::size_t>() * std::size_t(components));
+    std::memcpy(out.data(), bin.data() + v["byteOffset"].get<std::size_t>() + a.value("byteOffset", std::size_t{0}),
+                out.size() * 4);
+    return out;
+}
+
+TEST(CliLod, ExtensionDataIsConsistent) {
+    // What glTF-Validator cannot check (it does not know the extensions):
+    // instance attributes of one count, unit rotations, positive scales,
+    // integer feature IDs within the table, exact featureCounts, array
+    // offsets that fit the values, enum values the schema defines.
+    fs::path d = temp_dir("extensions");
+    for (const char* mode : {"lots", "leaves"}) {
+        SCOPED_TRACE(mode);
+        CliRun r = sh("lod " + example() + " --lot 20x14 --config " + house_config() + " --cache " +
+                      (d / "cache").string() + " -o " + (d / "f.glb").string() + " --metadata " + mode);
+        ASSERT_EQ(r.code, 0) << r.out;
+        std::ifstream in(d / "f.glb", std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::uint32_t json_length = 0, bin_length = 0;
+        std::memcpy(&json_length, bytes.data() + 12, 4);
+        std::memcpy(&bin_length, bytes.data() + 20 + json_length, 4);
+        const nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, json_length));
+        const std::string bin = bytes.substr(28 + json_length, bin_length);
+        const nlohmann::json& meta = doc["extensions"]["EXT_structural_metadata"];
+        const nlohmann::json& table = meta["propertyTables"][0];
+        const std::size_t rows = table["count"];
+        ASSERT_GT(rows, 0u);
+        const auto check_ids = [&](const std::vector<float>& ids, const nlohmann::json& feature_ids) {
+            std::set<float> distinct;
+            for (float id : ids) {
+                EXPECT_EQ(id, std::floor(id));
+                EXPECT_GE(id, 0.0f);
+                EXPECT_LT(id, float(rows));
+                distinct.insert(id);
+            }
+            ASSERT_EQ(feature_ids.size(), 1u);
+            EXPECT_EQ(feature_ids[0]["featureCount"], distinct.size());
+            EXPECT_EQ(feature_ids[0]["attribute"], 0);
+            EXPECT_EQ(feature_ids[0]["propertyTable"], 0);
+        };
+        std::size_t instanced = 0, merged = 0;
+        for (const nlohmann::json& node : doc["nodes"]) {
+            if (!node.contains("mesh")) continue;
+            const nlohmann::json& mesh = doc["meshes"][node["mesh"].get<int>()];
+            if (node.contains("extensions")) {
+                ++instanced;
+                const nlohmann::json& at = node["extensions"]["EXT_mesh_gpu_instancing"]["attributes"];
+                const std::vector<float> t = floats_of(doc, bin, at["TRANSLATION"], 3),
+                                         q = floats_of(doc, bin, at["ROTATION"], 4),
+                                         sc = floats_of(doc, bin, at["SCALE"], 3),
+                                         ids = floats_of(doc, bin, at["_FEATURE_ID_0"], 1);
+                const std::size_t n = ids.size();
+                ASSERT_GT(n, 0u);
+                EXPECT_EQ(t.size(), 3 * n);
+                EXPECT_EQ(q.size(), 4 * n);
+                EXPECT_EQ(sc.size(), 3 * n);
+                for (std::size_t i = 0; i < n; ++i)
+                    EXPECT_NEAR(q[4 * i] * q[4 * i] + q[4 * i + 1] * q[4 * i + 1] + q[4 * i + 2] * q[4 * i + 2] +
+                                    q[4 * i + 3] * q[4 * i + 3],
+                                1.0f, 1e-5f);
+                for (float v : sc) EXPECT_GT(v, 0.0f);
+                check_ids(ids, node["extensions"]["EXT_instance_features"]["featureIds"]);
+                for (const nlohmann::json& p : mesh["primitives"]) EXPECT_FALSE(p.contains("extensions"));
+            } else {
+                for (const nlohmann::json& p : mesh["primitives"]) {
+                    ++merged;
+                    const std::vector<float> ids = floats_of(doc, bin, p["attributes"]["_FEATURE_ID_0"], 1);
+                    EXPECT_EQ(ids.size(), doc["accessors"][p["attributes"]["POSITION"].get<int>()]["count"]);
+                    check_ids(ids, p["extensions"]["EXT_mesh_features"]["featureIds"]);
+                }
+            }
+        }
+        EXPECT_GT(instanced, 0u);
+        EXPECT_GT(merged, 0u);
+        // Columns: one value per row; tags' offsets ascend to their values' count.
+        const auto view_length = [&](const nlohmann::json& v) {
+            return doc["bufferViews"][v.get<int>()]["byteLength"].get<std::size_t>();
+        };
+        const nlohmann::json& props = table["properties"];
+        const std::size_t name_size = meta["schema"]["enums"]["name"]["valueType"] == "UINT16" ? 2 : 4;
+        EXPECT_EQ(view_length(props["lot"]["values"]), 4 * rows);
+        EXPECT_EQ(view_length(props["rule"]["values"]), name_size * rows);
+        EXPECT_EQ(view_length(props["asset"]["values"]), 4 * rows);
+        EXPECT_EQ(view_length(props["lod"]["values"]), rows);
+        EXPECT_EQ(view_length(props["level"]["values"]), 4 * rows);
+        EXPECT_EQ(view_length(props["keep"]["values"]), 4 * rows);
+        const nlohmann::json& offsets_view = doc["bufferViews"][props["tags"]["arrayOffsets"].get<int>()];
+        ASSERT_EQ(offsets_view["byteLength"], 4 * (rows + 1));
+        std::vector<std::uint32_t> offsets(rows + 1);
+        std::memcpy(offsets.data(), bin.data() + offsets_view["byteOffset"].get<std::size_t>(), 4 * (rows + 1));
+        EXPECT_EQ(offsets[0], 0u);
+        for (std::size_t i = 0; i < rows; ++i) EXPECT_LE(offsets[i], offsets[i + 1]);
+        EXPECT_GE(view_length(props["tags"]["values"]), name_size * offsets[rows]);
+        const nlohmann::json& names = meta["schema"]["enums"]["name"]["values"];
+        std::set<std::string> unique;
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            EXPECT_EQ(names[i]["value"], i);
+            EXPECT_TRUE(unique.insert(names[i]["name"].get<std::string>()).second);
+        }
+    }
+}
+
+TEST(CliLod, FramesNameNoFileOfTheMachine) {
+    // The impostor images live in the cache: the frame embeds them and names
+    // none of their paths (nor any other absolute path).
+    fs::path d = temp_dir("hostpaths");
+    // The house's configuration with the camera 400 m away: impostors.
+    std::ifstream config_in(house_config());
+    std::string config((std::istreambuf_iterator<char>(config_in)), std::istreambuf_iterator<char>());
+    const std::size_t at = config.find("position = [45.0, 6.0, 30.0]");
+    ASSERT_NE(at, std::string::npos);
+    config.replace(at, std::string("position = [45.0, 6.0, 30.0]").size(), "position = [45.0, 6.0, 400.0]");
+    write(d / "far.toml", config);
+    CliRun r = sh("lod " + example() + " --lot 20x14 --config " + (d / "far.toml").string() + " --cache " +
+                  (d / "cache").string() + " -o " + (d / "lod.gltf").string() + " --metadata leaves");
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream in(d / "lod.gltf");
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    std::vector<std::string> strings;
+    const std::function<void(const nlohmann::json&)> walk = [&](const nlohmann::json& j) {
+        if (j.is_string()) strings.push_back(j.get<std::string>());
+        for (auto it = j.begin(); (j.is_object() || j.is_array()) && it != j.end(); ++it) {
+            if (j.is_object()) strings.push_back(it.key());
+            walk(*it);
+        }
+    };
+    walk(doc);
+    ASSERT_GT(strings.size(), 100u);
+    bool impostor = false;
+    for (const std::string& s : strings) {
+        EXPECT_EQ(s.find(d.string()), std::string::npos) << s;
+        EXPECT_EQ(s.find(PROCLOD_SOURCE_DIR), std::string::npos) << s;
+        if (!s.empty() && s.rfind("data:", 0) != 0) {
+            EXPECT_NE(s.front(), '/') << s;
+        }
+        impostor = impostor || s.rfind("impostor ", 0) == 0;
+    }
+    EXPECT_TRUE(impostor) << "no impostor material in the frame";
 }
 
 TEST(CliLod, GraphWithConfigWritesRewrittenRulesAndDot) {
