@@ -179,9 +179,9 @@ TEST(Parser, Precedence) {
     ASSERT_FALSE(d.has_errors());
     EXPECT_EQ(print_expr(*f->functions[0].body), "1 + 2 * 3 - 4 / 2 == 5 || !x && y < 2");
     const ast::Expr& e = *f->functions[0].body;
-    EXPECT_EQ(e.text, "||");
-    EXPECT_EQ(e.kids[0]->text, "==");
-    EXPECT_EQ(e.kids[0]->kids[0]->text, "-");
+    EXPECT_EQ(e.binary_op, ast::BinaryOp::Or);
+    EXPECT_EQ(e.kids[0]->binary_op, ast::BinaryOp::Eq);
+    EXPECT_EQ(e.kids[0]->kids[0]->binary_op, ast::BinaryOp::Sub);
 }
 
 TEST(Parser, SeveralErrorsReportedWithPositions) {

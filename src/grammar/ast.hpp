@@ -20,8 +20,8 @@ enum class ExprKind : unsigned char {
     Bool,        ///< boolean
     Ident,       ///< text = (possibly dotted) name: attr, const, param, function, query
     Call,        ///< text = function name, kids = arguments
-    Unary,       ///< text = "-", "+", "!"; kids[0]
-    Binary,      ///< text = operator; kids[0], kids[1]
+    Unary,       ///< unary_op; kids[0]
+    Binary,      ///< binary_op (elementwise for .+, .== ...); kids[0], kids[1]
     Array,       ///< kids = elements; rows > 0 for a 2D array written with ';'
     Index,       ///< kids[0][kids[1]] (kids[2] for a 2D index)
     Relative,    ///< 'kids[0]: relative to the scope size
@@ -29,6 +29,65 @@ enum class ExprKind : unsigned char {
     Case,        ///< kids = cond0, value0, cond1, value1, ..., elseValue
     Stochastic,  ///< kids = pct0, value0, ..., elseValue (has_else tells)
 };
+
+/// The prefix operators: -x, +x, !x.
+enum class UnaryOp : unsigned char { Neg, Plus, Not };
+
+/// The infix operators, loosest first, and the slice `a:b` of an index
+/// (`xs[a:b]`). Each but Slice also has an element-wise form (`.+`, `.==`
+/// ...), marked by Expr::elementwise.
+enum class BinaryOp : unsigned char {
+    Or, And,                 ///< ||  &&
+    Eq, Ne,                  ///< ==  !=
+    Lt, Gt, Le, Ge,          ///< <  >  <=  >=
+    Add, Sub, Mul, Div, Mod, ///< +  -  *  /  %
+    Slice,                   ///< :  (inside an index only)
+};
+
+/// How an operator is written ("-", "||", ":" ...), without the '.' of an
+/// element-wise form.
+constexpr const char* op_text(UnaryOp op) {
+    switch (op) {
+    case UnaryOp::Neg: return "-";
+    case UnaryOp::Plus: return "+";
+    case UnaryOp::Not: return "!";
+    }
+    return "?";
+}
+constexpr const char* op_text(BinaryOp op) {
+    switch (op) {
+    case BinaryOp::Or: return "||";
+    case BinaryOp::And: return "&&";
+    case BinaryOp::Eq: return "==";
+    case BinaryOp::Ne: return "!=";
+    case BinaryOp::Lt: return "<";
+    case BinaryOp::Gt: return ">";
+    case BinaryOp::Le: return "<=";
+    case BinaryOp::Ge: return ">=";
+    case BinaryOp::Add: return "+";
+    case BinaryOp::Sub: return "-";
+    case BinaryOp::Mul: return "*";
+    case BinaryOp::Div: return "/";
+    case BinaryOp::Mod: return "%";
+    case BinaryOp::Slice: return ":";
+    }
+    return "?";
+}
+
+/// The parser's binding strength of a binary operator: a higher one binds
+/// tighter (Slice 0, || 1 ... * / % 6).
+constexpr int precedence(BinaryOp op) {
+    switch (op) {
+    case BinaryOp::Slice: return 0;
+    case BinaryOp::Or: return 1;
+    case BinaryOp::And: return 2;
+    case BinaryOp::Eq: case BinaryOp::Ne: return 3;
+    case BinaryOp::Lt: case BinaryOp::Gt: case BinaryOp::Le: case BinaryOp::Ge: return 4;
+    case BinaryOp::Add: case BinaryOp::Sub: return 5;
+    case BinaryOp::Mul: case BinaryOp::Div: case BinaryOp::Mod: return 6;
+    }
+    return 6;
+}
 
 /// What an identifier or call was bound to by the resolver.
 enum class RefKind : unsigned char {
@@ -47,6 +106,9 @@ struct Expr {
     double number = 0.0;
     bool boolean = false;
     bool has_else = false;  ///< Case / Stochastic
+    UnaryOp unary_op = UnaryOp::Neg;    ///< Unary
+    BinaryOp binary_op = BinaryOp::Add; ///< Binary
+    bool elementwise = false;           ///< Binary: written with a leading '.' (.+, .==)
     int rows = 0;           ///< Array: rows of a 2D literal
     std::string text;
     std::vector<std::unique_ptr<Expr>> kids;

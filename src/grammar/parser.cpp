@@ -652,15 +652,23 @@ private:
 
     ExprPtr parse_expr() { return parse_binary(0); }
 
-    static int precedence(Tok k) {
+    /// The binary operator token `k` spells, if it is one.
+    static bool binary_op_of(Tok k, BinaryOp& op) {
         switch (k) {
-        case Tok::Or: return 1;
-        case Tok::And: return 2;
-        case Tok::Eq: case Tok::Ne: return 3;
-        case Tok::Lt: case Tok::Gt: case Tok::Le: case Tok::Ge: return 4;
-        case Tok::Plus: case Tok::Minus: return 5;
-        case Tok::Star: case Tok::Slash: case Tok::Percent: return 6;
-        default: return -1;
+        case Tok::Or: op = BinaryOp::Or; return true;
+        case Tok::And: op = BinaryOp::And; return true;
+        case Tok::Eq: op = BinaryOp::Eq; return true;
+        case Tok::Ne: op = BinaryOp::Ne; return true;
+        case Tok::Lt: op = BinaryOp::Lt; return true;
+        case Tok::Gt: op = BinaryOp::Gt; return true;
+        case Tok::Le: op = BinaryOp::Le; return true;
+        case Tok::Ge: op = BinaryOp::Ge; return true;
+        case Tok::Plus: op = BinaryOp::Add; return true;
+        case Tok::Minus: op = BinaryOp::Sub; return true;
+        case Tok::Star: op = BinaryOp::Mul; return true;
+        case Tok::Slash: op = BinaryOp::Div; return true;
+        case Tok::Percent: op = BinaryOp::Mod; return true;
+        default: return false;
         }
     }
 
@@ -669,17 +677,19 @@ private:
         int height = 0;  // of lhs, once the chain has begun
         for (;;) {
             // '.==', '.*' ...: element-wise array operators.
-            bool elementwise = at(Tok::Dot) && precedence(ahead(1).kind) > 0;
-            int prec = precedence(elementwise ? ahead(1).kind : cur().kind);
-            if (prec < 0 || prec < min_prec) return lhs;
+            BinaryOp bop = BinaryOp::Add;
+            bool elementwise = at(Tok::Dot) && binary_op_of(ahead(1).kind, bop);
+            if (!elementwise && !binary_op_of(cur().kind, bop)) return lhs;
+            if (precedence(bop) < min_prec) return lhs;
             // '%' directly followed by ':' ends a stochastic percentage, not a modulo.
             if (at(Tok::Percent) && ahead(1).kind == Tok::Colon) return lhs;
             if (elementwise) take();
             const Token& op = take();
             ExprPtr e = make(ExprKind::Binary, op.loc);
-            e->text = elementwise ? "." + op.text : op.text;
+            e->binary_op = bop;
+            e->elementwise = elementwise;
             e->kids.push_back(std::move(lhs));
-            e->kids.push_back(parse_binary(prec + 1));
+            e->kids.push_back(parse_binary(precedence(bop) + 1));
             // a + b + c ... is built by this loop, not by recursion: its height is checked.
             if (height == 0) height = expr_height(*e->kids[0]);
             height = std::max(height, expr_height(*e->kids[1])) + 1;
@@ -693,7 +703,7 @@ private:
             const Token& op = take();
             Nest nest(*this, op.loc);
             ExprPtr e = make(ExprKind::Unary, op.loc);
-            e->text = op.text;
+            e->unary_op = op.kind == Tok::Minus ? UnaryOp::Neg : op.kind == Tok::Plus ? UnaryOp::Plus : UnaryOp::Not;
             e->kids.push_back(parse_unary());
             return e;
         }
@@ -731,7 +741,7 @@ private:
         ExprPtr e = parse_expr();
         if (at(Tok::Colon)) {
             ExprPtr r = make(ExprKind::Binary, take().loc);
-            r->text = ":";
+            r->binary_op = BinaryOp::Slice;
             r->kids.push_back(std::move(e));
             r->kids.push_back(parse_expr());
             return r;

@@ -15,17 +15,6 @@ using namespace ast;
 
 namespace {
 
-int binary_prec(std::string op) {
-    if (op.size() > 1 && op[0] == '.') op.erase(0, 1);  // element-wise
-    if (op == ":") return 0;
-    if (op == "||") return 1;
-    if (op == "&&") return 2;
-    if (op == "==" || op == "!=") return 3;
-    if (op == "<" || op == ">" || op == "<=" || op == ">=") return 4;
-    if (op == "+" || op == "-") return 5;
-    return 6;  // * / %
-}
-
 std::string number_text(const Expr& e) {
     if (!e.text.empty()) return e.text;
     char buf[40];
@@ -72,12 +61,13 @@ public:
         case ExprKind::Ident: return e.text;
         case ExprKind::Call: return e.text + "(" + args(e.kids) + ")";
         // A prefix operator binds looser than an index: (-b)[1] keeps its parentheses.
-        case ExprKind::Unary: return wrap_prefix(e.text + expr(*e.kids[0], 7), min_prec);
+        case ExprKind::Unary: return wrap_prefix(op_text(e.unary_op) + expr(*e.kids[0], 7), min_prec);
         case ExprKind::Relative: return wrap_prefix("'" + expr(*e.kids[0], 7), min_prec);
         case ExprKind::Floating: return wrap_prefix("~" + expr(*e.kids[0], 7), min_prec);
         case ExprKind::Binary: {
-            int p = binary_prec(e.text);
-            std::string s = expr(*e.kids[0], p) + " " + e.text + " " + expr(*e.kids[1], p + 1);
+            int p = precedence(e.binary_op);
+            std::string s = expr(*e.kids[0], p) + (e.elementwise ? " ." : " ") + op_text(e.binary_op) + " " +
+                            expr(*e.kids[1], p + 1);
             return p < min_prec ? "(" + s + ")" : s;
         }
         case ExprKind::Array: {
@@ -322,6 +312,10 @@ bool same(const Expr* a, const Expr* b) {
     switch (a->kind) {
     case ExprKind::Number: if (a->number != b->number) return false; break;
     case ExprKind::Bool: if (a->boolean != b->boolean) return false; break;
+    case ExprKind::Unary: if (a->unary_op != b->unary_op) return false; break;
+    case ExprKind::Binary:
+        if (a->binary_op != b->binary_op || a->elementwise != b->elementwise) return false;
+        break;
     default: if (a->text != b->text) return false;
     }
     return same_list(a->kids, b->kids);

@@ -25,33 +25,44 @@ std::uint64_t splitmix(std::uint64_t& x) {
     return z ^ (z >> 31);
 }
 
-Value arith(const std::string& op, const Value& a, const Value& b) {
-    if (op == "+") {
+Value arith(BinaryOp op, const Value& a, const Value& b) {
+    if (op == BinaryOp::Add) {
         if (a.is_string() || b.is_string()) return Value(a.as_string() + b.as_string());
         return Value(a.as_float() + b.as_float());
     }
     double x = a.as_float(), y = b.as_float();
-    if (op == "-") return Value(x - y);
-    if (op == "*") return Value(x * y);
-    if (op == "/") return Value(x / y);
-    if (op == "%") return Value(std::fmod(x, y));
-    return Value(0.0);
+    switch (op) {
+    case BinaryOp::Sub: return Value(x - y);
+    case BinaryOp::Mul: return Value(x * y);
+    case BinaryOp::Div: return Value(x / y);
+    case BinaryOp::Mod: return Value(std::fmod(x, y));
+    default: return Value(0.0);
+    }
 }
 
-Value compare(const std::string& op, const Value& a, const Value& b) {
-    if (op == "==") return Value(a == b);
-    if (op == "!=") return Value(!(a == b));
+bool is_comparison(BinaryOp op) {
+    switch (op) {
+    case BinaryOp::Eq: case BinaryOp::Ne: case BinaryOp::Lt: case BinaryOp::Gt: case BinaryOp::Le:
+    case BinaryOp::Ge: return true;
+    default: return false;
+    }
+}
+
+/// `op` is a comparison (is_comparison).
+Value compare(BinaryOp op, const Value& a, const Value& b) {
+    if (op == BinaryOp::Eq) return Value(a == b);
+    if (op == BinaryOp::Ne) return Value(!(a == b));
     if (a.is_string() && b.is_string()) {
         int c = a.as_string().compare(b.as_string());
-        if (op == "<") return Value(c < 0);
-        if (op == ">") return Value(c > 0);
-        if (op == "<=") return Value(c <= 0);
+        if (op == BinaryOp::Lt) return Value(c < 0);
+        if (op == BinaryOp::Gt) return Value(c > 0);
+        if (op == BinaryOp::Le) return Value(c <= 0);
         return Value(c >= 0);
     }
     double x = a.as_float(), y = b.as_float();
-    if (op == "<") return Value(x < y);
-    if (op == ">") return Value(x > y);
-    if (op == "<=") return Value(x <= y);
+    if (op == BinaryOp::Lt) return Value(x < y);
+    if (op == BinaryOp::Gt) return Value(x > y);
+    if (op == BinaryOp::Le) return Value(x <= y);
     return Value(x >= y);
 }
 
@@ -148,32 +159,28 @@ Value Deriver::eval(const Expr& e, Shape& s, const Frame& f) {
     case ExprKind::Floating: return eval(*e.kids[0], s, f);  // the operation reads the marker
     case ExprKind::Unary: {
         Value v = eval(*e.kids[0], s, f);
-        if (e.text == "!") return Value(!v.as_bool());
-        if (e.text == "-") return Value(-v.as_float());
+        if (e.unary_op == UnaryOp::Not) return Value(!v.as_bool());
+        if (e.unary_op == UnaryOp::Neg) return Value(-v.as_float());
         return Value(v.as_float());
     }
     case ExprKind::Binary: {
-        const std::string& op = e.text;
-        if (op == "&&") return Value(eval(*e.kids[0], s, f).as_bool() && eval(*e.kids[1], s, f).as_bool());
-        if (op == "||") return Value(eval(*e.kids[0], s, f).as_bool() || eval(*e.kids[1], s, f).as_bool());
+        const BinaryOp op = e.binary_op;
+        if (!e.elementwise) {
+            if (op == BinaryOp::And) return Value(eval(*e.kids[0], s, f).as_bool() && eval(*e.kids[1], s, f).as_bool());
+            if (op == BinaryOp::Or) return Value(eval(*e.kids[0], s, f).as_bool() || eval(*e.kids[1], s, f).as_bool());
+        }
         Value a = eval(*e.kids[0], s, f);
         Value b = eval(*e.kids[1], s, f);
-        if (op == "==" || op == "!=" || op == "<" || op == ">" || op == "<=" || op == ">=")
-            return compare(op, a, b);
-        if (!op.empty() && op[0] == '.') {  // element-wise
+        if (e.elementwise) {
             const Array& xs = a.as_array();
             Array r;
             r.reserve(xs.size());
-            std::string inner = op.substr(1);
-            for (const Value& x : xs)
-                r.push_back(inner == "==" || inner == "!=" || inner == "<" || inner == ">" || inner == "<=" ||
-                                    inner == ">="
-                                ? compare(inner, x, b)
-                                : arith(inner, x, b));
+            for (const Value& x : xs) r.push_back(is_comparison(op) ? compare(op, x, b) : arith(op, x, b));
             return Value(std::move(r));
         }
-        if (op == ":") return Value(Array{a, b});
-        if (op == "+" && (a.is_string() || b.is_string())) {
+        if (is_comparison(op)) return compare(op, a, b);
+        if (op == BinaryOp::Slice) return Value(Array{a, b});
+        if (op == BinaryOp::Add && (a.is_string() || b.is_string())) {
             std::string x = a.as_string();
             if (!string_fits(x.size(), e.loc)) return Value(std::string());
             std::string y = b.as_string();
