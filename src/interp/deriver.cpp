@@ -236,43 +236,6 @@ std::int32_t Deriver::add_lod_group(const Shape& s) {
     return std::int32_t(out_.groups.size()) - 1;
 }
 
-void Deriver::op_focus(const ast::Stmt& st, Shape& cur, const Frame& f) {
-    const Program& p = shared_.program;
-    std::string label = eval(*st.args[1], cur, f).as_string();
-    int label_id = p.find_name(label);
-    if (label_id < 0) {
-        // Only labels written as string literals are known before derivation.
-        shared_.diags.error(st.args[1]->loc, "Focus label must be a string literal");
-        return;
-    }
-    bool hit = false;
-    auto known = shared_.focus_exprs.find(&st);
-    if (known != shared_.focus_exprs.end()) {
-        hit = known->second.eval(tag_set(cur.tags));
-    } else if (st.args[0]->kind == ast::ExprKind::String) {
-        return;  // a literal that did not parse: reported once before derivation
-    } else {
-        std::string text = eval(*st.args[0], cur, f).as_string(), error;
-        std::size_t at = 0;
-        auto e = TagExpr::parse(text, error, at);
-        if (!e) {
-            shared_.diags.error(st.args[0]->loc, "Focus selection: " + error);
-            return;
-        }
-        e->bind([&](std::string_view n) { return std::int64_t(p.find_name(std::string(n))); });
-        hit = e->eval(tag_set(cur.tags));
-    }
-    if (!hit) return;
-    cur.tags = add_tag(cur.tags, std::uint32_t(label_id));
-    FocusHit h;
-    h.tag = std::uint32_t(label_id);
-    for (int c = 0; c < 8; ++c) {
-        vec3 corner((c & 1) ? cur.size.x : 0.0, (c & 2) ? cur.size.y : 0.0, (c & 4) ? cur.size.z : 0.0);
-        h.box.extend(cur.origin + cur.rot * corner);
-    }
-    out_.focus_hits.push_back(h);
-}
-
 bool Deriver::count_triangles(std::uint64_t n, const SourceLoc& at) {
     const std::uint64_t total = shared_.triangles.fetch_add(n, std::memory_order_relaxed) + n;
     if (total <= shared_.options.limits.max_triangles) return true;

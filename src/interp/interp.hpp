@@ -141,10 +141,9 @@ public:
     bool shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, const char* what);
     bool count_shape(const SourceLoc& loc, const std::string& rule);
 
-    // ---- operations (ops_*.cpp) ----
+    // ---- operations (ops.cpp dispatches to the handlers of ops_*.cpp) ----
     bool exec_op(const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
-    void op_focus(const ast::Stmt& st, Shape& cur, const Frame& f);
     /// alias(attr = value, ...).Rule: the values as overrides on the child.
     void set_import_attrs(const ast::Stmt& st, Shape& child, Shape& cur, const Frame& f);
     /// A new LoD group from the shape's current scope; returns its index.

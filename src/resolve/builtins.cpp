@@ -193,6 +193,7 @@ int find_op(std::string_view name) {
     return it == m.end() ? -1 : it->second;
 }
 const OpInfo& op_info(int id) { return kOps[id]; }
+int op_count() { return int(std::size(kOps)); }
 
 int find_fn(std::string_view name) {
     static const auto m = index_of(kFns);

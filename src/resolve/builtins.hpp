@@ -45,6 +45,8 @@ struct OpInfo {
 /// report, print, ...).
 int find_op(std::string_view name);
 const OpInfo& op_info(int id);
+/// Number of rows of the operation table (ids 0 .. op_count() - 1).
+int op_count();
 
 enum class Fn : int {
     Rand, P, Rint, Floor, Ceil, Round, Min, Max, Abs, Sqrt, Pow, Exp, Ln, Log10, Sin, Cos, Tan,

@@ -1,0 +1,90 @@
+// The material and the attributes of a shape: color, set, texture.
+#include "interp/ops.hpp"
+
+#include <algorithm>
+
+namespace proclod::interp {
+
+using namespace ast;
+
+namespace {
+
+bool parse_hex_color(const std::string& s, glm::dvec3& out) {
+    if (s.size() != 7 || s[0] != '#') return false;
+    unsigned v = 0;
+    for (std::size_t i = 1; i < 7; ++i) {
+        char c = s[i];
+        int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+        if (d < 0) return false;
+        v = v * 16 + unsigned(d);
+    }
+    out = glm::dvec3(double((v >> 16) & 255), double((v >> 8) & 255), double(v & 255)) / 255.0;
+    return true;
+}
+
+MaterialState& edit_material(Shape& s) {
+    auto m = std::make_shared<MaterialState>(s.material ? *s.material : MaterialState{});
+    s.material = m;
+    return *m;
+}
+
+}  // namespace
+
+bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    glm::dvec3 rgb(1.0);
+    if (st.args.size() == 1) {
+        std::string hex = d.eval(*st.args[0], cur, f).as_string();
+        if (!parse_hex_color(hex, rgb)) {
+            d.shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\"");
+            return false;
+        }
+    } else {
+        for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i)
+            rgb[int(i)] = std::clamp(d.eval_float(*st.args[i], cur, f), 0.0, 1.0);
+    }
+    MaterialState& m = edit_material(cur);
+    m.set_color(rgb);
+    if (st.args.size() > 3) m.mat.color.a = float(std::clamp(d.eval_float(*st.args[3], cur, f), 0.0, 1.0));
+    return false;
+}
+
+bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const Expr& target = *st.args[0];
+    Value v = d.eval(*st.args[1], cur, f);
+    if (target.kind == ExprKind::Ident && target.res_kind == RefKind::Attr) {
+        auto o = std::make_shared<AttrOverrides>(cur.overrides ? *cur.overrides : AttrOverrides{});
+        bool found = false;
+        for (auto& [id, val] : *o)
+            if (id == target.res_index) { val = v; found = true; }
+        if (!found) o->emplace_back(target.res_index, v);
+        cur.overrides = o;
+        return false;
+    }
+    const std::string& name = target.text;
+    if (name.rfind("material.", 0) != 0) return false;
+    MaterialState& m = edit_material(cur);
+    auto component = [&](int k) {
+        glm::dvec3 rgb = m.srgb;
+        rgb[k] = v.as_float();
+        m.set_color(rgb);
+    };
+    if (name == "material.color.r") component(0);
+    else if (name == "material.color.g") component(1);
+    else if (name == "material.color.b") component(2);
+    else if (name == "material.color.rgb" || name == "material.color") {
+        glm::dvec3 rgb;
+        if (parse_hex_color(v.as_string(), rgb)) m.set_color(rgb);
+    } else if (name == "material.opacity") m.mat.color.a = float(std::clamp(v.as_float(), 0.0, 1.0));
+    else if (name == "material.colormap" || name == "material.map") m.mat.texture = v.as_string();
+    else if (name == "material.name") m.name = v.as_string();
+    else if (name == "material.metallic") m.mat.metallic = float(std::clamp(v.as_float(), 0.0, 1.0));
+    else if (name == "material.roughness") m.mat.roughness = float(std::clamp(v.as_float(), 0.0, 1.0));
+    return false;
+}
+
+bool ops::texture(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    edit_material(cur).mat.texture = d.eval(*st.args[0], cur, f).as_string();
+    return false;
+}
+
+}  // namespace proclod::interp
