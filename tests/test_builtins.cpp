@@ -1,5 +1,7 @@
 // The built-in table (src/resolve/builtins.cpp) and the interpreter's
-// handler tables: every operation has a handler and a name.
+// handler tables: every operation, function and shape attribute has a
+// handler, and every operation a name.
+#include "interp/fns.hpp"
 #include "interp/ops.hpp"
 #include "resolve/builtins.hpp"
 
@@ -29,4 +31,22 @@ TEST(Builtins, EveryOperationHasOneRowPerName) {
         named[std::size_t(info.op)] = true;
     }
     for (int op = 0; op < int(Op::Count); ++op) EXPECT_TRUE(named[std::size_t(op)]) << "Op " << op << " has no name";
+}
+
+TEST(Builtins, EveryFunctionAndShapeAttributeHasAHandler) {
+    for (int fn = 0; fn < int(builtins::Fn::Count_); ++fn)
+        EXPECT_NE(interp::fn_handler(builtins::Fn(fn)), nullptr) << "Fn " << fn;
+    for (int id = 0; id < builtins::fn_count(); ++id) {
+        const builtins::FnInfo& info = builtins::fn_info(id);
+        ASSERT_GE(int(info.fn), 0) << info.name;
+        ASSERT_LT(int(info.fn), int(builtins::Fn::Count_)) << info.name;
+        EXPECT_EQ(builtins::find_fn(info.name), id) << "'" << info.name << "' has two rows";
+    }
+    for (int q = 0; q < int(builtins::Query::Count_); ++q)
+        EXPECT_NE(interp::query_handler(builtins::Query(q)), nullptr) << "Query " << q;
+    for (std::string_view name : builtins::query_names()) {
+        const int q = builtins::find_query(name);
+        ASSERT_GE(q, 0) << name;
+        EXPECT_LT(q, int(builtins::Query::Count_)) << name;
+    }
 }

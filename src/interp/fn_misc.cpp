@@ -1,0 +1,19 @@
+// Built-in functions: colours, print and convert.
+#include "interp/fns.hpp"
+
+namespace proclod::interp {
+
+using ast::Expr;
+using Args = std::span<const Value>;
+
+Value fns::color_ramp(Deriver&, const Expr&, Shape&, Args) { return Value(std::string("#ffffff")); }
+Value fns::compute_color(Deriver&, const Expr&, Shape&, Args) { return Value(std::string("#ffffff")); }
+Value fns::get_hue(Deriver&, const Expr&, Shape&, Args) { return Value(0.0); }
+
+// print(x) is x (nothing is printed).
+Value fns::print(Deriver&, const Expr&, Shape&, Args a) { return a.empty() ? Value(0.0) : a[0]; }
+
+// convert(...) returns the value it would convert, unchanged.
+Value fns::convert(Deriver&, const Expr&, Shape&, Args a) { return a.size() > 3 ? a[3] : Value(0.0); }
+
+}  // namespace proclod::interp
