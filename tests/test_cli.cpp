@@ -102,6 +102,25 @@ TEST(Cli, SyntaxErrorsExitOneWithPositions) {
     fs::remove_all(d);
 }
 
+TEST(Cli, CheckWarnsOfWhatIsNotSupportedAndStrictRefusesIt) {
+    fs::path d = temp_dir("unsupported");
+    write(d / "uv.cga", "Lot --> extrude(10)\n    projectUV(0)\n    Mass.\n");
+    CliRun c = sh("check " + (d / "uv.cga").string());
+    EXPECT_EQ(c.code, 0) << c.out;
+    EXPECT_NE(c.out.find("uv.cga:2:5: warning: 'projectUV' is not supported yet: it has no effect (texture "
+                         "coordinates are not computed)"),
+              std::string::npos)
+        << c.out;
+    CliRun strict = sh("check --strict " + (d / "uv.cga").string());
+    EXPECT_EQ(strict.code, 1) << strict.out;
+    EXPECT_NE(strict.out.find("uv.cga:2:5: error: 'projectUV' is not supported yet"), std::string::npos) << strict.out;
+    // Warnings only: the rules still derive.
+    CliRun r = sh("derive " + (d / "uv.cga").string() + " --lot 10x10 -o " + (d / "out.glb").string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(fs::exists(d / "out.glb"));
+    fs::remove_all(d);
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
     EXPECT_EQ(sh("").code, 2);
     EXPECT_EQ(sh("frobnicate").code, 2);

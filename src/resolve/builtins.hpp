@@ -29,6 +29,15 @@ enum class Op : int {
 /// parameter, attribute, function or shape attribute.
 inline constexpr std::string_view kAnyKeyword = "*";
 
+/// How much of an element's CGA meaning proclod implements (a row's
+/// `support`; its `note` says what is missing).
+enum class Support : unsigned char {
+    Full,         ///< as the CGA reference describes it, for ordinary inputs
+    Partial,      ///< runs, but some arguments, modes or cases are missing or differ
+    Unsupported,  ///< accepted so that rule files run, with no effect or a placeholder value;
+                  ///< the resolver warns at every use ("'x' is not supported yet: <note>")
+};
+
 struct OpInfo {
     std::string_view name;
     Op op;
@@ -36,6 +45,8 @@ struct OpInfo {
     int max_args;  ///< -1 = any
     bool block;    ///< takes a { ... } block
     std::string_view keywords = kAnyKeyword;
+    Support support = Support::Full;
+    std::string_view note = "";  ///< Partial / Unsupported: what is missing, as a clause
 };
 
 /// Operation id for a name, or -1: the name's row in the operation table,
@@ -68,6 +79,8 @@ struct FnInfo {
     int min_args;
     int max_args;
     std::string_view keywords = "";  ///< as OpInfo::keywords
+    Support support = Support::Full;
+    std::string_view note = "";      ///< as OpInfo::note
 };
 
 /// Does `keywords` (an OpInfo/FnInfo list) name `word`? "*" is not handled
@@ -92,8 +105,17 @@ enum class Query : int {
     Count_
 };
 
+struct QueryInfo {
+    std::string_view name;
+    Query q;
+    Support support = Support::Full;
+    std::string_view note = "";  ///< as OpInfo::note
+};
+
 /// Query for a name as an int(Query), or -1.
 int find_query(std::string_view name);
+/// The table row of a query (one per Query, in its order).
+const QueryInfo& query_info(Query q);
 /// Every query name (scope.sx, split.index, material.color.rgb, pi, ...).
 std::vector<std::string_view> query_names();
 

@@ -393,6 +393,7 @@ private:
             const builtins::OpInfo& info = builtins::op_info(op);
             s.res_kind = CallKind::Operation;
             s.res_index = op;
+            warn_if_unsupported(s.loc, s.name, info.support, info.note);
             if (arity < info.min_args || (info.max_args >= 0 && arity > info.max_args)) {
                 std::string want = info.min_args == info.max_args ? std::to_string(info.min_args)
                                    : info.max_args < 0 ? std::to_string(info.min_args) + " or more"
@@ -508,6 +509,8 @@ private:
         if (int q = builtins::find_query(e.text); q >= 0) {
             e.res_kind = RefKind::Builtin;
             e.res_index = q;
+            const builtins::QueryInfo& info = builtins::query_info(builtins::Query(q));
+            warn_if_unsupported(e.loc, e.text, info.support, info.note);
             return;
         }
         // In operation arguments and block selectors, keywords come before
@@ -577,6 +580,7 @@ private:
             for (auto& k : e.kids) resolve_expr(*k, sc, info.keywords);
             e.res_kind = RefKind::Builtin;
             e.res_index = fn;
+            warn_if_unsupported(e.loc, e.text, info.support, info.note);
             if (arity < info.min_args || (info.max_args >= 0 && arity > info.max_args))
                 d_.error(e.loc, "function '" + e.text + "' takes " + std::to_string(info.min_args) +
                                     (info.max_args == info.min_args ? "" :
@@ -606,6 +610,14 @@ private:
                 pool.push_back(f.qname.substr(prefix.size()));
         for (int i = 0; i < builtins::fn_count(); ++i) pool.emplace_back(builtins::fn_info(i).name);
         d_.error(e.loc, "unknown function '" + e.text + "'" + did_you_mean(e.text, pool));
+    }
+
+    /// Every use of a built-in that is not supported yet is a warning, so
+    /// that nothing is ignored silently (--strict makes it an error).
+    void warn_if_unsupported(SourceLoc loc, const std::string& name, builtins::Support support,
+                             std::string_view note) {
+        if (support != builtins::Support::Unsupported) return;
+        d_.warning(loc, "'" + name + "' is not supported yet: " + std::string(note));
     }
 
     /// True (and warns) when `qname` refers into an import whose file is missing.
