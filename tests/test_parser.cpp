@@ -350,6 +350,37 @@ TEST(Printer, SameAstDetectsDifferences) {
     EXPECT_TRUE(same_ast(*a, *a));
 }
 
+TEST(Printer, EveryOperatorRoundTripsAndSameAstTellsThemApart) {
+    // Every binary operator, its element-wise form, the slice of an index
+    // and the three prefix operators.
+    expect_round_trip(
+        "f(a, b) = [a || b, a && b, a == b, a != b, a < b, a > b, a <= b, a >= b, a + b, a - b, a * b, a / b, "
+        "a % b]\n"
+        "g(a, b) = [a .|| b, a .&& b, a .== b, a .!= b, a .< b, a .> b, a .<= b, a .>= b, a .+ b, a .- b, a .* b, "
+        "a ./ b, a .% b]\n"
+        "h(a) = [a[0:2], -a[0], +a[1], !a[2], -(-a[0]), (a[0] + a[1]) * a[2]]");
+    Diagnostics d;
+    auto plus = parse("f(a, b) = a + b", d);
+    auto minus = parse("f(a, b) = a - b", d);
+    auto each = parse("f(a, b) = a .+ b", d);
+    auto neg = parse("f(a) = -a", d);
+    auto pos = parse("f(a) = +a", d);
+    auto slice = parse("f(a) = a[0:1]", d);
+    auto pair = parse("f(a) = a[0]", d);
+    ASSERT_FALSE(d.has_errors());
+    EXPECT_FALSE(same_ast(*plus, *minus));
+    EXPECT_FALSE(same_ast(*plus, *each));
+    EXPECT_FALSE(same_ast(*neg, *pos));
+    EXPECT_FALSE(same_ast(*slice, *pair));
+    EXPECT_TRUE(same_ast(*each, *each));
+    const ast::Expr& e = *each->functions[0].body;
+    EXPECT_EQ(e.kind, ast::ExprKind::Binary);
+    EXPECT_EQ(e.binary_op, ast::BinaryOp::Add);
+    EXPECT_TRUE(e.elementwise);
+    EXPECT_EQ(neg->functions[0].body->unary_op, ast::UnaryOp::Neg);
+    EXPECT_EQ(slice->functions[0].body->kids[1]->binary_op, ast::BinaryOp::Slice);
+}
+
 TEST(Resolver, ArityAndUnknownNames) {
     auto errs = errors_of("A --> B(1, 2)\nB(x) --> X.\nC --> extrude(foo)\nD --> split(x, 1, 2, 3) {}\nE --> extrude(nosuch(1))");
     ASSERT_EQ(errs.size(), 4u);
