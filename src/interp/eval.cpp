@@ -102,6 +102,8 @@ Value compare(BinaryOp op, const Value& a, const Value& b) {
     return Value(x >= y);
 }
 
+// ---- literals and size markers ---------------------------------------------------
+
 using ExprHandler = Value (*)(Deriver& d, const Expr& e, Shape& s, const Frame& f);
 
 Value number_literal(Deriver&, const Expr& e, Shape&, const Frame&) { return Value(e.number); }
@@ -110,6 +112,8 @@ Value bool_literal(Deriver&, const Expr& e, Shape&, const Frame&) { return Value
 
 /// 'x and ~x: the value of x (the operation that takes the size reads the marker).
 Value size_marker(Deriver& d, const Expr& e, Shape& s, const Frame& f) { return d.eval(*e.kids[0], s, f); }
+
+// ---- operators, applied -----------------------------------------------------------
 
 Value unary_value(Deriver& d, const Expr& e, Shape& s, const Frame& f) {
     Value v = d.eval(*e.kids[0], s, f);
