@@ -20,21 +20,10 @@
 namespace proclod::cli {
 
 std::string unknown_command_message(const std::string& word, const std::vector<std::string>& commands) {
-    std::string best, list;
-    std::size_t best_distance = std::string::npos;
-    for (const std::string& c : commands) {
-        list += (list.empty() ? "" : ", ") + c;
-        const std::size_t d = edit_distance(word, c);
-        if (d < best_distance) {
-            best_distance = d;
-            best = c;
-        }
-    }
-    std::string message = "proclod: error: unknown command '" + word + "'";
-    // Close: at most 2 edits, and fewer than half the letters of the word.
-    if (!best.empty() && best_distance <= 2 && 2 * best_distance < word.size())
-        message += "; did you mean '" + best + "'?";
-    return message + " (commands: " + list + "; see proclod --help)";
+    std::string list;
+    for (const std::string& c : commands) list += (list.empty() ? "" : ", ") + c;
+    return "proclod: error: unknown command '" + word + "'" + did_you_mean(nearest_names(word, commands, 1)) +
+           " (commands: " + list + "; see proclod --help)";
 }
 
 // ---- options several commands take ------------------------------------------

@@ -2,7 +2,7 @@
 #include "core/names.hpp"
 
 #include <algorithm>
-#include <cctype>
+#include <utility>
 
 namespace proclod {
 
@@ -22,26 +22,57 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     return row[b.size()];
 }
 
-std::vector<std::string> nearest_names(std::string_view name, const std::vector<std::string>& pool, std::size_t count) {
-    auto lower = [](std::string_view s) {
-        std::string r(s);
-        for (char& c : r) c = char(std::tolower(static_cast<unsigned char>(c)));
-        return r;
-    };
-    const std::string key = lower(name);
-    const std::size_t limit = std::max<std::size_t>(2, name.size() / 2);
-    std::vector<std::pair<std::size_t, std::string>> scored;
-    for (const std::string& p : pool) {
-        std::size_t d = edit_distance(key, p);
-        if (d <= limit) scored.emplace_back(d, p);
+namespace {
+
+bool near_at(std::size_t d, std::string_view name, std::string_view candidate) {
+    return d <= std::max<std::size_t>(2, name.size() / 3) && d < std::min(name.size(), candidate.size());
+}
+
+/// Names of `pool` by distance to `name` (stable: pool order among equals),
+/// only the near ones when `near_only`; at most `count`, no duplicates.
+template <class S>
+std::vector<std::string> ranked(std::string_view name, std::span<const S> pool, std::size_t count, bool near_only) {
+    std::vector<std::pair<std::size_t, std::string_view>> scored;
+    for (const S& p : pool) {
+        const std::size_t d = edit_distance(name, p);
+        if (!near_only || near_at(d, name, p)) scored.emplace_back(d, p);
     }
     std::stable_sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     std::vector<std::string> out;
-    for (auto& [d, p] : scored) {
+    for (const auto& [d, p] : scored) {
         if (out.size() >= count) break;
-        if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+        if (std::find(out.begin(), out.end(), p) == out.end()) out.emplace_back(p);
     }
     return out;
+}
+
+}  // namespace
+
+bool is_near_name(std::string_view name, std::string_view candidate) {
+    return near_at(edit_distance(name, candidate), name, candidate);
+}
+
+std::vector<std::string> nearest_names(std::string_view name, std::span<const std::string> pool, std::size_t count) {
+    return ranked(name, pool, count, true);
+}
+
+std::vector<std::string> nearest_names(std::string_view name, std::span<const std::string_view> pool,
+                                       std::size_t count) {
+    return ranked(name, pool, count, true);
+}
+
+std::vector<std::string> ranked_names(std::string_view name, std::span<const std::string> pool, std::size_t count) {
+    return ranked(name, pool, count, false);
+}
+
+std::string did_you_mean(std::span<const std::string> picks, std::string_view open, std::string_view close) {
+    if (picks.empty()) return {};
+    std::string out = "; did you mean ";
+    for (std::size_t i = 0; i < picks.size(); ++i) {
+        if (i > 0) out += " or ";
+        out.append(open).append(picks[i]).append(close);
+    }
+    return out + "?";
 }
 
 }  // namespace proclod

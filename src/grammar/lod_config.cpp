@@ -71,20 +71,13 @@ bool is_blank(std::string_view s) {
 }
 
 
-// "; did you mean 'x'?" for a near miss, else the list of valid names.
-// `open`/`close` decorate names: quotes for keys, brackets for tables.
+// "; did you mean 'x'?" for a near miss (nearest_names), else the list of
+// valid names. `open`/`close` decorate names: quotes for keys, brackets for tables.
 std::string suggestion(std::string_view word, KeyList valid, std::string_view open = "'",
                        std::string_view close = "'") {
-    std::string_view best;
-    std::size_t best_d = SIZE_MAX;
-    for (std::string_view v : valid) {
-        const std::size_t d = edit_distance(word, v);
-        if (d < best_d) best_d = d, best = v;
-    }
-    auto decorate = [&](std::string_view s) { return std::string(open) + std::string(s) + std::string(close); };
-    if (best_d <= 2 && best_d < best.size()) return "; did you mean " + decorate(best) + "?";
+    if (std::string near = did_you_mean(nearest_names(word, valid, 1), open, close); !near.empty()) return near;
     std::string list;
-    for (std::string_view v : valid) list += (list.empty() ? "" : ", ") + decorate(v);
+    for (std::string_view v : valid) list.append(list.empty() ? "" : ", ").append(open).append(v).append(close);
     return "; expected one of " + list;
 }
 

@@ -51,26 +51,9 @@ struct Reporter {
 std::string quoted(std::string_view s) { return fmt::format("'{}'", s); }
 
 
-/// The candidate nearest to `name`, if close enough to be a plausible typo
-/// (at most max(1, |name| / 3) edits); else empty.
-std::string nearest_name(std::string_view name, std::span<const std::string> candidates) {
-    const std::size_t limit = std::max<std::size_t>(1, name.size() / 3);
-    std::string best;
-    std::size_t best_d = limit + 1;
-    for (const std::string& c : candidates) {
-        const std::size_t d = edit_distance(name, c);
-        if (d < best_d) {
-            best_d = d;
-            best = c;
-        }
-    }
-    return best;
-}
-
-/// "; did you mean 'x'?" or nothing.
+/// "; did you mean 'x'?" (the nearest near name, nearest_names) or nothing.
 std::string suggestion(std::string_view name, std::span<const std::string> candidates) {
-    const std::string best = nearest_name(name, candidates);
-    return best.empty() ? std::string() : fmt::format("; did you mean '{}'?", best);
+    return did_you_mean(nearest_names(name, candidates, 1));
 }
 
 // ===========================================================================
@@ -1066,8 +1049,8 @@ private:
         std::vector<std::string> names;
         for (const auto& c : kCriteria) names.emplace_back(c.name);
         for (const auto& f : kFunctions) names.emplace_back(f.name);
-        const std::string best = nearest_name(node.text, names);
-        const bool criterion = ends_with_lod(node.text) || find_criterion(best);
+        const std::vector<std::string> best = nearest_names(node.text, names, 1);
+        const bool criterion = ends_with_lod(node.text) || (!best.empty() && find_criterion(best[0]));
         error(node.pos, fmt::format("unknown {} '{}'{}", criterion ? "criterion" : "function", node.text,
                                     suggestion(node.text, names)));
         return Val{};
@@ -1394,16 +1377,11 @@ private:
     }
 
     std::string unknown_tag_message(const std::string& name) const {
-        std::vector<std::pair<std::size_t, std::string>> ranked;
-        for (const std::string& t : sym_.known_tags) ranked.emplace_back(edit_distance(name, t), t);
-        std::stable_sort(ranked.begin(), ranked.end(), [](auto& a, auto& b) { return a.first < b.first; });
-        const std::size_t close = std::max<std::size_t>(1, name.size() / 3);
-        std::vector<std::string> picks;
-        for (const auto& [d, t] : ranked)
-            if (d <= close && picks.size() < 3) picks.push_back(quoted(t));
         std::string msg = fmt::format("unknown tag '{}' (prod.has is always false)", name);
-        if (!picks.empty()) return msg + "; did you mean " + fmt::format("{}", fmt::join(picks, " or ")) + "?";
-        for (std::size_t i = 0; i < ranked.size() && i < 3; ++i) picks.push_back(quoted(ranked[i].second));
+        const std::vector<std::string> near = nearest_names(name, sym_.known_tags, 3);
+        if (!near.empty()) return msg + did_you_mean(near);
+        std::vector<std::string> picks;
+        for (const std::string& t : ranked_names(name, sym_.known_tags, 3)) picks.push_back(quoted(t));
         return msg + "; nearest tags: " + fmt::format("{}", fmt::join(picks, ", "));
     }
 
