@@ -19,7 +19,7 @@ using proclod::Face;
 using proclod::PolyMesh;
 using proclod::vec2;
 using proclod::vec3;
-namespace poly = proclod::poly;
+namespace geometry = proclod::geometry;
 
 constexpr double kTol = 1e-9;
 const double kPi = std::acos(-1.0);
@@ -89,7 +89,7 @@ bool edges_matched(const PolyMesh& m) {
 
 double total_area(const PolyMesh& m) {
     double a = 0.0;
-    for (const Face& f : m.faces) a += poly::area(f);
+    for (const Face& f : m.faces) a += geometry::area(f);
     return a;
 }
 
@@ -101,7 +101,7 @@ struct Tris {
 
 Tris tri(const Face& f) {
     Tris t;
-    poly::triangulate(f, t.verts, t.idx);
+    geometry::triangulate(f, t.verts, t.idx);
     return t;
 }
 
@@ -120,7 +120,7 @@ double tri_area(const Tris& t, const vec3& n, int* bad = nullptr) {
 
 double mesh_volume_by_triangles(const PolyMesh& m) {
     Tris t;
-    for (const Face& f : m.faces) poly::triangulate(f, t.verts, t.idx);
+    for (const Face& f : m.faces) geometry::triangulate(f, t.verts, t.idx);
     double v = 0.0;
     for (std::size_t i = 0; i < t.idx.size(); i += 3)
         v += glm::dot(t.verts[t.idx[i]], glm::cross(t.verts[t.idx[i + 1]], t.verts[t.idx[i + 2]])) / 6.0;
@@ -144,13 +144,13 @@ const std::vector<vec2> kUShapeXZ = {{0, 0}, {0, 3}, {2, 3}, {2, 2}, {1, 2}, {1,
 PolyMesh prism(const std::vector<vec2>& xz, double height, const std::vector<std::vector<vec2>>& holes_xz = {}) {
     Face f{on_ground(xz), {}};
     for (const auto& h : holes_xz) f.holes.push_back(on_ground(h));
-    return poly::extrude(PolyMesh{{f}}, vec3(0, 1, 0), height);
+    return geometry::extrude(PolyMesh{{f}}, vec3(0, 1, 0), height);
 }
 
 std::vector<const Face*> faces_facing(const PolyMesh& m, const vec3& dir) {
     std::vector<const Face*> r;
     for (const Face& f : m.faces)
-        if (glm::dot(poly::normal(f.outer), dir) > 1 - 1e-9) r.push_back(&f);
+        if (glm::dot(geometry::normal(f.outer), dir) > 1 - 1e-9) r.push_back(&f);
     return r;
 }
 
@@ -158,58 +158,58 @@ std::vector<const Face*> faces_facing(const PolyMesh& m, const vec3& dir) {
 
 TEST(PolygonNormal, SquareOrientations) {
     const auto sq = in_xy(rect(0, 0, 2, 2));
-    const vec3 n = poly::normal(sq);
+    const vec3 n = geometry::normal(sq);
     EXPECT_NEAR(n.z, 1.0, kTol);
     std::vector<vec3> cw(sq.rbegin(), sq.rend());
-    EXPECT_NEAR(poly::normal(cw).z, -1.0, kTol);
-    EXPECT_NEAR(poly::normal(on_ground(kSquareXZ)).y, 1.0, kTol);
+    EXPECT_NEAR(geometry::normal(cw).z, -1.0, kTol);
+    EXPECT_NEAR(geometry::normal(on_ground(kSquareXZ)).y, 1.0, kTol);
 }
 
 TEST(PolygonNormal, DegenerateIsZero) {
-    EXPECT_EQ(poly::normal({}), vec3(0.0));
-    EXPECT_EQ(poly::normal({vec3(0), vec3(1, 0, 0)}), vec3(0.0));
-    EXPECT_EQ(poly::normal({vec3(0), vec3(1, 0, 0), vec3(2, 0, 0), vec3(3, 0, 0)}), vec3(0.0));
-    EXPECT_EQ(poly::normal({vec3(1), vec3(1), vec3(1)}), vec3(0.0));
+    EXPECT_EQ(geometry::normal({}), vec3(0.0));
+    EXPECT_EQ(geometry::normal({vec3(0), vec3(1, 0, 0)}), vec3(0.0));
+    EXPECT_EQ(geometry::normal({vec3(0), vec3(1, 0, 0), vec3(2, 0, 0), vec3(3, 0, 0)}), vec3(0.0));
+    EXPECT_EQ(geometry::normal({vec3(1), vec3(1), vec3(1)}), vec3(0.0));
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_EQ(poly::normal({vec3(0), vec3(1, 0, 0), vec3(nan, 1, 0)}), vec3(0.0));
+    EXPECT_EQ(geometry::normal({vec3(0), vec3(1, 0, 0), vec3(nan, 1, 0)}), vec3(0.0));
 }
 
 TEST(PolygonNormal, FarFromOriginKeepsPrecision) {
     // A 1 m square at 1e6 m from the origin.
     std::vector<vec3> sq;
     for (const vec2& p : rect(0, 0, 1, 1)) sq.emplace_back(1e6 + p.x, 1e6 + p.y, 1e6);
-    const vec3 n = poly::normal(sq);
+    const vec3 n = geometry::normal(sq);
     EXPECT_NEAR(n.z, 1.0, 1e-9);
-    EXPECT_NEAR(poly::area({sq, {}}), 1.0, 1e-6);
+    EXPECT_NEAR(geometry::area({sq, {}}), 1.0, 1e-6);
 }
 
 TEST(PolygonArea, FaceWithHoles) {
     Face f{in_xy(rect(0, 0, 4, 4)), {in_xy(reversed(rect(1, 1, 3, 3)))}};
-    EXPECT_NEAR(poly::area(f), 12.0, kTol);
+    EXPECT_NEAR(geometry::area(f), 12.0, kTol);
     // A hole given the wrong way round still subtracts.
     f.holes[0] = in_xy(rect(1, 1, 3, 3));
-    EXPECT_NEAR(poly::area(f), 12.0, kTol);
+    EXPECT_NEAR(geometry::area(f), 12.0, kTol);
     // Tilted: the L in the plane x + y + z = 0 keeps its area 3.
     const vec3 u = glm::normalize(vec3(1, -1, 0)), v = glm::normalize(glm::cross(vec3(1, 1, 1), u));
     std::vector<vec3> l;
     for (const vec2& p : reversed(kLShapeXZ)) l.push_back(p.x * u + p.y * v);
-    EXPECT_NEAR(poly::area({l, {}}), 3.0, kTol);
-    EXPECT_EQ(poly::area({}), 0.0);
+    EXPECT_NEAR(geometry::area({l, {}}), 3.0, kTol);
+    EXPECT_EQ(geometry::area({}), 0.0);
 }
 
 TEST(PolygonArea, SignedArea2D) {
-    EXPECT_NEAR(poly::signed_area(rect(0, 0, 3, 2)), 6.0, kTol);
-    EXPECT_NEAR(poly::signed_area(reversed(rect(0, 0, 3, 2))), -6.0, kTol);
-    EXPECT_EQ(poly::signed_area({{0, 0}, {1, 1}}), 0.0);
+    EXPECT_NEAR(geometry::signed_area(rect(0, 0, 3, 2)), 6.0, kTol);
+    EXPECT_NEAR(geometry::signed_area(reversed(rect(0, 0, 3, 2))), -6.0, kTol);
+    EXPECT_EQ(geometry::signed_area({{0, 0}, {1, 1}}), 0.0);
 }
 
 // --- clean_loop --------------------------------------------------------------
 
 TEST(PolygonClean, RemovesDuplicatesAndCollinear) {
     std::vector<vec3> l = in_xy({{0, 0}, {1, 0}, {1, 0}, {2, 0}, {2, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}, {0, 0}});
-    ASSERT_TRUE(poly::clean_loop(l));
+    ASSERT_TRUE(geometry::clean_loop(l));
     ASSERT_EQ(l.size(), 4u);
-    EXPECT_NEAR(poly::area({l, {}}), 4.0, kTol);
+    EXPECT_NEAR(geometry::area({l, {}}), 4.0, kTol);
     for (const vec3& p : l) EXPECT_TRUE((p.x == 0 || p.x == 2) && (p.y == 0 || p.y == 2));
 }
 
@@ -217,23 +217,23 @@ TEST(PolygonClean, SeamVertexAndSpike) {
     // Vertex 0 is a straight vertex in the middle of the bottom edge, and
     // (3,1) is a spike out of the right edge.
     std::vector<vec3> l = in_xy({{1, 0}, {2, 0}, {2, 1}, {3, 1}, {2, 1}, {2, 2}, {0, 2}, {0, 0}});
-    ASSERT_TRUE(poly::clean_loop(l));
+    ASSERT_TRUE(geometry::clean_loop(l));
     EXPECT_EQ(l.size(), 4u);
-    EXPECT_NEAR(poly::area({l, {}}), 4.0, kTol);
+    EXPECT_NEAR(geometry::area({l, {}}), 4.0, kTol);
 }
 
 TEST(PolygonClean, DegenerateLoops) {
     std::vector<vec3> empty;
-    EXPECT_FALSE(poly::clean_loop(empty));
+    EXPECT_FALSE(geometry::clean_loop(empty));
     std::vector<vec3> line = in_xy({{0, 0}, {1, 0}, {2, 0}, {3, 0}});
-    EXPECT_FALSE(poly::clean_loop(line));
+    EXPECT_FALSE(geometry::clean_loop(line));
     std::vector<vec3> same(5, vec3(1, 2, 3));
-    EXPECT_FALSE(poly::clean_loop(same));
+    EXPECT_FALSE(geometry::clean_loop(same));
     const double nan = std::numeric_limits<double>::quiet_NaN();
     std::vector<vec3> bad = in_xy({{0, 0}, {1, 0}, {nan, 1}, {0, 1}});
-    EXPECT_FALSE(poly::clean_loop(bad));
+    EXPECT_FALSE(geometry::clean_loop(bad));
     std::vector<vec3> tri = in_xy({{0, 0}, {1, 0}, {0, 1}});
-    EXPECT_TRUE(poly::clean_loop(tri));
+    EXPECT_TRUE(geometry::clean_loop(tri));
     EXPECT_EQ(tri.size(), 3u);
 }
 
@@ -294,7 +294,7 @@ TEST(PolygonTriangulate, ConcaveShapes) {
         {{{0, 0}, {5, 0}, {5, 3}, {4, 3}, {4, 1}, {3, 1}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}}, 11.0},
     };
     for (const Case& c : cases) {
-        ASSERT_GT(poly::signed_area(c.xy), 0);  // fixture is counter-clockwise
+        ASSERT_GT(geometry::signed_area(c.xy), 0);  // fixture is counter-clockwise
         const Tris t = tri({in_xy(c.xy), {}});
         EXPECT_EQ(t.count(), c.xy.size() - 2);
         int bad = 0;
@@ -418,8 +418,8 @@ TEST(PolygonTriangulate, DuplicateVertices) {
 
 TEST(PolygonTriangulate, AppendsToBuffers) {
     Tris t;
-    poly::triangulate({in_xy(rect(0, 0, 1, 1)), {}}, t.verts, t.idx);
-    poly::triangulate({in_xy({{5, 0}, {6, 0}, {5, 1}}), {}}, t.verts, t.idx);
+    geometry::triangulate({in_xy(rect(0, 0, 1, 1)), {}}, t.verts, t.idx);
+    geometry::triangulate({in_xy({{5, 0}, {6, 0}, {5, 1}}), {}}, t.verts, t.idx);
     ASSERT_EQ(t.verts.size(), 7u);
     ASSERT_EQ(t.count(), 3u);
     for (std::size_t i = 6; i < 9; ++i) EXPECT_GE(t.idx[i], 4u);
@@ -442,7 +442,7 @@ TEST(PolygonTriangulate, StarShapedPolygonsMatchShoelaceArea) {
         const Tris t = tri({in_xy(p), {}});
         EXPECT_EQ(t.count(), std::size_t(n - 2)) << "polygon " << k;
         int bad = 0;
-        EXPECT_NEAR(tri_area(t, vec3(0, 0, 1), &bad), poly::signed_area(p), 1e-9) << "polygon " << k;
+        EXPECT_NEAR(tri_area(t, vec3(0, 0, 1), &bad), geometry::signed_area(p), 1e-9) << "polygon " << k;
         EXPECT_EQ(bad, 0) << "polygon " << k;
     }
 }
@@ -462,7 +462,7 @@ TEST(PolygonTriangulate, DegenerateInputGivesNothing) {
     };
     for (const Face& f : faces) {
         Tris t;
-        poly::triangulate(f, t.verts, t.idx);
+        geometry::triangulate(f, t.verts, t.idx);
         EXPECT_EQ(t.count(), 0u);
         EXPECT_TRUE(t.verts.empty());
     }
@@ -486,7 +486,7 @@ TEST(PolygonTriangulate, GarbageTerminatesWithValidIndices) {
             for (int i = 0; i < 5; ++i) f.holes.back().emplace_back(c(rng) * 2, c(rng) * 2, 0.0);
         }
         Tris t;
-        poly::triangulate(f, t.verts, t.idx);
+        geometry::triangulate(f, t.verts, t.idx);
         for (std::uint32_t i : t.idx) ASSERT_LT(i, t.verts.size());
     }
     const Tris bow = tri({in_xy({{0, 0}, {1, 1}, {1, 0}, {0, 1}}), {}});
@@ -497,13 +497,13 @@ TEST(PolygonTriangulate, GarbageTerminatesWithValidIndices) {
 
 TEST(PolygonExtrude, FaceOrderAndFirstEdges) {
     const auto base = on_ground(kSquareXZ);
-    ASSERT_NEAR(poly::normal(base).y, 1.0, kTol);
-    const PolyMesh m = poly::extrude(PolyMesh{{{base, {}}}}, vec3(0, 1, 0), 2.0);
+    ASSERT_NEAR(geometry::normal(base).y, 1.0, kTol);
+    const PolyMesh m = geometry::extrude(PolyMesh{{{base, {}}}}, vec3(0, 1, 0), 2.0);
     ASSERT_EQ(m.faces.size(), 6u);
     // Bottom: the original reversed, facing down.
-    EXPECT_NEAR(poly::normal(m.faces[0].outer).y, -1.0, kTol);
+    EXPECT_NEAR(geometry::normal(m.faces[0].outer).y, -1.0, kTol);
     EXPECT_EQ(m.faces[0].outer[0], base[0]);
-    EXPECT_NEAR(poly::area(m.faces[0]), 1.0, kTol);
+    EXPECT_NEAR(geometry::area(m.faces[0]), 1.0, kTol);
     // Sides: [v_i, v_i+1, v_i+1 + d, v_i + d], facing away from the centre.
     const vec3 d(0, 2, 0), centre(0.5, 1, 0.5);
     for (std::size_t i = 0; i < 4; ++i) {
@@ -515,7 +515,7 @@ TEST(PolygonExtrude, FaceOrderAndFirstEdges) {
         EXPECT_EQ(q[2], b + d);
         EXPECT_EQ(q[3], a + d);
         const vec3 mid = 0.25 * (q[0] + q[1] + q[2] + q[3]);
-        EXPECT_GT(glm::dot(poly::normal(q), mid - centre), 0.4);
+        EXPECT_GT(glm::dot(geometry::normal(q), mid - centre), 0.4);
     }
     // Top: moved by d, same orientation.
     ASSERT_EQ(m.faces[5].outer.size(), 4u);
@@ -537,7 +537,7 @@ TEST(PolygonExtrude, HolesGetInwardWalls) {
     for (std::size_t i = 5; i < 9; ++i) {
         const auto& q = m.faces[i].outer;
         const vec3 mid = 0.25 * (q[0] + q[1] + q[2] + q[3]);
-        EXPECT_GT(s * glm::dot(poly::normal(q), vec3(2, mid.y, 2) - mid), 0.4);
+        EXPECT_GT(s * glm::dot(geometry::normal(q), vec3(2, mid.y, 2) - mid), 0.4);
     }
 }
 
@@ -546,16 +546,16 @@ TEST(PolygonFlip, TurnsOuterLoopsAndHolesOver) {
     const double v = volume(m);
     ASSERT_NEAR(v, 12.0 * 3.0, kTol);
     PolyMesh f = m;
-    poly::flip(f);
+    geometry::flip(f);
     EXPECT_NEAR(volume(f), -v, kTol);  // inside out, the courtyard still a hole
     EXPECT_TRUE(edges_matched(f));
     for (std::size_t i = 0; i < f.faces.size(); ++i) {
-        const vec3 n = poly::normal(f.faces[i].outer);
-        EXPECT_NEAR(glm::dot(n, poly::normal(m.faces[i].outer)), -1.0, kTol) << i;
-        for (const auto& h : f.faces[i].holes) EXPECT_NEAR(glm::dot(poly::normal(h), n), -1.0, kTol) << i;
-        EXPECT_NEAR(poly::area(f.faces[i]), poly::area(m.faces[i]), kTol) << i;
+        const vec3 n = geometry::normal(f.faces[i].outer);
+        EXPECT_NEAR(glm::dot(n, geometry::normal(m.faces[i].outer)), -1.0, kTol) << i;
+        for (const auto& h : f.faces[i].holes) EXPECT_NEAR(glm::dot(geometry::normal(h), n), -1.0, kTol) << i;
+        EXPECT_NEAR(geometry::area(f.faces[i]), geometry::area(m.faces[i]), kTol) << i;
     }
-    poly::flip(f);
+    geometry::flip(f);
     for (std::size_t i = 0; i < f.faces.size(); ++i) {
         EXPECT_EQ(f.faces[i].outer, m.faces[i].outer) << i;
         EXPECT_EQ(f.faces[i].holes, m.faces[i].holes) << i;
@@ -568,17 +568,17 @@ TEST(PolygonExtrude, ClosedWithOutwardNormals) {
     EXPECT_NEAR(volume(l), 9.0, kTol);  // positive: normals point outwards
     EXPECT_TRUE(edges_matched(l));
     // Extruding downwards keeps the solid outward-oriented.
-    const PolyMesh down = poly::extrude(PolyMesh{{{on_ground(kLShapeXZ), {}}}}, vec3(0, 1, 0), -2.0);
+    const PolyMesh down = geometry::extrude(PolyMesh{{{on_ground(kLShapeXZ), {}}}}, vec3(0, 1, 0), -2.0);
     EXPECT_NEAR(volume(down), 6.0, kTol);
     EXPECT_TRUE(edges_matched(down));
-    EXPECT_TRUE(poly::extrude(l, vec3(0.0), 1.0).faces.empty());
+    EXPECT_TRUE(geometry::extrude(l, vec3(0.0), 1.0).faces.empty());
 }
 
 // --- clip_slab ------------------------------------------------------------
 
 TEST(PolygonClip, CubeSlabIsAClosedBox) {
     const PolyMesh cube = prism(kSquareXZ, 1.0);
-    const PolyMesh s = poly::clip_slab(cube, 1, 0.25, 0.75, true);
+    const PolyMesh s = geometry::clip_slab(cube, 1, 0.25, 0.75, true);
     EXPECT_EQ(s.faces.size(), 6u);
     EXPECT_NEAR(volume(s), 0.5, kTol);
     EXPECT_TRUE(edges_matched(s));
@@ -587,7 +587,7 @@ TEST(PolygonClip, CubeSlabIsAClosedBox) {
     EXPECT_EQ(faces_facing(s, vec3(0, -1, 0)).size(), 1u);
     EXPECT_NEAR(mesh_volume_by_triangles(s), 0.5, kTol);
 
-    const PolyMesh open = poly::clip_slab(cube, 1, 0.25, 0.75, false);
+    const PolyMesh open = geometry::clip_slab(cube, 1, 0.25, 0.75, false);
     EXPECT_EQ(open.faces.size(), 4u);
     EXPECT_NEAR(total_area(open), 2.0, kTol);
 }
@@ -595,7 +595,7 @@ TEST(PolygonClip, CubeSlabIsAClosedBox) {
 TEST(PolygonClip, AlongEachAxis) {
     const PolyMesh cube = prism(kSquareXZ, 1.0);
     for (int axis = 0; axis < 3; ++axis) {
-        const PolyMesh s = poly::clip_slab(cube, axis, 0.1, 0.4, true);
+        const PolyMesh s = geometry::clip_slab(cube, axis, 0.1, 0.4, true);
         EXPECT_EQ(s.faces.size(), 6u) << axis;
         EXPECT_NEAR(volume(s), 0.3, kTol) << axis;
         EXPECT_TRUE(edges_matched(s)) << axis;
@@ -610,26 +610,26 @@ TEST(PolygonClip, AlongEachAxis) {
 
 TEST(PolygonClip, SlabAroundOrAtTheMass) {
     const PolyMesh cube = prism(kSquareXZ, 1.0);
-    const PolyMesh all = poly::clip_slab(cube, 1, -1.0, 2.0, true);
+    const PolyMesh all = geometry::clip_slab(cube, 1, -1.0, 2.0, true);
     EXPECT_EQ(all.faces.size(), 6u);
     EXPECT_NEAR(volume(all), 1.0, kTol);
     // The slab [0, 1] has the mass's own bottom and top in its planes: they
     // are kept and no caps are added on top of them.
-    const PolyMesh same = poly::clip_slab(cube, 1, 0.0, 1.0, true);
+    const PolyMesh same = geometry::clip_slab(cube, 1, 0.0, 1.0, true);
     EXPECT_EQ(same.faces.size(), 6u);
     EXPECT_NEAR(volume(same), 1.0, kTol);
     EXPECT_TRUE(edges_matched(same));
-    EXPECT_TRUE(poly::clip_slab(cube, 1, 2.0, 3.0, true).faces.empty());
+    EXPECT_TRUE(geometry::clip_slab(cube, 1, 2.0, 3.0, true).faces.empty());
 }
 
 TEST(PolygonClip, SplitPiecesDoNotShareFaces) {
     // Floors [0, 0.5] and [0.5, 1]: without caps the pieces' faces add up
     // to the cube's surface exactly (bottom in one, top in the other).
     const PolyMesh cube = prism(kSquareXZ, 1.0);
-    const PolyMesh a = poly::clip_slab(cube, 1, 0.0, 0.5, false), b = poly::clip_slab(cube, 1, 0.5, 1.0, false);
+    const PolyMesh a = geometry::clip_slab(cube, 1, 0.0, 0.5, false), b = geometry::clip_slab(cube, 1, 0.5, 1.0, false);
     EXPECT_NEAR(total_area(a) + total_area(b), 6.0, kTol);
     EXPECT_EQ(a.faces.size() + b.faces.size(), 10u);
-    const PolyMesh ca = poly::clip_slab(cube, 1, 0.0, 0.5, true), cb = poly::clip_slab(cube, 1, 0.5, 1.0, true);
+    const PolyMesh ca = geometry::clip_slab(cube, 1, 0.0, 0.5, true), cb = geometry::clip_slab(cube, 1, 0.5, 1.0, true);
     EXPECT_NEAR(volume(ca), 0.5, kTol);
     EXPECT_NEAR(volume(cb), 0.5, kTol);
     EXPECT_TRUE(edges_matched(ca));
@@ -638,7 +638,7 @@ TEST(PolygonClip, SplitPiecesDoNotShareFaces) {
 
 TEST(PolygonClip, LShapedPrismFloorsHaveLShapedCaps) {
     const PolyMesh mass = prism(kLShapeXZ, 3.0);
-    const PolyMesh floor = poly::clip_slab(mass, 1, 1.0, 2.0, true);
+    const PolyMesh floor = geometry::clip_slab(mass, 1, 1.0, 2.0, true);
     EXPECT_EQ(floor.faces.size(), 8u);
     EXPECT_NEAR(volume(floor), 3.0, kTol);
     EXPECT_TRUE(edges_matched(floor));
@@ -647,8 +647,8 @@ TEST(PolygonClip, LShapedPrismFloorsHaveLShapedCaps) {
     ASSERT_EQ(bottom.size(), 1u);
     EXPECT_EQ(top[0]->outer.size(), 6u);
     EXPECT_EQ(bottom[0]->outer.size(), 6u);
-    EXPECT_NEAR(poly::area(*top[0]), 3.0, kTol);
-    EXPECT_NEAR(poly::area(*bottom[0]), 3.0, kTol);
+    EXPECT_NEAR(geometry::area(*top[0]), 3.0, kTol);
+    EXPECT_NEAR(geometry::area(*bottom[0]), 3.0, kTol);
     for (const vec3& p : top[0]->outer) EXPECT_EQ(p.y, 2.0);
     for (const vec3& p : bottom[0]->outer) EXPECT_EQ(p.y, 1.0);
     EXPECT_NEAR(mesh_volume_by_triangles(floor), 3.0, kTol);
@@ -658,13 +658,13 @@ TEST(PolygonClip, UShapedPrismThroughTheNotchGivesTwoPieces) {
     // Arms along x at z in [0,1] and [2,3], x in [1,2]; the plane x = 1.5
     // cuts both arms.
     const PolyMesh mass = prism(kUShapeXZ, 2.0);
-    const PolyMesh tips = poly::clip_slab(mass, 0, 1.5, 10.0, true);
+    const PolyMesh tips = geometry::clip_slab(mass, 0, 1.5, 10.0, true);
     EXPECT_NEAR(volume(tips), 2 * 0.5 * 1 * 2.0, kTol);
     EXPECT_TRUE(edges_matched(tips));
     const auto caps = faces_facing(tips, vec3(-1, 0, 0));
     ASSERT_EQ(caps.size(), 2u);
     for (const Face* c : caps) {
-        EXPECT_NEAR(poly::area(*c), 2.0, kTol);
+        EXPECT_NEAR(geometry::area(*c), 2.0, kTol);
         EXPECT_TRUE(c->holes.empty());
         for (const vec3& p : c->outer) EXPECT_EQ(p.x, 1.5);
     }
@@ -672,7 +672,7 @@ TEST(PolygonClip, UShapedPrismThroughTheNotchGivesTwoPieces) {
     EXPECT_EQ(faces_facing(tips, vec3(0, 1, 0)).size(), 2u);
     EXPECT_EQ(faces_facing(tips, vec3(0, -1, 0)).size(), 2u);
 
-    const PolyMesh rest = poly::clip_slab(mass, 0, -1.0, 1.5, true);
+    const PolyMesh rest = geometry::clip_slab(mass, 0, -1.0, 1.5, true);
     EXPECT_NEAR(volume(rest), (5.0 - 1.0) * 2.0, kTol);
     EXPECT_TRUE(edges_matched(rest));
     int caps_at_cut = 0;  // the notch wall at x = 1 faces +x too
@@ -684,33 +684,33 @@ TEST(PolygonClip, UShapedPrismThroughTheNotchGivesTwoPieces) {
 TEST(PolygonClip, ConcaveFaceSplitsIntoSeparateFaces) {
     // A comb in the xy plane cut across its teeth: three separate faces.
     const Face comb{in_xy({{0, 0}, {5, 0}, {5, 3}, {4, 3}, {4, 1}, {3, 1}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}}), {}};
-    const PolyMesh cut = poly::clip_slab(PolyMesh{{comb}}, 1, 2.0, 5.0, false);
+    const PolyMesh cut = geometry::clip_slab(PolyMesh{{comb}}, 1, 2.0, 5.0, false);
     ASSERT_EQ(cut.faces.size(), 3u);
     for (const Face& f : cut.faces) {
         EXPECT_EQ(f.outer.size(), 4u);
-        EXPECT_NEAR(poly::area(f), 1.0, kTol);
-        EXPECT_NEAR(poly::normal(f.outer).z, 1.0, kTol);
+        EXPECT_NEAR(geometry::area(f), 1.0, kTol);
+        EXPECT_NEAR(geometry::normal(f.outer).z, 1.0, kTol);
     }
     // The other side keeps one face: base plus tooth stumps.
-    const PolyMesh base = poly::clip_slab(PolyMesh{{comb}}, 1, -1.0, 2.0, false);
+    const PolyMesh base = geometry::clip_slab(PolyMesh{{comb}}, 1, -1.0, 2.0, false);
     ASSERT_EQ(base.faces.size(), 1u);
-    EXPECT_NEAR(poly::area(base.faces[0]), 8.0, kTol);
+    EXPECT_NEAR(geometry::area(base.faces[0]), 8.0, kTol);
 }
 
 TEST(PolygonClip, FacesWithHoles) {
     const Face ring{in_xy(rect(0, 0, 4, 4)), {in_xy(reversed(rect(1, 1, 3, 3)))}};
     // Through the hole: one C-shaped face, no holes left.
-    const PolyMesh c = poly::clip_slab(PolyMesh{{ring}}, 0, -1.0, 2.0, false);
+    const PolyMesh c = geometry::clip_slab(PolyMesh{{ring}}, 0, -1.0, 2.0, false);
     ASSERT_EQ(c.faces.size(), 1u);
     EXPECT_TRUE(c.faces[0].holes.empty());
-    EXPECT_NEAR(poly::area(c.faces[0]), 6.0, kTol);
+    EXPECT_NEAR(geometry::area(c.faces[0]), 6.0, kTol);
     // Beside the hole: the hole stays a hole.
-    const PolyMesh h = poly::clip_slab(PolyMesh{{ring}}, 0, -1.0, 3.5, false);
+    const PolyMesh h = geometry::clip_slab(PolyMesh{{ring}}, 0, -1.0, 3.5, false);
     ASSERT_EQ(h.faces.size(), 1u);
     EXPECT_EQ(h.faces[0].holes.size(), 1u);
-    EXPECT_NEAR(poly::area(h.faces[0]), 14.0 - 4.0, kTol);
+    EXPECT_NEAR(geometry::area(h.faces[0]), 14.0 - 4.0, kTol);
     // Both planes through the hole: two strips.
-    const PolyMesh strips = poly::clip_slab(PolyMesh{{ring}}, 0, 1.5, 2.5, false);
+    const PolyMesh strips = geometry::clip_slab(PolyMesh{{ring}}, 0, 1.5, 2.5, false);
     ASSERT_EQ(strips.faces.size(), 2u);
     EXPECT_NEAR(total_area(strips), 2.0, kTol);
 }
@@ -719,7 +719,7 @@ TEST(PolygonClip, CapsOfATubeHaveHoles) {
     // (x, z) square ring facing +y, extruded 3 up; a floor slab through it.
     const PolyMesh tube = prism(reversed(rect(0, 0, 4, 4)), 3.0, {rect(1, 1, 3, 3)});
     ASSERT_NEAR(volume(tube), 36.0, kTol);
-    const PolyMesh s = poly::clip_slab(tube, 1, 1.0, 2.0, true);
+    const PolyMesh s = geometry::clip_slab(tube, 1, 1.0, 2.0, true);
     EXPECT_NEAR(volume(s), 12.0, kTol);
     EXPECT_TRUE(edges_matched(s));
     const auto top = faces_facing(s, vec3(0, 1, 0)), bottom = faces_facing(s, vec3(0, -1, 0));
@@ -727,7 +727,7 @@ TEST(PolygonClip, CapsOfATubeHaveHoles) {
     ASSERT_EQ(bottom.size(), 1u);
     EXPECT_EQ(top[0]->holes.size(), 1u);
     EXPECT_EQ(bottom[0]->holes.size(), 1u);
-    EXPECT_NEAR(poly::area(*top[0]), 12.0, kTol);
+    EXPECT_NEAR(geometry::area(*top[0]), 12.0, kTol);
     EXPECT_NEAR(mesh_volume_by_triangles(s), 12.0, kTol);
 }
 
@@ -735,12 +735,12 @@ TEST(PolygonClip, FacesInTheCuttingPlaneBelongToOneSide) {
     // An L profile in the xy plane, (0,0) (2,0) (2,1) (1,1) (1,2) (0,2),
     // extruded 1 along z: a step with a ledge at y = 1 over x in [1, 2].
     const std::vector<vec2> profile = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
-    const PolyMesh mass = poly::extrude(PolyMesh{{{in_xy(profile), {}}}}, vec3(0, 0, 1), 1.0);
+    const PolyMesh mass = geometry::extrude(PolyMesh{{{in_xy(profile), {}}}}, vec3(0, 0, 1), 1.0);
     ASSERT_NEAR(volume(mass), 3.0, kTol);
     ASSERT_NEAR(total_area(mass), 14.0, kTol);  // 2 x 3 + perimeter 8 x 1
 
     // Without caps: the ledge (facing +y at y = 1) is the lower floor's top.
-    const PolyMesh lo = poly::clip_slab(mass, 1, 0.0, 1.0, false), hi = poly::clip_slab(mass, 1, 1.0, 2.0, false);
+    const PolyMesh lo = geometry::clip_slab(mass, 1, 0.0, 1.0, false), hi = geometry::clip_slab(mass, 1, 1.0, 2.0, false);
     EXPECT_NEAR(total_area(lo), 9.0, kTol);
     EXPECT_NEAR(total_area(hi), 5.0, kTol);
     EXPECT_EQ(faces_facing(lo, vec3(0, 1, 0)).size(), 1u);
@@ -748,25 +748,25 @@ TEST(PolygonClip, FacesInTheCuttingPlaneBelongToOneSide) {
 
     // With caps both floors are closed: the lower one's top is the ledge
     // plus a cap over x in [0, 1]; the upper one's bottom is a 1 x 1 cap.
-    const PolyMesh clo = poly::clip_slab(mass, 1, 0.0, 1.0, true), chi = poly::clip_slab(mass, 1, 1.0, 2.0, true);
+    const PolyMesh clo = geometry::clip_slab(mass, 1, 0.0, 1.0, true), chi = geometry::clip_slab(mass, 1, 1.0, 2.0, true);
     EXPECT_NEAR(volume(clo), 2.0, kTol);
     EXPECT_NEAR(volume(chi), 1.0, kTol);
     EXPECT_LT(vector_area_residual(clo), 1e-9);
     EXPECT_LT(vector_area_residual(chi), 1e-9);
     const auto tops = faces_facing(clo, vec3(0, 1, 0));
     ASSERT_EQ(tops.size(), 2u);
-    EXPECT_NEAR(poly::area(*tops[0]), 1.0, kTol);
-    EXPECT_NEAR(poly::area(*tops[1]), 1.0, kTol);
+    EXPECT_NEAR(geometry::area(*tops[0]), 1.0, kTol);
+    EXPECT_NEAR(geometry::area(*tops[1]), 1.0, kTol);
     const auto bottoms = faces_facing(chi, vec3(0, -1, 0));
     ASSERT_EQ(bottoms.size(), 1u);
-    EXPECT_NEAR(poly::area(*bottoms[0]), 1.0, kTol);
+    EXPECT_NEAR(geometry::area(*bottoms[0]), 1.0, kTol);
     EXPECT_NEAR(mesh_volume_by_triangles(clo), 2.0, kTol);
 }
 
 TEST(PolygonClip, NearlyOnThePlaneSnaps) {
     // The cube's top sits 1e-12 above hi = 1: treated as lying in the plane.
     PolyMesh cube = prism(kSquareXZ, 1.0 + 1e-12);
-    const PolyMesh s = poly::clip_slab(cube, 1, 0.5, 1.0, true);
+    const PolyMesh s = geometry::clip_slab(cube, 1, 0.5, 1.0, true);
     EXPECT_EQ(s.faces.size(), 6u);
     EXPECT_NEAR(volume(s), 0.5, 1e-9);
     EXPECT_TRUE(edges_matched(s));
@@ -775,22 +775,22 @@ TEST(PolygonClip, NearlyOnThePlaneSnaps) {
 TEST(PolygonClip, BadInput) {
     const PolyMesh cube = prism(kSquareXZ, 1.0);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_TRUE(poly::clip_slab(cube, 1, 0.7, 0.2, true).faces.empty());
-    EXPECT_TRUE(poly::clip_slab(cube, 1, 0.5, 0.5, true).faces.empty());
-    EXPECT_TRUE(poly::clip_slab(cube, 1, nan, 0.5, true).faces.empty());
-    EXPECT_TRUE(poly::clip_slab(cube, 3, 0.0, 0.5, true).faces.empty());
-    EXPECT_TRUE(poly::clip_slab(PolyMesh{}, 1, 0.0, 0.5, true).faces.empty());
+    EXPECT_TRUE(geometry::clip_slab(cube, 1, 0.7, 0.2, true).faces.empty());
+    EXPECT_TRUE(geometry::clip_slab(cube, 1, 0.5, 0.5, true).faces.empty());
+    EXPECT_TRUE(geometry::clip_slab(cube, 1, nan, 0.5, true).faces.empty());
+    EXPECT_TRUE(geometry::clip_slab(cube, 3, 0.0, 0.5, true).faces.empty());
+    EXPECT_TRUE(geometry::clip_slab(PolyMesh{}, 1, 0.0, 0.5, true).faces.empty());
     PolyMesh junk = cube;
     junk.faces.push_back({in_xy({{0, 0}, {nan, 0}, {0, 1}}), {}});
     junk.faces.push_back({in_xy({{0, 0}, {1, 0}}), {}});
     junk.faces.push_back({in_xy({{0, 0}, {1, 0}, {2, 0}}), {}});
-    const PolyMesh s = poly::clip_slab(junk, 1, 0.25, 0.75, true);
+    const PolyMesh s = geometry::clip_slab(junk, 1, 0.25, 0.75, true);
     EXPECT_EQ(s.faces.size(), 6u);
     EXPECT_NEAR(volume(s), 0.5, kTol);
     // An open mesh (no top): what does not close is left open, no crash.
     PolyMesh open = cube;
     open.faces.pop_back();
-    const PolyMesh o = poly::clip_slab(open, 1, 0.25, 0.75, true);
+    const PolyMesh o = geometry::clip_slab(open, 1, 0.25, 0.75, true);
     EXPECT_EQ(o.faces.size(), 6u);
 }
 
@@ -798,26 +798,26 @@ TEST(PolygonClip, BadInput) {
 
 double loops_area(const std::vector<std::vector<vec2>>& poly_loops) {
     double a = 0.0;
-    for (const auto& l : poly_loops) a += poly::signed_area(l);
+    for (const auto& l : poly_loops) a += geometry::signed_area(l);
     return a;
 }
 
 TEST(PolygonOffset, SquareInsetAndOutset) {
-    const auto in = poly::offset({rect(0, 0, 10, 10)}, 1.0);
+    const auto in = geometry::offset({rect(0, 0, 10, 10)}, 1.0);
     ASSERT_EQ(in.size(), 1u);
     ASSERT_EQ(in[0].size(), 1u);
     EXPECT_EQ(in[0][0].size(), 4u);
-    EXPECT_NEAR(poly::signed_area(in[0][0]), 64.0, 1e-6);
+    EXPECT_NEAR(geometry::signed_area(in[0][0]), 64.0, 1e-6);
     for (const vec2& p : in[0][0]) {
         EXPECT_TRUE(std::abs(p.x - 1) < 1e-6 || std::abs(p.x - 9) < 1e-6);
         EXPECT_TRUE(std::abs(p.y - 1) < 1e-6 || std::abs(p.y - 9) < 1e-6);
     }
     // Outset, mitred: a 12 x 12 square with sharp corners, not rounded.
-    const auto out = poly::offset({reversed(rect(0, 0, 10, 10))}, -1.0);
+    const auto out = geometry::offset({reversed(rect(0, 0, 10, 10))}, -1.0);
     ASSERT_EQ(out.size(), 1u);
     ASSERT_EQ(out[0].size(), 1u);
     EXPECT_EQ(out[0][0].size(), 4u);
-    EXPECT_NEAR(poly::signed_area(out[0][0]), 144.0, 1e-6);
+    EXPECT_NEAR(geometry::signed_area(out[0][0]), 144.0, 1e-6);
     for (const vec2& p : out[0][0]) {
         EXPECT_TRUE(std::abs(p.x + 1) < 1e-6 || std::abs(p.x - 11) < 1e-6);
         EXPECT_TRUE(std::abs(p.y + 1) < 1e-6 || std::abs(p.y - 11) < 1e-6);
@@ -825,13 +825,13 @@ TEST(PolygonOffset, SquareInsetAndOutset) {
 }
 
 TEST(PolygonOffset, HolesAndGrouping) {
-    const auto r = poly::offset({rect(0, 0, 10, 10), reversed(rect(4, 4, 6, 6))}, 1.0);
+    const auto r = geometry::offset({rect(0, 0, 10, 10), reversed(rect(4, 4, 6, 6))}, 1.0);
     ASSERT_EQ(r.size(), 1u);
     ASSERT_EQ(r[0].size(), 2u);
-    EXPECT_NEAR(poly::signed_area(r[0][0]), 64.0, 1e-6);   // outer, CCW
-    EXPECT_NEAR(poly::signed_area(r[0][1]), -16.0, 1e-6);  // hole [3,7]^2, CW
+    EXPECT_NEAR(geometry::signed_area(r[0][0]), 64.0, 1e-6);   // outer, CCW
+    EXPECT_NEAR(geometry::signed_area(r[0][1]), -16.0, 1e-6);  // hole [3,7]^2, CW
     // Growing by 1 shrinks the 2 x 2 hole by 1 on each side: it disappears.
-    const auto g = poly::offset({rect(0, 0, 10, 10), reversed(rect(4, 4, 6, 6))}, -1.0);
+    const auto g = geometry::offset({rect(0, 0, 10, 10), reversed(rect(4, 4, 6, 6))}, -1.0);
     ASSERT_EQ(g.size(), 1u);
     EXPECT_EQ(g[0].size(), 1u);
     EXPECT_NEAR(loops_area(g[0]), 144.0, 1e-6);
@@ -842,16 +842,16 @@ TEST(PolygonOffset, SplitsAndVanishes) {
     // the bridge and leaves two 2 x 2 squares.
     const std::vector<vec2> dumbbell = {{0, 0},    {4, 0}, {4, 1.75}, {6, 1.75}, {6, 0}, {10, 0},
                                         {10, 4},   {6, 4}, {6, 2.25}, {4, 2.25}, {4, 4}, {0, 4}};
-    const auto r = poly::offset({dumbbell}, 1.0);
+    const auto r = geometry::offset({dumbbell}, 1.0);
     ASSERT_EQ(r.size(), 2u);
     for (const auto& p : r) {
         ASSERT_EQ(p.size(), 1u);
-        EXPECT_NEAR(poly::signed_area(p[0]), 4.0, 1e-6);
+        EXPECT_NEAR(geometry::signed_area(p[0]), 4.0, 1e-6);
     }
-    EXPECT_TRUE(poly::offset({rect(0, 0, 10, 10)}, 6.0).empty());
-    EXPECT_TRUE(poly::offset({}, 1.0).empty());
-    EXPECT_TRUE(poly::offset({{{0, 0}, {1, 0}, {2, 0}}}, -1.0).empty());  // no area, nothing to grow
-    EXPECT_TRUE(poly::offset({rect(0, 0, 1, 1)}, std::numeric_limits<double>::quiet_NaN()).empty());
+    EXPECT_TRUE(geometry::offset({rect(0, 0, 10, 10)}, 6.0).empty());
+    EXPECT_TRUE(geometry::offset({}, 1.0).empty());
+    EXPECT_TRUE(geometry::offset({{{0, 0}, {1, 0}, {2, 0}}}, -1.0).empty());  // no area, nothing to grow
+    EXPECT_TRUE(geometry::offset({rect(0, 0, 1, 1)}, std::numeric_limits<double>::quiet_NaN()).empty());
 }
 
 }  // namespace

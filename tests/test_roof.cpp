@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-namespace proclod {
+namespace proclod::geometry {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -620,4 +620,4 @@ TEST(RoofHip, InvariantsHoldOnRandomFootprints) {
 }
 
 }  // namespace
-}  // namespace proclod
+}  // namespace proclod::geometry

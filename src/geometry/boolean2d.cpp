@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace proclod::poly2 {
+namespace proclod::geometry {
 
 namespace {
 
@@ -180,4 +180,4 @@ void largest_inner_rectangle(const std::vector<Polygon>& ps, vec2& lo, vec2& hi)
     }
 }
 
-}  // namespace proclod::poly2
+}  // namespace proclod::geometry

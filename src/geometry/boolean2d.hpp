@@ -6,7 +6,7 @@
 
 #include <vector>
 
-namespace proclod::poly2 {
+namespace proclod::geometry {
 
 using Loop = std::vector<vec2>;
 
@@ -32,4 +32,9 @@ Polygon rectangle(vec2 lo, vec2 hi);
 /// grown side by side while it stays inside). Empty (lo == hi) if none.
 void largest_inner_rectangle(const std::vector<Polygon>& ps, vec2& lo, vec2& hi);
 
-}  // namespace proclod::poly2
+}  // namespace proclod::geometry
+
+namespace proclod {
+/// The former namespace name of the 2D booleans, kept while src/interp still uses it.
+namespace poly2 = geometry;
+}  // namespace proclod

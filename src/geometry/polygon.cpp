@@ -35,7 +35,7 @@
 #include <unordered_map>
 #include <utility>
 
-namespace proclod::poly {
+namespace proclod::geometry {
 
 namespace {
 
@@ -1304,4 +1304,4 @@ std::vector<std::vector<std::vector<vec2>>> offset(const std::vector<std::vector
     return result;
 }
 
-}  // namespace proclod::poly
+}  // namespace proclod::geometry

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace proclod::poly {
+namespace proclod::geometry {
 
 /// Newell normal of a loop (unit length; zero vector for degenerate loops).
 vec3 normal(const std::vector<vec3>& loop);
@@ -58,4 +58,9 @@ std::uint64_t vertex_count(const PolyMesh& mesh);
 /// mitred joins. Returns the resulting polygons (may be several or none).
 std::vector<std::vector<std::vector<vec2>>> offset(const std::vector<std::vector<vec2>>& loops, double d);
 
-}  // namespace proclod::poly
+}  // namespace proclod::geometry
+
+namespace proclod {
+/// The kernel's former namespace name, kept while src/interp still uses it.
+namespace poly = geometry;
+}  // namespace proclod

@@ -44,7 +44,7 @@
 #include <utility>
 #include <vector>
 
-namespace proclod {
+namespace proclod::geometry {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -957,4 +957,4 @@ std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParam
     return faces;
 }
 
-}  // namespace proclod
+}  // namespace proclod::geometry

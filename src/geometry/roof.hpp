@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace proclod {
+namespace proclod::geometry {
 
 enum class RoofKind { Gable, Hip, Shed, Pyramid };
 
@@ -29,4 +29,11 @@ struct RoofParams {
 /// rises at `angle_deg` from its footprint edge.
 std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params);
 
+}  // namespace proclod::geometry
+
+namespace proclod {
+// Their former names in namespace proclod, kept while src/interp still uses them.
+using geometry::build_roof;
+using geometry::RoofKind;
+using geometry::RoofParams;
 }  // namespace proclod
