@@ -49,15 +49,6 @@ bool all_finite(const std::vector<V>& loop) {
     return std::all_of(loop.begin(), loop.end(), [](const V& p) { return is_finite(p); });
 }
 
-/// Twice the vector area of a loop (Newell), summed about the first vertex.
-vec3 area_vector2(const std::vector<vec3>& loop) {
-    vec3 s(0.0);
-    if (loop.size() < 3) return s;
-    const vec3 o = loop[0];
-    for (std::size_t i = 1; i + 1 < loop.size(); ++i) s += glm::cross(loop[i] - o, loop[i + 1] - o);
-    return s;
-}
-
 /// Largest side of the loop's bounding box.
 double loop_extent(const std::vector<vec3>& loop) {
     if (loop.empty()) return 0.0;
@@ -651,7 +642,7 @@ std::vector<std::vector<vec3>> join_chains(const std::vector<Chain>& chains, dou
     return loops;
 }
 
-double loop_area_along(const std::vector<vec3>& loop, const vec3& n) { return 0.5 * glm::dot(area_vector2(loop), n); }
+double loop_area_along(const std::vector<vec3>& loop, const vec3& n) { return 0.5 * glm::dot(twice_area_vector(loop), n); }
 
 /// Puts each hole into the first outer loop that contains it.
 void assign_holes(std::vector<Face>& faces, std::vector<std::vector<vec3>>& holes, const vec3& n) {
@@ -678,7 +669,7 @@ void clip_face(const Face& face, const vec3& n, const CutPlane& pl, std::vector<
         if (hole.size() < 3) continue;
         loops.push_back(classify(pl, hole));
         SidedLoop& h = loops.back();
-        if (glm::dot(area_vector2(h.pts), n) > 0) {  // holes must run clockwise
+        if (glm::dot(twice_area_vector(h.pts), n) > 0) {  // holes must run clockwise
             std::reverse(h.pts.begin(), h.pts.end());
             std::reverse(h.s.begin(), h.s.end());
         }
@@ -1109,8 +1100,16 @@ void collect_polygons(const ClipperLib::PolyNode& node, double scale, std::vecto
 // ---------------------------------------------------------------------------
 // Public API
 
+vec3 twice_area_vector(const std::vector<vec3>& loop) {
+    vec3 s(0.0);
+    if (loop.size() < 3) return s;
+    const vec3 o = loop[0];
+    for (std::size_t i = 1; i + 1 < loop.size(); ++i) s += glm::cross(loop[i] - o, loop[i + 1] - o);
+    return s;
+}
+
 vec3 normal(const std::vector<vec3>& loop) {
-    const vec3 s = area_vector2(loop);
+    const vec3 s = twice_area_vector(loop);
     const double len = glm::length(s);
     const double ext = loop_extent(loop);
     if (!(len > 1e-14 * ext * ext)) return vec3(0.0);  // also rejects NaN
@@ -1120,8 +1119,8 @@ vec3 normal(const std::vector<vec3>& loop) {
 double area(const Face& face) {
     const vec3 n = normal(face.outer);
     if (n == vec3(0.0)) return 0.0;
-    double a = 0.5 * glm::dot(area_vector2(face.outer), n);
-    for (const auto& h : face.holes) a -= 0.5 * std::abs(glm::dot(area_vector2(h), n));
+    double a = 0.5 * glm::dot(twice_area_vector(face.outer), n);
+    for (const auto& h : face.holes) a -= 0.5 * std::abs(glm::dot(twice_area_vector(h), n));
     return std::isfinite(a) ? std::max(a, 0.0) : 0.0;
 }
 

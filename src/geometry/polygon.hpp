@@ -9,11 +9,16 @@
 
 namespace proclod::geometry {
 
+/// Twice the vector area of a loop (Newell's method, summed about the first
+/// vertex, so far-from-origin loops keep their precision): it points along
+/// the loop's normal and its length is twice the loop's area.
+vec3 twice_area_vector(const std::vector<vec3>& loop);
 /// Newell normal of a loop (unit length; zero vector for degenerate loops).
 vec3 normal(const std::vector<vec3>& loop);
 /// Area of a face (outer minus holes), >= 0.
 double area(const Face& face);
-/// Signed area of a 2D loop (> 0 when counter-clockwise).
+/// Signed area of a 2D loop (> 0 when counter-clockwise), summed about the
+/// first vertex like twice_area_vector.
 double signed_area(const std::vector<vec2>& loop);
 
 /// The loop run the other way round: (vn-1, ..., v1, v0).

@@ -33,6 +33,7 @@
 // All of it works relative to the footprint's bounding-box centre, so map
 // coordinates keep their precision.
 #include "geometry/roof.hpp"
+#include "geometry/polygon.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -58,13 +59,6 @@ constexpr double kMinGableRise = 0.75;  // gable apex height / height where the 
 constexpr std::size_t kMaxVertices = 1000;
 
 double cross2(const vec2& a, const vec2& b) { return a.x * b.y - a.y * b.x; }
-
-// Relative to the first vertex, which keeps the sum exact enough far from the origin.
-double signed_area(const std::vector<vec2>& p) {
-    double twice = 0.0;
-    for (std::size_t i = 1; i + 1 < p.size(); ++i) twice += cross2(p[i] - p[0], p[i + 1] - p[0]);
-    return 0.5 * twice;
-}
 
 double perimeter(const std::vector<vec2>& p) {
     double len = 0.0;

@@ -20,6 +20,7 @@
 #include "core/paths.hpp"
 #include "core/files.hpp"
 #include "assets/assets.hpp"
+#include "geometry/polygon.hpp"
 
 #include <nlohmann/json.hpp>
 #include <tiny_obj_loader.h>
@@ -63,17 +64,6 @@ void drop_repeated_points(std::vector<Point>& ring) {
     while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
 }
 
-// Shoelace formula: positive for a counter-clockwise ring.
-double signed_area(const std::vector<vec2>& ring) {
-    double twice = 0.0;
-    for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
-        const vec2& a = ring[i];
-        const vec2& b = ring[(i + 1) % n];
-        twice += a.x * b.y - b.x * a.y;
-    }
-    return 0.5 * twice;
-}
-
 // Area small against the ring's extent: collinear points up to rounding.
 bool is_degenerate(double area, double extent) {
     return !(std::abs(area) > 1e-10 * extent * extent);
@@ -114,7 +104,7 @@ bool parse_ring(const json& ring, std::vector<vec2>& out, std::string& problem) 
 }
 
 std::vector<vec3> to_world(std::vector<vec2> ring, bool counter_clockwise) {
-    if ((signed_area(ring) > 0) != counter_clockwise) std::reverse(ring.begin(), ring.end());
+    if ((geometry::signed_area(ring) > 0) != counter_clockwise) std::reverse(ring.begin(), ring.end());
     std::vector<vec3> world;
     world.reserve(ring.size());
     for (const vec2& p : ring) world.emplace_back(p.x, 0.0, -p.y);
@@ -356,7 +346,7 @@ void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origi
         }
         drop_repeated_points(ring);
         const char* degenerate = ring.size() < 3 ? "fewer than 3 distinct points"
-                                 : is_degenerate(signed_area(ring), extent_of(ring)) ? "zero area"
+                                 : is_degenerate(geometry::signed_area(ring), extent_of(ring)) ? "zero area"
                                                                                       : nullptr;
         if (degenerate && outer) {
             warn(origin, std::string("polygon has ") + degenerate + "; skipped");
@@ -485,13 +475,6 @@ void GeoJsonReader::project_geographic() {
 
 // -------------------------------------------------------------------- OBJ
 
-// Newell's method: the polygon's normal, with length twice its area.
-vec3 newell_normal(const std::vector<vec3>& loop) {
-    vec3 n(0.0);
-    for (std::size_t i = 0, count = loop.size(); i < count; ++i) n += glm::cross(loop[i], loop[(i + 1) % count]);
-    return n;
-}
-
 std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags, const Limits& limits) {
     std::string text, why;
     if (!read_input_file(path, text, why, limits.max_input_bytes)) {
@@ -553,7 +536,7 @@ std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags, cons
                 diags.warning(file_loc(path), where + ": face has fewer than 3 distinct points; skipped");
                 continue;
             }
-            const vec3 normal = newell_normal(loop);
+            const vec3 normal = geometry::twice_area_vector(loop);  // Newell: length twice the area
             if (is_degenerate(0.5 * glm::length(normal), extent_of(loop))) {
                 diags.warning(file_loc(path), where + ": face has zero area; skipped");
                 continue;
