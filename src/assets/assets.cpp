@@ -3,6 +3,7 @@
 #include "assets/gltf_reader.hpp"
 
 #include "core/paths.hpp"
+#include "geometry/mesh.hpp"
 
 #include <tiny_obj_loader.h>
 
@@ -20,19 +21,6 @@
 namespace proclod {
 
 namespace fs = std::filesystem;
-
-static void compute_normals(TriMesh& m) {
-    m.normals.assign(m.positions.size(), glm::vec3(0.0f));
-    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
-        glm::vec3 a = m.positions[m.indices[i]], b = m.positions[m.indices[i + 1]], c = m.positions[m.indices[i + 2]];
-        glm::vec3 n = glm::cross(b - a, c - a);
-        for (int k = 0; k < 3; ++k) m.normals[m.indices[i + k]] += n;
-    }
-    for (glm::vec3& n : m.normals) {
-        float l = glm::length(n);
-        n = l > 0 ? n / l : glm::vec3(0, 1, 0);
-    }
-}
 
 bool load_obj(const std::string& path, TriMesh& out, std::string& error) {
     std::vector<AssetPart> parts;
@@ -393,11 +381,8 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
             out = TriMesh{};
             return false;
         }
-    if (!has_normals) compute_normals(out);
-    for (glm::vec3& n : out.normals) {
-        float l = glm::length(n);
-        n = l > 0 ? n / l : glm::vec3(0, 1, 0);
-    }
+    if (!has_normals) geometry::compute_normals(out);
+    for (glm::vec3& n : out.normals) n = geometry::unit_or(n, glm::vec3(0, 1, 0));
     parts = split_by_material(out, face_material, materials, folder);
     for (std::size_t k = 0; k < parts.size(); ++k) {
         const Material& m = parts[k].material;
@@ -491,7 +476,7 @@ bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPar
                 m.normals.push_back(l > 0 && std::isfinite(l) ? glm::vec3(t / l) : glm::vec3(0, 1, 0));
             }
         } else {
-            compute_normals(m);
+            geometry::compute_normals(m);
         }
         append(out, m);
         const int key = int(leaf.material) == default_material ? -1 : int(leaf.material);

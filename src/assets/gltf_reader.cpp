@@ -45,6 +45,7 @@
 
 #include "assets/assets.hpp"
 #include "core/paths.hpp"
+#include "geometry/mesh.hpp"
 
 #include <tiny_gltf.h>
 
@@ -383,20 +384,6 @@ bool all_finite(const glm::dmat4& m) {
     return true;
 }
 
-void compute_normals(TriMesh& m) {
-    m.normals.assign(m.positions.size(), glm::vec3(0.0f));
-    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
-        const glm::vec3 a = m.positions[m.indices[i]], b = m.positions[m.indices[i + 1]],
-                        c = m.positions[m.indices[i + 2]];
-        const glm::vec3 n = glm::cross(b - a, c - a);
-        for (int k = 0; k < 3; ++k) m.normals[m.indices[i + std::size_t(k)]] += n;
-    }
-    for (glm::vec3& n : m.normals) {
-        const float l = glm::length(n);
-        n = l > 0 && std::isfinite(l) ? n / l : glm::vec3(0, 1, 0);
-    }
-}
-
 std::uint64_t mesh_content_hash(const TriMesh& m) {
     const auto bytes = [](const auto& v) {
         return std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
@@ -690,7 +677,7 @@ int Converter::mesh_for(int mesh_index, int primitive_index, bool& ok) {
         }
     }
     if (m.indices.empty()) return -1;
-    if (m.normals.empty()) compute_normals(m);
+    if (m.normals.empty()) geometry::compute_normals(m);
 
     total_vertices_ += m.positions.size();
     total_indices_ += m.indices.size();

@@ -25,6 +25,7 @@
 #include "io/stage.hpp"
 #include "core/paths.hpp"
 #include "core/files.hpp"
+#include "geometry/mesh.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -171,31 +172,15 @@ bool trs_matrix(const glm::mat4& m, glm::mat4& out) {
     return true;
 }
 
-glm::vec3 unit_or_up(glm::vec3 n) {
-    const float len = glm::length(n);
-    if (!(len > 0) || !std::isfinite(len)) return {0.0f, 1.0f, 0.0f};
-    return n / len;
-}
-
 // Normals as glTF wants them, unit length: the mesh's own, normalized, or,
-// when it has none, area-weighted vertex normals (each triangle adds its
-// unnormalized cross product, whose length is twice its area).
-void output_normals(const TriMesh& mesh, std::size_t index_count, std::vector<glm::vec3>& normals) {
+// when it has none, area-weighted vertex normals (geometry::vertex_normals).
+void output_normals(const TriMesh& mesh, std::vector<glm::vec3>& normals) {
     normals.clear();
     if (mesh.normals.size() == mesh.positions.size()) {
-        for (const glm::vec3& n : mesh.normals) normals.push_back(unit_or_up(n));
+        for (const glm::vec3& n : mesh.normals) normals.push_back(geometry::unit_or(n, glm::vec3(0.0f, 1.0f, 0.0f)));
         return;
     }
-    normals.assign(mesh.positions.size(), glm::vec3(0.0f));
-    for (std::size_t i = 0; i < index_count; i += 3) {
-        const std::uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
-        const glm::vec3 n = glm::cross(mesh.positions[b] - mesh.positions[a],
-                                       mesh.positions[c] - mesh.positions[a]);
-        normals[a] += n;
-        normals[b] += n;
-        normals[c] += n;
-    }
-    for (glm::vec3& n : normals) n = unit_or_up(n);
+    geometry::vertex_normals(mesh.positions, mesh.indices, normals);
 }
 
 // A copy of `mesh` with `m` applied, for the rare leaf whose transform glTF
@@ -555,7 +540,7 @@ int GltfBuilder::add_geometry(const TriMesh& mesh, std::size_t mesh_index, std::
     Geometry g;
     g.position = add_accessor(kPositions, mesh.positions.data(), vertex_count * sizeof(glm::vec3), kComponentFloat,
                               vertex_count, "VEC3", bounds);
-    output_normals(mesh, index_count, scratch_normals_);
+    output_normals(mesh, scratch_normals_);
     g.normal = add_accessor(kNormals, scratch_normals_.data(), vertex_count * sizeof(glm::vec3), kComponentFloat,
                             vertex_count, "VEC3");
     if (mesh.uvs.size() == vertex_count) {

@@ -5,6 +5,7 @@
 // meshopt_SimplifyLockBorder. Our part is what surrounds it: the weld that
 // lets hard edges collapse, the compaction, and normals with hard edges.
 #include "simplify/reduce.hpp"
+#include "geometry/mesh.hpp"
 
 #include <meshoptimizer.h>
 
@@ -138,11 +139,6 @@ struct Faces {
     std::vector<glm::vec3> unit;
 };
 
-glm::vec3 unit_or(glm::vec3 v, glm::vec3 fallback) {
-    const float len = glm::length(v);
-    return len > 0.0f && std::isfinite(len) ? v / len : fallback;
-}
-
 Faces face_normals(const std::vector<glm::vec3>& ps, const std::vector<std::uint32_t>& idx) {
     Faces f;
     f.weighted.resize(idx.size() / 3);
@@ -205,7 +201,7 @@ glm::vec3 corner_normal(const Incidence& inc, std::uint32_t pos_id, std::size_t 
     }
     // No real face at this position (a vertex only slivers use): the reference
     // face's own normal; +y when the mesh has no real face at all.
-    return unit_or(sum, unit_or(faces.unit[ref], glm::vec3(0.0f, 1.0f, 0.0f)));
+    return geometry::unit_or(sum, geometry::unit_or(faces.unit[ref], glm::vec3(0.0f, 1.0f, 0.0f)));
 }
 
 struct Corner {

@@ -1,0 +1,27 @@
+// Triangle mesh utilities shared by the asset readers, the writers and the
+// simplifier: unit vectors, vertex normals.
+#pragma once
+
+#include "proclod/geometry.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace proclod::geometry {
+
+/// `v` scaled to unit length, or `fallback` when it has no direction (zero,
+/// NaN or infinite length).
+glm::vec3 unit_or(glm::vec3 v, glm::vec3 fallback);
+
+/// Area-weighted vertex normals: each triangle of `indices` (three per
+/// triangle; a trailing partial triangle is ignored) adds its unnormalized
+/// cross product, whose length is twice its area, to its three vertices; the
+/// sums are then made unit length, +y for a vertex with no direction. `out`
+/// gets one normal per position. Precondition: every index < positions.size().
+void vertex_normals(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                    std::vector<glm::vec3>& out);
+/// Sets `m.normals` to the vertex normals of its triangles.
+void compute_normals(TriMesh& m);
+
+}  // namespace proclod::geometry
