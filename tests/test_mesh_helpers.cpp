@@ -1,4 +1,6 @@
-// The shared mesh helpers of the geometry kernel (geometry/mesh.hpp).
+// The shared mesh helpers of the geometry kernel (geometry/mesh.hpp) and the
+// FNV-1a helpers they build on (core/hash.hpp).
+#include "core/hash.hpp"
 #include "geometry/mesh.hpp"
 
 #include <gtest/gtest.h>
@@ -44,6 +46,33 @@ TEST(MeshHelpers, VertexNormalsAreAreaWeighted) {
     std::vector<glm::vec3> out;
     geometry::vertex_normals(m.positions, m.indices, out);
     EXPECT_EQ(out, m.normals);
+}
+
+TEST(FnvHelpers, SpansAndValuesHashTheirBytes) {
+    const std::vector<std::uint32_t> v{1, 2, 3};
+    const std::string_view bytes(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::uint32_t));
+    EXPECT_EQ(fnv1a64_span(v), fnv1a64(bytes));
+    EXPECT_EQ(fnv1a64_span(std::array<std::uint32_t, 3>{1, 2, 3}), fnv1a64(bytes));
+    EXPECT_EQ(fnv1a64_span(std::vector<float>{}, 42), 42u);
+    const float f = 0.5f;
+    EXPECT_EQ(fnv1a64_value(f, 7), fnv1a64(std::string_view(reinterpret_cast<const char*>(&f), sizeof f), 7));
+}
+
+TEST(MeshHelpers, ContentHashCoversEveryArray) {
+    const TriMesh m = two_triangles();
+    const std::uint64_t h = geometry::content_hash(m);
+    EXPECT_EQ(h, geometry::content_hash(two_triangles()));
+    EXPECT_EQ(h, fnv1a64_span(m.indices, fnv1a64_span(m.uvs, fnv1a64_span(m.normals, fnv1a64_span(m.positions)))));
+    EXPECT_NE(geometry::content_hash(m, 1), h);  // continues from the seed
+    TriMesh n = m;
+    geometry::compute_normals(n);
+    EXPECT_NE(geometry::content_hash(n), h);
+    TriMesh u = m;
+    u.uvs.assign(u.positions.size(), glm::vec2(0.0f));
+    EXPECT_NE(geometry::content_hash(u), h);
+    TriMesh i = m;
+    std::swap(i.indices[0], i.indices[1]);
+    EXPECT_NE(geometry::content_hash(i), h);
 }
 
 }  // namespace

@@ -566,13 +566,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
                 refused = why.refused;
             } else {
                 // A .gltf may keep its buffers in other files: hash what was read too.
-                const auto bytes = [](const auto& v) {
-                    return std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
-                };
-                asset->hash = fnv1a64(bytes(asset->mesh.positions), asset->hash);
-                asset->hash = fnv1a64(bytes(asset->mesh.normals), asset->hash);
-                asset->hash = fnv1a64(bytes(asset->mesh.uvs), asset->hash);
-                asset->hash = fnv1a64(bytes(asset->mesh.indices), asset->hash);
+                asset->hash = geometry::content_hash(asset->mesh, asset->hash);
             }
         }
     }

@@ -384,17 +384,6 @@ bool all_finite(const glm::dmat4& m) {
     return true;
 }
 
-std::uint64_t mesh_content_hash(const TriMesh& m) {
-    const auto bytes = [](const auto& v) {
-        return std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
-    };
-    std::uint64_t h = fnv1a64(bytes(m.positions));
-    h = fnv1a64(bytes(m.normals), h);
-    h = fnv1a64(bytes(m.uvs), h);
-    h = fnv1a64(bytes(m.indices), h);
-    return std::max<std::uint64_t>(1, h);
-}
-
 // ---------------------------------------------------------------- converter
 
 class Converter {
@@ -850,7 +839,7 @@ void Converter::finish_hashes() {
     for (const Leaf& leaf : out_.leaves) {
         if (leaf.asset < 0 || leaf.mesh < 0) continue;
         std::uint64_t& key = out_.mesh_keys[static_cast<std::size_t>(leaf.mesh)];
-        if (key == 0) key = mesh_content_hash(out_.meshes[static_cast<std::size_t>(leaf.mesh)]);
+        if (key == 0) key = std::max<std::uint64_t>(1, geometry::content_hash(out_.meshes[static_cast<std::size_t>(leaf.mesh)]));
         auto& keys = keys_of_asset[static_cast<std::size_t>(leaf.asset)];
         if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
     }
@@ -858,7 +847,7 @@ void Converter::finish_hashes() {
     for (std::size_t a = 0; a < out_.assets.size(); ++a) {
         const auto& keys = keys_of_asset[a];
         std::uint64_t h = fnv1a64(out_.assets[a]);
-        h = fnv1a64(std::string_view(reinterpret_cast<const char*>(keys.data()), keys.size() * sizeof(keys[0])), h);
+        h = fnv1a64_span(keys, h);
         out_.asset_hashes.push_back(std::max<std::uint64_t>(1, h));
     }
 }

@@ -1,4 +1,4 @@
-// Triangle mesh utilities: unit vectors, vertex normals.
+// Triangle mesh utilities: unit vectors, vertex normals, content hashes.
 #include "geometry/mesh.hpp"
 
 #include <cmath>
@@ -24,5 +24,12 @@ void vertex_normals(std::span<const glm::vec3> positions, std::span<const std::u
 }
 
 void compute_normals(TriMesh& m) { vertex_normals(m.positions, m.indices, m.normals); }
+
+std::uint64_t content_hash(const TriMesh& m, std::uint64_t h) {
+    h = fnv1a64_span(m.positions, h);
+    h = fnv1a64_span(m.normals, h);
+    h = fnv1a64_span(m.uvs, h);
+    return fnv1a64_span(m.indices, h);
+}
 
 }  // namespace proclod::geometry

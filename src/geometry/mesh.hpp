@@ -1,7 +1,8 @@
 // Triangle mesh utilities shared by the asset readers, the writers and the
-// simplifier: unit vectors, vertex normals.
+// simplifier: unit vectors, vertex normals, content hashes.
 #pragma once
 
+#include "core/hash.hpp"
 #include "proclod/geometry.hpp"
 
 #include <cstdint>
@@ -23,5 +24,9 @@ void vertex_normals(std::span<const glm::vec3> positions, std::span<const std::u
                     std::vector<glm::vec3>& out);
 /// Sets `m.normals` to the vertex normals of its triangles.
 void compute_normals(TriMesh& m);
+
+/// FNV-1a over the mesh's positions, normals, uvs and indices (as bytes, one
+/// after the other), continuing from `h`: the content key of an asset mesh.
+std::uint64_t content_hash(const TriMesh& m, std::uint64_t h = kFnv1a64Basis);
 
 }  // namespace proclod::geometry

@@ -1,6 +1,7 @@
 // Pictures of a model: the camera's view and projection fitted to the
 // model's bounds, leaf colours for the LoD and tag views, and pixel helpers.
 #include "render/gl_internal.hpp"
+#include "core/hash.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -317,11 +318,7 @@ glm::u8vec3 lod_color(Leaf::LodKind kind, float keep) {
 }
 
 glm::u8vec3 tag_color(std::string_view rule_name) {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
-    for (unsigned char c : rule_name) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
+    const std::uint64_t h = fnv1a64(rule_name);
     return hsv_to_rgb(double(h >> 11) * 0x1p-53, 0.65, 0.9);
 }
 

@@ -70,22 +70,24 @@ float keep_of(const Key& k) { return static_cast<float>(100.0 * k.num / k.den); 
 
 std::string_view bytes_of(const void* p, std::size_t n) { return {static_cast<const char*>(p), n}; }
 
+// The vector's length, then its elements.
 template <class T>
 std::uint64_t hash_vector(const std::vector<T>& v, std::uint64_t h) {
-    const std::uint64_t n = v.size();
-    return fnv1a64(bytes_of(v.data(), v.size() * sizeof(T)), fnv1a64(bytes_of(&n, sizeof n), h));
+    return fnv1a64_span(v, fnv1a64_value(std::uint64_t(v.size()), h));
 }
 
 std::uint64_t options_fingerprint(const ReduceOptions& o) {
     const std::uint32_t versions[2] = {kVersion, MESHOPTIMIZER_VERSION};
-    std::uint64_t h = fnv1a64(bytes_of(versions, sizeof versions));
-    h = fnv1a64(bytes_of(&o.max_relative_error, sizeof(float)), h);
-    return fnv1a64(bytes_of(&o.hard_angle_degrees, sizeof(float)), h);
+    std::uint64_t h = fnv1a64_span(versions);
+    h = fnv1a64_value(o.max_relative_error, h);
+    return fnv1a64_value(o.hard_angle_degrees, h);
 }
 
-// What reduction reads of the source: positions, uvs, triangles (not normals).
+// What reduction reads of the source: positions, uvs, triangles, each with
+// its length; not normals, which reduction recomputes (hence not
+// geometry::content_hash, which hashes them too).
 std::uint64_t source_fingerprint(const TriMesh& m) {
-    return hash_vector(m.indices, hash_vector(m.uvs, hash_vector(m.positions, fnv1a64({}))));
+    return hash_vector(m.indices, hash_vector(m.uvs, hash_vector(m.positions, kFnv1a64Basis)));
 }
 
 // Appends plain values to a byte string.
