@@ -45,6 +45,7 @@
 
 #include "assets/assets.hpp"
 #include "core/paths.hpp"
+#include "core/text.hpp"
 #include "geometry/mesh.hpp"
 
 #include <tiny_gltf.h>
@@ -726,15 +727,9 @@ std::uint32_t Converter::material_for(int material) {
                 if (external) {
                     std::string decoded;  // percent-decoded (RFC 3986), as tinygltf looks it up
                     for (std::size_t i = 0; i < image.uri.size(); ++i) {
-                        const auto hex = [](char c) {
-                            return c >= '0' && c <= '9' ? c - '0'
-                                   : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                                   : c >= 'A' && c <= 'F' ? c - 'A' + 10
-                                                          : -1;
-                        };
-                        if (image.uri[i] == '%' && i + 2 < image.uri.size() && hex(image.uri[i + 1]) >= 0 &&
-                            hex(image.uri[i + 2]) >= 0) {
-                            decoded += static_cast<char>(hex(image.uri[i + 1]) * 16 + hex(image.uri[i + 2]));
+                        if (image.uri[i] == '%' && i + 2 < image.uri.size() && hex_digit(image.uri[i + 1]) >= 0 &&
+                            hex_digit(image.uri[i + 2]) >= 0) {
+                            decoded += static_cast<char>(hex_digit(image.uri[i + 1]) * 16 + hex_digit(image.uri[i + 2]));
                             i += 2;
                         } else {
                             decoded += image.uri[i];

@@ -4,6 +4,7 @@
 // focus selects sits in the file so later compilers can point into it.
 #include "grammar/tag_expr.hpp"
 #include "core/names.hpp"
+#include "core/text.hpp"
 #include "grammar/lod_config.hpp"
 
 #include <toml++/toml.h>
@@ -143,9 +144,7 @@ bool decode_unicode_escape(Cursor& c, int digits, std::string& out) {
     std::uint32_t v = 0;
     for (int d = 0; d < digits; ++d, c.advance()) {
         const char h = c.peek();
-        const int x = (h >= '0' && h <= '9') ? h - '0'
-                    : (h >= 'a' && h <= 'f') ? h - 'a' + 10
-                    : (h >= 'A' && h <= 'F') ? h - 'A' + 10 : -1;
+        const int x = hex_digit(h);
         if (x < 0) return false;
         v = v * 16 + std::uint32_t(x);
     }

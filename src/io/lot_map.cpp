@@ -1,6 +1,7 @@
 // Lot maps (lot_map.hpp): a lot file's properties -> start rules and attributes.
 #include "proclod/lot_map.hpp"
 #include "core/files.hpp"
+#include "geometry/color.hpp"
 
 #include <toml++/toml.h>
 
@@ -266,11 +267,9 @@ std::optional<std::string> parse_color(const std::string& text) {
     for (char c : text)
         if (!std::isspace(static_cast<unsigned char>(c)) && c != '_')
             s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const auto hex = [](const std::string& h) {
-        return std::all_of(h.begin(), h.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
-    };
-    if (s.size() == 7 && s[0] == '#' && hex(s.substr(1))) return s;
-    if (s.size() == 4 && s[0] == '#' && hex(s.substr(1))) return std::string{'#', s[1], s[1], s[2], s[2], s[3], s[3]};
+    // "#rgb" is short for "#rrggbb"; the result is what color() in the rules reads.
+    if (s.size() == 4 && s[0] == '#') s = std::string{'#', s[1], s[1], s[2], s[2], s[3], s[3]};
+    if (geometry::parse_hex_color(s)) return s;
     // The colour names most used on OSM buildings and roofs (CSS values).
     static const std::map<std::string, std::string> names{
         {"white", "#ffffff"},     {"black", "#000000"},     {"grey", "#808080"},      {"gray", "#808080"},
