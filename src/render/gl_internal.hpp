@@ -116,9 +116,9 @@ std::string egl_error_name(EGLint error);
 /// A GL error as text, or "" when glGetError reports none (drains the queue).
 std::string gl_error_text();
 
-/// sRGB 8-bit -> linear (proclod::srgb_to_linear of v / 255; the shader
-/// encodes the output with its inverse).
-float srgb_to_linear(std::uint8_t v);
+/// An 8-bit sRGB colour as linear RGBA (proclod::srgb_to_linear of each
+/// component / 255; the shader encodes the output with its inverse).
+glm::vec4 linear_color(glm::u8vec3 srgb, float alpha = 1.0f);
 
 /// Undoes the premultiplication that blending and filtering over a
 /// transparent (0, 0, 0, 0) background leave: rgb /= alpha.

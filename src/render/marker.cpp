@@ -59,10 +59,6 @@ struct Layer {
     }
 };
 
-glm::vec4 linear(glm::u8vec3 srgb, float alpha = 1.0f) {
-    return {render::srgb_to_linear(srgb.r), render::srgb_to_linear(srgb.g), render::srgb_to_linear(srgb.b), alpha};
-}
-
 }  // namespace
 
 std::vector<Model> camera_marker_layers(const CameraMarker& marker, double metres_per_pixel) {
@@ -79,11 +75,11 @@ std::vector<Model> camera_marker_layers(const CameraMarker& marker, double metre
 
     Layer casing, path, fill, outline, body;
     const glm::u8vec3 black{20, 20, 20}, white{255, 255, 255};
-    casing.color = linear(black);
-    path.color = linear(white);
-    fill.color = linear(marker.color, 0.3f);
-    outline.color = linear(black);
-    body.color = linear(marker.color);
+    casing.color = render::linear_color(black);
+    path.color = render::linear_color(white);
+    fill.color = render::linear_color(marker.color, 0.3f);
+    outline.color = render::linear_color(black);
+    body.color = render::linear_color(marker.color);
 
     // The path: white on a dark casing, so it shows on any colour.
     std::vector<glm::dvec2> line;

@@ -12,7 +12,10 @@ namespace proclod {
 
 namespace render {
 
-float srgb_to_linear(std::uint8_t v) { return proclod::srgb_to_linear(v / 255.0f); }
+glm::vec4 linear_color(glm::u8vec3 srgb, float alpha) {
+    const auto linear = [](std::uint8_t v) { return proclod::srgb_to_linear(v / 255.0f); };
+    return {linear(srgb.r), linear(srgb.g), linear(srgb.b), alpha};
+}
 
 void unpremultiply(std::vector<std::uint8_t>& rgba) {
     for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
@@ -82,16 +85,12 @@ glm::u8vec3 hsv_to_rgb(double h, double s, double v) {
                        std::uint8_t(std::lround(c[2] * 255)));
 }
 
-glm::vec4 linear_override(glm::u8vec3 srgb) {
-    return {render::srgb_to_linear(srgb.r), render::srgb_to_linear(srgb.g), render::srgb_to_linear(srgb.b), 1.0f};
-}
-
 glm::vec4 leaf_color(const Model& model, const Leaf& leaf, ColorBy by) {
     switch (by) {
     case ColorBy::None: return glm::vec4(0.0f);
-    case ColorBy::Lod: return linear_override(lod_color(leaf.lod_kind, leaf.keep));
+    case ColorBy::Lod: return render::linear_color(lod_color(leaf.lod_kind, leaf.keep));
     case ColorBy::Tags:
-        return linear_override(tag_color(leaf.rule < model.names.size() ? std::string_view(model.names[leaf.rule])
+        return render::linear_color(tag_color(leaf.rule < model.names.size() ? std::string_view(model.names[leaf.rule])
                                                                           : std::string_view()));
     }
     return glm::vec4(0.0f);
