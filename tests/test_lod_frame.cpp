@@ -72,6 +72,24 @@ TEST(KeepLevel, RoundsUpToTheLevelGrid) {
     EXPECT_EQ(keep_level(12.345, 0), 1235);  // continuous: hundredths of a percent
 }
 
+TEST(LodForm, KeepGivesKindAndLevel) {
+    using K = Leaf::LodKind;
+    auto form = [](double keep, int levels = 20) {
+        const LodForm f = lod_form(keep, 10.0, levels);
+        return std::make_pair(f.kind, f.level);
+    };
+    EXPECT_EQ(form(-1.0), std::make_pair(K::Culled, -1));
+    EXPECT_EQ(form(0.0), std::make_pair(K::Impostor, -1));
+    EXPECT_EQ(form(9.9), std::make_pair(K::Impostor, -1));
+    EXPECT_EQ(form(10.0), std::make_pair(K::Reduced, 2));
+    EXPECT_EQ(form(50.0), std::make_pair(K::Reduced, 10));
+    EXPECT_EQ(form(99.99), std::make_pair(K::Full, 20));  // rounds up to the full level
+    EXPECT_EQ(form(100.0), std::make_pair(K::Full, 20));
+    EXPECT_EQ(form(250.0), std::make_pair(K::Full, 20));
+    EXPECT_EQ(form(50.0, 0), std::make_pair(K::Reduced, 5000));  // continuous
+    EXPECT_EQ(form(100.0, 0), std::make_pair(K::Full, 10000));
+}
+
 TEST_F(LodFrameTest, KeepAllGivesTheFullModel) {
     Diagnostics d;
     LodPipeline lp;

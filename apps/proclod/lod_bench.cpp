@@ -134,7 +134,7 @@ StrategyResult run_engine(const LodPipeline& lp, const std::vector<Lot>& lots, c
         if (l.lod_group < 0 && l.mesh >= 0) static_tris += model.meshes[std::size_t(l.mesh)].triangle_count();
     r.setup_seconds = since(t0);
 
-    std::vector<std::int32_t> level(products.size());
+    std::vector<LodForm> form(products.size());
     for (int i = first; i <= last; ++i) {
         const auto t = Clock::now();
         const Camera cam = lp.config.camera_at_frame(i);
@@ -142,21 +142,18 @@ StrategyResult run_engine(const LodPipeline& lp, const std::vector<Lot>& lots, c
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, products.size(), 1024),
                           [&](const tbb::blocked_range<std::size_t>& rg) {
                               for (std::size_t p = rg.begin(); p != rg.end(); ++p) {
-                                  const double k = lp.keep->eval(products[p], env);
-                                  level[p] = k < 0 ? LodScene::kCulled
-                                             : k >= 100 ? levels
-                                             : k < settings.min_keep ? LodScene::kImpostor
-                                                                     : keep_level(k, levels);
+                                  form[p] = lod_form(lp.keep->eval(products[p], env), settings.min_keep, levels);
                               }
                           });
         std::uint64_t tris = static_tris;
         for (std::size_t p = 0; p < products.size(); ++p) {
-            if (level[p] == LodScene::kCulled) continue;
-            if (level[p] == LodScene::kImpostor) {
+            if (form[p].kind == Leaf::LodKind::Culled) continue;
+            if (form[p].kind == Leaf::LodKind::Impostor) {
                 tris += 2;
                 continue;
             }
-            for (std::int32_t li : parts_of[p]) tris += chain[model.leaves[std::size_t(li)].mesh][std::size_t(level[p])];
+            for (std::int32_t li : parts_of[p])
+                tris += chain[model.leaves[std::size_t(li)].mesh][std::size_t(form[p].level)];
         }
         r.frame_seconds.push_back(since(t));
         r.frame_triangles.push_back(tris);

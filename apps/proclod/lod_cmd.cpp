@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
 
 namespace proclod::cli {
 namespace {
@@ -26,12 +27,16 @@ nlohmann::ordered_json frame_json(int frame, const FrameStats& s) {
 /// Triangles per LoD level and a histogram of group keeps (10 bins).
 void add_frame_detail(nlohmann::ordered_json& j, const Model& frame, const FrameChoice& choice) {
     std::map<std::int32_t, std::uint64_t> per_level;
-    for (const Leaf& l : frame.leaves)
-        if (l.lod_kind != Leaf::LodKind::None && l.mesh >= 0)
-            per_level[l.level] += frame.meshes[std::size_t(l.mesh)].triangle_count();
+    std::optional<std::uint64_t> impostor;
+    for (const Leaf& l : frame.leaves) {
+        if (l.lod_kind == Leaf::LodKind::None || l.mesh < 0) continue;
+        const std::uint64_t tris = frame.meshes[std::size_t(l.mesh)].triangle_count();
+        if (l.lod_kind == Leaf::LodKind::Impostor) impostor = impostor.value_or(0) + tris;
+        else per_level[l.level] += tris;
+    }
     nlohmann::ordered_json levels = nlohmann::ordered_json::object();
-    for (const auto& [level, tris] : per_level)
-        levels[level == LodScene::kImpostor ? std::string("impostor") : std::to_string(level)] = tris;
+    if (impostor) levels["impostor"] = *impostor;
+    for (const auto& [level, tris] : per_level) levels[std::to_string(level)] = tris;
     j["triangles_per_level"] = levels;
     std::vector<std::uint64_t> bins(11, 0);  // [0,10) ... [90,100), 100; culled apart
     std::uint64_t culled = 0;

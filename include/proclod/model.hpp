@@ -39,7 +39,9 @@ struct Leaf {
     std::int32_t asset = -1;    ///< index into Model::assets when the mesh is an inserted asset
     glm::mat4 transform{1.0f};  ///< mesh frame -> world (identity for geometry stored in world space)
     float keep = -1.0f;         ///< LoD keep factor, -1 when no LoD was applied
-    std::int32_t level = -1;    ///< LoD level, -1 when no LoD was applied
+    /// LoD level (of the configuration's levels) of a Full or Reduced form,
+    /// -1 for an impostor and when no LoD was applied.
+    std::int32_t level = -1;
     /// Model::lod_groups index for a product of InsertLoD (its mesh is the
     /// full asset; a frame picks the level), -1 for everything else.
     std::int32_t lod_group = -1;
@@ -47,8 +49,11 @@ struct Leaf {
     /// with the same transform: this is part `part` of `parts`.
     std::uint16_t part = 0;
     std::uint16_t parts = 1;
-    /// What a LoD frame made of an InsertLoD product.
-    enum class LodKind : std::uint8_t { None, Full, Reduced, Impostor };
+    /// What a LoD frame made of an InsertLoD product: the one encoding of a
+    /// LoD form, for leaves, draw batches and a frame's choice per group
+    /// (with a level for Full and Reduced). None: no LoD applied. Culled: the
+    /// frame shows nothing of it, so no leaf or draw batch ever has it.
+    enum class LodKind : std::uint8_t { None, Full, Reduced, Impostor, Culled };
     LodKind lod_kind = LodKind::None;
 };
 

@@ -175,7 +175,7 @@ struct RenderOptions {
 
 /// color_by Lod colours, sRGB (the output colour where the light is flat,
 /// i.e. ambient = 1, diffuse = 0):
-///   None (not InsertLoD)   light grey  (200, 200, 200)
+///   None (not InsertLoD)   light grey  (200, 200, 200), Culled alike
 ///   Full                   green       ( 40, 180,  60)
 ///   Reduced                from yellow (250, 220,  40) at keep 100
 ///                          to red      (220,  40,  30) at keep 0, linear in keep

@@ -456,8 +456,9 @@ void GltfBuilder::append_extras(std::string& out, const Leaf& leaf) const {
     if (leaf.keep >= 0) {
         out += ",\"keep\":";
         append_real(out, leaf.keep);
+        // The file's encoding of the form: the level, -2 for an impostor.
         out += ",\"level\":";
-        out += std::to_string(leaf.level);
+        out += std::to_string(leaf.lod_kind == Leaf::LodKind::Impostor ? -2 : leaf.level);
     }
     out += '}';
 }

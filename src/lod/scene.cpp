@@ -70,6 +70,16 @@ std::int32_t keep_level(double keep, int levels) {
     return std::int32_t(std::clamp(l, 0.0, double(levels)));
 }
 
+LodForm lod_form(double keep, double min_keep, int levels) {
+    const std::int32_t full = levels > 0 ? levels : kContinuousSteps;
+    if (keep < 0.0) return {Leaf::LodKind::Culled, -1};
+    if (keep >= 100.0) return {Leaf::LodKind::Full, full};
+    if (keep < min_keep) return {Leaf::LodKind::Impostor, -1};
+    // Just under 100 may round up to the full level.
+    const std::int32_t level = keep_level(keep, levels);
+    return {level >= full ? Leaf::LodKind::Full : Leaf::LodKind::Reduced, level};
+}
+
 LodScene::LodScene(Model model, LodSettings settings, LevelCache& cache, Diagnostics& diags)
     : model_(std::move(model)), settings_(std::move(settings)), cache_(cache) {
     const std::size_t meshes = model_.meshes.size();
@@ -179,13 +189,14 @@ void LodScene::draw(const FrameChoice& choice, DrawList& out, Diagnostics& diags
         return std::size_t(index);
     };
     for (const LodLeaf& l : lod_leaves_) {
+        const Leaf::LodKind kind = choice.kind[std::size_t(l.group)];
         const std::int32_t level = choice.level[std::size_t(l.group)];
-        if (level == kCulled) {
+        if (kind == Leaf::LodKind::Culled) {
             ++st.culled;
             continue;
         }
         std::size_t b = 0;
-        if (level == kImpostor) {
+        if (kind == Leaf::LodKind::Impostor) {
             // One quad per asset instance, carried by its first part.
             if (!l.first_part) continue;
             ++st.impostor;
@@ -198,7 +209,7 @@ void LodScene::draw(const FrameChoice& choice, DrawList& out, Diagnostics& diags
                 nb.material = &impostor_materials_[std::size_t(l.asset)];
             });
         } else {
-            const bool full = level >= levels;
+            const bool full = kind == Leaf::LodKind::Full;
             if (full) ++st.full;
             else ++st.reduced;
             std::int32_t& index = dense ? slot[std::size_t(l.pair) * stride + std::size_t(std::min(level, levels))]
@@ -305,7 +316,6 @@ FrameStats standard_lod_frame(const Program& rewritten, const std::vector<Lot>& 
     LodScene scene(derive(rewritten, lots, options, diags), s, unused, diags);
     FrameChoice choice = scene.choose(keep, camera);
     const Model& m = scene.model();
-    const int levels = settings.levels > 0 ? settings.levels : kContinuousSteps;
     FrameStats st = choice.stats;
     if (model_out) *model_out = scene.build(choice, diags);  // for writing; not part of the baseline's work
     for (const Leaf& l : m.leaves) {
@@ -315,14 +325,15 @@ FrameStats standard_lod_frame(const Program& rewritten, const std::vector<Lot>& 
             st.triangles += full.triangle_count();
             continue;
         }
+        const Leaf::LodKind kind = choice.kind[std::size_t(l.lod_group)];
         const std::int32_t level = choice.level[std::size_t(l.lod_group)];
         std::uint64_t tris = 0;
-        if (level == LodScene::kCulled) ++st.culled;
-        else if (level == LodScene::kImpostor) {
+        if (kind == Leaf::LodKind::Culled) ++st.culled;
+        else if (kind == Leaf::LodKind::Impostor) {
             if (l.part != 0) continue;
             ++st.impostor;
             tris = 2;
-        } else if (level >= levels) {
+        } else if (kind == Leaf::LodKind::Full) {
             ++st.full;
             tris = full.triangle_count();
         } else {
@@ -376,20 +387,20 @@ float level_keep(std::int32_t level, int levels) {
 FrameChoice LodScene::evaluate(const KeepProgram& keep, const Camera& camera, Diagnostics& diags) const {
     const auto t0 = std::chrono::steady_clock::now();
     FrameChoice out = choose(keep, camera);
-    const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
     FrameStats& st = out.stats;
     st.triangles = static_tris_;
     for (const LodLeaf& l : lod_leaves_) {
+        const Leaf::LodKind kind = out.kind[std::size_t(l.group)];
         const std::int32_t level = out.level[std::size_t(l.group)];
         std::uint64_t tris = 0;
-        if (level == kCulled) ++st.culled;
-        else if (level == kImpostor) {
+        if (kind == Leaf::LodKind::Culled) ++st.culled;
+        else if (kind == Leaf::LodKind::Impostor) {
             // One quad per asset instance, carried by its first part.
             if (!l.first_part) continue;
             ++st.impostor;
             tris = 2;
         }
-        else if (level >= levels) { ++st.full; tris = l.full_tris; }
+        else if (kind == Leaf::LodKind::Full) { ++st.full; tris = l.full_tris; }
         else { ++st.reduced; tris = std::uint64_t(level_triangles(l.mesh, level, diags)); }
         st.triangles += tris;
         st.lod_triangles += tris;
@@ -403,17 +414,16 @@ FrameChoice LodScene::choose(const KeepProgram& keep, const Camera& camera) cons
     FrameChoice out;
     const std::size_t n = products_.size();
     out.keep.resize(n);
+    out.kind.resize(n);
     out.level.resize(n);
     const KeepEnv env(&camera, focus_);
-    const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t g = r.begin(); g != r.end(); ++g) {
             const double k = keep.eval(products_[g], env);
             out.keep[g] = float(k);
-            if (k < 0.0) out.level[g] = kCulled;
-            else if (k >= 100.0) out.level[g] = levels;
-            else if (k < settings_.min_keep) out.level[g] = kImpostor;
-            else out.level[g] = keep_level(k, settings_.levels);
+            const LodForm form = lod_form(k, settings_.min_keep, settings_.levels);
+            out.kind[g] = form.kind;
+            out.level[g] = form.level;
         }
     });
     out.stats.groups = n;
@@ -434,7 +444,6 @@ Model LodScene::build(const FrameChoice& choice, Diagnostics& diags) const {
     out.lod_groups = model_.lod_groups;
     out.focus_hits = model_.focus_hits;
     out.stats = model_.stats;
-    const int levels = settings_.levels > 0 ? settings_.levels : kContinuousSteps;
 
     std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> reduced_mesh;  // (mesh, level) -> out mesh
     std::map<std::int32_t, std::int32_t> quad_mesh;                              // mesh -> out mesh
@@ -447,10 +456,11 @@ Model LodScene::build(const FrameChoice& choice, Diagnostics& diags) const {
             continue;
         }
         const std::size_t g = std::size_t(l.lod_group);
+        const Leaf::LodKind kind = choice.kind[g];
         const std::int32_t level = choice.level[g];
         l.keep = choice.keep[g];
-        if (level == kCulled) continue;
-        if (level == kImpostor) {
+        if (kind == Leaf::LodKind::Culled) continue;
+        if (kind == Leaf::LodKind::Impostor) {
             if (l.part != 0) continue;
             auto [qi, fresh] = quad_mesh.emplace(l.asset, std::int32_t(out.meshes.size()));
             if (fresh) {
@@ -467,11 +477,11 @@ Model LodScene::build(const FrameChoice& choice, Diagnostics& diags) const {
             }
             l.mesh = qi->second;
             l.material = mi->second;
-            l.level = kImpostor;
+            l.level = -1;
             l.lod_kind = Leaf::LodKind::Impostor;
             l.part = 0;
             l.parts = 1;
-        } else if (level >= levels) {
+        } else if (kind == Leaf::LodKind::Full) {
             l.level = settings_.levels > 0 ? level : 100;
             l.lod_kind = Leaf::LodKind::Full;
         } else {

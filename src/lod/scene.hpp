@@ -45,19 +45,28 @@ struct LodSettings {
 /// The impostor folder is left to the caller.
 LodSettings lod_settings(const LodConfig& config);
 
-/// Per-frame choices: keep per group, level per group (levels = full,
-/// -2 impostor, -3 culled).
+/// The form a keep factor gives the InsertLoD products of a group (the table
+/// above): Full at level `levels` (also when a keep under 100 rounds up to
+/// it), Reduced at keep_level(keep, levels), Impostor or Culled at level -1.
+/// `levels` as LodSettings::levels (0: continuous, the levels then count
+/// hundredths of a percent).
+struct LodForm {
+    Leaf::LodKind kind = Leaf::LodKind::Full;
+    std::int32_t level = -1;
+};
+LodForm lod_form(double keep, double min_keep, int levels);
+
+/// Per-frame choices, per group: keep, and the form (lod_form) as a kind and
+/// a level.
 struct FrameChoice {
     std::vector<float> keep;
+    std::vector<Leaf::LodKind> kind;
     std::vector<std::int32_t> level;
     FrameStats stats;
 };
 
 class LodScene {
 public:
-    static constexpr std::int32_t kImpostor = -2;
-    static constexpr std::int32_t kCulled = -3;
-
     /// Takes the model derived from rewritten rules. `cache` must outlive the scene.
     LodScene(Model model, LodSettings settings, LevelCache& cache, Diagnostics& diags);
 

@@ -305,7 +305,8 @@ bool draw_marker(GlContext::Impl& impl, const CameraMarker& marker, const Camera
 
 glm::u8vec3 lod_color(Leaf::LodKind kind, float keep) {
     switch (kind) {
-    case Leaf::LodKind::None: return {200, 200, 200};
+    case Leaf::LodKind::None:
+    case Leaf::LodKind::Culled: return {200, 200, 200};
     case Leaf::LodKind::Full: return {40, 180, 60};
     case Leaf::LodKind::Reduced: {
         const float t = std::isfinite(keep) ? std::clamp(keep / 100.0f, 0.0f, 1.0f) : 0.0f;
