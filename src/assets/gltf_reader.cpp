@@ -60,6 +60,8 @@
 
 #include "assets/assets.hpp"
 #include "core/paths.hpp"
+#include "core/text.hpp"
+#include "geometry/mesh.hpp"
 
 #include <tiny_gltf.h>
 
@@ -397,31 +399,6 @@ bool all_finite(const glm::dmat4& m) {
         for (int r = 0; r < 4; ++r)
             if (!std::isfinite(m[c][r])) return false;
     return true;
-}
-
-void compute_normals(TriMesh& m) {
-    m.normals.assign(m.positions.size(), glm::vec3(0.0f));
-    for (std::size_t i = 0; i + 2 < m.indices.size(); i += 3) {
-        const glm::vec3 a = m.positions[m.indices[i]], b = m.positions[m.indices[i + 1]],
-                        c = m.positions[m.indices[i + 2]];
-        const glm::vec3 n = glm::cross(b - a, c - a);
-        for (int k = 0; k < 3; ++k) m.normals[m.indices[i + std::size_t(k)]] += n;
-    }
-    for (glm::vec3& n : m.normals) {
-        const float l = glm::length(n);
-        n = l > 0 && std::isfinite(l) ? n / l : glm::vec3(0, 1, 0);
-    }
-}
-
-std::uint64_t mesh_content_hash(const TriMesh& m) {
-    const auto bytes = [](const auto& v) {
-        return std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
-    };
-    std::uint64_t h = fnv1a64(bytes(m.positions));
-    h = fnv1a64(bytes(m.normals), h);
-    h = fnv1a64(bytes(m.uvs), h);
-    h = fnv1a64(bytes(m.indices), h);
-    return std::max<std::uint64_t>(1, h);
 }
 
 // ---------------------------------------------------------------- converter
@@ -794,7 +771,7 @@ bool Converter::read_primitive(int mesh_index, int primitive_index, bool mirrore
         }
     }
     if (m.indices.empty()) return false;
-    if (m.normals.empty()) compute_normals(m);
+    if (m.normals.empty()) geometry::compute_normals(m);
     if (mirrored) {
         for (glm::vec3& v : m.positions) v.x = -v.x;
         for (glm::vec3& n : m.normals) n.x = -n.x;
@@ -850,15 +827,9 @@ std::uint32_t Converter::material_for(int material) {
                 if (external) {
                     std::string decoded;  // percent-decoded (RFC 3986), as tinygltf looks it up
                     for (std::size_t i = 0; i < image.uri.size(); ++i) {
-                        const auto hex = [](char c) {
-                            return c >= '0' && c <= '9' ? c - '0'
-                                   : c >= 'a' && c <= 'f' ? c - 'a' + 10
-                                   : c >= 'A' && c <= 'F' ? c - 'A' + 10
-                                                          : -1;
-                        };
-                        if (image.uri[i] == '%' && i + 2 < image.uri.size() && hex(image.uri[i + 1]) >= 0 &&
-                            hex(image.uri[i + 2]) >= 0) {
-                            decoded += static_cast<char>(hex(image.uri[i + 1]) * 16 + hex(image.uri[i + 2]));
+                        if (image.uri[i] == '%' && i + 2 < image.uri.size() && hex_digit(image.uri[i + 1]) >= 0 &&
+                            hex_digit(image.uri[i + 2]) >= 0) {
+                            decoded += static_cast<char>(hex_digit(image.uri[i + 1]) * 16 + hex_digit(image.uri[i + 2]));
                             i += 2;
                         } else {
                             decoded += image.uri[i];
@@ -963,7 +934,7 @@ void Converter::finish_hashes() {
     for (const Leaf& leaf : out_.leaves) {
         if (leaf.asset < 0 || leaf.mesh < 0) continue;
         std::uint64_t& key = out_.mesh_keys[static_cast<std::size_t>(leaf.mesh)];
-        if (key == 0) key = mesh_content_hash(out_.meshes[static_cast<std::size_t>(leaf.mesh)]);
+        if (key == 0) key = std::max<std::uint64_t>(1, geometry::content_hash(out_.meshes[static_cast<std::size_t>(leaf.mesh)]));
         auto& keys = keys_of_asset[static_cast<std::size_t>(leaf.asset)];
         if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
     }
@@ -971,7 +942,7 @@ void Converter::finish_hashes() {
     for (std::size_t a = 0; a < out_.assets.size(); ++a) {
         const auto& keys = keys_of_asset[a];
         std::uint64_t h = fnv1a64(out_.assets[a]);
-        h = fnv1a64(std::string_view(reinterpret_cast<const char*>(keys.data()), keys.size() * sizeof(keys[0])), h);
+        h = fnv1a64_span(keys, h);
         out_.asset_hashes.push_back(std::max<std::uint64_t>(1, h));
     }
 }

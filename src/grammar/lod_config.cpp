@@ -4,6 +4,7 @@
 // focus selects sits in the file so later compilers can point into it.
 #include "grammar/tag_expr.hpp"
 #include "core/names.hpp"
+#include "core/text.hpp"
 #include "grammar/lod_config.hpp"
 
 #include <toml++/toml.h>
@@ -71,20 +72,13 @@ bool is_blank(std::string_view s) {
 }
 
 
-// "; did you mean 'x'?" for a near miss, else the list of valid names.
-// `open`/`close` decorate names: quotes for keys, brackets for tables.
+// "; did you mean 'x'?" for a near miss (nearest_names), else the list of
+// valid names. `open`/`close` decorate names: quotes for keys, brackets for tables.
 std::string suggestion(std::string_view word, KeyList valid, std::string_view open = "'",
                        std::string_view close = "'") {
-    std::string_view best;
-    std::size_t best_d = SIZE_MAX;
-    for (std::string_view v : valid) {
-        const std::size_t d = edit_distance(word, v);
-        if (d < best_d) best_d = d, best = v;
-    }
-    auto decorate = [&](std::string_view s) { return std::string(open) + std::string(s) + std::string(close); };
-    if (best_d <= 2 && best_d < best.size()) return "; did you mean " + decorate(best) + "?";
+    if (std::string near = did_you_mean(nearest_names(word, valid, 1), open, close); !near.empty()) return near;
     std::string list;
-    for (std::string_view v : valid) list += (list.empty() ? "" : ", ") + decorate(v);
+    for (std::string_view v : valid) list.append(list.empty() ? "" : ", ").append(open).append(v).append(close);
     return "; expected one of " + list;
 }
 
@@ -150,9 +144,7 @@ bool decode_unicode_escape(Cursor& c, int digits, std::string& out) {
     std::uint32_t v = 0;
     for (int d = 0; d < digits; ++d, c.advance()) {
         const char h = c.peek();
-        const int x = (h >= '0' && h <= '9') ? h - '0'
-                    : (h >= 'a' && h <= 'f') ? h - 'a' + 10
-                    : (h >= 'A' && h <= 'F') ? h - 'A' + 10 : -1;
+        const int x = hex_digit(h);
         if (x < 0) return false;
         v = v * 16 + std::uint32_t(x);
     }

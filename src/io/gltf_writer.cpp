@@ -82,6 +82,7 @@
 #include "io/stage.hpp"
 #include "core/paths.hpp"
 #include "core/files.hpp"
+#include "geometry/mesh.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -233,31 +234,15 @@ bool trs_matrix(const glm::mat4& m, glm::mat4& out) {
     return true;
 }
 
-glm::vec3 unit_or_up(glm::vec3 n) {
-    const float len = glm::length(n);
-    if (!(len > 0) || !std::isfinite(len)) return {0.0f, 1.0f, 0.0f};
-    return n / len;
-}
-
 // Normals as glTF wants them, unit length: the mesh's own, normalized, or,
-// when it has none, area-weighted vertex normals (each triangle adds its
-// unnormalized cross product, whose length is twice its area).
-void output_normals(const TriMesh& mesh, std::size_t index_count, std::vector<glm::vec3>& normals) {
+// when it has none, area-weighted vertex normals (geometry::vertex_normals).
+void output_normals(const TriMesh& mesh, std::vector<glm::vec3>& normals) {
     normals.clear();
     if (mesh.normals.size() == mesh.positions.size()) {
-        for (const glm::vec3& n : mesh.normals) normals.push_back(unit_or_up(n));
+        for (const glm::vec3& n : mesh.normals) normals.push_back(geometry::unit_or(n, glm::vec3(0.0f, 1.0f, 0.0f)));
         return;
     }
-    normals.assign(mesh.positions.size(), glm::vec3(0.0f));
-    for (std::size_t i = 0; i < index_count; i += 3) {
-        const std::uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
-        const glm::vec3 n = glm::cross(mesh.positions[b] - mesh.positions[a],
-                                       mesh.positions[c] - mesh.positions[a]);
-        normals[a] += n;
-        normals[b] += n;
-        normals[c] += n;
-    }
-    for (glm::vec3& n : normals) n = unit_or_up(n);
+    geometry::vertex_normals(mesh.positions, mesh.indices, normals);
 }
 
 // A copy of `mesh` with `m` applied, for the rare leaf whose transform glTF
@@ -844,7 +829,7 @@ void GltfBuilder::merged_primitives(const std::vector<const Bucket*>& buckets, s
             if (!identity) baked = bake(source, leaf.transform);
             const TriMesh& mesh = identity ? source : baked;
             const std::size_t index_count = mesh.indices.size() / 3 * 3;
-            output_normals(mesh, index_count, normals);
+            output_normals(mesh, normals);
             const auto base = static_cast<std::uint32_t>(scratch_positions_.size());
             scratch_positions_.insert(scratch_positions_.end(), mesh.positions.begin(), mesh.positions.end());
             scratch_normals_.insert(scratch_normals_.end(), normals.begin(), normals.end());
@@ -912,7 +897,7 @@ const VertexSet& GltfBuilder::family_vertices(std::size_t index, bool mirrored) 
         std::vector<glm::vec3> normals;
         for (std::int32_t member : family.members) {
             const TriMesh& mesh = model_.meshes[static_cast<std::size_t>(member)];
-            output_normals(mesh, mesh.indices.size() / 3 * 3, normals);
+            output_normals(mesh, normals);
             std::vector<std::uint32_t>& remap = family_remap_[static_cast<std::size_t>(member)];
             remap.resize(mesh.positions.size());
             for (std::size_t v = 0; v < mesh.positions.size(); ++v) {

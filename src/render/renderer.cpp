@@ -1,6 +1,7 @@
 // Pictures of a model: the camera's view and projection fitted to the
 // model's bounds, leaf colours for the LoD and tag views, and pixel helpers.
 #include "render/gl_internal.hpp"
+#include "core/hash.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -11,7 +12,10 @@ namespace proclod {
 
 namespace render {
 
-float srgb_to_linear(std::uint8_t v) { return proclod::srgb_to_linear(v / 255.0f); }
+glm::vec4 linear_color(glm::u8vec3 srgb, float alpha) {
+    const auto linear = [](std::uint8_t v) { return proclod::srgb_to_linear(v / 255.0f); };
+    return {linear(srgb.r), linear(srgb.g), linear(srgb.b), alpha};
+}
 
 void unpremultiply(std::vector<std::uint8_t>& rgba) {
     for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
@@ -81,16 +85,12 @@ glm::u8vec3 hsv_to_rgb(double h, double s, double v) {
                        std::uint8_t(std::lround(c[2] * 255)));
 }
 
-glm::vec4 linear_override(glm::u8vec3 srgb) {
-    return {render::srgb_to_linear(srgb.r), render::srgb_to_linear(srgb.g), render::srgb_to_linear(srgb.b), 1.0f};
-}
-
 glm::vec4 leaf_color(const Model& model, const Leaf& leaf, ColorBy by) {
     switch (by) {
     case ColorBy::None: return glm::vec4(0.0f);
-    case ColorBy::Lod: return linear_override(lod_color(leaf.lod_kind, leaf.keep));
+    case ColorBy::Lod: return render::linear_color(lod_color(leaf.lod_kind, leaf.keep));
     case ColorBy::Tags:
-        return linear_override(tag_color(leaf.rule < model.names.size() ? std::string_view(model.names[leaf.rule])
+        return render::linear_color(tag_color(leaf.rule < model.names.size() ? std::string_view(model.names[leaf.rule])
                                                                           : std::string_view()));
     }
     return glm::vec4(0.0f);
@@ -305,7 +305,8 @@ bool draw_marker(GlContext::Impl& impl, const CameraMarker& marker, const Camera
 
 glm::u8vec3 lod_color(Leaf::LodKind kind, float keep) {
     switch (kind) {
-    case Leaf::LodKind::None: return {200, 200, 200};
+    case Leaf::LodKind::None:
+    case Leaf::LodKind::Culled: return {200, 200, 200};
     case Leaf::LodKind::Full: return {40, 180, 60};
     case Leaf::LodKind::Reduced: {
         const float t = std::isfinite(keep) ? std::clamp(keep / 100.0f, 0.0f, 1.0f) : 0.0f;
@@ -317,11 +318,7 @@ glm::u8vec3 lod_color(Leaf::LodKind kind, float keep) {
 }
 
 glm::u8vec3 tag_color(std::string_view rule_name) {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
-    for (unsigned char c : rule_name) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
+    const std::uint64_t h = fnv1a64(rule_name);
     return hsv_to_rgb(double(h >> 11) * 0x1p-53, 0.65, 0.9);
 }
 
