@@ -33,8 +33,3 @@ Polygon rectangle(vec2 lo, vec2 hi);
 void largest_inner_rectangle(const std::vector<Polygon>& ps, vec2& lo, vec2& hi);
 
 }  // namespace proclod::geometry
-
-namespace proclod {
-/// The former namespace name of the 2D booleans, kept while src/interp still uses it.
-namespace poly2 = geometry;
-}  // namespace proclod

@@ -64,8 +64,3 @@ std::uint64_t vertex_count(const PolyMesh& mesh);
 std::vector<std::vector<std::vector<vec2>>> offset(const std::vector<std::vector<vec2>>& loops, double d);
 
 }  // namespace proclod::geometry
-
-namespace proclod {
-/// The kernel's former namespace name, kept while src/interp still uses it.
-namespace poly = geometry;
-}  // namespace proclod

@@ -30,10 +30,3 @@ struct RoofParams {
 std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params);
 
 }  // namespace proclod::geometry
-
-namespace proclod {
-// Their former names in namespace proclod, kept while src/interp still uses them.
-using geometry::build_roof;
-using geometry::RoofKind;
-using geometry::RoofParams;
-}  // namespace proclod

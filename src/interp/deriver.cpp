@@ -178,7 +178,7 @@ Deriver::Deriver(Shared& shared, const Lot& lot, std::uint64_t seed, LotResult& 
     g->poly.faces.push_back(face);
     initial_.geom = g;
     initial_.material = std::make_shared<MaterialState>();
-    vec3 n = poly::normal(face.outer);
+    vec3 n = geometry::normal(face.outer);
     if (glm::length(n) < 0.5) n = vec3(0, 1, 0);
     vec3 x = face.outer.size() >= 2 ? face.outer[1] - face.outer[0] : vec3(1, 0, 0);
     x -= n * glm::dot(x, n);
@@ -351,7 +351,7 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
                 produced |= exec_op(st, cur, f, depth);
                 // Any operation that grew the geometry past the limit stops the lot.
                 if (cur.geom && !cur.geom->poly.faces.empty() &&
-                    !shape_vertices_ok(poly::vertex_count(cur.geom->poly), st.loc, st.name.c_str()))
+                    !shape_vertices_ok(geometry::vertex_count(cur.geom->poly), st.loc, st.name.c_str()))
                     return true;
                 break;
             case CallKind::Rule: {
@@ -414,9 +414,9 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
         for (const Face& face : s.geom->poly.faces) {
             verts.clear();
             idx.clear();
-            poly::triangulate(face, verts, idx);
+            geometry::triangulate(face, verts, idx);
             if (idx.empty()) continue;
-            vec3 n = glm::normalize(s.rot * poly::normal(face.outer));
+            vec3 n = glm::normalize(s.rot * geometry::normal(face.outer));
             if (!std::isfinite(n.x)) n = vec3(0, 1, 0);
             std::uint32_t base = std::uint32_t(m.positions.size());
             for (const vec3& v : verts) {

@@ -23,7 +23,7 @@ double geometry_area(const Geometry& g) {
         }
         return a;
     }
-    for (const Face& f : g.poly.faces) a += poly::area(f);
+    for (const Face& f : g.poly.faces) a += geometry::area(f);
     return a;
 }
 

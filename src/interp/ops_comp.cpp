@@ -80,7 +80,7 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
     std::vector<int> owner(nf, -1);
     std::vector<vec3> normals(nf);
     for (std::size_t i = 0; i < nf; ++i) {
-        vec3 n = poly::normal(faces.faces[i].outer);
+        vec3 n = geometry::normal(faces.faces[i].outer);
         normals[i] = n;
         if (glm::length(n) < 0.5) continue;  // degenerate face
         vec3 nw = cur.rot * n;

@@ -105,11 +105,11 @@ bool round_primitive(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, Op 
         disk.outer.push_back(vec3(0.5 + 0.5 * std::cos(a), 0, 0.5 - 0.5 * std::sin(a)) * vec3(sz.x, 1, sz.z));
     }
     base.faces.push_back(disk);
-    PolyMesh m = op == Op::PrimitiveDisk ? base : poly::extrude(base, vec3(0, 1, 0), sz.y);
+    PolyMesh m = op == Op::PrimitiveDisk ? base : geometry::extrude(base, vec3(0, 1, 0), sz.y);
     if (op == Op::PrimitiveCone) {
         vec3 apex(0.5 * sz.x, sz.y, 0.5 * sz.z);
         m.faces.clear();
-        m.faces.push_back(Face{poly::reversed(disk.outer), {}});
+        m.faces.push_back(Face{geometry::reversed(disk.outer), {}});
         for (int k = 0; k < nseg; ++k) m.faces.push_back(Face{{disk.outer[k], disk.outer[(k + 1) % nseg], apex}, {}});
     }
     cur.geom = make_poly(std::move(m));

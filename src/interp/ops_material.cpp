@@ -1,26 +1,16 @@
 // The material and the attributes of a shape: color, set, texture.
 #include "interp/ops.hpp"
 
+#include "geometry/color.hpp"
+
 #include <algorithm>
+#include <optional>
 
 namespace proclod::interp {
 
 using namespace ast;
 
 namespace {
-
-bool parse_hex_color(const std::string& s, glm::dvec3& out) {
-    if (s.size() != 7 || s[0] != '#') return false;
-    unsigned v = 0;
-    for (std::size_t i = 1; i < 7; ++i) {
-        char c = s[i];
-        int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
-        if (d < 0) return false;
-        v = v * 16 + unsigned(d);
-    }
-    out = glm::dvec3(double((v >> 16) & 255), double((v >> 8) & 255), double(v & 255)) / 255.0;
-    return true;
-}
 
 MaterialState& edit_material(Shape& s) {
     auto m = std::make_shared<MaterialState>(s.material ? *s.material : MaterialState{});
@@ -34,10 +24,12 @@ bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     glm::dvec3 rgb(1.0);
     if (st.args.size() == 1) {
         std::string hex = d.eval(*st.args[0], cur, f).as_string();
-        if (!parse_hex_color(hex, rgb)) {
+        const std::optional<glm::dvec3> parsed = geometry::parse_hex_color(hex);
+        if (!parsed) {
             d.shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\"");
             return false;
         }
+        rgb = *parsed;
     } else {
         for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i)
             rgb[int(i)] = std::clamp(d.eval_float(*st.args[i], cur, f), 0.0, 1.0);
@@ -72,8 +64,7 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     else if (name == "material.color.g") component(1);
     else if (name == "material.color.b") component(2);
     else if (name == "material.color.rgb" || name == "material.color") {
-        glm::dvec3 rgb;
-        if (parse_hex_color(v.as_string(), rgb)) m.set_color(rgb);
+        if (const std::optional<glm::dvec3> parsed = geometry::parse_hex_color(v.as_string())) m.set_color(*parsed);
     } else if (name == "material.opacity") m.mat.color.a = float(std::clamp(v.as_float(), 0.0, 1.0));
     else if (name == "material.colormap" || name == "material.map") m.mat.texture = v.as_string();
     else if (name == "material.name") m.name = v.as_string();

@@ -25,7 +25,7 @@ bool ops::extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     }
     if (!cur.geom || cur.geom->poly.faces.empty()) return false;
     const Face& first = cur.geom->poly.faces[0];
-    vec3 n = poly::normal(first.outer);
+    vec3 n = geometry::normal(first.outer);
     if (glm::length(n) < 0.5) {
         d.shared_.diags.warning(st.loc, "extrude of a degenerate polygon (zero area); nothing extruded");
         return false;
@@ -33,8 +33,8 @@ bool ops::extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     vec3 dir = n;
     if (mode.rfind("world.up", 0) == 0) dir = glm::transpose(cur.rot) * vec3(0, 1, 0);
     // Each face becomes a prism: its n vertices make 2n for the caps and 4n for the sides.
-    if (!d.shape_vertices_ok(6 * poly::vertex_count(cur.geom->poly), st.loc, "extrude")) return false;
-    PolyMesh m = poly::extrude(cur.geom->poly, dir, h);
+    if (!d.shape_vertices_ok(6 * geometry::vertex_count(cur.geom->poly), st.loc, "extrude")) return false;
+    PolyMesh m = geometry::extrude(cur.geom->poly, dir, h);
     if (mode == "world.up.flatTop") {
         // Flatten the top at the highest base vertex plus h.
         double top = -1e300;
@@ -75,7 +75,7 @@ std::vector<vec2> clip_half(const std::vector<vec2>& poly, vec2 nrm, double c) {
 bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
     if (!cur.geom || cur.geom->poly.faces.empty()) return true;
     const Face& face = cur.geom->poly.faces[0];
-    vec3 n = poly::normal(face.outer);
+    vec3 n = geometry::normal(face.outer);
     if (glm::length(n) < 0.5) return true;
     double dist = d.eval_float(*st.args[0], cur, f);
     if (!std::isfinite(dist) || dist < 0) dist = 0;
@@ -108,7 +108,7 @@ bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
     }
     auto emit = [&](std::vector<vec2> poly2, int part) {
         if (poly2.size() < 3 || part < 0) return;
-        if (std::fabs(poly::signed_area(poly2)) < 1e-9) return;
+        if (std::fabs(geometry::signed_area(poly2)) < 1e-9) return;
         Shape c = d.child_of(cur);
         Face fc;
         for (const vec2& q : poly2) fc.outer.push_back(o + ex * q.x + ey * q.y);
@@ -137,7 +137,7 @@ bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
 bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
     if (!cur.geom || cur.geom->poly.faces.empty()) return false;
     const Face& face = cur.geom->poly.faces[0];
-    vec3 n = poly::normal(face.outer);
+    vec3 n = geometry::normal(face.outer);
     if (glm::length(n) < 0.5) return false;
     double dist = d.eval_float(*st.args[0], cur, f);
     if (!std::isfinite(dist)) dist = 0;
@@ -156,8 +156,8 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
     };
     std::vector<std::vector<vec2>> loops{to2(face.outer)};
     for (const auto& h : face.holes) loops.push_back(to2(h));
-    // CGA: offset(d) grows for d > 0, shrinks for d < 0; poly::offset insets for d > 0.
-    auto result = poly::offset(loops, -dist);
+    // CGA: offset(d) grows for d > 0, shrinks for d < 0; geometry::offset insets for d > 0.
+    auto result = geometry::offset(loops, -dist);
     PolyMesh inside;
     for (const auto& polyloops : result) {
         Face fc;
@@ -171,7 +171,7 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
         if (mode == "border" && dist < 0) {
             keep.faces.clear();
             Face fc = face;
-            for (const Face& in : inside.faces) fc.holes.push_back(poly::reversed(in.outer));
+            for (const Face& in : inside.faces) fc.holes.push_back(geometry::reversed(in.outer));
             keep.faces.push_back(std::move(fc));
         }
         cur.geom = make_poly(std::move(keep));
@@ -185,7 +185,7 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
             c.geom = make_poly(inside);
         } else if (sel == "border") {
             Face fc = face;
-            for (const Face& in : inside.faces) fc.holes.push_back(poly::reversed(in.outer));
+            for (const Face& in : inside.faces) fc.holes.push_back(geometry::reversed(in.outer));
             PolyMesh pm;
             pm.faces.push_back(std::move(fc));
             c.geom = make_poly(std::move(pm));
@@ -209,12 +209,12 @@ struct Plane2D {
     int u = 0, v = 2, w = 1;
     double wpos = 0.0;
     bool flip = false;  ///< mapping (u, v, w) is left-handed relative to the face normal
-    std::vector<poly2::Polygon> polys;
+    std::vector<geometry::Polygon> polys;
 };
 
 bool to_plane(const Shape& s, Plane2D& pl) {
     if (!s.geom || s.geom->asset || s.geom->poly.faces.empty()) return false;
-    vec3 n = poly::normal(s.geom->poly.faces[0].outer);
+    vec3 n = geometry::normal(s.geom->poly.faces[0].outer);
     if (glm::length(n) < 0.5) return false;
     int w = std::fabs(n.y) >= std::fabs(n.x) && std::fabs(n.y) >= std::fabs(n.z) ? 1 : std::fabs(n.z) >= std::fabs(n.x) ? 2 : 0;
     pl.w = w;
@@ -226,10 +226,10 @@ bool to_plane(const Shape& s, Plane2D& pl) {
     pl.flip = glm::dot(glm::cross(eu, ev), n) < 0;
     pl.wpos = s.geom->poly.faces[0].outer[0][w];
     for (const Face& f : s.geom->poly.faces) {
-        poly2::Polygon p;
+        geometry::Polygon p;
         for (const vec3& q : f.outer) p.outer.emplace_back(q[pl.u], q[pl.v]);
         for (const auto& h : f.holes) {
-            poly2::Loop l;
+            geometry::Loop l;
             for (const vec3& q : h) l.emplace_back(q[pl.u], q[pl.v]);
             p.holes.push_back(std::move(l));
         }
@@ -242,9 +242,9 @@ bool to_plane(const Shape& s, Plane2D& pl) {
     return true;
 }
 
-PolyMesh from_plane(const Plane2D& pl, const std::vector<poly2::Polygon>& ps) {
+PolyMesh from_plane(const Plane2D& pl, const std::vector<geometry::Polygon>& ps) {
     PolyMesh m;
-    auto lift = [&](const poly2::Loop& l) {
+    auto lift = [&](const geometry::Loop& l) {
         std::vector<vec3> out;
         for (const vec2& q : l) {
             vec3 p(0.0);
@@ -256,7 +256,7 @@ PolyMesh from_plane(const Plane2D& pl, const std::vector<poly2::Polygon>& ps) {
         if (pl.flip) std::reverse(out.begin(), out.end());
         return out;
     };
-    for (const poly2::Polygon& p : ps) {
+    for (const geometry::Polygon& p : ps) {
         Face f;
         f.outer = lift(p.outer);
         for (const auto& h : p.holes) f.holes.push_back(lift(h));
@@ -275,33 +275,33 @@ bool subshape(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth,
     for (const auto& p : pl.polys)
         for (const vec2& q : p.outer) b.extend(vec3(q, 0.0));
     vec2 lo(b.min), hi(b.max);
-    std::vector<poly2::Polygon> shape;
+    std::vector<geometry::Polygon> shape;
     if (op == Op::InnerRectangle) {
         vec2 rlo, rhi;
-        poly2::largest_inner_rectangle(pl.polys, rlo, rhi);
-        if (rhi.x > rlo.x && rhi.y > rlo.y) shape.push_back(poly2::rectangle(rlo, rhi));
+        geometry::largest_inner_rectangle(pl.polys, rlo, rhi);
+        if (rhi.x > rlo.x && rhi.y > rlo.y) shape.push_back(geometry::rectangle(rlo, rhi));
     } else {
         std::vector<double> w;
         for (const auto& a : st.args) w.push_back(std::max(0.0, d.eval_float(*a, cur, f)));
         // In the scope's (u, v) plane the front edge is at high v (lots) or low v (facades: bottom).
         bool lot = pl.w == 1;
-        auto front = [&](double t) { return lot ? poly2::rectangle(vec2(lo.x, hi.y - t), hi) : poly2::rectangle(lo, vec2(hi.x, lo.y + t)); };
-        auto back = [&](double t) { return lot ? poly2::rectangle(lo, vec2(hi.x, lo.y + t)) : poly2::rectangle(vec2(lo.x, hi.y - t), hi); };
-        auto left = [&](double t) { return poly2::rectangle(lo, vec2(lo.x + t, hi.y)); };
-        auto right = [&](double t) { return poly2::rectangle(vec2(hi.x - t, lo.y), hi); };
-        std::vector<poly2::Polygon> strips;
+        auto front = [&](double t) { return lot ? geometry::rectangle(vec2(lo.x, hi.y - t), hi) : geometry::rectangle(lo, vec2(hi.x, lo.y + t)); };
+        auto back = [&](double t) { return lot ? geometry::rectangle(lo, vec2(hi.x, lo.y + t)) : geometry::rectangle(vec2(lo.x, hi.y - t), hi); };
+        auto left = [&](double t) { return geometry::rectangle(lo, vec2(lo.x + t, hi.y)); };
+        auto right = [&](double t) { return geometry::rectangle(vec2(hi.x - t, lo.y), hi); };
+        std::vector<geometry::Polygon> strips;
         if (op == Op::ShapeL) strips = {front(w[0]), left(w[1])};
         else if (op == Op::ShapeU) strips = {front(w[0]), right(w[1]), left(w[2])};
         else strips = {front(w[0]), right(w[1]), back(w[2]), left(w[3])};
-        std::vector<poly2::Polygon> u = poly2::boolean(strips, {}, poly2::BoolOp::Union);
-        shape = poly2::boolean(pl.polys, u, poly2::BoolOp::Intersection);
+        std::vector<geometry::Polygon> u = geometry::boolean(strips, {}, geometry::BoolOp::Union);
+        shape = geometry::boolean(pl.polys, u, geometry::BoolOp::Intersection);
     }
-    std::vector<poly2::Polygon> rest = poly2::boolean(pl.polys, shape, poly2::BoolOp::Difference);
+    std::vector<geometry::Polygon> rest = geometry::boolean(pl.polys, shape, geometry::BoolOp::Difference);
     for (const Part& part : st.parts) {
         std::string sel = part.key ? d.eval(*part.key, cur, f).as_string() : "shape";
-        const std::vector<poly2::Polygon>& which = sel == "remainder" ? rest : shape;
+        const std::vector<geometry::Polygon>& which = sel == "remainder" ? rest : shape;
         if (sel != "remainder" && sel != "shape") continue;
-        if (poly2::area(which) < 1e-9) continue;
+        if (geometry::area(which) < 1e-9) continue;
         Shape c = d.child_of(cur);
         c.geom = make_poly(from_plane(pl, which));
         fit_scope_to_geometry(c);
@@ -334,7 +334,7 @@ bool ops::shape_o(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
 bool ops::reverse_normals(Deriver&, const Stmt&, Shape& cur, const Frame&, int) {
     if (!cur.geom || cur.geom->asset) return false;
     auto g = std::make_shared<Geometry>(*cur.geom);
-    poly::flip(g->poly);
+    geometry::flip(g->poly);
     cur.geom = g;
     return false;
 }

@@ -14,10 +14,10 @@ using namespace ast;
 
 namespace {
 
-bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, RoofKind kind) {
+bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::RoofKind kind) {
     if (!cur.geom || cur.geom->poly.faces.empty()) return false;
     const Face& base = cur.geom->poly.faces[0];
-    vec3 n = poly::normal(base.outer);
+    vec3 n = geometry::normal(base.outer);
     if (glm::length(n) < 0.5) {
         d.shared_.diags.warning(st.loc, "roof on a degenerate polygon (zero area); no roof made");
         return false;
@@ -30,7 +30,7 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, RoofKind kind)
     vec3 o = base.outer[0];
     std::vector<vec2> fp;
     for (const vec3& p : base.outer) fp.emplace_back(glm::dot(p - o, x), glm::dot(p - o, y));
-    RoofParams rp;
+    geometry::RoofParams rp;
     rp.kind = kind;
     std::size_t ai = 0;
     if (!st.args.empty()) {
@@ -46,11 +46,11 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, RoofKind kind)
         return false;
     }
     if (rp.use_height) rp.height = v; else rp.angle_deg = v;
-    if (kind == RoofKind::Hip || kind == RoofKind::Gable) {
+    if (kind == geometry::RoofKind::Hip || kind == geometry::RoofKind::Gable) {
         if (st.args.size() > ai + 1) rp.overhang = std::max(0.0, d.eval_float(*st.args[ai + 1], cur, f));
     }
-    if (kind == RoofKind::Shed && st.args.size() > ai + 1) rp.shed_edge = int(d.eval_float(*st.args[ai + 1], cur, f));
-    std::vector<Face> faces = build_roof(fp, rp);
+    if (kind == geometry::RoofKind::Shed && st.args.size() > ai + 1) rp.shed_edge = int(d.eval_float(*st.args[ai + 1], cur, f));
+    std::vector<Face> faces = geometry::build_roof(fp, rp);
     PolyMesh pm;
     for (Face& fc : faces) {
         Face w;
@@ -65,19 +65,19 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, RoofKind kind)
 }  // namespace
 
 bool ops::roof_gable(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    return roof(d, st, cur, f, RoofKind::Gable);
+    return roof(d, st, cur, f, geometry::RoofKind::Gable);
 }
 
 bool ops::roof_hip(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    return roof(d, st, cur, f, RoofKind::Hip);
+    return roof(d, st, cur, f, geometry::RoofKind::Hip);
 }
 
 bool ops::roof_shed(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    return roof(d, st, cur, f, RoofKind::Shed);
+    return roof(d, st, cur, f, geometry::RoofKind::Shed);
 }
 
 bool ops::roof_pyramid(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    return roof(d, st, cur, f, RoofKind::Pyramid);
+    return roof(d, st, cur, f, geometry::RoofKind::Pyramid);
 }
 
 }  // namespace proclod::interp

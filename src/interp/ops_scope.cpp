@@ -3,6 +3,8 @@
 // alignScopeToGeometry.
 #include "interp/ops.hpp"
 
+#include "geometry/rotation.hpp"
+
 #include "geometry/polygon.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -21,14 +23,6 @@ double size_arg(Deriver& d, const Expr& e, Shape& s, const Frame& f, double ref)
 
 namespace {
 
-/// The rotation by Euler angles in degrees, about x, then y, then z.
-mat3 rotation_deg(const vec3& ang) {
-    mat4 r4 = glm::rotate(mat4(1.0), glm::radians(ang.x), vec3(1, 0, 0));
-    r4 = r4 * glm::rotate(mat4(1.0), glm::radians(ang.y), vec3(0, 1, 0));
-    r4 = r4 * glm::rotate(mat4(1.0), glm::radians(ang.z), vec3(0, 0, 1));
-    return mat3(r4);
-}
-
 /// r(x, y, z), r(scopeCenter|scopeOrigin, x, y, z) and rotateScope(x, y, z).
 bool rotate_by(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, bool scope_only) {
     std::size_t a0 = st.args.size() == 4 ? 1 : 0;
@@ -39,7 +33,7 @@ bool rotate_by(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, bool scop
         d.shared_.diags.error(st.loc, "rotation angle is not a finite number");
         return false;
     }
-    mat3 r = rotation_deg(ang);
+    mat3 r = geometry::euler_rotation(ang);
     if (scope_only) {
         realign_scope(cur, r);
         return false;
@@ -111,7 +105,7 @@ bool ops::rotate_cs(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int)
     std::string cs = d.eval(*st.args[1], cur, f).as_string();
     vec3 ang(d.eval_float(*st.args[2], cur, f), d.eval_float(*st.args[3], cur, f), d.eval_float(*st.args[4], cur, f));
     if (!finite3(ang)) return false;
-    mat3 r = rotation_deg(ang);
+    mat3 r = geometry::euler_rotation(ang);
     if (cs == "scope") cur.rot = cur.rot * r;
     else {
         cur.origin = r * cur.origin;
@@ -130,7 +124,7 @@ bool ops::mirror(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     transform_geometry(cur, m);
     if (k.x * k.y * k.z < 0 && cur.geom && !cur.geom->asset) {
         auto g = std::make_shared<Geometry>(*cur.geom);
-        poly::flip(g->poly);
+        geometry::flip(g->poly);
         cur.geom = g;
     }
     return false;
@@ -161,10 +155,10 @@ bool ops::align_scope_to_geometry(Deriver& d, const Stmt& st, Shape& cur, const 
     if (fi.is_float()) face = std::size_t(std::max(0.0, fi.as_float())) % fs.size();
     else if (fi.as_string() == "largestArea")
         for (std::size_t i = 0; i < fs.size(); ++i)
-            if (poly::area(fs[i]) > poly::area(fs[face])) face = i;
+            if (geometry::area(fs[i]) > geometry::area(fs[face])) face = i;
     std::size_t edge = st.args.size() > 2 ? std::size_t(std::max(0.0, d.eval_float(*st.args[2], cur, f))) : 0;
     const Face& fc = fs[face];
-    vec3 n = poly::normal(fc.outer);
+    vec3 n = geometry::normal(fc.outer);
     if (glm::length(n) < 0.5) return false;
     edge %= fc.outer.size();
     vec3 x = fc.outer[(edge + 1) % fc.outer.size()] - fc.outer[edge];

@@ -226,7 +226,7 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
         c.origin = cur.origin + cur.rot * shift;
         c.size[axis] = hi - lo;
         if (have_geom) {
-            PolyMesh piece = poly::clip_slab(faces, axis, lo, hi, cap);
+            PolyMesh piece = geometry::clip_slab(faces, axis, lo, hi, cap);
             for (Face& fc : piece.faces) {
                 for (vec3& p : fc.outer) p[axis] -= lo;
                 for (auto& h : fc.holes)

@@ -163,15 +163,6 @@ bool is_unmodelled_cga_name(const std::string& s) {
     return known.count(s) > 0;
 }
 
-/// The nearest name of `pool` (nearest_names) as "; did you mean 'x'?",
-/// when it keeps most of `name` (fewer edits than half its length: no
-/// 'pi' for 'x'); else "".
-std::string did_you_mean(const std::string& name, const std::vector<std::string>& pool) {
-    for (const std::string& n : nearest_names(name, pool, 1))
-        if (2 * edit_distance(name, n) < name.size()) return "; did you mean '" + n + "'?";
-    return {};
-}
-
 class Resolver {
 public:
     Resolver(Program& p, Diagnostics& d, std::vector<std::string> roots, ImportOverrides overrides)
@@ -536,7 +527,7 @@ private:
                 at = end + 1;
             }
         d_.error(e.loc, std::string(shape_attr ? "unknown shape attribute '" : "unknown identifier '") + e.text +
-                            "'" + did_you_mean(e.text, pool));
+                            "'" + did_you_mean(nearest_names(e.text, pool, 1)));
     }
 
     /// Every shape attribute and query a rule can read.
@@ -609,7 +600,7 @@ private:
             if (f.qname.size() > prefix.size() && f.qname.compare(0, prefix.size(), prefix) == 0)
                 pool.push_back(f.qname.substr(prefix.size()));
         for (int i = 0; i < builtins::fn_count(); ++i) pool.emplace_back(builtins::fn_info(i).name);
-        d_.error(e.loc, "unknown function '" + e.text + "'" + did_you_mean(e.text, pool));
+        d_.error(e.loc, "unknown function '" + e.text + "'" + did_you_mean(nearest_names(e.text, pool, 1)));
     }
 
     /// Every use of a built-in that is not supported yet is a warning, so
