@@ -43,6 +43,7 @@
 //   simplification error) and Frustum_LoD (culling) are our additions.
 #pragma once
 
+#include "grammar/keep_syntax.hpp"
 #include "proclod/diagnostics.hpp"
 #include "lod/product.hpp"
 
@@ -265,9 +266,6 @@ private:
     std::uint64_t focus_used_ = 0;
 };
 
-/// Limits on a keep expression (reported as errors when exceeded).
-inline constexpr std::size_t kKeepMaxNodes = 10000;  ///< syntax tree nodes
-inline constexpr int kKeepMaxDepth = 200;            ///< nesting depth
 
 /// Compiles a keep expression.
 ///
