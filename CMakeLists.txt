@@ -222,6 +222,21 @@ if(PROCLOD_BUILD_TESTS)
                    --config ${CMAKE_CURRENT_SOURCE_DIR}/examples/hotel/hotel_path.toml --frames 0:19
                    --json ${CMAKE_CURRENT_BINARY_DIR}/bench_hotel_path.json)
   set_tests_properties(bench_house_path bench_hotel_path PROPERTIES LABELS bench TIMEOUT 300)
+  # The rooms' include paths are the layout: a room that includes a room above
+  # it does not compile (the control shows the same file compiles where allowed).
+  foreach(case "core;TRUE" "lod;FALSE")
+    list(GET case 0 room)
+    list(GET case 1 must_fail)
+    set(name layout_${room}_includes_interp)
+    if(must_fail)
+      set(name layout_${room}_cannot_include_interp)
+    endif()
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -DGLM_ENABLE_EXPERIMENTAL
+                     -I${PROCLOD_ROOM_INCLUDES}/${room} -I${PROCLOD_GENERATED_INCLUDE}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests/layout/upward_include.cpp)
+    set_tests_properties(${name} PROPERTIES WILL_FAIL ${must_fail} LABELS layout)
+  endforeach()
   # The installed tree, used by a project of its own (find_package and
   # pkg-config). Not in sanitizer builds: the consumer is built without them.
   if(NOT PROCLOD_SANITIZE AND NOT PROCLOD_FUZZ)
