@@ -7,7 +7,8 @@
 // height and each buffer holds exactly width * height * 4 bytes. For images
 // that are not comparable, every scalar measure returns NaN (quiet_NaN) and
 // diff_image returns an empty Image; check with images_comparable() first if
-// the caller needs to tell a mismatch from a bad comparison.
+// the caller needs to tell a mismatch from a bad comparison. They keep no
+// state: any number may run at once (ssim runs in parallel itself).
 #pragma once
 
 #include "proclod/image.hpp"

@@ -49,6 +49,8 @@
 // the common names OSM uses (white, grey, red, brown, beige, ...). An
 // attribute entry is a number when it has scale, offset, round, min or max, a
 // colour with color = true, text otherwise (copied unless `values` is given).
+//
+// The functions keep no state: any number may run at once on different data.
 #pragma once
 
 #include "proclod/diagnostics.hpp"
