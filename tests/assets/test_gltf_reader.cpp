@@ -4,6 +4,7 @@
 // a .glb asset is fitted like the same geometry as OBJ; broken files are
 // errors, never crashes; the example house reads back with its triangles.
 #include "interp/derive.hpp"
+#include "test_support.hpp"
 #include "proclod/io.hpp"
 #include "resolve/program.hpp"
 
@@ -52,12 +53,6 @@ protected:
     fs::path dir_;
 };
 
-std::string read_bytes(const std::string& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 std::string messages(const Diagnostics& diags) {
     std::string out;
@@ -555,7 +550,7 @@ TEST_F(GltfReader, BadAccessorsIndicesAndNodesAreErrors) {
 TEST_F(GltfReader, TruncatedAndCorruptGlbAreErrorsNotCrashes) {
     Diagnostics diags;
     ASSERT_TRUE(write_gltf(sample_model(), path("good.glb"), diags)) << messages(diags);
-    const std::string good = read_bytes(path("good.glb"));
+    const std::string good = proclod::test::read_file(path("good.glb"));
     ASSERT_GT(good.size(), 100u);
     // Every prefix of the header, some of the JSON, and the BIN chunk cut short.
     std::vector<std::size_t> cuts = {0, 3, 4, 12, 19, 20, 21, 40, good.size() / 2, good.size() - 4, good.size() - 1};
@@ -710,7 +705,7 @@ TEST_F(GltfReader, GlbAssetIsFittedLikeTheSameObj) {
                 "Lot --> extrude(3) comp(f) { front : s(4, 3, 2) i(\"asset.glb\") G. }\n"
                 "Lot2 --> extrude(3) comp(f) { front : s(4, 3, 2) i(\"asset.obj\") O. }\n"
                 "Lot3 --> i(\"broken.glb\") B.\n");
-    write_bytes("broken.glb", read_bytes(path("asset.glb")).substr(0, 100));
+    write_bytes("broken.glb", proclod::test::read_file(path("asset.glb")).substr(0, 100));
     Diagnostics d;
     auto program = load_program(path("r.cga"), d);
     ASSERT_TRUE(program);
@@ -1006,7 +1001,7 @@ TEST_F(GltfReader, MtlMaterialNamesTravelThroughTheGltf) {
         if (l.asset >= 0) names.insert(m.materials[l.material].name);
     EXPECT_EQ(names, (std::set<std::string>{"brick", "mortar"}));
     ASSERT_TRUE(write_gltf(m, path("m.glb"), d)) << messages(d);
-    const std::string bytes = read_bytes(path("m.glb"));
+    const std::string bytes = proclod::test::read_file(path("m.glb"));
     std::uint32_t length = 0;
     std::memcpy(&length, bytes.data() + 12, 4);
     const nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, length));

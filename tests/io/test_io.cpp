@@ -2,6 +2,7 @@
 // atomic writes, and lots from GeoJSON and OBJ. Expected values are worked
 // out by hand from the small fixtures below.
 #include "proclod/io.hpp"
+#include "test_support.hpp"
 #include "core/files.hpp"
 
 #include <gtest/gtest.h>
@@ -117,12 +118,7 @@ protected:
     fs::path dir_;
 };
 
-std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using proclod::test::read_file;
 
 std::uint32_t u32_at(const std::string& bytes, std::size_t offset) {
     std::uint32_t v = 0;
