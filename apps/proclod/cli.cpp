@@ -184,10 +184,12 @@ bool format_pattern(const std::string& pattern, int frame, std::string& out) {
     std::size_t end = pos + 1;
     while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
     if (end >= pattern.size() || pattern[end] != 'd' || pattern.find('%', end) != std::string::npos) return false;
-    const std::string spec = pattern.substr(pos, end - pos + 1);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, spec.c_str(), frame);
-    out = pattern.substr(0, pos) + buf + pattern.substr(end + 1);
+    const std::string digits = pattern.substr(pos + 1, end - pos - 1);
+    if (digits.size() > 3 || (!digits.empty() && std::stoi(digits) > kMaxPatternWidth)) return false;
+    const std::size_t width = digits.empty() ? 0 : std::size_t(std::stoi(digits));
+    std::string number = std::to_string(frame);
+    if (number.size() < width) number.insert(0, width - number.size(), digits[0] == '0' ? '0' : ' ');
+    out = pattern.substr(0, pos) + number + pattern.substr(end + 1);
     return true;
 }
 
@@ -248,19 +250,6 @@ bool output_writable(const std::string& option, const std::string& path, bool mo
     return false;
 }
 
-bool StagedModels::write(const Model& model, const std::string& target, Diagnostics& diags, const GltfOptions& gltf) {
-    if (!stage_model(model, target, files_, diags, gltf)) return false;
-    targets_.push_back(target);
-    return true;
-}
-
-bool StagedModels::commit(Diagnostics& diags) {
-    if (!files_.commit(diags)) return false;
-    for (const std::string& t : targets_) std::printf("wrote %s\n", t.c_str());
-    targets_.clear();
-    return true;
-}
-
 // ---- LoD and rendering -----------------------------------------------------------
 
 void print_rewrite(const LodPipeline& lp) {
@@ -282,9 +271,8 @@ std::string cache_folder(const std::string& option, const LodConfig& config) {
     return config.cache_dir ? *config.cache_dir : default_cache_dir();
 }
 
-std::string impostor_folder(const std::string& cache_dir, const std::string& output) {
-    if (!cache_dir.empty()) return (std::filesystem::path(cache_dir) / "impostors").string();
-    return (std::filesystem::path(output).parent_path() / "impostors").string();
+std::string impostor_folder(const std::string& cache_dir) {
+    return cache_dir.empty() ? std::string() : (std::filesystem::path(cache_dir) / "impostors").string();
 }
 
 GlContext* gl_context(Diagnostics& diags) {

@@ -101,13 +101,18 @@ bool parse_frames(const std::string& text, int count, int& first, int& last, int
 bool parse_size(const std::string& text, int& w, int& h);
 /// "px,py,pz:lx,ly,lz[:fov]" -> camera.
 bool parse_camera(const std::string& text, Camera& cam);
-/// out_%04d.glb with frame 7 -> out_0007.glb (one integer conversion).
+/// Widest field format_pattern takes (%0200d): a file name holds 255 bytes.
+inline constexpr int kMaxPatternWidth = 200;
+/// out_%04d.glb with frame 7 -> out_0007.glb: one %d, with an optional
+/// width of at most kMaxPatternWidth (a leading 0 pads with zeros); false
+/// for anything else. Never truncates.
 bool format_pattern(const std::string& pattern, int frame, std::string& out);
 
 // ---- outputs -----------------------------------------------------------------
 // A run with errors writes no output: every target keeps the file it held
-// (or stays absent). Targets are checked before any work, and written only
-// once everything succeeded, each atomically (write_file_atomic).
+// (or stays absent). Targets are checked before any work, against each other
+// and the inputs (RunFiles, outputs.hpp), staged, and renamed into place
+// together only once everything succeeded.
 
 /// 1 with errors, else 0.
 int finish(const Diagnostics& diags);
@@ -123,21 +128,6 @@ void print_counts(const Diagnostics& diags);
 /// and reported as the command's own error: no input is at fault.
 bool output_writable(const std::string& option, const std::string& path, bool model = false);
 
-/// Models written under temporary names beside their targets (with the
-/// files that go with them, an OBJ's MTL) and renamed over them by commit(),
-/// once the whole run succeeded; removed otherwise.
-class StagedModels {
-public:
-    bool write(const Model& model, const std::string& target, Diagnostics& diags, const GltfOptions& gltf = {});
-    /// Renames everything into place and says what was written; false
-    /// (reported to `diags`) when a rename fails.
-    bool commit(Diagnostics& diags);
-
-private:
-    StagedFiles files_;
-    std::vector<std::string> targets_;  ///< the models, for the report
-};
-
 // ---- LoD and rendering -----------------------------------------------------------
 
 /// The report of the LoD rewrite: groups and focus placements.
@@ -146,9 +136,10 @@ void print_rewrite(const LodPipeline& lp);
 /// --cache, else the configuration's cache_dir, else the default cache folder.
 std::string cache_folder(const std::string& option, const LodConfig& config);
 
-/// Impostor images live in the cache, keyed by asset content hash; with no
-/// cache, beside the output.
-std::string impostor_folder(const std::string& cache_dir, const std::string& output);
+/// Impostor images live in the cache's impostors/ folder, keyed by asset
+/// content hash; empty without a cache (the caller bakes into a private
+/// folder then, never into the working folder).
+std::string impostor_folder(const std::string& cache_dir);
 
 /// The offscreen GL context, made on first use (nullptr with one warning
 /// when there is none: impostors stay untextured, renders are impossible).

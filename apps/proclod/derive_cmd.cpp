@@ -2,6 +2,7 @@
 // shows the LoD-rewritten rules).
 #include "cli.hpp"
 #include "core/files.hpp"
+#include "outputs.hpp"
 
 #include "graph/graph.hpp"
 #include "resolve/program.hpp"
@@ -44,7 +45,11 @@ public:
         diags.set_strict(strict_);
         if (!finish_derive_args(derive_)) return 2;
         if (out_.empty()) out_ = "out.glb";
-        if (!output_writable("-o", out_, true) || !output_writable("--stats", stats_)) return 1;
+        RunFiles files;
+        declare_inputs(files, "the rule file", rules_, lots_);
+        files.output("-o", out_, RunFiles::kModel);
+        files.output("--stats", stats_);
+        if (int rc = files.check()) return rc;
         int rc = 0;
         const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
         if (rc) return rc;
@@ -54,15 +59,20 @@ public:
             std::fprintf(stderr, "proclod: %d error(s); nothing derived\n", diags.error_count());
             return 1;
         }
+        if (int clash = files.check_read("imported rule file", program_files(*program))) return clash;
         Model model = derive(*program, lots, o, diags);
-        // Errors in the derivation (limits, assets, --attr, --start) write nothing.
-        const bool derived = !diags.has_errors();
-        const bool wrote = derived && write_model(model, out_, diags, gltf_);
-        const bool stats_ok = wrote && (stats_.empty() || write_stats(model, diags, stats_));
-        print_summary(model, wrote ? out_ : std::string());
-        if (!derived) return nothing_written(diags);
+        if (int clash = files.check_read("asset", asset_files(model, program->main_path, o))) return clash;
+        // Errors in the derivation (limits, assets, --attr, --start) write
+        // nothing; neither does a model or statistics that cannot be written
+        // whole: the model and the statistics are renamed into place together.
+        if (!diags.has_errors() && files.stage_model(model, out_, diags, gltf_) && !stats_.empty()) {
+            if (check_model_numbers(model, stats_, diags))
+                files.stage_json(stats_, nlohmann::ordered_json::parse(stats_json(model, diags)), diags);
+        }
+        print_summary(model, std::string());
+        if (!files.commit(diags)) return nothing_written(diags);
         print_counts(diags);
-        return stats_ok ? finish(diags) : 1;
+        return finish(diags);
     }
 
 private:
@@ -114,30 +124,37 @@ public:
 
     int run(Diagnostics& diags) override {
         const std::string& target = !dot_file_.empty() ? dot_file_ : out_;
-        if (!output_writable(dot_file_.empty() ? "-o" : "--dot", target) ||
-            !output_writable("--rewritten", rewritten_))
-            return 1;
+        RunFiles files;
+        files.input("the rule file", rules_);
+        files.input("--config", config_);
+        files.output(dot_file_.empty() ? "-o" : "--dot", target);
+        files.output("--rewritten", rewritten_);
+        if (int rc = files.check()) return rc;
         if (config_.empty()) {
             auto program = load_program(rules_, diags);
             if (!program || diags.has_errors()) return 1;
+            if (int clash = files.check_read("imported rule file", program_files(*program))) return clash;
             const int start = program->start_rule(start_, diags);
             if (diags.has_errors()) return 1;
-            return emit(RuleGraph::build(*program, start).dot(), target, diags) ? 0 : 1;
+            return emit(RuleGraph::build(*program, start).dot(), target, files, diags) ? 0 : 1;
         }
         LodPipeline lp;
         if (!prepare_lod(rules_, config_, start_, lp, diags)) return 1;
+        if (int clash = files.check_read("imported rule file", program_files(*lp.original))) return clash;
         const int start = lp.rewritten->start_rule(start_, diags);
         if (diags.has_errors()) return nothing_written(diags);
-        if (!rewritten_.empty() && !write_rewritten_rules(lp, rewritten_, diags)) return 1;
-        if (!emit(RuleGraph::build(*lp.rewritten, start).dot(), target, diags)) return 1;
+        if (int rc = stage_rewritten(lp, rewritten_, files, diags)) return rc;
+        if (!emit(RuleGraph::build(*lp.rewritten, start).dot(), target, files, diags)) return nothing_written(diags);
         if (!target.empty()) print_rewrite(lp);
         return finish(diags);
     }
 
 private:
-    /// The DOT text to standard output, or atomically to `target`.
-    static bool emit(const std::string& dot, const std::string& target, Diagnostics& diags) {
-        if (!target.empty()) return write_file_atomic(target, dot, diags);
+    /// The DOT text to standard output, or to `target` with the other
+    /// outputs of the run (committed here).
+    static bool emit(const std::string& dot, const std::string& target, RunFiles& files, Diagnostics& diags) {
+        if (!target.empty()) return files.stage_bytes(target, dot, diags) && files.commit(diags);
+        if (!files.commit(diags)) return false;
         std::fwrite(dot.data(), 1, dot.size(), stdout);
         return true;
     }

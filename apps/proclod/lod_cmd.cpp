@@ -2,6 +2,8 @@
 // re-evaluated per camera frame, and the LoD strategies side by side.
 #include "cli.hpp"
 #include "core/files.hpp"
+#include "core/paths.hpp"
+#include "outputs.hpp"
 
 #include "lod_bench.hpp"
 
@@ -94,10 +96,44 @@ private:
     bool no_cache_ = false, strict_ = false;
 };
 
+/// The name of every frame's file (--out-pattern), one distinct file per
+/// frame; false (a usage error printed, naming the frames that clash) when
+/// two frames would write the same file.
+bool frame_paths(const std::string& pattern, int first, int last, std::vector<std::string>& out) {
+    std::map<std::string, int> frame_of;  // file identity -> first frame
+    for (int i = first; i <= last; ++i) {
+        std::string path;
+        if (!format_pattern(pattern, i, path)) return false;
+        const auto [at, fresh] = frame_of.try_emplace(file_identity(path), i);
+        if (!fresh) {
+            std::cerr << "proclod: error: --out-pattern '" << pattern << "' gives frames " << at->second << " and "
+                      << i << " the same file '" << path
+                      << "'; it needs a %d that tells every frame apart (e.g. out_%04d.glb)\n";
+            return false;
+        }
+        out.push_back(std::move(path));
+    }
+    return true;
+}
+
 int LodCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
     const DeriveOptions& o = derive_.options;
     diags.set_strict(strict_);
+    std::string probe;
+    if (!out_pattern_.empty() && !format_pattern(out_pattern_, 0, probe)) {
+        std::cerr << "proclod: error: --out-pattern needs one %d (e.g. out_%04d.glb) with a width of at most "
+                  << kMaxPatternWidth << ", got '" << out_pattern_ << "'\n";
+        return 2;
+    }
+    // Every output against every input and every other output, before any work.
+    RunFiles files;
+    declare_inputs(files, "the rule file", rules_, lots_);
+    files.input("--config", config_);
+    files.output("-o", out_, RunFiles::kModel);
+    files.output("--stats", stats_);
+    files.output("--rewritten", rewritten_);
+    if (int rc = files.check()) return rc;
     int rc = 0;
     const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
     if (rc) return rc;
@@ -113,19 +149,30 @@ int LodCommand::run(Diagnostics& diags) {
         std::cerr << "proclod: error: -o writes one frame; pick it with --frames N, or use --out-pattern\n";
         return 2;
     }
-    std::string probe;
-    if (!out_pattern_.empty() && !format_pattern(out_pattern_, 0, probe)) {
-        std::cerr << "proclod: error: --out-pattern needs one %d (e.g. out_%04d.glb), got '" << out_pattern_ << "'\n";
-        return 2;
+    std::vector<std::string> frame_files;  // per frame, first..last
+    if (!out_pattern_.empty()) {
+        if (!frame_paths(out_pattern_, first, last, frame_files)) return 2;
+        for (int i = first; i <= last; ++i)
+            files.output("--out-pattern (frame " + std::to_string(i) + ")", frame_files[std::size_t(i - first)],
+                         RunFiles::kModel);
     }
-    if (!output_writable("-o", out_, true) || !output_writable("--out-pattern", probe, true) ||
-        !output_writable("--stats", stats_) || !output_writable("--rewritten", rewritten_))
-        return 1;
+    if (int clash = files.check_read("imported rule file", program_files(*lp.original))) return clash;
     print_rewrite(lp);
 
     LodSettings settings = lod_settings(lp.config);
     const std::string cache_dir = no_cache_ ? std::string() : cache_folder(cache_, lp.config);
-    settings.impostor_dir = impostor_folder(cache_dir, !out_.empty() ? out_ : probe);
+    // Impostor images: in the cache; with --no-cache, baked into a private
+    // folder removed at exit (glTF embeds them). An OBJ's MTL names its
+    // images by path, which that folder would not keep: untextured then.
+    bool obj_output = lower_extension(out_.empty() ? out_pattern_ : out_) == ".obj";
+    std::unique_ptr<PrivateFolder> private_impostors;
+    if (!no_cache_) {
+        settings.impostor_dir = impostor_folder(cache_dir);
+    } else if (!obj_output) {
+        private_impostors = std::make_unique<PrivateFolder>("impostors");
+        settings.impostor_dir = private_impostors->path();
+    }
+    bool warned_untextured = false;
     LevelCache cache(strategy_ == "ours" ? cache_dir : std::string());
     std::unique_ptr<LodScene> scene;
     double setup = 0.0;
@@ -135,6 +182,7 @@ int LodCommand::run(Diagnostics& diags) {
         std::printf("derived %llu shapes, %zu leaves, %zu LoD groups in %.3f s (once for every frame)\n",
                     (unsigned long long)model.stats.shapes, model.leaves.size(), model.lod_groups.size(),
                     model.stats.seconds);
+        if (int clash = files.check_read("asset", asset_files(model, lp.original->main_path, o))) return clash;
         scene = std::make_unique<LodScene>(std::move(model), settings, cache, diags);
         setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -143,21 +191,30 @@ int LodCommand::run(Diagnostics& diags) {
     nlohmann::ordered_json frames = nlohmann::ordered_json::array();
     nlohmann::ordered_json detail;
     Model last_model;
-    StagedModels staged;  // every frame's model, renamed into place if all frames succeed
+    // Every frame's model, the statistics and the rewritten rules are staged
+    // in `files` and renamed into place together once all frames succeeded.
     for (int i = first; i <= last; ++i) {
         const Camera cam = lp.config.camera_at_frame(i);
-        const bool want_model = !out_.empty() || !out_pattern_.empty() || (!stats_.empty() && i == last);
+        const std::string path = !out_pattern_.empty() ? frame_files[std::size_t(i - first)] : out_;
+        const bool want_model = !path.empty() || (!stats_.empty() && i == last);
         FrameStats s;
         Model frame;
         FrameChoice choice;
         if (scene) {
             choice = scene->evaluate(*lp.keep, cam, diags);
             s = choice.stats;
-            if (want_model && s.impostor > 0) bake_missing_impostors(scene->model(), settings.impostor_dir, diags);
+            // Images only for a model that is written (not for statistics).
+            if (!path.empty() && s.impostor > 0 && !settings.impostor_dir.empty())
+                bake_missing_impostors(scene->model(), settings.impostor_dir, diags);
             if (want_model) frame = scene->build(choice, diags);
         } else {
             s = standard_lod_frame(*lp.rewritten, lots, o, *lp.keep, cam, settings, diags,
                                    want_model ? &frame : nullptr);
+        }
+        if (!path.empty() && s.impostor > 0 && settings.impostor_dir.empty() && !warned_untextured) {
+            warned_untextured = true;
+            diags.warning({}, "--no-cache with OBJ output: impostor images are not kept, so the impostors are "
+                              "written untextured (use --cache DIR, or .glb/.gltf, which embed the images)");
         }
         std::printf("frame %d: %llu triangles (%llu in LoD products): %llu full, %llu reduced, %llu impostor, "
                     "%llu culled; %.2f ms\n",
@@ -165,9 +222,7 @@ int LodCommand::run(Diagnostics& diags) {
                     (unsigned long long)s.full, (unsigned long long)s.reduced, (unsigned long long)s.impostor,
                     (unsigned long long)s.culled, s.seconds * 1e3);
         frames.push_back(frame_json(i, s));
-        std::string path = out_;
-        if (!out_pattern_.empty()) format_pattern(out_pattern_, i, path);
-        if (!path.empty() && !diags.has_errors()) staged.write(frame, path, diags, gltf_);
+        if (!path.empty() && !diags.has_errors()) files.stage_model(frame, path, diags, gltf_);
         if (diags.has_errors()) break;
         if (i == last && !stats_.empty()) {
             if (scene) add_frame_detail(detail, frame, choice);
@@ -175,7 +230,7 @@ int LodCommand::run(Diagnostics& diags) {
         }
     }
     if (diags.has_errors()) return nothing_written(diags);
-    if (!stats_.empty()) {
+    if (!stats_.empty() && check_model_numbers(last_model, stats_, diags)) {
         auto j = nlohmann::ordered_json::parse(stats_json(last_model, diags));
         nlohmann::ordered_json lod = frames.back();
         lod.erase("frame");
@@ -184,11 +239,11 @@ int LodCommand::run(Diagnostics& diags) {
         for (auto it = detail.begin(); it != detail.end(); ++it) lod[it.key()] = it.value();
         lod["frames"] = frames;
         j["lod"] = lod;
-        if (!write_file_atomic(stats_, j.dump(2) + "\n", diags)) return nothing_written(diags);
+        files.stage_json(stats_, j, diags);
     }
-    // The rewritten rules too only once every frame succeeded.
-    if (!rewritten_.empty() && !write_rewritten_rules(lp, rewritten_, diags)) return nothing_written(diags);
-    if (!staged.commit(diags)) return 1;
+    if (diags.has_errors()) return nothing_written(diags);
+    if (int rc = stage_rewritten(lp, rewritten_, files, diags)) return rc == 1 ? nothing_written(diags) : rc;
+    if (!files.commit(diags)) return nothing_written(diags);
     if (scene) {
         const LevelCacheStats cs = cache.stats();
         std::printf("reduction cache: %llu built, %llu from disk, %llu from memory%s%s\n",
@@ -230,12 +285,17 @@ private:
 int BenchCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
     const DeriveOptions& o = derive_.options;
-    if (!output_writable("--json", json_)) return 1;
+    RunFiles files;
+    declare_inputs(files, "the rule file", rules_, lots_);
+    files.input("--config", config_);
+    files.output("--json", json_);
+    if (int rc = files.check()) return rc;
     int rc = 0;
     const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
     if (rc) return rc;
     LodPipeline lp;
     if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots, o.limits)) return 1;
+    if (int clash = files.check_read("imported rule file", program_files(*lp.original))) return clash;
     BenchOptions bo;
     bo.strategies.clear();
     for (std::size_t a = 0; a <= strategies_.size();) {
@@ -287,8 +347,9 @@ int BenchCommand::run(Diagnostics& diags) {
                          {"mean_triangles", s.mean_triangles()},
                          {"frame_seconds", s.frame_seconds},
                          {"frame_triangles", s.frame_triangles}});
-        if (!write_file_atomic(json_, j.dump(2) + "\n", diags)) return 1;
+        if (!files.stage_json(json_, j, diags)) return nothing_written(diags);
     }
+    if (!files.commit(diags)) return nothing_written(diags);
     return finish(diags);
 }
 

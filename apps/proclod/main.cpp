@@ -18,14 +18,44 @@
 // Exit codes: 0 success, 1 errors in the input (diagnostics printed),
 // 2 wrong command-line usage.
 #include "cli.hpp"
+#include "core/files.hpp"
+#include "core/write_hooks.hpp"
 #include "proclod/version.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
+
+#include <unistd.h>
 
 using namespace proclod;
 
+namespace {
+
+// PROCLOD_TEST_HOLD_WRITE=N (tests/cli/test_signals.cpp only): the Nth file
+// written stops halfway, says so on standard error and waits for a signal,
+// so a test can interrupt a write at a known point.
+std::atomic<long> g_hold_countdown{0};
+
+void hold_write(const std::string& temp) {
+    if (g_hold_countdown.fetch_sub(1) != 1) return;
+    std::fprintf(stderr, "proclod: holding the write of %s\n", temp.c_str());
+    std::fflush(stderr);
+    for (;;) ::pause();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+    // Interrupted runs remove their temporary files (core/files.hpp).
+    install_cleanup_on_signals();
+    if (const char* hold = std::getenv("PROCLOD_TEST_HOLD_WRITE"); hold && std::atol(hold) > 0) {
+        g_hold_countdown = std::atol(hold);
+        write_hooks::after_partial_write = hold_write;
+    }
+
     CLI::App app{"proclod: procedural architecture with customizable level of detail"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "proclod " PROCLOD_VERSION);

@@ -3,6 +3,7 @@
 // images.
 #include "cli.hpp"
 #include "core/files.hpp"
+#include "outputs.hpp"
 
 #include "proclod/image_metrics.hpp"
 #include "resolve/program.hpp"
@@ -53,17 +54,20 @@ protected:
     /// Loads the rules and configuration, derives the rewritten rules and
     /// builds the LoD scene (baking missing impostor images). Returns an exit
     /// code, 0 when everything is ready.
-    int prepare_inputs(LodInputs& in, Diagnostics& diags) {
+    int prepare_inputs(LodInputs& in, RunFiles& files, Diagnostics& diags) {
         int rc = 0;
         in.lots = make_lots(lots_, derive_.options.limits, diags, rc);
         if (rc) return rc;
         const DeriveOptions& o = derive_.options;
         if (!prepare_lod(input_, config_, o.start_rule, in.lp, diags, o.allowed_roots, o.limits)) return 1;
+        if (int clash = files.check_read("imported rule file", program_files(*in.lp.original))) return clash;
         LodSettings settings = lod_settings(in.lp.config);
         const std::string cache_dir = cache_folder(cache_, in.lp.config);
-        settings.impostor_dir = impostor_folder(cache_dir, out_.empty() ? std::string("x") : out_);
+        settings.impostor_dir = impostor_folder(cache_dir);
         in.cache = std::make_unique<LevelCache>(cache_dir);
-        in.scene = std::make_unique<LodScene>(derive(*in.lp.rewritten, in.lots, o, diags), settings, *in.cache, diags);
+        Model model = derive(*in.lp.rewritten, in.lots, o, diags);
+        if (int clash = files.check_read("asset", asset_files(model, in.lp.original->main_path, o))) return clash;
+        in.scene = std::make_unique<LodScene>(std::move(model), settings, *in.cache, diags);
         bake_missing_impostors(in.scene->model(), settings.impostor_dir, diags);
         return 0;
     }
@@ -122,7 +126,11 @@ private:
 
 int RenderCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
-    if (!output_writable("-o", out_)) return 1;
+    RunFiles files;
+    declare_inputs(files, "the input", input_, lots_);
+    files.input("--config", config_);
+    files.output("-o", out_);
+    if (int rc = files.check()) return rc;
     GlContext* ctx = required_gl_context("render", diags);
     if (!ctx) return 1;
     Camera cam;
@@ -135,7 +143,7 @@ int RenderCommand::run(Diagnostics& diags) {
             return 2;
         }
         LodInputs in;
-        if (int rc = prepare_inputs(in, diags)) return rc;
+        if (int rc = prepare_inputs(in, files, diags)) return rc;
         int frame = 0;
         if (!frames_.empty()) {
             int last = 0;
@@ -187,7 +195,13 @@ int RenderCommand::run(Diagnostics& diags) {
     Image img = render_model(*ctx, model, cam, options, diags);
     if (img.empty()) return 1;
     if (diags.has_errors()) return nothing_written(diags);
-    if (!write_png(img, out_, diags)) return 1;
+    std::string error;
+    const std::string png = encode_png(img, &error);
+    if (png.empty()) {
+        diags.error({}, "cannot write '" + out_ + "': " + error);
+        return nothing_written(diags);
+    }
+    if (!files.stage_bytes(out_, png, diags) || !files.commit(diags)) return nothing_written(diags);
     std::printf("wrote %s (%dx%d, %llu triangles)\n", out_.c_str(), img.width, img.height,
                 (unsigned long long)model.triangle_count());
     return finish(diags);
@@ -214,11 +228,15 @@ private:
 
 int CompareCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
-    if (!output_writable("--json", json_)) return 1;
+    RunFiles files;
+    declare_inputs(files, "the rule file", input_, lots_);
+    files.input("--config", config_);
+    files.output("--json", json_);
+    if (int rc = files.check()) return rc;
     GlContext* ctx = required_gl_context("compare", diags);
     if (!ctx) return 1;
     LodInputs in;
-    if (int rc = prepare_inputs(in, diags)) return rc;
+    if (int rc = prepare_inputs(in, files, diags)) return rc;
     int first = 0, last = in.lp.config.frame_count() - 1;
     int step = 1;
     if (!frames_.empty() && !parse_frames(frames_, in.lp.config.frame_count(), first, last, &step)) {
@@ -274,8 +292,9 @@ int CompareCommand::run(Diagnostics& diags) {
         j["mean"] = {{"psnr", finite ? nlohmann::ordered_json(sum_psnr / finite) : nullptr},
                      {"ssim", n ? sum_ssim / n : 0.0}, {"iou", n ? sum_iou / n : 0.0},
                      {"triangle_ratio", n ? sum_ratio / n : 0.0}};
-        if (!write_file_atomic(json_, j.dump(2) + "\n", diags)) return 1;
+        if (!files.stage_json(json_, j, diags)) return nothing_written(diags);
     }
+    if (!files.commit(diags)) return nothing_written(diags);
     return finish(diags);
 }
 
@@ -308,7 +327,7 @@ public:
         const Model model = derive(*program, lots, o, diags);
         GlContext* ctx = required_gl_context("bake", diags);
         if (!ctx) return 1;
-        const std::string dir = impostor_folder(cache_.empty() ? default_cache_dir() : cache_, "x");
+        const std::string dir = impostor_folder(cache_.empty() ? default_cache_dir() : cache_);
         ImpostorOptions io;
         io.size = size_;
         const int n = bake_impostors(*ctx, model, dir, io, diags, force_);

@@ -136,8 +136,9 @@ void append_uint(std::string& out, std::uint64_t v) {
     out.append(buf, r.ptr);
 }
 
-// Shortest text that reads back as the same value; JSON has no NaN or
-// infinity, so those (which a valid model never has) are written as 0.
+// Shortest text that reads back as the same value. JSON has no NaN or
+// infinity: check_model_numbers refuses a model with them before any is
+// built, so the 0 here only guards against a bug.
 template <class Real>
 void append_real(std::string& out, Real v) {
     if (!std::isfinite(v)) v = 0;
@@ -568,19 +569,19 @@ bool GltfBuilder::mesh_usable(std::size_t index) {
     if (vertex_count == 0 || index_count == 0) return false;
     const std::string label = "mesh " + std::to_string(index);
     if (vertex_count > std::numeric_limits<std::uint32_t>::max()) {
-        diags_.error({}, label + " has too many vertices for glTF; written without geometry");
+        diags_.error({}, label + " has too many vertices for glTF");
         return false;
     }
     std::uint32_t max_index = 0;
     for (std::size_t i = 0; i < index_count; ++i) max_index = std::max(max_index, mesh.indices[i]);
     if (max_index >= vertex_count) {
         diags_.error({}, "internal: " + label + " has vertex index " + std::to_string(max_index) + " but " +
-                             std::to_string(vertex_count) + " vertices; written without geometry");
+                             std::to_string(vertex_count) + " vertices");
         return false;
     }
     for (const glm::vec3& p : mesh.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            diags_.error({}, label + " has a NaN or infinite vertex position; written without geometry");
+            diags_.error({}, label + " has a NaN or infinite vertex position");
             return false;
         }
     state = 1;
@@ -593,7 +594,7 @@ void GltfBuilder::build() {
         if (leaf.mesh < 0) continue;
         if (static_cast<std::size_t>(leaf.mesh) >= model_.meshes.size()) {
             diags_.error({}, "internal: leaf " + std::to_string(i) + " refers to mesh " + std::to_string(leaf.mesh) +
-                                 " of " + std::to_string(model_.meshes.size()) + "; written without geometry");
+                                 " of " + std::to_string(model_.meshes.size()) + "");
             continue;
         }
         ++uses_[static_cast<std::size_t>(leaf.mesh)];
@@ -1503,9 +1504,17 @@ bool parse_gltf_metadata(const std::string& text, GltfMetadata& out) {
 bool stage_gltf(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags,
                 const GltfOptions& options) {
     try {
+        if (!check_model_numbers(model, path, diags)) return false;
+        // An error while building (a mesh that cannot be written) writes
+        // nothing: never a file with part of the model missing.
+        const int errors = diags.error_count();
         GltfBuilder builder(model, diags, lower_extension(path) == ".glb", options);
         builder.build();
         const std::vector<std::string_view> parts = builder.finish(path);
+        if (diags.error_count() > errors) {
+            diags.error({}, "cannot write '" + path + "': the model has errors (above); nothing written");
+            return false;
+        }
         return !parts.empty() && out.add(path, parts, diags);
     } catch (const std::bad_alloc&) {
         diags.error({}, "cannot write '" + path + "': out of memory");

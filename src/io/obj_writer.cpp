@@ -25,6 +25,8 @@ namespace proclod {
 
 namespace {
 
+// Non-finite values never get here (check_model_numbers refuses the model);
+// 0 only guards against a bug.
 void append_float(std::string& out, float v) {
     if (!std::isfinite(v) || v == 0.0f) v = 0.0f;  // also turns -0 into 0
     char buf[32];
@@ -121,7 +123,7 @@ bool indices_valid(const TriMesh& mesh, std::size_t mesh_index, Diagnostics& dia
         if (i >= mesh.positions.size()) {
             diags.error({}, "internal: mesh " + std::to_string(mesh_index) + " has vertex index " +
                                 std::to_string(i) + " but " + std::to_string(mesh.positions.size()) +
-                                " vertices; not written");
+                                " vertices");
             return false;
         }
     }
@@ -196,7 +198,7 @@ std::string obj_text(const Model& model, const std::string& mtl_file, Diagnostic
         const auto mesh = static_cast<std::size_t>(leaf.mesh);
         if (mesh >= model.meshes.size()) {
             diags.error({}, "internal: leaf " + std::to_string(i) + " refers to mesh " + std::to_string(mesh) +
-                                " of " + std::to_string(model.meshes.size()) + "; not written");
+                                " of " + std::to_string(model.meshes.size()));
             continue;
         }
         if (valid[mesh] < 0) valid[mesh] = indices_valid(model.meshes[mesh], mesh, diags) ? 1 : 0;
@@ -209,6 +211,8 @@ std::string obj_text(const Model& model, const std::string& mtl_file, Diagnostic
 
 bool stage_obj(const Model& model, const std::string& path, StagedFiles& out, Diagnostics& diags) {
     try {
+        if (!check_model_numbers(model, path, diags)) return false;
+        const int errors = diags.error_count();
         // Named after the OBJ's own target, whatever temporary name the OBJ
         // is written under first.
         const std::filesystem::path mtl_path = std::filesystem::path(path).replace_extension(".mtl");
@@ -216,6 +220,10 @@ bool stage_obj(const Model& model, const std::string& path, StagedFiles& out, Di
         for (const Leaf& leaf : model.leaves) needs_default = needs_default || leaf.material >= model.materials.size();
         const std::string obj = obj_text(model, mtl_path.filename().string(), diags);
         const std::string mtl = mtl_text(model, needs_default, mtl_path.parent_path(), diags);
+        if (diags.error_count() > errors) {
+            diags.error({}, "cannot write '" + path + "': the model has errors (above); nothing written");
+            return false;
+        }
         // The MTL first: it is renamed into place before the OBJ that names it.
         return out.add(mtl_path.string(), {mtl}, diags) && out.add(path, {obj}, diags);
     } catch (const std::bad_alloc&) {

@@ -2,6 +2,7 @@
 // track model size across LoD settings. Keys keep a fixed, documented order.
 #include "proclod/io.hpp"
 #include "core/files.hpp"
+#include "io/stage.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -100,7 +101,8 @@ bool write_stats(const Model& model, const Diagnostics& diags, const std::string
     Diagnostics local;
     bool ok = false;
     try {
-        ok = write_file_atomic(path, stats_json(model, diags), local);
+        // A bounding box of infinities would read null: refused instead.
+        ok = check_model_numbers(model, path, local) && write_file_atomic(path, stats_json(model, diags), local);
     } catch (const std::bad_alloc&) {
         local.error({}, "cannot write '" + path + "': out of memory");
     }

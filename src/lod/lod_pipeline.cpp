@@ -68,7 +68,8 @@ bool prepare_lod(const std::string& rules, LodConfig config, const std::string& 
     return out.keep.has_value() && diags.error_count() == errors_before;
 }
 
-bool write_rewritten_rules(const LodPipeline& lp, const std::string& out_main, Diagnostics& diags) {
+bool rewritten_rule_files(const LodPipeline& lp, const std::string& out_main,
+                          std::vector<std::pair<std::string, std::string>>& files, Diagnostics& diags) {
     namespace fs = std::filesystem;
     std::error_code ec;
     auto same_file = [&](const fs::path& a, const fs::path& b) { return fs::exists(a, ec) && fs::equivalent(a, b, ec); };
@@ -123,11 +124,22 @@ bool write_rewritten_rules(const LodPipeline& lp, const std::string& out_main, D
         }
     }
     if (!ok) return false;
-    for (const auto& [target, text] : writes) {
-        if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-        if (!write_file_atomic(target.string(), text, diags)) return false;
-    }
+    files.clear();
+    for (auto& [target, text] : writes) files.emplace_back(target.string(), std::move(text));
     return true;
+}
+
+bool write_rewritten_rules(const LodPipeline& lp, const std::string& out_main, Diagnostics& diags) {
+    namespace fs = std::filesystem;
+    std::vector<std::pair<std::string, std::string>> files;
+    if (!rewritten_rule_files(lp, out_main, files, diags)) return false;
+    StagedFiles staged;  // the whole set or nothing
+    std::error_code ec;
+    for (const auto& [target, text] : files) {
+        if (fs::path(target).has_parent_path()) fs::create_directories(fs::path(target).parent_path(), ec);
+        if (!staged.add(target, {text}, diags)) return false;
+    }
+    return staged.commit(diags);
 }
 
 }  // namespace proclod

@@ -14,6 +14,8 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace proclod {
 
@@ -51,6 +53,11 @@ bool prepare_lod(const std::string& rules, LodConfig config, const std::string& 
 /// for the files the rewrite changed, a copy for the others). Refuses to
 /// replace an original rule file, or to place a changed import outside the
 /// output folder. Each file is written atomically.
+/// The files write_rewritten_rules writes, (target, text) in order, decided
+/// and checked without writing anything (for callers that stage them with
+/// their other outputs). False (reported) when the set cannot be written.
+bool rewritten_rule_files(const LodPipeline& lp, const std::string& out_main,
+                          std::vector<std::pair<std::string, std::string>>& files, Diagnostics& diags);
 bool write_rewritten_rules(const LodPipeline& lp, const std::string& out_main, Diagnostics& diags);
 
 }  // namespace proclod

@@ -471,8 +471,9 @@ Model LodScene::build(const FrameChoice& choice, Diagnostics& diags) const {
             if (mfresh) {
                 Material m;
                 m.name = "impostor " + std::filesystem::path(model_.assets[std::size_t(l.asset)]).filename().string();
-                m.texture = impostor_image(l.asset);
-                if (std::filesystem::exists(m.texture)) m.texture_file = m.texture;
+                // No impostor folder: no image (never a name in the working folder).
+                if (!settings_.impostor_dir.empty()) m.texture = impostor_image(l.asset);
+                if (!m.texture.empty() && std::filesystem::exists(m.texture)) m.texture_file = m.texture;
                 m.alpha_mask = true;
                 out.materials.push_back(m);
             }

@@ -34,9 +34,10 @@ struct LodSettings {
     double min_keep = 10.0;
     int levels = 20;
     std::vector<std::string> focus;   ///< focus names; index = focus bit
-    /// Folder where impostor images are looked for, as <hex hash>.png
-    /// ("impostors" beside the output by default; set by the caller).
-    std::string impostor_dir = "impostors";
+    /// Folder where impostor images are looked for, as <hex hash>.png (set
+    /// by the caller: the cache's impostors/ folder; empty: no images, the
+    /// impostors are untextured).
+    std::string impostor_dir;
     bool need_level_errors = false;   ///< fill LodProduct::level_error (ScreenError_LoD)
 };
 
