@@ -288,6 +288,7 @@ GlContext* gl_context(Diagnostics& diags) {
 }
 
 void bake_missing_impostors(const Model& model, const std::string& dir, Diagnostics& diags) {
+    if (dir.empty()) return;  // no cache folder: the impostors stay untextured
     GlContext* ctx = gl_context(diags);
     if (!ctx) return;
     const int n = bake_impostors(*ctx, model, dir, ImpostorOptions{}, diags);

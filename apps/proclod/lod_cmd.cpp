@@ -122,8 +122,8 @@ int LodCommand::run(Diagnostics& diags) {
     diags.set_strict(strict_);
     std::string probe;
     if (!out_pattern_.empty() && !format_pattern(out_pattern_, 0, probe)) {
-        std::cerr << "proclod: error: --out-pattern needs one %d (e.g. out_%04d.glb) with a width of at most "
-                  << kMaxPatternWidth << ", got '" << out_pattern_ << "'\n";
+        std::cerr << "proclod: error: --out-pattern needs one %d (e.g. out_%04d.glb), got '" << out_pattern_
+                  << "' (a width of at most " << kMaxPatternWidth << ")\n";
         return 2;
     }
     // Every output against every input and every other output, before any work.
@@ -164,11 +164,11 @@ int LodCommand::run(Diagnostics& diags) {
     // Impostor images: in the cache; with --no-cache, baked into a private
     // folder removed at exit (glTF embeds them). An OBJ's MTL names its
     // images by path, which that folder would not keep: untextured then.
-    bool obj_output = lower_extension(out_.empty() ? out_pattern_ : out_) == ".obj";
+    const bool obj_output = lower_extension(out_.empty() ? out_pattern_ : out_) == ".obj";
     std::unique_ptr<PrivateFolder> private_impostors;
-    if (!no_cache_) {
+    if (!cache_dir.empty()) {
         settings.impostor_dir = impostor_folder(cache_dir);
-    } else if (!obj_output) {
+    } else if (!obj_output) {  // --no-cache, or no cache folder at all (no HOME)
         private_impostors = std::make_unique<PrivateFolder>("impostors");
         settings.impostor_dir = private_impostors->path();
     }
@@ -213,8 +213,9 @@ int LodCommand::run(Diagnostics& diags) {
         }
         if (!path.empty() && s.impostor > 0 && settings.impostor_dir.empty() && !warned_untextured) {
             warned_untextured = true;
-            diags.warning({}, "--no-cache with OBJ output: impostor images are not kept, so the impostors are "
-                              "written untextured (use --cache DIR, or .glb/.gltf, which embed the images)");
+            diags.warning({}, std::string(no_cache_ ? "--no-cache" : "no cache folder") +
+                                  " with OBJ output: impostor images are not kept, so the impostors are written "
+                                  "untextured (use --cache DIR, or .glb/.gltf, which embed the images)");
         }
         std::printf("frame %d: %llu triangles (%llu in LoD products): %llu full, %llu reduced, %llu impostor, "
                     "%llu culled; %.2f ms\n",

@@ -325,6 +325,7 @@ public:
         auto program = build_program(std::move(rw.file), diags, o.allowed_roots, std::move(rw.imports), o.limits);
         if (!program || diags.has_errors()) return 1;
         const Model model = derive(*program, lots, o, diags);
+        if (diags.has_errors()) return nothing_written(diags);  // no image of a failed derivation
         GlContext* ctx = required_gl_context("bake", diags);
         if (!ctx) return 1;
         const std::string dir = impostor_folder(cache_.empty() ? default_cache_dir() : cache_);

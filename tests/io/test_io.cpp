@@ -760,18 +760,17 @@ TEST_F(GltfWriter, BakedMirrorFlipsTheTriangles) {
     EXPECT_EQ(std::vector<std::uint16_t>(indices, indices + 6), (std::vector<std::uint16_t>{0, 2, 1, 0, 3, 2}));
 }
 
-TEST_F(GltfWriter, BadMeshIndexIsReportedNotFatal) {
+TEST_F(GltfWriter, BadMeshIndexFailsTheWriteAndWritesNothing) {
+    // A file with part of the model missing would pass for the model: the
+    // mesh is reported, and nothing is written.
     Model m = sample_model();
     m.meshes[1].indices[4] = 9;  // roof has 4 vertices
     Diagnostics diags;
-    ASSERT_TRUE(write_gltf(m, path("b.glb"), diags));
-    EXPECT_EQ(diags.error_count(), 1) << messages(diags);
-    const json doc = parse_glb(read_file(path("b.glb"))).doc;
-    // The roof was the lot's only merged geometry: no lot node; the windows stay.
-    EXPECT_EQ(node_named(doc, "lot_0"), -1);
-    ASSERT_EQ(doc["nodes"].size(), 3u);
-    EXPECT_TRUE(doc["nodes"][1].contains("mesh"));
-    EXPECT_TRUE(doc["nodes"][2].contains("mesh"));
+    EXPECT_FALSE(write_gltf(m, path("b.glb"), diags));
+    EXPECT_EQ(diags.error_count(), 2) << messages(diags);  // the mesh, and "nothing written"
+    EXPECT_NE(messages(diags).find("vertex index 9"), std::string::npos) << messages(diags);
+    EXPECT_NE(messages(diags).find("nothing written"), std::string::npos) << messages(diags);
+    EXPECT_FALSE(std::filesystem::exists(path("b.glb")));
 }
 
 TEST_F(GltfWriter, ManyLeavesWriteQuickly) {
