@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -72,6 +73,8 @@ TEST(CliOutputs, AnOutputThatIsAnInputOrAnotherOutputIsAUsageErrorNamingBoth) {
         {"derive r.cga --stats hard.cga", "--stats 'hard.cga'", "the rule file 'r.cga'"},
         {"derive r.cga -o assets/box.obj", "-o 'assets/box.obj'", "asset '"},
         {"graph r.cga -o ./r.cga", "-o './r.cga'", "the rule file 'r.cga'"},
+        {"derive r.cga --lots c.toml --stats c.toml", "--stats 'c.toml'", "--lots 'c.toml'"},
+        {"derive r.cga --lot-map c.toml --stats c.toml", "--stats 'c.toml'", "--lot-map 'c.toml'"},
         {"graph r.cga --config c.toml --dot c.toml", "--dot 'c.toml'", "--config 'c.toml'"},
         {"bench r.cga --config c.toml --json c.toml --strategies ours", "--json 'c.toml'", "--config 'c.toml'"},
         {"lod r.cga --config c.toml --no-cache --stats c.toml", "--stats 'c.toml'", "--config 'c.toml'"},
@@ -87,6 +90,22 @@ TEST(CliOutputs, AnOutputThatIsAnInputOrAnotherOutputIsAUsageErrorNamingBoth) {
         EXPECT_EQ(names_in(d), before) << c.args;
         EXPECT_EQ(read_file(d / "r.cga"), kRules) << c.args;
     }
+    fs::remove_all(d);
+}
+
+TEST(CliOutputs, StaleTemporaryFilesOfKilledRunsBesideTheOutputsAreSwept) {
+    const fs::path d = scene_dir("sweep");
+    fs::create_directory(d / "out");
+    // A killed writer's (pid above Linux's pid_max: no such process), and a live one's (this process).
+    const std::string dead = "x.glb.tmp.4194305.0", live = "x.glb.tmp." + std::to_string(::getpid()) + ".0";
+    for (const std::string& n : {dead, live}) {
+        put(d / "out" / n, "partial");
+        fs::last_write_time(d / "out" / n, fs::file_time_type::clock::now() - std::chrono::seconds(120));
+    }
+    const auto r = run_cli("derive r.cga -o out/x.obj", d);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(names_in(d / "out"), (std::vector<std::string>{live, "x.mtl", "x.obj"}));
+    EXPECT_NE(read_file(d / "out/x.obj").find("mtllib x.mtl\n"), std::string::npos);
     fs::remove_all(d);
 }
 
