@@ -2,6 +2,7 @@
 #include "assets/assets.hpp"
 #include "assets/gltf_reader.hpp"
 
+#include "core/files.hpp"
 #include "core/paths.hpp"
 #include "geometry/mesh.hpp"
 
@@ -13,7 +14,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <string_view>
@@ -58,34 +58,18 @@ std::vector<std::string> side_file_roots(const AssetReadOptions& options, const 
 // names it in the error (a size over the limit is a refusal).
 bool read_limited(const std::string& path, std::uint64_t max_bytes, const std::string& what, std::string& text,
                   AssetError& error) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) {
-        error = {what + (fs::exists(path, ec) ? " is not a regular file" : " not found (looked for " + path + ")"),
-                 false};
-        return false;
+    InputReadOptions read;
+    read.max_bytes = max_bytes;
+    read.limit_name = "asset size limit";
+    read.raise_with = "--max-asset-bytes";
+    std::string why;
+    switch (read_input_file(path, text, why, read)) {
+    case InputStatus::Ok: return true;
+    case InputStatus::Missing: error = {what + " not found (looked for " + path + ")", false}; break;
+    case InputStatus::TooLarge: error = {what + " " + why, true}; break;
+    default: error = {what + " " + why, false}; break;
     }
-    const std::uintmax_t size = fs::file_size(path, ec);
-    if (!ec && size > max_bytes) {
-        error = {what + " is " + std::to_string(size) + " bytes, more than the asset size limit of " +
-                     std::to_string(max_bytes) + " bytes (raise it with --max-asset-bytes)",
-                 true};
-        return false;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        error = {what + " cannot be opened", false};
-        return false;
-    }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    text = std::move(ss).str();
-    if (text.size() > max_bytes) {  // grew since it was measured
-        error = {what + " is more than the asset size limit of " + std::to_string(max_bytes) +
-                     " bytes (raise it with --max-asset-bytes)",
-                 true};
-        return false;
-    }
-    return true;
+    return false;
 }
 
 // A decimal number as tinyobjloader reads one: [+-] digits [. digits] [e [+-] digits].
@@ -540,7 +524,6 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         std::lock_guard lock(mutex_);
         return cache_.emplace(path, nullptr).first->second;
     } else {
-        std::ifstream in(asset->path, std::ios::binary);
         const std::string ext = lower_extension(asset->path);
         AssetReadOptions options;
         options.max_bytes = max_bytes_;
@@ -548,11 +531,13 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         options.allowed_roots = allowed_;
         std::string text;
         AssetError why;
-        if (!in) {
+        std::uint64_t size = 0;
+        std::string kind;
+        if (probe_input_file(asset->path, size, kind) == InputStatus::Missing) {
             error = "asset '" + path + "' not found (looked for " + asset->path + "); nothing inserted";
         } else if (ext != ".obj" && ext != ".gltf" && ext != ".glb") {
             error = "asset '" + path + "': unsupported format '" + ext + "' (use .obj, .gltf or .glb); nothing inserted";
-        } else if (in.close(); !read_limited(asset->path, max_bytes_, "asset '" + path + "'", text, why)) {
+        } else if (!read_limited(asset->path, max_bytes_, "asset '" + path + "'", text, why)) {
             error = why.message + "; nothing inserted";
             refused = why.refused;
         } else {

@@ -59,6 +59,7 @@
 #include "assets/gltf_reader.hpp"
 
 #include "assets/assets.hpp"
+#include "core/files.hpp"
 #include "core/paths.hpp"
 #include "core/text.hpp"
 #include "geometry/mesh.hpp"
@@ -72,7 +73,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <new>
@@ -126,43 +126,13 @@ std::string one_line(const std::string& text) {
 // Reads a whole regular file of at most `max_bytes`; `why` says what went wrong.
 bool read_bytes(const std::string& file, std::vector<unsigned char>& out, std::string& why,
                 std::uintmax_t max_bytes = kMaxFileBytes) {
-    std::error_code ec;
-    const fs::file_status status = fs::status(file, ec);
-    if (status.type() == fs::file_type::not_found) {
-        why = "does not exist";
-        return false;
-    }
-    if (ec) {
-        why = "cannot be read (" + ec.message() + ")";
-        return false;
-    }
-    if (!fs::is_regular_file(status)) {
-        why = "is not a regular file";
-        return false;
-    }
-    const std::uintmax_t size = fs::file_size(file, ec);
-    if (ec) {
-        why = "cannot be read (" + ec.message() + ")";
-        return false;
-    }
-    if (size > max_bytes) {
-        why = max_bytes == kMaxFileBytes ? std::string("is larger than 1 GiB")
-                                         : "is " + std::to_string(size) + " bytes, more than the asset size limit of " +
-                                               std::to_string(max_bytes) + " bytes (raise it with --max-asset-bytes)";
-        return false;
-    }
-    std::ifstream in(file, std::ios::binary);
-    if (!in) {
-        why = "cannot be opened";
-        return false;
-    }
-    out.resize(static_cast<std::size_t>(size));
-    if (size > 0) in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size));
-    if (static_cast<std::uintmax_t>(in.gcount()) != size) {
-        why = "cannot be read (short read)";
-        return false;
-    }
-    return true;
+    InputReadOptions read;
+    read.max_bytes = max_bytes;
+    read.limit_name = max_bytes == kMaxFileBytes ? "glTF file size limit" : "asset size limit";
+    read.raise_with = max_bytes == kMaxFileBytes ? nullptr : "--max-asset-bytes";
+    const InputStatus status = read_input_file(file, out, why, read);
+    if (status == InputStatus::TooLarge && max_bytes == kMaxFileBytes) why = "is larger than 1 GiB";
+    return status == InputStatus::Ok;
 }
 
 // What the file system callbacks may read: files under `roots`, of at most

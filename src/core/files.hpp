@@ -1,8 +1,10 @@
 // Bounded reads and atomic writes of whole files.
 //
-// The readers of whole files (rule files and their imports, lots, lot maps)
-// read at most Limits::max_input_bytes; the LoD configuration has its own
-// 16 MiB cap (kMaxLodConfigBytes).
+// Every reader of a whole file goes through read_input_file: regular files
+// only, opened without blocking, size checked before reading, read bounded.
+// Rule files and their imports, lots and lot maps read at most
+// Limits::max_input_bytes; the LoD configuration has its own 16 MiB cap
+// (kMaxLodConfigBytes); assets their Limits::max_asset_bytes.
 //
 // Every writer is atomic: it writes a temporary file beside the target and
 // renames it over the target, so the target path either holds a complete
@@ -19,12 +21,46 @@
 
 namespace proclod {
 
-/// Reads the whole regular file `path`, of at most `max_bytes` bytes, into
-/// `text`. On failure returns false with `error` saying why, as a phrase
-/// to follow the file's name ("is 300000000 bytes, more than the input size
-/// limit of 268435456 bytes (raise it with --max-input-bytes)").
+/// What read_input_file found.
+enum class InputStatus {
+    Ok,          ///< read in full
+    Missing,     ///< no such file
+    NotRegular,  ///< a folder, FIFO, socket, device (or a symbolic link with no_follow)
+    TooLarge,    ///< more than the limit
+    Unreadable,  ///< cannot be opened or read (permissions, I/O error)
+};
+
+/// How read_input_file reads, and how its limit is named in errors.
+struct InputReadOptions {
+    std::uint64_t max_bytes = Limits{}.max_input_bytes;
+    const char* limit_name = "input size limit";      ///< "is N bytes, more than the LIMIT_NAME of M bytes"
+    const char* raise_with = "--max-input-bytes";     ///< "(raise it with RAISE_WITH)"; null or "" for none
+    bool no_follow = false;                           ///< refuse a symbolic link at `path` itself
+};
+
+/// Reads the whole regular file `path`, of at most `options.max_bytes`
+/// bytes, into `text`: the one way the program reads an input file. The
+/// file is opened without blocking and checked on the opened descriptor
+/// (fstat), so a FIFO, device or folder is refused without a wait, and the
+/// size is checked before anything is read (a sparse file of many GB costs
+/// nothing); the read is bounded by the limit even if the file grows. On
+/// failure `error` says why, as a phrase to follow the file's name ("is
+/// 300000000 bytes, more than the input size limit of 268435456 bytes (raise
+/// it with --max-input-bytes)") and `text` is empty.
+InputStatus read_input_file(const std::string& path, std::string& text, std::string& error,
+                            const InputReadOptions& options);
+
+/// The same, into bytes.
+InputStatus read_input_file(const std::string& path, std::vector<unsigned char>& bytes, std::string& error,
+                            const InputReadOptions& options);
+
+/// read_input_file with the input size limit `max_bytes`; true when read.
 bool read_input_file(const std::string& path, std::string& text, std::string& error,
                      std::uint64_t max_bytes = Limits{}.max_input_bytes);
+
+/// What a file at `path` is without opening it (for existence checks that do
+/// not read: a texture a writer names). Ok with `size` for a regular file.
+InputStatus probe_input_file(const std::string& path, std::uint64_t& size, std::string& error);
 
 /// Writes `bytes` to `path` atomically. Returns false (and reports) on failure.
 bool write_file_atomic(const std::string& path, std::string_view bytes, Diagnostics& diags);

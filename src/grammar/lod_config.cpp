@@ -3,6 +3,7 @@
 // file:line:col, and records where the text of the keep expression and of the
 // focus selects sits in the file so later compilers can point into it.
 #include "grammar/tag_expr.hpp"
+#include "core/files.hpp"
 #include "core/names.hpp"
 #include "core/text.hpp"
 #include "grammar/lod_config.hpp"
@@ -640,38 +641,21 @@ void Reader::read_cache(const toml::node& n, LodConfig& out) {
     out.cache_dir = dir.lexically_normal().string();
 }
 
-// Reads at most kMaxLodConfigBytes + 1 bytes, so that a huge file (or an
-// endless pipe) is refused without being read whole.
+// Reads the regular file `path` of at most kMaxLodConfigBytes (read_input_file:
+// a FIFO, device or huge file is refused without being read).
 bool read_config_file(const std::string& path, std::string& text, Diagnostics& diags) {
     const SourceLoc at{intern_path(path), 0, 0};
-    const std::string too_big = "LoD config is larger than 16 MiB; refusing to read it";
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) {
-        diags.error(at, "cannot read LoD config: it is a directory");
-        return false;
+    InputReadOptions read;
+    read.max_bytes = kMaxLodConfigBytes;
+    read.limit_name = "LoD config size limit";
+    read.raise_with = nullptr;
+    std::string why;
+    switch (read_input_file(path, text, why, read)) {
+    case InputStatus::Ok: return true;
+    case InputStatus::TooLarge: diags.error(at, "LoD config is larger than 16 MiB; refusing to read it"); break;
+    default: diags.error(at, "cannot read LoD config: it " + why); break;
     }
-    if (const auto size = fs::file_size(path, ec); !ec && size > kMaxLodConfigBytes) {
-        diags.error(at, too_big);
-        return false;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        diags.error(at, std::string("cannot read LoD config: ") + std::strerror(errno));
-        return false;
-    }
-    std::vector<char> buf(1 << 16);
-    while (in.read(buf.data(), std::streamsize(buf.size())) || in.gcount() > 0) {
-        text.append(buf.data(), std::size_t(in.gcount()));
-        if (text.size() > kMaxLodConfigBytes) {
-            diags.error(at, too_big);
-            return false;
-        }
-    }
-    if (in.bad()) {
-        diags.error(at, std::string("cannot read LoD config: ") + std::strerror(errno));
-        return false;
-    }
-    return true;
+    return false;
 }
 
 // ------------------------------------------------------------ camera path

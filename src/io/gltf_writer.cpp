@@ -291,42 +291,17 @@ const char* image_mime_type(std::string_view head) {
 // Reads a PNG or JPEG file; on failure returns false and says why in `why`
 // (text that follows the file name in a message).
 bool read_image(const std::string& file, EmbeddedImage& image, std::string& why) {
-    std::error_code ec;
-    const std::filesystem::file_status status = std::filesystem::status(file, ec);
-    if (status.type() == std::filesystem::file_type::not_found) {
-        why = "does not exist";
+    InputReadOptions read;
+    read.max_bytes = kMaxImageBytes;
+    read.limit_name = "embedded image size limit";
+    read.raise_with = nullptr;
+    const InputStatus status = read_input_file(file, image.bytes, why, read);
+    if (status != InputStatus::Ok) {
+        if (status == InputStatus::TooLarge) why = "is larger than 64 MiB";
         return false;
     }
-    if (ec) {
-        why = "cannot be read (" + ec.message() + ")";
-        return false;
-    }
-    if (!std::filesystem::is_regular_file(status)) {
-        why = "is not a regular file";
-        return false;
-    }
-    const std::uintmax_t size = std::filesystem::file_size(file, ec);
-    if (ec) {
-        why = "cannot be read (" + ec.message() + ")";
-        return false;
-    }
-    if (size > kMaxImageBytes) {
-        why = "is larger than 64 MiB";
-        return false;
-    }
-    errno = 0;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) {
-        why = "cannot be read (" + std::string(errno ? std::strerror(errno) : "open failed") + ")";
-        return false;
-    }
-    image.size = static_cast<std::size_t>(size);
-    image.bytes.assign(round_up4(image.size), '\0');
-    in.read(image.bytes.data(), static_cast<std::streamsize>(image.size));
-    if (static_cast<std::uintmax_t>(in.gcount()) != size) {
-        why = "cannot be read (short read)";
-        return false;
-    }
+    image.size = image.bytes.size();
+    image.bytes.resize(round_up4(image.size), '\0');
     image.mime = image_mime_type(std::string_view(image.bytes).substr(0, image.size));
     if (!image.mime) {
         why = "is not a PNG or JPEG image";

@@ -99,14 +99,12 @@ bool write_rewritten_rules(const LodPipeline& lp, const std::string& out_main, D
                 diags.warning(here(path), "imported rule file '" + path + "' is not under the main file's folder; "
                                           "the rewritten rules still import it by the same relative path (not copied)");
             } else if (!same_file(target, path)) {
-                std::ifstream in(path, std::ios::binary);
-                std::ostringstream bytes;
-                bytes << in.rdbuf();
-                if (!in) {
-                    diags.error(here(path), "cannot read imported rule file '" + path + "' to copy it");
+                std::string bytes, why;
+                if (!read_input_file(path, bytes, why, lp.original->max_input_bytes)) {
+                    diags.error(here(path), "cannot read imported rule file '" + path + "' to copy it: it " + why);
                     ok = false;
                 } else {
-                    writes.emplace_back(target, bytes.str());
+                    writes.emplace_back(target, std::move(bytes));
                 }
             }
         } else if (outside) {

@@ -9,7 +9,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <memory>
 
@@ -102,20 +101,16 @@ Image decode_png(std::string_view bytes, std::string* error) {
 }
 
 Image read_png(const std::string& path, std::string* error) {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) {
-        set_error(error, "cannot open '" + path + "'");
-        return {};
-    }
-    const std::streamoff size = in.tellg();
-    if (size < 0 || std::uint64_t(size) > kMaxPngFileBytes) {
-        set_error(error, "'" + path + "' is larger than 256 MiB; refusing to read it as a PNG");
-        return {};
-    }
-    std::string bytes(std::size_t(size), '\0');
-    in.seekg(0);
-    if (!in.read(bytes.data(), size)) {
-        set_error(error, "cannot read '" + path + "'");
+    // A regular file of at most 256 MiB only: a FIFO or device in its place
+    // (an impostor in the cache, a texture) is refused, not waited on.
+    InputReadOptions read;
+    read.max_bytes = kMaxPngFileBytes;
+    read.limit_name = "PNG size limit";
+    read.raise_with = nullptr;
+    std::string bytes, failure;
+    if (const InputStatus status = read_input_file(path, bytes, failure, read); status != InputStatus::Ok) {
+        set_error(error, status == InputStatus::TooLarge ? "'" + path + "' is larger than 256 MiB; refusing to read it as a PNG"
+                                                         : "'" + path + "' " + failure);
         return {};
     }
     std::string why;

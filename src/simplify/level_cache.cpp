@@ -28,7 +28,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -169,16 +168,22 @@ bool contents_valid(const ReducedMesh& r) {
     return std::isfinite(r.error) && std::isfinite(r.relative_error);
 }
 
-// The entry in `bytes`, or nothing when any check fails.
-std::optional<ReducedMesh> decode(std::string_view bytes, const EntryId& id) {
+// The entry in `bytes`, or nothing when any check fails. `garbage` says
+// whether the bytes are no entry at all (damaged, truncated, not ours)
+// rather than a sound entry made for another mesh or another version.
+std::optional<ReducedMesh> decode(std::string_view bytes, const EntryId& id, bool& garbage) {
+    garbage = true;
     if (bytes.size() < kHeaderSize + 8) return std::nullopt;
     std::uint64_t stored_sum = 0;
     std::memcpy(&stored_sum, bytes.data() + bytes.size() - 8, 8);
     if (fnv1a64(bytes.substr(0, bytes.size() - 8)) != stored_sum) return std::nullopt;
+    if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return std::nullopt;
+    garbage = false;  // checksummed and ours: a mismatch below is a stale entry
 
     Reader rd{bytes.substr(0, bytes.size() - 8)};
     std::uint32_t flags = 0;
     if (!header_matches(rd, id, flags)) return std::nullopt;
+    garbage = true;
     ReducedMesh r;
     r.source_triangles = rd.get<std::uint32_t>();
     r.keep_percent = rd.get<float>();
@@ -192,18 +197,14 @@ std::optional<ReducedMesh> decode(std::string_view bytes, const EntryId& id) {
     rd.get_all(r.mesh.uvs, (flags & kHasUvs) ? vertices : 0);
     rd.get_all(r.mesh.indices, indices);
     if (rd.failed || !contents_valid(r)) return std::nullopt;
+    garbage = false;
     return r;
 }
 
-enum class FileState { Missing, Read };
-
-FileState read_whole(const std::string& path, std::string& out) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return FileState::Missing;
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    out = std::move(ss).str();
-    return FileState::Read;
+// The largest entry a level of `full` can be: a reduced mesh has no more
+// vertices and indices than the mesh it reduces.
+std::uint64_t max_entry_bytes(const TriMesh& full) {
+    return kHeaderSize + 32 * std::uint64_t(full.positions.size()) + 4 * std::uint64_t(full.indices.size()) + 8;
 }
 
 std::string hex(std::uint64_t v, int digits) {
@@ -257,13 +258,32 @@ std::shared_ptr<const ReducedMesh> LevelCache::Impl::load_or_build(const Key& ke
     std::string bytes;
     if (on_disk) {
         id.source = source_fingerprint(full);
-        if (read_whole(path(key), bytes) == FileState::Read) {
-            if (std::optional<ReducedMesh> r = decode(bytes, id)) {
+        // Whatever sits at the entry's name is read only if it is a regular
+        // file no larger than the level can be; anything else (a FIFO, a
+        // huge or damaged file) is a miss, said once per entry, and the
+        // rebuilt level replaces it.
+        const std::string file = path(key);
+        InputReadOptions read;
+        read.max_bytes = max_entry_bytes(full);
+        read.limit_name = "largest possible entry for this asset";
+        read.raise_with = nullptr;
+        read.no_follow = true;
+        std::string why;
+        const InputStatus status = read_input_file(file, bytes, why, read);
+        if (status == InputStatus::Ok) {
+            bool garbage = false;
+            if (std::optional<ReducedMesh> r = decode(bytes, id, garbage)) {
                 ++disk_hits;
                 return std::make_shared<const ReducedMesh>(std::move(*r));
             }
             ++corrupt;
+            if (garbage) diags.warning({}, "asset level cache entry '" + file + "' is damaged or not a cache entry; "
+                                           "ignored, the level is rebuilt");
+        } else if (status != InputStatus::Missing) {
+            ++corrupt;
+            diags.warning({}, "asset level cache entry '" + file + "' " + why + "; ignored, the level is rebuilt");
         }
+        bytes.clear();
     }
     auto built = std::make_shared<const ReducedMesh>(reduce_mesh(full, keep_of(key), options));
     ++builds;

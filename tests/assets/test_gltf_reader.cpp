@@ -488,7 +488,7 @@ TEST_F(GltfReader, MissingEmptyAndNonGltfFilesAreErrors) {
     expect_error(write_bytes("broken.gltf", R"({"asset": {"version": "2.0"}, "nodes": [)"));
     expect_error(write_bytes("old.gltf", R"({"asset": {"version": "1.0"}})"));
     fs::create_directories(dir_ / "dir.glb");
-    expect_error(path("dir.glb"), "not a regular file");
+    expect_error(path("dir.glb"), "is a directory, not a regular file");
     expect_error(write_bytes("deep.gltf", R"({"asset": {"version": "2.0"}, "extras": )" + std::string(100000, '[') +
                                               std::string(100000, ']') + "}"),
                  "nests deeper");

@@ -169,7 +169,7 @@ TEST(InputLimits, LotFileLargerThanTheLimitIsAnError) {
 
     std::string text, why;
     EXPECT_FALSE(read_input_file(fs::temp_directory_path().string(), text, why));
-    EXPECT_EQ(why, "is a directory");
+    EXPECT_EQ(why, "is a directory, not a regular file");
 }
 
 // ---------------------------------------------------------------- OBJ numbers and limits

@@ -409,7 +409,7 @@ TEST(LotMap, BadMapsAreErrorsWithPositions) {
     EXPECT_NE(text(d2).find("invalid TOML"), std::string::npos) << text(d2);
     Diagnostics d3;
     EXPECT_FALSE(load_lot_map((dir / "missing.toml").string(), map, d3));
-    EXPECT_NE(text(d3).find("lot map cannot be opened"), std::string::npos) << text(d3);
+    EXPECT_NE(text(d3).find("lot map does not exist"), std::string::npos) << text(d3);
 }
 
 // ======================================================================== the district

@@ -1676,7 +1676,7 @@ TEST_F(GltfTextureWriter, NonImagesAreWarningsAndJpegIsRecognized) {
     EXPECT_EQ(all[0].message, "texture file '" + path("notes.png") +
                                   "' is not a PNG or JPEG image; material written untextured");
     EXPECT_EQ(all[1].message, "texture file '" + path("folder.png") +
-                                  "' is not a regular file; material written untextured");
+                                  "' is a directory, not a regular file; material written untextured");
     EXPECT_EQ(all[2].message, "texture file '" + huge + "' is larger than 64 MiB; material written untextured");
     const json doc = parse_glb(read_file(path("m.glb"))).doc;
     EXPECT_EQ(doc["images"], json::parse(R"([{"bufferView":6,"mimeType":"image/jpeg"}])"));

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
+#include <chrono>
 #include <fstream>
 #include <latch>
 #include <map>
@@ -22,6 +24,8 @@
 #include <tuple>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace {
@@ -418,8 +422,74 @@ TEST(LevelCache, CorruptEntriesAreRebuiltAndRewritten) {
         LevelCache again(dir.str());  // the rebuilt entry was written back
         expect_same(*again.get(kHash, full, 1, 4, diags), *good);
         EXPECT_EQ(again.stats().disk_hits, 1u);
-        EXPECT_EQ(diags.warning_count(), 0);
+        // The damaged entry is a miss, said once: a warning, not an error.
+        EXPECT_EQ(diags.warning_count(), 1);
+        EXPECT_FALSE(diags.has_errors());
     }
+}
+
+// Whatever sits at an entry's name, the cache reads only a regular file of
+// at most the size a level of the asset can have: a FIFO would block a plain
+// open for good, a sparse file of many GB would be read into memory.
+TEST(LevelCache, FifoAtAnEntryIsAMissNotAHang) {
+    const TriMesh full = wavy_grid(8);
+    TempDir dir(test_name());
+    fs::create_directories(dir.path);
+    Diagnostics diags;
+    const std::string file = LevelCache(dir.str()).entry_path(kHash, 1, 2);
+    ASSERT_EQ(::mkfifo(file.c_str(), 0600), 0);
+    auto result = std::async(std::launch::async, [&] {
+        LevelCache cache(dir.str());
+        return cache.get(kHash, full, 1, 2, diags);
+    });
+    if (result.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
+        const int fd = ::open(file.c_str(), O_WRONLY | O_NONBLOCK);  // unblock the reader, then fail
+        if (fd >= 0) ::close(fd);
+        result.wait();
+        FAIL() << "reading a FIFO cache entry blocked";
+    }
+    const auto level = result.get();
+    ASSERT_TRUE(level);
+    EXPECT_EQ(level->status, ReduceStatus::Ok);
+    EXPECT_FALSE(diags.has_errors());
+    ASSERT_EQ(diags.warning_count(), 1);
+    EXPECT_NE(diags.all().front().message.find("named pipe"), std::string::npos) << diags.all().front().message;
+    EXPECT_TRUE(fs::is_regular_file(file));  // the rebuilt level replaced it
+}
+
+TEST(LevelCache, HugeSparseEntryIsAMissWithoutReadingIt) {
+    const TriMesh full = wavy_grid(8);
+    TempDir dir(test_name());
+    fs::create_directories(dir.path);
+    Diagnostics diags;
+    const std::string file = LevelCache(dir.str()).entry_path(kHash, 1, 2);
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::ftruncate(fd, off_t(30) << 30), 0);  // 30 GiB, all holes
+    ::close(fd);
+    const auto t0 = std::chrono::steady_clock::now();
+    LevelCache cache(dir.str());
+    const auto level = cache.get(kHash, full, 1, 2, diags);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+    ASSERT_TRUE(level);
+    EXPECT_EQ(cache.stats().corrupt_rebuilt, 1u);
+    EXPECT_FALSE(diags.has_errors());
+    ASSERT_EQ(diags.warning_count(), 1);
+    EXPECT_NE(diags.all().front().message.find("32212254720 bytes"), std::string::npos) << diags.all().front().message;
+    EXPECT_LT(fs::file_size(file), 1u << 20);  // replaced by the real entry
+}
+
+TEST(LevelCache, SymlinkAtAnEntryIsNotFollowed) {
+    const TriMesh full = wavy_grid(8);
+    TempDir dir(test_name());
+    fs::create_directories(dir.path);
+    Diagnostics diags;
+    const std::string file = LevelCache(dir.str()).entry_path(kHash, 1, 2);
+    fs::create_symlink("/dev/zero", file);
+    LevelCache cache(dir.str());
+    ASSERT_TRUE(cache.get(kHash, full, 1, 2, diags));
+    EXPECT_EQ(cache.stats().corrupt_rebuilt, 1u);
+    EXPECT_EQ(diags.warning_count(), 1);
 }
 
 TEST(LevelCache, EntryOfAnotherSourceMeshIsStale) {
