@@ -5,6 +5,7 @@
 #include "proclod/lot_map.hpp"
 #include "simplify/level_cache.hpp"
 #include "grammar/tag_expr.hpp"
+#include "resolve/attr_value.hpp"
 
 #include <cctype>
 #include <cerrno>
@@ -13,7 +14,8 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <regex>
+#include <charconv>
+#include <limits>
 
 #include <unistd.h>
 
@@ -24,6 +26,94 @@ std::string unknown_command_message(const std::string& word, const std::vector<s
     for (const std::string& c : commands) list += (list.empty() ? "" : ", ") + c;
     return "proclod: error: unknown command '" + word + "'" + did_you_mean(nearest_names(word, commands, 1)) +
            " (commands: " + list + "; see proclod --help)";
+}
+
+// ---- strict numbers ----------------------------------------------------------
+// Every numeric option value is read whole, in decimal, and range-checked:
+// no hex or octal ("0x10", "010"), no digit separators, no sign wrapping
+// ("-1" for an unsigned), no saturation (18446744073709551616), no trailing
+// text. The error names the option, the value and the range (exit 2).
+
+namespace {
+
+std::string shown(const std::string& text) {
+    constexpr std::size_t kMax = 80;
+    std::string s = text.substr(0, kMax);
+    for (char& c : s)
+        if (static_cast<unsigned char>(c) < 0x20) c = '?';
+    return "'" + s + (text.size() > kMax ? "...'" : "'");
+}
+
+}  // namespace
+
+bool parse_uint(const std::string& text, std::uint64_t min, std::uint64_t max, std::uint64_t& out) {
+    if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0]))) return false;
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 10);
+    if (ec != std::errc() || end != text.data() + text.size() || v < min || v > max) return false;
+    out = v;
+    return true;
+}
+
+bool parse_int(const std::string& text, std::int64_t min, std::int64_t max, std::int64_t& out) {
+    const std::size_t digits = !text.empty() && text[0] == '-' ? 1 : 0;
+    if (text.size() <= digits || !std::isdigit(static_cast<unsigned char>(text[digits]))) return false;
+    std::int64_t v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 10);
+    if (ec != std::errc() || end != text.data() + text.size() || v < min || v > max) return false;
+    out = v;
+    return true;
+}
+
+bool parse_real(const std::string& text, double min, double max, double& out) {
+    double v = 0;
+    if (!parse_decimal_number(text, v) || !(v >= min) || !(v <= max)) return false;
+    out = v;
+    return true;
+}
+
+std::string option_value_error(const std::string& option, const std::string& what, const std::string& value) {
+    return "proclod: error: " + option + " expects " + what + " (got " + shown(value) + ")";
+}
+
+CLI::Option* add_uint_option(CLI::App* cmd, const std::string& name, std::uint64_t& target, const std::string& help,
+                             std::uint64_t min, std::uint64_t max) {
+    const std::string what = "an integer from " + std::to_string(min) + " to " + std::to_string(max);
+    return cmd
+        ->add_option_function<std::string>(
+            name,
+            [&target, name, min, max, what](const std::string& v) {
+                if (!parse_uint(v, min, max, target)) throw CLI::ValidationError(option_value_error(name, what, v), 2);
+            },
+            help)
+        ->type_name("UINT");
+}
+
+CLI::Option* add_int_option(CLI::App* cmd, const std::string& name, int& target, const std::string& help, int min,
+                            int max) {
+    const std::string what = "an integer from " + std::to_string(min) + " to " + std::to_string(max);
+    return cmd
+        ->add_option_function<std::string>(
+            name,
+            [&target, name, min, max, what](const std::string& v) {
+                std::int64_t x = 0;
+                if (!parse_int(v, min, max, x)) throw CLI::ValidationError(option_value_error(name, what, v), 2);
+                target = int(x);
+            },
+            help)
+        ->type_name("INT");
+}
+
+CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double& target, const std::string& help,
+                             double min, double max, const std::string& what) {
+    return cmd
+        ->add_option_function<std::string>(
+            name,
+            [&target, name, min, max, what](const std::string& v) {
+                if (!parse_real(v, min, max, target)) throw CLI::ValidationError(option_value_error(name, what, v), 2);
+            },
+            help)
+        ->type_name("NUMBER");
 }
 
 // ---- options several commands take ------------------------------------------
@@ -38,12 +128,9 @@ void add_lot_options(CLI::App* cmd, LotOptions& lots, const std::string& note) {
 namespace {
 
 bool parse_lot_size(const std::string& text, double& w, double& d) {
-    static const std::regex re(R"(^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*[xX]\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*$)");
-    std::smatch m;
-    if (!std::regex_match(text, m, re)) return false;
-    w = std::stod(m[1]);
-    d = std::stod(m[2]);
-    return w > 0 && d > 0 && std::isfinite(w) && std::isfinite(d);
+    const std::size_t x = text.find_first_of("xX");
+    if (x == std::string::npos) return false;
+    return parse_real(text.substr(0, x), 0, 1e9, w) && parse_real(text.substr(x + 1), 0, 1e9, d) && w > 0 && d > 0;
 }
 
 }  // namespace
@@ -69,8 +156,8 @@ std::vector<Lot> make_lots(const LotOptions& lo, const Limits& limits, Diagnosti
     }
     double w = 0, d = 0;
     if (!parse_lot_size(lo.lot, w, d)) {
-        std::cerr << "proclod: error: --lot expects WIDTHxDEPTH with positive sizes in metres, e.g. 20x30 (got '"
-                  << lo.lot << "')\n";
+        std::cerr << "proclod: error: --lot expects WIDTHxDEPTH with positive sizes in metres, e.g. 20x30 (got "
+                  << shown(lo.lot) << "); each size is a decimal number up to 1e9\n";
         exit_code = 2;
         return {};
     }
@@ -81,35 +168,36 @@ std::vector<Lot> make_lots(const LotOptions& lo, const Limits& limits, Diagnosti
 
 void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
     DeriveOptions& o = args.options;
-    if (set & kSeed) cmd->add_option("--seed", o.seed, "random seed (default 0)");
+    if (set & kSeed)
+        add_uint_option(cmd, "--seed", o.seed, "random seed (default 0)", 0, std::numeric_limits<std::uint64_t>::max());
     if (set & kStart)
         cmd->add_option("--start", o.start_rule, "start rule (default: @StartRule, else Lot, else the first rule)");
     if (set & kAttr) cmd->add_option("--attr", args.attrs, "override an attribute: name=value (repeatable)");
     if (set & kLimits) {
-        cmd->add_option("--max-depth", o.limits.max_depth, "limit of nested rule applications (default 200)")
-            ->check(CLI::Range(1, 100000));
-        cmd->add_option("--max-shapes", o.limits.max_shapes, "limit of shapes per run (default 20000000)")
-            ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
-        const auto range = CLI::Range(std::uint64_t(1), std::uint64_t(1) << 62);
-        cmd->add_option("--max-shape-vertices", o.limits.max_shape_vertices,
-                        "limit of one shape's geometry vertices (default 4194304)")->check(range);
-        cmd->add_option("--max-triangles", o.limits.max_triangles,
-                        "limit of triangles per run, inserted assets included (default 1000000000)")->check(range);
-        cmd->add_option("--max-eval-steps", o.limits.max_eval_steps,
-                        "limit of expression evaluation steps per lot (default 1000000000)")->check(range);
-        cmd->add_option("--max-string-length", o.limits.max_string_length,
-                        "limit of a string value's length in bytes (default 16777216)")->check(range);
-        cmd->add_option("--max-array-size", o.limits.max_array_size,
-                        "limit of an array value's elements (default 16777216)")->check(range);
-        cmd->add_option("--max-asset-bytes", o.limits.max_asset_bytes,
-                        "limit of an asset file's size, and of each file it names (default 268435456)")->check(range);
-        cmd->add_option("--max-asset-vertices", o.limits.max_asset_vertices,
-                        "limit of an asset's vertices (default 16777216)")->check(range);
-        cmd->add_option("--max-input-bytes", o.limits.max_input_bytes,
-                        "limit of an input file's size: rule files, lots, lot maps (default 268435456)")->check(range);
+        add_int_option(cmd, "--max-depth", o.limits.max_depth, "limit of nested rule applications (default 200)", 1,
+                       100000);
+        add_uint_option(cmd, "--max-shapes", o.limits.max_shapes, "limit of shapes per run (default 20000000)", 1,
+                        std::uint64_t(1) << 40);
+        const std::uint64_t lo = 1, hi = std::uint64_t(1) << 62;
+        add_uint_option(cmd, "--max-shape-vertices", o.limits.max_shape_vertices,
+                        "limit of one shape's geometry vertices (default 4194304)", lo, hi);
+        add_uint_option(cmd, "--max-triangles", o.limits.max_triangles,
+                        "limit of triangles per run, inserted assets included (default 1000000000)", lo, hi);
+        add_uint_option(cmd, "--max-eval-steps", o.limits.max_eval_steps,
+                        "limit of expression evaluation steps per lot (default 1000000000)", lo, hi);
+        add_uint_option(cmd, "--max-string-length", o.limits.max_string_length,
+                        "limit of a string value's length in bytes (default 16777216)", lo, hi);
+        add_uint_option(cmd, "--max-array-size", o.limits.max_array_size,
+                        "limit of an array value's elements (default 16777216)", lo, hi);
+        add_uint_option(cmd, "--max-asset-bytes", o.limits.max_asset_bytes,
+                        "limit of an asset file's size, and of each file it names (default 268435456)", lo, hi);
+        add_uint_option(cmd, "--max-asset-vertices", o.limits.max_asset_vertices,
+                        "limit of an asset's vertices (default 16777216)", lo, hi);
+        add_uint_option(cmd, "--max-input-bytes", o.limits.max_input_bytes,
+                        "limit of an input file's size: rule files, lots, lot maps (default 268435456)", lo, hi);
     }
     if (set & kThreads)
-        cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::Range(0, 1024));
+        add_int_option(cmd, "--threads", o.threads, "worker threads (default: all cores)", 0, 1024);
     cmd->add_option("--assets", args.assets,
                     "folder asset paths are relative to (default: the rule file's); repeat to allow more "
                     "folders to read assets and imports from");
@@ -123,11 +211,49 @@ void add_model_options(CLI::App* cmd, GltfOptions& gltf) {
         ->check(CLI::IsMember({"none", "lots", "leaves"}));
 }
 
+namespace {
+
+// An attribute's (possibly qualified) name: ident(.ident)*.
+bool attr_name_syntax(const std::string& name) {
+    bool start = true;
+    for (char c : name) {
+        const bool letter = std::isalpha(static_cast<unsigned char>(c)) || c == '_';
+        if (start ? !letter : !(letter || std::isdigit(static_cast<unsigned char>(c)) || c == '.')) return false;
+        start = c == '.';
+    }
+    return !start;
+}
+
+}  // namespace
+
+bool check_attr_overrides(const Program& program, const DeriveArgs& args) {
+    for (const std::string& a : args.attrs) {
+        const auto eq = a.find('=');
+        if (eq == std::string::npos) continue;  // refused by finish_derive_args
+        const std::string name = a.substr(0, eq), value = a.substr(eq + 1);
+        const int id = program.find_attr(name);
+        if (id < 0) continue;  // derive() names the rule file that lacks it
+        AttrText parsed;
+        std::string why;
+        const AttrType type = declared_attr_type(program, id);
+        if (!parse_attr_text(value, type, parsed, why)) {
+            std::cerr << "proclod: error: --attr " << shown(a) << ": attribute '" << name << "' " << why << "\n";
+            return false;
+        }
+    }
+    return true;
+}
+
 bool finish_derive_args(DeriveArgs& args) {
     for (const std::string& a : args.attrs) {
         const auto eq = a.find('=');
         if (eq == std::string::npos || eq == 0) {
-            std::cerr << "proclod: error: --attr expects name=value (got '" << a << "')\n";
+            std::cerr << "proclod: error: --attr expects name=value (got " << shown(a) << ")\n";
+            return false;
+        }
+        if (!attr_name_syntax(a.substr(0, eq))) {
+            std::cerr << "proclod: error: --attr expects name=value with an attribute name (letters, digits, '_', "
+                         "'.' between names), got " << shown(a) << "\n";
             return false;
         }
         args.options.attrs[a.substr(0, eq)] = a.substr(eq + 1);
@@ -144,38 +270,64 @@ bool finish_derive_args(DeriveArgs& args) {
 // ---- argument parsers ---------------------------------------------------------
 
 bool parse_frames(const std::string& text, int count, int& first, int& last, int* step) {
-    static const std::regex re(R"(^\s*([0-9]{1,9})\s*(?::\s*([0-9]{1,9})(?:\s*:\s*([0-9]{1,9}))?)?\s*$)");
-    std::smatch m;
-    if (!std::regex_match(text, m, re)) return false;
-    first = std::stoi(m[1]);
-    last = m[2].matched ? std::stoi(m[2]) : first;
-    if (m[3].matched) {
-        if (!step) return false;
-        *step = std::stoi(m[3]);
-        if (*step < 1) return false;
+    std::vector<std::string> parts;
+    for (std::size_t a = 0;;) {
+        const std::size_t b = text.find(':', a);
+        parts.push_back(text.substr(a, b == std::string::npos ? std::string::npos : b - a));
+        if (b == std::string::npos) break;
+        a = b + 1;
     }
+    if (parts.size() > (step ? 3u : 2u)) return false;
+    std::uint64_t v[3] = {0, 0, 1};
+    for (std::size_t i = 0; i < parts.size(); ++i)
+        if (!parse_uint(parts[i], i == 2 ? 1 : 0, std::numeric_limits<int>::max(), v[i])) return false;
+    first = int(v[0]);
+    last = parts.size() > 1 ? int(v[1]) : first;
+    if (step) *step = int(v[2]);
     return first <= last && last < count;
 }
 
 bool parse_size(const std::string& text, int& w, int& h) {
-    static const std::regex re(R"(^\s*([0-9]+)\s*[xX]\s*([0-9]+)\s*$)");
-    std::smatch m;
-    if (!std::regex_match(text, m, re)) return false;
-    w = std::stoi(m[1]);
-    h = std::stoi(m[2]);
-    return w > 0 && h > 0 && w <= kMaxPngSide && h <= kMaxPngSide;
+    const std::size_t x = text.find_first_of("xX");
+    if (x == std::string::npos) return false;
+    std::uint64_t a = 0, b = 0;
+    if (!parse_uint(text.substr(0, x), 1, kMaxPngSide, a) || !parse_uint(text.substr(x + 1), 1, kMaxPngSide, b))
+        return false;
+    w = int(a);
+    h = int(b);
+    return true;
+}
+
+std::string size_usage(const std::string& option, const std::string& text) {
+    return option_value_error(option, "WIDTHxHEIGHT in pixels, each from 1 to " + std::to_string(kMaxPngSide), text);
 }
 
 bool parse_camera(const std::string& text, Camera& cam) {
-    static const std::regex num(R"([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)");
-    std::vector<double> v;
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), num); it != std::sregex_iterator(); ++it)
-        v.push_back(std::stod(it->str()));
-    if (v.size() != 6 && v.size() != 7) return false;
-    cam.position = vec3(v[0], v[1], v[2]);
-    cam.look_at = vec3(v[3], v[4], v[5]);
-    if (v.size() == 7) cam.fov_y = v[6];
-    return cam.fov_y > 0 && cam.fov_y < 180 && glm::length(cam.look_at - cam.position) > 0;
+    std::vector<std::string> groups;
+    for (std::size_t a = 0;;) {
+        const std::size_t b = text.find(':', a);
+        groups.push_back(text.substr(a, b == std::string::npos ? std::string::npos : b - a));
+        if (b == std::string::npos) break;
+        a = b + 1;
+    }
+    if (groups.size() != 2 && groups.size() != 3) return false;
+    const auto point = [](const std::string& g, vec3& p) {
+        double v[3];
+        std::size_t a = 0;
+        for (int i = 0; i < 3; ++i) {
+            const std::size_t b = i < 2 ? g.find(',', a) : g.size();
+            if (b == std::string::npos || !parse_real(g.substr(a, b - a), -1e9, 1e9, v[i])) return false;
+            a = b + 1;
+        }
+        p = vec3(v[0], v[1], v[2]);
+        return true;
+    };
+    Camera c = cam;
+    if (!point(groups[0], c.position) || !point(groups[1], c.look_at)) return false;
+    if (groups.size() == 3 && !parse_real(groups[2], 0, 180, c.fov_y)) return false;
+    if (!(c.fov_y > 0 && c.fov_y < 180) || !(glm::length(c.look_at - c.position) > 0)) return false;
+    cam = c;
+    return true;
 }
 
 bool format_pattern(const std::string& pattern, int frame, std::string& out) {

@@ -89,16 +89,45 @@ void add_model_options(CLI::App* cmd, GltfOptions& gltf);
 /// Declares --assets and the options in `set`.
 void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set);
 
+/// Checks every --attr value against the type its attribute's declaration
+/// gives it (number, boolean, string: strictly, see parse_attr_text), before
+/// any derivation. False (with a message naming --attr and the value) for a
+/// value that does not fit: a usage error. Unknown names are left to derive().
+bool check_attr_overrides(const Program& program, const DeriveArgs& args);
+
 /// Moves --attr and --assets into args.options. False (with a message) for a
 /// malformed --attr: a usage error.
 bool finish_derive_args(DeriveArgs& args);
 
 // ---- argument parsers ---------------------------------------------------------
+// Values are read whole and strictly: decimal only (no hex, octal, digit
+// separators, signs on unsigned values, trailing text), range-checked.
+
+/// A decimal integer in [min, max].
+bool parse_uint(const std::string& text, std::uint64_t min, std::uint64_t max, std::uint64_t& out);
+bool parse_int(const std::string& text, std::int64_t min, std::int64_t max, std::int64_t& out);
+/// A finite decimal number in [min, max].
+bool parse_real(const std::string& text, double min, double max, double& out);
+
+/// "proclod: error: OPTION expects WHAT (got 'VALUE')".
+std::string option_value_error(const std::string& option, const std::string& what, const std::string& value);
+
+/// Numeric options parsed with the functions above; a bad value is a usage
+/// error (exit 2) naming the option, the value and the range.
+CLI::Option* add_uint_option(CLI::App* cmd, const std::string& name, std::uint64_t& target, const std::string& help,
+                             std::uint64_t min, std::uint64_t max);
+CLI::Option* add_int_option(CLI::App* cmd, const std::string& name, int& target, const std::string& help, int min,
+                            int max);
+CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double& target, const std::string& help,
+                             double min, double max, const std::string& what);
+
 
 /// N, A:B, or A:B:STEP (only with `step`): frames within [0, count).
 bool parse_frames(const std::string& text, int count, int& first, int& last, int* step = nullptr);
-/// WIDTHxHEIGHT in pixels.
+/// WIDTHxHEIGHT in pixels, each 1..kMaxPngSide.
 bool parse_size(const std::string& text, int& w, int& h);
+/// The usage error of a bad WIDTHxHEIGHT `text` of `option`, with the range.
+std::string size_usage(const std::string& option, const std::string& text);
 /// "px,py,pz:lx,ly,lz[:fov]" -> camera.
 bool parse_camera(const std::string& text, Camera& cam);
 /// out_%04d.glb with frame 7 -> out_0007.glb (one integer conversion).

@@ -54,6 +54,7 @@ public:
             std::fprintf(stderr, "proclod: %d error(s); nothing derived\n", diags.error_count());
             return 1;
         }
+        if (!check_attr_overrides(*program, derive_)) return 2;
         Model model = derive(*program, lots, o, diags);
         // Errors in the derivation (limits, assets, --attr, --start) write nothing.
         const bool derived = !diags.has_errors();

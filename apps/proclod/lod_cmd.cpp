@@ -106,6 +106,7 @@ int LodCommand::run(Diagnostics& diags) {
         std::fprintf(stderr, "proclod: %d error(s); nothing derived\n", diags.error_count());
         return 1;
     }
+    if (!check_attr_overrides(*lp.rewritten, derive_)) return 2;
     int first = 0, last = 0;
     if (!frames_.empty() && !parse_frames(frames_, lp.config.frame_count(), first, last))
         return frames_usage(frames_, lp.config);
@@ -210,8 +211,8 @@ public:
         cmd->add_option("--strategies", strategies_,
                         "comma-separated: ours,standard,engine (default), and draw (a frame's draw list) or build "
                         "(a frame's model, meshes copied)");
-        cmd->add_option("--standard-frames", standard_frames_, "frames the standard strategy runs (default: all)")
-            ->check(CLI::Range(1, 1000000));
+        add_int_option(cmd, "--standard-frames", standard_frames_, "frames the standard strategy runs (default: all)",
+                       1, 1000000);
         cmd->add_option("--json", json_, "write the figures as JSON");
         cmd->add_option("--cache", cache_, "level cache folder for ours (default: memory only)");
         add_derive_options(cmd, derive_, kAllDeriveOptions);
@@ -229,13 +230,6 @@ private:
 
 int BenchCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
-    const DeriveOptions& o = derive_.options;
-    if (!output_writable("--json", json_)) return 1;
-    int rc = 0;
-    const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
-    if (rc) return rc;
-    LodPipeline lp;
-    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots, o.limits)) return 1;
     BenchOptions bo;
     bo.strategies.clear();
     for (std::size_t a = 0; a <= strategies_.size();) {
@@ -250,6 +244,14 @@ int BenchCommand::run(Diagnostics& diags) {
         bo.strategies.push_back(s);
         a = b + 1;
     }
+    const DeriveOptions& o = derive_.options;
+    if (!output_writable("--json", json_)) return 1;
+    int rc = 0;
+    const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
+    if (rc) return rc;
+    LodPipeline lp;
+    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots, o.limits)) return 1;
+    if (!check_attr_overrides(*lp.rewritten, derive_)) return 2;
     int first = 0, last = lp.config.frame_count() - 1;
     if (!frames_.empty() && !parse_frames(frames_, lp.config.frame_count(), first, last))
         return frames_usage(frames_, lp.config);

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <iostream>
 #include <optional>
 
@@ -53,12 +55,17 @@ protected:
     /// Loads the rules and configuration, derives the rewritten rules and
     /// builds the LoD scene (baking missing impostor images). Returns an exit
     /// code, 0 when everything is ready.
-    int prepare_inputs(LodInputs& in, Diagnostics& diags) {
+    /// `check` sees the configuration before anything is derived (the
+    /// options that depend on it, --frame, are checked there).
+    int prepare_inputs(LodInputs& in, Diagnostics& diags, const std::function<int(const LodConfig&)>& check = {}) {
         int rc = 0;
         in.lots = make_lots(lots_, derive_.options.limits, diags, rc);
         if (rc) return rc;
         const DeriveOptions& o = derive_.options;
         if (!prepare_lod(input_, config_, o.start_rule, in.lp, diags, o.allowed_roots, o.limits)) return 1;
+        if (!check_attr_overrides(*in.lp.rewritten, derive_)) return 2;
+        if (check)
+            if (const int code = check(in.lp.config)) return code;
         LodSettings settings = lod_settings(in.lp.config);
         const std::string cache_dir = cache_folder(cache_, in.lp.config);
         settings.impostor_dir = impostor_folder(cache_dir, out_.empty() ? std::string("x") : out_);
@@ -107,7 +114,8 @@ public:
         cmd->add_flag("--full", full_, "rules: render the full model instead of the LoD frame");
         cmd->add_flag("--mark-camera", mark_camera_,
                       "draw the config's camera (its frame) and path over the picture, as in the paper's Fig. 7");
-        cmd->add_option("--ortho", ortho_, "orthographic view with this half height in metres");
+        add_real_option(cmd, "--ortho", ortho_, "orthographic view with this half height in metres", 1e-9, 1e9,
+                        "a half height in metres from 1e-9 to 1e9");
         add_lot_options(cmd, lots_, " (rules)");
         add_common(cmd);
         return cmd;
@@ -122,9 +130,31 @@ private:
 
 int RenderCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
+    // Every option is checked before any work: the ones that need the
+    // configuration (--frame) as soon as it is read.
+    Camera given;
+    if (!camera_.empty() && !parse_camera(camera_, given)) {
+        std::cerr << option_value_error("--camera",
+                                        "px,py,pz:lx,ly,lz[:fov_degrees] with decimal numbers, two distinct points "
+                                        "and a field of view between 0 and 180 degrees",
+                                        camera_)
+                  << "\n";
+        return 2;
+    }
+    int width = 0, height = 0;
+    if (!size_.empty() && !parse_size(size_, width, height)) {
+        std::cerr << size_usage("--size", size_) << "\n";
+        return 2;
+    }
+    if (!frames_.empty()) {
+        int f = 0, l = 0;
+        if (!parse_frames(frames_, std::numeric_limits<int>::max(), f, l) || l != f) {
+            std::cerr << option_value_error("--frame", "one frame number of the camera path", frames_) << "\n";
+            return 2;
+        }
+    }
     if (!output_writable("-o", out_)) return 1;
-    GlContext* ctx = required_gl_context("render", diags);
-    if (!ctx) return 1;
+    GlContext* ctx = nullptr;  // once every option is known to be good
     Camera cam;
     Model model;
     std::optional<CameraMarker> marker;  // --mark-camera: the config's camera (and path)
@@ -135,15 +165,22 @@ int RenderCommand::run(Diagnostics& diags) {
             return 2;
         }
         LodInputs in;
-        if (int rc = prepare_inputs(in, diags)) return rc;
         int frame = 0;
-        if (!frames_.empty()) {
+        const auto check_frame = [&](const LodConfig& config) {
             int last = 0;
-            if (!parse_frames(frames_, in.lp.config.frame_count(), frame, last) || last != frame) {
-                std::cerr << "proclod: error: --frame expects one frame of the camera path\n";
+            if (!frames_.empty() && (!parse_frames(frames_, config.frame_count(), frame, last) || last != frame)) {
+                std::cerr << option_value_error("--frame",
+                                                "one frame number from 0 to " +
+                                                    std::to_string(config.frame_count() - 1) + " (the camera path has " +
+                                                    std::to_string(config.frame_count()) + " frame(s))",
+                                                frames_)
+                          << "\n";
                 return 2;
             }
-        }
+            ctx = required_gl_context("render", diags);
+            return ctx ? 0 : 1;
+        };
+        if (int rc = prepare_inputs(in, diags, check_frame)) return rc;
         cam = in.lp.config.camera_at_frame(frame);
         if (mark_camera_) marker = camera_marker_of(in.lp.config, cam);
         if (full_) {
@@ -154,6 +191,7 @@ int RenderCommand::run(Diagnostics& diags) {
             std::printf("frame %d: %llu triangles\n", frame, (unsigned long long)c.stats.triangles);
         }
     } else {
+        if (!(ctx = required_gl_context("render", diags))) return 1;
         if (!read_gltf(input_, model, diags)) return 1;
         if (!config_.empty()) {
             LodConfig cfg;
@@ -162,10 +200,7 @@ int RenderCommand::run(Diagnostics& diags) {
             if (mark_camera_) marker = camera_marker_of(cfg, cam);
         }
     }
-    if (!camera_.empty() && !parse_camera(camera_, cam)) {
-        std::cerr << "proclod: error: --camera expects px,py,pz:lx,ly,lz[:fov_degrees] (got '" << camera_ << "')\n";
-        return 2;
-    }
+    if (!camera_.empty()) parse_camera(camera_, cam);  // checked above
     if (!is_rules && config_.empty() && camera_.empty()) {
         // Look at the model from the front-right, a little above.
         const Box3 b = model.bounds();
@@ -174,9 +209,9 @@ int RenderCommand::run(Diagnostics& diags) {
         cam.position = c + glm::normalize(vec3(0.8, 0.45, 1.0)) * d;
         cam.look_at = c;
     }
-    if (!size_.empty() && !parse_size(size_, cam.width, cam.height)) {
-        std::cerr << "proclod: error: --size expects WIDTHxHEIGHT (got '" << size_ << "')\n";
-        return 2;
+    if (width > 0) {
+        cam.width = width;
+        cam.height = height;
     }
     if (mark_camera_ && !marker) {
         std::cerr << "proclod: error: --mark-camera needs --config (the camera to mark)\n";
@@ -214,23 +249,29 @@ private:
 
 int CompareCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
-    if (!output_writable("--json", json_)) return 1;
-    GlContext* ctx = required_gl_context("compare", diags);
-    if (!ctx) return 1;
-    LodInputs in;
-    if (int rc = prepare_inputs(in, diags)) return rc;
-    int first = 0, last = in.lp.config.frame_count() - 1;
-    int step = 1;
-    if (!frames_.empty() && !parse_frames(frames_, in.lp.config.frame_count(), first, last, &step)) {
-        std::cerr << "proclod: error: --frames expects N, A:B or A:B:STEP within the camera path's "
-                  << in.lp.config.frame_count() << " frame(s)\n";
-        return 2;
-    }
     int width = 0, height = 0;
     if (!size_.empty() && !parse_size(size_, width, height)) {
-        std::cerr << "proclod: error: --size expects WIDTHxHEIGHT (got '" << size_ << "')\n";
+        std::cerr << size_usage("--size", size_) << "\n";
         return 2;
     }
+    if (!output_writable("--json", json_)) return 1;
+    GlContext* ctx = nullptr;
+    LodInputs in;
+    int first = 0, last = 0, step = 1;
+    const auto check_frames = [&](const LodConfig& config) {
+        last = config.frame_count() - 1;
+        if (!frames_.empty() && !parse_frames(frames_, config.frame_count(), first, last, &step)) {
+            std::cerr << option_value_error("--frames",
+                                            "N, A:B or A:B:STEP within the camera path's " +
+                                                std::to_string(config.frame_count()) + " frame(s)",
+                                            frames_)
+                      << "\n";
+            return 2;
+        }
+        ctx = required_gl_context("compare", diags);
+        return ctx ? 0 : 1;
+    };
+    if (int rc = prepare_inputs(in, diags, check_frames)) return rc;
     const Model full = derive(*in.lp.original, in.lots, derive_.options, diags);
     const std::uint64_t full_tris = full.triangle_count();
     std::printf("%6s %10s %8s %8s %8s %10s\n", "frame", "PSNR dB", "SSIM", "IoU", "tri %", "triangles");
@@ -286,7 +327,7 @@ public:
         cmd->add_option("rules", rules_, "CGA rule file")->required()->check(CLI::ExistingFile);
         add_lot_options(cmd, lots_);
         cmd->add_option("--cache", cache_, "cache folder (default $XDG_CACHE_HOME/proclod)");
-        cmd->add_option("--size", size_, "image size in texels (default 256)")->check(CLI::Range(8, 4096));
+        add_int_option(cmd, "--size", size_, "image size in texels (default 256)", 8, 4096);
         cmd->add_flag("--force", force_, "bake again images already there");
         add_derive_options(cmd, derive_, kAllDeriveOptions);
         return cmd;
@@ -300,6 +341,7 @@ public:
         if (rc) return rc;
         auto original = load_program(rules_, diags, o.allowed_roots, o.limits);
         if (!original || diags.has_errors()) return 1;
+        if (!check_attr_overrides(*original, derive_)) return 2;
         // The assets an InsertLoD may replace: every i() once rewritten for LoD.
         LodRewrite rw;
         if (!rewrite_for_lod(*original, LodRewriteOptions{}, rw, diags)) return 1;

@@ -7,6 +7,7 @@
 #include "interp/interp.hpp"
 
 #include "geometry/polygon.hpp"
+#include "resolve/attr_value.hpp"
 
 #include <tbb/task_arena.h>
 
@@ -480,14 +481,13 @@ static void compile_focus_selections(const Program& program, std::unordered_map<
     }
 }
 
-static Value parse_attr_text(const std::string& text) {
-    char* end = nullptr;
-    double d = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() && *end == '\0') return Value(d);
-    if (text == "true" || text == "false") return Value(text == "true");
-    std::string s = text;
-    if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
-    return Value(s);
+// The value of an attribute given as text, typed by its declaration.
+static Value attr_text_value(const AttrText& t) {
+    switch (t.type) {
+    case AttrType::Number: return Value(t.number);
+    case AttrType::Bool: return Value(t.boolean);
+    default: return Value(t.text);
+    }
 }
 
 Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveOptions& options,
@@ -512,7 +512,14 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         }
         if (program.attrs[id].is_const)
             diags.warning(program.attrs[id].attr->loc, "--attr " + name + " overrides a const");
-        shared.attr_overrides[id] = parse_attr_text(text);
+        AttrText value;
+        std::string why;
+        if (!parse_attr_text(text, declared_attr_type(program, id), value, why)) {
+            diags.error(SourceLoc{intern_path(program.main_path), 0, 0},
+                        "--attr " + name + ": attribute '" + name + "' " + why);
+            continue;
+        }
+        shared.attr_overrides[id] = attr_text_value(value);
         shared.attr_overridden[id] = true;
     }
 

@@ -3,6 +3,7 @@
 // values, names and calls); built-in functions and shape attributes have
 // their own handlers (fn_*.cpp, queries.cpp) and tables (fn_table.cpp).
 #include "interp/fns.hpp"
+#include "resolve/attr_value.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -43,12 +44,19 @@ Value Deriver::attr_value(int id, Shape& s) {
     auto it = lot_.attributes.find(info.qname);
     attr_state_[id] = 1;
     Value v;
-    if (it != lot_.attributes.end()) {
-        char* end = nullptr;
-        double d = std::strtod(it->second.c_str(), &end);
-        if (end != it->second.c_str() && *end == '\0') v = Value(d);
-        else if (it->second == "true" || it->second == "false") v = Value(it->second == "true");
-        else v = Value(it->second);
+    // A lot attribute typed like the declaration: a text that does not fit
+    // (a number attribute given "12 m") is said, and the default used.
+    AttrText lot_value;
+    std::string why;
+    const bool from_lot = it != lot_.attributes.end() &&
+                          parse_attr_text(it->second, declared_attr_type(shared_.program, id), lot_value, why);
+    if (it != lot_.attributes.end() && !from_lot)
+        shared_.diags.warning(SourceLoc{intern_path(lot_.name), 0, 0},
+                              "lot attribute '" + info.qname + "' " + why + "; the rule default is used");
+    if (from_lot) {
+        v = lot_value.type == AttrType::Number ? Value(lot_value.number)
+            : lot_value.type == AttrType::Bool ? Value(lot_value.boolean)
+                                               : Value(lot_value.text);
     } else if (info.value) {
         v = eval(*info.value, initial_, Frame{});
     }

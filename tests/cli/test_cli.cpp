@@ -638,3 +638,77 @@ TEST(CliRender, RenderCompareAndBakeTheHouse) {
     EXPECT_GT(j["frames"][0]["triangle_ratio"].get<double>(), 0.0);
     EXPECT_LT(j["frames"][0]["triangle_ratio"].get<double>(), 1.0);
 }
+
+// Every numeric option of every command is read whole, in decimal, within its
+// range: hex, octal-looking wrap-arounds, digit separators, suffixes, signs on
+// unsigned values and overflow are usage errors naming the option and the
+// value, before any work (no rule file is even needed to be valid here: the
+// value is refused while the command line is read).
+TEST(CliOptions, NumericValuesAreParsedStrictly) {
+    const fs::path d = temp_dir("strict_numbers");
+    write(d / "r.cga", "attr height = 10\nLot --> extrude(height) Mass.\n");
+    const std::string rules = (d / "r.cga").string();
+    struct Case {
+        std::string command, option;
+        std::vector<std::string> bad;
+    };
+    const std::vector<Case> cases = {
+        {"derive", "--seed", {"-1", "18446744073709551616", "0x10", "1_000", "1e3", " 5", ""}},
+        {"derive", "--threads", {"-1", "1025", "0x2", "2.0", "4k"}},
+        {"derive", "--max-depth", {"0", "100001", "1e3", "2147483648", "+5x"}},
+        {"derive", "--max-shapes", {"0", "10k", "1099511627777", "-5"}},
+        {"derive", "--max-triangles", {"0", "0x10", "99999999999999999999"}},
+        {"derive", "--max-eval-steps", {"1_000"}},
+        {"derive", "--max-string-length", {"1.5"}},
+        {"derive", "--max-array-size", {"abc"}},
+        {"derive", "--max-asset-bytes", {"1M"}},
+        {"derive", "--max-asset-vertices", {"-0"}},
+        {"derive", "--max-input-bytes", {"010x"}},
+        {"derive", "--max-shape-vertices", {"4611686018427387905"}},
+        {"lod", "--seed", {"-1"}},
+        {"bench", "--standard-frames", {"0", "0x3"}},
+        {"bake", "--size", {"7", "4097", "0x40"}},
+        {"render", "--ortho", {"nan", "inf", "0", "-3", "1e999", "2m"}},
+    };
+    for (const Case& c : cases)
+        for (const std::string& v : c.bad) {
+            const CliRun r = sh(c.command + " " + rules + " " + c.option + " " + proclod::test::shell_quote(v) + " -o " +
+                                (d / "out.glb").string());
+            EXPECT_EQ(r.code, 2) << c.command << " " << c.option << " '" << v << "': " << r.out;
+            EXPECT_NE(r.out.find("proclod: error: " + c.option + " expects"), std::string::npos)
+                << c.command << " " << c.option << " '" << v << "': " << r.out;
+            EXPECT_NE(r.out.find("(got '" + v + "')"), std::string::npos) << c.option << " '" << v << "': " << r.out;
+        }
+    // Plain decimals are accepted (a leading zero is not octal).
+    const CliRun ok = sh("derive " + rules + " --seed 010 --threads 1 --max-depth 50 --max-shapes 1000 -o " +
+                         (d / "out.glb").string());
+    EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
+// --attr values are typed by the attribute's declaration: a number takes only
+// a decimal number, a boolean only true/false; a string anything.
+TEST(CliOptions, AttrValuesAreTypedByTheDeclaration) {
+    const fs::path d = temp_dir("attr_types");
+    write(d / "r.cga",
+          "attr height = 10\nattr width = height * 2\nattr tall = height > 5\nattr label = \"a\" + height\n"
+          "attr pick = rand(1, 2)\nattr anything = foo()\nfoo = 3\n"
+          "Lot --> extrude(height) Mass.\n");
+    const std::string base = "derive " + (d / "r.cga").string() + " -o " + (d / "out.glb").string();
+    for (const std::string bad : {"height=1_000", "height=5=6", "height=0x10", "height=abc", "height=", "height=inf",
+                                  "height=nan", "height=1e999", "width=12px", "pick=two", "tall=1", "tall=yes"}) {
+        const CliRun r = sh(base + " --attr " + proclod::test::shell_quote(bad));
+        EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+        EXPECT_NE(r.out.find("proclod: error: --attr '" + bad + "': attribute '"), std::string::npos) << bad << ": "
+                                                                                                        << r.out;
+        EXPECT_FALSE(fs::exists(d / "out.glb")) << bad;
+    }
+    for (const std::string good : {"height=12", "height=-0.5e1", "height=+3", "height=.5", "width=4", "tall=false",
+                                   "label=anything at all", "label=", "anything=abc", "anything=7"}) {
+        const CliRun r = sh(base + " --attr " + proclod::test::shell_quote(good));
+        EXPECT_EQ(r.code, 0) << good << ": " << r.out;
+    }
+    // The value reaches the derivation as the number it spells.
+    const CliRun r = sh(base + " --attr height=12.5");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("x 12.50 x"), std::string::npos) << r.out;
+}
