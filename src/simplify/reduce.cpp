@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <unordered_set>
 
 namespace proclod {
 
@@ -65,6 +66,40 @@ std::size_t target_index_count(std::size_t index_count, float keep) {
     return static_cast<std::size_t>(std::llround(triangles * keep / 100.0)) * 3;
 }
 
+// Drops triangles that repeat one already kept (the same corners in the same
+// turning order, from any starting corner) and triangles with a repeated
+// corner, keeping the order of the rest. They add nothing to the surface, but
+// meshopt_simplify's collapse search is quadratic in the triangles that share
+// an edge: an asset of 1,000,000 copies of one triangle took minutes.
+void drop_repeated_triangles(std::vector<std::uint32_t>& idx) {
+    struct Tri {
+        std::uint32_t a, b, c;
+        bool operator==(const Tri&) const = default;
+    };
+    struct TriHash {
+        std::size_t operator()(const Tri& t) const {
+            std::uint64_t h = t.a * 0x9E3779B97F4A7C15ull;
+            h = (h ^ t.b) * 0xBF58476D1CE4E5B9ull;
+            h = (h ^ t.c) * 0x94D049BB133111EBull;
+            return static_cast<std::size_t>(h ^ (h >> 31));
+        }
+    };
+    std::unordered_set<Tri, TriHash> seen;
+    seen.reserve(idx.size() / 3);
+    std::size_t out = 0;
+    for (std::size_t i = 0; i + 2 < idx.size(); i += 3) {
+        std::uint32_t a = idx[i], b = idx[i + 1], c = idx[i + 2];
+        if (a == b || b == c || a == c) continue;
+        // Rotate the smallest corner first: one key per triangle and winding.
+        Tri t = a < b && a < c ? Tri{a, b, c} : b < c ? Tri{b, c, a} : Tri{c, a, b};
+        if (!seen.insert(t).second) continue;
+        idx[out++] = a;
+        idx[out++] = b;
+        idx[out++] = c;
+    }
+    idx.resize(out);
+}
+
 // Uv seams stay split (meshopt keeps them as seams); normal-only splits are
 // welded, since normals are recomputed afterwards.
 Prepared prepare(const TriMesh& m) {
@@ -82,6 +117,7 @@ Prepared prepare(const TriMesh& m) {
     Prepared p;
     p.welded.resize(m.indices.size());
     meshopt_remapIndexBuffer(p.welded.data(), m.indices.data(), m.indices.size(), remap.data());
+    drop_repeated_triangles(p.welded);
     for (const Key& k : unique) {
         p.positions.push_back(k.p);
         if (!m.uvs.empty()) p.uvs.push_back(k.uv);
@@ -92,6 +128,11 @@ Prepared prepare(const TriMesh& m) {
 
 std::vector<std::uint32_t> simplify(const Prepared& p, std::size_t target, const ReduceOptions& options,
                                     float& relative_error) {
+    // Repeated triangles are gone: the target may be above what is left.
+    if (target >= p.welded.size()) {
+        relative_error = 0.0f;
+        return p.welded;
+    }
     std::vector<std::uint32_t> out(p.welded.size());  // meshopt's worst case: the input size
     const std::size_t n =
         meshopt_simplify(out.data(), p.welded.data(), p.welded.size(), &p.positions[0].x, p.positions.size(),

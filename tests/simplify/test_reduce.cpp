@@ -428,6 +428,38 @@ TEST(LevelCache, CorruptEntriesAreRebuiltAndRewritten) {
     }
 }
 
+// Repeated triangles (the same corners, any starting corner) and triangles
+// with a repeated corner add no surface; the simplifier's collapse search is
+// quadratic in the triangles sharing an edge, so they are dropped first.
+// 1,000,000 copies of one triangle took minutes in `lod`; 200,000 here must
+// take well under a second.
+TEST(Reduce, RepeatedTrianglesAreDroppedBeforeSimplifying) {
+    TriMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    for (int i = 0; i < 200000; ++i) {
+        const std::uint32_t r = std::uint32_t(i % 3);  // every rotation of the same triangle
+        m.indices.insert(m.indices.end(), {r, (r + 1) % 3, (r + 2) % 3});
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const ReducedMesh r = reduce_mesh(m, 50.0f);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+    EXPECT_EQ(r.status, ReduceStatus::Ok);
+    EXPECT_EQ(r.mesh.triangle_count(), 1u);
+    EXPECT_EQ(r.source_triangles, 200000u);
+
+    // A real mesh with copies of its triangles and degenerate ones added
+    // reduces as the mesh alone does.
+    const TriMesh grid = wavy_grid(20);
+    TriMesh noisy = grid;
+    for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
+        noisy.indices.insert(noisy.indices.end(), {grid.indices[t + 1], grid.indices[t + 2], grid.indices[t]});
+        noisy.indices.insert(noisy.indices.end(), {grid.indices[t], grid.indices[t], grid.indices[t + 1]});
+    }
+    const ReducedMesh a = reduce_mesh(grid, 25.0f), b = reduce_mesh(noisy, 100.0f / 12.0f);  // same target count
+    EXPECT_EQ(a.mesh.indices, b.mesh.indices);
+    EXPECT_EQ(a.mesh.positions, b.mesh.positions);
+}
+
 // Whatever sits at an entry's name, the cache reads only a regular file of
 // at most the size a level of the asset can have: a FIFO would block a plain
 // open for good, a sparse file of many GB would be read into memory.
