@@ -33,6 +33,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace proclod {
@@ -77,6 +78,115 @@ double extent_of(const std::vector<Point>& ring) {
         hi = glm::max(hi, p);
     }
     return glm::length(hi - lo);
+}
+
+// A vertex where the boundary doubles back on itself: the edges to its
+// neighbours point the same way along one line (or one has no length). An
+// out-and-back spike of any length adds no area but made the "zero area"
+// test, which compares the area with the extent, refuse good lots.
+bool is_spike(const vec2& a, const vec2& b, const vec2& c) {
+    const vec2 u = a - b, v = c - b;
+    const double lu = glm::length(u), lv = glm::length(v);
+    if (lu == 0.0 || lv == 0.0) return true;
+    return glm::dot(u, v) > 0.0 && std::abs(u.x * v.y - u.y * v.x) <= 1e-9 * lu * lv;
+}
+bool is_spike(const vec3& a, const vec3& b, const vec3& c) {
+    const vec3 u = a - b, v = c - b;
+    const double lu = glm::length(u), lv = glm::length(v);
+    if (lu == 0.0 || lv == 0.0) return true;
+    return glm::dot(u, v) > 0.0 && glm::length(glm::cross(u, v)) <= 1e-9 * lu * lv;
+}
+
+// Removes spike vertices (and the repeated points they leave) from a closed
+// ring, in linear time; returns how many vertices went.
+template <class Point>
+std::size_t remove_spikes(std::vector<Point>& ring) {
+    const std::size_t before = ring.size();
+    std::vector<Point> out;
+    out.reserve(ring.size());
+    for (const Point& p : ring) {
+        out.push_back(p);
+        while (out.size() >= 3 && is_spike(out[out.size() - 3], out[out.size() - 2], out.back()))
+            out.erase(out.end() - 2);
+    }
+    // Where the ring closes: the last vertices against the first ones.
+    for (bool changed = true; changed && out.size() >= 3;) {
+        const std::size_t n = out.size();
+        changed = true;
+        if (is_spike(out[n - 2], out[n - 1], out[0])) out.pop_back();
+        else if (is_spike(out[n - 1], out[0], out[1])) out.erase(out.begin());
+        else changed = false;
+    }
+    ring = std::move(out);
+    return before - ring.size();
+}
+
+// Two edges of a polygon's rings that cross at a point inside both.
+struct Crossing {
+    std::size_t ring_a = 0, ring_b = 0;
+    vec2 at{0.0};
+};
+
+// The first crossing of edges among `rings` (closed, in the plane), found by
+// a sweep over x: only edges whose x ranges overlap are compared. Edges that
+// share a vertex, touch or overlap along a line do not count (a ring may touch
+// itself at a vertex, as OpenStreetMap rings do). Gives up (no crossing) after
+// `budget` edge pairs, so a pathological ring costs bounded time.
+std::optional<Crossing> find_crossing(const std::vector<std::vector<vec2>>& rings,
+                                      std::uint64_t budget = 50'000'000) {
+    struct Edge {
+        double x0, x1;
+        std::size_t ring, index;
+        vec2 a, b;
+    };
+    std::vector<Edge> edges;
+    for (std::size_t r = 0; r < rings.size(); ++r)
+        for (std::size_t i = 0, n = rings[r].size(); i < n && n >= 3; ++i) {
+            const vec2 a = rings[r][i], b = rings[r][(i + 1) % n];
+            edges.push_back({std::min(a.x, b.x), std::max(a.x, b.x), r, i, a, b});
+        }
+    std::sort(edges.begin(), edges.end(), [](const Edge& l, const Edge& r) { return l.x0 < r.x0; });
+    const auto orient = [](const vec2& p, const vec2& q, const vec2& t) {
+        const double v = (q.x - p.x) * (t.y - p.y) - (q.y - p.y) * (t.x - p.x);
+        return v > 0.0 ? 1 : v < 0.0 ? -1 : 0;
+    };
+    std::vector<const Edge*> active;
+    std::uint64_t tests = 0;
+    for (const Edge& e : edges) {
+        std::size_t keep = 0;
+        for (const Edge* o : active) {
+            if (o->x1 < e.x0) continue;  // passed: dropped
+            active[keep++] = o;
+            if (++tests > budget) return std::nullopt;
+            if (std::max(o->a.y, o->b.y) < std::min(e.a.y, e.b.y) || std::max(e.a.y, e.b.y) < std::min(o->a.y, o->b.y))
+                continue;
+            if (o->ring == e.ring) {
+                const std::size_t n = rings[e.ring].size(), d = o->index > e.index ? o->index - e.index : e.index - o->index;
+                if (d == 1 || d == n - 1) continue;  // neighbours share a vertex
+            }
+            if (orient(o->a, o->b, e.a) * orient(o->a, o->b, e.b) < 0 && orient(e.a, e.b, o->a) * orient(e.a, e.b, o->b) < 0) {
+                // Where: the intersection of the two lines.
+                const vec2 r = o->b - o->a, s = e.b - e.a;
+                const double t = ((e.a.x - o->a.x) * s.y - (e.a.y - o->a.y) * s.x) / (r.x * s.y - r.y * s.x);
+                return Crossing{o->ring, e.ring, o->a + t * r};
+            }
+        }
+        active.resize(keep);
+        active.push_back(&e);
+    }
+    return std::nullopt;
+}
+
+// "the outer ring crosses itself near x = 3, y = 4"; `first` names ring 0.
+std::string crossing_text(const Crossing& c, const char* x, const char* y, const char* unit = "",
+                          const char* first = "the outer ring") {
+    const auto ring = [first](std::size_t r) { return r == 0 ? std::string(first) : "hole " + std::to_string(r); };
+    std::ostringstream at;
+    at.precision(10);
+    at << x << " = " << c.at.x << ", " << y << " = " << c.at.y << unit;
+    return c.ring_a == c.ring_b ? ring(c.ring_a) + " crosses itself near " + at.str()
+                                : ring(std::min(c.ring_a, c.ring_b)) + " and " + ring(std::max(c.ring_a, c.ring_b)) +
+                                      " cross near " + at.str();
 }
 
 // Reads a GeoJSON linear ring. Returns false with `problem` set when it is
@@ -141,6 +251,7 @@ private:
     }
     void read_crs(const json& root);
     void project_geographic();
+    void drop_crossing_polygons();
 
     const std::string& path_;
     Diagnostics& diags_;
@@ -205,6 +316,7 @@ std::vector<Lot> GeoJsonReader::read() {
     read_crs(root);
     read_root(root);
     project_geographic();
+    drop_crossing_polygons();
     return std::move(lots_);
 }
 
@@ -345,9 +457,28 @@ void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origi
             return;
         }
         drop_repeated_points(ring);
-        const char* degenerate = ring.size() < 3 ? "fewer than 3 distinct points"
-                                 : is_degenerate(geometry::signed_area(ring), extent_of(ring)) ? "zero area"
-                                                                                      : nullptr;
+        const std::size_t spikes = ring.size() >= 3 ? remove_spikes(ring) : 0;
+        const char* degenerate = ring.size() < 3 ? (spikes ? "nothing but spikes (edges running out and back along "
+                                                             "one line)"
+                                                           : "fewer than 3 distinct points")
+                                 : is_degenerate(geometry::signed_area(ring), extent_of(ring))
+                                     ? "zero area (its points lie on one line, up to rounding)"
+                                     : nullptr;
+        // Lobes of a bow tie cancel: no area, but the fault is the crossing.
+        std::optional<Crossing> crossing;
+        if (degenerate && ring.size() >= 4 && (crossing = find_crossing({ring})))
+            degenerate = nullptr;
+        if (crossing) {
+            warn(origin, std::string(outer ? "polygon" : "hole " + std::to_string(r)) +
+                             " is self-intersecting: its lobes' areas cancel (" +
+                             crossing_text(*crossing, "x", "y", "", "the ring") + "); " +
+                             (outer ? "skipped" : "hole ignored"));
+            if (outer) return;
+            continue;
+        }
+        if (spikes && !degenerate)
+            warn(origin, std::string(outer ? "polygon" : "hole " + std::to_string(r)) + " has a spike (its boundary "
+                         "runs out and back along one line): " + std::to_string(spikes) + " vertices removed");
         if (degenerate && outer) {
             warn(origin, std::string("polygon has ") + degenerate + "; skipped");
             return;
@@ -413,18 +544,39 @@ void GeoJsonReader::project_geographic() {
         for (auto& street : source_.streets)
             for (vec3& p : street) f(p);
     };
+    // Longitudes of a polygon unwrapped round its first vertex: a lot across
+    // the antimeridian (179.9999 ... -179.9999) is 0.0002 degrees wide, not
+    // 360. `crossed` says whether any polygon needed it.
+    const auto unwrap_lot = [](Lot& lot, bool& crossed) {
+        const double ref = lot.polygon.outer.front().x;
+        const auto fix = [&](vec3& p) {
+            if (std::abs(p.x - ref) <= 180.0) return;
+            p.x = ref + std::remainder(p.x - ref, 360.0);
+            crossed = true;
+        };
+        for (vec3& p : lot.polygon.outer) fix(p);
+        for (auto& hole : lot.polygon.holes)
+            for (vec3& p : hole) fix(p);
+    };
+    const bool guessed = crs_ == Crs::Unknown;
+    bool crossed = false;
     if (crs_ == Crs::Unknown) {
         // RFC 7946 says lon/lat, but metric files without a "crs" are common
         // (ours among them): lon/lat-sized numbers on polygons a few
-        // centimetres wide are degrees.
+        // centimetres wide are degrees (measured with longitudes unwrapped).
         double widest = 0.0;
         bool in_range = true;
         for (const Lot& lot : lots_) {
-            widest = std::max(widest, extent_of(lot.polygon.outer));
             for (const vec3& p : lot.polygon.outer) in_range = in_range && std::abs(p.x) <= 180.0 && std::abs(p.z) <= 90.0;
+            Lot unwrapped = lot;
+            bool c = false;
+            unwrap_lot(unwrapped, c);
+            widest = std::max(widest, extent_of(unwrapped.polygon.outer));
         }
         if (!in_range || widest > 0.05) return;
     }
+    if (crs_ == Crs::Geographic || crs_ == Crs::Unknown)
+        for (Lot& lot : lots_) unwrap_lot(lot, crossed);
     if (crs_ == Crs::WebMercator) {
         constexpr double r = 6378137.0, half_world = std::numbers::pi * r;
         bool in_range = true;
@@ -460,6 +612,19 @@ void GeoJsonReader::project_geographic() {
         const vec2 en = geo_to_local(p.x, -p.z, origin);
         p = vec3(en.x, 0.0, -en.y);
     });
+    // Rings were oriented on the raw numbers; a ring unwrapped across the
+    // antimeridian may have turned over.
+    if (crossed) {
+        const auto orient = [](std::vector<vec3>& ring, bool counter_clockwise) {
+            std::vector<vec2> map;
+            for (const vec3& p : ring) map.emplace_back(p.x, -p.z);
+            if ((geometry::signed_area(map) > 0) != counter_clockwise) std::reverse(ring.begin(), ring.end());
+        };
+        for (Lot& lot : lots_) {
+            orient(lot.polygon.outer, true);
+            for (auto& hole : lot.polygon.holes) orient(hole, false);
+        }
+    }
     source_.geographic = true;
     source_.origin = origin;
     // Beyond ~20 km the tangent plane's scale error (d^2 / 2R^2) passes 5 mm per km.
@@ -470,7 +635,52 @@ void GeoJsonReader::project_geographic() {
     note.precision(9);
     note << "longitude/latitude (WGS84) projected to metres east/north of lon " << origin.lon << ", lat "
          << origin.lat << " (world x = east, z = -north)";
+    if (guessed)
+        note << "; the file has no \"crs\" and every position is a longitude/latitude on polygons under 5 km, so "
+                "they are read as degrees (RFC 7946); if they are metres, say so with a metric \"crs\", e.g. "
+                "\"crs\": {\"type\": \"name\", \"properties\": {\"name\": \"EPSG:25832\"}}";
     diags_.note(file_loc(path_), note.str());
+    if (crossed)
+        diags_.warning(file_loc(path_),
+                       std::string("polygons cross the antimeridian (longitude 180/-180); their longitudes are "
+                                   "taken as continuous across it") +
+                           (guessed ? "; the file has no \"crs\", so the coordinates were guessed to be "
+                                      "longitude/latitude: declare \"crs\": {\"type\": \"name\", "
+                                      "\"properties\": {\"name\": \"urn:ogc:def:crs:OGC:1.3:CRS84\"}} to say "
+                                      "so, or a metric EPSG code if they are metres"
+                                    : ""));
+}
+
+// A polygon whose rings cross (itself, or a hole the outer ring) has no
+// inside to build on: warned and skipped like the other unusable polygons.
+// Checked on the final coordinates (after projection and antimeridian
+// unwrapping), so the place is given in the lots' metres.
+void GeoJsonReader::drop_crossing_polygons() {
+    std::size_t keep = 0;
+    for (std::size_t i = 0; i < lots_.size(); ++i) {
+        Lot& lot = lots_[i];
+        std::vector<std::vector<vec2>> rings;
+        const auto map = [](const std::vector<vec3>& ring) {
+            std::vector<vec2> m;
+            m.reserve(ring.size());
+            for (const vec3& p : ring) m.emplace_back(p.x, -p.z);
+            return m;
+        };
+        rings.push_back(map(lot.polygon.outer));
+        for (const auto& h : lot.polygon.holes) rings.push_back(map(h));
+        if (const std::optional<Crossing> c = find_crossing(rings)) {
+            const std::string where = lot.name.size() > path_.size() ? lot.name.substr(path_.size() + 1) : "";
+            warn(Origin{path_, where},
+                 "polygon is self-intersecting: " +
+                     (source_.geographic ? crossing_text(*c, "east", "north", " m from the projection origin")
+                                         : crossing_text(*c, "x", "y")) +
+                     "; skipped");
+            continue;
+        }
+        if (keep != i) lots_[keep] = std::move(lot);
+        ++keep;
+    }
+    lots_.resize(keep);
 }
 
 // -------------------------------------------------------------------- OBJ
@@ -532,13 +742,40 @@ std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags, cons
                 continue;
             }
             drop_repeated_points(loop);
+            const std::size_t spikes = loop.size() >= 3 ? remove_spikes(loop) : 0;
             if (loop.size() < 3) {
-                diags.warning(file_loc(path), where + ": face has fewer than 3 distinct points; skipped");
+                diags.warning(file_loc(path), where + (spikes ? ": face is nothing but spikes (edges running out and "
+                                                                "back along one line); skipped"
+                                                              : ": face has fewer than 3 distinct points; skipped"));
                 continue;
             }
             const vec3 normal = geometry::twice_area_vector(loop);  // Newell: length twice the area
+            // Self-intersection, in the plane the face is most nearly in (a
+            // bow tie, whose lobes cancel, has no normal: any plane through
+            // its points will do, taken from its extent).
+            const auto crossing_of = [&](const vec3& n) -> std::optional<std::string> {
+                const vec3 a = glm::abs(n);
+                const int drop = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+                std::vector<std::vector<vec2>> rings(1);
+                for (const vec3& p : loop) rings[0].emplace_back(drop == 0 ? p.y : p.x, drop == 2 ? p.y : p.z);
+                const std::optional<Crossing> c = find_crossing(rings);
+                if (!c) return std::nullopt;
+                return crossing_text(*c, drop == 0 ? "y" : "x", drop == 2 ? "y" : "z", "", "the face");
+            };
             if (is_degenerate(0.5 * glm::length(normal), extent_of(loop))) {
-                diags.warning(file_loc(path), where + ": face has zero area; skipped");
+                if (const auto crossing = loop.size() >= 4 ? crossing_of(vec3(0, 1, 0)) : std::nullopt)
+                    diags.warning(file_loc(path), where + ": face is self-intersecting: its lobes' areas cancel (" +
+                                                      *crossing + "); skipped");
+                else
+                    diags.warning(file_loc(path),
+                                  where + ": face has zero area (its points lie on one line, up to rounding); skipped");
+                continue;
+            }
+            if (spikes)
+                diags.warning(file_loc(path), where + ": face has a spike (its boundary runs out and back along one "
+                                                      "line): " + std::to_string(spikes) + " vertices removed");
+            if (const auto crossing = crossing_of(normal)) {
+                diags.warning(file_loc(path), where + ": face is self-intersecting: " + *crossing + "; skipped");
                 continue;
             }
             // The lot's normal must point up; a face wound the other way is turned over.
