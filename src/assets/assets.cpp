@@ -322,8 +322,25 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
         for (std::size_t f = 0; f < sh.mesh.indices.size() / 3; ++f)
             face_material.push_back(f < sh.mesh.material_ids.size() ? sh.mesh.material_ids[f] : -1);
         for (const tinyobj::index_t& ix : sh.mesh.indices) {
-            if (ix.vertex_index < 0 || 3 * std::size_t(ix.vertex_index) + 2 >= at.vertices.size()) {
-                error.message = "face refers to a vertex that does not exist";
+            // Every index a face gives must name an element of the file
+            // (tinyobjloader only warns, with the line: that is the message).
+            const char* missing =
+                ix.vertex_index < 0 || 3 * std::size_t(ix.vertex_index) + 2 >= at.vertices.size() ? "a vertex"
+                : ix.normal_index < -1 || (ix.normal_index >= 0 && 3 * std::size_t(ix.normal_index) + 2 >= at.normals.size())
+                    ? "a normal"
+                : ix.texcoord_index < -1 ||
+                        (ix.texcoord_index >= 0 && 2 * std::size_t(ix.texcoord_index) + 1 >= at.texcoords.size())
+                    ? "a texture coordinate"
+                    : nullptr;
+            if (missing) {
+                error.message = std::string("face refers to ") + missing + " that does not exist";
+                const std::size_t at_line = warn.find("out of bounds (line ");
+                if (at_line != std::string::npos) {
+                    const std::size_t end = warn.find(')', at_line);
+                    std::string line = warn.substr(at_line + 15, end == std::string::npos ? 0 : end - at_line - 15);
+                    while (!line.empty() && line.back() == '.') line.pop_back();
+                    error.message += " (" + line + ")";
+                }
                 out = TriMesh{};
                 return false;
             }
