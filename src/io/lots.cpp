@@ -458,8 +458,8 @@ void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origi
         }
         drop_repeated_points(ring);
         const std::size_t spikes = ring.size() >= 3 ? remove_spikes(ring) : 0;
-        const char* degenerate = ring.size() < 3 ? (spikes ? "nothing but spikes (edges running out and back along "
-                                                             "one line)"
+        const char* degenerate = ring.size() < 3 ? (spikes ? "zero area: it is nothing but spikes (edges running "
+                                                             "out and back along one line)"
                                                            : "fewer than 3 distinct points")
                                  : is_degenerate(geometry::signed_area(ring), extent_of(ring))
                                      ? "zero area (its points lie on one line, up to rounding)"
@@ -640,15 +640,15 @@ void GeoJsonReader::project_geographic() {
                 "they are read as degrees (RFC 7946); if they are metres, say so with a metric \"crs\", e.g. "
                 "\"crs\": {\"type\": \"name\", \"properties\": {\"name\": \"EPSG:25832\"}}";
     diags_.note(file_loc(path_), note.str());
-    if (crossed)
+    // Read as metres, such a file made 360 m slivers of these lots: the
+    // guess is worth a warning (a declared lon/lat CRS needs none).
+    if (crossed && guessed)
         diags_.warning(file_loc(path_),
-                       std::string("polygons cross the antimeridian (longitude 180/-180); their longitudes are "
-                                   "taken as continuous across it") +
-                           (guessed ? "; the file has no \"crs\", so the coordinates were guessed to be "
-                                      "longitude/latitude: declare \"crs\": {\"type\": \"name\", "
-                                      "\"properties\": {\"name\": \"urn:ogc:def:crs:OGC:1.3:CRS84\"}} to say "
-                                      "so, or a metric EPSG code if they are metres"
-                                    : ""));
+                       "polygons cross the antimeridian (longitude 180/-180); their longitudes are taken as "
+                       "continuous across it; the file has no \"crs\", so the coordinates were guessed to be "
+                       "longitude/latitude: declare \"crs\": {\"type\": \"name\", \"properties\": "
+                       "{\"name\": \"urn:ogc:def:crs:OGC:1.3:CRS84\"}} to say so, or a metric EPSG code if they "
+                       "are metres");
 }
 
 // A polygon whose rings cross (itself, or a hole the outer ring) has no
@@ -744,8 +744,8 @@ std::vector<Lot> read_obj_lots(const std::string& path, Diagnostics& diags, cons
             drop_repeated_points(loop);
             const std::size_t spikes = loop.size() >= 3 ? remove_spikes(loop) : 0;
             if (loop.size() < 3) {
-                diags.warning(file_loc(path), where + (spikes ? ": face is nothing but spikes (edges running out and "
-                                                                "back along one line); skipped"
+                diags.warning(file_loc(path), where + (spikes ? ": face has zero area: it is nothing but spikes (edges "
+                                                                "running out and back along one line); skipped"
                                                               : ": face has fewer than 3 distinct points; skipped"));
                 continue;
             }

@@ -1320,7 +1320,8 @@ TEST_F(LotReader, UnreadableAndUnknownFiles) {
     EXPECT_TRUE(read_lots(path("missing.geojson"), diags).empty());
     EXPECT_TRUE(read_lots(path("missing.obj"), diags).empty());
     EXPECT_EQ(diags.error_count(), 2);
-    EXPECT_NE(diags.all()[0].message.find(std::strerror(ENOENT)), std::string::npos) << messages(diags);
+    EXPECT_NE(diags.all()[0].message.find("cannot read lot file: it does not exist"), std::string::npos)
+        << messages(diags);
     EXPECT_TRUE(read_lots(write_text("lots.shp", "x"), diags).empty());
     EXPECT_EQ(diags.all().back().message, "unknown lot format '.shp' (use .geojson, .json or .obj)");
     EXPECT_TRUE(read_lots(write_text("list.json", "[1, 2]"), diags).empty());
