@@ -13,9 +13,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
+#include <chrono>
 #include <random>
 #include <thread>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace proclod {
@@ -728,6 +732,36 @@ TEST(PngIo, CorruptOrHugeFilesAreErrors) {
     error.clear();
     EXPECT_TRUE(read_png("/nonexistent/x.png", &error).empty());
     EXPECT_NE(error.find("/nonexistent/x.png"), std::string::npos) << error;
+}
+
+// An impostor image or texture is read only if it is a regular file: a FIFO
+// in its place (render hung on one in the cache) or a device is refused at
+// once, and a huge sparse file without being read.
+TEST(PngIo, OnlyRegularFilesAreRead) {
+    const fs::path dir = temp_dir("png_kinds");
+    const std::string pipe = (dir / "abcdef0123456789.png").string();
+    ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
+    std::string error;
+    auto result = std::async(std::launch::async, [&] { return read_png(pipe, &error); });
+    if (result.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
+        const int fd = ::open(pipe.c_str(), O_WRONLY | O_NONBLOCK);
+        if (fd >= 0) ::close(fd);
+        ADD_FAILURE() << "read_png blocked on a FIFO";
+    }
+    EXPECT_TRUE(result.get().empty());
+    EXPECT_NE(error.find("is a named pipe (FIFO), not a regular file"), std::string::npos) << error;
+    error.clear();
+    EXPECT_TRUE(read_png("/dev/zero", &error).empty());
+    EXPECT_NE(error.find("is a device"), std::string::npos) << error;
+    const std::string sparse = (dir / "big.png").string();
+    const int fd = ::open(sparse.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::ftruncate(fd, off_t(30) << 30), 0);
+    ::close(fd);
+    error.clear();
+    EXPECT_TRUE(read_png(sparse, &error).empty());
+    EXPECT_NE(error.find("larger than 256 MiB"), std::string::npos) << error;
+    fs::remove_all(dir);
 }
 
 TEST(PngIo, WritingAnEmptyImageIsAnError) {
