@@ -197,7 +197,9 @@ TEST(CrashSafety, CacheWriterKilledMidWriteLeavesNoEntry) {
         expect_same_mesh(cache.get(kHash, full, 1, 4, diags)->mesh, expected.mesh);
         EXPECT_EQ(cache.stats().disk_hits, 1u);
     }
-    EXPECT_EQ(diags.warning_count() + diags.error_count(), 0);
+    // The torn entry is a miss, said once: a warning, never an error.
+    EXPECT_EQ(diags.error_count(), 0);
+    EXPECT_EQ(diags.warning_count(), 1);
     // Once the killed writer's file has gone unmodified for kStaleTempSeconds,
     // the next run that opens the cache removes it, and only it.
     fs::last_write_time(temps[0], fs::file_time_type::clock::now() - std::chrono::seconds(kStaleTempSeconds + 60));
