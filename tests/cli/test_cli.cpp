@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -711,4 +713,36 @@ TEST(CliOptions, AttrValuesAreTypedByTheDeclaration) {
     const CliRun r = sh(base + " --attr height=12.5");
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("x 12.50 x"), std::string::npos) << r.out;
+}
+
+// The cache folder is the program's, but anything may sit in it: FIFOs,
+// huge sparse files and garbage at the entries' names are cache misses with
+// a warning, never a hang, an error or a read of many GB.
+TEST(CliCache, FifosHugeAndGarbageEntriesAreMisses) {
+    const fs::path d = temp_dir("cache_kinds");
+    const std::string args = "lod " + example() + " --lot 20x14 --config " + house_config() + " --cache " +
+                             (d / "cache").string() + " -o " + (d / "o.glb").string();
+    CliRun first = sh(args);
+    ASSERT_EQ(first.code, 0) << first.out;
+    std::vector<fs::path> entries;
+    for (const auto& e : fs::directory_iterator(d / "cache"))
+        if (e.path().extension() == ".lvl") entries.push_back(e.path());
+    std::sort(entries.begin(), entries.end());
+    ASSERT_GE(entries.size(), 3u);
+    fs::remove(entries[0]);
+    ASSERT_EQ(::mkfifo(entries[0].c_str(), 0600), 0);
+    fs::resize_file(entries[1], std::uintmax_t(30) << 30);  // sparse: no disk used
+    write(entries[2], "garbage");
+    const CliRun again = proclod::test::run_cli(args, {}, 20);
+    ASSERT_EQ(again.code, 0) << again.out;
+    EXPECT_NE(again.out.find("is a named pipe (FIFO), not a regular file; ignored, the level is rebuilt"),
+              std::string::npos)
+        << again.out;
+    EXPECT_NE(again.out.find("more than the largest possible entry for this asset"), std::string::npos) << again.out;
+    EXPECT_NE(again.out.find("is damaged or not a cache entry"), std::string::npos) << again.out;
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_TRUE(fs::is_regular_file(entries[std::size_t(i)])) << entries[std::size_t(i)];
+        EXPECT_LT(fs::file_size(entries[std::size_t(i)]), std::uintmax_t(1) << 26);
+    }
+    fs::remove_all(d);
 }
