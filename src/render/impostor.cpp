@@ -176,9 +176,13 @@ int bake_impostors(GlContext& ctx, const Model& model, const std::string& dir, c
     for (const auto& [asset, parts] : asset_parts(model)) {
         // The file LodScene::impostor_image reads (impostor_file).
         const std::string path = impostor_file(dir, model.asset_hashes[std::size_t(asset)]);
-        // Only a regular file is a baked image: anything else there (a FIFO,
-        // a folder) is baked over.
-        if (!overwrite && std::filesystem::is_regular_file(path, ec)) continue;
+        // Only a readable PNG is a baked image: anything else there (a FIFO,
+        // a folder, a damaged file) is said and baked over.
+        if (!overwrite && std::filesystem::exists(path, ec)) {
+            std::string why;
+            if (!read_png(path, &why).empty()) continue;
+            diags.warning({}, "impostor: " + why + "; baked again");
+        }
         const Image image = bake_parts(ctx, model, parts, options, diags);
         if (!image.empty() && write_png(image, path, diags)) ++written;
     }

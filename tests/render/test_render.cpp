@@ -667,6 +667,20 @@ TEST(ImpostorBake, BakeImpostorsWritesTheFilesLodSceneNames) {
     EXPECT_EQ(bake_impostors(*ctx, m, dir.string(), opt, diags), 0);  // kept
     EXPECT_EQ(bake_impostors(*ctx, m, dir.string(), opt, diags, true), 1);
     EXPECT_FALSE(diags.has_errors());
+
+    // What is not a readable PNG at the name (a FIFO, garbage) is not a baked
+    // image: said, and baked over, without waiting on the FIFO.
+    const fs::path image = dir / "abcdef0123456789.png";
+    for (const bool fifo : {true, false}) {
+        fs::remove(image);
+        if (fifo) ASSERT_EQ(::mkfifo(image.c_str(), 0600), 0);
+        else std::ofstream(image) << "not a png";
+        Diagnostics d;
+        EXPECT_EQ(bake_impostors(*ctx, m, dir.string(), opt, d), 1) << fifo;
+        EXPECT_EQ(d.warning_count(), 1) << fifo;
+        EXPECT_FALSE(d.has_errors());
+        EXPECT_EQ(read_png(image.string(), &error).width, 32) << error;
+    }
 }
 
 // ---------------------------------------------------------------- PNG
