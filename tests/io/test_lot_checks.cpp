@@ -4,6 +4,7 @@
 // detected without a "crs" and unwrapped. Lot files that are not regular
 // files are refused without a wait.
 #include "proclod/io.hpp"
+#include "interp/derive.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -199,6 +200,36 @@ TEST_F(LotChecks, LonLatAcrossTheAntimeridianWithoutCrsIsDetected) {
     for (const vec3& p : two[0].polygon.outer) east0 = std::max(east0, p.x);
     for (const vec3& p : two[1].polygon.outer) west1 = std::min(west1, p.x);
     EXPECT_NEAR(west1 - east0, 107.0, 1.0);
+}
+
+// Lot properties reach the rules typed like the attribute's declaration, as
+// --attr values do: a number attribute given "12 m" (or "0x10") keeps its
+// default, with a warning naming the lot, instead of becoming 12 (or 16).
+TEST_F(LotChecks, LotAttributesAreTypedByTheDeclaration) {
+    Lot a = rectangle_lot(10, 10), b = a, c = a;
+    a.name = "lots.geojson:feature 0";
+    a.attributes["height"] = "12.5";
+    b.name = "lots.geojson:feature 1";
+    b.attributes["height"] = "12 m";
+    c.name = "lots.geojson:feature 2";
+    c.attributes["height"] = "0x10";
+    c.attributes["label"] = "0x10";  // a string attribute takes any text
+    const test::Derived r =
+        test::derive_text("attr height = 3\nattr label = \"x\"\nLot --> extrude(height) Mass.\n", {a, b, c});
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(r.warnings, 2) << r.messages;
+    EXPECT_NE(r.messages.find("lots.geojson:feature 1: warning: lot attribute 'height' expects a number (a decimal "
+                              "such as 12 or -0.5e3), got '12 m'; the rule default is used"),
+              std::string::npos)
+        << r.messages;
+    EXPECT_NE(r.messages.find("feature 2: warning: lot attribute 'height' expects a number"), std::string::npos)
+        << r.messages;
+    const auto height = [&](const Lot& lot) {
+        return test::derive_text("attr height = 3\nLot --> extrude(height) Mass.\n", {lot}).model.bounds().size().y;
+    };
+    EXPECT_NEAR(height(a), 12.5, 1e-6);
+    EXPECT_NEAR(height(b), 3.0, 1e-6);
+    EXPECT_NEAR(height(c), 3.0, 1e-6);
 }
 
 TEST_F(LotChecks, LotFileThatIsAFifoIsRefusedAtOnce) {
