@@ -59,6 +59,7 @@ public:
             std::fprintf(stderr, "proclod: %d error(s); nothing derived\n", diags.error_count());
             return 1;
         }
+        if (!check_attr_overrides(*program, derive_)) return 2;
         if (int clash = files.check_read("imported rule file", program_files(*program))) return clash;
         Model model = derive(*program, lots, o, diags);
         if (int clash = files.check_read("asset", asset_files(model, program->main_path, o))) return clash;

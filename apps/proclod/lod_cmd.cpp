@@ -142,6 +142,7 @@ int LodCommand::run(Diagnostics& diags) {
         std::fprintf(stderr, "proclod: %d error(s); nothing derived\n", diags.error_count());
         return 1;
     }
+    if (!check_attr_overrides(*lp.rewritten, derive_)) return 2;
     int first = 0, last = 0;
     if (!frames_.empty() && !parse_frames(frames_, lp.config.frame_count(), first, last))
         return frames_usage(frames_, lp.config);
@@ -266,8 +267,8 @@ public:
         cmd->add_option("--strategies", strategies_,
                         "comma-separated: ours,standard,engine (default), and draw (a frame's draw list) or build "
                         "(a frame's model, meshes copied)");
-        cmd->add_option("--standard-frames", standard_frames_, "frames the standard strategy runs (default: all)")
-            ->check(CLI::Range(1, 1000000));
+        add_int_option(cmd, "--standard-frames", standard_frames_, "frames the standard strategy runs (default: all)",
+                       1, 1000000);
         cmd->add_option("--json", json_, "write the figures as JSON");
         cmd->add_option("--cache", cache_, "level cache folder for ours (default: memory only)");
         add_derive_options(cmd, derive_, kAllDeriveOptions);
@@ -285,18 +286,6 @@ private:
 
 int BenchCommand::run(Diagnostics& diags) {
     if (!finish_derive_args(derive_)) return 2;
-    const DeriveOptions& o = derive_.options;
-    RunFiles files;
-    declare_inputs(files, "the rule file", rules_, lots_);
-    files.input("--config", config_);
-    files.output("--json", json_);
-    if (int rc = files.check()) return rc;
-    int rc = 0;
-    const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
-    if (rc) return rc;
-    LodPipeline lp;
-    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots, o.limits)) return 1;
-    if (int clash = files.check_read("imported rule file", program_files(*lp.original))) return clash;
     BenchOptions bo;
     bo.strategies.clear();
     for (std::size_t a = 0; a <= strategies_.size();) {
@@ -311,6 +300,19 @@ int BenchCommand::run(Diagnostics& diags) {
         bo.strategies.push_back(s);
         a = b + 1;
     }
+    const DeriveOptions& o = derive_.options;
+    RunFiles files;
+    declare_inputs(files, "the rule file", rules_, lots_);
+    files.input("--config", config_);
+    files.output("--json", json_);
+    if (int rc = files.check()) return rc;
+    int rc = 0;
+    const std::vector<Lot> lots = make_lots(lots_, derive_.options.limits, diags, rc);
+    if (rc) return rc;
+    LodPipeline lp;
+    if (!prepare_lod(rules_, config_, o.start_rule, lp, diags, o.allowed_roots, o.limits)) return 1;
+    if (int clash = files.check_read("imported rule file", program_files(*lp.original))) return clash;
+    if (!check_attr_overrides(*lp.rewritten, derive_)) return 2;
     int first = 0, last = lp.config.frame_count() - 1;
     if (!frames_.empty() && !parse_frames(frames_, lp.config.frame_count(), first, last))
         return frames_usage(frames_, lp.config);

@@ -1319,7 +1319,8 @@ TEST_F(LotReader, UnreadableAndUnknownFiles) {
     EXPECT_TRUE(read_lots(path("missing.geojson"), diags).empty());
     EXPECT_TRUE(read_lots(path("missing.obj"), diags).empty());
     EXPECT_EQ(diags.error_count(), 2);
-    EXPECT_NE(diags.all()[0].message.find(std::strerror(ENOENT)), std::string::npos) << messages(diags);
+    EXPECT_NE(diags.all()[0].message.find("cannot read lot file: it does not exist"), std::string::npos)
+        << messages(diags);
     EXPECT_TRUE(read_lots(write_text("lots.shp", "x"), diags).empty());
     EXPECT_EQ(diags.all().back().message, "unknown lot format '.shp' (use .geojson, .json or .obj)");
     EXPECT_TRUE(read_lots(write_text("list.json", "[1, 2]"), diags).empty());
@@ -1675,7 +1676,7 @@ TEST_F(GltfTextureWriter, NonImagesAreWarningsAndJpegIsRecognized) {
     EXPECT_EQ(all[0].message, "texture file '" + path("notes.png") +
                                   "' is not a PNG or JPEG image; material written untextured");
     EXPECT_EQ(all[1].message, "texture file '" + path("folder.png") +
-                                  "' is not a regular file; material written untextured");
+                                  "' is a directory, not a regular file; material written untextured");
     EXPECT_EQ(all[2].message, "texture file '" + huge + "' is larger than 64 MiB; material written untextured");
     const json doc = parse_glb(read_file(path("m.glb"))).doc;
     EXPECT_EQ(doc["images"], json::parse(R"([{"bufferView":6,"mimeType":"image/jpeg"}])"));
