@@ -11,7 +11,10 @@
 //    to any other); tags_must is the classic intersection data-flow problem
 //    (gen-only, hence distributive, so the maximal fixpoint equals the
 //    meet over all paths), solved per SCC with a worklist from an optimistic
-//    "all tags" start, the roots fixed at their own name.
+//    "all tags" start, the roots fixed at their own name. The sets are
+//    handles into one hash-consed trie table (core/id_sets.hpp): a node's
+//    set shares all but a few trie paths with its predecessors', so a chain
+//    of n rules, where node i carries i names, costs O(n log n) memory.
 #include "graph/graph.hpp"
 
 #include "resolve/builtins.hpp"
@@ -26,20 +29,9 @@
 
 namespace proclod {
 
-using TagSet = std::vector<std::uint32_t>;
+using TagSet = IdSets::Set;
 
 namespace {
-
-TagSet intersect(const TagSet& a, const TagSet& b) {
-    TagSet out;
-    std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
-    return out;
-}
-
-void insert_sorted(TagSet& s, std::uint32_t tag) {
-    auto pos = std::lower_bound(s.begin(), s.end(), tag);
-    if (pos == s.end() || *pos != tag) s.insert(pos, tag);
-}
 
 // DOT string escaping: quotes and backslashes escaped, line breaks as \n
 // (a centred line in Graphviz labels), other control characters dropped.
@@ -104,6 +96,7 @@ public:
         g_.rule_count_ = int(p.rules.size());
         g_.names_ = p.names;
         g_.leaf_of_name_.assign(p.names.size(), -1);
+        g_.sets_ = IdSets(std::uint32_t(p.names.size()));
     }
 
     void run() {
@@ -346,39 +339,31 @@ private:
     // ---- tags ------------------------------------------------------------
 
     void compute_tags_may() {
-        std::vector<int> stamp(p_.names.size(), -1);
-        TagSet acc;
+        IdSets& sets = g_.sets_;
         for (int c : scc_order_) {
             if (!scc_reachable(c)) continue;
-            acc.clear();
-            auto add = [&](std::uint32_t t) {
-                if (stamp[t] != c) {
-                    stamp[t] = c;
-                    acc.push_back(t);
-                }
-            };
+            TagSet acc = IdSets::kEmpty;
             for (int v : members_[c]) {
-                add(nodes()[v].name);
+                acc = sets.insert(acc, nodes()[v].name);
                 for (int u : nodes()[v].pred)
-                    if (scc_of(u) != c && g_.reachable_[u])
-                        for (std::uint32_t t : nodes()[u].tags_may) add(t);
+                    if (scc_of(u) != c && g_.reachable_[u]) acc = sets.unite(acc, nodes()[u].may_set);
             }
-            std::sort(acc.begin(), acc.end());
-            for (int v : members_[c]) nodes()[v].tags_may = acc;
+            for (int v : members_[c]) nodes()[v].may_set = acc;
         }
     }
 
     // The meet over reachable predecessors whose value is known (`known`
     // false means "all tags", the identity of intersection), plus the own name.
     bool meet_preds(int v, const std::vector<char>& known, TagSet& out) {
+        IdSets& sets = g_.sets_;
         bool any = false;
         for (int u : nodes()[v].pred) {
             if (!g_.reachable_[u] || !known[u]) continue;
-            out = any ? intersect(out, nodes()[u].tags_must) : nodes()[u].tags_must;
+            out = any ? sets.intersect(out, nodes()[u].must_set) : nodes()[u].must_set;
             any = true;
         }
         if (!any) return false;
-        insert_sorted(out, nodes()[v].name);
+        out = sets.insert(out, nodes()[v].name);
         return true;
     }
 
@@ -395,7 +380,7 @@ private:
         std::deque<int> work(members_[c].begin(), members_[c].end());
         std::vector<char>& queued = in_work_;
         for (int v : work) queued[v] = 1;
-        TagSet next;
+        TagSet next = IdSets::kEmpty;
         while (!work.empty()) {
             int v = work.front();
             work.pop_front();
@@ -404,12 +389,12 @@ private:
                 // The root's own application carries only its name, and
                 // every product of it carries at least that.
                 if (known[v]) continue;
-                next = {nodes()[v].name};
+                next = g_.sets_.insert(IdSets::kEmpty, nodes()[v].name);
             } else if (!meet_preds(v, known, next)) {
                 continue;  // no known predecessor yet: stays "all tags"
             }
-            if (known[v] && next == nodes()[v].tags_must) continue;
-            nodes()[v].tags_must = next;
+            if (known[v] && next == nodes()[v].must_set) continue;  // equal sets, equal handles
+            nodes()[v].must_set = next;
             known[v] = 1;
             for (int w : nodes()[v].succ)
                 if (scc_of(w) == c && !queued[w]) {
@@ -422,7 +407,7 @@ private:
             // member gets a value; guard against a broken invariant anyway.
             assert(known[v]);
             if (!known[v]) {
-                nodes()[v].tags_must = {nodes()[v].name};
+                nodes()[v].must_set = g_.sets_.insert(IdSets::kEmpty, nodes()[v].name);
                 known[v] = 1;
             }
         }
@@ -441,16 +426,31 @@ bool RuleGraph::reachable(int node) const {
     return node >= 0 && node < int(reachable_.size()) && reachable_[node];
 }
 
+std::vector<std::uint32_t> RuleGraph::tags_may(int node) const {
+    if (node < 0 || node >= int(nodes_.size())) return {};
+    return sets_.elements(nodes_[std::size_t(node)].may_set);
+}
+
+std::vector<std::uint32_t> RuleGraph::tags_must(int node) const {
+    if (node < 0 || node >= int(nodes_.size())) return {};
+    return sets_.elements(nodes_[std::size_t(node)].must_set);
+}
+
+bool RuleGraph::may_carry_all(int node, std::span<const std::uint32_t> ids) const {
+    if (node < 0 || node >= int(nodes_.size())) return false;
+    return sets_.contains_all(nodes_[std::size_t(node)].may_set, ids);
+}
+
 std::vector<std::string> RuleGraph::all_tags() const {
+    // Every tag a product can carry is the name of a reachable node on its
+    // path, and every reachable node's name is in its own may set.
     std::vector<char> seen(names_.size(), 0);
     std::vector<std::string> out;
     for (int v = 0; v < int(nodes_.size()); ++v) {
-        if (!reachable_[v]) continue;
-        for (std::uint32_t t : nodes_[v].tags_may)
-            if (!seen[t]) {
-                seen[t] = 1;
-                out.push_back(names_[t]);
-            }
+        const std::uint32_t t = nodes_[std::size_t(v)].name;
+        if (!reachable_[std::size_t(v)] || t >= seen.size() || seen[t]) continue;
+        seen[t] = 1;
+        out.push_back(names_[t]);
     }
     std::sort(out.begin(), out.end());
     return out;
@@ -493,8 +493,7 @@ int RuleGraph::first_node_matching(const std::vector<std::uint32_t>& needed, boo
     want.erase(std::unique(want.begin(), want.end()), want.end());
     for (int v : order_) {
         if (!reachable_[v]) continue;
-        const TagSet& have = must ? nodes_[v].tags_must : nodes_[v].tags_may;
-        if (std::includes(have.begin(), have.end(), want.begin(), want.end())) return v;
+        if (sets_.contains_all(must ? nodes_[v].must_set : nodes_[v].may_set, want)) return v;
     }
     return -1;
 }

@@ -9,10 +9,12 @@
 // condensed into SCCs and the topological order is over the SCCs.
 #pragma once
 
+#include "core/id_sets.hpp"
 #include "proclod/diagnostics.hpp"
 #include "resolve/program.hpp"
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -30,13 +32,17 @@ struct GraphNode {
     std::vector<int> pred;      ///< predecessor node ids, deduplicated, by node id
     int scc = -1;               ///< strongly connected component id
     int topo = -1;              ///< position of its SCC in the topological order (0 = start side)
-    /// Sorted name ids that *some* product of this node can carry: the union,
-    /// over every derivation path from a root to this node, of the names on
-    /// the path (this node's own name included). Empty for unreachable nodes.
-    std::vector<std::uint32_t> tags_may;
-    /// Sorted name ids that *every* product of this node carries: the
-    /// intersection over those paths. Always a subset of tags_may.
-    std::vector<std::uint32_t> tags_must;
+    /// The names (Program::names ids) that *some* product of this node can
+    /// carry: the union, over every derivation path from a root to this
+    /// node, of the names on the path (this node's own name included); empty
+    /// for unreachable nodes. A handle into RuleGraph::tag_sets(): read it
+    /// with RuleGraph::tags_may(). Sets share their storage, so a chain of
+    /// n rules costs O(n log n), not O(n^2).
+    IdSets::Set may_set = IdSets::kEmpty;
+    /// The names that *every* product of this node carries: the
+    /// intersection over those paths (RuleGraph::tags_must()). Always a
+    /// subset of the may set.
+    IdSets::Set must_set = IdSets::kEmpty;
     bool inserts = false;       ///< the body contains an i()/insert() operation (at any depth)
 };
 
@@ -46,8 +52,8 @@ public:
     /// derivation starts there; with start_rule < 0 every rule is a root.
     /// Nodes 0..rules-1 are the rules (node id == rule id); leaf nodes follow,
     /// in first-reference order. Node, edge, SCC and order construction is
-    /// linear in the size of the rule bodies; tag sets cost time and memory
-    /// proportional to their total size (quadratic for a very deep chain).
+    /// linear in the size of the rule bodies; tag sets are shared tries
+    /// (IdSets), so a chain of n rules costs O(n log n) time and memory.
     static RuleGraph build(const Program& p, int start_rule);
 
     const std::vector<GraphNode>& nodes() const { return nodes_; }
@@ -66,6 +72,14 @@ public:
     /// reachable from the roots when start_rule < 0, as leaves only exist
     /// when referenced). False for an invalid id.
     bool reachable(int node) const;
+
+    /// Sorted name ids some product of `node` can carry (GraphNode::may_set).
+    std::vector<std::uint32_t> tags_may(int node) const;
+    /// Sorted name ids every product of `node` carries (GraphNode::must_set).
+    std::vector<std::uint32_t> tags_must(int node) const;
+    /// Whether some product of `node` can carry every name id of `ids`.
+    bool may_carry_all(int node, std::span<const std::uint32_t> ids) const;
+    const IdSets& tag_sets() const { return sets_; }
 
     /// Sorted, unique names of every tag a product reachable from the start can carry.
     std::vector<std::string> all_tags() const;
@@ -96,6 +110,7 @@ public:
 
 private:
     std::vector<GraphNode> nodes_;
+    IdSets sets_;                     ///< the nodes' tag sets
     std::vector<std::string> names_;  ///< copy of Program::names (for all_tags)
     std::vector<int> leaf_of_name_;   ///< name id -> leaf node, -1
     std::vector<char> reachable_;

@@ -168,7 +168,7 @@ Deriver::Deriver(Shared& shared, const Lot& lot, std::uint64_t seed, LotResult& 
     if (current_stack(low, stack_bytes_) && stack_bytes_ > 2 * kStackReserve) stack_floor_ = low + kStackReserve;
     attr_cache_.resize(shared.program.attrs.size());
     attr_state_.assign(shared.program.attrs.size(), 0);
-    out_.tag_sets.push_back({});  // id 0: no tags
+    out_.tag_table = IdSets(std::uint32_t(shared.program.names.size()));  // handle 0: no tags
 
     // The initial shape: scope x along the lot's first edge, y along its
     // normal, geometry in the scope frame.
@@ -190,21 +190,8 @@ Deriver::Deriver(Shared& shared, const Lot& lot, std::uint64_t seed, LotResult& 
 }
 
 std::uint32_t Deriver::add_tag(std::uint32_t set, std::uint32_t tag) {
-    std::uint64_t key = (std::uint64_t(set) << 32) | tag;
-    auto it = tag_index_.find(key);
-    if (it != tag_index_.end()) return it->second;
-    std::vector<std::uint32_t> tags = out_.tag_sets[set];
-    auto pos = std::lower_bound(tags.begin(), tags.end(), tag);
-    std::uint32_t id = set;
-    if (pos == tags.end() || *pos != tag) {
-        tags.insert(pos, tag);
-        // Reuse an identical set if one exists (reached along another path).
-        auto [known, fresh] = tag_set_ids_.emplace(tags, std::uint32_t(out_.tag_sets.size()));
-        if (fresh) out_.tag_sets.push_back(std::move(tags));
-        id = known->second;
-    }
-    tag_index_.emplace(key, id);
-    return id;
+    // Equal sets have equal handles, whatever path reached them.
+    return out_.tag_table.insert(set, tag);
 }
 
 void Deriver::set_import_attrs(const ast::Stmt& st, Shape& child, Shape& cur, const Frame& f) {
@@ -563,15 +550,19 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     for (std::size_t lot = 0; lot < results.size(); ++lot) {
         LotResult& r = results[lot];
         model.stats.shapes += r.shapes;
-        std::vector<std::uint32_t> local_tags(r.tag_sets.size());
-        for (std::size_t k = 0; k < r.tag_sets.size(); ++k) {
-            auto [it, inserted] = tag_ids.emplace(r.tag_sets[k], std::uint32_t(model.tag_sets.size()));
-            if (inserted) model.tag_sets.push_back(r.tag_sets[k]);
-            local_tags[k] = it->second;
-        }
+        std::unordered_map<std::uint32_t, std::uint32_t> local_ids;  // handle -> model set
+        const auto local_tags = [&](std::uint32_t handle) {
+            auto known = local_ids.find(handle);
+            if (known != local_ids.end()) return known->second;
+            std::vector<std::uint32_t> set = r.tag_table.elements(handle);
+            auto [it, inserted] = tag_ids.emplace(set, std::uint32_t(model.tag_sets.size()));
+            if (inserted) model.tag_sets.push_back(std::move(set));
+            local_ids.emplace(handle, it->second);
+            return it->second;
+        };
         const std::int32_t group_base = std::int32_t(model.lod_groups.size());
         for (LodGroup g : r.groups) {
-            g.tags = local_tags[g.tags];
+            g.tags = local_tags(g.tags);
             model.lod_groups.push_back(g);
         }
         for (const FocusHit& h : r.focus_hits) model.focus_hits.push_back(h);
@@ -582,7 +573,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
             Leaf leaf;
             leaf.lot = std::uint32_t(lot);
             leaf.rule = l.symbol;
-            leaf.tags = local_tags[l.tags];
+            leaf.tags = local_tags(l.tags);
             leaf.material = material_id(l.material);
             leaf.keep = l.keep;
             leaf.transform = l.transform;

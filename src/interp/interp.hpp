@@ -2,6 +2,7 @@
 #pragma once
 
 #include "assets/assets.hpp"
+#include "core/id_sets.hpp"
 #include "resolve/builtins.hpp"
 #include "grammar/ast.hpp"
 #include "interp/derive.hpp"
@@ -96,7 +97,10 @@ struct LotResult {
     std::vector<LodGroup> groups;    ///< tags are local tag-set ids until merged
     std::vector<FocusHit> focus_hits;
     std::vector<TriMesh> meshes;
-    std::vector<std::vector<std::uint32_t>> tag_sets;  ///< local tag-set table
+    /// Local tag sets: a shape's tags are a handle here. Sets share their
+    /// storage (a chain of n rule applications costs O(n log n), not O(n^2));
+    /// the merge materializes only the sets that leaves and groups hold.
+    IdSets tag_table;
     std::uint64_t shapes = 0;
 };
 
@@ -160,7 +164,8 @@ public:
     bool array_fits(std::size_t size, const SourceLoc& loc);
 
     std::uint32_t add_tag(std::uint32_t set, std::uint32_t tag);
-    const std::vector<std::uint32_t>& tag_set(std::uint32_t id) const { return out_.tag_sets[id]; }
+    /// The sorted tag ids of a tag-set handle.
+    std::vector<std::uint32_t> tag_set(std::uint32_t id) const { return out_.tag_table.elements(id); }
 
     Shared& shared_;
     const Lot& lot_;
@@ -168,8 +173,6 @@ public:
     Shape initial_;
     std::vector<Value> attr_cache_;
     std::vector<unsigned char> attr_state_;  ///< 0 unset, 1 evaluating, 2 done
-    std::unordered_map<std::uint64_t, std::uint32_t> tag_index_;   ///< (set, tag) -> set
-    std::map<std::vector<std::uint32_t>, std::uint32_t> tag_set_ids_;  ///< set contents -> id
     std::uint32_t current_rule_ = 0;  ///< for diagnostics
     int call_depth_ = 0;
     bool aborted_ = false;

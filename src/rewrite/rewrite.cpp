@@ -293,7 +293,13 @@ private:
                                         (hint.empty() ? "" : "; nearest tags: " + hint));
             }
             FocusPlacement placed{sel.name, sel.select, {}};
-            for (int node : focus_nodes(*expr)) {
+            std::vector<int> nodes;
+            if (!focus_nodes(*expr, nodes, error)) {
+                d_.error(sel.loc, "focus '" + sel.name + "': " + error);
+                ok = false;
+                continue;
+            }
+            for (int node : nodes) {
                 const GraphNode& gn = graph_.nodes()[std::size_t(node)];
                 std::vector<std::pair<Rule*, std::string>> sites;  // rule to edit, its qualified name
                 if (gn.kind == GraphNode::Kind::Rule) {
@@ -362,11 +368,14 @@ private:
     /// Every reachable node where a product first satisfies one of the
     /// selection's conjuncts: nodes named by a needed tag whose products can
     /// carry all of the conjunct's tags; in topological order.
-    std::vector<int> focus_nodes(TagExpr& expr) {
+    /// False with `error` set when the selection is too complex to expand.
+    bool focus_nodes(TagExpr& expr, std::vector<int>& out, std::string& error) {
         expr.bind([&](std::string_view n) { return std::int64_t(p_.find_name(std::string(n))); });
+        const auto conjuncts = expr.positive_conjuncts(error);
+        if (!conjuncts) return false;
         std::vector<int> order = graph_.topological_order();
-        std::vector<int> out;
-        for (const auto& conj : expr.positive_conjuncts()) {
+        std::vector<char> chosen(graph_.nodes().size(), 0), needed(p_.names.size(), 0);
+        for (const auto& conj : *conjuncts) {
             std::vector<std::uint32_t> ids;
             bool known = true;
             for (const std::string& n : conj) {
@@ -375,22 +384,23 @@ private:
                 ids.push_back(std::uint32_t(id));
             }
             if (!known) continue;
+            for (std::uint32_t id : ids) needed[id] = 1;
             for (int node : order) {
                 const GraphNode& gn = graph_.nodes()[std::size_t(node)];
                 if (!graph_.reachable(node)) continue;
-                bool names_needed = ids.empty() ? node == order.front()
-                                                : std::find(ids.begin(), ids.end(), gn.name) != ids.end();
+                bool names_needed = ids.empty() ? node == order.front() : gn.name < needed.size() && needed[gn.name];
                 if (!names_needed) continue;
-                bool carries = std::all_of(ids.begin(), ids.end(), [&](std::uint32_t t) {
-                    return std::binary_search(gn.tags_may.begin(), gn.tags_may.end(), t);
-                });
-                if (carries && std::find(out.begin(), out.end(), node) == out.end()) out.push_back(node);
+                if (graph_.may_carry_all(node, ids) && !chosen[std::size_t(node)]) {
+                    chosen[std::size_t(node)] = 1;
+                    out.push_back(node);
+                }
             }
+            for (std::uint32_t id : ids) needed[id] = 0;
         }
         std::vector<int> pos(graph_.nodes().size(), 0);
         for (std::size_t i = 0; i < order.size(); ++i) pos[std::size_t(order[i])] = int(i);
         std::sort(out.begin(), out.end(), [&](int a, int b) { return pos[std::size_t(a)] < pos[std::size_t(b)]; });
-        return out;
+        return true;
     }
 };
 

@@ -179,16 +179,16 @@ TEST(RuleGraph, Fig1Tags) {
     const Built& b = *f.b;
     // Floor is reached through Bottom and through Middle, so only the tags on
     // both paths are certain.
-    EXPECT_EQ(f.node("Window").tags_must, b.tags({"Lot", "Mass", "Facade", "Floor", "Window"}));
-    EXPECT_EQ(f.node("Window").tags_may,
+    EXPECT_EQ(f.g.tags_must(f.n("Window")), b.tags({"Lot", "Mass", "Facade", "Floor", "Window"}));
+    EXPECT_EQ(f.g.tags_may(f.n("Window")),
               b.tags({"Lot", "Mass", "Facade", "Bottom", "Middle", "Floor", "Window"}));
-    EXPECT_EQ(f.node("Floor").tags_must, b.tags({"Lot", "Mass", "Facade", "Floor"}));
-    EXPECT_EQ(f.node("Door").tags_must, b.tags({"Lot", "Mass", "Facade", "Bottom", "Door"}));
-    EXPECT_EQ(f.node("Door").tags_may, f.node("Door").tags_must);
-    EXPECT_EQ(f.node("Glass").tags_must, b.tags({"Lot", "Mass", "Facade", "Floor", "Window", "Glass"}));
-    EXPECT_EQ(f.node("Lot").tags_must, b.tags({"Lot"}));
-    EXPECT_EQ(f.g.nodes()[f.leaf("Roof")].tags_must, b.tags({"Lot", "Mass", "Roof"}));
-    EXPECT_EQ(f.g.nodes()[f.leaf("Sides")].tags_may, b.tags({"Lot", "Mass", "Sides"}));
+    EXPECT_EQ(f.g.tags_must(f.n("Floor")), b.tags({"Lot", "Mass", "Facade", "Floor"}));
+    EXPECT_EQ(f.g.tags_must(f.n("Door")), b.tags({"Lot", "Mass", "Facade", "Bottom", "Door"}));
+    EXPECT_EQ(f.g.tags_may(f.n("Door")), f.g.tags_must(f.n("Door")));
+    EXPECT_EQ(f.g.tags_must(f.n("Glass")), b.tags({"Lot", "Mass", "Facade", "Floor", "Window", "Glass"}));
+    EXPECT_EQ(f.g.tags_must(f.n("Lot")), b.tags({"Lot"}));
+    EXPECT_EQ(f.g.tags_must(f.leaf("Roof")), b.tags({"Lot", "Mass", "Roof"}));
+    EXPECT_EQ(f.g.tags_may(f.leaf("Sides")), b.tags({"Lot", "Mass", "Sides"}));
 
     EXPECT_EQ(f.g.all_tags(), (std::vector<std::string>{"Bottom", "Door", "Facade", "Floor", "Frame",
                                                          "Glass", "Lot", "Mass", "Middle", "Roof",
@@ -222,9 +222,9 @@ TEST(RuleGraph, Fig1OtherStartRule) {
     for (const char* r : {"Lot", "Mass"}) EXPECT_FALSE(g.reachable(g.node_of_rule(b.rule(r)))) << r;
     EXPECT_FALSE(g.reachable(f.leaf("Sides")));
     EXPECT_TRUE(g.reachable(g.node_of_rule(b.rule("Glass"))));
-    const GraphNode& window = g.nodes()[g.node_of_rule(b.rule("Window"))];
-    EXPECT_EQ(window.tags_must, b.tags({"Facade", "Floor", "Window"}));
-    EXPECT_TRUE(g.nodes()[g.node_of_rule(b.rule("Lot"))].tags_may.empty());
+    const int window = g.node_of_rule(b.rule("Window"));
+    EXPECT_EQ(g.tags_must(window), b.tags({"Facade", "Floor", "Window"}));
+    EXPECT_TRUE(g.tags_may(g.node_of_rule(b.rule("Lot"))).empty());
     EXPECT_EQ(g.all_tags(), (std::vector<std::string>{"Bottom", "Door", "Facade", "Floor", "Frame", "Glass",
                                                        "Middle", "Window"}));
     // Reachable SCCs first (the start's first), then Lot, Mass, Sides, Roof.
@@ -246,10 +246,10 @@ TEST(RuleGraph, Fig1AllRulesAreRoots) {
     // Every rule is also applied as a root, so a rule is sure only of its own
     // name; a leaf (never a root) also gets what all its parents are sure of.
     // May collects all ancestors.
-    const GraphNode& window = g.nodes()[f.n("Window")];
-    EXPECT_EQ(window.tags_must, b.tags({"Window"}));
-    EXPECT_EQ(window.tags_may, b.tags({"Lot", "Mass", "Facade", "Bottom", "Middle", "Floor", "Window"}));
-    EXPECT_EQ(g.nodes()[f.leaf("Sides")].tags_must, b.tags({"Mass", "Sides"}));
+    const int window = f.n("Window");
+    EXPECT_EQ(g.tags_must(window), b.tags({"Window"}));
+    EXPECT_EQ(g.tags_may(window), b.tags({"Lot", "Mass", "Facade", "Bottom", "Middle", "Floor", "Window"}));
+    EXPECT_EQ(g.tags_must(f.leaf("Sides")), b.tags({"Mass", "Sides"}));
     expect_order_respects_edges(g, false);
     EXPECT_EQ(g.topological_order().front(), f.n("Lot"));
 }
@@ -275,17 +275,17 @@ Unused --> Orphan.
     EXPECT_EQ(g.scc_count(), 4);  // {A, B}, {C}, {Unused}, {Orphan}
     EXPECT_EQ(g.nodes()[bb].succ, (std::vector<int>{a, c}));  // both case branches
 
-    EXPECT_EQ(g.nodes()[c].tags_may, b->tags({"A", "B", "C"}));
-    EXPECT_EQ(g.nodes()[c].tags_must, b->tags({"A", "B", "C"}));
+    EXPECT_EQ(g.tags_may(c), b->tags({"A", "B", "C"}));
+    EXPECT_EQ(g.tags_must(c), b->tags({"A", "B", "C"}));
     // The start's own application carries only A.
-    EXPECT_EQ(g.nodes()[a].tags_must, b->tags({"A"}));
-    EXPECT_EQ(g.nodes()[bb].tags_must, b->tags({"A", "B"}));
-    EXPECT_EQ(g.nodes()[a].tags_may, b->tags({"A", "B"}));
+    EXPECT_EQ(g.tags_must(a), b->tags({"A"}));
+    EXPECT_EQ(g.tags_must(bb), b->tags({"A", "B"}));
+    EXPECT_EQ(g.tags_may(a), b->tags({"A", "B"}));
 
     EXPECT_TRUE(g.reachable(c));
     EXPECT_FALSE(g.reachable(unused));
     EXPECT_FALSE(g.reachable(orphan));
-    EXPECT_TRUE(g.nodes()[orphan].tags_may.empty());
+    EXPECT_TRUE(g.tags_may(orphan).empty());
     EXPECT_EQ(g.all_tags(), (std::vector<std::string>{"A", "B", "C"}));
     EXPECT_EQ(g.topological_order(), (std::vector<int>{a, bb, c, unused, orphan}));
     EXPECT_EQ(g.nodes()[a].topo, 0);
@@ -302,7 +302,7 @@ Floors --> split(y) { 3: Floor. | ~1: Floors }
     EXPECT_EQ(g.nodes()[fl].succ, (std::vector<int>{leaf, fl}));
     EXPECT_EQ(g.nodes()[fl].pred, (std::vector<int>{fl}));
     EXPECT_EQ(g.scc_count(), 2);
-    EXPECT_EQ(g.nodes()[leaf].tags_must, b->tags({"Floors", "Floor"}));
+    EXPECT_EQ(g.tags_must(leaf), b->tags({"Floors", "Floor"}));
     EXPECT_EQ(g.topological_order(), (std::vector<int>{fl, leaf}));
 }
 
@@ -324,11 +324,11 @@ B --> A
     EXPECT_EQ(g.nodes()[n("P")].succ, (std::vector<int>{n("A")}));          // stochastic branch
     EXPECT_EQ(g.nodes()[n("A")].scc, g.nodes()[n("B")].scc);
     // Paths to A: S P A and S Q B A (and longer ones around the cycle).
-    EXPECT_EQ(g.nodes()[n("A")].tags_must, b->tags({"S", "A"}));
-    EXPECT_EQ(g.nodes()[n("B")].tags_must, b->tags({"S", "B"}));
-    EXPECT_EQ(g.nodes()[n("A")].tags_may, b->tags({"S", "P", "Q", "A", "B"}));
-    EXPECT_EQ(g.nodes()[x].tags_must, b->tags({"S", "A", "X"}));
-    EXPECT_EQ(g.nodes()[x].tags_may, b->tags({"S", "P", "Q", "A", "B", "X"}));
+    EXPECT_EQ(g.tags_must(n("A")), b->tags({"S", "A"}));
+    EXPECT_EQ(g.tags_must(n("B")), b->tags({"S", "B"}));
+    EXPECT_EQ(g.tags_may(n("A")), b->tags({"S", "P", "Q", "A", "B"}));
+    EXPECT_EQ(g.tags_must(x), b->tags({"S", "A", "X"}));
+    EXPECT_EQ(g.tags_may(x), b->tags({"S", "P", "Q", "A", "B", "X"}));
     expect_order_respects_edges(g, false);
     EXPECT_EQ(g.first_node_with_tags({b->name("A"), b->name("S")}), n("A"));
     EXPECT_EQ(g.first_node_with_tags({b->name("B"), b->name("X")}), -1);
@@ -504,15 +504,15 @@ TEST(RuleGraph, TenThousandRules) {
         path.push_back("R" + std::to_string(i));
         if (i == 0) break;
     }
-    const GraphNode& deep = g.nodes()[g.node_of_rule(b->rule("R9000"))];
-    EXPECT_EQ(deep.tags_must, b->tags(path));
-    EXPECT_EQ(deep.tags_may, b->tags(path));
+    const int deep = g.node_of_rule(b->rule("R9000"));
+    EXPECT_EQ(g.tags_must(deep), b->tags(path));
+    EXPECT_EQ(g.tags_may(deep), b->tags(path));
     // R98 is the sibling of R97 (parent R48): its may set gains R97 through
     // the back edge R97 -> R48, its must set does not.
-    const GraphNode& sib = g.nodes()[g.node_of_rule(b->rule("R98"))];
-    EXPECT_EQ(b->names_of(sib.tags_must),
+    const int sib = g.node_of_rule(b->rule("R98"));
+    EXPECT_EQ(b->names_of(g.tags_must(sib)),
               (std::vector<std::string>{"R0", "R11", "R2", "R23", "R48", "R5", "R98"}));
-    EXPECT_EQ(b->names_of(sib.tags_may),
+    EXPECT_EQ(b->names_of(g.tags_may(sib)),
               (std::vector<std::string>{"R0", "R11", "R2", "R23", "R48", "R5", "R97", "R98"}));
     EXPECT_EQ(int(g.all_tags().size()), n + 50);
 }
@@ -537,7 +537,7 @@ TEST(RuleGraph, DeepChains) {
     EXPECT_EQ(g.nodes()[d0].scc, g.nodes()[dlast].scc);
     EXPECT_FALSE(g.reachable(d0));
     const GraphNode& last = g.nodes()[g.node_of_rule(b->rule("C1999"))];
-    EXPECT_EQ(last.tags_must.size(), std::size_t(reach));
+    EXPECT_EQ(g.tags_must(g.node_of_rule(b->rule("C1999"))).size(), std::size_t(reach));
     EXPECT_EQ(last.topo, reach - 1);
     std::vector<int> order = g.topological_order();
     for (int i = 0; i < reach; ++i) EXPECT_EQ(order[i], g.node_of_rule(b->rule("C" + std::to_string(i))));

@@ -58,8 +58,10 @@ TEST(TagExpr, ParsesAndEvaluates) {
     EXPECT_FALSE(e->eval(bwt));
     EXPECT_FALSE(e->eval(w));
     EXPECT_TRUE(e->eval(bd));
-    auto conj = e->positive_conjuncts();
-    EXPECT_EQ(conj, (std::vector<Names>{{"Bottom", "Window"}, {"Bottom", "Door"}}));
+    std::string why;
+    auto conj = e->positive_conjuncts(why);
+    ASSERT_TRUE(conj) << why;
+    EXPECT_EQ(*conj, (std::vector<Names>{{"Bottom", "Window"}, {"Bottom", "Door"}}));
 }
 
 TEST(TagExpr, SymbolsAndCase) {
