@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <iterator>
 
 namespace proclod {
 
@@ -25,7 +26,7 @@ public:
     }
 
 private:
-    static constexpr int kMaxDepth = 100;
+    static constexpr int kMaxDepth = TagExpr::kMaxDepth;
     std::string_view text_;
     TagExpr& out_;
     std::size_t pos_ = 0;
@@ -96,7 +97,8 @@ private:
         return lhs;
     }
     int parse_not(int depth) {
-        if (depth > kMaxDepth) return set_error("tag expression nested too deeply");
+        if (depth > kMaxDepth) return set_error("tag expression nested too deeply (more than " + std::to_string(kMaxDepth) +
+                                                  " levels of parentheses and 'not')");
         skip();
         if (pos_ < text_.size() && text_[pos_] == '!' ) {
             ++pos_;
@@ -147,59 +149,114 @@ void TagExpr::bind(const std::function<std::int64_t(std::string_view)>& id_of) {
     for (std::size_t i = 0; i < names_.size(); ++i) ids_[i] = id_of(names_[i]);
 }
 
-bool TagExpr::eval_node(int i, std::span<const std::uint32_t> tags) const {
-    const Node& n = nodes_[std::size_t(i)];
-    switch (n.op) {
-    case Op::Tag: {
-        std::int64_t id = ids_[std::size_t(n.name)];
-        return id >= 0 && std::binary_search(tags.begin(), tags.end(), std::uint32_t(id));
-    }
-    case Op::And: return eval_node(n.a, tags) && eval_node(n.b, tags);
-    case Op::Or: return eval_node(n.a, tags) || eval_node(n.b, tags);
-    case Op::Not: return !eval_node(n.a, tags);
-    }
-    return false;
-}
-
 bool TagExpr::eval(std::span<const std::uint32_t> tags) const {
-    return !nodes_.empty() && eval_node(int(nodes_.size()) - 1, tags);
+    if (nodes_.empty()) return false;
+    // Children come before parents: one pass up the array, no recursion.
+    thread_local std::vector<char> value;
+    value.resize(nodes_.size());
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        const Node& n = nodes_[i];
+        switch (n.op) {
+        case Op::Tag: {
+            const std::int64_t id = ids_[std::size_t(n.name)];
+            value[i] = id >= 0 && std::binary_search(tags.begin(), tags.end(), std::uint32_t(id));
+            break;
+        }
+        case Op::And: value[i] = value[std::size_t(n.a)] && value[std::size_t(n.b)]; break;
+        case Op::Or: value[i] = value[std::size_t(n.a)] || value[std::size_t(n.b)]; break;
+        case Op::Not: value[i] = !value[std::size_t(n.a)]; break;
+        }
+    }
+    return value.back() != 0;
 }
 
-std::vector<std::vector<int>> TagExpr::conjuncts(int i) const {
-    constexpr std::size_t kMax = 64;
-    const Node& n = nodes_[std::size_t(i)];
-    switch (n.op) {
-    case Op::Tag: return {{n.name}};
-    case Op::Not: return {{}};
-    case Op::Or: {
-        auto a = conjuncts(n.a);
-        for (auto& c : conjuncts(n.b))
-            if (a.size() < kMax) a.push_back(std::move(c));
-        return a;
-    }
-    case Op::And: {
-        auto a = conjuncts(n.a), b = conjuncts(n.b);
-        std::vector<std::vector<int>> out;
-        for (const auto& x : a)
-            for (const auto& y : b) {
-                if (out.size() >= kMax) return out;
-                std::vector<int> c = x;
-                for (int t : y)
-                    if (std::find(c.begin(), c.end(), t) == c.end()) c.push_back(t);
-                out.push_back(std::move(c));
-            }
-        return out;
-    }
-    }
-    return {};
-}
-
-std::vector<std::vector<std::string>> TagExpr::positive_conjuncts() const {
+std::optional<std::vector<std::vector<std::string>>> TagExpr::positive_conjuncts(std::string& error) const {
+    using Conj = std::vector<int>;  // sorted, unique name indices
+    using Dnf = std::vector<Conj>;
     std::vector<std::vector<std::string>> out;
     if (nodes_.empty()) return out;
-    for (const auto& c : conjuncts(int(nodes_.size()) - 1)) {
+    std::size_t work = 0;
+    const auto too_many = [&](std::size_t n) {
+        error = "the selection's disjunctive normal form has more than " + std::to_string(kMaxConjuncts) +
+                " alternatives (" + std::to_string(n) + " or more); simplify it or split it into several focus entries";
+        return std::nullopt;
+    };
+    const auto too_much = [&] {
+        error = "the selection is too large to expand into alternatives of tags (more than " +
+                std::to_string(kMaxDnfWork) + " steps); simplify it";
+        return std::nullopt;
+    };
+    // Bottom up over the node array (children before parents; each node is
+    // the child of at most one parent, so its value is moved, not copied).
+    // What lies under a `not` requires nothing and is not expanded.
+    std::vector<char> skip(nodes_.size(), 0);
+    for (std::size_t i = nodes_.size(); i-- > 0;) {
+        const Node& n = nodes_[i];
+        if (!skip[i] && n.op != Op::Not) continue;
+        if (n.a >= 0) skip[std::size_t(n.a)] = 1;
+        if (n.b >= 0) skip[std::size_t(n.b)] = 1;
+    }
+    std::vector<Dnf> dnf(nodes_.size());
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        const Node& n = nodes_[i];
+        if (skip[i]) continue;
+        switch (n.op) {
+        case Op::Tag: dnf[i] = {{n.name}}; break;
+        case Op::Not: dnf[i] = {{}}; break;
+        case Op::Or: {
+            Dnf a = std::move(dnf[std::size_t(n.a)]), b = std::move(dnf[std::size_t(n.b)]);
+            if (a.size() + b.size() > kMaxConjuncts) return too_many(a.size() + b.size());
+            for (Conj& c : b) a.push_back(std::move(c));
+            dnf[i] = std::move(a);
+            break;
+        }
+        case Op::And: {
+            Dnf a = std::move(dnf[std::size_t(n.a)]), b = std::move(dnf[std::size_t(n.b)]);
+            if (a.size() * b.size() > kMaxConjuncts) return too_many(a.size() * b.size());
+            if (a.size() == 1 && b.size() == 1) {
+                // A chain `x and y and ...`: grow the larger conjunct in place.
+                Conj& big = a[0].size() >= b[0].size() ? a[0] : b[0];
+                const Conj& small = a[0].size() >= b[0].size() ? b[0] : a[0];
+                for (int t : small) {
+                    auto pos = std::lower_bound(big.begin(), big.end(), t);
+                    if (pos == big.end() || *pos != t) big.insert(pos, t);
+                }
+                work += small.size() + 1;
+                if (work > kMaxDnfWork) return too_much();
+                dnf[i] = {std::move(big)};
+                break;
+            }
+            Dnf r;
+            r.reserve(a.size() * b.size());
+            for (const Conj& x : a)
+                for (const Conj& y : b) {
+                    Conj c;
+                    c.reserve(x.size() + y.size());
+                    std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(c));
+                    work += c.size() + 1;
+                    if (work > kMaxDnfWork) return too_much();
+                    r.push_back(std::move(c));
+                }
+            dnf[i] = std::move(r);
+            break;
+        }
+        }
+    }
+    std::vector<char> used(names_.size(), 0);
+    std::size_t distinct = 0;
+    for (const Conj& c : dnf.back()) {
         std::vector<std::string> names;
-        for (int t : c) names.push_back(names_[std::size_t(t)]);
+        for (int t : c) {
+            if (!used[std::size_t(t)]) {
+                used[std::size_t(t)] = 1;
+                if (++distinct > kMaxConjunctTags) {
+                    error = "the selection needs more than " + std::to_string(kMaxConjunctTags) +
+                            " distinct tags in its alternatives; simplify it";
+                    return std::nullopt;
+                }
+            }
+            names.push_back(names_[std::size_t(t)]);
+        }
         if (std::find(out.begin(), out.end(), names) == out.end()) out.push_back(std::move(names));
     }
     return out;

@@ -28,18 +28,28 @@ public:
     bool eval(std::span<const std::uint32_t> tags) const;
     /// The positive tag names each product satisfying the expression must
     /// carry, one set per disjunct of its disjunctive normal form (negated
-    /// parts require nothing). "A and (B or C)" gives {A,B}, {A,C}. Capped at
-    /// 64 disjuncts (later ones are dropped).
-    std::vector<std::vector<std::string>> positive_conjuncts() const;
+    /// parts require nothing). "A and (B or C)" gives {A,B}, {A,C}.
+    /// The expansion is bounded (kMaxConjuncts disjuncts, kMaxConjunctTags
+    /// distinct tags in all, kMaxDnfWork tag copies): beyond a bound it
+    /// returns nullopt with `error` saying which, instead of growing
+    /// exponentially.
+    std::optional<std::vector<std::vector<std::string>>> positive_conjuncts(std::string& error) const;
+
+    static constexpr std::size_t kMaxConjuncts = 64;
+    static constexpr std::size_t kMaxConjunctTags = 256;
+    static constexpr std::size_t kMaxDnfWork = std::size_t(1) << 20;
+    /// Nesting of parentheses and `not` the parser accepts.
+    static constexpr int kMaxDepth = 100;
 
 private:
     enum class Op : unsigned char { Tag, And, Or, Not };
     struct Node { Op op; int a = -1, b = -1; int name = -1; };
-    std::vector<Node> nodes_;   ///< children before parents; the last node is the root
+    /// Children before parents, the last node is the root: every walk is a
+    /// loop over this array, never a recursion (an `a or b or ...` chain of
+    /// any length is as deep as it is long).
+    std::vector<Node> nodes_;
     std::vector<std::string> names_;
     std::vector<std::int64_t> ids_;
-    bool eval_node(int i, std::span<const std::uint32_t> tags) const;
-    std::vector<std::vector<int>> conjuncts(int i) const;
     friend class TagExprParser;
 };
 
