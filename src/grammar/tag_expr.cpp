@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <iterator>
+#include <unordered_map>
 
 namespace proclod {
 
@@ -32,6 +33,7 @@ private:
     std::size_t pos_ = 0;
     std::string error_;
     std::size_t error_pos_ = 0;
+    std::unordered_map<std::string_view, int> name_ids_;  ///< views into text_
 
     bool fail(std::string msg, std::string& error, std::size_t& offset) {
         error = std::move(msg);
@@ -130,10 +132,9 @@ private:
         if (word_is(w, "and") || word_is(w, "or"))
             return set_error("expected a tag name before '" + std::string(w) + "'");
         pos_ += w.size();
-        auto it = std::find(out_.names_.begin(), out_.names_.end(), w);
-        int name = int(it - out_.names_.begin());
-        if (it == out_.names_.end()) out_.names_.emplace_back(w);
-        return add(TagExpr::Op::Tag, -1, -1, name);
+        auto [it, fresh] = name_ids_.emplace(w, int(out_.names_.size()));
+        if (fresh) out_.names_.emplace_back(w);
+        return add(TagExpr::Op::Tag, -1, -1, it->second);
     }
 };
 
@@ -181,6 +182,11 @@ std::optional<std::vector<std::vector<std::string>>> TagExpr::positive_conjuncts
                 " alternatives (" + std::to_string(n) + " or more); simplify it or split it into several focus entries";
         return std::nullopt;
     };
+    const auto too_wide = [&] {
+        error = "the selection needs more than " + std::to_string(kMaxConjunctTags) +
+                " distinct tags in its alternatives; simplify it";
+        return std::nullopt;
+    };
     const auto too_much = [&] {
         error = "the selection is too large to expand into alternatives of tags (more than " +
                 std::to_string(kMaxDnfWork) + " steps); simplify it";
@@ -205,14 +211,21 @@ std::optional<std::vector<std::vector<std::string>>> TagExpr::positive_conjuncts
         case Op::Not: dnf[i] = {{}}; break;
         case Op::Or: {
             Dnf a = std::move(dnf[std::size_t(n.a)]), b = std::move(dnf[std::size_t(n.b)]);
-            if (a.size() + b.size() > kMaxConjuncts) return too_many(a.size() + b.size());
-            for (Conj& c : b) a.push_back(std::move(c));
+            for (Conj& c : b) {
+                // `A or A or ...` stays one alternative.
+                work += a.size() + 1;
+                if (work > kMaxDnfWork) return too_much();
+                if (std::find(a.begin(), a.end(), c) != a.end()) continue;
+                if (a.size() == kMaxConjuncts) return too_many(a.size() + 1);
+                a.push_back(std::move(c));
+            }
             dnf[i] = std::move(a);
             break;
         }
         case Op::And: {
             Dnf a = std::move(dnf[std::size_t(n.a)]), b = std::move(dnf[std::size_t(n.b)]);
-            if (a.size() * b.size() > kMaxConjuncts) return too_many(a.size() * b.size());
+            // Both sides hold at most kMaxConjuncts: the product is bounded
+            // before deduplication, and checked after it.
             if (a.size() == 1 && b.size() == 1) {
                 // A chain `x and y and ...`: grow the larger conjunct in place.
                 Conj& big = a[0].size() >= b[0].size() ? a[0] : b[0];
@@ -223,6 +236,7 @@ std::optional<std::vector<std::vector<std::string>>> TagExpr::positive_conjuncts
                 }
                 work += small.size() + 1;
                 if (work > kMaxDnfWork) return too_much();
+                if (big.size() > kMaxConjunctTags) return too_wide();
                 dnf[i] = {std::move(big)};
                 break;
             }
@@ -233,10 +247,12 @@ std::optional<std::vector<std::vector<std::string>>> TagExpr::positive_conjuncts
                     Conj c;
                     c.reserve(x.size() + y.size());
                     std::set_union(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(c));
-                    work += c.size() + 1;
+                    work += c.size() + r.size() + 1;
                     if (work > kMaxDnfWork) return too_much();
-                    r.push_back(std::move(c));
+                    if (c.size() > kMaxConjunctTags) return too_wide();
+                    if (std::find(r.begin(), r.end(), c) == r.end()) r.push_back(std::move(c));
                 }
+            if (r.size() > kMaxConjuncts) return too_many(r.size());
             dnf[i] = std::move(r);
             break;
         }
@@ -249,11 +265,7 @@ std::optional<std::vector<std::vector<std::string>>> TagExpr::positive_conjuncts
         for (int t : c) {
             if (!used[std::size_t(t)]) {
                 used[std::size_t(t)] = 1;
-                if (++distinct > kMaxConjunctTags) {
-                    error = "the selection needs more than " + std::to_string(kMaxConjunctTags) +
-                            " distinct tags in its alternatives; simplify it";
-                    return std::nullopt;
-                }
+                if (++distinct > kMaxConjunctTags) return too_wide();
             }
             names.push_back(names_[std::size_t(t)]);
         }

@@ -284,14 +284,20 @@ private:
                 ok = false;
                 continue;
             }
+            constexpr int kMaxUnknownShown = 5;
+            int unknown = 0;
             for (const std::string& n : expr->names()) {
                 if (std::binary_search(known.begin(), known.end(), n)) continue;
+                if (++unknown > kMaxUnknownShown) continue;
                 auto near = nearest_names(n, known);
                 std::string hint;
                 for (const std::string& c : near) hint += (hint.empty() ? "" : ", ") + ("'" + c + "'");
                 d_.warning(sel.loc, "focus '" + sel.name + "': no product carries the tag '" + n + "'" +
                                         (hint.empty() ? "" : "; nearest tags: " + hint));
             }
+            if (unknown > kMaxUnknownShown)
+                d_.warning(sel.loc, "focus '" + sel.name + "': " + std::to_string(unknown - kMaxUnknownShown) +
+                                        " more tags that no product carries");
             FocusPlacement placed{sel.name, sel.select, {}};
             std::vector<int> nodes;
             if (!focus_nodes(*expr, nodes, error)) {

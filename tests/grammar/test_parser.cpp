@@ -259,6 +259,26 @@ TEST(Parser, NestingLimit) {
     EXPECT_EQ(first_error(ok).message, "no error");
 }
 
+TEST(Parser, UserSizedExpressionsAreErrorsWithTheirPlace) {
+    // 30,000 '||' terms and 100,000 parentheses (the sizes that overflowed
+    // the stack in other languages): errors at file:line:col, no recursion
+    // as deep as the input.
+    Diagnostics d;
+    std::string terms = "attr a = true";
+    for (int i = 1; i < 30000; ++i) terms += " || true";
+    parse(terms, d);
+    ASSERT_GE(d.error_count(), 1);
+    EXPECT_NE(d.all()[0].message.find("expression nested too deeply (more than 1024 levels"), std::string::npos)
+        << d.all()[0].message;
+    EXPECT_EQ(d.all()[0].loc.line, 1);
+    EXPECT_EQ(d.all()[0].loc.column, 14 + 8 * 1023 + 1);
+    Diagnostics d2;
+    parse("attr a = " + std::string(100000, '(') + "1" + std::string(100000, ')'), d2);
+    ASSERT_GE(d2.error_count(), 1);
+    EXPECT_NE(d2.all()[0].message.find("nested too deeply (more than 256 levels"), std::string::npos);
+    EXPECT_EQ(d2.all()[0].loc.column, 10 + 256);
+}
+
 TEST(Printer, RoundTripSameAst) {
     const char* src = R"(
 version "2023.0"

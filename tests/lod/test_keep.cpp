@@ -290,6 +290,26 @@ TEST(Keep, RedefinitionPointsAtBothDefinitions) {
     EXPECT_EQ(c.diags[1].loc.column, 5);
 }
 
+TEST(Keep, UserSizedExpressionsAreErrorsNotCrashes) {
+    // 30,000 terms and 100,000 levels: the parser's limits stop them where
+    // they are passed, before any recursive pass sees the tree.
+    std::string terms = "true";
+    for (int i = 1; i < 30000; ++i) terms += " or true";
+    expect_error(terms, 1, 1598, "expression nested too deeply (more than 200 levels)");
+    expect_error(std::string(100000, '(') + "1" + std::string(100000, ')'), 1, 201,
+                 "expression nested too deeply (more than 200 levels)");
+    std::string nots;
+    for (int i = 0; i < 100000; ++i) nots += "not ";
+    expect_error(nots + "true", 1, 797, "expression nested too deeply (more than 200 levels)");
+    expect_error(std::string(100000, '-') + "1", 1, 200, "expression nested too deeply (more than 200 levels)");
+    // 3,000 bindings each built on the last: deeper than the limit once
+    // inlined, so they are computed one by one instead.
+    std::string lets;
+    for (int i = 0; i < 3000; ++i)
+        lets += "let a" + std::to_string(i) + " = " + (i ? "a" + std::to_string(i - 1) : std::string("1")) + " + 1;\n";
+    EXPECT_TRUE(compile(lets + "a2999").prog);
+}
+
 TEST(Keep, SemanticErrorsAreAllReported) {
     // Errors in different statements, and inside the arguments of a bad call.
     Compiled c = compile("let a = prod.center + 1;\nlet b = nope;\nfoo(a + b, prod.radius.x)");

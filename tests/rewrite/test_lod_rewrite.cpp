@@ -225,6 +225,34 @@ TEST_F(LodRewriteTest, BadSelectionIsAnError) {
     EXPECT_EQ(d.all().back().loc.column, 10 + 10 + 1);
 }
 
+TEST_F(LodRewriteTest, HugeSelectionIsAnErrorNotACrash) {
+    // 30,000 terms: placement needs the selection's alternatives, which
+    // are bounded; the rewrite reports it at the selection.
+    Diagnostics d;
+    auto p = load(write("facade.cga", kFacadeRules), d);
+    std::string huge;
+    for (int i = 0; i < 30000; ++i) huge += (i ? " or " : "") + std::string(i % 2 ? "Window" : "Door");
+    std::string wide;
+    for (int i = 0; i < 30000; ++i) wide += (i ? " or Tag" : "Tag") + std::to_string(i);
+    LodRewriteOptions opt;
+    opt.focus = {{"a", huge, {intern_path("lod.toml"), 4, 10}}, {"b", wide, {intern_path("lod.toml"), 6, 10}}};
+    LodRewrite out;
+    EXPECT_FALSE(rewrite_for_lod(*p, opt, out, d));
+    ASSERT_EQ(d.error_count(), 1);
+    int unknown_warnings = 0;
+    for (const Diagnostic& x : d.all()) {
+        if (x.severity == Severity::Error) {
+            EXPECT_EQ(x.loc.line, 6);
+            EXPECT_NE(x.message.find("more than 64 alternatives"), std::string::npos) << x.message;
+        }
+        unknown_warnings += x.message.find("no product carries the tag") != std::string::npos;
+    }
+    // Unknown tags are named a few at a time, then counted.
+    EXPECT_EQ(unknown_warnings, 5);
+    // The 30,000 terms of the first selection name two tags: placed.
+    EXPECT_EQ(out.focus[0].rules, (Names{"Window", "Door"}));
+}
+
 TEST_F(LodRewriteTest, FocusOnATerminalSymbolMakesItARule) {
     Diagnostics d;
     auto p = load(write("leaf.cga", "Lot --> extrude(3) comp(f){ top: Roof | all: Wall }\n"), d);
