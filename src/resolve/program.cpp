@@ -8,14 +8,18 @@
 // the import's parenthesised list, or overridden there with `= value`.
 #include "resolve/program.hpp"
 
+#include "core/files.hpp"
 #include "core/paths.hpp"
 
 #include "core/names.hpp"
 #include "grammar/parser.hpp"
 #include "resolve/builtins.hpp"
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <set>
 
 namespace proclod {
@@ -25,8 +29,26 @@ namespace fs = std::filesystem;
 
 static std::string key(const std::string& qname, int arity) { return qname + "/" + std::to_string(arity); }
 
+std::string Program::canonical(const std::string& qname) const {
+    if (alias_prefixes.empty()) return qname;
+    std::string q = qname;
+    // Left to right: after a replacement the canonical part needs no more,
+    // but what follows may name an alias inside it.
+    for (std::size_t from = 0;;) {
+        const std::size_t dot = q.find('.', from);
+        if (dot == std::string::npos) return q;
+        auto it = alias_prefixes.find(q.substr(0, dot + 1));
+        if (it == alias_prefixes.end()) {
+            from = dot + 1;
+            continue;
+        }
+        q = it->second + q.substr(dot + 1);
+        from = it->second.size();
+    }
+}
+
 int Program::find_rule(const std::string& qname, int arity) const {
-    auto it = rule_index.find(key(qname, arity));
+    auto it = rule_index.find(key(canonical(qname), arity));
     return it == rule_index.end() ? -1 : it->second;
 }
 
@@ -37,12 +59,12 @@ int Program::find_rule_any_arity(const std::string& qname) const {
 }
 
 int Program::find_attr(const std::string& qname) const {
-    auto it = attr_index.find(qname);
+    auto it = attr_index.find(canonical(qname));
     return it == attr_index.end() ? -1 : it->second;
 }
 
 int Program::find_function(const std::string& qname, int arity) const {
-    auto it = function_index.find(key(qname, arity));
+    auto it = function_index.find(key(canonical(qname), arity));
     return it == function_index.end() ? -1 : it->second;
 }
 
@@ -183,28 +205,91 @@ public:
 
 private:
     // ---- loading -----------------------------------------------------------
+    /// Identity of the file at `path` (device and inode), or its normalized
+    /// absolute path when it cannot be had.
+    static std::string file_identity(const std::string& path) {
+        struct stat st {};
+        if (::stat(path.c_str(), &st) == 0)
+            return std::to_string(std::uint64_t(st.st_dev)) + ":" + std::to_string(std::uint64_t(st.st_ino));
+        std::error_code ec;
+        return fs::weakly_canonical(path, ec).string();
+    }
+
+    /// `path` as a message shows it: relative to the main file's folder when under it.
+    std::string shown_path(const std::string& path) const {
+        const fs::path base = fs::path(p_.main_path).parent_path();
+        const fs::path rel = fs::path(path).lexically_relative(base.empty() ? fs::path(".") : base);
+        if (!rel.empty() && *rel.begin() != "..") return rel.string();
+        return path;
+    }
+
+    /// Whether a file above namespace `ns` (it included) defines a name under
+    /// `prefix` (an extension of that import: `alias.Rule --> ...`).
+    bool extended(int ns, const std::string& prefix) const {
+        for (int a = ns; a >= 0; a = p_.namespaces[std::size_t(a)].parent) {
+            const std::string& own = p_.namespaces[std::size_t(a)].prefix;
+            if (prefix.compare(0, own.size(), own) != 0) continue;
+            const std::string rel = prefix.substr(own.size());
+            const File& f = *p_.namespaces[std::size_t(a)].file;
+            const auto under = [&](const std::string& name) { return name.compare(0, rel.size(), rel) == 0; };
+            for (const Rule& r : f.rules)
+                if (under(r.name)) return true;
+            for (const Attr& at : f.attrs)
+                if (under(at.name)) return true;
+            for (const Function& fn : f.functions)
+                if (under(fn.name)) return true;
+        }
+        return false;
+    }
+
+    /// The file at `path` (identity `ident`), parsed; its text is read once
+    /// however many namespaces take it.
+    std::unique_ptr<File> read_import(const std::string& path, const std::string& ident) {
+        auto it = texts_.find(ident);
+        if (it == texts_.end()) {
+            std::string text, why;
+            if (!read_input_file(path, text, why, p_.max_input_bytes)) {
+                d_.error(SourceLoc{intern_path(path), 0, 0}, "rule file " + why);
+                return nullptr;
+            }
+            it = texts_.emplace(ident, std::move(text)).first;
+        }
+        return parse_source(it->second, path, d_);
+    }
+
     void add_namespace(std::unique_ptr<File> file, std::string prefix, int parent, const Import* im, int depth) {
         int id = int(p_.namespaces.size());
         p_.namespaces.push_back(Namespace{prefix, file.get(), parent, im});
         const File* f = file.get();
+        idents_.push_back(file_identity(f->path));
         p_.files.push_back(std::move(file));
+        // This file's imports: alias -> (import, identity, canonical prefix), to find shared ones.
+        struct Seen {
+            const Import* im;
+            std::string ident;
+            std::string prefix;  ///< empty when the import made no namespace
+        };
+        std::map<std::string, Seen> seen;
         for (const Import& sub : f->imports) {
-            if (depth > 16) {
-                d_.error(sub.loc, "imports nested too deeply (cyclic import?)");
+            const std::string sub_prefix = prefix + sub.alias + ".";
+            if (auto dup = seen.find(sub.alias); dup != seen.end()) {
+                d_.error(sub.loc, "import alias '" + sub.alias + "' is already used by the import of '" +
+                                      dup->second.im->path + "' at " + dup->second.im->loc.str() +
+                                      "; this import of '" + sub.path + "' is ignored");
+                d_.note(dup->second.im->loc, "'" + sub.alias + "' first imported here");
+                continue;
+            }
+            Seen& entry = seen.emplace(sub.alias, Seen{&sub, {}, {}}).first->second;
+            if (depth >= kMaxImportDepth) {
+                d_.error(sub.loc, "imports nested more than " + std::to_string(kMaxImportDepth) +
+                                      " deep (the import depth limit); '" + sub.path + "' is not read");
                 continue;
             }
             std::string path = resolve_path(f->path, sub.path);
             if (!path_within(path, roots_)) {
                 d_.error(sub.loc, "import '" + sub.path + "' is outside the folders rule files may be read from (" +
                                       roots_text(roots_) + "); refused");
-                missing_.insert(prefix + sub.alias + ".");
-                continue;
-            }
-            bool cyclic = false;
-            for (int a = id; a >= 0; a = p_.namespaces[a].parent)
-                if (fs::weakly_canonical(p_.namespaces[a].file->path) == fs::weakly_canonical(path)) cyclic = true;
-            if (cyclic) {
-                d_.error(sub.loc, "cyclic import of '" + sub.path + "'");
+                missing_.insert(sub_prefix);
                 continue;
             }
             std::error_code ec;
@@ -212,7 +297,47 @@ private:
                 // Like a missing asset: a warning; references into it evaluate to 0 / leaves.
                 d_.warning(sub.loc, "imported rule file '" + sub.path + "' not found (looked for " + path +
                                         "); its rules, attributes and functions are unavailable");
-                missing_.insert(prefix + sub.alias + ".");
+                missing_.insert(sub_prefix);
+                continue;
+            }
+            const std::string ident = file_identity(path);
+            entry.ident = ident;
+            std::vector<int> chain;  // the importing namespaces, innermost first
+            bool cyclic = false;
+            for (int a = id; a >= 0; a = p_.namespaces[std::size_t(a)].parent) {
+                chain.push_back(a);
+                if (idents_[std::size_t(a)] == ident) {
+                    cyclic = true;
+                    break;
+                }
+            }
+            if (cyclic) {
+                std::string cycle;
+                for (auto a = chain.rbegin(); a != chain.rend(); ++a)
+                    cycle += shown_path(p_.namespaces[std::size_t(*a)].file->path) + " -> ";
+                cycle += shown_path(path);
+                d_.error(sub.loc, "cyclic import: " + cycle);
+                continue;
+            }
+            // An import of a file this file already imports, both without
+            // overrides and neither extended above: the same namespace.
+            const auto plain = [](const Import& i) { return !i.has_overrides && i.styles.empty(); };
+            if (plain(sub) && !extended(id, sub_prefix)) {
+                const Seen* same = nullptr;
+                for (const auto& [alias, other] : seen)
+                    if (other.im != &sub && !other.prefix.empty() && other.ident == ident && plain(*other.im) &&
+                        !extended(id, other.prefix))
+                        same = &other;
+                if (same) {
+                    p_.alias_prefixes.emplace(sub_prefix, same->prefix);
+                    entry.prefix = same->prefix;
+                    continue;
+                }
+            }
+            if (int(p_.namespaces.size()) >= kMaxNamespaces) {
+                d_.error(sub.loc, "more than " + std::to_string(kMaxNamespaces) +
+                                      " imported namespaces (a file imported along too many paths); '" + sub.path +
+                                      "' is not read");
                 continue;
             }
             std::unique_ptr<File> child;
@@ -220,10 +345,11 @@ private:
                 if (ov->second && ov->second->path == path) child = std::move(ov->second);
                 else d_.error(sub.loc, "internal: the rewritten copy of '" + sub.path + "' does not match its import");
             } else {
-                child = parse_file(path, d_, p_.max_input_bytes);
+                child = read_import(path, ident);
             }
             if (!child) continue;
-            add_namespace(std::move(child), prefix + sub.alias + ".", id, &sub, depth + 1);
+            entry.prefix = sub_prefix;
+            add_namespace(std::move(child), sub_prefix, id, &sub, depth + 1);
         }
     }
 
@@ -612,7 +738,8 @@ private:
     }
 
     /// True (and warns) when `qname` refers into an import whose file is missing.
-    bool in_missing_import(const std::string& qname, SourceLoc loc, const char* what) {
+    bool in_missing_import(const std::string& written, SourceLoc loc, const char* what) {
+        const std::string qname = p_.canonical(written);
         for (const std::string& m : missing_)
             if (qname.rfind(m, 0) == 0) {
                 d_.warning(loc, std::string(what) + " '" + qname + "' belongs to a missing import; using 0");
@@ -625,6 +752,8 @@ private:
     Diagnostics& d_;
     std::vector<std::string> roots_;  ///< folders imports may be read from
     std::set<std::string> missing_;  ///< prefixes of imports whose files are missing
+    std::vector<std::string> idents_;  ///< per namespace: its file's identity
+    std::map<std::string, std::string> texts_;  ///< file identity -> text read
     ImportOverrides overrides_;      ///< pre-parsed imports by namespace index
 };
 

@@ -72,6 +72,15 @@ public:
     /// file's @StartRule, else "Lot", else the first rule; -1 if none.
     int start_rule(const std::string& start, Diagnostics& diags) const;
 
+    /// The canonical spelling of a qualified name: an import that shares
+    /// the namespace of an earlier one (same file, same importer, nothing
+    /// that tells them apart; see load_program) is an alias of it, and
+    /// "b.Rule" reads as "a.Rule". Every find_* takes names through this.
+    std::string canonical(const std::string& qname) const;
+    /// Import prefixes that name a shared namespace ("b." -> "a."; nested
+    /// ones in their canonical spelling, "a.b." -> "a.a.").
+    std::unordered_map<std::string, std::string> alias_prefixes;
+
     /// Keys: "qname/arity".
     std::unordered_map<std::string, int> rule_index;
     std::unordered_map<std::string, int> attr_index;
@@ -86,6 +95,16 @@ public:
 /// Imports are read only from under the main file's folder and
 /// `allowed_roots` (path_within); others are refused with an error.
 /// Every file is read within `limits` (max_input_bytes).
+/// A file is read once however often it is imported (by file identity), and
+/// the imports of one file that name the same file without overrides share
+/// one namespace, so a fan-out of imports costs its number of distinct
+/// files, not of paths. A cycle of imports is an error naming the cycle at
+/// the import that closes it; imports nest at most kMaxImportDepth deep, and
+/// a program has at most kMaxNamespaces namespaces (errors saying so). Two
+/// imports of one file under the same alias are an error.
+inline constexpr int kMaxImportDepth = 256;
+inline constexpr int kMaxNamespaces = 10000;
+
 std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
                                       const std::vector<std::string>& allowed_roots = {},
                                       const Limits& limits = {});

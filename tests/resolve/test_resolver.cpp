@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -177,4 +178,155 @@ TEST(Resolver, MissingImportWarnsAndItsNamesEvaluateToZero) {
     strict.set_strict(true);
     build_program(parse_source("import x : \"nope.cga\"\nA --> X.", "t.cga", strict), strict);
     EXPECT_TRUE(strict.has_errors());
+}
+
+namespace {
+
+/// A scratch folder of rule files, removed at the end.
+struct ImportDir {
+    std::filesystem::path dir;
+    explicit ImportDir(const std::string& name) : dir(std::filesystem::temp_directory_path() / name) {
+        std::filesystem::remove_all(dir);
+        std::filesystem::create_directories(dir);
+    }
+    ~ImportDir() { std::filesystem::remove_all(dir); }
+    std::string write(const std::string& name, const std::string& text) const {
+        std::filesystem::create_directories((dir / name).parent_path());
+        std::ofstream(dir / name) << text;
+        return (dir / name).string();
+    }
+};
+
+std::vector<Diagnostic> errors_in(const Diagnostics& d) {
+    std::vector<Diagnostic> out;
+    for (const Diagnostic& x : d.all())
+        if (x.severity == Severity::Error) out.push_back(x);
+    return out;
+}
+
+}  // namespace
+
+TEST(Resolver, ImportFanOutIsReadAndResolvedOncePerFile) {
+    // 40 files, each importing the next twice: 2^39 paths, 40 files.
+    ImportDir t("proclod_import_fanout_" + std::to_string(::getpid()));
+    constexpr int n = 40;
+    for (int i = 0; i < n; ++i) {
+        std::string text;
+        const std::string next = std::to_string(i + 1);
+        if (i + 1 < n) text += "import a : \"f" + next + ".cga\"\nimport b : \"f" + next + ".cga\"\n";
+        text += "attr h" + std::to_string(i) + " = " + std::to_string(i) + "\n";
+        text += "R" + std::to_string(i) + " --> extrude(1) " + (i + 1 < n ? "a.R" + next + " b.R" + next : "X.") + "\n";
+        t.write("f" + std::to_string(i) + ".cga", text);
+    }
+    Diagnostics d;
+    auto p = load_program((t.dir / "f0.cga").string(), d);
+    ASSERT_TRUE(p);
+    EXPECT_FALSE(d.has_errors()) << (d.all().empty() ? "" : d.all()[0].str());
+    EXPECT_EQ(p->namespaces.size(), std::size_t(n));
+    EXPECT_EQ(p->rules.size(), std::size_t(n));
+    // Both spellings name the one rule and the one attribute.
+    EXPECT_EQ(p->find_rule("b.R1", 0), p->find_rule("a.R1", 0));
+    EXPECT_GE(p->find_rule("a.b.a.R3", 0), 0);
+    EXPECT_EQ(p->find_rule("a.b.a.R3", 0), p->find_rule("b.a.b.R3", 0));
+    EXPECT_EQ(p->find_attr("b.b.h2"), p->find_attr("a.a.h2"));
+    const ast::Stmt& call_b = p->files[0]->rules[0].body[2];
+    EXPECT_EQ(call_b.res_kind, ast::CallKind::Rule);
+    EXPECT_EQ(call_b.res_index, p->find_rule("a.R1", 0));
+}
+
+TEST(Resolver, ImportsThatCanDifferKeepTheirOwnNamespaces) {
+    // Overrides or an extension of one alias make the two imports differ.
+    ImportDir t("proclod_import_differ_" + std::to_string(::getpid()));
+    t.write("lib.cga", "attr height = 5\nLot --> extrude(height) Facade\nFacade --> X.\n");
+    t.write("main.cga",
+            "import a : \"lib.cga\"\nimport b : \"lib.cga\"(height = 9)\nimport c : \"lib.cga\"\nimport e : \"lib.cga\"\n"
+            "e.Facade --> Y.\nLot --> a.Lot b.Lot c.Lot e.Lot\n");
+    Diagnostics d;
+    auto p = load_program((t.dir / "main.cga").string(), d);
+    ASSERT_TRUE(p);
+    EXPECT_FALSE(d.has_errors()) << (d.all().empty() ? "" : d.all()[0].str());
+    EXPECT_EQ(p->namespaces.size(), 4u);  // main, a (c shares it), b, e
+    EXPECT_EQ(p->find_attr("c.height"), p->find_attr("a.height"));
+    EXPECT_NE(p->find_attr("b.height"), p->find_attr("a.height"));
+    EXPECT_NE(p->find_rule("e.Facade", 0), p->find_rule("a.Facade", 0));
+    EXPECT_EQ(p->rules[std::size_t(p->find_rule("e.Facade", 0))].ns, 0);
+}
+
+TEST(Resolver, DeepImportChainIsNoCycle) {
+    // 40 files in a line: more than the old limit of 17, no error.
+    ImportDir t("proclod_import_chain_" + std::to_string(::getpid()));
+    for (int i = 0; i < 40; ++i)
+        t.write("l" + std::to_string(i) + ".cga",
+                (i + 1 < 40 ? "import n : \"l" + std::to_string(i + 1) + ".cga\"\n" : std::string()) + "L" +
+                    std::to_string(i) + " --> X.\n");
+    Diagnostics d;
+    auto p = load_program((t.dir / "l0.cga").string(), d);
+    ASSERT_TRUE(p);
+    EXPECT_FALSE(d.has_errors()) << (d.all().empty() ? "" : d.all()[0].str());
+    EXPECT_EQ(p->namespaces.size(), 40u);
+    EXPECT_GE(p->find_rule(std::string("n.n.n.n.n.n.n.n.n.n.n.n.n.n.n.n.n.n.n.L19"), 0), 0);
+    // Past the depth limit: an error that says it is the depth limit.
+    ImportDir deep("proclod_import_deep_" + std::to_string(::getpid()));
+    const int n = kMaxImportDepth + 2;
+    for (int i = 0; i < n; ++i)
+        deep.write("l" + std::to_string(i) + ".cga",
+                   (i + 1 < n ? "import n : \"l" + std::to_string(i + 1) + ".cga\"\n" : std::string()) + "L --> X.\n");
+    Diagnostics dd;
+    load_program((deep.dir / "l0.cga").string(), dd);
+    const auto errs = errors_in(dd);
+    ASSERT_EQ(errs.size(), 1u);
+    EXPECT_NE(errs[0].message.find("the import depth limit"), std::string::npos) << errs[0].message;
+    EXPECT_EQ(errs[0].message.find("cyclic"), std::string::npos) << errs[0].message;
+    EXPECT_NE(errs[0].loc.file->find("l" + std::to_string(kMaxImportDepth) + ".cga"), std::string::npos);
+}
+
+TEST(Resolver, CyclicImportNamesTheCycleAtTheImport) {
+    ImportDir t("proclod_import_cycle_" + std::to_string(::getpid()));
+    t.write("a.cga", "import b : \"sub/b.cga\"\nA --> b.B\n");
+    t.write("sub/b.cga", "\nimport c : \"../c.cga\"\nB --> X.\n");
+    t.write("c.cga", "// back to the start\n  import a : \"a.cga\"\nC --> X.\n");
+    Diagnostics d;
+    load_program((t.dir / "a.cga").string(), d);
+    const auto errs = errors_in(d);
+    ASSERT_EQ(errs.size(), 1u);
+    EXPECT_EQ(errs[0].message, "cyclic import: a.cga -> sub/b.cga -> c.cga -> a.cga");
+    EXPECT_NE(errs[0].loc.file->find("c.cga"), std::string::npos);
+    EXPECT_EQ(errs[0].loc.line, 2);
+    EXPECT_EQ(errs[0].loc.column, 3);
+}
+
+TEST(Resolver, DuplicateImportAliasIsAnErrorNamingBoth) {
+    ImportDir t("proclod_import_dup_" + std::to_string(::getpid()));
+    t.write("one.cga", "R --> X.\n");
+    t.write("two.cga", "R --> Y.\n");
+    t.write("main.cga", "import x : \"one.cga\"\nimport x : \"two.cga\"\nLot --> x.R\n");
+    Diagnostics d;
+    load_program((t.dir / "main.cga").string(), d);
+    const auto errs = errors_in(d);
+    ASSERT_EQ(errs.size(), 1u);
+    EXPECT_EQ(errs[0].loc.line, 2);
+    EXPECT_NE(errs[0].message.find("import alias 'x' is already used by the import of 'one.cga'"), std::string::npos)
+        << errs[0].message;
+    EXPECT_NE(errs[0].message.find("two.cga"), std::string::npos);
+}
+
+TEST(Resolver, ImportsAlongTooManyPathsAreAnError) {
+    // Two files a layer, each importing both of the next layer: different
+    // importers keep their own namespaces, 2^layers of them, so the count
+    // is bounded with an error instead of growing without end.
+    ImportDir t("proclod_import_lattice_" + std::to_string(::getpid()));
+    constexpr int layers = 16;
+    for (int i = 0; i < layers; ++i)
+        for (const char* side : {"x", "y"}) {
+            const std::string next = std::to_string(i + 1);
+            std::string text = i + 1 < layers ? "import p : \"x" + next + ".cga\"\nimport q : \"y" + next + ".cga\"\n" : "";
+            t.write(side + std::to_string(i) + ".cga", text + "attr h = 1\nR --> X.\n");
+        }
+    Diagnostics d;
+    const auto t0 = std::chrono::steady_clock::now();
+    load_program((t.dir / "x0.cga").string(), d);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+    const auto errs = errors_in(d);
+    ASSERT_GE(errs.size(), 1u);
+    EXPECT_NE(errs[0].message.find("more than 10000 imported namespaces"), std::string::npos) << errs[0].message;
 }
