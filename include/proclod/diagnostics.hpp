@@ -23,6 +23,14 @@ struct SourceLoc {
 /// Returns a stable pointer to a copy of `path` (same pointer for equal paths).
 const std::string* intern_path(std::string_view path);
 
+/// `text` as a diagnostic shows it: bytes that are not UTF-8 as \xNN,
+/// control characters as \n, \t, \r, \xNN or \uNNNN; a run of more than
+/// `max_run` code points without a space (a 10 MB name) keeps its first 80
+/// and says how many bytes are left out (max_run 0: no cut), and the whole
+/// is cut after about `max_bytes` bytes. Diagnostics::report applies it to
+/// every message.
+std::string printable(std::string_view text, std::size_t max_run = 200, std::size_t max_bytes = 2000);
+
 enum class Severity { Note, Warning, Error };
 
 struct Diagnostic {

@@ -33,8 +33,17 @@ bool near_at(std::size_t d, std::string_view name, std::string_view candidate) {
 template <class S>
 std::vector<std::string> ranked(std::string_view name, std::span<const S> pool, std::size_t count, bool near_only) {
     std::vector<std::pair<std::size_t, std::string_view>> scored;
+    // A name of thousands of characters is no typo of a known one: scoring
+    // looks at its start only, so a 10 MB name costs no more than a short one.
+    constexpr std::size_t kMaxScored = 256;
+    if (!near_only && name.size() > kMaxScored) name = name.substr(0, kMaxScored);
     for (const S& p : pool) {
-        const std::size_t d = edit_distance(name, p);
+        const std::string_view c(p);
+        // The distance is at least the difference in length: skip what cannot be near.
+        const std::size_t diff = name.size() > c.size() ? name.size() - c.size() : c.size() - name.size();
+        if (near_only && (diff >= std::min(name.size(), c.size()) || diff > std::max<std::size_t>(2, name.size() / 3)))
+            continue;
+        const std::size_t d = edit_distance(name.substr(0, kMaxScored * 4), c.substr(0, kMaxScored * 4));
         if (!near_only || near_at(d, name, p)) scored.emplace_back(d, p);
     }
     std::stable_sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

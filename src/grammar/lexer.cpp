@@ -66,18 +66,49 @@ static bool valid_utf8(std::string_view s) {
     return true;
 }
 
+std::size_t stray_invalid_utf8(std::string_view s) {
+    bool multibyte = false;
+    std::size_t first_bad = std::string_view::npos;
+    for (std::size_t i = 0; i < s.size();) {
+        unsigned char c = static_cast<unsigned char>(s[i]);
+        int n = c < 0x80 ? 0 : (c & 0xE0) == 0xC0 ? 1 : (c & 0xF0) == 0xE0 ? 2 : (c & 0xF8) == 0xF0 ? 3 : -1;
+        bool ok = n >= 0 && !(n == 1 && c < 0xC2);
+        for (int k = 1; ok && k <= n; ++k) ok = i + k < s.size() && (static_cast<unsigned char>(s[i + k]) >> 6) == 2;
+        if (!ok) {
+            if (first_bad == std::string_view::npos) first_bad = i;
+            ++i;
+            continue;
+        }
+        multibyte |= n > 0;
+        i += std::size_t(n) + 1;
+    }
+    return multibyte ? first_bad : std::string_view::npos;
+}
+
 std::string to_utf8(std::string_view bytes) {
     if (bytes.size() >= 3 && bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
     if (valid_utf8(bytes)) return std::string(bytes);
+    // Valid UTF-8 sequences are kept; every other byte is read as Latin-1
+    // (a Latin-1 file converts whole, a UTF-8 file with a stray byte keeps
+    // its other characters).
     std::string out;
     out.reserve(bytes.size() + bytes.size() / 8);
-    for (char ch : bytes) {
-        unsigned char c = static_cast<unsigned char>(ch);
+    for (std::size_t i = 0; i < bytes.size();) {
+        unsigned char c = static_cast<unsigned char>(bytes[i]);
+        int n = c < 0x80 ? 0 : (c & 0xE0) == 0xC0 ? 1 : (c & 0xF0) == 0xE0 ? 2 : (c & 0xF8) == 0xF0 ? 3 : -1;
+        bool ok = n > 0 && !(n == 1 && c < 0xC2);
+        for (int k = 1; ok && k <= n; ++k)
+            ok = i + k < bytes.size() && (static_cast<unsigned char>(bytes[i + k]) >> 6) == 2;
         if (c < 0x80) {
-            out += ch;
+            out += char(c);
+            ++i;
+        } else if (ok) {
+            out.append(bytes.substr(i, std::size_t(n) + 1));
+            i += std::size_t(n) + 1;
         } else {
             out += char(0xC0 | (c >> 6));
             out += char(0x80 | (c & 0x3F));
+            ++i;
         }
     }
     return out;
@@ -89,6 +120,13 @@ bool ident_start(char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || (static_cast<unsigned char>(c) >= 0x80);
 }
 bool ident_char(char c) { return ident_start(c) || (c >= '0' && c <= '9'); }
+
+/// A C1 control character (U+0080..U+009F) at `at`: invisible, never part
+/// of a name (a Latin-1 file's bytes 0x80..0x9F read as these).
+bool c1_control_at(std::string_view s, std::size_t at) {
+    return at + 1 < s.size() && static_cast<unsigned char>(s[at]) == 0xC2 &&
+           static_cast<unsigned char>(s[at + 1]) >= 0x80 && static_cast<unsigned char>(s[at + 1]) < 0xA0;
+}
 bool digit(char c) { return c >= '0' && c <= '9'; }
 
 class Lexer {
@@ -122,14 +160,18 @@ private:
     void advance() {
         if (i_ >= s_.size()) return;
         char c = s_[i_++];
-        if (c == '\n') {
+        // "\n", "\r\n" and a lone "\r" (old Mac files) each end a line.
+        if (c == '\n' || (c == '\r' && peek() != '\n')) {
             ++line_;
             col_ = 1;
+        } else if (c == '\r') {
+            // the '\n' that follows ends the line
         } else if ((static_cast<unsigned char>(c) >> 6) != 2) {
             ++col_;  // count code points, not continuation bytes
         }
     }
     char peek(std::size_t k = 0) const { return i_ + k < s_.size() ? s_[i_ + k] : '\0'; }
+    bool at_line_end() const { return peek() == '\n' || peek() == '\r'; }
 
     /// Bytes of a no-break space at `at`: U+00A0 (text pasted from web pages)
     /// or U+FEFF (a byte order mark left where files were joined); 0 if none.
@@ -148,9 +190,9 @@ private:
             if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v') {
                 advance();
             } else if (c == '/' && peek(1) == '/') {
-                while (i_ < s_.size() && peek() != '\n') advance();
+                while (i_ < s_.size() && !at_line_end()) advance();
             } else if (c == '#') {
-                while (i_ < s_.size() && peek() != '\n') advance();
+                while (i_ < s_.size() && !at_line_end()) advance();
             } else if (c == '/' && peek(1) == '*') {
                 SourceLoc start = here();
                 advance();
@@ -172,7 +214,7 @@ private:
 
     void lex_one(Token& t) {
         char c = peek();
-        if (ident_start(c)) return lex_ident(t);
+        if (ident_start(c) && !c1_control_at(s_, i_)) return lex_ident(t);
         if (digit(c) || (c == '.' && digit(peek(1)))) return lex_number(t);
         if (c == '"') return lex_string(t);
         auto one = [&](Tok k) {
@@ -236,9 +278,9 @@ private:
         t.kind = Tok::Ident;
         std::size_t start = i_;
         for (;;) {
-            while (ident_char(peek()) && !space_mark_at(i_)) advance();
+            while (ident_char(peek()) && !space_mark_at(i_) && !c1_control_at(s_, i_)) advance();
             // A dot continues the name only when an identifier follows it.
-            if (peek() == '.' && ident_start(peek(1)) && !space_mark_at(i_ + 1)) {
+            if (peek() == '.' && ident_start(peek(1)) && !space_mark_at(i_ + 1) && !c1_control_at(s_, i_ + 1)) {
                 advance();
                 continue;
             }
@@ -283,7 +325,7 @@ private:
                 advance();
                 break;
             }
-            if (c == '\n') {
+            if (c == '\n' || c == '\r') {
                 diags_.error(t.loc, "unterminated string (newline in string)");
                 break;
             }

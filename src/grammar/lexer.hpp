@@ -32,8 +32,13 @@ struct Token {
 };
 
 /// Converts `bytes` to UTF-8: valid UTF-8 is kept (a BOM is dropped),
-/// anything else is read as Latin-1.
+/// every byte outside a valid sequence is read as Latin-1.
 std::string to_utf8(std::string_view bytes);
+
+/// The offset of the first byte that is not UTF-8 in a file that is UTF-8
+/// elsewhere (it has a valid multi-byte sequence, or a BOM), or npos: such
+/// a byte is a corruption, not Latin-1 text.
+std::size_t stray_invalid_utf8(std::string_view bytes);
 
 /// Splits UTF-8 `text` into tokens; the last token is End. Lexical errors are
 /// reported to `diags` and produce Error tokens, and lexing goes on.

@@ -839,8 +839,25 @@ private:
 std::unique_ptr<File> parse_source(std::string_view text, const std::string& path, Diagnostics& diags) {
     auto file = std::make_unique<File>();
     file->path = path;
-    std::string utf8 = grammar::to_utf8(text);
     const std::string* interned = intern_path(path);
+    if (const std::size_t bad = grammar::stray_invalid_utf8(text); bad != std::string_view::npos) {
+        // Where it is, counted like the lexer: "\n", "\r\n" or "\r" end a line.
+        SourceLoc loc{interned, 1, 1};
+        for (std::size_t i = 0; i < bad; ++i) {
+            const char c = text[i];
+            if (c == '\n' || (c == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n'))) {
+                ++loc.line;
+                loc.column = 1;
+            } else if (c != '\r' && (static_cast<unsigned char>(c) >> 6) != 2) {
+                ++loc.column;
+            }
+        }
+        static const char* hex = "0123456789ABCDEF";
+        const unsigned char b = static_cast<unsigned char>(text[bad]);
+        diags.error(loc, std::string("invalid UTF-8 byte 0x") + hex[b >> 4] + hex[b & 15] +
+                             " (the file is UTF-8 elsewhere; save it as UTF-8)");
+    }
+    std::string utf8 = grammar::to_utf8(text);
     std::vector<Token> toks = grammar::tokenize(utf8, interned, diags);
     Parser(std::move(toks), utf8, diags).parse_file(*file);
     return file;

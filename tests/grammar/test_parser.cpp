@@ -55,6 +55,72 @@ TEST(Lexer, Latin1AndUtf8Columns) {
     EXPECT_EQ(grammar::to_utf8("\xEF\xBB\xBFok"), "ok");  // BOM dropped
 }
 
+TEST(Lexer, LoneCarriageReturnsEndLines) {
+    // Old Mac files (CR only), Windows (CRLF) and Unix (LF): each break is one line.
+    Diagnostics d;
+    auto toks = grammar::tokenize("A\rB // c\rC\r\nD\nE", intern_path("x"), d);
+    ASSERT_FALSE(d.has_errors());
+    ASSERT_EQ(toks.size(), 6u);
+    for (int i = 0; i < 5; ++i) {
+        EXPECT_EQ(toks[std::size_t(i)].loc.line, i + 1) << toks[std::size_t(i)].text;
+        EXPECT_EQ(toks[std::size_t(i)].loc.column, 1);
+    }
+    // A string does not run over a lone CR either.
+    Diagnostics d2;
+    grammar::tokenize("attr a = \"x\ry\"", intern_path("x"), d2);
+    ASSERT_TRUE(d2.has_errors());
+    EXPECT_NE(d2.all()[0].message.find("newline in string"), std::string::npos);
+    // An error after CR-only lines is reported on its own line.
+    Diagnostics d3;
+    parse("Lot --> A\r\rA --> split(x) { 1 : B(\r", d3);
+    ASSERT_TRUE(d3.has_errors());
+    EXPECT_EQ(d3.all()[0].loc.line, 4);
+}
+
+TEST(Lexer, NulControlsAndStrayBytesAreErrorsShownEscaped) {
+    Diagnostics d;
+    parse(std::string("Lot --> A\0B\n", 12), d);
+    ASSERT_EQ(d.error_count(), 1);
+    EXPECT_EQ(d.all()[0].message, "unexpected character '\\x00'");
+    EXPECT_EQ(d.all()[0].loc.column, 10);
+    // U+0085 (a C1 control; byte 0x85 of a Latin-1 file) is no name character.
+    Diagnostics c1;
+    parse("Lot --> A\xC2\x85" "B\n", c1);
+    ASSERT_EQ(c1.error_count(), 1);
+    EXPECT_EQ(c1.all()[0].message, "unexpected character '\\u0085'");
+    // A UTF-8 file (it has an "é") with a stray byte: an error where the byte is;
+    // the other characters keep their meaning.
+    Diagnostics u;
+    auto f = parse("// caf\xC3\xA9\nLot --> Mass\xFF\n", u);
+    ASSERT_EQ(u.error_count(), 1);
+    EXPECT_EQ(u.all()[0].message, "invalid UTF-8 byte 0xFF (the file is UTF-8 elsewhere; save it as UTF-8)");
+    EXPECT_EQ(u.all()[0].loc.line, 2);
+    EXPECT_EQ(u.all()[0].loc.column, 13);
+    // A Latin-1 file (no UTF-8 sequence at all) is still read as Latin-1.
+    Diagnostics l;
+    parse("attr n = \"caf\xE9\"\nLot --> X.\n", l);
+    EXPECT_FALSE(l.has_errors());
+}
+
+TEST(Lexer, LongNamesAreCutInMessages) {
+    // A 10 MB name: the message quotes its start and says how much is left out.
+    Diagnostics d;
+    const std::string name(10'000'000, 'N');
+    build_program(parse("attr a = " + name + "\nLot --> extrude(a) X.\n", d), d);
+    ASSERT_EQ(d.error_count(), 1);
+    const std::string& m = d.all()[0].message;
+    EXPECT_LT(m.size(), 300u) << m.substr(0, 300);
+    EXPECT_NE(m.find("'" + std::string(79, 'N') + "... (9999921 more bytes)'"), std::string::npos) << m;
+    // printable(): escapes, cuts runs and the whole.
+    EXPECT_EQ(printable("a\tb\x01\xFF" "c"), "a\\tb\\x01\\xFFc");
+    EXPECT_EQ(printable("x " + std::string(300, 'y') + " z"), "x " + std::string(80, 'y') + "... (220 more bytes) z");
+    EXPECT_EQ(printable(std::string(150, 'p')), std::string(150, 'p'));  // a long path stays whole
+    std::string words;
+    for (int i = 0; i < 2000; ++i) words += "word ";
+    EXPECT_LT(printable(words).size(), 2100u);
+    EXPECT_NE(printable(words).find("more bytes not shown"), std::string::npos);
+}
+
 TEST(Lexer, NoBreakSpacesAndByteOrderMarksInsideAreSpace) {
     // U+00A0 (pasted from a web page) and U+FEFF (files joined after their
     // BOM) are space, one column each, and never part of a name.
