@@ -60,7 +60,7 @@ private:
             if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
                 ++i_;
             } else if (c == '#' || (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '/')) {
-                while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+                while (i_ < s_.size() && s_[i_] != '\n' && s_[i_] != '\r') ++i_;
             } else {
                 break;
             }

@@ -196,14 +196,14 @@ TEST_F(LodRewriteImports, WritingRefusesToReplaceOriginalsAndWritesNothing) {
 }
 
 TEST_F(LodRewriteImports, AFileImportedTwiceIsRewrittenPerImport) {
-    // Two aliases of one grammar: both get LoD in memory, and the file written
-    // once holds the same rewrite for both.
+    // Two aliases of one grammar, nothing telling them apart: one namespace
+    // (read and resolved once), rewritten once, the file written once.
     write("main.cga", "import a : \"rules/facade.cga\"\nimport b : \"rules/facade.cga\"\n"
                       "Lot --> split(x){ ~1: a.Lot | ~1: b.Lot }\n");
     Diagnostics d;
     LodPipeline lp;
     ASSERT_TRUE(prepare(lp, d)) << d.all().size();
-    EXPECT_EQ(lp.inserts_replaced, 6);
+    EXPECT_EQ(lp.inserts_replaced, 3);
     EXPECT_TRUE(lp.rewrite_conflicts.empty());
     Model lod = derive(*lp.rewritten, {rectangle_lot(28, 10)}, {}, d);
     for (const Leaf& l : lod.leaves)
@@ -212,9 +212,27 @@ TEST_F(LodRewriteImports, AFileImportedTwiceIsRewrittenPerImport) {
         }
     EXPECT_TRUE(write_rewritten_rules(lp, (dir / "out" / "main.cga").string(), d));
 
-    // A focus that holds under one alias only rewrites the two imports
-    // differently: deriving works, writing one file for both is refused.
+    // Shared, a focus that holds under one alias is placed once: the Focus
+    // tests each product's tags, so only b's windows are hit.
     write("main.cga", "import a : \"rules/facade.cga\"\nimport b : \"rules/facade.cga\"\n"
+                      "Lot --> split(x){ ~1: a.Lot | ~1: Left }\nLeft --> b.Lot\n");
+    {
+        Diagnostics ds;
+        LodPipeline shared;
+        ASSERT_TRUE(prepare(shared, ds, "[focus.x]\nselect = \"Left and Window\"\n")) << ds.all().size();
+        ASSERT_EQ(shared.focus.size(), 1u);
+        EXPECT_EQ(shared.focus[0].rules, (Names{"a.Window"}));
+        EXPECT_TRUE(shared.rewrite_conflicts.empty());
+        Model m = derive(*shared.rewritten, {rectangle_lot(28, 10)}, {}, ds);
+        EXPECT_EQ(ds.error_count(), 0);
+        EXPECT_EQ(m.focus_hits.size(), 8u);
+    }
+
+    // With an attribute list (here protecting every attribute) the imports
+    // are two namespaces, and a focus that holds under one alias only
+    // rewrites them differently: deriving works, writing one file for both
+    // is refused.
+    write("main.cga", "import a : \"rules/facade.cga\"\nimport b : \"rules/facade.cga\"()\n"
                       "Lot --> split(x){ ~1: a.Lot | ~1: Left }\nLeft --> b.Lot\n");
     Diagnostics d2;
     LodPipeline lp2;
