@@ -138,12 +138,14 @@ void Diagnostics::report(Severity s, SourceLoc loc, std::string message) {
     std::string key = std::to_string(int(s)) + '\0' + loc.str() + '\0' + message;
     if (!seen_.insert(std::move(key)).second) return;
     counts_[int(s)]++;
-    // Counts stay exact; beyond kMaxKept the texts are dropped (one note says so).
+    // Counts stay exact; beyond kMaxKept the texts of warnings and notes are
+    // dropped (one note says so), errors are kept up to twice as many, so a
+    // flood of warnings cannot hide the error that stops the run.
     if (items_.size() == kMaxKept) {
-        items_.push_back({Severity::Note, loc, "too many diagnostics; further ones are counted but not shown"});
+        items_.push_back({Severity::Note, loc, "too many diagnostics; further warnings and notes are counted but not shown"});
         if (echo_) *echo_ << items_.back().str() << '\n';
     }
-    if (items_.size() > kMaxKept) return;
+    if (items_.size() > kMaxKept && (s != Severity::Error || items_.size() > 2 * kMaxKept)) return;
     items_.push_back({s, loc, std::move(message)});
     if (echo_) *echo_ << items_.back().str() << '\n';
 }
