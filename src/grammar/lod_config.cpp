@@ -82,6 +82,14 @@ std::string suggestion(std::string_view word, KeyList valid, std::string_view op
     return "; expected one of " + list;
 }
 
+// TOML ends lines with LF or CRLF only: a file with old Mac line endings
+// (a lone CR) fails at its first line break, which the message says.
+std::string lone_cr_hint(std::string_view description) {
+    return description.find("after '\\r'") != std::string_view::npos
+               ? " (a line ending of a lone CR: TOML needs LF or CRLF line endings)"
+               : "";
+}
+
 // ------------------------------------------------- string source mapping
 
 // A read position in the config text that counts lines and columns the way
@@ -291,13 +299,14 @@ std::optional<toml::table> Reader::parse() {
     try {
         return toml::parse(text_, std::string_view{});
     } catch (const toml::parse_error& e) {
-        error(loc(e.source()), "invalid TOML: " + std::string(e.description()));
+        error(loc(e.source()), "invalid TOML: " + std::string(e.description()) + lone_cr_hint(e.description()));
         return std::nullopt;
     }
 #else
     toml::parse_result r = toml::parse(text_, std::string_view{});
     if (!r) {
-        error(loc(r.error().source()), "invalid TOML: " + std::string(r.error().description()));
+        error(loc(r.error().source()),
+              "invalid TOML: " + std::string(r.error().description()) + lone_cr_hint(r.error().description()));
         return std::nullopt;
     }
     return std::move(r).table();
