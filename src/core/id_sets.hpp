@@ -23,7 +23,8 @@ public:
     static constexpr Set kEmpty = 0;
 
     /// A table for ids below `universe`.
-    explicit IdSets(std::uint32_t universe = 64);
+    explicit IdSets(std::uint32_t universe);
+    IdSets() : IdSets(64) {}
 
     Set insert(Set s, std::uint32_t id);
     Set unite(Set a, Set b);
