@@ -103,7 +103,7 @@ public:
 /// a program has at most kMaxNamespaces namespaces (errors saying so). Two
 /// imports of one file under the same alias are an error.
 inline constexpr int kMaxImportDepth = 256;
-inline constexpr int kMaxNamespaces = 10000;
+inline constexpr int kMaxNamespaces = 4096;
 
 std::unique_ptr<Program> load_program(const std::string& path, Diagnostics& diags,
                                       const std::vector<std::string>& allowed_roots = {},

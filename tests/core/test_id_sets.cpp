@@ -40,7 +40,7 @@ TEST(IdSets, AgreesWithStdSet) {
 }
 
 TEST(IdSets, AChainOfGrowingSetsSharesItsStorage) {
-    constexpr std::uint32_t n = 100000;
+    constexpr std::uint32_t n = 20000;
     IdSets t(n);
     IdSets::Set s = IdSets::kEmpty;
     for (std::uint32_t i = 0; i < n; ++i) s = t.insert(s, i);

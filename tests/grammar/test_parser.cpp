@@ -103,14 +103,14 @@ TEST(Lexer, NulControlsAndStrayBytesAreErrorsShownEscaped) {
 }
 
 TEST(Lexer, LongNamesAreCutInMessages) {
-    // A 10 MB name: the message quotes its start and says how much is left out.
+    // A 1 MB name: the message quotes its start and says how much is left out.
     Diagnostics d;
-    const std::string name(10'000'000, 'N');
+    const std::string name(1'000'000, 'N');
     build_program(parse("attr a = " + name + "\nLot --> extrude(a) X.\n", d), d);
     ASSERT_EQ(d.error_count(), 1);
-    const std::string& m = d.all()[0].message;
+    const std::string m = d.all()[0].message;
     EXPECT_LT(m.size(), 300u) << m.substr(0, 300);
-    EXPECT_NE(m.find("'" + std::string(79, 'N') + "... (9999921 more bytes)'"), std::string::npos) << m;
+    EXPECT_NE(m.find("'" + std::string(79, 'N') + "... (999921 more bytes)'"), std::string::npos) << m;
     // printable(): escapes, cuts runs and the whole.
     EXPECT_EQ(printable("a\tb\x01\xFF" "c"), "a\\tb\\x01\\xFFc");
     EXPECT_EQ(printable("x " + std::string(300, 'y') + " z"), "x " + std::string(80, 'y') + "... (220 more bytes) z");

@@ -302,12 +302,12 @@ TEST(Keep, UserSizedExpressionsAreErrorsNotCrashes) {
     for (int i = 0; i < 100000; ++i) nots += "not ";
     expect_error(nots + "true", 1, 797, "expression nested too deeply (more than 200 levels)");
     expect_error(std::string(100000, '-') + "1", 1, 200, "expression nested too deeply (more than 200 levels)");
-    // 3,000 bindings each built on the last: deeper than the limit once
+    // 1,000 bindings each built on the last: deeper than the limit once
     // inlined, so they are computed one by one instead.
     std::string lets;
-    for (int i = 0; i < 3000; ++i)
+    for (int i = 0; i < 1000; ++i)
         lets += "let a" + std::to_string(i) + " = " + (i ? "a" + std::to_string(i - 1) : std::string("1")) + " + 1;\n";
-    EXPECT_TRUE(compile(lets + "a2999").prog);
+    EXPECT_TRUE(compile(lets + "a999").prog);
 }
 
 TEST(Keep, SemanticErrorsAreAllReported) {

@@ -315,7 +315,7 @@ TEST(Resolver, ImportsAlongTooManyPathsAreAnError) {
     // importers keep their own namespaces, 2^layers of them, so the count
     // is bounded with an error instead of growing without end.
     ImportDir t("proclod_import_lattice_" + std::to_string(::getpid()));
-    constexpr int layers = 16;
+    constexpr int layers = 13;
     for (int i = 0; i < layers; ++i)
         for (const char* side : {"x", "y"}) {
             const std::string next = std::to_string(i + 1);
@@ -328,5 +328,5 @@ TEST(Resolver, ImportsAlongTooManyPathsAreAnError) {
     EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
     const auto errs = errors_in(d);
     ASSERT_GE(errs.size(), 1u);
-    EXPECT_NE(errs[0].message.find("more than 10000 imported namespaces"), std::string::npos) << errs[0].message;
+    EXPECT_NE(errs[0].message.find("more than 4096 imported namespaces"), std::string::npos) << errs[0].message;
 }
