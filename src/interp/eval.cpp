@@ -3,6 +3,7 @@
 // values, names and calls); built-in functions and shape attributes have
 // their own handlers (fn_*.cpp, queries.cpp) and tables (fn_table.cpp).
 #include "interp/fns.hpp"
+#include "interp/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -171,18 +172,22 @@ Value index_value(Deriver& d, const Expr& e, Shape& s, const Frame& f) {
             for (std::size_t k = 0; k < ix.size() && k < xs.size(); ++k)
                 if (ix[k].as_bool()) r.push_back(xs[k]);
         } else if (ix.size() == 2) {
-            long lo = long(ix[0].as_float()), hi = long(ix[1].as_float());
-            for (long k = std::max(0L, lo); k <= hi && k < long(xs.size()); ++k) r.push_back(xs[std::size_t(k)]);
+            // [lo:hi], both included, clamped to the array; NaN selects nothing.
+            const std::int64_t n = std::int64_t(xs.size());
+            const std::optional<std::int64_t> lo = to_integer(ix[0].as_float(), 0, n),
+                                              hi = to_integer(ix[1].as_float(), -1, n - 1);
+            if (lo && hi)
+                for (std::int64_t k = *lo; k <= *hi; ++k) r.push_back(xs[std::size_t(k)]);
         }
         return Value(std::move(r));
     }
-    double x = i.as_float();
-    if (!(x >= 0) || std::size_t(x) >= xs.size()) {
+    const std::optional<std::size_t> k = to_index(i.as_float(), xs.size());
+    if (!k) {
         d.shared_.diags.error(e.loc, "array index " + i.as_string() + " is out of range (size " +
                                          std::to_string(xs.size()) + ")");
         return Value(0.0);
     }
-    return xs[std::size_t(x)];
+    return xs[*k];
 }
 
 // ---- case and stochastic values ------------------------------------------------

@@ -1,6 +1,7 @@
 // Built-in functions: CGA's string lists ("a;b;c;", the utility library's
 // list* functions) and arrays.
 #include "interp/fns.hpp"
+#include "interp/numbers.hpp"
 
 #include <algorithm>
 
@@ -34,8 +35,8 @@ std::vector<std::string> list_items(const std::string& x) {
 Value fns::list_item(Deriver&, const Expr&, Shape&, Args a) {
     std::vector<std::string> items = list_items(str_arg(a, 0));
     if (items.empty()) return Value(std::string());
-    std::size_t k = std::size_t(std::max(0.0, num_arg(a, 1)));
-    return Value(k < items.size() ? items[k] : std::string());
+    const std::optional<std::size_t> k = to_index(num_arg(a, 1), items.size());
+    return Value(k ? items[*k] : std::string());
 }
 
 Value fns::list_random(Deriver& d, const Expr&, Shape& s, Args a) {

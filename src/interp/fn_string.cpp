@@ -1,5 +1,6 @@
 // Built-in functions: conversions and strings.
 #include "interp/fns.hpp"
+#include "interp/numbers.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -21,9 +22,12 @@ Value fns::len(Deriver&, const Expr&, Shape&, Args a) { return Value(double(str_
 
 Value fns::find(Deriver&, const Expr&, Shape&, Args a) {
     std::string hay = str_arg(a, 0), needle = str_arg(a, 1);
-    int nth = a.size() > 2 ? int(num_arg(a, 2)) : 0;
+    // The nth match (from 0); a negative or NaN nth matches nothing.
+    const std::optional<std::int64_t> nth =
+        a.size() > 2 ? to_integer(num_arg(a, 2), -1, std::int64_t(hay.size())) : std::optional<std::int64_t>(0);
+    if (!nth || *nth < 0) return Value(-1.0);
     std::size_t pos = 0;
-    for (int k = 0;; ++k) {
+    for (std::int64_t k = 0;; ++k) {
         pos = hay.find(needle, pos);
         if (pos == std::string::npos) return Value(-1.0);
         if (k == nth) return Value(double(pos));
@@ -41,8 +45,11 @@ Value fns::count(Deriver&, const Expr&, Shape&, Args a) {
 
 Value fns::substring(Deriver&, const Expr&, Shape&, Args a) {
     std::string x = str_arg(a, 0);
-    long lo = std::max(0L, long(num_arg(a, 1))), hi = std::min(long(x.size()), long(num_arg(a, 2)));
-    return Value(lo < hi ? x.substr(std::size_t(lo), std::size_t(hi - lo)) : std::string());
+    // Positions are clamped to the string; a NaN one gives the empty string.
+    const std::int64_t n = std::int64_t(x.size());
+    const std::optional<std::int64_t> lo = to_integer(num_arg(a, 1), 0, n), hi = to_integer(num_arg(a, 2), 0, n);
+    if (!lo || !hi || *lo >= *hi) return Value(std::string());
+    return Value(x.substr(std::size_t(*lo), std::size_t(*hi - *lo)));
 }
 
 Value fns::replace(Deriver& d, const Expr& call, Shape&, Args a) {

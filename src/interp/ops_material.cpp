@@ -4,6 +4,7 @@
 #include "geometry/color.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 namespace proclod::interp {
@@ -16,6 +17,17 @@ MaterialState& edit_material(Shape& s) {
     auto m = std::make_shared<MaterialState>(s.material ? *s.material : MaterialState{});
     s.material = m;
     return *m;
+}
+
+/// A colour component, opacity, metallic or roughness: clamped to 0..1; not a
+/// finite number is an error at the operation (nothing is set).
+bool unit_value(Deriver& d, const Stmt& st, double x, const std::string& what, double& out) {
+    if (!std::isfinite(x)) {
+        d.shared_.diags.error(st.loc, what + " is not a finite number; nothing set");
+        return false;
+    }
+    out = std::clamp(x, 0.0, 1.0);
+    return true;
 }
 
 }  // namespace
@@ -32,11 +44,14 @@ bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
         rgb = *parsed;
     } else {
         for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i)
-            rgb[int(i)] = std::clamp(d.eval_float(*st.args[i], cur, f), 0.0, 1.0);
+            if (!unit_value(d, st, d.eval_float(*st.args[i], cur, f), "color component", rgb[int(i)])) return false;
     }
+    double alpha = 1.0;
+    if (st.args.size() > 3 && !unit_value(d, st, d.eval_float(*st.args[3], cur, f), "color opacity", alpha))
+        return false;
     MaterialState& m = edit_material(cur);
     m.set_color(rgb);
-    if (st.args.size() > 3) m.mat.color.a = float(std::clamp(d.eval_float(*st.args[3], cur, f), 0.0, 1.0));
+    if (st.args.size() > 3) m.mat.color.a = float(alpha);
     return false;
 }
 
@@ -54,10 +69,14 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     }
     const std::string& name = target.text;
     if (name.rfind("material.", 0) != 0) return false;
+    const bool numeric = name == "material.color.r" || name == "material.color.g" || name == "material.color.b" ||
+                         name == "material.opacity" || name == "material.metallic" || name == "material.roughness";
+    double unit = 0.0;
+    if (numeric && !unit_value(d, st, v.as_float(), name, unit)) return false;
     MaterialState& m = edit_material(cur);
     auto component = [&](int k) {
         glm::dvec3 rgb = m.srgb;
-        rgb[k] = v.as_float();
+        rgb[k] = unit;
         m.set_color(rgb);
     };
     if (name == "material.color.r") component(0);
@@ -65,11 +84,11 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     else if (name == "material.color.b") component(2);
     else if (name == "material.color.rgb" || name == "material.color") {
         if (const std::optional<glm::dvec3> parsed = geometry::parse_hex_color(v.as_string())) m.set_color(*parsed);
-    } else if (name == "material.opacity") m.mat.color.a = float(std::clamp(v.as_float(), 0.0, 1.0));
+    } else if (name == "material.opacity") m.mat.color.a = float(unit);
     else if (name == "material.colormap" || name == "material.map") m.mat.texture = v.as_string();
     else if (name == "material.name") m.name = v.as_string();
-    else if (name == "material.metallic") m.mat.metallic = float(std::clamp(v.as_float(), 0.0, 1.0));
-    else if (name == "material.roughness") m.mat.roughness = float(std::clamp(v.as_float(), 0.0, 1.0));
+    else if (name == "material.metallic") m.mat.metallic = float(unit);
+    else if (name == "material.roughness") m.mat.roughness = float(unit);
     return false;
 }
 

@@ -1,6 +1,7 @@
 // Shape attributes read by name (scope.*, split.*, comp.*, initialShape.*,
 // material.*, geometry.*, shape.*) and the constants pi, nan, inf.
 #include "interp/fns.hpp"
+#include "interp/numbers.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -49,7 +50,7 @@ Value queries::material_color_g(Deriver&, Shape& s) { return Value(s.material ? 
 Value queries::material_color_b(Deriver&, Shape& s) { return Value(s.material ? s.material->srgb.b : 1.0); }
 Value queries::material_color_rgb(Deriver&, Shape& s) {
     const glm::dvec3 c = s.material ? s.material->srgb : glm::dvec3(1.0);
-    auto byte = [](double v) { return int(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+    auto byte = [](double v) { return int(to_integer(std::round(std::clamp(v, 0.0, 1.0) * 255), 0, 255).value_or(0)); };
     char buf[16];
     std::snprintf(buf, sizeof buf, "#%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b));
     return Value(std::string(buf));
