@@ -1,20 +1,53 @@
 // Built-in functions: files, assets and images.
+//
+// Every function that names a file goes through one confinement, the one
+// i() and assetInfo() use (AssetLibrary, core/paths.hpp): a path outside the
+// folders the rules may read from is an error at the call and the function
+// gives its "nothing" value (false, 0, an empty array), so a rule file cannot
+// probe the file system outside them.
 #include "interp/fns.hpp"
 
+#include "core/paths.hpp"
+
 #include <filesystem>
+#include <optional>
 
 namespace proclod::interp {
 
 using ast::Expr;
 using Args = std::span<const Value>;
 
-// Search patterns are kept as they are; the insert reports a missing file.
-Value fns::file_random(Deriver&, const Expr&, Shape&, Args a) { return Value(str_arg(a, 0)); }
-Value fns::file_search(Deriver&, const Expr&, Shape&, Args a) { return Value(str_arg(a, 0)); }
+namespace {
 
-Value fns::file_exists(Deriver& d, const Expr&, Shape&, Args a) {
+/// The file `path` names (resolved as an asset path is), or nullopt (with an
+/// error at the call) when it lies outside Shared::file_roots.
+std::optional<std::string> confined_file(Deriver& d, const Expr& call, const std::string& path) {
+    std::string resolved = d.shared_.assets.resolve(path);
+    if (path_within(resolved, d.shared_.file_roots)) return resolved;
+    d.shared_.diags.error(call.loc, "'" + call.text + "': file '" + path +
+                                        "' is outside the folders files may be read from (" +
+                                        roots_text(d.shared_.file_roots) + "); refused");
+    return std::nullopt;
+}
+
+}  // namespace
+
+// Search patterns are kept as they are; the insert reports a missing file.
+Value fns::file_random(Deriver& d, const Expr& call, Shape&, Args a) {
+    std::string pattern = str_arg(a, 0);
+    return confined_file(d, call, pattern) ? Value(std::move(pattern)) : Value(std::string());
+}
+Value fns::file_search(Deriver& d, const Expr& call, Shape&, Args a) {
+    std::string pattern = str_arg(a, 0);
+    return confined_file(d, call, pattern) ? Value(std::move(pattern)) : Value(std::string());
+}
+
+Value fns::file_exists(Deriver& d, const Expr& call, Shape&, Args a) {
+    const std::string path = str_arg(a, 0);
+    if (path.empty()) return Value(false);
+    const std::optional<std::string> file = confined_file(d, call, path);
     std::error_code ec;
-    return Value(std::filesystem::exists(d.shared_.assets.resolve(str_arg(a, 0)), ec));
+    return Value(file && std::filesystem::is_regular_file(*file, ec));
 }
 
 Value fns::file_basename(Deriver&, const Expr&, Shape&, Args a) {
@@ -44,9 +77,23 @@ Value fns::asset_info(Deriver& d, const Expr& call, Shape&, Args a) {
     return Value(0.0);
 }
 
-Value fns::image_info(Deriver&, const Expr&, Shape&, Args) { return Value(0.0); }
-Value fns::read_text_file(Deriver&, const Expr&, Shape&, Args) { return Value(Array{}); }
-Value fns::read_string_table(Deriver&, const Expr&, Shape&, Args) { return Value(Array{}); }
-Value fns::read_float_table(Deriver&, const Expr&, Shape&, Args) { return Value(Array{}); }
+// Images and tables are not read yet; the path is still judged, so that a
+// rule's use of them fails the same way as fileExists's and i()'s.
+Value fns::image_info(Deriver& d, const Expr& call, Shape&, Args a) {
+    (void)confined_file(d, call, str_arg(a, 0));
+    return Value(0.0);
+}
+Value fns::read_text_file(Deriver& d, const Expr& call, Shape&, Args a) {
+    (void)confined_file(d, call, str_arg(a, 0));
+    return Value(Array{});
+}
+Value fns::read_string_table(Deriver& d, const Expr& call, Shape&, Args a) {
+    (void)confined_file(d, call, str_arg(a, 0));
+    return Value(Array{});
+}
+Value fns::read_float_table(Deriver& d, const Expr& call, Shape&, Args a) {
+    (void)confined_file(d, call, str_arg(a, 0));
+    return Value(Array{});
+}
 
 }  // namespace proclod::interp
