@@ -42,6 +42,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -54,9 +55,10 @@ constexpr double kRelEps = 1e-9;     // length tolerance, relative to the footpr
 constexpr double kParallel = 1e-12;  // |sin| below which two directions count as parallel
 constexpr double kRate = 1e-12;      // speeds below this count as standing still
 constexpr double kMinGableRise = 0.75;  // gable apex height / height where the hip ridge ends
-// The brute-force event search is O(n^2 r); beyond this a footprint is refused
+// The brute-force event search is O(n^2 r), and the simplicity test O(n^2):
+// beyond kMaxRoofVertices (roof.hpp) a footprint is refused, with a reason,
 // rather than stalling the derivation.
-constexpr std::size_t kMaxVertices = 1000;
+constexpr std::size_t kMaxVertices = kMaxRoofVertices;
 
 double cross2(const vec2& a, const vec2& b) { return a.x * b.y - a.y * b.x; }
 
@@ -113,21 +115,32 @@ bool redundant(const vec2& a, const vec2& b, const vec2& c, double eps) {
     return len <= eps || std::abs(cross2(c - a, b - a)) / len <= eps;
 }
 
+// Removes redundant vertices (and the repeated points their removal leaves)
+// until none is left, in linear time: the kept vertices are a stack, and a
+// vertex is dropped as soon as its successor shows it redundant, which
+// exposes its predecessor to the same test; the seam between the last and
+// the first kept vertex is settled at the end the same way. `p` has no
+// repeated neighbours on entry (remove_duplicates).
 void remove_redundant(std::vector<vec2>& p, double eps) {
-    bool changed = true;
-    while (changed && p.size() >= 3) {  // every pass that changes p shrinks it
-        changed = false;
-        for (std::size_t i = 0; i < p.size() && p.size() >= 3;) {
-            const std::size_t n = p.size();
-            if (redundant(p[(i + n - 1) % n], p[i], p[(i + 1) % n], eps)) {
-                p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));
-                remove_duplicates(p, eps);
-                changed = true;
-            } else {
-                ++i;
-            }
-        }
+    std::vector<vec2> out;
+    out.reserve(p.size());
+    for (const vec2& q : p) {
+        while (out.size() >= 2 && redundant(out[out.size() - 2], out.back(), q, eps)) out.pop_back();
+        if (out.empty() || glm::distance(q, out.back()) > eps) out.push_back(q);
     }
+    // The seam: out[first..] is the loop; drop from either end while the
+    // vertices around the seam are redundant or repeated.
+    std::size_t first = 0;
+    while (out.size() - first >= 3) {
+        const std::size_t last = out.size() - 1;
+        if (glm::distance(out[first], out[last]) <= eps || redundant(out[last - 1], out[last], out[first], eps))
+            out.pop_back();
+        else if (redundant(out[last], out[first], out[first + 1], eps))
+            ++first;
+        else
+            break;
+    }
+    p.assign(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
 }
 
 // Side of q relative to the line a-b: +1 left, -1 right, 0 within eps of it.
@@ -157,8 +170,13 @@ bool is_simple(const std::vector<vec2>& p, double eps) {
     return true;
 }
 
-std::optional<CleanFootprint> clean_footprint(const std::vector<vec2>& raw) {
-    if (raw.size() < 3 || !all_finite(raw)) return std::nullopt;
+std::optional<CleanFootprint> clean_footprint(const std::vector<vec2>& raw, std::string& why) {
+    why = "the footprint is degenerate (fewer than 3 distinct corners, or zero area)";
+    if (raw.size() < 3) return std::nullopt;
+    if (!all_finite(raw)) {
+        why = "the footprint has a coordinate that is not a finite number";
+        return std::nullopt;
+    }
     const auto [lo, hi] = bounds(raw);
     const double size = std::max(hi.x - lo.x, hi.y - lo.y);
     if (!(size > 0.0) || !std::isfinite(size)) return std::nullopt;
@@ -166,11 +184,20 @@ std::optional<CleanFootprint> clean_footprint(const std::vector<vec2>& raw) {
     for (const vec2& q : raw) fp.pts.push_back(q - fp.origin);
     remove_duplicates(fp.pts, fp.eps);
     remove_redundant(fp.pts, fp.eps);
-    if (fp.pts.size() < 3 || fp.pts.size() > kMaxVertices) return std::nullopt;
+    if (fp.pts.size() < 3) return std::nullopt;
+    if (fp.pts.size() > kMaxVertices) {
+        why = "the footprint has " + std::to_string(fp.pts.size()) + " corners, more than the " +
+              std::to_string(kMaxVertices) + " a roof can be built on";
+        return std::nullopt;
+    }
     const double area = signed_area(fp.pts);
     if (std::abs(area) <= fp.eps * perimeter(fp.pts)) return std::nullopt;
     if (area < 0.0) std::reverse(fp.pts.begin(), fp.pts.end());
-    if (!is_simple(fp.pts, fp.eps)) return std::nullopt;
+    if (!is_simple(fp.pts, fp.eps)) {
+        why = "the footprint is not a simple polygon (its edges cross or touch)";
+        return std::nullopt;
+    }
+    why.clear();
     return fp;
 }
 
@@ -935,9 +962,13 @@ std::vector<Face> pyramid_roof(const CleanFootprint& fp, const RoofParams& param
 
 }  // namespace
 
-std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params) {
-    const std::optional<CleanFootprint> fp = clean_footprint(footprint);
-    if (!fp) return {};
+std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params, std::string* why) {
+    std::string reason;
+    const std::optional<CleanFootprint> fp = clean_footprint(footprint, reason);
+    if (!fp) {
+        if (why) *why = reason;
+        return {};
+    }
     std::vector<Face> faces;
     switch (params.kind) {
         case RoofKind::Hip: faces = skeleton_roof(*fp, params, false); break;
@@ -945,6 +976,9 @@ std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParam
         case RoofKind::Shed: faces = shed_roof(footprint, *fp, params); break;
         case RoofKind::Pyramid: faces = pyramid_roof(*fp, params); break;
     }
+    if (faces.empty() && why)
+        *why = "no roof fits the footprint with these parameters (an angle of 0 or 90 degrees or more, a negative "
+               "height, or a footprint the skeleton cannot resolve)";
     const vec3 shift(fp->origin, 0.0);
     for (Face& f : faces)
         for (vec3& q : f.outer) q += shift;

@@ -3,6 +3,7 @@
 
 #include "proclod/geometry.hpp"
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,14 @@ struct RoofParams {
 /// footprint is degenerate (fewer than 3 distinct vertices, zero area).
 /// Hip roofs use the straight skeleton of the footprint, so every roof plane
 /// rises at `angle_deg` from its footprint edge.
-std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params);
+/// When the result is empty and `why` is given, *why says why (a sentence
+/// about the footprint or the parameters), e.g. a footprint of more than
+/// kMaxRoofVertices corners once collinear and repeated points are removed.
+std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params,
+                             std::string* why = nullptr);
+
+/// The most corners a footprint may have for build_roof (the skeleton's event
+/// search is quadratic or worse in them).
+constexpr std::size_t kMaxRoofVertices = 1000;
 
 }  // namespace proclod::geometry
