@@ -29,12 +29,18 @@ Loop to_loop(const ClipperLib::Path& p) {
     return l;
 }
 
+// Within Clipper's integer range once scaled (and NaN-free): a polygon with a
+// loop outside it is left out rather than overflowing the conversion.
+bool in_range(const Loop& l) {
+    return std::all_of(l.begin(), l.end(), [](const vec2& v) { return std::fabs(v.x) < 1e9 && std::fabs(v.y) < 1e9; });
+}
+
 ClipperLib::Paths to_paths(const std::vector<Polygon>& ps) {
     ClipperLib::Paths out;
     for (const Polygon& p : ps) {
-        bool finite = true;
-        for (const vec2& v : p.outer) finite &= std::isfinite(v.x) && std::isfinite(v.y) && std::fabs(v.x) < 1e9 && std::fabs(v.y) < 1e9;
-        if (!finite || p.outer.size() < 3) continue;
+        if (p.outer.size() < 3 || !in_range(p.outer) ||
+            !std::all_of(p.holes.begin(), p.holes.end(), [](const Loop& h) { return in_range(h); }))
+            continue;
         out.push_back(to_path(p.outer));
         for (const Loop& h : p.holes)
             if (h.size() >= 3) out.push_back(to_path(h));
@@ -80,8 +86,10 @@ std::vector<Polygon> boolean(const std::vector<Polygon>& a, const std::vector<Po
 double area(const std::vector<Polygon>& ps) {
     double t = 0.0;
     for (const Polygon& p : ps) {
+        if (!in_range(p.outer)) continue;
         t += std::fabs(ClipperLib::Area(to_path(p.outer)));
-        for (const Loop& h : p.holes) t -= std::fabs(ClipperLib::Area(to_path(h)));
+        for (const Loop& h : p.holes)
+            if (in_range(h)) t -= std::fabs(ClipperLib::Area(to_path(h)));
     }
     return t / (kScale * kScale);
 }

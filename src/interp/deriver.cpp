@@ -17,6 +17,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <functional>
@@ -270,6 +271,56 @@ bool Deriver::count_shape(const SourceLoc& loc, const std::string& rule) {
     return true;
 }
 
+bool Deriver::shape_finite(const Shape& s, const SourceLoc& at, const std::string& subject, bool geometry) {
+    const char* what = nullptr;
+    double bad = 0.0;
+    auto test = [&](double x, const char* part) {
+        if (what || std::fabs(x) <= kMaxCoordinate) return;  // (NaN fails the comparison)
+        what = part;
+        bad = x;
+    };
+    for (int i = 0; i < 3; ++i) {
+        test(s.origin[i], "scope origin coordinate");
+        test(s.size[i], "scope size");
+        for (int k = 0; k < 3; ++k) test(s.rot[i][k], "scope axis component");
+    }
+    if (geometry && s.geom && !what) {
+        if (s.geom->asset) {
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) test(s.geom->asset_xform[c][r], "asset transform entry");
+            const Box3 b = geometry_bounds(*s.geom);
+            if (!b.empty())
+                for (int i = 0; i < 3; ++i) {
+                    test(b.min[i], "geometry coordinate");
+                    test(b.max[i], "geometry coordinate");
+                }
+        }
+        for (const Face& fc : s.geom->poly.faces) {
+            for (const vec3& p : fc.outer)
+                for (int i = 0; i < 3; ++i) test(p[i], "geometry coordinate");
+            for (const auto& h : fc.holes)
+                for (const vec3& p : h)
+                    for (int i = 0; i < 3; ++i) test(p[i], "geometry coordinate");
+            if (what) break;
+        }
+    }
+    if (!what) return true;
+    char num[40];
+    std::snprintf(num, sizeof num, "%g", bad);
+    if (!aborted_)
+        shared_.diags.error(at, subject + " a " + what +
+                                    (std::isnan(bad) ? std::string(" that is not a number")
+                                                     : std::string(" of ") + num + ", larger than the 1e12 m a model can hold") +
+                                    "; derivation of this lot stopped");
+    aborted_ = true;
+    return false;
+}
+
+void Deriver::run_part(const ast::Stmt& op, const ast::Seq& seq, Shape& c, const Frame& f, int depth) {
+    if (aborted_ || !shape_finite(c, op.loc, op.name + " makes")) return;
+    run_seq(seq, c, f, depth);
+}
+
 Shape Deriver::child_of(Shape& parent) {
     Shape c = parent;
     c.rng = mix(parent.rng, ++parent.children);
@@ -280,6 +331,7 @@ Shape Deriver::child_of(Shape& parent) {
 void Deriver::run(int start_rule) {
     if (start_rule < 0) return;
     Shape s = initial_;
+    if (!shape_finite(s, SourceLoc{intern_path(lot_.name), 0, 0}, "the lot has")) return;
     const RuleInfo& r = shared_.program.rules[start_rule];
     std::vector<Value> args;
     if (!r.rule->params.empty())
@@ -347,13 +399,19 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
         }
         case StmtKind::Call:
             switch (st.res_kind) {
-            case CallKind::Operation:
+            case CallKind::Operation: {
+                const GeometryPtr before = cur.geom;
                 produced |= exec_op(st, cur, f, depth);
-                // Any operation that grew the geometry past the limit stops the lot.
+                if (aborted_) return true;
+                // Any operation that made a number a model cannot hold, or grew
+                // the geometry past the limit, stops the lot. (Geometry is
+                // immutable: the same pointer is the same, checked geometry.)
+                if (!shape_finite(cur, st.loc, st.name + " makes", cur.geom != before)) return true;
                 if (cur.geom && !cur.geom->poly.faces.empty() &&
                     !shape_vertices_ok(geometry::vertex_count(cur.geom->poly), st.loc, st.name.c_str()))
                     return true;
                 break;
+            }
             case CallKind::Rule: {
                 std::vector<Value> args;
                 args.reserve(st.args.size());
@@ -498,9 +556,9 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
                            : options.asset_root;
     std::vector<std::string> roots{std::filesystem::path(program.main_path).parent_path().string(), root};
     roots.insert(roots.end(), options.allowed_roots.begin(), options.allowed_roots.end());
-    AssetLibrary assets(root, roots);
+    AssetLibrary assets(root, roots);  // (copies the roots: they go on into Shared::file_roots)
     assets.set_limits(options.limits.max_asset_bytes, options.limits.max_asset_vertices);
-    Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}, {}, {}};
+    Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}, {}, {}, roots};
     shared.attr_overrides.resize(program.attrs.size());
     shared.attr_overridden.assign(program.attrs.size(), false);
     for (const auto& [name, text] : options.attrs) {

@@ -18,6 +18,13 @@
 
 namespace proclod::interp {
 
+/// The largest magnitude of a coordinate, scope size or offset a shape may
+/// have, in metres: beyond it (or NaN, or infinite) the model's 32-bit
+/// coordinates, the normals made from them and the 2D booleans' integer
+/// coordinates would overflow. A shape past it is an error at the operation
+/// that made it (Deriver::shape_finite).
+constexpr double kMaxCoordinate = 1e12;
+
 /// Shape geometry in the shape's scope frame: polygons, or an inserted asset
 /// placed by `asset_xform` (asset coordinates -> scope frame).
 struct Geometry {
@@ -113,6 +120,9 @@ struct Shared {
     std::atomic<bool> triangle_limit_hit{false};
     /// Focus selections written as string literals, parsed once and bound.
     std::unordered_map<const ast::Stmt*, TagExpr> focus_exprs;
+    /// The folders every file a rule names (assets, and the files of
+    /// fileExists, imageInfo, readTextFile ...) must lie in (path_within).
+    std::vector<std::string> file_roots;
 };
 
 class Deriver {
@@ -140,6 +150,14 @@ public:
     /// would pass --max-shape-vertices; `what` names the operation.
     bool shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, const char* what);
     bool count_shape(const SourceLoc& loc, const std::string& rule);
+    /// False (with an error at `at`, stopping the lot) when a number of the
+    /// shape's scope or, if `geometry`, of its geometry is NaN, infinite or
+    /// beyond ±kMaxCoordinate. `subject` starts the message ("extrude makes").
+    bool shape_finite(const Shape& s, const SourceLoc& at, const std::string& subject, bool geometry = true);
+    /// Runs `seq` (a part of operation `op`) on `c`, a shape the operation
+    /// made, once shape_finite accepts it: every shape an operation makes
+    /// passes here or the check after exec_op in run_seq.
+    void run_part(const ast::Stmt& op, const ast::Seq& seq, Shape& c, const Frame& f, int depth);
 
     // ---- operations (ops.cpp dispatches to the handlers of ops_*.cpp) ----
     bool exec_op(const ast::Stmt& st, Shape& cur, const Frame& f, int depth);

@@ -3,7 +3,9 @@
 #include "interp/ops.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <string>
 
 namespace proclod::interp {
 
@@ -15,6 +17,19 @@ bool ops::no_effect(Deriver& d, const Stmt& st, Shape&, const Frame&, int) {
         d.shared_.diags.warning(st.loc, "operation '" + st.name + "' is not supported yet; its block is skipped");
         return true;
     }
+    return false;
+}
+
+bool finite_arg(Deriver& d, const Stmt& st, std::size_t i, Shape& s, const Frame& f, double& out) {
+    const Value v = d.eval(*st.args[i], s, f);
+    const double x = v.as_float();
+    if (std::isfinite(x)) {
+        out = x;
+        return true;
+    }
+    if (!d.aborted_)
+        d.shared_.diags.error(st.args[i]->loc, "argument " + std::to_string(i + 1) + " of '" + st.name + "' is " +
+                                                   v.as_string() + ", not a finite number");
     return false;
 }
 

@@ -91,6 +91,11 @@ bool no_effect(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int 
 /// Evaluates a size argument: 'r is relative to `ref` (ops_scope.cpp).
 double size_arg(Deriver& d, const ast::Expr& e, Shape& s, const Frame& f, double ref);
 
+/// Argument `i` of `st`, evaluated on `s`, as a number in `out`; false (with an
+/// error at the operation naming the argument and its value) when it is NaN or
+/// infinite. `out` is left alone then.
+bool finite_arg(Deriver& d, const ast::Stmt& st, std::size_t i, Shape& s, const Frame& f, double& out);
+
 inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 /// Does a comp or setback selector match a face or edge with normal

@@ -113,7 +113,7 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
             c.geom = make_poly(std::move(pm));
             realign_scope(c, mat3(x, y, z));
             c.size.z = 0.0;
-            d.run_seq(part.seq, c, f, depth);
+            d.run_part(st, part.seq, c, f, depth);
         };
         if (part.merge) {
             face_shape(mine, 0, 1);

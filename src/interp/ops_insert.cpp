@@ -1,6 +1,7 @@
 // Inserting assets (i, insert) fitted to the scope, and the primitives
 // (primitiveCube, primitiveQuad, primitiveCylinder, primitiveSphere,
 // primitiveCone, primitiveDisk).
+#include "interp/numbers.hpp"
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
@@ -69,7 +70,8 @@ bool ops::insert(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
 
 bool ops::primitive_cube(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     vec3 sz = cur.size;
-    for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i) sz[int(i)] = d.eval_float(*st.args[i], cur, f);
+    for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i)
+        if (!finite_arg(d, st, i, cur, f, sz[int(i)])) return false;
     for (int i = 0; i < 3; ++i)
         if (!(sz[i] > 0)) sz[i] = 1.0;
     cur.size = sz;
@@ -78,8 +80,9 @@ bool ops::primitive_cube(Deriver& d, const Stmt& st, Shape& cur, const Frame& f,
 }
 
 bool ops::primitive_quad(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    double w = st.args.size() > 0 ? d.eval_float(*st.args[0], cur, f) : cur.size.x,
-           h = st.args.size() > 1 ? d.eval_float(*st.args[1], cur, f) : cur.size.y;
+    double w = cur.size.x, h = cur.size.y;
+    if ((st.args.size() > 0 && !finite_arg(d, st, 0, cur, f, w)) || (st.args.size() > 1 && !finite_arg(d, st, 1, cur, f, h)))
+        return false;
     if (!(w > 0)) w = 1;
     if (!(h > 0)) h = 1;
     PolyMesh pm;
@@ -94,7 +97,16 @@ namespace {
 /// A closed n-gon prism (cylinder/disk) or pyramid (cone) fitted to the
 /// scope; a sphere is made as a cylinder.
 bool round_primitive(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, Op op) {
-    int nseg = st.args.size() > 0 && op != Op::PrimitiveDisk ? std::clamp(int(d.eval_float(*st.args[0], cur, f)), 3, 256) : 16;
+    int nseg = 16;
+    if (!st.args.empty() && op != Op::PrimitiveDisk) {
+        // Segments: 3 to 256 (values beyond are clamped); NaN is an error.
+        const std::optional<std::int64_t> k = to_integer(d.eval_float(*st.args[0], cur, f), 3, 256);
+        if (!k) {
+            d.shared_.diags.error(st.loc, "'" + st.name + "' segment count is not a number");
+            return false;
+        }
+        nseg = int(*k);
+    }
     vec3 sz = cur.size;
     for (int i = 0; i < 3; ++i)
         if (!(sz[i] > 0)) sz[i] = 1.0;

@@ -77,8 +77,9 @@ bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
     const Face& face = cur.geom->poly.faces[0];
     vec3 n = geometry::normal(face.outer);
     if (glm::length(n) < 0.5) return true;
-    double dist = d.eval_float(*st.args[0], cur, f);
-    if (!std::isfinite(dist) || dist < 0) dist = 0;
+    double dist = 0.0;
+    if (!finite_arg(d, st, 0, cur, f, dist)) return true;
+    dist = std::clamp(dist, 0.0, kMaxCoordinate);
     vec3 ex = glm::normalize(face.outer[1] - face.outer[0]);
     vec3 ey = glm::cross(n, ex);
     vec3 o = face.outer[0];
@@ -116,7 +117,7 @@ bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
         pm.faces.push_back(std::move(fc));
         c.geom = make_poly(std::move(pm));
         fit_scope_to_geometry(c);
-        d.run_seq(st.parts[part].seq, c, f, depth);
+        d.run_part(st, st.parts[part].seq, c, f, depth);
     };
     std::vector<vec2> rest = p2;
     for (std::size_t e = 0; e < ne; ++e) {
@@ -139,8 +140,9 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
     const Face& face = cur.geom->poly.faces[0];
     vec3 n = geometry::normal(face.outer);
     if (glm::length(n) < 0.5) return false;
-    double dist = d.eval_float(*st.args[0], cur, f);
-    if (!std::isfinite(dist)) dist = 0;
+    double dist = 0.0;
+    if (!finite_arg(d, st, 0, cur, f, dist)) return false;
+    dist = std::clamp(dist, -kMaxCoordinate, kMaxCoordinate);
     vec3 ex = glm::normalize(face.outer[1] - face.outer[0]);
     vec3 ey = glm::cross(n, ex);
     vec3 o = face.outer[0];
@@ -194,7 +196,7 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
         }
         if (c.geom->empty()) continue;
         fit_scope_to_geometry(c);
-        d.run_seq(p.seq, c, f, depth);
+        d.run_part(st, p.seq, c, f, depth);
     }
     return true;
 }
@@ -281,8 +283,14 @@ bool subshape(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth,
         geometry::largest_inner_rectangle(pl.polys, rlo, rhi);
         if (rhi.x > rlo.x && rhi.y > rlo.y) shape.push_back(geometry::rectangle(rlo, rhi));
     } else {
+        // Strip widths: a negative one is 0, one wider than the shape is the shape.
         std::vector<double> w;
-        for (const auto& a : st.args) w.push_back(std::max(0.0, d.eval_float(*a, cur, f)));
+        const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+        for (std::size_t i = 0; i < st.args.size(); ++i) {
+            double x = 0.0;
+            if (!finite_arg(d, st, i, cur, f, x)) return true;
+            w.push_back(std::clamp(x, 0.0, extent));
+        }
         // In the scope's (u, v) plane the front edge is at high v (lots) or low v (facades: bottom).
         bool lot = pl.w == 1;
         auto front = [&](double t) { return lot ? geometry::rectangle(vec2(lo.x, hi.y - t), hi) : geometry::rectangle(lo, vec2(hi.x, lo.y + t)); };
@@ -305,7 +313,7 @@ bool subshape(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth,
         Shape c = d.child_of(cur);
         c.geom = make_poly(from_plane(pl, which));
         fit_scope_to_geometry(c);
-        d.run_seq(part.seq, c, f, depth);
+        d.run_part(st, part.seq, c, f, depth);
         if (d.aborted_) break;
     }
     return true;

@@ -1,5 +1,6 @@
 // Roofs: roofGable, roofHip, roofShed and roofPyramid on the first face of
 // the shape (the straight skeleton is in src/geometry/roof.cpp).
+#include "interp/numbers.hpp"
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
@@ -47,10 +48,30 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
     }
     if (rp.use_height) rp.height = v; else rp.angle_deg = v;
     if (kind == geometry::RoofKind::Hip || kind == geometry::RoofKind::Gable) {
-        if (st.args.size() > ai + 1) rp.overhang = std::max(0.0, d.eval_float(*st.args[ai + 1], cur, f));
+        if (st.args.size() > ai + 1) {
+            double overhang = 0.0;
+            if (!finite_arg(d, st, ai + 1, cur, f, overhang)) return false;
+            rp.overhang = std::clamp(overhang, 0.0, kMaxCoordinate);
+        }
     }
-    if (kind == geometry::RoofKind::Shed && st.args.size() > ai + 1) rp.shed_edge = int(d.eval_float(*st.args[ai + 1], cur, f));
-    std::vector<Face> faces = geometry::build_roof(fp, rp);
+    if (kind == geometry::RoofKind::Shed && st.args.size() > ai + 1) {
+        // The edge index wraps around the footprint (reduced here, in range of an int).
+        const std::optional<std::int64_t> e =
+            to_integer(d.eval_float(*st.args[ai + 1], cur, f), std::numeric_limits<std::int64_t>::min(),
+                       std::numeric_limits<std::int64_t>::max());
+        if (!e) {
+            d.shared_.diags.error(st.loc, "roofShed edge index is not a number");
+            return false;
+        }
+        const std::int64_t n = std::int64_t(std::max<std::size_t>(fp.size(), 1));
+        rp.shed_edge = int(((*e % n) + n) % n);
+    }
+    std::string why;
+    std::vector<Face> faces = geometry::build_roof(fp, rp, &why);
+    if (faces.empty()) {
+        d.shared_.diags.warning(st.loc, "'" + st.name + "': " + (why.empty() ? std::string("no roof made") : why) +
+                                            "; no roof made");
+    }
     PolyMesh pm;
     for (Face& fc : faces) {
         Face w;

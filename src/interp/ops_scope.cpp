@@ -1,6 +1,7 @@
 // The scope and its transformations: s, t, r, center, translate, rotate,
 // rotateScope, setPivot, mirror, mirrorScope, alignScopeToAxes and
 // alignScopeToGeometry.
+#include "interp/numbers.hpp"
 #include "interp/ops.hpp"
 
 #include "geometry/rotation.hpp"
@@ -94,8 +95,9 @@ bool ops::center(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
 
 bool ops::translate_cs(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     std::string mode = d.eval(*st.args[0], cur, f).as_string(), cs = d.eval(*st.args[1], cur, f).as_string();
-    vec3 t(d.eval_float(*st.args[2], cur, f), d.eval_float(*st.args[3], cur, f), d.eval_float(*st.args[4], cur, f));
-    if (!finite3(t)) return false;
+    vec3 t;
+    for (int i = 0; i < 3; ++i)
+        if (!finite_arg(d, st, std::size_t(2 + i), cur, f, t[i])) return false;
     if (cs == "scope") cur.origin = (mode == "abs" ? cur.prev_origin : cur.origin) + cur.rot * t;
     else cur.origin = mode == "abs" ? t : cur.origin + t;
     return false;
@@ -103,8 +105,9 @@ bool ops::translate_cs(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, i
 
 bool ops::rotate_cs(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     std::string cs = d.eval(*st.args[1], cur, f).as_string();
-    vec3 ang(d.eval_float(*st.args[2], cur, f), d.eval_float(*st.args[3], cur, f), d.eval_float(*st.args[4], cur, f));
-    if (!finite3(ang)) return false;
+    vec3 ang;
+    for (int i = 0; i < 3; ++i)
+        if (!finite_arg(d, st, std::size_t(2 + i), cur, f, ang[i])) return false;
     mat3 r = geometry::euler_rotation(ang);
     if (cs == "scope") cur.rot = cur.rot * r;
     else {
@@ -152,15 +155,33 @@ bool ops::align_scope_to_geometry(Deriver& d, const Stmt& st, Shape& cur, const 
     Value fi = d.eval(*st.args[1], cur, f);
     std::size_t face = 0;
     const auto& fs = cur.geom->poly.faces;
-    if (fi.is_float()) face = std::size_t(std::max(0.0, fi.as_float())) % fs.size();
-    else if (fi.as_string() == "largestArea")
+    // Face and edge indices wrap around; negative ones are 0, NaN is an error.
+    auto wrapped = [&](double x, std::size_t n, const char* what) -> std::optional<std::size_t> {
+        const std::optional<std::int64_t> k = to_integer(x, 0, std::numeric_limits<std::int64_t>::max());
+        if (!k) {
+            d.shared_.diags.error(st.loc, std::string("alignScopeToGeometry ") + what + " index is not a number");
+            return std::nullopt;
+        }
+        return std::size_t(*k) % n;
+    };
+    if (fi.is_float()) {
+        const std::optional<std::size_t> k = wrapped(fi.as_float(), fs.size(), "face");
+        if (!k) return false;
+        face = *k;
+    } else if (fi.as_string() == "largestArea") {
         for (std::size_t i = 0; i < fs.size(); ++i)
             if (geometry::area(fs[i]) > geometry::area(fs[face])) face = i;
-    std::size_t edge = st.args.size() > 2 ? std::size_t(std::max(0.0, d.eval_float(*st.args[2], cur, f))) : 0;
+    }
     const Face& fc = fs[face];
+    if (fc.outer.empty()) return false;
+    std::size_t edge = 0;
+    if (st.args.size() > 2) {
+        const std::optional<std::size_t> k = wrapped(d.eval_float(*st.args[2], cur, f), fc.outer.size(), "edge");
+        if (!k) return false;
+        edge = *k;
+    }
     vec3 n = geometry::normal(fc.outer);
     if (glm::length(n) < 0.5) return false;
-    edge %= fc.outer.size();
     vec3 x = fc.outer[(edge + 1) % fc.outer.size()] - fc.outer[edge];
     x -= n * glm::dot(x, n);
     if (glm::length(x) < 1e-12) return false;

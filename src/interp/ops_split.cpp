@@ -240,7 +240,7 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
                 if (c.size[axis] <= 1e-12) c.size[axis] = keep_size[axis];
             }
         }
-        if (it.part) d.run_seq(it.part->seq, c, f, depth);
+        if (it.part) d.run_part(st, it.part->seq, c, f, depth);
         if (d.aborted_) break;
     }
     return true;
