@@ -15,8 +15,17 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "fuzz" / "corpus"
 MAX_SEED = 8 * 1024
 
-TARGETS = ["fuzz_cga_roundtrip", "fuzz_check", "fuzz_derive", "fuzz_keep", "fuzz_lod_config",
+TARGETS = ["fuzz_cga_roundtrip", "fuzz_check", "fuzz_derive", "fuzz_expr", "fuzz_keep", "fuzz_lod_config",
            "fuzz_tag_expr", "fuzz_obj", "fuzz_geojson"]
+
+# fuzz_expr: one expression each, after a byte choosing the rule that uses it
+# (see fuzz/fuzz_expr.cpp); values that are NaN, infinite, huge, negative,
+# and the functions that turn numbers into positions and counts.
+EXPR_SEEDS = ["0", "1", "-1", "0/0", "1/0", "-1/0", "1e300", "-1e300", "1e308 * 10", "2.5", "1e12", "4.5e15",
+              "find(\"abcabc\", \"c\", 1e300)", "substring(\"abc\", 0/0, 3)", "listItem(s, 1e300)",
+              "[1, 2, 3][1e300]", "a[0/0]", "a[-1e300 : 1e300]", "len(str(1e300))", "rand(0, 1e300)",
+              "listSize(s) * 1e300", "f(f(0/0))", "ceil(-0.5)", "count(\"aaa\", \"a\")", "rint(1e19)",
+              "case scope.sx > 5 : 0/0 else : 1e300", "geometry.area() * 1e300", "pow(10, 400)", "sqrt(-1)"]
 
 ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "0": "\0", "\\": "\\", '"': '"', "'": "'", "a": "\a",
            "b": "\b", "f": "\f", "v": "\v", "?": "?"}
@@ -143,6 +152,9 @@ def main():
                 add(seeds, "fuzz_geojson", value)
             if re.search(r"^v\s", value, re.M) and re.search(r"^f\s", value, re.M):
                 add(seeds, "fuzz_obj", value)
+    for i, expr in enumerate(EXPR_SEEDS):
+        for rule in (i % 12, (i * 5 + 3) % 12):
+            add(seeds, "fuzz_expr", bytes([rule]) + expr.encode())
     for extra in ("Bottom and Window", "Door or (Window and not Top)", "!A && (B || c) AND d", "not not X"):
         add(seeds, "fuzz_tag_expr", extra)
     for t in TARGETS:

@@ -28,7 +28,9 @@ fi
 TIME=$1
 SRC=$(cd "$(dirname "$0")/.." && pwd)
 # The seed corpora are made from the project's own inputs, not committed.
-[ -d "$SRC/fuzz/corpus" ] || python3 "$SRC/fuzz/make_corpus.py"
+for f in "$SRC"/fuzz/fuzz_*.cpp; do
+    [ -d "$SRC/fuzz/corpus/$(basename "$f" .cpp)" ] || { python3 "$SRC/fuzz/make_corpus.py"; break; }
+done
 BUILD=${2:-/tmp/build-fuzz}
 shift $(( $# >= 2 ? 2 : 1 ))
 
@@ -52,7 +54,7 @@ mkdir -p "$BUILD/logs"
 
 dict_of() {
     case "$1" in
-        fuzz_cga_roundtrip|fuzz_check|fuzz_derive) echo cga ;;
+        fuzz_cga_roundtrip|fuzz_check|fuzz_derive|fuzz_expr) echo cga ;;
         fuzz_lod_config) echo lod ;;
         fuzz_keep) echo keep ;;
         fuzz_tag_expr) echo tag_expr ;;

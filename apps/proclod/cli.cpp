@@ -88,11 +88,12 @@ void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
     if (set & kLimits) {
         cmd->add_option("--max-depth", o.limits.max_depth, "limit of nested rule applications (default 200)")
             ->check(CLI::Range(1, 100000));
-        cmd->add_option("--max-shapes", o.limits.max_shapes, "limit of shapes per run (default 20000000)")
+        cmd->add_option("--max-shapes", o.limits.max_shapes, "limit of shapes per run (default 1000000)")
             ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
         const auto range = CLI::Range(std::uint64_t(1), std::uint64_t(1) << 62);
         cmd->add_option("--max-shape-vertices", o.limits.max_shape_vertices,
                         "limit of one shape's geometry vertices (default 4194304)")->check(range);
+        cmd->add_option("--max-model-bytes", o.limits.max_model_bytes, "limit of the model's size in bytes: leaves and their own geometry (default 268435456)")->check(range);
         cmd->add_option("--max-triangles", o.limits.max_triangles,
                         "limit of triangles per run, inserted assets included (default 1000000000)")->check(range);
         cmd->add_option("--max-eval-steps", o.limits.max_eval_steps,

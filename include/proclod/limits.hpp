@@ -10,7 +10,14 @@ namespace proclod {
 
 struct Limits {
     int max_depth = 200;                                   ///< nested rule applications per branch (at most 100000)
-    std::uint64_t max_shapes = 20'000'000;                 ///< shapes per run
+    /// Shapes per run. The default stops a runaway rule within seconds (a
+    /// shape costs 1 to 30 us); the bundled city makes 189,000.
+    std::uint64_t max_shapes = 1'000'000;
+    /// Bytes of the model a run builds: each leaf's record and the vertices
+    /// and indices of the geometry it owns (inserted assets are shared and
+    /// bounded by max_asset_bytes). The default keeps a runaway within about
+    /// 2 GB of memory, writers included; the bundled city needs about 40 MB.
+    std::uint64_t max_model_bytes = std::uint64_t(256) << 20;
     std::uint64_t max_triangles = 1'000'000'000;           ///< triangles of the leaves per run, inserted assets included
     /// Vertices of one shape's geometry (extrude of a solid multiplies them:
     /// `A --> extrude(2) A` grows without bound in few shapes).

@@ -247,6 +247,18 @@ bool Deriver::count_triangles(std::uint64_t n, const SourceLoc& at) {
     return false;
 }
 
+bool Deriver::count_model_bytes(std::uint64_t n, const SourceLoc& at) {
+    const std::uint64_t total = shared_.model_bytes.fetch_add(n, std::memory_order_relaxed) + n;
+    if (total <= shared_.options.limits.max_model_bytes) return true;
+    if (!shared_.model_bytes_limit_hit.exchange(true))
+        shared_.diags.error(at, "model size limit of " + std::to_string(shared_.options.limits.max_model_bytes >> 20) +
+                                    " MiB reached (" + std::to_string(out_.leaves.size()) +
+                                    " leaves in this lot; runaway rule? raise it with --max-model-bytes); "
+                                    "derivation stopped");
+    aborted_ = true;
+    return false;
+}
+
 bool Deriver::shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, const char* what) {
     if (vertices <= shared_.options.limits.max_shape_vertices) return true;
     shared_.diags.error(at, std::string(what) + " makes a shape of " + std::to_string(vertices) +
@@ -447,8 +459,12 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
     if (s.geom && s.geom->asset && s.geom->lod) leaf.lod_group = s.lod_group;
     if (s.material) leaf.material = s.material->mat;
     mat4 world = scope_matrix(s);
+    // A leaf's record here and in the Model (one per material part of an asset).
+    const std::uint64_t record = sizeof(LeafOut) + sizeof(Leaf);
+    if (!count_model_bytes(record, at)) return;
     if (s.geom && s.geom->asset) {
         if (!count_triangles(s.geom->asset->mesh.indices.size() / 3, at)) return;
+        if (!count_model_bytes(record * (std::max<std::size_t>(1, s.geom->asset->parts.size()) - 1), at)) return;
         leaf.asset = s.geom->asset;
         leaf.asset_path = s.geom->asset_path;
         leaf.transform = glm::mat4(world * s.geom->asset_xform);
@@ -485,6 +501,10 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
         }
         if (!m.indices.empty()) {
             if (!count_triangles(m.indices.size() / 3, at)) return;
+            if (!count_model_bytes(sizeof(TriMesh) + m.positions.size() * (sizeof(m.positions[0]) + sizeof(m.normals[0])) +
+                                       m.indices.size() * sizeof(m.indices[0]),
+                                   at))
+                return;
             leaf.own_mesh = int(out_.meshes.size());
             out_.meshes.push_back(std::move(m));
         }
@@ -558,7 +578,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     roots.insert(roots.end(), options.allowed_roots.begin(), options.allowed_roots.end());
     AssetLibrary assets(root, roots);  // (copies the roots: they go on into Shared::file_roots)
     assets.set_limits(options.limits.max_asset_bytes, options.limits.max_asset_vertices);
-    Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}, {}, {}, roots};
+    Shared shared{program, options, diags, assets, {}, {}, {}, {}, {}, {}, {}, {}, {}, roots};
     shared.attr_overrides.resize(program.attrs.size());
     shared.attr_overridden.assign(program.attrs.size(), false);
     for (const auto& [name, text] : options.attrs) {

@@ -118,6 +118,8 @@ struct Shared {
     std::atomic<bool> shape_limit_hit{false};
     std::atomic<std::uint64_t> triangles{0};
     std::atomic<bool> triangle_limit_hit{false};
+    std::atomic<std::uint64_t> model_bytes{0};
+    std::atomic<bool> model_bytes_limit_hit{false};
     /// Focus selections written as string literals, parsed once and bound.
     std::unordered_map<const ast::Stmt*, TagExpr> focus_exprs;
     /// The folders every file a rule names (assets, and the files of
@@ -146,6 +148,9 @@ public:
     /// `at`: the rule application or successor that made the leaf.
     void emit_leaf(const Shape& s, const SourceLoc& at);
     bool count_triangles(std::uint64_t n, const SourceLoc& at);
+    /// Adds `n` bytes to the model's size (Limits::max_model_bytes); false
+    /// (with one error for the run, stopping every lot) past the limit.
+    bool count_model_bytes(std::uint64_t n, const SourceLoc& at);
     /// False (with an error, stopping the lot) when a shape of `vertices`
     /// would pass --max-shape-vertices; `what` names the operation.
     bool shape_vertices_ok(std::uint64_t vertices, const SourceLoc& at, const char* what);
