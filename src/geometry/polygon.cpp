@@ -321,33 +321,101 @@ bool enters_corner(const vec2& x, const vec2& y, const vec2& z, const vec2& q1, 
     return (orient(x, y, q1) > 0 && orient(z, x, q1) > 0) || (orient(x, y, q2) > 0 && orient(z, x, q2) > 0);
 }
 
+/// A uniform grid over the vertices of a large ring, so that an ear test
+/// looks only at the vertices near its triangle instead of the whole ring
+/// (which made clipping quadratic in the ring's size). Vertices are never
+/// moved, only unlinked; a query skips the unlinked ones and those of other
+/// rings (holes left out).
+struct EarGrid {
+    vec2 lo{0.0};
+    double inv_cell = 0.0;
+    std::size_t nx = 0, ny = 0;
+    std::vector<std::uint32_t> start;  ///< per cell, into ids (CSR)
+    std::vector<std::uint32_t> ids;
+    std::vector<char> in_ring;         ///< per node: on the ring being clipped
+
+    /// Rings below this size are scanned whole.
+    static constexpr std::size_t kMinRing = 64;
+
+    void build(const std::vector<EarNode>& nd, std::uint32_t ring) {
+        in_ring.assign(nd.size(), 0);
+        vec2 hi(-std::numeric_limits<double>::infinity());
+        lo = vec2(std::numeric_limits<double>::infinity());
+        std::size_t count = 0;
+        std::uint32_t i = ring;
+        do {  // (each node at most once: a ring is a cycle)
+            in_ring[i] = 1;
+            lo = glm::min(lo, nd[i].p);
+            hi = glm::max(hi, nd[i].p);
+            ++count;
+            i = nd[i].next;
+        } while (i != ring && count < nd.size());
+        const double side = std::max(hi.x - lo.x, hi.y - lo.y);
+        const double cells = std::ceil(std::sqrt(double(count)));
+        inv_cell = side > 0 ? cells / side : 0.0;
+        nx = std::size_t(std::max(1.0, std::ceil((hi.x - lo.x) * inv_cell))) + 1;
+        ny = std::size_t(std::max(1.0, std::ceil((hi.y - lo.y) * inv_cell))) + 1;
+        start.assign(nx * ny + 1, 0);
+        for (std::uint32_t n = 0; n < nd.size(); ++n)
+            if (in_ring[n]) ++start[cell_of(nd[n].p) + 1];
+        for (std::size_t c = 0; c < nx * ny; ++c) start[c + 1] += start[c];
+        ids.assign(count, 0);
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::uint32_t n = 0; n < nd.size(); ++n)
+            if (in_ring[n]) ids[fill[cell_of(nd[n].p)]++] = n;
+    }
+    std::size_t cx(double x) const { return std::min(nx - 1, std::size_t(std::max(0.0, (x - lo.x) * inv_cell))); }
+    std::size_t cy(double y) const { return std::min(ny - 1, std::size_t(std::max(0.0, (y - lo.y) * inv_cell))); }
+    std::size_t cell_of(const vec2& p) const { return cy(p.y) * nx + cx(p.x); }
+
+    /// Calls f(i) for each linked ring vertex in the cells the box [a, b] touches
+    /// until f returns false; returns false then.
+    template <class F>
+    bool each_near(const std::vector<EarNode>& nd, const vec2& a, const vec2& b, F&& f) const {
+        for (std::size_t y = cy(a.y), y1 = cy(b.y); y <= y1; ++y)
+            for (std::size_t x = cx(a.x), x1 = cx(b.x); x <= x1; ++x) {
+                const std::size_t c = y * nx + x;
+                for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
+                    const std::uint32_t i = ids[k];
+                    if (!in_ring[i] || nd[nd[i].next].prev != i) continue;  // unlinked
+                    if (!f(i)) return false;
+                }
+            }
+        return true;
+    }
+};
+
 /// An ear: a convex vertex whose triangle holds no reflex or straight vertex
 /// (strict: not even on its boundary, which keeps vertices lying on the
 /// diagonal; weak: only strictly inside). Vertices at the corners'
-/// positions (bridge copies, pinch points) do not block.
-bool is_ear(const std::vector<EarNode>& nd, std::uint32_t ear, EarTest test) {
+/// positions (bridge copies, pinch points) do not block. `grid` (for large
+/// rings) finds the vertices near the triangle; without it the ring is scanned.
+bool is_ear(const std::vector<EarNode>& nd, std::uint32_t ear, EarTest test, const EarGrid* grid = nullptr) {
     const std::uint32_t ia = nd[ear].prev, ic = nd[ear].next;
     const vec2 a = nd[ia].p, b = nd[ear].p, c = nd[ic].p;
     if (!is_convex_corner(a, b, c)) return false;
     if (test == EarTest::kConvex) return true;
     const vec2 lo = glm::min(a, glm::min(b, c)), hi = glm::max(a, glm::max(b, c));
-    for (std::uint32_t i = nd[ic].next; i != ia; i = nd[i].next) {
+    // Whether vertex i (not a corner of the ear) keeps the triangle from being an ear.
+    auto blocks = [&](std::uint32_t i) {
         const vec2 p = nd[i].p;
-        if (p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y) continue;
+        if (p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y) return false;
         if (p == a || p == b || p == c) {
             // A copy of a corner (bridge end, pinch point) is harmless
             // unless the boundary through it enters the triangle there.
             const vec2& pp = nd[nd[i].prev].p;
             const vec2& pn = nd[nd[i].next].p;
-            const bool enters = p == a ? enters_corner(a, b, c, pp, pn)
-                                       : (p == b ? enters_corner(b, c, a, pp, pn) : enters_corner(c, a, b, pp, pn));
-            if (enters) return false;
-            continue;
+            return p == a ? enters_corner(a, b, c, pp, pn)
+                          : (p == b ? enters_corner(b, c, a, pp, pn) : enters_corner(c, a, b, pp, pn));
         }
         const double d1 = orient(a, b, p), d2 = orient(b, c, p), d3 = orient(c, a, p);
         const bool inside = test == EarTest::kStrict ? (d1 >= 0 && d2 >= 0 && d3 >= 0) : (d1 > 0 && d2 > 0 && d3 > 0);
-        if (inside && !is_convex_corner(nd[nd[i].prev].p, p, nd[nd[i].next].p)) return false;
-    }
+        return inside && !is_convex_corner(nd[nd[i].prev].p, p, nd[nd[i].next].p);
+    };
+    if (grid)
+        return grid->each_near(nd, lo, hi, [&](std::uint32_t i) { return i == ia || i == ear || i == ic || !blocks(i); });
+    for (std::uint32_t i = nd[ic].next; i != ia; i = nd[i].next)
+        if (blocks(i)) return false;
     return true;
 }
 
@@ -409,10 +477,16 @@ void clip_ears(std::vector<EarNode>& nd, std::uint32_t start, std::size_t count,
     int stage = 0;
     std::size_t failures = 0;
     const std::size_t max_failures = 4 * count + 8;
+    thread_local EarGrid grid_storage;
+    const EarGrid* grid = nullptr;
+    if (count >= EarGrid::kMinRing) {
+        grid_storage.build(nd, start);
+        grid = &grid_storage;
+    }
     while (count > 2) {
         const std::uint32_t prev = nd[ear].prev, next = nd[ear].next;
         const EarTest test = stage < 2 ? EarTest::kStrict : (stage == 2 ? EarTest::kWeak : EarTest::kConvex);
-        if (is_ear(nd, ear, test)) {
+        if (is_ear(nd, ear, test, grid)) {
             emit(out, base, nd[prev].index, nd[ear].index, nd[next].index);
             unlink(nd, ear);
             --count;
