@@ -251,8 +251,12 @@ bool Deriver::count_model_bytes(std::uint64_t n, const SourceLoc& at) {
     const std::uint64_t total = shared_.model_bytes.fetch_add(n, std::memory_order_relaxed) + n;
     if (total <= shared_.options.limits.max_model_bytes) return true;
     if (!shared_.model_bytes_limit_hit.exchange(true))
-        shared_.diags.error(at, "model size limit of " + std::to_string(shared_.options.limits.max_model_bytes >> 20) +
-                                    " MiB reached (" + std::to_string(out_.leaves.size()) +
+        shared_.diags.error(at, "model size limit of " + std::to_string(shared_.options.limits.max_model_bytes) +
+                                    " bytes" +
+                                    (shared_.options.limits.max_model_bytes >> 20
+                                         ? " (" + std::to_string(shared_.options.limits.max_model_bytes >> 20) + " MiB)"
+                                         : std::string()) +
+                                    " reached (" + std::to_string(out_.leaves.size()) +
                                     " leaves in this lot; runaway rule? raise it with --max-model-bytes); "
                                     "derivation stopped");
     aborted_ = true;
