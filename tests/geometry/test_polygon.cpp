@@ -854,4 +854,26 @@ TEST(PolygonOffset, SplitsAndVanishes) {
     EXPECT_TRUE(geometry::offset({rect(0, 0, 1, 1)}, std::numeric_limits<double>::quiet_NaN()).empty());
 }
 
+// Large rings: the ear test looks only at the vertices near the ear (a grid),
+// which must find every vertex the whole-ring scan would: a star of 20,000
+// corners (every other one reflex) with a star-shaped hole triangulates into
+// exactly its area, every triangle facing up, in time linear-ish in its size.
+TEST(PolygonTriangulate, LargeStarWithHoleIsExact) {
+    auto star = [](std::size_t n, double r_out, double r_in, bool cw) {
+        std::vector<vec2> l;
+        for (std::size_t k = 0; k < n; ++k) {
+            const double a = 2 * M_PI * double(k) / double(n) * (cw ? -1.0 : 1.0), r = k % 2 ? r_out : r_in;
+            l.emplace_back(r * std::cos(a), r * std::sin(a));
+        }
+        return l;
+    };
+    const std::size_t n = 20'000;
+    Face f{in_xy(star(n, 50.0, 49.0, false)), {in_xy(star(n / 10, 20.0, 18.0, true))}};
+    const Tris t = tri(f);
+    EXPECT_EQ(t.count(), n + n / 10);  // n - 2 for the outer ring, + hole size + 2 for the bridged hole
+    int bad = 0;
+    EXPECT_NEAR(tri_area(t, vec3(0, 0, 1), &bad), geometry::area(f), 1e-6 * geometry::area(f));
+    EXPECT_EQ(bad, 0);
+}
+
 }  // namespace

@@ -621,3 +621,53 @@ TEST(RoofHip, InvariantsHoldOnRandomFootprints) {
 
 }  // namespace
 }  // namespace proclod::geometry
+
+namespace proclod::geometry {
+
+// ---- large footprints -------------------------------------------------------------
+
+// A rectangle whose edges carry many collinear points: the clean-up removes
+// them in linear time (it was quadratic: 100,000 points took seconds) and the
+// hip roof is the rectangle's four faces.
+TEST(RoofLargeFootprints, CollinearPointsAreRemovedInLinearTime) {
+    const int per_edge = 50'000;
+    std::vector<vec2> fp;
+    const vec2 corners[] = {{0, 0}, {20, 0}, {20, 12}, {0, 12}};
+    for (int e = 0; e < 4; ++e)
+        for (int k = 0; k < per_edge; ++k)
+            fp.push_back(corners[e] + (corners[(e + 1) % 4] - corners[e]) * (double(k) / per_edge));
+    RoofParams rp;
+    rp.kind = RoofKind::Hip;
+    std::string why;
+    const auto faces = build_roof(fp, rp, &why);
+    EXPECT_EQ(faces.size(), 4u) << why;
+    EXPECT_TRUE(why.empty()) << why;
+}
+
+// More corners than the skeleton handles: no roof, and a reason that says so.
+TEST(RoofLargeFootprints, TooManyCornersSaysWhy) {
+    const std::size_t n = kMaxRoofVertices + 2;
+    std::vector<vec2> fp;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double a = 2 * M_PI * double(k) / double(n), r = k % 2 ? 10.0 : 9.0;
+        fp.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    for (auto kind : {RoofKind::Hip, RoofKind::Gable,
+                      RoofKind::Shed, RoofKind::Pyramid}) {
+        RoofParams rp;
+        rp.kind = kind;
+        std::string why;
+        EXPECT_TRUE(build_roof(fp, rp, &why).empty());
+        EXPECT_NE(why.find("has " + std::to_string(n) + " corners, more than the 1000"), std::string::npos) << why;
+    }
+    // Degenerate and bad parameters have reasons too.
+    RoofParams rp;
+    std::string why;
+    EXPECT_TRUE(build_roof({{0, 0}, {1, 0}, {2, 0}}, rp, &why).empty());
+    EXPECT_NE(why.find("degenerate"), std::string::npos) << why;
+    rp.angle_deg = 95;
+    EXPECT_TRUE(build_roof({{0, 0}, {4, 0}, {4, 3}, {0, 3}}, rp, &why).empty());
+    EXPECT_NE(why.find("parameters"), std::string::npos) << why;
+}
+
+}  // namespace proclod::geometry
