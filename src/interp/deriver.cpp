@@ -302,8 +302,11 @@ bool Deriver::shape_finite(const Shape& s, const SourceLoc& at, const std::strin
     }
     if (geometry && s.geom && !what) {
         if (s.geom->asset) {
+            // The transform's entries need only be numbers (a far-off asset
+            // scaled up has large ones); where its vertices land is what counts.
             for (int c = 0; c < 4; ++c)
-                for (int r = 0; r < 4; ++r) test(s.geom->asset_xform[c][r], "asset transform entry");
+                for (int r = 0; r < 4; ++r)
+                    if (!std::isfinite(s.geom->asset_xform[c][r])) test(s.geom->asset_xform[c][r], "asset transform entry");
             const Box3 b = geometry_bounds(*s.geom);
             if (!b.empty())
                 for (int i = 0; i < 3; ++i) {
