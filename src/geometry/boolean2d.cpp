@@ -103,21 +103,32 @@ static bool rect_inside(const std::vector<Polygon>& ps, vec2 lo, vec2 hi) {
     return got >= want * (1.0 - 1e-6) - 1e-9;
 }
 
-static bool point_in(const std::vector<Polygon>& ps, vec2 q) {
-    bool in = false;
-    auto crossings = [&](const Loop& l) {
-        for (std::size_t i = 0, j = l.size() - 1; i < l.size(); j = i++) {
-            const vec2 &a = l[i], &b = l[j];
-            if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x) in = !in;
+/// The crossings of the polygons' edges with the line y = `y`, sorted: a point
+/// (x, y) is inside (even-odd, holes included) when an odd number of them lie
+/// right of x. One line serves
+/// every cell of a raster row, so the raster costs O(rows * edges), not
+/// O(cells * edges).
+struct RowCrossings {
+    std::vector<double> xs;
+
+    RowCrossings(const std::vector<Polygon>& ps, double y) {
+        auto add = [&](const Loop& l) {
+            for (std::size_t i = 0, j = l.size() - 1; i < l.size(); j = i++) {
+                const vec2 &a = l[i], &b = l[j];
+                if ((a.y > y) != (b.y > y)) xs.push_back((b.x - a.x) * (y - a.y) / (b.y - a.y) + a.x);
+            }
+        };
+        for (const Polygon& p : ps) {
+            if (p.outer.size() >= 3) add(p.outer);
+            for (const Loop& h : p.holes)
+                if (h.size() >= 3) add(h);
         }
-    };
-    for (const Polygon& p : ps) {
-        if (p.outer.size() >= 3) crossings(p.outer);
-        for (const Loop& h : p.holes)
-            if (h.size() >= 3) crossings(h);
+        std::sort(xs.begin(), xs.end());
     }
-    return in;
-}
+    bool inside(double x) const {
+        return (xs.end() - std::upper_bound(xs.begin(), xs.end(), x)) % 2 == 1;
+    }
+};
 
 void largest_inner_rectangle(const std::vector<Polygon>& ps, vec2& lo, vec2& hi) {
     lo = hi = vec2(0.0);
@@ -135,11 +146,13 @@ void largest_inner_rectangle(const std::vector<Polygon>& ps, vec2& lo, vec2& hi)
     double best = 0.0;
     int bx0 = 0, bx1 = 0, by0 = 0, by1 = 0;
     for (int j = 0; j < ny; ++j) {
+        // A cell is tested at its centre and near its four corners: three lines.
+        const double y0 = bmin.y + j * cell;
+        const RowCrossings low(ps, y0 + 1e-9), mid(ps, y0 + 0.5 * cell), high(ps, y0 + (cell - 1e-9));
         for (int i = 0; i < nx; ++i) {
-            vec2 c0 = bmin + vec2(i * cell, j * cell);
-            bool in = point_in(ps, c0 + vec2(0.5 * cell)) && point_in(ps, c0 + vec2(1e-9)) &&
-                      point_in(ps, c0 + vec2(cell - 1e-9, 1e-9)) && point_in(ps, c0 + vec2(1e-9, cell - 1e-9)) &&
-                      point_in(ps, c0 + vec2(cell - 1e-9));
+            const double x0 = bmin.x + i * cell;
+            bool in = mid.inside(x0 + 0.5 * cell) && low.inside(x0 + 1e-9) && low.inside(x0 + (cell - 1e-9)) &&
+                      high.inside(x0 + 1e-9) && high.inside(x0 + (cell - 1e-9));
             height[std::size_t(i)] = in ? height[std::size_t(i)] + 1 : 0;
         }
         // Largest rectangle in the histogram of heights (stack method).
