@@ -93,7 +93,7 @@ void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
         const auto range = CLI::Range(std::uint64_t(1), std::uint64_t(1) << 62);
         cmd->add_option("--max-shape-vertices", o.limits.max_shape_vertices,
                         "limit of one shape's geometry vertices (default 4194304)")->check(range);
-        cmd->add_option("--max-model-bytes", o.limits.max_model_bytes, "limit of the model's size in bytes: leaves and their own geometry (default 268435456)")->check(range);
+        cmd->add_option("--max-model-bytes", o.limits.max_model_bytes, "limit of the model's size in bytes: leaves and their own geometry (default 536870912)")->check(range);
         cmd->add_option("--max-triangles", o.limits.max_triangles,
                         "limit of triangles per run, inserted assets included (default 1000000000)")->check(range);
         cmd->add_option("--max-eval-steps", o.limits.max_eval_steps,

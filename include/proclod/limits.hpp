@@ -16,8 +16,8 @@ struct Limits {
     /// Bytes of the model a run builds: each leaf's record and the vertices
     /// and indices of the geometry it owns (inserted assets are shared and
     /// bounded by max_asset_bytes). The default keeps a runaway within about
-    /// 2 GB of memory, writers included; the bundled city needs about 40 MB.
-    std::uint64_t max_model_bytes = std::uint64_t(256) << 20;
+    /// 2 GB of memory, writers included; the bundled city needs about 85 MB.
+    std::uint64_t max_model_bytes = std::uint64_t(512) << 20;
     std::uint64_t max_triangles = 1'000'000'000;           ///< triangles of the leaves per run, inserted assets included
     /// Vertices of one shape's geometry (extrude of a solid multiplies them:
     /// `A --> extrude(2) A` grows without bound in few shapes).
