@@ -176,11 +176,14 @@ void add_derive_options(CLI::App* cmd, DeriveArgs& args, unsigned set) {
     if (set & kLimits) {
         add_int_option(cmd, "--max-depth", o.limits.max_depth, "limit of nested rule applications (default 200)", 1,
                        100000);
-        add_uint_option(cmd, "--max-shapes", o.limits.max_shapes, "limit of shapes per run (default 20000000)", 1,
+        add_uint_option(cmd, "--max-shapes", o.limits.max_shapes, "limit of shapes per run (default 1000000)", 1,
                         std::uint64_t(1) << 40);
         const std::uint64_t lo = 1, hi = std::uint64_t(1) << 62;
         add_uint_option(cmd, "--max-shape-vertices", o.limits.max_shape_vertices,
                         "limit of one shape's geometry vertices (default 4194304)", lo, hi);
+        add_uint_option(cmd, "--max-model-bytes", o.limits.max_model_bytes,
+                        "limit of the model's size in bytes: leaves and their own geometry (default 536870912)", lo,
+                        hi);
         add_uint_option(cmd, "--max-triangles", o.limits.max_triangles,
                         "limit of triangles per run, inserted assets included (default 1000000000)", lo, hi);
         add_uint_option(cmd, "--max-eval-steps", o.limits.max_eval_steps,
