@@ -33,7 +33,8 @@ public:
         auto* cmd = app.add_subcommand("derive", "derive buildings from lots and write glTF/GLB or OBJ");
         cmd->add_option("rules", rules_, "CGA rule file")->required()->check(CLI::ExistingFile);
         add_lot_options(cmd, lots_);
-        cmd->add_option("-o,--output", out_, "output file: .glb (default), .gltf or .obj");
+        cmd->add_option("-o,--output", out_,
+                        "output file: .glb, .gltf or .obj (default out.glb, none when only --stats is given)");
         cmd->add_option("--stats", stats_, "write statistics as JSON");
         add_model_options(cmd, gltf_);
         add_derive_options(cmd, derive_, kAllDeriveOptions);
@@ -44,7 +45,8 @@ public:
     int run(Diagnostics& diags) override {
         diags.set_strict(strict_);
         if (!finish_derive_args(derive_)) return 2;
-        if (out_.empty()) out_ = "out.glb";
+        // Only what is named is written: out.glb when no output is named at all.
+        if (out_.empty() && stats_.empty()) out_ = "out.glb";
         RunFiles files;
         declare_inputs(files, "the rule file", rules_, lots_);
         files.output("-o", out_, RunFiles::kModel);
@@ -66,7 +68,8 @@ public:
         // Errors in the derivation (limits, assets, --attr, --start) write
         // nothing; neither does a model or statistics that cannot be written
         // whole: the model and the statistics are renamed into place together.
-        if (!diags.has_errors() && files.stage_model(model, out_, diags, gltf_) && !stats_.empty()) {
+        if (!diags.has_errors() && (out_.empty() || files.stage_model(model, out_, diags, gltf_)) &&
+            !stats_.empty()) {
             if (check_model_numbers(model, stats_, diags))
                 files.stage_json(stats_, nlohmann::ordered_json::parse(stats_json(model, diags)), diags);
         }

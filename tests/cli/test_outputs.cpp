@@ -139,6 +139,18 @@ TEST(CliOutputs, OutPatternGivesOneFilePerFrameOrIsAUsageError) {
     fs::remove_all(d);
 }
 
+TEST(CliOutputs, DeriveWritesOnlyWhatIsNamedAndOutGlbWhenNothingIs) {
+    const fs::path d = proclod::test::fresh_temp_dir("cli", "named-only");
+    put(d / "r.cga", "Lot --> extrude(5)\n");
+    const auto stats = run_cli("derive r.cga --lot 10x10 --stats s.json", d);
+    ASSERT_EQ(stats.code, 0) << stats.out;
+    EXPECT_EQ(names_in(d), (std::vector<std::string>{"r.cga", "s.json"}));
+    fs::remove(d / "s.json");
+    const auto none = run_cli("derive r.cga --lot 10x10", d);
+    ASSERT_EQ(none.code, 0) << none.out;
+    EXPECT_EQ(names_in(d), (std::vector<std::string>{"out.glb", "r.cga"}));
+}
+
 TEST(CliOutputs, NoCacheWritesNothingButTheNamedOutputs) {
     // The house's path frames have impostors; with --no-cache their images
     // are baked into a private folder of TMPDIR that is gone at exit.
