@@ -76,44 +76,48 @@ std::string option_value_error(const std::string& option, const std::string& wha
     return "proclod: error: " + option + " expects " + what + " (got " + shown(value) + ")";
 }
 
-CLI::Option* add_uint_option(CLI::App* cmd, const std::string& name, std::uint64_t& target, const std::string& help,
-                             std::uint64_t min, std::uint64_t max) {
-    const std::string what = "an integer from " + std::to_string(min) + " to " + std::to_string(max);
+namespace {
+
+/// An option whose value `parse` checks and stores; a value it refuses is a
+/// usage error naming the option, what it expects and the value.
+template <class Parse>
+CLI::Option* add_parsed_option(CLI::App* cmd, const std::string& name, const std::string& help, const char* type,
+                               const std::string& what, Parse parse) {
     return cmd
         ->add_option_function<std::string>(
             name,
-            [&target, name, min, max, what](const std::string& v) {
-                if (!parse_uint(v, min, max, target)) throw CLI::ValidationError(option_value_error(name, what, v), 2);
+            [name, what, parse](const std::string& v) {
+                if (!parse(v)) throw CLI::ValidationError(option_value_error(name, what, v), 2);
             },
             help)
-        ->type_name("UINT");
+        ->type_name(type);
+}
+
+}  // namespace
+
+CLI::Option* add_uint_option(CLI::App* cmd, const std::string& name, std::uint64_t& target, const std::string& help,
+                             std::uint64_t min, std::uint64_t max) {
+    return add_parsed_option(cmd, name, help, "UINT",
+                             "an integer from " + std::to_string(min) + " to " + std::to_string(max),
+                             [&target, min, max](const std::string& v) { return parse_uint(v, min, max, target); });
 }
 
 CLI::Option* add_int_option(CLI::App* cmd, const std::string& name, int& target, const std::string& help, int min,
                             int max) {
-    const std::string what = "an integer from " + std::to_string(min) + " to " + std::to_string(max);
-    return cmd
-        ->add_option_function<std::string>(
-            name,
-            [&target, name, min, max, what](const std::string& v) {
-                std::int64_t x = 0;
-                if (!parse_int(v, min, max, x)) throw CLI::ValidationError(option_value_error(name, what, v), 2);
-                target = int(x);
-            },
-            help)
-        ->type_name("INT");
+    return add_parsed_option(cmd, name, help, "INT",
+                             "an integer from " + std::to_string(min) + " to " + std::to_string(max),
+                             [&target, min, max](const std::string& v) {
+                                 std::int64_t x = 0;
+                                 if (!parse_int(v, min, max, x)) return false;
+                                 target = int(x);
+                                 return true;
+                             });
 }
 
 CLI::Option* add_real_option(CLI::App* cmd, const std::string& name, double& target, const std::string& help,
                              double min, double max, const std::string& what) {
-    return cmd
-        ->add_option_function<std::string>(
-            name,
-            [&target, name, min, max, what](const std::string& v) {
-                if (!parse_real(v, min, max, target)) throw CLI::ValidationError(option_value_error(name, what, v), 2);
-            },
-            help)
-        ->type_name("NUMBER");
+    return add_parsed_option(cmd, name, help, "NUMBER", what,
+                             [&target, min, max](const std::string& v) { return parse_real(v, min, max, target); });
 }
 
 // ---- options several commands take ------------------------------------------

@@ -34,7 +34,7 @@ using namespace proclod;
 
 namespace {
 
-// PROCLOD_TEST_HOLD_WRITE=N (tests/cli/test_signals.cpp only): the Nth file
+// PROCLOD_TEST_HOLD_WRITE=N (tests/cli/test_outputs.cpp only): the Nth file
 // written stops halfway, says so on standard error and waits for a signal,
 // so a test can interrupt a write at a known point.
 std::atomic<long> g_hold_countdown{0};

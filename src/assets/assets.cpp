@@ -4,6 +4,7 @@
 
 #include "core/files.hpp"
 #include "core/paths.hpp"
+#include "core/text.hpp"
 #include "geometry/mesh.hpp"
 
 #include <tiny_obj_loader.h>
@@ -73,25 +74,7 @@ bool read_limited(const std::string& path, std::uint64_t max_bytes, const std::s
 }
 
 // A decimal number as tinyobjloader reads one: [+-] digits [. digits] [e [+-] digits].
-bool decimal_number(std::string_view t) {
-    std::size_t i = 0, digits = 0;
-    const auto digit = [&](std::size_t k) { return k < t.size() && t[k] >= '0' && t[k] <= '9'; };
-    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
-    while (digit(i)) ++i, ++digits;
-    if (i < t.size() && t[i] == '.') {
-        ++i;
-        while (digit(i)) ++i, ++digits;
-    }
-    if (digits == 0) return false;
-    if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
-        ++i;
-        if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
-        std::size_t exponent = 0;
-        while (digit(i)) ++i, ++exponent;
-        if (exponent == 0) return false;
-    }
-    return i == t.size();
-}
+bool decimal_number(std::string_view t) { return is_decimal_number(t); }
 
 std::string quoted_token(std::string_view t) {
     return "'" + std::string(t.substr(0, 40)) + (t.size() > 40 ? "...'" : "'");

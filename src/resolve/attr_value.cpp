@@ -1,6 +1,7 @@
 // Typed, strict parsing of attribute values given as text.
 #include "resolve/attr_value.hpp"
 
+#include "core/text.hpp"
 #include "resolve/builtins.hpp"
 
 #include <charconv>
@@ -115,23 +116,8 @@ AttrType declared_attr_type(const Program& program, int id) {
 }
 
 bool parse_decimal_number(std::string_view t, double& out) {
-    std::size_t i = 0, digits = 0;
-    const auto digit = [&](std::size_t k) { return k < t.size() && t[k] >= '0' && t[k] <= '9'; };
-    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
-    const std::size_t start = i;
-    while (digit(i)) ++i, ++digits;
-    if (i < t.size() && t[i] == '.') {
-        ++i;
-        while (digit(i)) ++i, ++digits;
-    }
-    if (digits == 0) return false;
-    if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
-        ++i;
-        if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
-        if (!digit(i)) return false;
-        while (digit(i)) ++i;
-    }
-    if (i != t.size()) return false;
+    if (!is_decimal_number(t)) return false;
+    const std::size_t start = t[0] == '+' || t[0] == '-' ? 1 : 0;
     double v = 0.0;
     const auto [end, ec] = std::from_chars(t.data() + start, t.data() + t.size(), v, std::chars_format::general);
     if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) return false;
