@@ -261,13 +261,14 @@ private:
     enum class Crs { Unknown, Geographic, WebMercator, Metric } crs_ = Crs::Unknown;
 };
 
-// nlohmann reports the byte offset just past the offending character.
+// nlohmann reports the byte offset just past the offending character. Lines
+// end at LF, CRLF or a lone CR, as in the rule files' lexer.
 void line_column(const std::string& text, std::size_t byte, int& line, int& column) {
     const std::size_t pos = std::min(byte > 0 ? byte - 1 : 0, text.size());
     line = 1;
     std::size_t line_start = 0;
     for (std::size_t i = 0; i < pos; ++i)
-        if (text[i] == '\n') {
+        if (text[i] == '\n' || (text[i] == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n'))) {
             ++line;
             line_start = i + 1;
         }
