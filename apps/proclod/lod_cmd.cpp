@@ -183,7 +183,7 @@ int LodCommand::run(Diagnostics& diags) {
         std::printf("derived %llu shapes, %zu leaves, %zu LoD groups in %.3f s (once for every frame)\n",
                     (unsigned long long)model.stats.shapes, model.leaves.size(), model.lod_groups.size(),
                     model.stats.seconds);
-        if (int clash = files.check_read("asset", asset_files(model, lp.original->main_path, o))) return clash;
+        if (int clash = files.check_read("asset", asset_files(model))) return clash;
         scene = std::make_unique<LodScene>(std::move(model), settings, cache, diags);
         setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -211,6 +211,8 @@ int LodCommand::run(Diagnostics& diags) {
         } else {
             s = standard_lod_frame(*lp.rewritten, lots, o, *lp.keep, cam, settings, diags,
                                    want_model ? &frame : nullptr);
+            if (want_model)
+                if (int clash = files.check_read("asset", asset_files(frame))) return clash;
         }
         if (!path.empty() && s.impostor > 0 && settings.impostor_dir.empty() && !warned_untextured) {
             warned_untextured = true;

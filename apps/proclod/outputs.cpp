@@ -66,28 +66,12 @@ std::vector<std::string> program_files(const Program& program) {
     return out;
 }
 
-std::vector<std::string> asset_files(const Model& model, const std::string& main_path, const DeriveOptions& options) {
-    std::vector<fs::path> roots{fs::path(main_path).parent_path()};
-    if (!options.asset_root.empty()) roots.push_back(options.asset_root);
-    for (const std::string& r : options.allowed_roots) roots.push_back(r);
-    std::vector<std::string> out;
-    std::error_code ec;
-    for (const std::string& asset : model.assets)
-        for (const fs::path& root : roots) {
-            const fs::path p = root / asset;
-            if (!fs::is_regular_file(p, ec)) continue;
-            out.push_back(p.string());
-            // An OBJ asset reads the MTL libraries it names, beside it.
-            if (lower_extension(p.string()) != ".obj") continue;
-            std::ifstream in(p);
-            std::string line;
-            for (int n = 0; n < 100000 && std::getline(in, line); ++n)
-                if (line.rfind("mtllib ", 0) == 0) {
-                    std::string name = line.substr(7);
-                    while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
-                    if (!name.empty()) out.push_back((p.parent_path() / name).string());
-                }
-        }
+std::vector<std::string> asset_files(const Model& model) {
+    // What the derivation read for the assets, and the images the writers
+    // read to embed textures.
+    std::vector<std::string> out = model.asset_files;
+    for (const Material& m : model.materials)
+        if (!m.texture_file.empty()) out.push_back(m.texture_file);
     return out;
 }
 

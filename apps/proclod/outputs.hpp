@@ -104,8 +104,9 @@ int stage_rewritten(const LodPipeline& lp, const std::string& out_main, RunFiles
 
 /// The files of a program: the main rule file and every import.
 std::vector<std::string> program_files(const Program& program);
-/// The asset files a model's inserts were read from: each asset path under
-/// the folders the derivation looks in (`options`, the main file's folder).
-std::vector<std::string> asset_files(const Model& model, const std::string& main_path, const DeriveOptions& options);
+/// The files a model's inserts were read from (Model::asset_files: asset
+/// files, material libraries, external buffers and images) and the texture
+/// images its writers embed.
+std::vector<std::string> asset_files(const Model& model);
 
 }  // namespace proclod::cli

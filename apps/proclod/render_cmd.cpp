@@ -74,7 +74,7 @@ protected:
         settings.impostor_dir = impostor_folder(cache_dir);
         in.cache = std::make_unique<LevelCache>(cache_dir);
         Model model = derive(*in.lp.rewritten, in.lots, o, diags);
-        if (int clash = files.check_read("asset", asset_files(model, in.lp.original->main_path, o))) return clash;
+        if (int clash = files.check_read("asset", asset_files(model))) return clash;
         in.scene = std::make_unique<LodScene>(std::move(model), settings, *in.cache, diags);
         bake_missing_impostors(in.scene->model(), settings.impostor_dir, diags);
         return 0;

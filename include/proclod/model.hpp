@@ -94,6 +94,9 @@ struct Model {
     std::vector<Material> materials;    ///< deduplicated
     std::vector<std::string> assets;    ///< asset paths as written in the rules
     std::vector<std::uint64_t> asset_hashes;  ///< content hash per Model::assets entry
+    /// Every file read to make the inserted assets (asset files, their
+    /// material libraries, external buffers and images), each once.
+    std::vector<std::string> asset_files;
     /// Per mesh: a content key for asset meshes (asset hash and part), 0 for
     /// geometry made by the rules. Names the mesh's reduced levels.
     std::vector<std::uint64_t> mesh_keys;

@@ -175,8 +175,9 @@ namespace {
 // folders (tinyobjloader's own reader opens any path it is given).
 class ConfinedMaterialReader : public tinyobj::MaterialReader {
 public:
-    ConfinedMaterialReader(std::string folder, const std::vector<std::string>& roots, std::uint64_t max_bytes)
-        : folder_(std::move(folder)), roots_(roots), max_bytes_(max_bytes) {}
+    ConfinedMaterialReader(std::string folder, const std::vector<std::string>& roots, std::uint64_t max_bytes,
+                           std::vector<std::string>* files_read)
+        : folder_(std::move(folder)), roots_(roots), max_bytes_(max_bytes), files_read_(files_read) {}
 
     bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                     std::map<std::string, int>* material_map, std::string* warn, std::string* err) override {
@@ -196,6 +197,7 @@ public:
             else if (warn) *warn += e.message + "\n";
             return false;
         }
+        if (files_read_) files_read_->push_back(file);
         std::istringstream in(text);
         tinyobj::LoadMtl(material_map, materials, &in, warn, err);
         return true;
@@ -207,6 +209,7 @@ private:
     std::string folder_;
     const std::vector<std::string>& roots_;
     std::uint64_t max_bytes_;
+    std::vector<std::string>* files_read_;
 };
 
 Material from_mtl(const tinyobj::material_t& m, const std::string& folder) {
@@ -277,7 +280,7 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
     if (!check_obj_vertices(path, text, options.max_vertices, error)) return false;
     const std::string folder = folder_of(path);
     const std::vector<std::string> roots = side_file_roots(options, path);
-    ConfinedMaterialReader material_reader(folder, roots, options.max_bytes);
+    ConfinedMaterialReader material_reader(folder, roots, options.max_bytes, options.files_read);
     tinyobj::attrib_t at;
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
@@ -529,6 +532,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         options.max_bytes = max_bytes_;
         options.max_vertices = max_vertices_;
         options.allowed_roots = allowed_;
+        options.files_read = &asset->files;
         std::string text;
         AssetError why;
         std::uint64_t size = 0;
@@ -541,6 +545,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
             error = why.message + "; nothing inserted";
             refused = why.refused;
         } else {
+            asset->files.insert(asset->files.begin(), asset->path);
             asset->hash = fnv1a64(text);
             if (ext == ".obj") {
                 if (!load_obj_text(asset->path, text, asset->mesh, asset->parts, why, options)) {

@@ -31,6 +31,9 @@ struct Asset {
     std::vector<AssetPart> parts;
     Box3 bounds;             ///< of mesh positions
     std::uint64_t hash = 0;  ///< content hash of the file (FNV-1a 64)
+    /// Every file read to make the asset: the file itself, then the material
+    /// libraries, external buffers and images it names, in reading order.
+    std::vector<std::string> files;
 };
 
 /// Limits and confinement for reading an asset file.
@@ -41,6 +44,9 @@ struct AssetReadOptions {
     /// textures, glTF external buffers and images) must lie in (see
     /// path_within); empty: the asset file's own folder.
     std::vector<std::string> allowed_roots;
+    /// When set, every file the asset names that is read (material libraries,
+    /// external buffers and images) is appended here.
+    std::vector<std::string>* files_read = nullptr;
 };
 
 /// Why an asset could not be read.

@@ -142,6 +142,7 @@ struct FsGuard {
     std::vector<std::string> roots;
     std::uintmax_t max_bytes = kMaxFileBytes;
     std::string refused;
+    std::vector<std::string>* files_read = nullptr;  ///< files read, appended
 };
 
 // File system callbacks for tinygltf. Candidates are absolute (base_dir is),
@@ -170,7 +171,10 @@ bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::strin
         return false;
     }
     std::string why;
-    if (read_bytes(path, *out, why, guard ? guard->max_bytes : kMaxFileBytes)) return true;
+    if (read_bytes(path, *out, why, guard ? guard->max_bytes : kMaxFileBytes)) {
+        if (guard && guard->files_read) guard->files_read->push_back(path);
+        return true;
+    }
     if (guard && guard->max_bytes != kMaxFileBytes && why.find("--max-asset-bytes") != std::string::npos &&
         guard->refused.empty())
         guard->refused = "its external file '" + path + "' " + why;
@@ -1372,6 +1376,7 @@ bool read_gltf_model(const std::string& path, Model& out, int& default_material,
         FsGuard guard;
         guard.roots = options.allowed_roots.empty() ? std::vector<std::string>{base_dir} : options.allowed_roots;
         guard.max_bytes = max_bytes;
+        guard.files_read = options.files_read;
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(keep_image_undecoded, nullptr);
         tinygltf::FsCallbacks callbacks{};

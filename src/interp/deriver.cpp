@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <unordered_set>
 
 namespace proclod::interp {
 
@@ -628,6 +629,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     model.names = program.names;
     std::map<std::pair<const Asset*, int>, int> asset_mesh;
     std::map<std::string, int> asset_index;
+    std::unordered_set<std::string> asset_file_seen;  // Model::asset_files, each once
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
     std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string>,
              std::uint32_t>
@@ -686,6 +688,8 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
                 if (ains) {
                     model.assets.push_back(l.asset_path);
                     model.asset_hashes.push_back(l.asset->hash);
+                    for (const std::string& f : l.asset->files)
+                        if (asset_file_seen.insert(f).second) model.asset_files.push_back(f);
                 }
                 leaf.asset = ai->second;
             } else if (l.own_mesh >= 0) {

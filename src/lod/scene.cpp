@@ -441,6 +441,7 @@ Model LodScene::build(const FrameChoice& choice, Diagnostics& diags) const {
     out.materials = model_.materials;
     out.assets = model_.assets;
     out.asset_hashes = model_.asset_hashes;
+    out.asset_files = model_.asset_files;
     out.lod_groups = model_.lod_groups;
     out.focus_hits = model_.focus_hits;
     out.stats = model_.stats;

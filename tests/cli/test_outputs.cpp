@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -89,6 +90,39 @@ TEST(CliOutputs, AnOutputThatIsAnInputOrAnotherOutputIsAUsageErrorNamingBoth) {
         EXPECT_NE(r.out.find(c.second), std::string::npos) << c.args << "\n" << r.out;
         EXPECT_EQ(names_in(d), before) << c.args;
         EXPECT_EQ(read_file(d / "r.cga"), kRules) << c.args;
+    }
+    fs::remove_all(d);
+}
+
+TEST(CliOutputs, TheFilesAnAssetNamesAreInputsToo) {
+    // An OBJ's material library and texture, a .gltf's external buffer: the
+    // derivation reads them (or the writer embeds them), so no output may
+    // replace them.
+    const fs::path d = proclod::test::fresh_temp_dir("cli", "asset-side-files");
+    fs::create_directory(d / "assets");
+    put(d / "r.cga", "Lot --> extrude(4) split(x) { ~5 : T | ~5 : G }*\n"
+                     "T --> i(\"assets/t.obj\")\nG --> i(\"assets/g.gltf\")\n");
+    put(d / "assets/t.obj", "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\n");
+    put(d / "assets/t.mtl", "newmtl m\nKd 1 1 1\nmap_Kd t.png\n");
+    put(d / "assets/t.png", "not read before the writer embeds it");
+    std::string bin(36, '\0');
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::memcpy(bin.data(), xyz, sizeof xyz);
+    put(d / "assets/g.bin", bin);
+    put(d / "assets/g.gltf",
+        R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+        R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+        R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],)"
+        R"("bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"uri":"g.bin","byteLength":36}]})");
+    const std::vector<std::string> before = names_in(d);
+    for (const std::string name : {"assets/t.mtl", "assets/t.png", "assets/g.bin", "assets/g.gltf"}) {
+        const std::string kept = read_file(d / name);
+        const auto r = run_cli("derive r.cga --lot 20x10 -o x.glb --stats " + name, d);
+        EXPECT_EQ(r.code, 2) << name << "\n" << r.out;
+        EXPECT_NE(r.out.find("--stats '" + name + "'"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("asset '"), std::string::npos) << r.out;
+        EXPECT_EQ(read_file(d / name), kept) << name;
+        EXPECT_EQ(names_in(d), before) << name;
     }
     fs::remove_all(d);
 }
