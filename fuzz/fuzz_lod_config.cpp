@@ -40,7 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             e->bind([](std::string_view n) -> std::int64_t { return std::int64_t(n.size() % 3) - 1; });
             const std::uint32_t tags[] = {0, 1};
             (void)e->eval(tags);
-            (void)e->positive_conjuncts();
+            std::string too_complex;
+            if (!e->positive_conjuncts(too_complex) && too_complex.empty()) __builtin_trap();  // a refusal says why
         } else {
             check_loc(f.select_location(at));
         }

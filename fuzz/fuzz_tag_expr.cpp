@@ -31,9 +31,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     });
     const std::vector<std::vector<std::uint32_t>> sets = {{}, {0}, {1, 2}, {0, 1, 2, 3, 4, 5, 6}, {3, 6}};
     for (const auto& s : sets) (void)e->eval(s);
-    const auto conj = e->positive_conjuncts();
-    if (conj.size() > 64) __builtin_trap();  // documented cap
-    for (const auto& c : conj)
+    std::string too_complex;
+    const auto conj = e->positive_conjuncts(too_complex);
+    if (!conj) {
+        if (too_complex.empty()) __builtin_trap();  // a refusal says which bound
+        return 0;
+    }
+    if (conj->size() > TagExpr::kMaxConjuncts) __builtin_trap();  // documented cap
+    for (const auto& c : *conj)
         for (const std::string& n : c)
             if (std::find(e->names().begin(), e->names().end(), n) == e->names().end()) __builtin_trap();
     (void)nearest_names(text.substr(0, 32), e->names());
