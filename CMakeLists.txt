@@ -208,8 +208,12 @@ if(PROCLOD_BUILD_TESTS)
       add_dependencies(${target} ${gen_name})
     endforeach()
     add_dependencies(${target} proclod_cli)
+    # Speed is measured in bench/, not asserted in tests; the timeout only
+    # turns a hang or an algorithm gone quadratic on the large inputs some
+    # tests use into a named failure (the slowest test takes about 20 s
+    # under the sanitizers).
     gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                         PROPERTIES LABELS ${folder})
+                         PROPERTIES LABELS ${folder} TIMEOUT 120)
   endforeach()
   # Reduced side-by-side benchmarks, so the published numbers cannot silently
   # rot: `ctest -L bench` (they also run with the rest; each takes seconds).

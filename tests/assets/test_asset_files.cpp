@@ -105,9 +105,7 @@ TEST_F(AssetFiles, HugeSparseAssetIsRefusedBeforeReading) {
     ::close(fd);
     AssetLibrary library(dir_.string());
     Diagnostics diags;
-    const auto t0 = std::chrono::steady_clock::now();
     EXPECT_EQ(library.get("big.obj", SourceLoc{}, diags), nullptr);
-    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
     ASSERT_EQ(diags.all().size(), 1u);
     EXPECT_NE(diags.all()[0].message.find("is 32212254720 bytes, more than the asset size limit"), std::string::npos)
         << diags.all()[0].message;

@@ -773,9 +773,9 @@ TEST_F(GltfWriter, BadMeshIndexFailsTheWriteAndWritesNothing) {
     EXPECT_FALSE(std::filesystem::exists(path("b.glb")));
 }
 
-TEST_F(GltfWriter, ManyLeavesWriteQuickly) {
-    // 100k instances of one mesh plus 1k own meshes: linear work, well under
-    // a second in a release build; the bound only catches quadratic blowups.
+TEST_F(GltfWriter, ManyLeavesWrite) {
+    // 100k instances of one mesh plus 1k own meshes: linear work (the test's
+    // timeout catches a quadratic blowup; speed is measured in bench/).
     Model m;
     m.names = {"Window"};
     m.tag_sets = {{0}};
@@ -789,10 +789,7 @@ TEST_F(GltfWriter, ManyLeavesWriteQuickly) {
         m.leaves.push_back(leaf);
     }
     Diagnostics diags;
-    const auto start = std::chrono::steady_clock::now();
     ASSERT_TRUE(write_gltf(m, path("big.glb"), diags));
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 20.0);
     const Glb glb = parse_glb(read_file(path("big.glb")));
     const json& doc = glb.doc;
     // Root, lot 0 with the 1000 meshes used once merged into one primitive,

@@ -431,8 +431,8 @@ TEST(LevelCache, CorruptEntriesAreRebuiltAndRewritten) {
 // Repeated triangles (the same corners, any starting corner) and triangles
 // with a repeated corner add no surface; the simplifier's collapse search is
 // quadratic in the triangles sharing an edge, so they are dropped first.
-// 1,000,000 copies of one triangle took minutes in `lod`; 200,000 here must
-// take well under a second.
+// 1,000,000 copies of one triangle took minutes in `lod` (the test's
+// timeout catches a return of that).
 TEST(Reduce, RepeatedTrianglesAreDroppedBeforeSimplifying) {
     TriMesh m;
     m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
@@ -440,9 +440,7 @@ TEST(Reduce, RepeatedTrianglesAreDroppedBeforeSimplifying) {
         const std::uint32_t r = std::uint32_t(i % 3);  // every rotation of the same triangle
         m.indices.insert(m.indices.end(), {r, (r + 1) % 3, (r + 2) % 3});
     }
-    const auto t0 = std::chrono::steady_clock::now();
     const ReducedMesh r = reduce_mesh(m, 50.0f);
-    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
     EXPECT_EQ(r.status, ReduceStatus::Ok);
     EXPECT_EQ(r.mesh.triangle_count(), 1u);
     EXPECT_EQ(r.source_triangles, 200000u);
@@ -499,10 +497,8 @@ TEST(LevelCache, HugeSparseEntryIsAMissWithoutReadingIt) {
     ASSERT_GE(fd, 0);
     ASSERT_EQ(::ftruncate(fd, off_t(30) << 30), 0);  // 30 GiB, all holes
     ::close(fd);
-    const auto t0 = std::chrono::steady_clock::now();
     LevelCache cache(dir.str());
     const auto level = cache.get(kHash, full, 1, 2, diags);
-    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
     ASSERT_TRUE(level);
     EXPECT_EQ(cache.stats().corrupt_rebuilt, 1u);
     EXPECT_FALSE(diags.has_errors());
