@@ -276,7 +276,8 @@ bool Deriver::count_shape(const SourceLoc& loc, const std::string& rule) {
     return true;
 }
 
-bool Deriver::shape_finite(const Shape& s, const SourceLoc& at, const std::string& subject, bool geometry) {
+bool Deriver::shape_finite(const Shape& s, const SourceLoc& at, const std::string& who, const char* verb,
+                           bool geometry) {
     const char* what = nullptr;
     double bad = 0.0;
     auto test = [&](double x, const char* part) {
@@ -316,7 +317,7 @@ bool Deriver::shape_finite(const Shape& s, const SourceLoc& at, const std::strin
     char num[40];
     std::snprintf(num, sizeof num, "%g", bad);
     if (!aborted_)
-        shared_.diags.error(at, subject + " a " + what +
+        shared_.diags.error(at, who + " " + verb + " a " + what +
                                     (std::isnan(bad) ? std::string(" that is not a number")
                                                      : std::string(" of ") + num + ", larger than the 1e12 m a model can hold") +
                                     "; derivation of this lot stopped");
@@ -325,7 +326,7 @@ bool Deriver::shape_finite(const Shape& s, const SourceLoc& at, const std::strin
 }
 
 void Deriver::run_part(const ast::Stmt& op, const ast::Seq& seq, Shape& c, const Frame& f, int depth) {
-    if (aborted_ || !shape_finite(c, op.loc, op.name + " makes")) return;
+    if (aborted_ || !shape_finite(c, op.loc, op.name, "makes")) return;
     run_seq(seq, c, f, depth);
 }
 
@@ -339,7 +340,7 @@ Shape Deriver::child_of(Shape& parent) {
 void Deriver::run(int start_rule) {
     if (start_rule < 0) return;
     Shape s = initial_;
-    if (!shape_finite(s, SourceLoc{intern_path(lot_.name), 0, 0}, "the lot has")) return;
+    if (!shape_finite(s, SourceLoc{intern_path(lot_.name), 0, 0}, "the lot", "has")) return;
     const RuleInfo& r = shared_.program.rules[start_rule];
     std::vector<Value> args;
     if (!r.rule->params.empty())
@@ -414,7 +415,7 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
                 // Any operation that made a number a model cannot hold, or grew
                 // the geometry past the limit, stops the lot. (Geometry is
                 // immutable: the same pointer is the same, checked geometry.)
-                if (!shape_finite(cur, st.loc, st.name + " makes", cur.geom != before)) return true;
+                if (!shape_finite(cur, st.loc, st.name, "makes", cur.geom != before)) return true;
                 if (cur.geom && !cur.geom->poly.faces.empty() &&
                     !shape_vertices_ok(geometry::vertex_count(cur.geom->poly), st.loc, st.name.c_str()))
                     return true;

@@ -161,8 +161,10 @@ public:
     bool count_shape(const SourceLoc& loc, const std::string& rule);
     /// False (with an error at `at`, stopping the lot) when a number of the
     /// shape's scope or, if `geometry`, of its geometry is NaN, infinite or
-    /// beyond ±kMaxCoordinate. `subject` starts the message ("extrude makes").
-    bool shape_finite(const Shape& s, const SourceLoc& at, const std::string& subject, bool geometry = true);
+    /// beyond ±kMaxCoordinate. `who` and `verb` start the message ("extrude"
+    /// "makes"), built only when there is one to report.
+    bool shape_finite(const Shape& s, const SourceLoc& at, const std::string& who, const char* verb,
+                      bool geometry = true);
     /// Runs `seq` (a part of operation `op`) on `c`, a shape the operation
     /// made, once shape_finite accepts it: every shape an operation makes
     /// passes here or the check after exec_op in run_seq.
