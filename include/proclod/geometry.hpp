@@ -23,7 +23,16 @@ using mat4 = glm::dmat4;
 struct Face {
     std::vector<vec3> outer;
     std::vector<std::vector<vec3>> holes;
+    /// Texture coordinates, by UV set (CGA's sets 0 to kUVSets - 1): uvs[k]
+    /// is empty when the face has no coordinates in set k, else it holds one
+    /// per vertex, the outer loop's first, then each hole's in order. uvs
+    /// itself is empty when the face has no set at all (most faces: it costs
+    /// nothing then).
+    std::vector<std::vector<vec2>> uvs;
 };
+
+/// The number of texture coordinate sets a face can carry (CGA's 0 to 5).
+constexpr int kUVSets = 6;
 
 /// Polygonal shape geometry: a list of faces (a polygon soup; closed when it
 /// bounds a volume, as after extrude).
