@@ -23,6 +23,7 @@
 //   nested by containment: even depth is an outer loop, odd depth a hole.
 // - Offsetting: Clipper by A. Johnson (libpolyclipping), mitred joins.
 #include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
 
 #include <polyclipping/clipper.hpp>
 
@@ -732,6 +733,36 @@ void assign_holes(std::vector<Face>& faces, std::vector<std::vector<vec3>>& hole
     }
 }
 
+/// Turns a piece's outer loop so that it starts like its source face: at the
+/// edge that runs most nearly along the source's first edge (`along`), the
+/// lowest such edge in the face's up direction (n x along), and failing a
+/// parallel one at its lowest vertex. comp(f) takes a face's scope x from its
+/// first edge, so the pieces of a wall keep x along the wall and y up (the
+/// joined chains would otherwise start wherever the cut met the boundary).
+void start_like_source(std::vector<vec3>& loop, const vec3& along, const vec3& up) {
+    const std::size_t n = loop.size();
+    if (n < 3) return;
+    std::size_t best = 0;
+    double best_align = -2.0, best_low = 0.0, best_left = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const vec3 e = loop[(i + 1) % n] - loop[i];
+        const double len = glm::length(e);
+        if (!(len > 0.0)) continue;
+        const double align = glm::dot(e, along) / len;
+        const double low = glm::dot(loop[i], up), left = glm::dot(loop[i], along);
+        const bool better = align > best_align + 1e-9 ||
+                            (align > best_align - 1e-9 &&
+                             (low < best_low - 1e-12 || (low <= best_low + 1e-12 && left < best_left)));
+        if (better) {
+            best = i;
+            best_align = std::max(best_align, align);
+            best_low = low;
+            best_left = left;
+        }
+    }
+    std::rotate(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(best), loop.end());
+}
+
 /// Clips one face (normal n, not lying in the plane) to the kept side.
 void clip_face(const Face& face, const vec3& n, const CutPlane& pl, std::vector<Face>& out) {
     std::vector<SidedLoop> loops;
@@ -771,10 +802,17 @@ void clip_face(const Face& face, const vec3& n, const CutPlane& pl, std::vector<
     }
 
     std::vector<Face> pieces;
-    for (auto& loop : outers)
-        if (loop.size() >= 3 && loop_area_along(loop, n) > pl.area_eps) pieces.push_back({std::move(loop), {}});
+    vec3 along = face.outer[1] - face.outer[0];
+    along -= n * glm::dot(along, n);
+    const double along_len = glm::length(along);
+    for (auto& loop : outers) {
+        if (loop.size() < 3 || loop_area_along(loop, n) <= pl.area_eps) continue;
+        if (along_len > 0.0) start_like_source(loop, along / along_len, glm::cross(n, along / along_len));
+        pieces.push_back({std::move(loop), {}});
+    }
     std::erase_if(holes, [&](const auto& h) { return -loop_area_along(h, n) <= pl.area_eps; });
     assign_holes(pieces, holes, n);
+    carry_uvs(face, pieces);
     for (Face& f : pieces) out.push_back(std::move(f));
 }
 
@@ -1076,8 +1114,18 @@ void build_caps(const std::vector<Face>& kept, const std::vector<char>& in_plane
         if (std::abs(opening - covered) <= area_eps * double(1 + caps.size() + plane_faces.size())) return;
         caps = subtract_faces(caps, plane_faces, axis, c, area_eps);
     }
+    // Where a cap starts (comp(f) takes its scope x from the first edge): on
+    // a vertical plane at the edge along which the cap's y points up (+y),
+    // on a horizontal one at the edge along +x; the lowest such edge first.
+    vec3 nrm(0.0), along(0.0);
+    nrm[axis] = top ? 1.0 : -1.0;
+    if (axis == 1) along.x = 1.0;
+    else if (axis == 0) along.z = top ? -1.0 : 1.0;
+    else along.x = top ? 1.0 : -1.0;
+    const vec3 up = glm::cross(nrm, along);
     for (Face& f : caps) {
         if (!top) flip(f);  // stored counter-clockwise seen from +axis; the bottom faces -axis
+        start_like_source(f.outer, along, up);
         out.push_back(std::move(f));
     }
 }

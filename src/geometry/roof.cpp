@@ -33,6 +33,7 @@
 // All of it works relative to the footprint's bounding-box centre, so map
 // coordinates keep their precision.
 #include "geometry/roof.hpp"
+#include "geometry/boolean2d.hpp"
 #include "geometry/polygon.hpp"
 
 #include <algorithm>
@@ -43,6 +44,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -710,13 +712,18 @@ std::vector<vec3> without_repeats(const std::vector<vec3>& loop, double eps) {
     return out;
 }
 
-// The eave corner at vertex i for overhang h: where the lines of edges i-1
-// and i, pushed outwards by h, meet; it lies at height -h tan(a) on both planes.
-vec3 eave_corner(const Skeleton& sk, std::size_t i, double h, double tan_a) {
-    if (h <= 0.0) return vec3(sk.polygon[i], 0.0);
+// The eave corner at vertex i: where the lines of edges i-1 and i, pushed
+// outwards by h_prev and h_next, meet; at height z (the plane's eave height).
+vec3 eave_corner(const Skeleton& sk, std::size_t i, double h_prev, double h_next, double z) {
+    if (h_prev <= 0.0 && h_next <= 0.0) return vec3(sk.polygon[i], 0.0);
     const std::size_t n = sk.polygon.size();
-    const vec2 vel = vertex_velocity(sk.lines[(i + n - 1) % n], sk.lines[i]).value_or(vec2(0.0));
-    return vec3(sk.polygon[i] - h * vel, -h * tan_a);
+    const EdgeLine& a = sk.lines[(i + n - 1) % n];
+    const EdgeLine& b = sk.lines[i];
+    const double det = cross2(a.n, b.n);
+    if (std::abs(det) <= kParallel) return vec3(sk.polygon[i] - a.n * h_prev, z);
+    const double ka = a.c - h_prev, kb = b.c - h_next;  // dot(n, p) = k on each pushed line
+    const vec2 p((ka * b.n.y - kb * a.n.y) / det, (a.n.x * kb - b.n.x * ka) / det);
+    return vec3(p, z);
 }
 
 // A gable end: the ridge end above the wall, and where the roof stops after
@@ -783,21 +790,23 @@ std::vector<std::optional<GableEnd>> choose_gables(const Skeleton& sk, double h,
 }
 
 // The sloped roof face of edge f: its skeleton face, moved out to the eave
-// line by the overhang, and, where a neighbour is a gable, stretched along
-// the ridge to the wall. The hip apex stays in the loop, so the two faces
-// beside a gable share out its triangle exactly whatever meets at the apex.
-std::vector<vec3> sloped_face(const Skeleton& sk, std::size_t f, double h, double tan_a,
+// line by the overhang hx (and, next to a gable, to the gable line pushed by
+// hy), and, where a neighbour is a gable, stretched along the ridge to the
+// wall. The hip apex stays in the loop, so the two faces beside a gable
+// share out its triangle exactly whatever meets at the apex.
+std::vector<vec3> sloped_face(const Skeleton& sk, std::size_t f, double hx, double hy, double tan_a,
                               const std::vector<std::optional<GableEnd>>& gables, double eps) {
     const std::size_t n = sk.polygon.size(), next = (f + 1) % n, prev = (f + n - 1) % n;
     const std::vector<int>& loop = sk.faces[f];
     const std::optional<GableEnd>& gn = gables[next];
     const std::optional<GableEnd>& gp = gables[prev];
-    std::vector<vec3> out{eave_corner(sk, f, h, tan_a), eave_corner(sk, next, h, tan_a)};
+    const double z = -hx * tan_a;
+    std::vector<vec3> out{eave_corner(sk, f, gp ? hy : hx, hx, z), eave_corner(sk, next, hx, gn ? hy : hx, z)};
     if (gn) out.push_back(gn->roof_apex);
-    else if (h > 0.0) out.push_back(vec3(sk.polygon[next], 0.0));  // on the hip arc, shared with the neighbour
+    else if (hx > 0.0) out.push_back(vec3(sk.polygon[next], 0.0));  // on the hip arc, shared with the neighbour
     for (std::size_t k = 2; k < loop.size(); ++k) out.push_back(lift(sk.nodes[loop[k]], tan_a));
     if (gp) out.push_back(gp->roof_apex);
-    else if (h > 0.0) out.push_back(vec3(sk.polygon[f], 0.0));
+    else if (hx > 0.0) out.push_back(vec3(sk.polygon[f], 0.0));
     return without_repeats(out, eps);
 }
 
@@ -843,25 +852,57 @@ bool valid_angle(double angle_deg) { return std::isfinite(angle_deg) && angle_de
 
 double clamped_overhang(double overhang) { return std::isfinite(overhang) && overhang > 0.0 ? overhang : 0.0; }
 
-std::vector<Face> skeleton_roof(const CleanFootprint& fp, const RoofParams& params, bool gable) {
-    if (!valid_angle(params.angle_deg)) return {};
+double max_node_time(const Skeleton& sk) {
+    double t = 0.0;
+    for (const SkelNode& nd : sk.nodes) t = std::max(t, nd.t);
+    return t;
+}
+
+// Every vertex above the eaves (a ridge or hip junction) at the mean of their heights.
+void make_even(std::vector<Face>& faces, double eps) {
+    std::map<vec3, int, Vec3Less> ridge;
+    for (const Face& f : faces)
+        for (const vec3& q : f.outer)
+            if (q.z > eps) ridge.emplace(q, 0);
+    if (ridge.empty()) return;
+    double sum = 0.0;
+    for (const auto& [q, unused] : ridge) sum += q.z;
+    const double mean = sum / double(ridge.size());
+    for (Face& f : faces)
+        for (vec3& q : f.outer)
+            if (q.z > eps) q.z = mean;
+}
+
+std::vector<Face> skeleton_roof(const CleanFootprint& fp, const RoofParams& params, bool gable,
+                                std::vector<RoofPart>* parts) {
+    if (!params.use_height && !valid_angle(params.angle_deg)) return {};
+    if (params.use_height && !(std::isfinite(params.height) && params.height > 0.0)) return {};
     const std::optional<Skeleton> sk = straight_skeleton(fp.pts, fp.eps);
     if (!sk) return {};
-    const double tan_a = slope_tangent(params.angle_deg);
-    const double h = clamped_overhang(params.overhang);
+    double tan_a = slope_tangent(params.angle_deg);
+    if (params.use_height) {
+        const double t = max_node_time(*sk);
+        if (!(t > fp.eps)) return {};
+        tan_a = params.height / t;  // the highest ridge at the height
+    }
+    double hx = clamped_overhang(params.overhang);
+    if (params.overhang_on_slope) hx /= std::sqrt(1.0 + tan_a * tan_a);  // x cos(angle)
+    const double hy = params.overhang_gable >= 0.0 ? clamped_overhang(params.overhang_gable) : hx;
     const std::size_t n = sk->polygon.size();
     const std::vector<std::optional<GableEnd>> gables =
-        gable ? choose_gables(*sk, h, tan_a, fp.eps) : std::vector<std::optional<GableEnd>>(n);
+        gable ? choose_gables(*sk, hy, tan_a, fp.eps) : std::vector<std::optional<GableEnd>>(n);
     std::vector<Face> faces;
     for (std::size_t f = 0; f < n; ++f) {
         if (gables[f]) {
             faces.push_back(make_face({vec3(sk->polygon[f], 0.0), vec3(sk->polygon[(f + 1) % n], 0.0),
                                        gables[f]->wall_apex}));
         } else {
-            faces.push_back(make_face(sloped_face(*sk, f, h, tan_a, gables, fp.eps)));
+            faces.push_back(make_face(sloped_face(*sk, f, hx, hy, tan_a, gables, fp.eps)));
         }
+        if (parts) parts->push_back(gables[f] ? RoofPart::GableEnd : RoofPart::Plane);
     }
     remove_straight_vertices(faces, fp.eps);
+    if (params.even) make_even(faces, fp.eps);
     return faces;
 }
 
@@ -901,7 +942,25 @@ void add_wall(std::vector<Face>& out, const vec2& a, const vec2& b, double ha, d
     if (loop.size() >= 3) out.push_back(make_face(std::move(loop)));
 }
 
-std::vector<Face> shed_roof(const std::vector<vec2>& raw, const CleanFootprint& fp, const RoofParams& params) {
+// Holes shifted to the footprint's origin, without repeated points,
+// clockwise; degenerate ones dropped.
+std::vector<std::vector<vec2>> clean_holes(const std::vector<std::vector<vec2>>& holes, const CleanFootprint& fp) {
+    std::vector<std::vector<vec2>> out;
+    for (const auto& h : holes) {
+        if (!all_finite(h)) continue;
+        std::vector<vec2> q;
+        for (const vec2& p : h) q.push_back(p - fp.origin);
+        remove_duplicates(q, fp.eps);
+        if (q.size() < 3 || std::abs(signed_area(q)) <= fp.eps * perimeter(q)) continue;
+        if (signed_area(q) > 0.0) std::reverse(q.begin(), q.end());
+        out.push_back(std::move(q));
+    }
+    return out;
+}
+
+std::vector<Face> shed_roof(const std::vector<vec2>& raw, const CleanFootprint& fp,
+                            const std::vector<std::vector<vec2>>& holes, const RoofParams& params,
+                            std::vector<RoofPart>* parts) {
     const std::optional<EdgeLine> line = shed_line(raw, params.shed_edge, fp.origin, fp.eps);
     if (!line) return {};
     double tan_a = 0.0;
@@ -914,75 +973,285 @@ std::vector<Face> shed_roof(const std::vector<vec2>& raw, const CleanFootprint& 
         if (!valid_angle(params.angle_deg)) return {};
         tan_a = slope_tangent(params.angle_deg);
     }
-    const std::size_t n = fp.pts.size();
-    std::vector<double> z(n);
-    std::vector<vec3> top;
-    for (std::size_t i = 0; i < n; ++i) {
-        z[i] = offset_of(*line, fp.pts[i]) * tan_a;
-        top.push_back(vec3(fp.pts[i], z[i]));
-    }
-    std::vector<Face> faces{make_face(std::move(top))};
-    for (std::size_t i = 0; i < n; ++i) add_wall(faces, fp.pts[i], fp.pts[(i + 1) % n], z[i], z[(i + 1) % n], fp.eps);
+    auto lifted = [&](const std::vector<vec2>& loop) {
+        std::vector<vec3> r;
+        for (const vec2& p : loop) r.push_back(vec3(p, offset_of(*line, p) * tan_a));
+        return r;
+    };
+    Face top = make_face(lifted(fp.pts));
+    for (const auto& h : holes) top.holes.push_back(lifted(h));
+    std::vector<Face> faces{std::move(top)};
+    if (parts) parts->push_back(RoofPart::Plane);
+    auto walls = [&](const std::vector<vec2>& loop, RoofPart part) {
+        const std::size_t n = loop.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t before = faces.size();
+            const vec2 &a = loop[i], &b = loop[(i + 1) % n];
+            add_wall(faces, a, b, offset_of(*line, a) * tan_a, offset_of(*line, b) * tan_a, fp.eps);
+            if (parts) parts->resize(parts->size() + (faces.size() - before), part);
+        }
+    };
+    walls(fp.pts, RoofPart::Wall);
+    for (const auto& h : holes) walls(h, RoofPart::WallInner);
     return faces;
 }
 
-vec2 area_centroid(const std::vector<vec2>& p) {
-    vec2 sum(0.0);
-    double twice_area = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const vec2& a = p[i];
-        const vec2& b = p[(i + 1) % p.size()];
-        const double w = cross2(a, b);  // footprints are centred on the origin
-        sum += (a + b) * w;
-        twice_area += w;
-    }
-    return sum / (3.0 * twice_area);
-}
-
-std::vector<Face> pyramid_roof(const CleanFootprint& fp, const RoofParams& params) {
-    const vec2 c = area_centroid(fp.pts);
+std::vector<Face> pyramid_roof(const CleanFootprint& fp, const RoofParams& params, std::vector<RoofPart>* parts) {
+    // The apex stands over the mean of the corners; by angle, the first roof
+    // triangle rises at the angle (its edge's line is the apex's distance away).
     const std::size_t n = fp.pts.size();
+    vec2 c(0.0);
+    for (const vec2& p : fp.pts) c += p;
+    c /= double(n);
     double height = 0.0;
     if (params.use_height) {
         if (!std::isfinite(params.height) || params.height < 0.0) return {};
         height = params.height;
     } else {
         if (!valid_angle(params.angle_deg)) return {};
-        double nearest = kInf;
-        for (std::size_t i = 0; i < n; ++i)
-            nearest = std::min(nearest, point_segment_distance(c, fp.pts[i], fp.pts[(i + 1) % n]));
-        height = nearest * slope_tangent(params.angle_deg);
+        const EdgeLine first = edge_lines(fp.pts)[0];
+        height = std::abs(offset_of(first, c)) * slope_tangent(params.angle_deg);
     }
     const vec3 apex(c, height);
     std::vector<Face> faces;
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < n; ++i) {
         faces.push_back(make_face({vec3(fp.pts[i], 0.0), vec3(fp.pts[(i + 1) % n], 0.0), apex}));
+        if (parts) parts->push_back(RoofPart::Plane);
+    }
     return faces;
 }
 
+// Ridge roofs: two planes meeting in one ridge along ridge_dir, halfway
+// across the footprint, each rising from the footprint's far side at the
+// angle; the footprint's outline is lifted onto them, and vertical walls
+// close the gap between outline and planes. An overhang grows the planes'
+// outline edge by edge (the eave sides by the eave overhang, the sides
+// across the ridge by the gable overhang) while the walls stay on the footprint.
+std::vector<Face> ridge_roof(const CleanFootprint& fp, const std::vector<std::vector<vec2>>& holes,
+                             const RoofParams& params, std::vector<RoofPart>* parts) {
+    vec2 u = params.ridge_dir;
+    if (!(glm::length(u) > 1e-12) || !all_finite({u})) u = vec2(1.0, 0.0);
+    u = glm::normalize(u);
+    const vec2 w(-u.y, u.x);
+    double wmin = kInf, wmax = -kInf;
+    for (const vec2& p : fp.pts) wmin = std::min(wmin, glm::dot(p, w)), wmax = std::max(wmax, glm::dot(p, w));
+    const double half = 0.5 * (wmax - wmin), wmid = 0.5 * (wmax + wmin);
+    if (!(half > fp.eps)) return {};
+    double tan_a = 0.0;
+    if (params.use_height) {
+        if (!(std::isfinite(params.height) && params.height > 0.0)) return {};
+        tan_a = params.height / half;
+    } else {
+        if (!valid_angle(params.angle_deg)) return {};
+        tan_a = slope_tangent(params.angle_deg);
+    }
+    auto z_at = [&](const vec2& p) {
+        const double s = glm::dot(p, w);
+        return tan_a * std::min(s - wmin, wmax - s);
+    };
+    // The planes' outline, grown by the overhangs.
+    double hx = clamped_overhang(params.overhang);
+    if (params.overhang_on_slope) hx /= std::sqrt(1.0 + tan_a * tan_a);
+    const double hy = params.overhang_gable >= 0.0 ? clamped_overhang(params.overhang_gable) : hx;
+    std::vector<vec2> grown = fp.pts;
+    if (hx > 0.0 || hy > 0.0) {
+        const std::vector<EdgeLine> lines = edge_lines(fp.pts);
+        const std::size_t n = lines.size();
+        std::vector<double> push(n);
+        for (std::size_t i = 0; i < n; ++i)
+            push[i] = std::abs(glm::dot(lines[i].n, w)) * hx + std::abs(glm::dot(lines[i].n, u)) * hy;
+        for (std::size_t i = 0; i < n; ++i) {
+            const EdgeLine& a = lines[(i + n - 1) % n];
+            const EdgeLine& b = lines[i];
+            const double det = cross2(a.n, b.n);
+            const double ka = a.c - push[(i + n - 1) % n], kb = b.c - push[i];
+            grown[i] = std::abs(det) <= kParallel ? fp.pts[i] - a.n * push[i]
+                                                  : vec2((ka * b.n.y - kb * a.n.y) / det, (a.n.x * kb - b.n.x * ka) / det);
+        }
+    }
+    Polygon outline{grown, holes};
+    const double big = 4.0 * (glm::length(fp.eps / kRelEps * vec2(1.0)) + hx + hy) + 1.0;
+    auto half_plane = [&](double s0, double s1) {
+        // The band s0 <= dot(p, w) <= s1, long along u.
+        return Polygon{{u * -big + w * s0, u * big + w * s0, u * big + w * s1, u * -big + w * s1}, {}};
+    };
+    std::vector<Face> faces;
+    for (const auto& band : {half_plane(wmid - big, wmid), half_plane(wmid, wmid + big)}) {
+        for (const Polygon& piece : boolean({outline}, {band}, BoolOp::Intersection)) {
+            Face f;
+            for (const vec2& p : piece.outer) f.outer.push_back(vec3(p, z_at(p)));
+            for (const auto& h : piece.holes) {
+                f.holes.emplace_back();
+                for (const vec2& p : h) f.holes.back().push_back(vec3(p, z_at(p)));
+            }
+            faces.push_back(std::move(f));
+            if (parts) parts->push_back(RoofPart::Plane);
+        }
+    }
+    // Walls: a, b, then the roof above them back to a (through the ridge where the edge crosses it).
+    auto walls = [&](const std::vector<vec2>& loop, RoofPart part) {
+        const std::size_t n = loop.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec2 &a = loop[i], &b = loop[(i + 1) % n];
+            std::vector<vec3> q{vec3(a, 0.0), vec3(b, 0.0), vec3(b, z_at(b))};
+            const double sa = glm::dot(a, w) - wmid, sb = glm::dot(b, w) - wmid;
+            if ((sa < 0.0 && sb > 0.0) || (sa > 0.0 && sb < 0.0)) {
+                const vec2 c = a + (b - a) * (sa / (sa - sb));
+                q.push_back(vec3(c, z_at(c)));
+            }
+            q.push_back(vec3(a, z_at(a)));
+            std::vector<vec3> loop3 = without_repeats(q, fp.eps);
+            if (loop3.size() < 3 || glm::length(glm::cross(loop3[1] - loop3[0], loop3[2] - loop3[0])) <= fp.eps * fp.eps)
+                continue;
+            bool flat = true;
+            for (const vec3& p : loop3) flat = flat && std::abs(p.z) <= fp.eps;
+            if (flat) continue;
+            faces.push_back(make_face(std::move(loop3)));
+            if (parts) parts->push_back(part);
+        }
+    };
+    walls(fp.pts, RoofPart::Wall);
+    for (const auto& h : holes) walls(h, RoofPart::WallInner);
+    return faces;
+}
+
+// Quantized positions: the faces of a roof meet in points computed along
+// different paths (the skeleton, the booleans, the bottom given as input).
+struct PointKey {
+    long long x, y, z;
+    bool operator<(const PointKey& o) const { return std::tie(x, y, z) < std::tie(o.x, o.y, o.z); }
+    bool operator==(const PointKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
 }  // namespace
 
-std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params, std::string* why) {
+std::vector<std::vector<RoofEdge>> classify_roof_edges(const std::vector<Face>& faces, const std::vector<bool>& plane) {
+    std::vector<std::vector<RoofEdge>> out(faces.size());
+    double size = 0.0;
+    for (const Face& f : faces)
+        for (const vec3& q : f.outer) size = std::max({size, std::abs(q.x), std::abs(q.y), std::abs(q.z)});
+    const double grid = std::max(size, 1.0) * 1e-7;
+    auto key = [&](const vec3& q) {
+        return PointKey{std::llround(q.x / grid), std::llround(q.y / grid), std::llround(q.z / grid)};
+    };
+    using EdgeKey = std::pair<PointKey, PointKey>;
+    auto edge_key = [&](const vec3& a, const vec3& b) {
+        PointKey ka = key(a), kb = key(b);
+        return kb < ka ? EdgeKey{kb, ka} : EdgeKey{ka, kb};
+    };
+    auto loops_of = [](const Face& f) {
+        std::vector<const std::vector<vec3>*> l{&f.outer};
+        for (const auto& h : f.holes) l.push_back(&h);
+        return l;
+    };
+    // Which roof planes have each edge.
+    std::map<EdgeKey, std::vector<std::size_t>> planes_of;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        if (!plane[i]) continue;
+        for (const auto* loop : loops_of(faces[i]))
+            for (std::size_t k = 0; k < loop->size(); ++k)
+                planes_of[edge_key((*loop)[k], (*loop)[(k + 1) % loop->size()])].push_back(i);
+    }
+    const double tol = grid * 10.0;
+    std::map<EdgeKey, RoofEdge> cls;
+    std::map<PointKey, bool> on_eave;
+    // Eaves and valleys first; hips need the eaves' ends.
+    for (const auto& [ek, fs] : planes_of) {
+        const std::size_t f0 = fs[0];
+        // Recover the edge's points from the first face that has it.
+        vec3 a(0.0), b(0.0);
+        for (const auto* loop : loops_of(faces[f0]))
+            for (std::size_t k = 0; k < loop->size(); ++k)
+                if (edge_key((*loop)[k], (*loop)[(k + 1) % loop->size()]) == ek) a = (*loop)[k], b = (*loop)[(k + 1) % loop->size()];
+        if (fs.size() == 1) {
+            double zmin = kInf;
+            for (const vec3& q : faces[f0].outer) zmin = std::min(zmin, q.z);
+            const bool eave = std::abs(a.z - b.z) <= tol && std::min(a.z, b.z) <= zmin + tol;
+            cls[ek] = eave ? RoofEdge::Eave : RoofEdge::None;
+            if (eave) on_eave[ek.first] = on_eave[ek.second] = true;
+            continue;
+        }
+        // Concave when the other plane rises above this one's plane.
+        const vec3 na = normal(faces[f0].outer);
+        const Face& other = faces[fs[1]];
+        double above = 0.0;
+        for (const vec3& q : other.outer) {
+            const double s = glm::dot(q - a, na);
+            if (std::abs(s) > std::abs(above)) above = s;
+        }
+        cls[ek] = above > tol ? RoofEdge::Valley : RoofEdge::Ridge;
+    }
+    for (auto& [ek, c] : cls)
+        if (c == RoofEdge::Ridge && planes_of[ek].size() > 1 && (on_eave.count(ek.first) || on_eave.count(ek.second)))
+            c = RoofEdge::Hip;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        for (const auto* loop : loops_of(faces[i]))
+            for (std::size_t k = 0; k < loop->size(); ++k) {
+                auto it = cls.find(edge_key((*loop)[k], (*loop)[(k + 1) % loop->size()]));
+                RoofEdge c = it == cls.end() ? RoofEdge::None : it->second;
+                if (!plane[i] && c != RoofEdge::Eave) c = RoofEdge::None;
+                out[i].push_back(c);
+            }
+    }
+    return out;
+}
+
+RoofMesh build_roof_mesh(const std::vector<vec2>& footprint, const std::vector<std::vector<vec2>>& holes,
+                         const RoofParams& params, std::string* why) {
+    RoofMesh out;
     std::string reason;
     const std::optional<CleanFootprint> fp = clean_footprint(footprint, reason);
     if (!fp) {
         if (why) *why = reason;
-        return {};
+        return out;
     }
+    const std::vector<std::vector<vec2>> hs = clean_holes(holes, *fp);
     std::vector<Face> faces;
+    std::vector<RoofPart> parts;
     switch (params.kind) {
-        case RoofKind::Hip: faces = skeleton_roof(*fp, params, false); break;
-        case RoofKind::Gable: faces = skeleton_roof(*fp, params, true); break;
-        case RoofKind::Shed: faces = shed_roof(footprint, *fp, params); break;
-        case RoofKind::Pyramid: faces = pyramid_roof(*fp, params); break;
+        case RoofKind::Hip: faces = skeleton_roof(*fp, params, false, &parts); break;
+        case RoofKind::Gable: faces = skeleton_roof(*fp, params, true, &parts); break;
+        case RoofKind::Shed: faces = shed_roof(footprint, *fp, hs, params, &parts); break;
+        case RoofKind::Pyramid: faces = pyramid_roof(*fp, params, &parts); break;
+        case RoofKind::Ridge: faces = ridge_roof(*fp, hs, params, &parts); break;
     }
-    if (faces.empty() && why)
-        *why = "no roof fits the footprint with these parameters (an angle of 0 or 90 degrees or more, a negative "
-               "height, or a footprint the skeleton cannot resolve)";
+    if (faces.empty()) {
+        if (why)
+            *why = "no roof fits the footprint with these parameters (an angle of 0 or 90 degrees or more, a "
+                   "negative height, or a footprint the skeleton cannot resolve)";
+        return out;
+    }
     const vec3 shift(fp->origin, 0.0);
-    for (Face& f : faces)
+    for (Face& f : faces) {
         for (vec3& q : f.outer) q += shift;
-    return faces;
+        for (auto& h : f.holes)
+            for (vec3& q : h) q += shift;
+    }
+    // The bottom, as given, turned over from its first vertex.
+    auto turned = [](const std::vector<vec2>& loop) {
+        std::vector<vec3> r;
+        for (std::size_t k = 0; k < loop.size(); ++k) r.push_back(vec3(loop[k == 0 ? 0 : loop.size() - k], 0.0));
+        return r;
+    };
+    Face bottom = make_face(turned(footprint));
+    for (const auto& h : holes) bottom.holes.push_back(turned(h));
+    out.faces.push_back(std::move(bottom));
+    out.parts.push_back(RoofPart::Bottom);
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        out.faces.push_back(std::move(faces[i]));
+        out.parts.push_back(parts[i]);
+    }
+    std::vector<bool> plane;
+    for (RoofPart p : out.parts) plane.push_back(p == RoofPart::Plane);
+    out.edges = classify_roof_edges(out.faces, plane);
+    return out;
+}
+
+std::vector<Face> build_roof(const std::vector<vec2>& footprint, const RoofParams& params, std::string* why) {
+    RoofMesh m = build_roof_mesh(footprint, {}, params, why);
+    if (m.faces.empty()) return {};
+    m.faces.erase(m.faces.begin());  // the bottom
+    return std::move(m.faces);
 }
 
 }  // namespace proclod::geometry

@@ -4,22 +4,73 @@
 #include "proclod/geometry.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace proclod::geometry {
 
-enum class RoofKind { Gable, Hip, Shed, Pyramid };
+enum class RoofKind { Gable, Hip, Shed, Pyramid, Ridge };
 
 struct RoofParams {
     RoofKind kind = RoofKind::Hip;
-    double angle_deg = 30.0;   ///< slope of the roof planes; for Pyramid and Shed may be replaced by height
-    double overhang = 0.0;     ///< horizontal overhang (hip/gable), >= 0
+    double angle_deg = 30.0;   ///< slope of the roof planes, unless use_height
+    /// Eave overhang (hip, gable, and ridge roofs with ridge_dir), >= 0:
+    /// horizontal, or measured on the roof plane when overhang_on_slope.
+    double overhang = 0.0;
+    bool overhang_on_slope = false;
+    /// Gable roofs: the overhang beyond the gable walls, along the ridges
+    /// (horizontal); < 0: the same as the eave overhang.
+    double overhang_gable = -1.0;
+    /// Hip and gable roofs: every ridge vertex at the mean ridge height (the
+    /// roof planes are then not planar).
+    bool even = false;
     int shed_edge = 0;         ///< roofShed: index of the footprint edge that stays at height 0
-    bool use_height = false;   ///< roofPyramid(byHeight, h) / roofShed(byHeight, h)
+    /// Ridge roofs: the direction of the one ridge (need not be unit).
+    vec2 ridge_dir{1.0, 0.0};
+    /// The height of the roof's top instead of the angle: hip and gable (the
+    /// highest ridge), shed (the far corner), pyramid (the apex), ridge (the ridge).
+    bool use_height = false;
     double height = 0.0;
 };
+
+/// What a face of a roof is.
+enum class RoofPart : std::uint8_t {
+    Bottom,     ///< the footprint, facing down
+    Plane,      ///< a sloped roof plane
+    GableEnd,   ///< a gable roof's vertical end wall
+    Wall,       ///< a vertical wall between an outer footprint edge and a shed or ridge roof
+    WallInner,  ///< the same on a hole's edge
+};
+
+/// The class of a roof edge, over the roof planes: Eave, a horizontal border
+/// edge at the bottom of its plane; Valley, a shared edge where the two
+/// planes form a concavity; Hip, another shared edge with an end on an eave;
+/// Ridge, the other shared edges; None, the rest (rakes, walls' edges). An
+/// edge of a non-plane face that is also an eave is an Eave there too.
+enum class RoofEdge : std::uint8_t { None, Eave, Hip, Valley, Ridge };
+
+struct RoofMesh {
+    std::vector<Face> faces;
+    std::vector<RoofPart> parts;  ///< one per face
+    /// Per face, per edge: outer loop edge k from vertex k to k + 1, then the holes'.
+    std::vector<std::vector<RoofEdge>> edges;
+};
+
+/// The roof over `footprint` (simple, counter-clockwise seen from +z,
+/// possibly concave) with `holes` (clockwise), as build_roof makes it, and
+/// first the bottom: the footprint and its holes (as given) facing -z, each
+/// loop turned over from its first vertex (v0, vn-1, ..., v1). Shed and ridge
+/// roofs stand on the holes too (with inner walls); hip, gable and pyramid
+/// roofs cover the outer loop only. Empty when build_roof is.
+RoofMesh build_roof_mesh(const std::vector<vec2>& footprint, const std::vector<std::vector<vec2>>& holes,
+                         const RoofParams& params, std::string* why = nullptr);
+
+/// The edge classes of a roof's faces (see RoofEdge): `plane[i]` says
+/// whether face i is a roof plane. Heights along +z.
+std::vector<std::vector<RoofEdge>> classify_roof_edges(const std::vector<Face>& faces,
+                                                       const std::vector<bool>& plane);
 
 /// The roof over `footprint`, a simple polygon in the xy-plane given
 /// counter-clockwise (seen from +z), possibly concave. Heights go along +z.

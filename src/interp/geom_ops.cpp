@@ -5,6 +5,29 @@
 
 namespace proclod::interp {
 
+const char* face_tag_name(FaceTag tag) {
+    switch (tag) {
+        case FaceTag::None: return "";
+        case FaceTag::ExtrudeBottom: return "extrude.bottom";
+        case FaceTag::ExtrudeSideOuter: return "extrude.side.outer";
+        case FaceTag::ExtrudeSideInner: return "extrude.side.inner";
+        case FaceTag::ExtrudeTop: return "extrude.top";
+        case FaceTag::TaperBottom: return "taper.bottom";
+        case FaceTag::TaperSide: return "taper.side";
+        case FaceTag::RoofBottom: return "roof.bottom";
+        case FaceTag::RoofTop: return "roof.top";
+        case FaceTag::RoofSide: return "roof.side";
+        case FaceTag::RoofSideOuter: return "roof.side.outer";
+        case FaceTag::RoofSideInner: return "roof.side.inner";
+        case FaceTag::EnvelopeBottom: return "envelope.bottom";
+        case FaceTag::EnvelopeSideBase: return "envelope.side.base";
+        case FaceTag::EnvelopeSideSlope: return "envelope.side.slope";
+        case FaceTag::EnvelopeSideInner: return "envelope.side.inner";
+        case FaceTag::EnvelopeTop: return "envelope.top";
+    }
+    return "";
+}
+
 Box3 geometry_bounds(const Geometry& g) {
     Box3 b;
     if (g.asset) {
@@ -55,6 +78,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
         out.asset_xform = m * g.asset_xform;
         return out;
     }
+    out.labels = g.labels;
     out.poly.faces.reserve(g.poly.faces.size());
     for (const Face& f : g.poly.faces) {
         Face nf;
@@ -66,6 +90,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
             for (const vec3& p : h) nh.push_back(vec3(m * glm::dvec4(p, 1.0)));
             nf.holes.push_back(std::move(nh));
         }
+        nf.uvs = f.uvs;  // coordinates belong to the vertices: a transform keeps them
         out.poly.faces.push_back(std::move(nf));
     }
     return out;
@@ -91,6 +116,16 @@ void realign_scope(Shape& s, const mat3& axes) {
 }
 
 void fit_scope_to_geometry(Shape& s) { realign_scope(s, mat3(1.0)); }
+
+mat3 axes_keeping_x(const vec3& y) {
+    vec3 x(0.0);
+    for (const vec3& c : {vec3(1, 0, 0), vec3(0, 0, 1), vec3(0, 1, 0)}) {
+        x = c - y * glm::dot(c, y);
+        if (glm::length(x) > 1e-9) break;
+    }
+    x = glm::normalize(x);
+    return mat3(x, y, glm::cross(x, y));
+}
 
 /// Applies an affine map (scope frame -> scope frame) to the geometry.
 void transform_geometry(Shape& s, const mat4& m) {

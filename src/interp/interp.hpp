@@ -26,6 +26,44 @@ namespace proclod::interp {
 /// that made it (Deriver::shape_finite).
 constexpr double kMaxCoordinate = 1e12;
 
+/// The semantic component tag CGA gives a face an operation made
+/// (extrude's "extrude.top", a roof's "roof.side" ...; face_tag_name).
+enum class FaceTag : std::uint8_t {
+    None,
+    ExtrudeBottom, ExtrudeSideOuter, ExtrudeSideInner, ExtrudeTop,
+    TaperBottom, TaperSide,
+    RoofBottom,     ///< the face the roof stands on, turned over
+    RoofTop,        ///< a roof plane
+    RoofSide,       ///< roofGable's gable end (pediment)
+    RoofSideOuter,  ///< roofShed's and roofRidge's walls on the outer loop
+    RoofSideInner,  ///< ... and on a hole
+    EnvelopeBottom, EnvelopeSideBase, EnvelopeSideSlope, EnvelopeSideInner, EnvelopeTop,
+};
+/// The tag's CGA name ("extrude.side.outer"), or "" for None.
+const char* face_tag_name(FaceTag tag);
+
+/// The class of a roof edge, for comp(e)'s selectors eave, hip, valley and
+/// ridge (classified over the roof planes, FaceTag::RoofTop, only):
+/// Eave: a horizontal border edge of the roof planes at the bottom of its
+/// plane; Valley: an edge two roof planes share where they form a concavity;
+/// Hip: any other shared edge with an end on an eave edge; Ridge: the other
+/// shared edges. Border edges that are not eaves (a gable's rake, a shed's
+/// sides) and the edges of non-roof faces are None, unless the same edge is
+/// an eave of a roof plane (the bottom face shares the eaves when there is
+/// no overhang).
+enum class EdgeClass : std::uint8_t { None, Eave, Hip, Valley, Ridge };
+
+/// What the faces and edges of an operation's geometry are (set by extrude,
+/// taper, envelope and the roofs; comp reads them for its selectors and
+/// isTagged). Faces are in Geometry::poly's order; edges, when present, per
+/// face: edge k of the outer loop runs from vertex k to k + 1, then each
+/// hole's edges in the same way. The classes of an edge are the same on
+/// every face that has it.
+struct ComponentLabels {
+    std::vector<FaceTag> faces;                 ///< one per face
+    std::vector<std::vector<EdgeClass>> edges;  ///< empty, or one list per face
+};
+
 /// Shape geometry in the shape's scope frame: polygons, or an inserted asset
 /// placed by `asset_xform` (asset coordinates -> scope frame).
 struct Geometry {
@@ -34,6 +72,16 @@ struct Geometry {
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
+    /// The operation's labels of poly's faces and edges, or null. Valid only
+    /// while they match the faces (labels_of checks it): an operation that
+    /// makes other faces makes a new Geometry without them; transforms
+    /// (realign_scope, transform_geometry) keep them.
+    std::shared_ptr<const ComponentLabels> labels;
+
+    /// The labels when they describe poly's faces, else null.
+    const ComponentLabels* labels_of() const {
+        return labels && labels->faces.size() == poly.faces.size() ? labels.get() : nullptr;
+    }
 
     bool empty() const { return !asset && poly.faces.empty(); }
 };
@@ -212,6 +260,11 @@ public:
 void realign_scope(Shape& s, const mat3& axes);
 /// Fits the scope to the geometry's bounding box without rotating it.
 void fit_scope_to_geometry(Shape& s);
+/// Scope axes (columns, in the current scope frame) with y along `y` (unit)
+/// and x the current scope x projected onto the plane across y, as CGA's
+/// extrude, taper and roofs set the scope (the current z, then y, when x
+/// is along y); z = x cross y.
+mat3 axes_keeping_x(const vec3& y);
 Box3 geometry_bounds(const Geometry& g);
 /// The polygons of the geometry (an asset's triangles as faces), in the scope frame.
 PolyMesh geometry_faces(const Geometry& g);

@@ -80,6 +80,8 @@ constexpr OpRow kOpHandlers[] = {
     {Op::ReverseNormals, ops::reverse_normals},
     {Op::Footprint, ops::footprint},
     {Op::Envelope, ops::envelope},
+    {Op::RoofRidge, ops::roof_ridge},
+    {Op::Taper, ops::taper},
     {Op::Focus, ops::focus},
     {Op::ConditionalLoD, ops::conditional_lod},
     {Op::InsertLoD, ops::insert_lod},

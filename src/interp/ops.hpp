@@ -44,8 +44,13 @@ bool split(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int dept
 // ---- component split and its selectors (ops_comp.cpp) ----
 bool comp(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
-// ---- polygon operations (ops_polygon.cpp) ----
+// ---- extrusions: extrude, taper, envelope, footprint (ops_extrude.cpp) ----
 bool extrude(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool taper(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool footprint(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool envelope(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- polygon operations (ops_polygon.cpp) ----
 bool offset(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool setback(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool inner_rectangle(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
@@ -53,14 +58,13 @@ bool shape_l(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int de
 bool shape_u(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool shape_o(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool reverse_normals(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
-bool footprint(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
-bool envelope(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- roofs (ops_roof.cpp) ----
 bool roof_gable(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool roof_hip(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool roof_shed(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool roof_pyramid(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool roof_ridge(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- assets and primitives (ops_insert.cpp) ----
 bool insert(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);

@@ -14,45 +14,6 @@ namespace proclod::interp {
 using namespace ast;
 using builtins::Op;
 
-// ---- extrude -----------------------------------------------------------------
-
-bool ops::extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    double h = d.eval_float(*st.args.back(), cur, f);
-    std::string mode = st.args.size() > 1 ? d.eval(*st.args[0], cur, f).as_string() : "face.normal";
-    if (!std::isfinite(h)) {
-        d.shared_.diags.error(st.loc, "extrude height is not a finite number");
-        return false;
-    }
-    if (!cur.geom || cur.geom->poly.faces.empty()) return false;
-    const Face& first = cur.geom->poly.faces[0];
-    vec3 n = geometry::normal(first.outer);
-    if (glm::length(n) < 0.5) {
-        d.shared_.diags.warning(st.loc, "extrude of a degenerate polygon (zero area); nothing extruded");
-        return false;
-    }
-    vec3 dir = n;
-    if (mode.rfind("world.up", 0) == 0) dir = glm::transpose(cur.rot) * vec3(0, 1, 0);
-    // Each face becomes a prism: its n vertices make 2n for the caps and 4n for the sides.
-    if (!d.shape_vertices_ok(6 * geometry::vertex_count(cur.geom->poly), st.loc, "extrude")) return false;
-    PolyMesh m = geometry::extrude(cur.geom->poly, dir, h);
-    if (mode == "world.up.flatTop") {
-        // Flatten the top at the highest base vertex plus h.
-        double top = -1e300;
-        for (const Face& fc : cur.geom->poly.faces)
-            for (const vec3& p : fc.outer) top = std::max(top, glm::dot(p, dir));
-        for (Face& fc : m.faces)
-            for (vec3& p : fc.outer)
-                if (glm::dot(p, dir) > top + 1e-9) p += dir * (top + h - glm::dot(p, dir));
-    }
-    vec3 x = first.outer[1] - first.outer[0];
-    x -= dir * glm::dot(x, dir);
-    if (glm::length(x) < 1e-12) x = std::fabs(dir.x) < 0.9 ? glm::cross(vec3(1, 0, 0), dir) : glm::cross(vec3(0, 0, 1), dir);
-    x = glm::normalize(x);
-    cur.geom = make_poly(std::move(m));
-    realign_scope(cur, mat3(x, dir, glm::cross(x, dir)));
-    return false;
-}
-
 // ---- setback / offset ------------------------------------------------------------
 
 namespace {
@@ -346,20 +307,5 @@ bool ops::reverse_normals(Deriver&, const Stmt&, Shape& cur, const Frame&, int) 
     cur.geom = g;
     return false;
 }
-
-// ---- not supported yet ---------------------------------------------------------------
-
-namespace {
-
-bool unchanged(Deriver& d, const Stmt& st) {
-    d.shared_.diags.warning(st.loc, "operation '" + st.name + "' is not supported yet; the shape is unchanged");
-    return st.has_block;
-}
-
-}  // namespace
-
-bool ops::footprint(Deriver& d, const Stmt& st, Shape&, const Frame&, int) { return unchanged(d, st); }
-
-bool ops::envelope(Deriver& d, const Stmt& st, Shape&, const Frame&, int) { return unchanged(d, st); }
 
 }  // namespace proclod::interp

@@ -1,9 +1,14 @@
-// Roofs: roofGable, roofHip, roofShed and roofPyramid on the first face of
-// the shape (the straight skeleton is in src/geometry/roof.cpp).
+// Roofs: roofGable, roofHip, roofShed, roofPyramid and roofRidge on every
+// face of the shape (the constructions are in src/geometry/roof.cpp). Each
+// face gets its roof in its own plane; the roof geometry is, per face, the
+// face itself turned over (roof.bottom, keeping its texture coordinates)
+// and the roof's faces, labelled with CGA's component tags and, on the
+// edges, eave / hip / valley / ridge (ComponentLabels) for comp.
 #include "interp/numbers.hpp"
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
 #include "geometry/roof.hpp"
 
 #include <algorithm>
@@ -15,71 +20,233 @@ using namespace ast;
 
 namespace {
 
-bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::RoofKind kind) {
-    if (!cur.geom || cur.geom->poly.faces.empty()) return false;
-    const Face& base = cur.geom->poly.faces[0];
-    vec3 n = geometry::normal(base.outer);
-    if (glm::length(n) < 0.5) {
-        d.shared_.diags.warning(st.loc, "roof on a degenerate polygon (zero area); no roof made");
-        return false;
+FaceTag tag_of(geometry::RoofPart part, geometry::RoofKind kind) {
+    switch (part) {
+        case geometry::RoofPart::Bottom: return FaceTag::RoofBottom;
+        case geometry::RoofPart::Plane: return FaceTag::RoofTop;
+        case geometry::RoofPart::GableEnd: return FaceTag::RoofSide;
+        case geometry::RoofPart::Wall:
+            // roofGable with an edge index builds its gable ends as walls.
+            return kind == geometry::RoofKind::Gable ? FaceTag::RoofSide : FaceTag::RoofSideOuter;
+        case geometry::RoofPart::WallInner: return FaceTag::RoofSideInner;
     }
-    // Work in the base polygon's frame: x along its first edge, z up the normal.
-    vec3 x = base.outer[1] - base.outer[0];
-    x -= n * glm::dot(x, n);
-    x = glm::normalize(x);
-    vec3 y = glm::cross(n, x);
-    vec3 o = base.outer[0];
-    std::vector<vec2> fp;
-    for (const vec3& p : base.outer) fp.emplace_back(glm::dot(p - o, x), glm::dot(p - o, y));
-    geometry::RoofParams rp;
+    return FaceTag::None;
+}
+
+EdgeClass class_of(geometry::RoofEdge e) {
+    switch (e) {
+        case geometry::RoofEdge::None: return EdgeClass::None;
+        case geometry::RoofEdge::Eave: return EdgeClass::Eave;
+        case geometry::RoofEdge::Hip: return EdgeClass::Hip;
+        case geometry::RoofEdge::Valley: return EdgeClass::Valley;
+        case geometry::RoofEdge::Ridge: return EdgeClass::Ridge;
+    }
+    return EdgeClass::None;
+}
+
+/// The face turned over from its first vertex (v0, vn-1, ..., v1), holes
+/// and texture coordinates alike: the roof's bottom.
+Face turned_over(const Face& f) {
+    auto idx = [](std::size_t k, std::size_t n) { return k == 0 ? 0 : n - k; };
+    Face r;
+    auto loop = [&](const std::vector<vec3>& l) {
+        std::vector<vec3> o(l.size());
+        for (std::size_t k = 0; k < l.size(); ++k) o[k] = l[idx(k, l.size())];
+        return o;
+    };
+    r.outer = loop(f.outer);
+    for (const auto& h : f.holes) r.holes.push_back(loop(h));
+    r.uvs.resize(f.uvs.size());
+    for (std::size_t s = 0; s < f.uvs.size(); ++s) {
+        if (f.uvs[s].size() != geometry::vertex_count(f)) continue;
+        std::size_t base = 0;
+        auto put = [&](std::size_t n) {
+            for (std::size_t k = 0; k < n; ++k) r.uvs[s].push_back(f.uvs[s][base + idx(k, n)]);
+            base += n;
+        };
+        put(f.outer.size());
+        for (const auto& h : f.holes) put(h.size());
+    }
+    return r;
+}
+
+/// Reads the optional trailing arguments of a roof operation; false after an error.
+struct RoofArgs {
+    geometry::RoofParams p;
+    bool has_index = false;
+    std::int64_t index = 0;
+};
+
+bool read_args(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::RoofKind kind, RoofArgs& out) {
+    geometry::RoofParams& rp = out.p;
     rp.kind = kind;
+    rp.overhang_on_slope = true;  // CGA measures overhangs on the roof planes
+    rp.overhang_gable = 0.0;
     std::size_t ai = 0;
-    if (!st.args.empty()) {
-        Value a0 = d.eval(*st.args[0], cur, f);
-        if (a0.is_string() && (a0.as_string() == "byHeight" || a0.as_string() == "byAngle")) {
-            rp.use_height = a0.as_string() == "byHeight";
-            ai = 1;
-        }
-    }
-    double v = st.args.size() > ai ? d.eval_float(*st.args[ai], cur, f) : 30.0;
-    if (!std::isfinite(v)) {
-        d.shared_.diags.error(st.loc, "roof angle is not a finite number");
-        return false;
-    }
-    if (rp.use_height) rp.height = v; else rp.angle_deg = v;
-    if (kind == geometry::RoofKind::Hip || kind == geometry::RoofKind::Gable) {
-        if (st.args.size() > ai + 1) {
-            double overhang = 0.0;
-            if (!finite_arg(d, st, ai + 1, cur, f, overhang)) return false;
-            rp.overhang = std::clamp(overhang, 0.0, kMaxCoordinate);
-        }
-    }
-    if (kind == geometry::RoofKind::Shed && st.args.size() > ai + 1) {
-        // The edge index wraps around the footprint (reduced here, in range of an int).
-        const std::optional<std::int64_t> e =
-            to_integer(d.eval_float(*st.args[ai + 1], cur, f), std::numeric_limits<std::int64_t>::min(),
-                       std::numeric_limits<std::int64_t>::max());
-        if (!e) {
-            d.shared_.diags.error(st.loc, "roofShed edge index is not a number");
+    const Value a0 = d.eval(*st.args[0], cur, f);
+    if (a0.is_string()) {
+        if (a0.as_string() != "byHeight" && a0.as_string() != "byAngle") {
+            d.shared_.diags.error(st.args[0]->loc, "'" + st.name + "' takes byAngle or byHeight, got '" +
+                                                       a0.as_string() + "'");
             return false;
         }
-        const std::int64_t n = std::int64_t(std::max<std::size_t>(fp.size(), 1));
-        rp.shed_edge = int(((*e % n) + n) % n);
+        rp.use_height = a0.as_string() == "byHeight";
+        ai = 1;
+    } else if (kind == geometry::RoofKind::Ridge) {
+        d.shared_.diags.error(st.args[0]->loc, "roofRidge takes byAngle or byHeight first");
+        return false;
     }
-    std::string why;
-    std::vector<Face> faces = geometry::build_roof(fp, rp, &why);
-    if (faces.empty()) {
-        d.shared_.diags.warning(st.loc, "'" + st.name + "': " + (why.empty() ? std::string("no roof made") : why) +
-                                            "; no roof made");
+    if (st.args.size() <= ai) {
+        d.shared_.diags.error(st.loc, "'" + st.name + "' needs the " + std::string(rp.use_height ? "height" : "angle"));
+        return false;
     }
+    double v = 0.0;
+    if (!finite_arg(d, st, ai, cur, f, v)) return false;
+    if (rp.use_height) rp.height = v;
+    else rp.angle_deg = v;
+    // The arguments after the value, by operation (the resolver bounds their number).
+    const std::size_t rest = st.args.size() - ai - 1;
+    auto number = [&](std::size_t k, double& x) { return finite_arg(d, st, ai + 1 + k, cur, f, x); };
+    auto index_arg = [&](std::size_t k) {
+        // Any number is an index (it wraps around the outline); NaN is not.
+        const double x = d.eval_float(*st.args[ai + 1 + k], cur, f);
+        const std::optional<std::int64_t> e = to_integer(x, std::numeric_limits<std::int64_t>::min(),
+                                                         std::numeric_limits<std::int64_t>::max());
+        if (!e) {
+            d.shared_.diags.error(st.loc, st.name + " edge index is not a number");
+            return false;
+        }
+        out.has_index = true;
+        out.index = *e;
+        return true;
+    };
+    auto too_many = [&](std::size_t most) {
+        if (rest <= most) return false;
+        d.shared_.diags.error(st.args[ai + 1 + most]->loc, "'" + st.name + "' takes at most " +
+                                                               std::to_string(ai + 1 + most) + " arguments in this form");
+        return true;
+    };
+    switch (kind) {
+        case geometry::RoofKind::Gable: {
+            // (angle, overhangX, overhangY, even, index) or (valueType, value, overhangX, overhangY, even)
+            if (too_many(ai == 0 ? 4 : 3)) return false;
+            if (rest > 0 && !number(0, rp.overhang)) return false;
+            if (rest > 1 && !number(1, rp.overhang_gable)) return false;
+            if (rest > 2) rp.even = d.eval(*st.args[ai + 3], cur, f).as_bool();
+            if (rest > 3 && !index_arg(3)) return false;
+            break;
+        }
+        case geometry::RoofKind::Hip:
+            if (too_many(2)) return false;
+            if (rest > 0 && !number(0, rp.overhang)) return false;
+            if (rest > 1) rp.even = d.eval(*st.args[ai + 2], cur, f).as_bool();
+            break;
+        case geometry::RoofKind::Shed:
+            if (too_many(1)) return false;
+            if (rest > 0 && !index_arg(0)) return false;
+            break;
+        case geometry::RoofKind::Pyramid:
+        case geometry::RoofKind::Ridge:
+            if (too_many(0)) return false;
+            break;
+    }
+    rp.overhang = std::clamp(rp.overhang, 0.0, kMaxCoordinate);
+    rp.overhang_gable = std::clamp(rp.overhang_gable, 0.0, kMaxCoordinate);
+    return true;
+}
+
+bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::RoofKind kind) {
+    RoofArgs args;
+    if (!read_args(d, st, cur, f, kind, args)) return false;
+    if (!cur.geom || cur.geom->empty()) return false;
+    const PolyMesh base = geometry_faces(*cur.geom);
+    if (!d.shape_vertices_ok(8 * geometry::vertex_count(base) + 16, st.loc, st.name.c_str())) return false;
+
+    auto labels = std::make_shared<ComponentLabels>();
     PolyMesh pm;
-    for (Face& fc : faces) {
-        Face w;
-        for (const vec3& p : fc.outer) w.outer.push_back(o + x * p.x + y * p.y + n * p.z);
-        pm.faces.push_back(std::move(w));
+    vec3 first_normal(0.0);
+    std::string why;
+    bool some_failed = false, holes_ignored = false;
+    for (const Face& face : base.faces) {
+        if (face.outer.size() < 3) continue;
+        const vec3 n = geometry::normal(face.outer);
+        if (n == vec3(0.0)) {
+            some_failed = true;
+            why = "a face is degenerate (zero area)";
+            continue;
+        }
+        // The face's frame: x the scope's x projected onto the face (the
+        // ridge of roofRidge runs along it), z along the normal.
+        vec3 x = vec3(1, 0, 0) - n * n.x;
+        if (glm::length(x) < 1e-9) x = face.outer[1] - face.outer[0] - n * glm::dot(face.outer[1] - face.outer[0], n);
+        if (glm::length(x) < 1e-12) continue;
+        x = glm::normalize(x);
+        const vec3 y = glm::cross(n, x);
+        const vec3 o = face.outer[0];
+        auto flat = [&](const std::vector<vec3>& l) {
+            std::vector<vec2> r;
+            r.reserve(l.size());
+            for (const vec3& p : l) r.emplace_back(glm::dot(p - o, x), glm::dot(p - o, y));
+            return r;
+        };
+        const std::vector<vec2> fp = flat(face.outer);
+        std::vector<std::vector<vec2>> holes;
+        for (const auto& h : face.holes) holes.push_back(flat(h));
+        geometry::RoofParams rp = args.p;
+        const std::int64_t nv = std::int64_t(fp.size());
+        if (kind == geometry::RoofKind::Shed && args.has_index) rp.shed_edge = int(((args.index % nv) + nv) % nv);
+        if (kind == geometry::RoofKind::Gable && args.has_index) {
+            // The ridge along the edge: a single-ridge roof with gable walls
+            // (the reference: even is neglected then).
+            const std::size_t e = std::size_t(((args.index % nv) + nv) % nv);
+            rp.kind = geometry::RoofKind::Ridge;
+            rp.ridge_dir = fp[(e + 1) % fp.size()] - fp[e];
+            rp.even = false;
+        }
+        if (!holes.empty() && (rp.kind == geometry::RoofKind::Hip || rp.kind == geometry::RoofKind::Gable ||
+                               rp.kind == geometry::RoofKind::Pyramid))
+            holes_ignored = true;
+        std::string reason;
+        geometry::RoofMesh m = geometry::build_roof_mesh(fp, holes, rp, &reason);
+        if (m.faces.empty()) {
+            some_failed = true;
+            why = reason;
+            continue;
+        }
+        if (pm.faces.empty()) first_normal = n;
+        for (std::size_t i = 0; i < m.faces.size(); ++i) {
+            Face w;
+            if (m.parts[i] == geometry::RoofPart::Bottom) {
+                w = turned_over(face);  // the original face, exactly
+            } else {
+                for (const vec3& p : m.faces[i].outer) w.outer.push_back(o + x * p.x + y * p.y + n * p.z);
+                for (const auto& h : m.faces[i].holes) {
+                    w.holes.emplace_back();
+                    for (const vec3& p : h) w.holes.back().push_back(o + x * p.x + y * p.y + n * p.z);
+                }
+            }
+            pm.faces.push_back(std::move(w));
+            labels->faces.push_back(tag_of(m.parts[i], kind));
+            std::vector<EdgeClass> ec;
+            for (geometry::RoofEdge e : m.edges[i]) ec.push_back(class_of(e));
+            labels->edges.push_back(std::move(ec));
+        }
     }
-    cur.geom = make_poly(std::move(pm));
-    realign_scope(cur, mat3(x, n, glm::cross(x, n)));
+    if (holes_ignored)
+        d.shared_.diags.warning(st.loc, "'" + st.name + "' on a face with holes roofs its outer outline (the holes "
+                                        "are not roofed around)");
+    if (some_failed)
+        d.shared_.diags.warning(st.loc, "'" + st.name + "': " + (why.empty() ? std::string("no roof made") : why) +
+                                            "; no roof made" + (pm.faces.empty() ? "" : " on that face"));
+    if (pm.faces.empty()) {
+        cur.geom = make_poly(PolyMesh{});
+        return false;
+    }
+    auto g = std::make_shared<Geometry>();
+    g->poly = std::move(pm);
+    g->labels = std::move(labels);
+    cur.geom = std::move(g);
+    realign_scope(cur, axes_keeping_x(first_normal));
     return false;
 }
 
@@ -99,6 +266,10 @@ bool ops::roof_shed(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int)
 
 bool ops::roof_pyramid(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     return roof(d, st, cur, f, geometry::RoofKind::Pyramid);
+}
+
+bool ops::roof_ridge(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    return roof(d, st, cur, f, geometry::RoofKind::Ridge);
 }
 
 }  // namespace proclod::interp

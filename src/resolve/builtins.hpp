@@ -13,6 +13,7 @@ enum class Op : int {
     Offset, Setback, InnerRectangle, ShapeL, ShapeU, ShapeO, RoofGable, RoofHip, RoofShed,
     RoofPyramid, Color, Set, Texture, PrimitiveCube, PrimitiveQuad, PrimitiveCylinder,
     PrimitiveSphere, PrimitiveCone, PrimitiveDisk, ReverseNormals, Footprint, Envelope,
+    RoofRidge, Taper,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
     // accepted, no geometric effect

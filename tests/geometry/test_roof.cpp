@@ -519,14 +519,15 @@ TEST(RoofPyramid, ApexAboveCentroidAtNearestEdgeDistance) {
     EXPECT_NEAR(total_projected_area(faces), 200.0, 1e-9);
 }
 
-TEST(RoofPyramid, ByHeightOverAnLUsesTheAreaCentroid) {
+TEST(RoofPyramid, ByHeightOverAnLUsesTheCornersMean) {
     RoofParams p = params(RoofKind::Pyramid, 30.0);
     p.use_height = true;
     p.height = 7.0;
-    // Centroid of the L: (200 (10, 5) + 100 (5, 15)) / 300 = (25/3, 25/3).
+    // CGA: the apex stands over the average of the corners:
+    // (0 + 20 + 20 + 10 + 10 + 0, 0 + 0 + 10 + 10 + 20 + 20) / 6 = (10, 10).
     const std::vector<Face> faces = build_roof(kL, p);
     ASSERT_EQ(faces.size(), 6u);
-    for (const Face& f : faces) EXPECT_TRUE(has_vertex(f, vec3(25.0 / 3.0, 25.0 / 3.0, 7.0)));
+    for (const Face& f : faces) EXPECT_TRUE(has_vertex(f, vec3(10.0, 10.0, 7.0)));
 }
 
 // ---------------------------------------------------------------------------

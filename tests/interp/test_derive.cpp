@@ -309,7 +309,9 @@ TEST(Transforms, TranslateRotateCenter) {
 }
 
 TEST(Roofs, HeightsAndSlopesOnTheMassTop) {
-    // 20 x 30 lot, 6 m mass; the roofs stand on the top face.
+    // 20 x 30 lot, 6 m mass; the roofs stand on the top face. Every roof
+    // keeps the face it stands on as its bottom (CGA's roof.bottom), so
+    // comp(f) finds one face more than the roof planes.
     auto top_height = [](const std::string& roof) {
         Result r = run("Lot --> extrude(6) comp(f) { top : " + roof + " R }\nR --> comp(f) { all : F. }");
         EXPECT_EQ(r.errors, 0);
@@ -317,23 +319,31 @@ TEST(Roofs, HeightsAndSlopesOnTheMassTop) {
     };
     auto [hip, hip_faces] = top_height("roofHip(30)");
     EXPECT_NEAR(hip, 10.0 * std::tan(M_PI / 6), 1e-4);  // half the short side x tan(30)
-    EXPECT_EQ(hip_faces, 4u);
+    EXPECT_EQ(hip_faces, 5u);
     auto [gable, gable_faces] = top_height("roofGable(40)");
     EXPECT_NEAR(gable, 10.0 * std::tan(40 * M_PI / 180), 1e-4);
-    EXPECT_EQ(gable_faces, 4u);  // two slopes, two gable ends
+    EXPECT_EQ(gable_faces, 5u);  // two slopes, two gable ends, the bottom
+    // The apex over the corners' mean; the first triangle (on the first,
+    // 20 m edge, 15 m from the centre) rises at the angle.
     auto [pyr, pyr_faces] = top_height("roofPyramid(45)");
-    EXPECT_NEAR(pyr, 10.0, 1e-4);  // centroid to nearest edge x tan(45)
-    EXPECT_EQ(pyr_faces, 4u);
+    EXPECT_NEAR(pyr, 15.0, 1e-4);
+    EXPECT_EQ(pyr_faces, 5u);
     auto [shed, shed_faces] = top_height("roofShed(20)");
     EXPECT_NEAR(shed, 30.0 * std::tan(20 * M_PI / 180), 1e-4);  // rises across the 30 m depth
     (void)shed_faces;
-    // Every hip face rises at 30 degrees: normal.y = cos(30).
+    // Every hip plane rises at 30 degrees: normal.y = cos(30); the bottom faces down.
     Result r = run("Lot --> extrude(6) comp(f) { top : roofHip(30) R }\nR --> comp(f) { all : F. }");
+    int down = 0;
     for (const Leaf* l : leaves_named(r.model, "F")) {
         const TriMesh& m = r.model.meshes[std::size_t(l->mesh)];
         ASSERT_FALSE(m.normals.empty());
+        if (m.normals[0].y < -0.999f) {
+            ++down;
+            continue;
+        }
         EXPECT_NEAR(m.normals[0].y, std::cos(M_PI / 6), 1e-4);
     }
+    EXPECT_EQ(down, 1);
 }
 
 TEST(Subdivision, OffsetSetbackInnerRectangleShapeL) {
