@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <tuple>
 
 namespace proclod::geometry {
 
@@ -64,21 +63,26 @@ Face turned_keep_first(const Face& f) {
     return r;
 }
 
-/// A side wall key: the undirected base edge and where its ends move.
-using SideKey = std::tuple<vec3, vec3, vec3, vec3>;
-
-struct SideKeyLess {
-    bool operator()(const SideKey& a, const SideKey& b) const {
-        Vec3Less l;
-        if (std::get<0>(a) != std::get<0>(b)) return l(std::get<0>(a), std::get<0>(b));
-        if (std::get<1>(a) != std::get<1>(b)) return l(std::get<1>(a), std::get<1>(b));
-        if (std::get<2>(a) != std::get<2>(b)) return l(std::get<2>(a), std::get<2>(b));
-        return l(std::get<3>(a), std::get<3>(b));
-    }
+/// A side wall: its undirected base edge and where the edge's ends move
+/// (canonical order), and which wall it is (the edge's index in the flat
+/// list of all edges).
+struct SideRec {
+    vec3 a, b, da, db;
+    std::size_t edge;
 };
 
-SideKey side_key(const vec3& a, const vec3& b, const vec3& da, const vec3& db) {
-    return Vec3Less{}(a, b) ? SideKey{a, b, da, db} : SideKey{b, a, db, da};
+bool rec_less(const SideRec& x, const SideRec& y) {
+    Vec3Less l;
+    if (x.a != y.a) return l(x.a, y.a);
+    if (x.b != y.b) return l(x.b, y.b);
+    if (x.da != y.da) return l(x.da, y.da);
+    return l(x.db, y.db);
+}
+
+bool rec_same(const SideRec& x, const SideRec& y) { return x.a == y.a && x.b == y.b && x.da == y.da && x.db == y.db; }
+
+SideRec side_rec(const vec3& a, const vec3& b, const vec3& da, const vec3& db, std::size_t edge) {
+    return Vec3Less{}(a, b) ? SideRec{a, b, da, db, edge} : SideRec{b, a, db, da, edge};
 }
 
 }  // namespace
@@ -171,15 +175,16 @@ Extruded extrude_mesh(const PolyMesh& mesh, const ExtrudeParams& params) {
         return vec3(0.0);
     };
 
-    // Side walls made twice, back to back, are left out: count each.
+    // Side walls made twice, back to back, are left out: sort them all and
+    // mark the walls that occur more than once (by flat edge index).
     const bool several = valid.size() > 1;
-    std::map<SideKey, int, SideKeyLess> side_uses;
     struct FaceDisp {
         std::vector<vec3> outer;
         std::vector<std::vector<vec3>> holes;
         bool flip = false;
     };
     std::vector<FaceDisp> disp(valid.size());
+    std::vector<SideRec> recs;
     for (std::size_t k = 0; k < valid.size(); ++k) {
         const Face& f = mesh.faces[valid[k]];
         const vec3 n = normal(f.outer);
@@ -195,23 +200,36 @@ Extruded extrude_mesh(const PolyMesh& mesh, const ExtrudeParams& params) {
         }
         fd.flip = along < 0.0;
         if (several) {
-            auto count = [&](const std::vector<vec3>& loop, const std::vector<vec3>& d) {
+            auto add = [&](const std::vector<vec3>& loop, const std::vector<vec3>& d) {
                 for (std::size_t i = 0; i < loop.size(); ++i) {
                     const std::size_t j = (i + 1) % loop.size();
-                    ++side_uses[side_key(loop[i], loop[j], d[i], d[j])];
+                    recs.push_back(side_rec(loop[i], loop[j], d[i], d[j], recs.size()));
                 }
             };
-            count(f.outer, fd.outer);
-            for (std::size_t h = 0; h < f.holes.size(); ++h) count(f.holes[h], fd.holes[h]);
+            add(f.outer, fd.outer);
+            for (std::size_t h = 0; h < f.holes.size(); ++h) add(f.holes[h], fd.holes[h]);
         }
     }
+    std::vector<char> lamina(recs.size(), 0);
+    if (several) {
+        std::vector<SideRec> sorted = recs;
+        std::sort(sorted.begin(), sorted.end(), rec_less);
+        for (std::size_t i = 0; i < sorted.size();) {
+            std::size_t j = i + 1;
+            while (j < sorted.size() && rec_same(sorted[i], sorted[j])) ++j;
+            if (j - i > 1)
+                for (std::size_t q = i; q < j; ++q) lamina[sorted[q].edge] = 1;
+            i = j;
+        }
+    }
+    std::size_t edge_counter = 0;  // walks the edges in the order of recs
 
     auto add_sides = [&](const std::vector<vec3>& loop, const std::vector<vec3>& d, bool flip, ExtrudedPart part) {
         for (std::size_t i = 0; i < loop.size(); ++i) {
             const std::size_t j = (i + 1) % loop.size();
             const vec3 &a = loop[i], &b = loop[j];
-            if (a == b) continue;
-            if (several && side_uses[side_key(a, b, d[i], d[j])] > 1) continue;
+            const bool internal = several && lamina[edge_counter++];
+            if (a == b || internal) continue;
             const vec3 a2 = a + d[i], b2 = b + d[j];
             std::vector<vec3> q = flip ? std::vector<vec3>{b, a, a2, b2} : std::vector<vec3>{a, b, b2, a2};
             // A vertex that does not move makes a triangle; one with neither moving, nothing.

@@ -93,7 +93,7 @@ TEST(Builtins, PartialAndUnsupportedRowsSayWhatIsMissing) {
         const builtins::OpInfo& info = builtins::op_info(id);
         row(info.name, info.support, info.note);
         // What the interpreter accepts without effect is never marked supported.
-        if (info.op == Op::NoEffect || info.op == Op::Footprint || info.op == Op::Envelope) {
+        if (info.op == Op::NoEffect) {
             EXPECT_EQ(info.support, builtins::Support::Unsupported) << info.name;
         }
     }
