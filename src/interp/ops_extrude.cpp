@@ -290,17 +290,20 @@ bool ops::envelope(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) 
         if (fc.outer.size() < 3 || n == vec3(0.0)) continue;
         const vec3 H = dir_name == "world.up" ? up : n;
         if (glm::dot(H, n) <= 1e-6) continue;  // a face not facing the direction has no envelope
-        // The prism to maxHeight, cut by each side's sloped plane: points P
-        // with w(P) <= base + tan(angle) * (inward distance from the edge's
-        // line), w measured along H from the face's first vertex.
-        geometry::ExtrudeParams ep;
-        ep.along = geometry::ExtrudeAlong::Direction;
-        ep.direction = H;
-        ep.distance = max_h;
-        PolyMesh solid = geometry::extrude_mesh(PolyMesh{{Face{fc.outer, fc.holes, {}}}}, ep).mesh;
+        // Each edge's limit and the plane it cuts along: points P with
+        // w(P) = dot(H, P - o) <= base + tan(angle) x (inward distance from
+        // the edge's line), i.e. dot(H + t out_n, P) <= base + dot(H, o) + t dot(out_n, a).
         const vec3 o = fc.outer[0];
-        solid = clip_below(solid, H, glm::dot(H, o) + max_h);
-        auto cut_loop = [&](const std::vector<vec3>& loop) {
+        struct Cut {
+            vec3 normal;
+            double k;
+        };
+        std::vector<Cut> cuts;
+        Box3 fb;
+        for (const vec3& q : fc.outer) fb.extend(q);
+        const double diag = glm::length(fb.size());
+        double reach = max_h;  // a sloped side keeps the envelope below base + tan x extent
+        auto edges_of = [&](const std::vector<vec3>& loop) {
             for (std::size_t i = 0; i < loop.size(); ++i, ++edge_index) {
                 const vec3 a = loop[i], b = loop[(i + 1) % loop.size()];
                 vec3 e = b - a;
@@ -324,16 +327,22 @@ bool ops::envelope(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) 
                 }
                 if (lim.angle >= 90.0 - 1e-9) continue;
                 const double t = std::tan(std::max(lim.angle, 0.0) * M_PI / 180.0);
-                // w(P) = dot(H, P - o) <= base + t dot(-out_n, P - a)
-                // <=> dot(H + t out_n, P) <= base + dot(H, o) + t dot(out_n, a).
                 const vec3 N = H + t * out_n;
                 const double L = glm::length(N);
-                const double kk = lim.base + glm::dot(H, o) + t * glm::dot(out_n, a);
-                solid = clip_below(solid, N / L, kk / L);
+                cuts.push_back({N / L, (lim.base + glm::dot(H, o) + t * glm::dot(out_n, a)) / L});
+                reach = std::min(reach, std::max(lim.base, 0.0) + t * diag + 1.0);
             }
         };
-        cut_loop(fc.outer);
-        for (const auto& h : fc.holes) cut_loop(h);
+        edges_of(fc.outer);
+        for (const auto& h : fc.holes) edges_of(h);
+        // The prism to maxHeight (or as high as the slopes allow), cut by each slope.
+        geometry::ExtrudeParams ep;
+        ep.along = geometry::ExtrudeAlong::Direction;
+        ep.direction = H;
+        ep.distance = reach;
+        PolyMesh solid = geometry::extrude_mesh(PolyMesh{{Face{fc.outer, fc.holes, {}}}}, ep).mesh;
+        if (reach >= max_h) solid = clip_below(solid, H, glm::dot(H, o) + max_h);
+        for (const Cut& c : cuts) solid = clip_below(solid, c.normal, c.k);
         for (Face& g : solid.faces) out.faces.push_back(std::move(g));
     }
     // Tags by orientation: along -H the bottom, along +H at the top the top,
