@@ -190,6 +190,11 @@ Deriver::Deriver(Shared& shared, const Lot& lot, std::uint64_t seed, LotResult& 
     initial_.rot = mat3(1.0);
     initial_.origin = vec3(0.0);
     realign_scope(initial_, mat3(x, n, glm::cross(x, n)));
+    // The object frame (initialShape.origin) and the initial pivot: the first
+    // vertex, with the initial scope's axes.
+    object_origin_ = face.outer.empty() ? vec3(0.0) : face.outer[0];
+    object_rot_ = initial_.rot;
+    set_pivot(initial_, object_origin_, object_rot_);
 }
 
 std::uint32_t Deriver::add_tag(std::uint32_t set, std::uint32_t tag) {

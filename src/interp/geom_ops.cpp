@@ -47,6 +47,17 @@ mat4 scope_matrix(const Shape& s) {
     return m;
 }
 
+void set_pivot(Shape& s, const vec3& origin, const mat3& axes) {
+    s.pivot_origin = origin;
+    s.pivot_rot = glm::normalize(glm::quat_cast(axes));
+}
+
+mat4 object_frame(const Deriver& d, const Shape&) {
+    mat4 m(d.object_rot_);
+    m[3] = glm::dvec4(d.object_origin_, 1.0);
+    return m;
+}
+
 static Geometry transformed(const Geometry& g, const mat4& m) {
     Geometry out;
     if (g.asset) {
@@ -66,6 +77,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
             for (const vec3& p : h) nh.push_back(vec3(m * glm::dvec4(p, 1.0)));
             nf.holes.push_back(std::move(nh));
         }
+        nf.uvs = f.uvs;  // texture coordinates stay with their vertices
         out.poly.faces.push_back(std::move(nf));
     }
     return out;

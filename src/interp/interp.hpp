@@ -10,6 +10,8 @@
 #include "grammar/tag_expr.hpp"
 #include "interp/value.hpp"
 
+#include <glm/gtc/quaternion.hpp>
+
 #include <atomic>
 #include <cstdint>
 #include <map>
@@ -66,6 +68,12 @@ struct Shape {
     vec3 prev_origin{0.0};
     mat3 prev_rot{1.0};
     vec3 prev_size{0.0};
+    // The pivot (CGA's pivot; scope.t and scope.r are relative to it): its
+    // origin and axes in world space, 56 bytes copied with the shape. It
+    // starts as the object frame (object_frame); setPivot, comp and the
+    // alignScopeTo* operations move it (set_pivot), nothing else does.
+    vec3 pivot_origin{0.0};
+    glm::dquat pivot_rot{1.0, 0.0, 0.0, 0.0};
     GeometryPtr geom;
     std::shared_ptr<const MaterialState> material;
     std::shared_ptr<const AttrOverrides> overrides;
@@ -196,6 +204,9 @@ public:
     const Lot& lot_;
     LotResult& out_;
     Shape initial_;
+    /// The object frame (initialShape.origin) in world space: see object_frame.
+    vec3 object_origin_{0.0};
+    mat3 object_rot_{1.0};
     std::vector<Value> attr_cache_;
     std::vector<unsigned char> attr_state_;  ///< 0 unset, 1 evaluating, 2 done
     std::uint32_t current_rule_ = 0;  ///< for diagnostics
@@ -218,6 +229,20 @@ PolyMesh geometry_faces(const Geometry& g);
 GeometryPtr make_poly(PolyMesh m);
 /// Local-to-world transform of the shape's scope.
 mat4 scope_matrix(const Shape& s);
+/// The axes of the shape's pivot in world space (columns: x, y, z).
+inline mat3 pivot_axes(const Shape& s) { return glm::mat3_cast(s.pivot_rot); }
+/// Puts the shape's pivot at `origin` with axes `axes` (world space; the
+/// columns orthonormal and right-handed). The scope does not move; scope.t
+/// and scope.r are read relative to the new pivot. (comp puts it at the
+/// component's first vertex with the component scope's axes.)
+void set_pivot(Shape& s, const vec3& origin, const mat3& axes);
+/// The object frame of a shape: object coordinates -> world (a rigid map).
+/// It is CGA's initialShape.origin, the frame of translate/rotate(..., object,
+/// ...), alignScopeToAxes(object.*) and comp's object.* selectors, and the
+/// frame pivot.p/pivot.o are given in. The lot's, shared by all its shapes:
+/// origin at the lot polygon's first vertex, x along its first edge, y along
+/// its normal (the initial scope's axes); the initial shape's pivot is it.
+mat4 object_frame(const Deriver& d, const Shape& s);
 /// Applies an affine map (scope frame -> scope frame) to the geometry.
 void transform_geometry(Shape& s, const mat4& m);
 

@@ -58,6 +58,7 @@ constexpr OpRow kOpHandlers[] = {
     {Op::MirrorScope, ops::mirror_scope},
     {Op::AlignScopeToAxes, ops::align_scope_to_axes},
     {Op::AlignScopeToGeometry, ops::align_scope_to_geometry},
+    {Op::AlignScopeToGeometryBBox, ops::align_scope_to_geometry_bbox},
     {Op::Offset, ops::offset},
     {Op::Setback, ops::setback},
     {Op::InnerRectangle, ops::inner_rectangle},

@@ -37,6 +37,7 @@ bool mirror(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int dep
 bool mirror_scope(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool align_scope_to_axes(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool align_scope_to_geometry(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool align_scope_to_geometry_bbox(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- subdivision: split and repeat (ops_split.cpp) ----
 bool split(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);

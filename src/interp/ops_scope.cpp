@@ -1,6 +1,12 @@
-// The scope and its transformations: s, t, r, center, translate, rotate,
-// rotateScope, setPivot, mirror, mirrorScope, alignScopeToAxes and
-// alignScopeToGeometry.
+// The scope, the pivot and their transformations: s, t, r, center,
+// translate, rotate, rotateScope, setPivot, mirror, mirrorScope,
+// alignScopeToAxes, alignScopeToGeometry and alignScopeToGeometryBBox.
+//
+// CGA's frames, each in the one before: world <- object (initialShape.origin,
+// object_frame) <- pivot (Shape::pivot_*) <- scope (Shape::origin/rot/size).
+// A shape keeps its scope and pivot in world space; scope.t and scope.r are
+// read relative to the pivot (queries.cpp), and every operation here works
+// on the world forms, so they agree by construction.
 #include "interp/numbers.hpp"
 #include "interp/ops.hpp"
 
@@ -24,25 +30,79 @@ double size_arg(Deriver& d, const Expr& e, Shape& s, const Frame& f, double ref)
 
 namespace {
 
-/// r(x, y, z), r(scopeCenter|scopeOrigin, x, y, z) and rotateScope(x, y, z).
-bool rotate_by(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, bool scope_only) {
-    std::size_t a0 = st.args.size() == 4 ? 1 : 0;
-    bool about_center = a0 == 1 && d.eval(*st.args[0], cur, f).as_string() == "scopeCenter";
-    vec3 ang(d.eval_float(*st.args[a0], cur, f), d.eval_float(*st.args[a0 + 1], cur, f),
-             d.eval_float(*st.args[a0 + 2], cur, f));
-    if (!finite3(ang)) {
-        d.shared_.diags.error(st.loc, "rotation angle is not a finite number");
+/// A frame in world space: origin and axes (columns).
+struct WorldFrame {
+    vec3 origin;
+    mat3 axes;
+};
+
+/// The frame named `cs` (scope, pivot, object, world) of shape `s`; false
+/// (with an error at `st`) for another name.
+bool named_frame(Deriver& d, const Stmt& st, const Shape& s, const std::string& cs, WorldFrame& out) {
+    if (cs == "scope") out = {s.origin, s.rot};
+    else if (cs == "pivot") out = {s.pivot_origin, pivot_axes(s)};
+    else if (cs == "object") out = {d.object_origin_, d.object_rot_};
+    else if (cs == "world") out = {vec3(0.0), mat3(1.0)};
+    else {
+        d.shared_.diags.error(st.loc, "'" + st.name + "' coordinate system must be scope, pivot, object or world, not '" +
+                                          cs + "'");
         return false;
     }
-    mat3 r = geometry::euler_rotation(ang);
-    if (scope_only) {
-        realign_scope(cur, r);
+    return true;
+}
+
+/// The mode argument of translate and rotate: true for abs.
+bool abs_mode(Deriver& d, const Stmt& st, const std::string& mode, bool& is_abs) {
+    if (mode != "abs" && mode != "rel") {
+        d.shared_.diags.error(st.loc, "'" + st.name + "' mode must be abs or rel, not '" + mode + "'");
         return false;
     }
-    vec3 center = cur.origin + cur.rot * (cur.size * 0.5);
-    cur.rot = cur.rot * r;
+    is_abs = mode == "abs";
+    return true;
+}
+
+/// Turns the scope by `r` (a rotation in world space) about its origin, or
+/// about its centre when `about_center`; the geometry turns with it.
+void turn_scope(Shape& cur, const mat3& r, bool about_center) {
+    const vec3 center = cur.origin + cur.rot * (cur.size * 0.5);
+    cur.rot = r * cur.rot;
     if (about_center) cur.origin = center - cur.rot * (cur.size * 0.5);
-    return false;
+}
+
+/// The rotation about the axes of `frame` by CGA Euler angles, in world space.
+mat3 about_axes(const mat3& frame, const vec3& degrees) {
+    return frame * geometry::euler_rotation(degrees) * glm::transpose(frame);
+}
+
+/// The three angle arguments starting at `a0`; false (with an error) unless finite.
+bool angles_at(Deriver& d, const Stmt& st, std::size_t a0, Shape& cur, const Frame& f, vec3& ang) {
+    for (int i = 0; i < 3; ++i)
+        if (!finite_arg(d, st, a0 + std::size_t(i), cur, f, ang[i])) return false;
+    return true;
+}
+
+/// Index of an axis letter, or -1.
+int axis_index(char c) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1; }
+
+/// Re-expresses the geometry of `cur` in a new scope at world `origin` with
+/// world `axes` and size `size` (the geometry stays where it is in world space).
+void move_scope_keeping_geometry(Shape& cur, const vec3& origin, const mat3& axes, const vec3& size) {
+    const mat3 inv = glm::transpose(axes);
+    mat4 m(inv * cur.rot);
+    m[3] = glm::dvec4(inv * (cur.origin - origin), 1.0);
+    transform_geometry(cur, m);
+    cur.origin = origin;
+    cur.rot = axes;
+    cur.size = size;
+}
+
+/// Makes the pivot the scope's own frame (scope.t and scope.r zero).
+void pivot_at_scope(Shape& cur) { set_pivot(cur, cur.origin, cur.rot); }
+
+/// A unit vector along `v`, or along `fallback` when `v` is (nearly) zero.
+vec3 unit_or(const vec3& v, const vec3& fallback) {
+    const double l = glm::length(v);
+    return l > 1e-9 ? v / l : fallback;
 }
 
 }  // namespace
@@ -61,6 +121,7 @@ bool ops::scale(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     return false;
 }
 
+// t(x, y, z) is translate(rel, scope, x, y, z), with ' relative to the size.
 bool ops::translate(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     vec3 t;
     for (int i = 0; i < 3; ++i) t[i] = size_arg(d, *st.args[std::size_t(i)], cur, f, cur.size[i]);
@@ -72,12 +133,34 @@ bool ops::translate(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int)
     return false;
 }
 
+// r(x, y, z) is rotate(rel, pivot, x, y, z): the scope turns about the
+// pivot's axes (x first, then y, then z) around the scope's origin, or its
+// centre with r(scopeCenter, ...).
 bool ops::rotate(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    return rotate_by(d, st, cur, f, false);
+    const std::size_t a0 = st.args.size() == 4 ? 1 : 0;
+    bool about_center = false;
+    if (a0 == 1) {
+        const std::string c = d.eval(*st.args[0], cur, f).as_string();
+        if (c != "scopeCenter" && c != "scopeOrigin") {
+            d.shared_.diags.error(st.loc, "r() rotation centre must be scopeOrigin or scopeCenter, not '" + c + "'");
+            return false;
+        }
+        about_center = c == "scopeCenter";
+    }
+    vec3 ang;
+    if (!angles_at(d, st, a0, cur, f, ang)) return false;
+    turn_scope(cur, about_axes(pivot_axes(cur), ang), about_center);
+    return false;
 }
 
+// rotateScope(x, y, z): the scope turns about the pivot's axes as in r(), the
+// geometry stays, and the scope is refitted to it.
 bool ops::rotate_scope(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    return rotate_by(d, st, cur, f, true);
+    vec3 ang;
+    if (!angles_at(d, st, 0, cur, f, ang)) return false;
+    const mat3 target = about_axes(pivot_axes(cur), ang) * cur.rot;
+    realign_scope(cur, glm::transpose(cur.rot) * target);
+    return false;
 }
 
 bool ops::center(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
@@ -85,7 +168,7 @@ bool ops::center(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     vec3 prev_c = cur.prev_origin + cur.prev_rot * (cur.prev_size * 0.5);
     vec3 cur_c = cur.origin + cur.rot * (cur.size * 0.5);
     for (char ch : axes) {
-        int a = ch == 'x' ? 0 : ch == 'y' ? 1 : ch == 'z' ? 2 : -1;
+        int a = axis_index(ch);
         if (a < 0) continue;
         vec3 axis = cur.rot[a];
         cur.origin += axis * glm::dot(prev_c - cur_c, axis);
@@ -93,31 +176,83 @@ bool ops::center(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     return false;
 }
 
+// translate(abs|rel, cs, x, y, z): rel adds the vector given in cs's axes to
+// the scope's origin; abs puts the origin at the point given in cs. In the
+// scope's own frame the two agree (the point (x, y, z) of the scope).
 bool ops::translate_cs(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    std::string mode = d.eval(*st.args[0], cur, f).as_string(), cs = d.eval(*st.args[1], cur, f).as_string();
+    bool is_abs = false;
+    WorldFrame c;
+    if (!abs_mode(d, st, d.eval(*st.args[0], cur, f).as_string(), is_abs) ||
+        !named_frame(d, st, cur, d.eval(*st.args[1], cur, f).as_string(), c))
+        return false;
     vec3 t;
-    for (int i = 0; i < 3; ++i)
-        if (!finite_arg(d, st, std::size_t(2 + i), cur, f, t[i])) return false;
-    if (cs == "scope") cur.origin = (mode == "abs" ? cur.prev_origin : cur.origin) + cur.rot * t;
-    else cur.origin = mode == "abs" ? t : cur.origin + t;
+    if (!angles_at(d, st, 2, cur, f, t)) return false;
+    cur.origin = (is_abs ? c.origin : cur.origin) + c.axes * t;
     return false;
 }
 
+// rotate(abs|rel, cs, x, y, z), always about the scope's origin: rel turns
+// the scope about cs's axes by the angles; abs sets the scope's orientation
+// relative to cs to them (its scope.r if cs is the pivot). In the scope's own
+// frame the two agree.
 bool ops::rotate_cs(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    std::string cs = d.eval(*st.args[1], cur, f).as_string();
+    bool is_abs = false;
+    WorldFrame c;
+    if (!abs_mode(d, st, d.eval(*st.args[0], cur, f).as_string(), is_abs) ||
+        !named_frame(d, st, cur, d.eval(*st.args[1], cur, f).as_string(), c))
+        return false;
     vec3 ang;
-    for (int i = 0; i < 3; ++i)
-        if (!finite_arg(d, st, std::size_t(2 + i), cur, f, ang[i])) return false;
-    mat3 r = geometry::euler_rotation(ang);
-    if (cs == "scope") cur.rot = cur.rot * r;
-    else {
-        cur.origin = r * cur.origin;
-        cur.rot = r * cur.rot;
-    }
+    if (!angles_at(d, st, 2, cur, f, ang)) return false;
+    if (is_abs) cur.rot = c.axes * geometry::euler_rotation(ang);
+    else turn_scope(cur, about_axes(c.axes, ang), false);
     return false;
 }
 
-bool ops::set_pivot(Deriver&, const Stmt&, Shape&, const Frame&, int) { return false; }
+// setPivot(axisMap, corner): the pivot and the scope move to a corner of the
+// scope (corner 0 the origin, 1 +x, 2 +x+z, 3 +z, 4..7 the same above, +y),
+// their axes along the scope's edges pointing into it: at the bottom corners
+// x points to the next corner of 0-1-2-3 and y up, at the top ones x to the
+// next of 4-7-6-5 and y down, as the reference's guide shows. The axis map
+// then renames them: "yzx" puts the new y where that x was, z where y was and
+// x where z was. The reference shows the three even maps (xyz, yzx, zxy); the
+// odd ones (xzy, yxz, zyx) would make a left-handed frame, so there the
+// third named axis is the cross product of the other two (pointing out of
+// the box; its scope size is negative so the box stays). The scope keeps its
+// place and box, with zero scope.t and scope.r; the geometry stays in place.
+bool ops::set_pivot(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const std::string map = d.eval(*st.args[0], cur, f).as_string();
+    double k = 0.0;
+    if (!finite_arg(d, st, 1, cur, f, k)) return false;
+    const bool map_ok = map.size() == 3 && axis_index(map[0]) >= 0 && axis_index(map[1]) >= 0 &&
+                        axis_index(map[2]) >= 0 && map[0] != map[1] && map[1] != map[2] && map[0] != map[2];
+    if (!map_ok) {
+        d.shared_.diags.error(st.loc, "setPivot axis map must be xyz, xzy, yxz, yzx, zxy or zyx, not '" + map + "'");
+        return false;
+    }
+    if (!(k >= 0.0 && k < 8.0)) {
+        d.shared_.diags.error(st.args[1]->loc, "setPivot corner index must be in 0..7, not " + Value(k).as_string());
+        return false;
+    }
+    const int corner = int(k);
+    // The corner (0/1 along each scope axis) and its xyz frame, in scope axes.
+    static constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1},
+                                          {0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}};
+    const vec3 X(1, 0, 0), Y(0, 1, 0), Z(0, 0, 1);
+    const vec3 kAxes[8][2] = {{X, Y}, {Z, Y}, {-X, Y}, {-Z, Y}, {Z, -Y}, {-X, -Y}, {-Z, -Y}, {X, -Y}};
+    const vec3 ax = kAxes[corner][0], ay = kAxes[corner][1];
+    const vec3 c01(kCorner[corner][0], kCorner[corner][1], kCorner[corner][2]);
+    mat3 axes;  // in scope axes
+    axes[axis_index(map[0])] = ax;
+    axes[axis_index(map[1])] = ay;
+    const int third = axis_index(map[2]);
+    axes[third] = glm::cross(axes[(third + 1) % 3], axes[(third + 2) % 3]);  // ax x ay for the even maps
+    const mat3 world_axes = cur.rot * axes;
+    const vec3 origin = cur.origin + cur.rot * (c01 * cur.size);
+    const vec3 diagonal = cur.rot * ((vec3(1.0) - 2.0 * c01) * cur.size);  // to the opposite corner
+    move_scope_keeping_geometry(cur, origin, world_axes, glm::transpose(world_axes) * diagonal);
+    pivot_at_scope(cur);
+    return false;
+}
 
 bool ops::mirror(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     vec3 k(d.eval(*st.args[0], cur, f).as_bool() ? -1 : 1, d.eval(*st.args[1], cur, f).as_bool() ? -1 : 1,
@@ -133,61 +268,244 @@ bool ops::mirror(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     return false;
 }
 
-bool ops::mirror_scope(Deriver&, const Stmt&, Shape&, const Frame&, int) { return false; }
-
-bool ops::align_scope_to_axes(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    std::string a = st.args.empty() ? "xyz" : d.eval(*st.args[0], cur, f).as_string();
-    mat3 target(1.0);
-    if (a == "y") {
-        vec3 x = cur.rot[0];
-        x.y = 0;
-        if (glm::length(x) < 1e-9) x = vec3(1, 0, 0);
-        x = glm::normalize(x);
-        target = mat3(x, vec3(0, 1, 0), glm::cross(x, vec3(0, 1, 0)));
+// mirrorScope(x, y, z): each flipped scope axis is mirrored within the box:
+// the scope's origin moves to the opposite face and its size along the axis
+// becomes negative (CGA's mirroring, as s() with a negative size), while the
+// geometry and the pivot stay where they are. (The reference says only that
+// the scope is mirrored and the geometry stays; a scope's orientation is a
+// rotation, so the flip is in its size.)
+bool ops::mirror_scope(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    vec3 origin = cur.origin, size = cur.size;
+    for (int i = 0; i < 3; ++i) {
+        if (!d.eval(*st.args[std::size_t(i)], cur, f).as_bool()) continue;
+        origin += cur.rot[i] * cur.size[i];
+        size[i] = -cur.size[i];
     }
-    realign_scope(cur, glm::transpose(cur.rot) * target);
+    move_scope_keeping_geometry(cur, origin, cur.rot, size);
     return false;
 }
 
+// alignScopeToAxes(axes): the scope turns to the world's (or the object's)
+// axes, all of them or one: world.y keeps the scope's x projected onto the xz
+// plane, world.x its z projected onto yz, world.z its x projected onto xy
+// (when that projection vanishes, the scope's other free axis projected
+// instead); x, y, z are world.x, world.y, world.z. The scope is refitted to
+// the geometry and the pivot put at its origin (scope.t and scope.r zero).
+bool ops::align_scope_to_axes(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    std::string a = st.args.empty() ? "world.xyz" : d.eval(*st.args[0], cur, f).as_string();
+    mat3 frame(1.0);
+    if (a.rfind("object.", 0) == 0) {
+        frame = d.object_rot_;
+        a = a.substr(7);
+    } else if (a.rfind("world.", 0) == 0) {
+        a = a.substr(6);
+    }
+    mat3 target = frame;
+    const vec3 sx = cur.rot[0], sy = cur.rot[1], sz = cur.rot[2];
+    auto flat = [](const vec3& v, const vec3& n) { return v - n * glm::dot(v, n); };
+    if (a == "y") {
+        const vec3 y = frame[1];
+        vec3 x = flat(sx, y);
+        if (glm::length(x) < 1e-9) x = glm::cross(y, unit_or(flat(sz, y), frame[2]));
+        x = unit_or(x, frame[0]);
+        target = mat3(x, y, glm::cross(x, y));
+    } else if (a == "x") {
+        const vec3 x = frame[0];
+        vec3 z = flat(sz, x);
+        if (glm::length(z) < 1e-9) z = glm::cross(x, unit_or(flat(sy, x), frame[1]));
+        z = unit_or(z, frame[2]);
+        target = mat3(x, glm::cross(z, x), z);
+    } else if (a == "z") {
+        const vec3 z = frame[2];
+        vec3 x = flat(sx, z);
+        if (glm::length(x) < 1e-9) x = glm::cross(unit_or(flat(sy, z), frame[1]), z);
+        x = unit_or(x, frame[0]);
+        target = mat3(x, glm::cross(z, x), z);
+    } else if (a != "xyz") {
+        d.shared_.diags.error(st.loc, "alignScopeToAxes axes must be x, y, z or world. or object. followed by x, y, z "
+                                      "or xyz, not '" + std::string(st.args.empty() ? "" : d.eval(*st.args[0], cur, f).as_string()) + "'");
+        return false;
+    }
+    realign_scope(cur, glm::transpose(cur.rot) * target);
+    pivot_at_scope(cur);
+    return false;
+}
+
+namespace {
+
+/// A face index or selector argument's meaning: an index (wrapped modulo the
+/// count, so -1 is the last) or a selector name.
+struct IndexArg {
+    bool is_index = false;
+    double index = 0.0;
+    std::string selector;
+};
+
+/// `x` (a finite number) truncated and wrapped into 0 .. n-1 (n > 0).
+std::size_t wrap_index(double x, std::size_t n) {
+    double r = std::fmod(std::trunc(x), double(n));
+    if (r < 0) r += double(n);
+    return std::min(std::size_t(r), n - 1);
+}
+
+}  // namespace
+
+// alignScopeToGeometry(upAxis, face, edge): the new x axis along an edge of a
+// face and the up axis (y for yUp, z for zUp) along that face's normal. face
+// is an index (negative ones count from the end), largest (the largest face,
+// the first of equal ones) or world.lowest (the face with the lowest vertex
+// in world y, the lowest mean height among equal ones), or any with an edge
+// selector (the edge that selector prefers among every face's, and its
+// face); edge is an index into the face's outer loop (wrapped as well),
+// longest or world.lowest (the edge with the lowest midpoint in world y; the
+// first of equal ones). The pivot goes to the edge's first vertex with the
+// new axes, and the scope is the geometry's bounding box along them.
 bool ops::align_scope_to_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    if (!cur.geom || cur.geom->poly.faces.empty()) return false;
-    std::string up = d.eval(*st.args[0], cur, f).as_string();
-    Value fi = d.eval(*st.args[1], cur, f);
-    std::size_t face = 0;
-    const auto& fs = cur.geom->poly.faces;
-    // Face and edge indices wrap around; negative ones are 0, NaN is an error.
-    auto wrapped = [&](double x, std::size_t n, const char* what) -> std::optional<std::size_t> {
-        const std::optional<std::int64_t> k = to_integer(x, 0, std::numeric_limits<std::int64_t>::max());
-        if (!k) {
-            d.shared_.diags.error(st.loc, std::string("alignScopeToGeometry ") + what + " index is not a number");
-            return std::nullopt;
+    const std::string up = d.eval(*st.args[0], cur, f).as_string();
+    if (up != "yUp" && up != "zUp") {
+        d.shared_.diags.error(st.loc, "alignScopeToGeometry up axis must be yUp or zUp, not '" + up + "'");
+        return false;
+    }
+    auto arg = [&](std::size_t i, const char* what, IndexArg& out) {
+        out = IndexArg{};
+        if (i >= st.args.size()) {
+            out.is_index = true;
+            return true;
         }
-        return std::size_t(*k) % n;
+        const Value v = d.eval(*st.args[i], cur, f);
+        if (v.is_float()) {
+            out.is_index = true;
+            out.index = v.as_float();
+            if (std::isfinite(out.index)) return true;
+            if (std::isinf(out.index)) {
+                out.index = 0.0;  // no face is at an infinite index: wrapped, it is the first
+                return true;
+            }
+            d.shared_.diags.error(st.loc, std::string("alignScopeToGeometry ") + what + " index is not a number");
+            return false;
+        }
+        out.selector = v.as_string();
+        return true;
     };
-    if (fi.is_float()) {
-        const std::optional<std::size_t> k = wrapped(fi.as_float(), fs.size(), "face");
-        if (!k) return false;
-        face = *k;
-    } else if (fi.as_string() == "largestArea") {
-        for (std::size_t i = 0; i < fs.size(); ++i)
-            if (geometry::area(fs[i]) > geometry::area(fs[face])) face = i;
+    IndexArg fa, ea;
+    if (!arg(1, "face", fa) || !arg(2, "edge", ea)) return false;
+    if (!fa.is_index && fa.selector != "largest" && fa.selector != "world.lowest" && fa.selector != "any") {
+        d.shared_.diags.error(st.loc, "alignScopeToGeometry face must be an index, largest, world.lowest or any, not '" +
+                                          fa.selector + "'");
+        return false;
+    }
+    if (!ea.is_index && ea.selector != "longest" && ea.selector != "world.lowest") {
+        d.shared_.diags.error(st.loc, "alignScopeToGeometry edge must be an index, longest or world.lowest, not '" +
+                                          ea.selector + "'");
+        return false;
+    }
+    if (fa.selector == "any" && ea.is_index) {
+        d.shared_.diags.error(st.loc, "alignScopeToGeometry face selector 'any' needs an edge selector (longest or "
+                                      "world.lowest), not an edge index");
+        return false;
+    }
+    if (!cur.geom || cur.geom->empty()) return false;  // nothing to align to: the scope stays
+    const PolyMesh faces = cur.geom->asset ? geometry_faces(*cur.geom) : PolyMesh{};
+    const std::vector<Face>& fs = cur.geom->asset ? faces.faces : cur.geom->poly.faces;
+    if (fs.empty()) return false;
+    auto world_y = [&](const vec3& p) { return (cur.origin + cur.rot * p).y; };
+    // How much an edge selector prefers edge e of face fc (smaller is better).
+    auto edge_cost = [&](const Face& fc, std::size_t e) {
+        const vec3& a = fc.outer[e];
+        const vec3& b = fc.outer[(e + 1) % fc.outer.size()];
+        if (ea.selector == "longest") return -glm::length(b - a);
+        return 0.5 * (world_y(a) + world_y(b));
+    };
+    std::size_t face = 0, edge = 0;
+    if (fa.selector == "any") {
+        double best = HUGE_VAL;
+        for (std::size_t i = 0; i < fs.size(); ++i) {
+            if (fs[i].outer.size() < 2 || glm::length(geometry::normal(fs[i].outer)) < 0.5) continue;
+            for (std::size_t e = 0; e < fs[i].outer.size(); ++e) {
+                const double c = edge_cost(fs[i], e);
+                if (c < best - 1e-9) best = c, face = i, edge = e;
+            }
+        }
+    } else {
+        if (fa.is_index) face = wrap_index(fa.index, fs.size());
+        else if (fa.selector == "largest") {
+            double best = -1.0;
+            for (std::size_t i = 0; i < fs.size(); ++i) {
+                const double a = geometry::area(fs[i]);
+                if (a > best * (1.0 + 1e-9) + 1e-12) best = a, face = i;
+            }
+        } else {  // world.lowest
+            double best_min = HUGE_VAL, best_mean = HUGE_VAL;
+            for (std::size_t i = 0; i < fs.size(); ++i) {
+                if (fs[i].outer.empty()) continue;
+                double lo = HUGE_VAL, mean = 0.0;
+                for (const vec3& p : fs[i].outer) lo = std::min(lo, world_y(p)), mean += world_y(p);
+                mean /= double(fs[i].outer.size());
+                if (lo < best_min - 1e-9 || (lo < best_min + 1e-9 && mean < best_mean - 1e-9))
+                    best_min = std::min(lo, best_min), best_mean = mean, face = i;
+            }
+        }
+        const Face& fc = fs[face];
+        if (fc.outer.size() < 2) return false;
+        if (ea.is_index) edge = wrap_index(ea.index, fc.outer.size());
+        else {
+            double best = HUGE_VAL;
+            for (std::size_t e = 0; e < fc.outer.size(); ++e) {
+                const double c = edge_cost(fc, e);
+                if (c < best - 1e-9) best = c, edge = e;
+            }
+        }
     }
     const Face& fc = fs[face];
-    if (fc.outer.empty()) return false;
-    std::size_t edge = 0;
-    if (st.args.size() > 2) {
-        const std::optional<std::size_t> k = wrapped(d.eval_float(*st.args[2], cur, f), fc.outer.size(), "edge");
-        if (!k) return false;
-        edge = *k;
-    }
-    vec3 n = geometry::normal(fc.outer);
-    if (glm::length(n) < 0.5) return false;
-    vec3 x = fc.outer[(edge + 1) % fc.outer.size()] - fc.outer[edge];
+    if (fc.outer.size() < 2) return false;
+    const vec3 n = geometry::normal(fc.outer);
+    if (glm::length(n) < 0.5) return false;  // a degenerate face has no normal to align to
+    const vec3 start = fc.outer[edge];
+    vec3 x = fc.outer[(edge + 1) % fc.outer.size()] - start;
     x -= n * glm::dot(x, n);
-    if (glm::length(x) < 1e-12) return false;
+    if (glm::length(x) < 1e-12) return false;  // a zero-length edge has no direction
     x = glm::normalize(x);
-    mat3 axes = up == "zUp" ? mat3(x, glm::cross(n, x), n) : mat3(x, n, glm::cross(x, n));
+    const mat3 axes = up == "zUp" ? mat3(x, glm::cross(n, x), n) : mat3(x, n, glm::cross(x, n));
+    const vec3 pivot = cur.origin + cur.rot * start;
     realign_scope(cur, axes);
+    set_pivot(cur, pivot, cur.rot);
+    return false;
+}
+
+// alignScopeToGeometryBBox(axes): the two named scope axes turn about the
+// third so that they span the smallest-area rectangle around the geometry
+// seen along the third; the first named axis is along its longer side. Of
+// the two directions along that side, the one nearer the axis's old
+// direction is taken (the reference does not say). The scope is refitted to
+// the geometry and the pivot put at its origin.
+bool ops::align_scope_to_geometry_bbox(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const std::string a = d.eval(*st.args[0], cur, f).as_string();
+    const int first = a.size() == 2 ? axis_index(a[0]) : -1, second = a.size() == 2 ? axis_index(a[1]) : -1;
+    if (first < 0 || second < 0 || first == second) {
+        d.shared_.diags.error(st.loc, "alignScopeToGeometryBBox axes must be xy, yx, xz, zx, yz or zy, not '" + a + "'");
+        return false;
+    }
+    const int fixed = 3 - first - second;
+    std::vector<vec2> pts;
+    if (cur.geom && !cur.geom->empty()) {
+        const PolyMesh faces = cur.geom->asset ? geometry_faces(*cur.geom) : PolyMesh{};
+        for (const Face& fc : cur.geom->asset ? faces.faces : cur.geom->poly.faces) {
+            for (const vec3& p : fc.outer) pts.emplace_back(p[first], p[second]);
+            for (const auto& h : fc.holes)
+                for (const vec3& p : h) pts.emplace_back(p[first], p[second]);
+        }
+    }
+    vec2 dir = geometry::min_area_rectangle(pts).axis;
+    if (dir.x < -1e-12 || (std::fabs(dir.x) <= 1e-12 && dir.y < 0)) dir = -dir;
+    mat3 axes(1.0);  // in the scope's axes
+    axes[first] = vec3(0.0);
+    axes[first][first] = dir.x;
+    axes[first][second] = dir.y;
+    axes[fixed] = vec3(0.0);
+    axes[fixed][fixed] = 1.0;
+    axes[second] = glm::cross(axes[(second + 1) % 3], axes[(second + 2) % 3]);
+    realign_scope(cur, axes);
+    pivot_at_scope(cur);
     return false;
 }
 

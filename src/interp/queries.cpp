@@ -1,9 +1,9 @@
-// Shape attributes read by name (scope.*, split.*, comp.*, initialShape.*,
+// Shape attributes read by name (scope.*, pivot.*, split.*, comp.*, initialShape.*,
 // material.*, geometry.*, shape.*) and the constants pi, nan, inf.
 #include "interp/fns.hpp"
 #include "interp/numbers.hpp"
 
-#include <glm/gtc/quaternion.hpp>
+#include "geometry/rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,20 +16,54 @@ namespace proclod::interp {
 Value queries::scope_sx(Deriver&, Shape& s) { return Value(s.size.x); }
 Value queries::scope_sy(Deriver&, Shape& s) { return Value(s.size.y); }
 Value queries::scope_sz(Deriver&, Shape& s) { return Value(s.size.z); }
-Value queries::scope_tx(Deriver&, Shape& s) { return Value(s.origin.x); }
-Value queries::scope_ty(Deriver&, Shape& s) { return Value(s.origin.y); }
-Value queries::scope_tz(Deriver&, Shape& s) { return Value(s.origin.z); }
 
 namespace {
 
-vec3 scope_angles(const Shape& s) { return glm::degrees(glm::eulerAngles(glm::quat_cast(s.rot))); }
+/// `v` with the rounding noise of frame changes (below 1e-9 m) read as 0.
+vec3 snapped(vec3 v) {
+    for (int k = 0; k < 3; ++k)
+        if (std::fabs(v[k]) < 1e-9) v[k] = 0.0;
+    return v;
+}
+
+/// The scope's origin relative to the pivot, in the pivot's axes (scope.t).
+vec3 scope_t(const Shape& s) { return snapped(glm::transpose(pivot_axes(s)) * (s.origin - s.pivot_origin)); }
+/// The scope's orientation relative to the pivot as CGA Euler angles (scope.r).
+vec3 scope_r(const Shape& s) { return geometry::euler_angles(glm::transpose(pivot_axes(s)) * s.rot); }
+/// The pivot in object coordinates (pivot.p, pivot.o).
+vec3 pivot_p(const Deriver& d, const Shape& s) {
+    return snapped(glm::transpose(d.object_rot_) * (s.pivot_origin - d.object_origin_));
+}
+vec3 pivot_o(const Deriver& d, const Shape& s) {
+    return geometry::euler_angles(glm::transpose(d.object_rot_) * pivot_axes(s));
+}
 
 }  // namespace
 
-Value queries::scope_rx(Deriver&, Shape& s) { return Value(scope_angles(s).x); }
-Value queries::scope_ry(Deriver&, Shape& s) { return Value(scope_angles(s).y); }
-Value queries::scope_rz(Deriver&, Shape& s) { return Value(scope_angles(s).z); }
+Value queries::scope_tx(Deriver&, Shape& s) { return Value(scope_t(s).x); }
+Value queries::scope_ty(Deriver&, Shape& s) { return Value(scope_t(s).y); }
+Value queries::scope_tz(Deriver&, Shape& s) { return Value(scope_t(s).z); }
+Value queries::scope_rx(Deriver&, Shape& s) { return Value(scope_r(s).x); }
+Value queries::scope_ry(Deriver&, Shape& s) { return Value(scope_r(s).y); }
+Value queries::scope_rz(Deriver&, Shape& s) { return Value(scope_r(s).z); }
+// The world y of the scope's origin.
 Value queries::scope_elevation(Deriver&, Shape& s) { return Value(s.origin.y); }
+
+// ---- pivot and object frame -----------------------------------------------------
+
+Value queries::pivot_px(Deriver& d, Shape& s) { return Value(pivot_p(d, s).x); }
+Value queries::pivot_py(Deriver& d, Shape& s) { return Value(pivot_p(d, s).y); }
+Value queries::pivot_pz(Deriver& d, Shape& s) { return Value(pivot_p(d, s).z); }
+Value queries::pivot_ox(Deriver& d, Shape& s) { return Value(pivot_o(d, s).x); }
+Value queries::pivot_oy(Deriver& d, Shape& s) { return Value(pivot_o(d, s).y); }
+Value queries::pivot_oz(Deriver& d, Shape& s) { return Value(pivot_o(d, s).z); }
+// initialShape.origin: the object frame in world coordinates.
+Value queries::initial_shape_origin_px(Deriver& d, Shape&) { return Value(d.object_origin_.x); }
+Value queries::initial_shape_origin_py(Deriver& d, Shape&) { return Value(d.object_origin_.y); }
+Value queries::initial_shape_origin_pz(Deriver& d, Shape&) { return Value(d.object_origin_.z); }
+Value queries::initial_shape_origin_ox(Deriver& d, Shape&) { return Value(geometry::euler_angles(d.object_rot_).x); }
+Value queries::initial_shape_origin_oy(Deriver& d, Shape&) { return Value(geometry::euler_angles(d.object_rot_).y); }
+Value queries::initial_shape_origin_oz(Deriver& d, Shape&) { return Value(geometry::euler_angles(d.object_rot_).z); }
 
 // ---- split, comp, initial shape ---------------------------------------------------
 

@@ -9,7 +9,7 @@ namespace proclod::builtins {
 
 enum class Op : int {
     Extrude, Comp, Split, Insert, Scale, Translate, Rotate, Center, TranslateCS, RotateCS,
-    RotateScope, SetPivot, Mirror, MirrorScope, AlignScopeToAxes, AlignScopeToGeometry,
+    RotateScope, SetPivot, Mirror, MirrorScope, AlignScopeToAxes, AlignScopeToGeometry, AlignScopeToGeometryBBox,
     Offset, Setback, InnerRectangle, ShapeL, ShapeU, ShapeO, RoofGable, RoofHip, RoofShed,
     RoofPyramid, Color, Set, Texture, PrimitiveCube, PrimitiveQuad, PrimitiveCylinder,
     PrimitiveSphere, PrimitiveCone, PrimitiveDisk, ReverseNormals, Footprint, Envelope,
@@ -96,6 +96,9 @@ int fn_count();
 
 enum class Query : int {
     ScopeSx, ScopeSy, ScopeSz, ScopeTx, ScopeTy, ScopeTz, ScopeRx, ScopeRy, ScopeRz, ScopeElevation,
+    PivotPx, PivotPy, PivotPz, PivotOx, PivotOy, PivotOz,
+    InitialShapeOriginPx, InitialShapeOriginPy, InitialShapeOriginPz,
+    InitialShapeOriginOx, InitialShapeOriginOy, InitialShapeOriginOz,
     SplitIndex, SplitTotal, CompIndex, CompTotal, CompSel, InitialShapeOrigin, InitialShapeName,
     MaterialName, MaterialColorR, MaterialColorG, MaterialColorB, MaterialColorRgb, MaterialOpacity,
     MaterialColormap, MaterialMetallic, MaterialRoughness,

@@ -153,9 +153,6 @@ bool in_shape_attribute_namespace(const std::string& s) {
 const std::vector<std::string>& unmodelled_cga_names() {
     static const std::vector<std::string> names = [] {
         std::vector<std::string> n = {
-            "pivot.px", "pivot.py", "pivot.pz", "pivot.ox", "pivot.oy", "pivot.oz",
-            "initialShape.origin.px", "initialShape.origin.py", "initialShape.origin.pz",
-            "initialShape.origin.ox", "initialShape.origin.oy", "initialShape.origin.oz",
             "initialShape.startRule", "trim.horizontal", "trim.vertical",
             "material.shader", "material.shininess", "material.reflectivity", "material.bumpValue",
             "material.opacitymap.mode", "material.opacitymap.cutoff",
