@@ -1,4 +1,4 @@
-// Built-in functions: colours, print and convert.
+// Built-in functions: colours and print (convert is in fn_frames.cpp).
 #include "interp/fns.hpp"
 
 namespace proclod::interp {
@@ -12,8 +12,5 @@ Value fns::get_hue(Deriver&, const Expr&, Shape&, Args) { return Value(0.0); }
 
 // print(x) is x (nothing is printed).
 Value fns::print(Deriver&, const Expr&, Shape&, Args a) { return a.empty() ? Value(0.0) : a[0]; }
-
-// convert(...) returns the value it would convert, unchanged.
-Value fns::convert(Deriver&, const Expr&, Shape&, Args a) { return a.size() > 3 ? a[3] : Value(0.0); }
 
 }  // namespace proclod::interp

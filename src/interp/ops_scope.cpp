@@ -28,6 +28,35 @@ double size_arg(Deriver& d, const Expr& e, Shape& s, const Frame& f, double ref)
     return d.eval_float(e, s, f);
 }
 
+void set_scope_attribute(Deriver& d, const Stmt& st, Shape& cur, const std::string& name, const Value& v) {
+    const std::string what = name.size() == 8 ? name.substr(6) : std::string();  // "tx", "ry", "sz" ...
+    const int k = what.size() == 2 ? (what[1] == 'x' ? 0 : what[1] == 'y' ? 1 : what[1] == 'z' ? 2 : -1) : -1;
+    if (k < 0 || (what[0] != 't' && what[0] != 'r' && what[0] != 's')) {
+        d.shared_.diags.error(st.loc, "set: '" + name + "' cannot be set (scope.t, scope.r and scope.s can)");
+        return;
+    }
+    const double x = v.as_float();
+    if (!std::isfinite(x)) {
+        d.shared_.diags.error(st.loc, "set: the value of '" + name + "' is " + v.as_string() + ", not a finite number");
+        return;
+    }
+    const mat3 p = pivot_axes(cur);
+    if (what[0] == 't') {
+        vec3 t = glm::transpose(p) * (cur.origin - cur.pivot_origin);
+        t[k] = x;
+        cur.origin = cur.pivot_origin + p * t;
+    } else if (what[0] == 'r') {
+        vec3 r = geometry::euler_angles(glm::transpose(p) * cur.rot);
+        r[k] = x;
+        cur.rot = p * geometry::euler_rotation(r);
+    } else {
+        vec3 scale(1.0);
+        if (cur.size[k] > 1e-12) scale[k] = x / cur.size[k];
+        transform_geometry(cur, glm::scale(mat4(1.0), scale));
+        cur.size[k] = x;
+    }
+}
+
 namespace {
 
 /// A frame in world space: origin and axes (columns).

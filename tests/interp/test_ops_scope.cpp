@@ -413,3 +413,57 @@ TEST(ScopeAttributes, OtherOperationsKeepThePivot) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The value of `expr` on the shape after `ops` (read back as the x size
+/// that s(expr, '1, '1) sets).
+double value_after(const std::string& ops, const std::string& expr, const Lot& lot) {
+    Probe p(ops + " s(" + expr + ", '1, '1)", lot);
+    EXPECT_TRUE(p.ok()) << ops << " / " << expr << "\n" << p.messages();
+    return p.s.size.x;
+}
+
+// The convert() example of the reference, printed values and all.
+TEST(Convert, TheReferenceExample) {
+    const double world_ry = 23.45978546142578, theta = world_ry - 70.0;
+    const vec3 world_origin(1.0452611297369, 0, 2.183733612298965);
+    const Lot lot = turned_rectangle(2, 2, theta, world_origin - ry(theta) * vec3(0.4, 0, -0.6));
+    const std::string ops = "extrude(3) t('0.2, 0, '0.7) s('0.5, '1, '0.5) r(-10, 70, 0)";
+    EXPECT_NEAR(value_after(ops, "convert(x, scope, world, pos, 0, 0, 0)", lot), 1.0452611297369, 1e-9);
+    EXPECT_NEAR(value_after(ops, "convert(scope, world, pos, [0, 0, 0])[2]", lot), 2.183733612298965, 1e-9);
+    EXPECT_NEAR(value_after(ops, "convert(scope, pivot, pos, [0, 0, 0])[0]", lot), 0.4, 1e-9);
+    EXPECT_NEAR(value_after(ops, "convert(scope, pivot, pos, [0, 0, 0])[2]", lot), -0.6, 1e-9);
+    EXPECT_NEAR(value_after(ops, "convert(scope, world, orient, [0, 0, 0])[0]", lot), -10.0, 1e-9);
+    EXPECT_NEAR(value_after(ops, "convert(scope, world, orient, [0, 0, 0])[1]", lot), world_ry, 1e-9);
+    EXPECT_NEAR(value_after(ops, "convert(y, scope, world, orient, 0, 0, 0)", lot), world_ry, 1e-9);
+    // The scope centre: scope.s/2 in scope coordinates (the size does not scale them).
+    const vec3 c = world_origin + ry(theta) * geometry::euler_rotation(vec3(-10, 70, 0)) * vec3(0.5, 1.5, 0.5);
+    EXPECT_NEAR(value_after(ops, "convert(z, scope, world, pos, scope.sx/2, scope.sy/2, scope.sz/2)", lot), c.z, 1e-9);
+}
+
+TEST(Convert, RoundTripsAndArity) {
+    const Lot lot = turned_rectangle(4, 2, 30, vec3(10, 0, 5));
+    EXPECT_NEAR(value_after("r(0, 20, 0)", "convert(object, world, pos, convert(world, object, pos, [3, 4, 5]))[0]", lot),
+                3.0, 1e-9);
+    EXPECT_NEAR(value_after("r(0, 20, 0)", "convert(y, world, pivot, orient, 0, 50, 0)", lot), 20.0, 1e-9);
+    EXPECT_NEAR(value_after("r(0, 20, 0)", "convert(y, world, scope, orient, 0, 50, 0)", lot), 0.0, 1e-9);
+    Probe bad("s(convert(scope, world, pos), '1, '1)", lot);
+    EXPECT_TRUE(bad.diags.has_errors());
+}
+
+TEST(SetScope, WritesTRAndS) {
+    const Lot lot = turned_rectangle(4, 2, 30, vec3(10, 0, 5));
+    Probe rz("extrude(1) set(scope.rz, 87.3)", lot);  // the reference's example
+    ASSERT_TRUE(rz.ok()) << rz.messages();
+    EXPECT_VEC(rz.r(), vec3(0, 0, 87.3), 1e-9);
+    Probe tx("extrude(1) set(scope.tx, 5) set(scope.ty, scope.ty + 1)", lot);
+    EXPECT_VEC(tx.t(), vec3(5, 1, -2), 1e-9);
+    Probe sx("extrude(10) set(scope.sx, 1)", lot);
+    EXPECT_VEC(vec3(sx.s.size), vec3(1, 10, 2), 1e-9);
+    EXPECT_NEAR(sx.world_box().size().y, 10.0, 1e-9);
+    Probe el("set(scope.elevation, 3)", lot);
+    EXPECT_TRUE(el.diags.has_errors());
+}
+
+}  // namespace
