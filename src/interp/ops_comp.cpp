@@ -113,6 +113,8 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
             c.geom = make_poly(std::move(pm));
             realign_scope(c, mat3(x, y, z));
             c.size.z = 0.0;
+            // The pivot at the face's first vertex, with the component's axes.
+            set_pivot(c, cur.origin + cur.rot * first.outer[0], c.rot);
             d.run_part(st, part.seq, c, f, depth);
         };
         if (part.merge) {

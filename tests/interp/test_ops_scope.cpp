@@ -3,6 +3,7 @@
 // examples and hand-computed cases. Each case runs one rule's operations on
 // a lot's initial shape and reads the shape's frames back.
 #include "grammar/parser.hpp"
+#include "test_support.hpp"
 #include "interp/fns.hpp"
 #include "interp/interp.hpp"
 #include "resolve/program.hpp"
@@ -464,6 +465,30 @@ TEST(SetScope, WritesTRAndS) {
     EXPECT_NEAR(sx.world_box().size().y, 10.0, 1e-9);
     Probe el("set(scope.elevation, 3)", lot);
     EXPECT_TRUE(el.diags.has_errors());
+}
+
+}  // namespace
+
+namespace {
+
+// comp(f) puts each component's pivot at its face's first vertex with the
+// face's axes: r() then turns a wall about its own normal.
+TEST(CompPivot, RTurnsAComponentAboutItsFaceNormal) {
+    const auto r = test::derive_text("Lot --> extrude(3) comp(f) { right : r(scopeCenter, 0, 0, 90) F. }",
+                                     {rectangle_lot(2, 4)});
+    ASSERT_EQ(r.errors, 0) << r.messages;
+    ASSERT_EQ(r.model.leaves.size(), 1u);
+    const Leaf& l = r.model.leaves[0];
+    ASSERT_GE(l.mesh, 0);
+    Box3 b;
+    for (const glm::vec3& p : r.model.meshes[std::size_t(l.mesh)].positions) b.extend(vec3(l.transform * glm::vec4(p, 1.0f)));
+    // The 4 x 3 wall at x = 2, turned in its plane about its centre (2, 1.5, -2).
+    EXPECT_NEAR(b.size().x, 0.0, 1e-5);
+    EXPECT_NEAR(b.size().y, 4.0, 1e-5);
+    EXPECT_NEAR(b.size().z, 3.0, 1e-5);
+    EXPECT_NEAR(b.min.x, 2.0, 1e-5);
+    EXPECT_NEAR((b.min.y + b.max.y) / 2, 1.5, 1e-5);
+    EXPECT_NEAR((b.min.z + b.max.z) / 2, -2.0, 1e-5);
 }
 
 }  // namespace
