@@ -89,11 +89,13 @@ bool no_effect(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int 
 
 // ---- helpers shared by several families ----
 
-/// set(scope.NAME, v) for the shape attribute `name` (scope.tx ... scope.sz):
-/// sets that coordinate of scope.t, scope.r (relative to the pivot; the
-/// geometry moves with the scope) or scope.s (the geometry is scaled, as by
-/// s()). Errors at `st` for another scope.* name (scope.elevation is read
-/// only) or a value that is not a finite number (ops_scope.cpp).
+/// set(scope.NAME, v) and set(pivot.NAME, v) for the shape attribute `name`
+/// (scope.tx ... scope.sz, pivot.px ... pivot.oz): sets that coordinate of
+/// scope.t, scope.r (relative to the pivot; the geometry moves with the
+/// scope), scope.s (the geometry is scaled, as by s()), pivot.p or pivot.o
+/// (in object coordinates; the scope moves with the pivot). Errors at `st`
+/// for another scope.* or pivot.* name (scope.elevation is read only) or a
+/// value that is not a finite number (ops_scope.cpp).
 void set_scope_attribute(Deriver& d, const ast::Stmt& st, Shape& cur, const std::string& name, const Value& v);
 
 /// Evaluates a size argument: 'r is relative to `ref` (ops_scope.cpp).

@@ -68,7 +68,7 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
         return false;
     }
     const std::string& name = target.text;
-    if (name.rfind("scope.", 0) == 0) {
+    if (name.rfind("scope.", 0) == 0 || name.rfind("pivot.", 0) == 0) {
         set_scope_attribute(d, st, cur, name, v);
         return false;
     }

@@ -29,10 +29,15 @@ double size_arg(Deriver& d, const Expr& e, Shape& s, const Frame& f, double ref)
 }
 
 void set_scope_attribute(Deriver& d, const Stmt& st, Shape& cur, const std::string& name, const Value& v) {
-    const std::string what = name.size() == 8 ? name.substr(6) : std::string();  // "tx", "ry", "sz" ...
+    const bool pivot = name.rfind("pivot.", 0) == 0;
+    const std::size_t at = 6;  // after "scope." or "pivot."
+    const std::string what = name.size() == at + 2 ? name.substr(at) : std::string();  // "tx", "ry", "po" ...
     const int k = what.size() == 2 ? (what[1] == 'x' ? 0 : what[1] == 'y' ? 1 : what[1] == 'z' ? 2 : -1) : -1;
-    if (k < 0 || (what[0] != 't' && what[0] != 'r' && what[0] != 's')) {
-        d.shared_.diags.error(st.loc, "set: '" + name + "' cannot be set (scope.t, scope.r and scope.s can)");
+    const bool known = k >= 0 && (pivot ? (what[0] == 'p' || what[0] == 'o')
+                                        : (what[0] == 't' || what[0] == 'r' || what[0] == 's'));
+    if (!known) {
+        d.shared_.diags.error(st.loc, "set: '" + name + "' cannot be set (scope.t, scope.r, scope.s, pivot.p and "
+                                                       "pivot.o can)");
         return;
     }
     const double x = v.as_float();
@@ -41,6 +46,25 @@ void set_scope_attribute(Deriver& d, const Stmt& st, Shape& cur, const std::stri
         return;
     }
     const mat3 p = pivot_axes(cur);
+    if (pivot) {
+        // The pivot moves (p, in object coordinates) or turns about its origin
+        // (o, relative to the object's axes), and the scope, given relative to
+        // it, moves with it: scope.t and scope.r keep their values. (The
+        // reference does not say; this is what a scope stored relative to
+        // its pivot does.)
+        const vec3 t = glm::transpose(p) * (cur.origin - cur.pivot_origin);
+        const mat3 r = glm::transpose(p) * cur.rot;
+        vec3 po = glm::transpose(d.object_rot_) * (cur.pivot_origin - d.object_origin_);
+        vec3 oo = geometry::euler_angles(glm::transpose(d.object_rot_) * p);
+        if (what[0] == 'p') po[k] = x;
+        else oo[k] = x;
+        const vec3 origin = d.object_origin_ + d.object_rot_ * po;
+        const mat3 axes = d.object_rot_ * geometry::euler_rotation(oo);
+        set_pivot(cur, origin, axes);
+        cur.origin = origin + axes * t;
+        cur.rot = axes * r;
+        return;
+    }
     if (what[0] == 't') {
         vec3 t = glm::transpose(p) * (cur.origin - cur.pivot_origin);
         t[k] = x;

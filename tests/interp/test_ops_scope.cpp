@@ -492,3 +492,23 @@ TEST(CompPivot, RTurnsAComponentAboutItsFaceNormal) {
 }
 
 }  // namespace
+
+namespace {
+
+// set(pivot.*) moves or turns the pivot in object coordinates; the scope,
+// given relative to it, goes along (scope.t and scope.r keep their values).
+TEST(SetScope, PivotCarriesTheScope) {
+    const Lot lot = turned_rectangle(4, 2, 30, vec3(10, 0, 5));
+    Probe p("extrude(1) r(0, 10, 0) set(pivot.px, 3) set(pivot.oy, 90)", lot);
+    ASSERT_TRUE(p.ok()) << p.messages();
+    EXPECT_VEC(p.pivot_p(), vec3(3, 0, 0), 1e-9);
+    EXPECT_VEC(p.pivot_o(), vec3(0, 90, 0), 1e-9);
+    EXPECT_VEC(p.t(), vec3(0, 0, -2), 1e-9);
+    EXPECT_VEC(p.r(), vec3(0, 10, 0), 1e-9);
+    EXPECT_VEC(p.s.pivot_origin, vec3(10, 0, 5) + ry(30) * vec3(3, 0, 0), 1e-9);
+    for (int k = 0; k < 3; ++k) EXPECT_VEC(p.s.rot[k], ry(130)[k], 1e-9);  // 30 + 90 + 10
+    Probe bad("set(pivot.sx, 1)", lot);
+    EXPECT_TRUE(bad.diags.has_errors());
+}
+
+}  // namespace
