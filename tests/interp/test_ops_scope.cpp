@@ -363,6 +363,13 @@ TEST(AlignScopeToGeometry, WorldLowestEdgeOfASlopedFace) {
         EXPECT_VEC(p.s.pivot_origin, vec3(0, 0, -4), 1e-9);
         EXPECT_GT(p.s.rot[1].y, 0.8);  // y along the face's upward normal
     }
+    // The reference's roof example: zUp with any and world.lowest puts y up the slope.
+    Probe roof("alignScopeToGeometry(zUp, any, world.lowest)", slope);
+    ASSERT_TRUE(roof.ok()) << roof.messages();
+    EXPECT_VEC(roof.s.rot[0], Z, 1e-9);
+    EXPECT_VEC(roof.s.rot[1], vec3(2, 1, 0) / std::sqrt(5.0), 1e-9);
+    EXPECT_VEC(roof.s.rot[2], vec3(-1, 2, 0) / std::sqrt(5.0), 1e-9);
+    EXPECT_VEC(vec3(roof.s.size), vec3(4, std::sqrt(5.0), 0), 1e-9);
     Probe any("alignScopeToGeometry(yUp, any, longest)", slope);
     EXPECT_VEC(any.s.pivot_origin, vec3(2, 1, 0), 1e-9);  // edge 1, the first 4 m edge
 }
@@ -509,6 +516,42 @@ TEST(SetScope, PivotCarriesTheScope) {
     for (int k = 0; k < 3; ++k) EXPECT_VEC(p.s.rot[k], ry(130)[k], 1e-9);  // 30 + 90 + 10
     Probe bad("set(pivot.sx, 1)", lot);
     EXPECT_TRUE(bad.diags.has_errors());
+}
+
+}  // namespace
+
+namespace {
+
+Box3 leaf_world_box(const Model& m, const Leaf& l) {
+    Box3 b;
+    if (l.mesh >= 0)
+        for (const glm::vec3& p : m.meshes[std::size_t(l.mesh)].positions) b.extend(vec3(l.transform * glm::vec4(p, 1.0f)));
+    return b;
+}
+
+// The r() examples of the reference: slices of an 18 m mass on the 20 x 30
+// lot turned by 360 * split.index / split.total about y, around each slice's
+// scope origin (0, 2i, -30) or its centre (10, 2i + 1, -15).
+TEST(Rotate, TheReferenceSliceExamples) {
+    for (const bool center : {false, true}) {
+        const std::string r = center ? "r(scopeCenter, 0, 360 * split.index / split.total, 0)"
+                                     : "r(0, 360 * split.index / split.total, 0)";
+        const auto d = test::derive_text("Lot --> extrude(18) split(y) { 2 : " + r + " X. }*", {rectangle_lot(20, 30)});
+        ASSERT_EQ(d.errors, 0) << d.messages;
+        ASSERT_EQ(d.model.leaves.size(), 9u);
+        for (std::size_t i = 0; i < 9; ++i) {
+            SCOPED_TRACE(testing::Message() << (center ? "scopeCenter" : "scopeOrigin") << " slice " << i);
+            const mat3 turn = ry(40.0 * double(i));
+            const vec3 pivot = center ? vec3(10, 2.0 * double(i) + 1, -15) : vec3(0, 2.0 * double(i), -30);
+            const vec3 from = center ? vec3(-10, -1, -15) : vec3(0.0);  // the slice's corner relative to the pivot point
+            Box3 expected;
+            for (int c = 0; c < 8; ++c)
+                expected.extend(pivot + turn * (from + vec3((c & 1) ? 20 : 0, (c & 2) ? 2 : 0, (c & 4) ? 30 : 0)));
+            const Box3 b = leaf_world_box(d.model, d.model.leaves[i]);
+            EXPECT_VEC(b.min, expected.min, 1e-4);
+            EXPECT_VEC(b.max, expected.max, 1e-4);
+        }
+    }
 }
 
 }  // namespace
