@@ -97,8 +97,8 @@ bool named_frame(Deriver& d, const Stmt& st, const Shape& s, const std::string& 
     else if (cs == "object") out = {d.object_origin_, d.object_rot_};
     else if (cs == "world") out = {vec3(0.0), mat3(1.0)};
     else {
-        d.shared_.diags.error(st.loc, "'" + st.name + "' coordinate system must be scope, pivot, object or world, not '" +
-                                          cs + "'");
+        d.shared_.diags.error(st.loc, "'" + st.name + "' coordinate system must be scope, pivot, object or world, "
+                                      "not '" + cs + "'");
         return false;
     }
     return true;
@@ -345,7 +345,8 @@ bool ops::mirror_scope(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, i
 // instead); x, y, z are world.x, world.y, world.z. The scope is refitted to
 // the geometry and the pivot put at its origin (scope.t and scope.r zero).
 bool ops::align_scope_to_axes(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    std::string a = st.args.empty() ? "world.xyz" : d.eval(*st.args[0], cur, f).as_string();
+    const std::string given = st.args.empty() ? "world.xyz" : d.eval(*st.args[0], cur, f).as_string();
+    std::string a = given;
     mat3 frame(1.0);
     if (a.rfind("object.", 0) == 0) {
         frame = d.object_rot_;
@@ -375,8 +376,8 @@ bool ops::align_scope_to_axes(Deriver& d, const Stmt& st, Shape& cur, const Fram
         x = unit_or(x, frame[0]);
         target = mat3(x, glm::cross(z, x), z);
     } else if (a != "xyz") {
-        d.shared_.diags.error(st.loc, "alignScopeToAxes axes must be x, y, z or world. or object. followed by x, y, z "
-                                      "or xyz, not '" + std::string(st.args.empty() ? "" : d.eval(*st.args[0], cur, f).as_string()) + "'");
+        d.shared_.diags.error(st.loc, "alignScopeToAxes axes must be x, y, z or world. or object. followed by x, y, "
+                                      "z or xyz, not '" + given + "'");
         return false;
     }
     realign_scope(cur, glm::transpose(cur.rot) * target);
@@ -443,8 +444,8 @@ bool ops::align_scope_to_geometry(Deriver& d, const Stmt& st, Shape& cur, const 
     IndexArg fa, ea;
     if (!arg(1, "face", fa) || !arg(2, "edge", ea)) return false;
     if (!fa.is_index && fa.selector != "largest" && fa.selector != "world.lowest" && fa.selector != "any") {
-        d.shared_.diags.error(st.loc, "alignScopeToGeometry face must be an index, largest, world.lowest or any, not '" +
-                                          fa.selector + "'");
+        d.shared_.diags.error(st.loc, "alignScopeToGeometry face must be an index, largest, world.lowest or any, "
+                                      "not '" + fa.selector + "'");
         return false;
     }
     if (!ea.is_index && ea.selector != "longest" && ea.selector != "world.lowest") {
@@ -535,7 +536,8 @@ bool ops::align_scope_to_geometry_bbox(Deriver& d, const Stmt& st, Shape& cur, c
     const std::string a = d.eval(*st.args[0], cur, f).as_string();
     const int first = a.size() == 2 ? axis_index(a[0]) : -1, second = a.size() == 2 ? axis_index(a[1]) : -1;
     if (first < 0 || second < 0 || first == second) {
-        d.shared_.diags.error(st.loc, "alignScopeToGeometryBBox axes must be xy, yx, xz, zx, yz or zy, not '" + a + "'");
+        d.shared_.diags.error(st.loc,
+                              "alignScopeToGeometryBBox axes must be xy, yx, xz, zx, yz or zy, not '" + a + "'");
         return false;
     }
     const int fixed = 3 - first - second;

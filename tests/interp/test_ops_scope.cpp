@@ -53,7 +53,12 @@ struct Probe {
     Probe(const std::string& ops, const Lot& lot) {
         program = build_program(parse_source("Lot --> " + ops + "\n", "probe.cga", diags), diags);
         if (!program || diags.has_errors()) return;
-        shared.reset(new Shared{*program, options, diags, assets, {}, {}, {}, {}, {}, {}, {}, {}, {}, {"."}});
+        // The run's state as derive() makes it; the other members start empty.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+        shared.reset(new Shared{*program, options, diags, assets});
+#pragma GCC diagnostic pop
+        shared->file_roots = {"."};
         d = std::make_unique<Deriver>(*shared, lot, 1, out);
         s = d->initial_;
         s.prev_origin = s.origin;  // as a rule's start sets them (center() reads them)
@@ -164,7 +169,8 @@ TEST(Rotate, TranslateAndRotateInEachFrame) {
         EXPECT_TRUE(p->ok()) << ops << "\n" << p->messages();
         return p;
     };
-    EXPECT_VEC(run("s('1, '1, '1)")->t(), vec3(0, 0, -2), 1e-9);  // the initial scope starts 2 m before the first vertex
+    // The initial scope starts 2 m before the first vertex along z.
+    EXPECT_VEC(run("s('1, '1, '1)")->t(), vec3(0, 0, -2), 1e-9);
     EXPECT_VEC(run("translate(rel, world, 2, 0, 0)")->t(), vec3(2 * c, 0, -2 + 2 * s), 1e-9);
     EXPECT_VEC(run("translate(rel, object, 2, 0, 0)")->t(), vec3(2, 0, -2), 1e-9);
     EXPECT_VEC(run("translate(rel, pivot, 2, 0, 0)")->t(), vec3(2, 0, -2), 1e-9);
@@ -354,7 +360,8 @@ TEST(AlignScopeToGeometry, FaceAndEdgeIndicesAndSelectors) {
 TEST(AlignScopeToGeometry, WorldLowestEdgeOfASlopedFace) {
     // A face rising along x: edge 3, from (0, 0, -4) to (0, 0, 0), is the lowest.
     const Lot slope = lot_of({{0, 0, 0}, {2, 1, 0}, {2, 1, -4}, {0, 0, -4}});
-    for (const char* ops : {"alignScopeToGeometry(yUp, 0, world.lowest)", "alignScopeToGeometry(yUp, any, world.lowest)",
+    for (const char* ops : {"alignScopeToGeometry(yUp, 0, world.lowest)",
+                            "alignScopeToGeometry(yUp, any, world.lowest)",
                             "alignScopeToGeometry(yUp, world.lowest, world.lowest)"}) {
         Probe p(ops, slope);
         ASSERT_TRUE(p.ok()) << ops << "\n" << p.messages();
@@ -452,8 +459,8 @@ TEST(Convert, TheReferenceExample) {
 
 TEST(Convert, RoundTripsAndArity) {
     const Lot lot = turned_rectangle(4, 2, 30, vec3(10, 0, 5));
-    EXPECT_NEAR(value_after("r(0, 20, 0)", "convert(object, world, pos, convert(world, object, pos, [3, 4, 5]))[0]", lot),
-                3.0, 1e-9);
+    const std::string round_trip = "convert(object, world, pos, convert(world, object, pos, [3, 4, 5]))[0]";
+    EXPECT_NEAR(value_after("r(0, 20, 0)", round_trip, lot), 3.0, 1e-9);
     EXPECT_NEAR(value_after("r(0, 20, 0)", "convert(y, world, pivot, orient, 0, 50, 0)", lot), 20.0, 1e-9);
     EXPECT_NEAR(value_after("r(0, 20, 0)", "convert(y, world, scope, orient, 0, 50, 0)", lot), 0.0, 1e-9);
     Probe bad("s(convert(scope, world, pos), '1, '1)", lot);
@@ -488,7 +495,8 @@ TEST(CompPivot, RTurnsAComponentAboutItsFaceNormal) {
     const Leaf& l = r.model.leaves[0];
     ASSERT_GE(l.mesh, 0);
     Box3 b;
-    for (const glm::vec3& p : r.model.meshes[std::size_t(l.mesh)].positions) b.extend(vec3(l.transform * glm::vec4(p, 1.0f)));
+    for (const glm::vec3& p : r.model.meshes[std::size_t(l.mesh)].positions)
+        b.extend(vec3(l.transform * glm::vec4(p, 1.0f)));
     // The 4 x 3 wall at x = 2, turned in its plane about its centre (2, 1.5, -2).
     EXPECT_NEAR(b.size().x, 0.0, 1e-5);
     EXPECT_NEAR(b.size().y, 4.0, 1e-5);
@@ -525,7 +533,8 @@ namespace {
 Box3 leaf_world_box(const Model& m, const Leaf& l) {
     Box3 b;
     if (l.mesh >= 0)
-        for (const glm::vec3& p : m.meshes[std::size_t(l.mesh)].positions) b.extend(vec3(l.transform * glm::vec4(p, 1.0f)));
+        for (const glm::vec3& p : m.meshes[std::size_t(l.mesh)].positions)
+            b.extend(vec3(l.transform * glm::vec4(p, 1.0f)));
     return b;
 }
 
@@ -543,7 +552,8 @@ TEST(Rotate, TheReferenceSliceExamples) {
             SCOPED_TRACE(testing::Message() << (center ? "scopeCenter" : "scopeOrigin") << " slice " << i);
             const mat3 turn = ry(40.0 * double(i));
             const vec3 pivot = center ? vec3(10, 2.0 * double(i) + 1, -15) : vec3(0, 2.0 * double(i), -30);
-            const vec3 from = center ? vec3(-10, -1, -15) : vec3(0.0);  // the slice's corner relative to the pivot point
+            // The slice's corner relative to the point it turns about.
+            const vec3 from = center ? vec3(-10, -1, -15) : vec3(0.0);
             Box3 expected;
             for (int c = 0; c < 8; ++c)
                 expected.extend(pivot + turn * (from + vec3((c & 1) ? 20 : 0, (c & 2) ? 2 : 0, (c & 4) ? 30 : 0)));
