@@ -23,7 +23,8 @@ using mat4 = glm::dmat4;
 struct Face {
     std::vector<vec3> outer;
     std::vector<std::vector<vec3>> holes;
-    /// Texture coordinates, by UV set (CGA's sets 0 to kUVSets - 1): uvs[k]
+    /// Texture coordinates, by UV set (CGA's sets 0 to kUVSets - 1, with v
+    /// up: v = 0 at the bottom of the image, as CGA and OBJ have it): uvs[k]
     /// is empty when the face has no coordinates in set k, else it holds one
     /// per vertex, the outer loop's first, then each hole's in order. uvs
     /// itself is empty when the face has no set at all (most faces: it costs
@@ -31,8 +32,11 @@ struct Face {
     std::vector<std::vector<vec2>> uvs;
 };
 
-/// The number of texture coordinate sets a face can carry (CGA's 0 to 5).
-constexpr int kUVSets = 6;
+/// The number of texture coordinate sets a face can carry: CGA's ten, one
+/// per texture layer (0 colormap, 1 bumpmap, 2 dirtmap, 3 specularmap,
+/// 4 opacitymap, 5 normalmap, 6 emissivemap, 7 occlusionmap, 8 roughnessmap,
+/// 9 metallicmap).
+constexpr int kUVSets = 10;
 
 /// Polygonal shape geometry: a list of faces (a polygon soup; closed when it
 /// bounds a volume, as after extrude).
@@ -44,7 +48,11 @@ struct PolyMesh {
 struct TriMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  ///< per vertex; empty or positions.size()
-    std::vector<glm::vec2> uvs;      ///< per vertex; empty or positions.size()
+    /// Texture coordinates per vertex (empty or positions.size()), in glTF's
+    /// convention: (0, 0) is the image's top-left corner, v grows downwards
+    /// (readers of OBJ turn its v-up coordinates into this, and writers of
+    /// OBJ back).
+    std::vector<glm::vec2> uvs;
     std::vector<std::uint32_t> indices;  ///< three per triangle
 
     std::size_t triangle_count() const { return indices.size() / 3; }

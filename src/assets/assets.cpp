@@ -574,4 +574,42 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
     return cache_.emplace(path, result).first->second;
 }
 
+std::string AssetLibrary::texture_file(const std::string& path, SourceLoc loc, Diagnostics& diags) {
+    if (path.empty()) return {};
+    {
+        std::lock_guard lock(mutex_);
+        auto it = texture_files_.find(path);
+        if (it != texture_files_.end()) return it->second;
+    }
+    std::string file = resolve(path);
+    if (path.rfind("builtin:", 0) == 0) {
+        diags.warning(loc, "texture '" + path + "' is a CityEngine built-in image, which proclod does not have; "
+                           "the material keeps only its name");
+        file.clear();
+    } else if (!path_within(file, allowed_)) {
+        diags.error(loc, "texture '" + path + "' is outside the folders assets may be read from (" +
+                             roots_text(allowed_) + "); refused");
+        file.clear();
+    } else {
+        std::uint64_t size = 0;
+        std::string why;
+        const std::string ext = lower_extension(file);
+        const InputStatus status = probe_input_file(file, size, why);
+        if (status == InputStatus::Missing) {
+            diags.warning(loc, "texture '" + path + "' not found (looked for " + file +
+                                   "); the material keeps only its name");
+            file.clear();
+        } else if (status != InputStatus::Ok) {
+            diags.warning(loc, "texture '" + path + "' (" + file + ") " + why + "; the material keeps only its name");
+            file.clear();
+        } else if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
+            diags.warning(loc, "texture '" + path + "': unsupported image format '" + ext +
+                                   "' (use .png or .jpg); the material keeps only its name");
+            file.clear();
+        }
+    }
+    std::lock_guard lock(mutex_);
+    return texture_files_.emplace(path, std::move(file)).first->second;
+}
+
 }  // namespace proclod

@@ -72,6 +72,13 @@ public:
     /// Resolves a path as written in the rules to a file path.
     std::string resolve(const std::string& path) const;
 
+    /// The image file of a texture named in the rules (texture(),
+    /// set(material.colormap, ...)), resolved like an asset path: the file
+    /// path, or empty when there is none to use (outside the allowed folders:
+    /// an error; missing, not a regular file or not PNG or JPEG: a warning;
+    /// each reported once, at `loc`). Empty `path`: empty, silently.
+    std::string texture_file(const std::string& path, SourceLoc loc, Diagnostics& diags);
+
     /// Limits on every asset read from now on (the allowed folders are the library's).
     void set_limits(std::uint64_t max_bytes, std::uint64_t max_vertices) {
         max_bytes_ = max_bytes;
@@ -85,6 +92,7 @@ private:
     std::uint64_t max_vertices_ = AssetReadOptions{}.max_vertices;
     std::mutex mutex_;
     std::unordered_map<std::string, std::shared_ptr<const Asset>> cache_;
+    std::unordered_map<std::string, std::string> texture_files_;  ///< texture_file, by path as written
 };
 
 /// Reads an OBJ file into a triangle mesh (polygons fan-triangulated, normals

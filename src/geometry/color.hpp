@@ -14,4 +14,9 @@ namespace proclod::geometry {
 /// set(material.color, "#rrggbb") accept.
 std::optional<glm::dvec3> parse_hex_color(std::string_view text);
 
+/// The sRGB components and opacity (each 0..1) of "#rrggbb" (opacity 1) or
+/// "#rrggbboo", or nullopt for any other text: what CGA's color(hexValue)
+/// accepts.
+std::optional<glm::dvec4> parse_hex_color_opacity(std::string_view text);
+
 }  // namespace proclod::geometry

@@ -23,6 +23,7 @@
 //   nested by containment: even depth is an outer loop, odd depth a hole.
 // - Offsetting: Clipper by A. Johnson (libpolyclipping), mitred joins.
 #include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
 
 #include <polyclipping/clipper.hpp>
 
@@ -1286,8 +1287,14 @@ PolyMesh clip_slab(const PolyMesh& mesh, int axis, double lo, double hi, bool ca
             continue;
         }
         pieces.clear();
+        const std::size_t first_piece = result.faces.size();
         clip_face(f, n, lower, pieces);
         for (const Face& piece : pieces) clip_face(piece, n, upper, result.faces);
+        // A cut piece (one that is not a whole copy) takes the coordinates
+        // of its place on the face it came from.
+        if (!f.uvs.empty())
+            for (std::size_t k = first_piece; k < result.faces.size(); ++k)
+                if (result.faces[k].uvs.empty()) carry_uvs(f, result.faces[k]);
         in_plane.resize(result.faces.size(), 0);
     }
     if (cap) {

@@ -130,4 +130,112 @@ void carry_uvs(const Face& from, std::vector<Face>& pieces) {
     }
 }
 
+namespace {
+
+/// The face's affine uv map of set `set` as a frame: rows U, V and the unit
+/// normal, so that q = a * (p - c) + (u0 + U.c, v0 + V.c, 0) gives (u, v,
+/// height over the face). False when the coordinates do not span the face.
+struct UVFrame {
+    glm::dmat3 a{1.0};    // rows: U, V, N (glm is column-major: a[col][row])
+    glm::dmat3 inv{1.0};
+    vec3 c{0.0};
+    vec3 b{0.0};
+};
+
+bool uv_frame(const Face& face, int set, UVFrame& out) {
+    const std::optional<AffineUV> m = fit_affine_uv(face, set);
+    if (!m) return false;
+    vec3 n = normal(face.outer);
+    const double ln = glm::length(n);
+    if (!(ln > 0.5)) return false;
+    n /= ln;
+    const double lu = glm::length(m->u), lv = glm::length(m->v);
+    if (!(lu > 0) || !(lv > 0)) return false;
+    const double det = glm::dot(glm::cross(m->u, m->v), n);
+    if (!(std::fabs(det) > 1e-9 * lu * lv) || !std::isfinite(det)) return false;
+    for (int k = 0; k < 3; ++k) {
+        out.a[k][0] = m->u[k];
+        out.a[k][1] = m->v[k];
+        out.a[k][2] = n[k];
+    }
+    out.inv = glm::inverse(out.a);
+    out.c = face.outer[0];
+    out.b = vec3((*m)(out.c), 0.0);
+    return true;
+}
+
+std::vector<vec3> to_frame(const UVFrame& fr, const std::vector<vec3>& loop) {
+    std::vector<vec3> r;
+    r.reserve(loop.size());
+    for (const vec3& p : loop) r.push_back(fr.a * (p - fr.c) + fr.b);
+    return r;
+}
+
+void from_frame(const UVFrame& fr, std::vector<vec3>& loop) {
+    for (vec3& q : loop) q = fr.inv * (q - fr.b) + fr.c;
+}
+
+}  // namespace
+
+vec2 length_per_uv(const Face& face, int set) {
+    UVFrame fr;
+    if (!uv_frame(face, set, fr)) return vec2(0.0);
+    // The columns of the inverse are dp/du, dp/dv and dp/dh.
+    return {glm::length(fr.inv[0]), glm::length(fr.inv[1])};
+}
+
+vec2 mean_length_per_uv(const PolyMesh& mesh, int set) {
+    vec2 sum(0.0), weight(0.0);
+    for (const Face& f : mesh.faces) {
+        if (!has_uv_set(f, set)) continue;
+        const vec2 l = length_per_uv(f, set);
+        const double a = area(f);
+        for (int k = 0; k < 2; ++k)
+            if (l[k] > 0 && a > 0) {
+                sum[k] += a * l[k];
+                weight[k] += a;
+            }
+    }
+    return {weight.x > 0 ? sum.x / weight.x : 0.0, weight.y > 0 ? sum.y / weight.y : 0.0};
+}
+
+bool uv_bounds(const PolyMesh& mesh, int set, vec2& lo, vec2& hi) {
+    bool any = false;
+    lo = vec2(1e300);
+    hi = vec2(-1e300);
+    for (const Face& f : mesh.faces) {
+        if (!has_uv_set(f, set)) continue;
+        for (const vec2& t : f.uvs[std::size_t(set)]) {
+            lo = glm::min(lo, t);
+            hi = glm::max(hi, t);
+            any = true;
+        }
+    }
+    return any;
+}
+
+PolyMesh clip_uv_band(const PolyMesh& mesh, int set, int dir, double lo, double hi) {
+    PolyMesh out;
+    if (dir < 0 || dir > 1 || !(hi > lo)) return out;
+    PolyMesh one;
+    one.faces.resize(1);
+    for (const Face& f : mesh.faces) {
+        UVFrame fr;
+        if (!uv_frame(f, set, fr)) continue;
+        Face& q = one.faces[0];
+        q.outer = to_frame(fr, f.outer);
+        q.holes.clear();
+        for (const auto& h : f.holes) q.holes.push_back(to_frame(fr, h));
+        PolyMesh pieces = clip_slab(one, dir, lo, hi, false);
+        for (Face& p : pieces.faces) {
+            p.uvs.clear();
+            from_frame(fr, p.outer);
+            for (auto& h : p.holes) from_frame(fr, h);
+        }
+        carry_uvs(f, pieces.faces);
+        for (Face& p : pieces.faces) out.faces.push_back(std::move(p));
+    }
+    return out;
+}
+
 }  // namespace proclod::geometry

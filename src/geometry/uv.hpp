@@ -52,4 +52,23 @@ void set_uvs(Face& face, int set, const AffineUV& map);
 /// Removes set `set` from the face (uvs shrinks when no set is left).
 void delete_uvs(Face& face, int set);
 
+/// The distance on the face that one unit of u and one unit of v of set
+/// `set` span (the lengths of dp/du and dp/dv of its affine fit); 0 for a
+/// coordinate that does not vary on the face, or when it has no such set.
+vec2 length_per_uv(const Face& face, int set);
+
+/// length_per_uv over the faces that have set `set`, their mean weighted by
+/// area (0 where no face has the set or its coordinate varies on none).
+vec2 mean_length_per_uv(const PolyMesh& mesh, int set);
+
+/// The least and greatest coordinates of set `set` over the faces that have
+/// it; false when none has.
+bool uv_bounds(const PolyMesh& mesh, int set, vec2& lo, vec2& hi);
+
+/// The parts of the faces whose coordinate `dir` (0: u, 1: v) of set `set`
+/// lies in [lo, hi], cut along the lines where it is lo and hi (holes and
+/// concave faces as clip_slab cuts them), with every set carried. Faces
+/// without the set, or whose coordinates do not span the face, make nothing.
+PolyMesh clip_uv_band(const PolyMesh& mesh, int set, int dir, double lo, double hi);
+
 }  // namespace proclod::geometry

@@ -482,6 +482,10 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
         TriMesh m;
         std::vector<vec3> verts;
         std::vector<std::uint32_t> idx;
+        // UV set 0 becomes the mesh's texture coordinates (TEXCOORD_0), in
+        // the meshes' convention (v down); a face without it gets (0, 0).
+        bool uvs = false;
+        for (const Face& face : s.geom->poly.faces) uvs = uvs || geometry::has_uv_set(face, 0);
         for (const Face& face : s.geom->poly.faces) {
             verts.clear();
             idx.clear();
@@ -494,12 +498,19 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
                 m.positions.emplace_back(glm::vec3(s.origin + s.rot * v));
                 m.normals.emplace_back(glm::vec3(n));
             }
+            if (uvs) {
+                // triangulate's vertices are the face's, outer loop then holes.
+                if (geometry::has_uv_set(face, 0) && face.uvs[0].size() == verts.size())
+                    for (const vec2& t : face.uvs[0]) m.uvs.emplace_back(float(t.x), float(1.0 - t.y));
+                else
+                    m.uvs.resize(m.positions.size(), glm::vec2(0.0f));
+            }
             for (std::uint32_t i : idx) m.indices.push_back(base + i);
         }
         if (!m.indices.empty()) {
             if (!count_triangles(m.indices.size() / 3, at)) return;
             if (!count_model_bytes(sizeof(TriMesh) + m.positions.size() * (sizeof(m.positions[0]) + sizeof(m.normals[0])) +
-                                       m.indices.size() * sizeof(m.indices[0]),
+                                       m.uvs.size() * sizeof(glm::vec2) + m.indices.size() * sizeof(m.indices[0]),
                                    at))
                 return;
             leaf.own_mesh = int(out_.meshes.size());

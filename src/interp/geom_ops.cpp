@@ -26,10 +26,20 @@ PolyMesh geometry_faces(const Geometry& g) {
     PolyMesh m;
     const TriMesh& t = g.asset->mesh;
     m.faces.reserve(t.indices.size() / 3);
+    // The asset's texture coordinates become set 0 of its faces, turned from
+    // the meshes' convention (glTF's, v down) to the faces' (CGA's, v up).
+    const bool uvs = !t.uvs.empty() && t.uvs.size() == t.positions.size();
     for (std::size_t i = 0; i + 2 < t.indices.size(); i += 3) {
         Face f;
         for (int k = 0; k < 3; ++k)
             f.outer.push_back(vec3(g.asset_xform * glm::dvec4(vec3(t.positions[t.indices[i + k]]), 1.0)));
+        if (uvs) {
+            f.uvs.resize(1);
+            for (int k = 0; k < 3; ++k) {
+                const glm::vec2 uv = t.uvs[t.indices[i + k]];
+                f.uvs[0].emplace_back(double(uv.x), 1.0 - double(uv.y));
+            }
+        }
         m.faces.push_back(std::move(f));
     }
     return m;
@@ -66,6 +76,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
             for (const vec3& p : h) nh.push_back(vec3(m * glm::dvec4(p, 1.0)));
             nf.holes.push_back(std::move(nh));
         }
+        nf.uvs = f.uvs;  // texture coordinates stay on their vertices
         out.poly.faces.push_back(std::move(nf));
     }
     return out;

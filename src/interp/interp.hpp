@@ -2,6 +2,7 @@
 #pragma once
 
 #include "assets/assets.hpp"
+#include "geometry/uv.hpp"
 #include "core/id_sets.hpp"
 #include "resolve/builtins.hpp"
 #include "grammar/ast.hpp"
@@ -10,6 +11,7 @@
 #include "grammar/tag_expr.hpp"
 #include "interp/value.hpp"
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <map>
@@ -54,6 +56,13 @@ struct MaterialState {
     }
 };
 
+/// The texture projections of setupProjection, one per UV set: the world
+/// position -> uv map that projectUV bakes into the faces (null when that
+/// set was never set up).
+struct Projections {
+    std::array<std::optional<geometry::AffineUV>, kUVSets> sets;
+};
+
 /// Attribute values set with set(attr, value) for a shape and its descendants.
 using AttrOverrides = std::vector<std::pair<int, Value>>;
 
@@ -69,6 +78,8 @@ struct Shape {
     GeometryPtr geom;
     std::shared_ptr<const MaterialState> material;
     std::shared_ptr<const AttrOverrides> overrides;
+    /// setupProjection's state; null on shapes that never set one up.
+    std::shared_ptr<const Projections> projections;
     std::uint32_t tags = 0;    ///< tag set id in the Deriver's table
     std::uint32_t symbol = 0;  ///< name id of the shape symbol (rule) that made it
     int split_index = 0, split_total = 1, comp_index = 0, comp_total = 1;

@@ -83,6 +83,15 @@ constexpr OpRow kOpHandlers[] = {
     {Op::Focus, ops::focus},
     {Op::ConditionalLoD, ops::conditional_lod},
     {Op::InsertLoD, ops::insert_lod},
+    {Op::SetupProjection, ops::setup_projection},
+    {Op::ProjectUV, ops::project_uv},
+    {Op::TileUV, ops::tile_uv},
+    {Op::ScaleUV, ops::scale_uv},
+    {Op::TranslateUV, ops::translate_uv},
+    {Op::RotateUV, ops::rotate_uv},
+    {Op::NormalizeUV, ops::normalize_uv},
+    {Op::DeleteUV, ops::delete_uv},
+    {Op::CopyUV, ops::copy_uv},
     {Op::NoEffect, ops::no_effect},
 };
 

@@ -76,6 +76,17 @@ bool color(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int dept
 bool set(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool texture(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
+// ---- texture coordinates (ops_texture.cpp) ----
+bool setup_projection(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool project_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool tile_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool scale_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool translate_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool rotate_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool normalize_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool delete_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool copy_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
 // ---- the LoD commands, paper §5.1 (ops_lod.cpp) ----
 bool focus(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool conditional_lod(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);

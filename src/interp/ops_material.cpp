@@ -30,18 +30,30 @@ bool unit_value(Deriver& d, const Stmt& st, double x, const std::string& what, d
     return true;
 }
 
+/// The colour map: its name as written, and the image file it resolves to
+/// like an asset path (confined to the allowed folders; the writers embed
+/// it, and the CLI counts it among the run's inputs).
+void set_colormap(Deriver& d, const Stmt& st, MaterialState& m, const std::string& path) {
+    m.mat.texture = path;
+    m.mat.texture_file = d.shared_.assets.texture_file(path, st.loc, d.shared_.diags);
+}
+
 }  // namespace
 
 bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     glm::dvec3 rgb(1.0);
     if (st.args.size() == 1) {
         std::string hex = d.eval(*st.args[0], cur, f).as_string();
-        const std::optional<glm::dvec3> parsed = geometry::parse_hex_color(hex);
+        const std::optional<glm::dvec4> parsed = geometry::parse_hex_color_opacity(hex);
         if (!parsed) {
-            d.shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\"");
+            d.shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\" or \"#rrggbboo\"");
             return false;
         }
-        rgb = *parsed;
+        MaterialState& m = edit_material(cur);
+        m.set_color(glm::dvec3(*parsed));
+        // "#rrggbb" sets the colour only; "#rrggbboo" the opacity as well.
+        if (hex.size() == 9) m.mat.color.a = float(parsed->a);
+        return false;
     } else {
         for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i)
             if (!unit_value(d, st, d.eval_float(*st.args[i], cur, f), "color component", rgb[int(i)])) return false;
@@ -85,7 +97,7 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     else if (name == "material.color.rgb" || name == "material.color") {
         if (const std::optional<glm::dvec3> parsed = geometry::parse_hex_color(v.as_string())) m.set_color(*parsed);
     } else if (name == "material.opacity") m.mat.color.a = float(unit);
-    else if (name == "material.colormap" || name == "material.map") m.mat.texture = v.as_string();
+    else if (name == "material.colormap" || name == "material.map") set_colormap(d, st, m, v.as_string());
     else if (name == "material.name") m.name = v.as_string();
     else if (name == "material.metallic") m.mat.metallic = float(unit);
     else if (name == "material.roughness") m.mat.roughness = float(unit);
@@ -93,7 +105,8 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
 }
 
 bool ops::texture(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    edit_material(cur).mat.texture = d.eval(*st.args[0], cur, f).as_string();
+    const std::string path = d.eval(*st.args[0], cur, f).as_string();
+    set_colormap(d, st, edit_material(cur), path);
     return false;
 }
 

@@ -8,6 +8,7 @@
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -174,13 +175,47 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
         d.shared_.diags.error(st.loc, "split axis must be x, y or z, got '" + axis_name + "'");
         return false;
     }
-    if (axis_name == "v" && cur.size.y <= 1e-12) axis = 2;
+    // split(u|v, uvSpace|unitSpace, uvSet): in the texture space of a uv set.
+    const bool uv = axis_name == "u" || axis_name == "v";
+    bool unit_space = false;
+    int uv_set = 0;
     bool adjust = true;
     for (std::size_t i = 1; i < st.args.size(); ++i) {
+        if (uv && i == 2) {
+            double k = 0.0;
+            if (!finite_arg(d, st, i, cur, f, k)) return true;
+            if (k < 0 || k > kUVSets - 1 || k != std::floor(k)) {
+                d.shared_.diags.error(st.args[i]->loc, "uvSet of 'split' must be an integer from 0 to " +
+                                                           std::to_string(kUVSets - 1));
+                return true;
+            }
+            uv_set = int(k);
+            continue;
+        }
         std::string m = d.eval(*st.args[i], cur, f).as_string();
+        if (uv && i == 1 && m != "uvSpace" && m != "unitSpace") {
+            d.shared_.diags.error(st.args[i]->loc, "a u or v split is in uvSpace or unitSpace, got '" + m + "'");
+            return true;
+        }
         if (m == "noAdjust") adjust = false;
+        if (m == "unitSpace") unit_space = true;
     }
-    double length = cur.size[axis];
+    PolyMesh faces;
+    bool have_geom = cur.geom && !cur.geom->empty();
+    if (have_geom) faces = geometry_faces(*cur.geom);
+    // The borders of a uv split are the least and greatest coordinates; in
+    // unitSpace its sizes are metres on the surface (by the mean metres per
+    // unit of the faces).
+    vec2 uv_lo(0.0), uv_hi(0.0), metres(1.0);
+    if (uv) {
+        if (!geometry::uv_bounds(faces, uv_set, uv_lo, uv_hi)) {
+            d.shared_.diags.warning(st.loc, "split(" + axis_name + ") on a shape without texture coordinates in uv set " +
+                                                std::to_string(uv_set) + "; nothing made");
+            return true;
+        }
+        if (unit_space) metres = geometry::mean_length_per_uv(faces, uv_set);
+    }
+    double length = uv ? (uv_hi - uv_lo)[axis] * metres[axis] : cur.size[axis];
     const std::uint64_t max_shapes = d.shared_.options.limits.max_shapes;
     SplitPlanner planner{d, cur, f, length, double(max_shapes)};
     std::vector<SplitItem> items = planner.plan(st.parts, st.repeat, length);
@@ -200,9 +235,6 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
     for (const SplitItem& it : items) (it.floating ? floating : fixed) += it.size;
     double scale = floating > 0 ? std::max(0.0, length - fixed) / floating : 1.0;
 
-    PolyMesh faces;
-    bool have_geom = cur.geom && !cur.geom->empty();
-    if (have_geom) faces = geometry_faces(*cur.geom);
     bool cap = faces.faces.size() > 1;
     double pos = 0.0;
     int total = 0;
@@ -221,6 +253,14 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
         Shape c = d.child_of(cur);
         c.split_index = index++;
         c.split_total = total;
+        if (uv) {
+            const double a = uv_lo[axis] + lo / metres[axis], b = uv_lo[axis] + hi / metres[axis];
+            c.geom = make_poly(geometry::clip_uv_band(faces, uv_set, axis, a, b));
+            if (!c.geom->empty()) fit_scope_to_geometry(c);
+            if (it.part) d.run_part(st, it.part->seq, c, f, depth);
+            if (d.aborted_) break;
+            continue;
+        }
         vec3 shift(0.0);
         shift[axis] = lo;
         c.origin = cur.origin + cur.rot * shift;

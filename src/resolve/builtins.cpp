@@ -32,15 +32,13 @@ constexpr QueryInfo unsupported(QueryInfo row, std::string_view note) {
     return marked(row, Support::Unsupported, note);
 }
 
-constexpr std::string_view kNoUV = "it has no effect (texture coordinates are not computed)";
 
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
             "every face is extruded along the first face's normal; vertex.normal is taken as face.normal"),
     partial({"comp", Op::Comp, 1, 1, true, "f e v fe fv g"},
             "comp(e), comp(v), comp(fe) ... make no components; inside, border and logical selectors select nothing"),
-    partial({"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
-            "u and v split along the scope's x and y (there are no texture coordinates)"),
+    {"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
     partial({"i", Op::Insert, 1, 3, false, kInsertKeywords},
             "zUp and the insert modes are ignored; OBJ, glTF and GLB assets only"),
     partial({"insert", Op::Insert, 1, 3, false, kInsertKeywords},
@@ -85,11 +83,11 @@ constexpr OpInfo kOps[] = {
             "byHeight is ignored (the roof is 30 degrees); even is ignored; the first face only"),
     partial({"roofShed", Op::RoofShed, 1, 2, false, "byAngle byHeight"}, "the first face only"),
     {"roofPyramid", Op::RoofPyramid, 1, 2, false, "byAngle byHeight"},
-    partial({"color", Op::Color, 1, 4, false, ""}, "colours written \"#rrggbboo\" are not read"),
+    {"color", Op::Color, 1, 4, false, ""},
     partial({"set", Op::Set, 2, 2, false},
             "rule attributes and material.color, opacity, colormap, name, metallic, roughness; others are ignored"),
     partial({"texture", Op::Texture, 1, 1, false, ""},
-            "the name is kept in the material; rule geometry has no texture coordinates"),
+            "the opacity map is not set from the image's alpha channel; PNG and JPEG images only"),
     partial({"primitiveCube", Op::PrimitiveCube, 0, 3, false, ""},
             "zero scope sizes become 1 m; the cube is not centred; no texture coordinates"),
     partial({"primitiveQuad", Op::PrimitiveQuad, 0, 2, false, ""}, "always in the scope's xy plane"),
@@ -104,16 +102,21 @@ constexpr OpInfo kOps[] = {
     {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false, ""},
     {"InsertLoD", Op::InsertLoD, 1, 3, false, kInsertKeywords},
     // Accepted without geometric effect (texturing, reporting, cleanup).
-    unsupported({"setupProjection", Op::NoEffect, 1, 8, false}, kNoUV),
-    unsupported({"projectUV", Op::NoEffect, 1, 1, false}, kNoUV),
-    unsupported({"tileUV", Op::NoEffect, 1, 3, false}, kNoUV),
-    unsupported({"scaleUV", Op::NoEffect, 3, 3, false}, kNoUV),
-    unsupported({"translateUV", Op::NoEffect, 3, 3, false}, kNoUV),
-    unsupported({"rotateUV", Op::NoEffect, 2, 2, false}, kNoUV),
-    unsupported({"normalizeUV", Op::NoEffect, 1, 4, false}, kNoUV),
-    unsupported({"deleteUV", Op::NoEffect, 1, 1, false}, kNoUV),
-    unsupported({"setupUV", Op::NoEffect, 1, 8, false}, kNoUV),
-    unsupported({"bakeUV", Op::NoEffect, 1, 1, false}, kNoUV),
+    // Texture coordinates (ops_texture.cpp).
+    {"setupProjection", Op::SetupProjection, 4, 7, false,
+     "scope.xy scope.xz scope.yx scope.yz scope.zx scope.zy world.xy world.xz world.yx world.yz world.zx world.zy"},
+    {"projectUV", Op::ProjectUV, 1, 1, false, ""},
+    {"tileUV", Op::TileUV, 3, 3, false, ""},
+    {"scaleUV", Op::ScaleUV, 3, 3, false, ""},
+    {"translateUV", Op::TranslateUV, 3, 3, false, ""},
+    {"rotateUV", Op::RotateUV, 2, 2, false, ""},
+    {"normalizeUV", Op::NormalizeUV, 1, 3, false, "uv uvUniform u v separatePerFace collectiveAllFaces"},
+    {"deleteUV", Op::DeleteUV, 1, 1, false, ""},
+    {"copyUV", Op::CopyUV, 2, 2, false, ""},
+    unsupported({"setupUV", Op::NoEffect, 1, 8, false},
+                "it has no effect (deprecated in CGA: use setupProjection and projectUV)"),
+    unsupported({"bakeUV", Op::NoEffect, 1, 1, false},
+                "it has no effect (deprecated in CGA: use setupProjection and projectUV)"),
     unsupported({"report", Op::NoEffect, 2, 2, false}, "it has no effect (reports are not collected)"),
     unsupported({"print", Op::NoEffect, 1, 1, false}, "it has no effect (nothing is printed)"),
     unsupported({"label", Op::NoEffect, 1, 1, false}, "it has no effect (there are no occlusion or context queries)"),
@@ -138,7 +141,8 @@ constexpr OpInfo kOps[] = {
     unsupported({"roofRidge", Op::NoEffect, 1, 4, false}, "it has no effect (no roof is made)"),
     unsupported({"taper", Op::NoEffect, 1, 4, false}, "it has no effect (no taper is made)"),
     unsupported({"polygon", Op::NoEffect, 1, -1, false}, "it has no effect (the geometry is kept)"),
-    unsupported({"mirrorUV", Op::NoEffect, 1, 2, false}, kNoUV),
+    unsupported({"mirrorUV", Op::NoEffect, 1, 2, false},
+                "it has no effect (the CGA reference does not define it; use scaleUV(set, -1, 1) and translateUV)"),
 };
 
 constexpr FnInfo kFns[] = {

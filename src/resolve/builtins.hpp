@@ -15,6 +15,8 @@ enum class Op : int {
     PrimitiveSphere, PrimitiveCone, PrimitiveDisk, ReverseNormals, Footprint, Envelope,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
+    // texture coordinates (ops_texture.cpp)
+    SetupProjection, ProjectUV, TileUV, ScaleUV, TranslateUV, RotateUV, NormalizeUV, DeleteUV, CopyUV,
     // accepted, no geometric effect
     NoEffect,
     Count
