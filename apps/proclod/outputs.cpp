@@ -71,7 +71,9 @@ std::vector<std::string> asset_files(const Model& model) {
     // read to embed textures.
     std::vector<std::string> out = model.asset_files;
     for (const Material& m : model.materials)
-        if (!m.texture_file.empty()) out.push_back(m.texture_file);
+        for (const std::string* f : {&m.texture_file, &m.normal_file, &m.emissive_file, &m.occlusion_file,
+                                     &m.metallic_file, &m.roughness_file})
+            if (!f->empty()) out.push_back(*f);
     return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,18 @@ struct Material {
     /// Image file to embed as the base colour texture (writers embed it when
     /// it exists; empty: none). Impostors set it to the baked image.
     std::string texture_file;
+    /// The encoded (PNG or JPEG) base colour image when it is no file of its
+    /// own: an image embedded in a glTF file that was read back. Null
+    /// otherwise. Writers embed it and the renderer draws it when
+    /// texture_file is empty.
+    std::shared_ptr<const std::string> texture_image;
+    /// The image files of the other texture channels that glTF has a slot
+    /// for (CGA's material.normalmap, emissivemap, occlusionmap, metallicmap
+    /// and roughnessmap), resolved like texture_file; empty: none. The glTF
+    /// writer embeds them as normalTexture, emissiveTexture,
+    /// occlusionTexture and metallicRoughnessTexture.
+    std::string normal_file, emissive_file, occlusion_file, metallic_file, roughness_file;
+    glm::vec3 emissive{0.0f, 0.0f, 0.0f};  ///< linear emissive colour (glTF emissiveFactor)
     bool alpha_mask = false;  ///< alpha-tested (glTF alphaMode MASK, cutoff 0.5)
 
     bool operator==(const Material&) const = default;

@@ -225,12 +225,11 @@ struct ImpostorOptions {
 /// orthographic, lit like render_model, with a transparent background. The
 /// x/y extent of the meshes' bounding box fills the whole image exactly.
 ///
-/// Orientation: the image is laid out for the impostor quad of
-/// LodScene::impostor_quad (uv (0, 0) at the box's (min.x, min.y), (1, 1) at
-/// (max.x, max.y)) under the glTF uv convention, so texel column u * size
-/// holds x = min.x + u * width and image row v * size holds y = min.y + v *
-/// height: row 0 is the BOTTOM of the asset, and the PNG viewed on its own is
-/// upside down.
+/// Orientation: the image is upright, row 0 the TOP of the asset, as the
+/// PNG is viewed on its own and as glTF samples it: the impostor quad of
+/// LodScene::impostor_quad has uv (0, 0) at the box's (min.x, max.y) and
+/// (1, 1) at (max.x, min.y), so texel column u * size holds x = min.x + u *
+/// width and image row v * size holds y = max.y - v * height.
 /// Returns an empty Image with an error in `diags` when the meshes have no
 /// triangles or rendering fails.
 Image bake_impostor(GlContext& ctx, std::span<const TriMesh> meshes, std::span<const Material> materials,

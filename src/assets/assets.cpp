@@ -346,8 +346,9 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
                 }
                 if (has_uvs) {
                     if (ix.texcoord_index >= 0 && 2 * std::size_t(ix.texcoord_index) + 1 < at.texcoords.size()) {
+                        // OBJ's v grows upwards; meshes hold glTF's (v down).
                         const float* t = &at.texcoords[2 * std::size_t(ix.texcoord_index)];
-                        out.uvs.emplace_back(t[0], t[1]);
+                        out.uvs.emplace_back(t[0], 1.0f - t[1]);
                     } else {
                         out.uvs.emplace_back(0.0f, 0.0f);
                     }
@@ -494,7 +495,8 @@ static TriMesh unit_cube() {
         for (auto& k : corner) {
             m.positions.push_back(c + 0.5f * (k[0] * x + k[1] * y));
             m.normals.push_back(z);
-            m.uvs.emplace_back(0.5f * (k[0] + 1), 0.5f * (k[1] + 1));
+            // Each face's image upright: v = 0 (glTF: the image's top) at the top edge.
+            m.uvs.emplace_back(0.5f * (k[0] + 1), 0.5f * (1 - k[1]));
         }
         for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + i);
     }

@@ -425,6 +425,9 @@ private:
                           std::vector<std::pair<int, std::uint32_t>>& parts);
     void apply_row(std::uint32_t row, Leaf& leaf) const;
     std::uint32_t material_for(int material);
+    /// The bytes of image `image` when it lies in a bufferView (null when
+    /// they are out of bounds), shared by every material that uses it.
+    std::shared_ptr<const std::string> embedded_image(int image);
     std::uint32_t name_id(const std::string& name);
     std::uint32_t tag_set_id(std::vector<std::uint32_t> tags);
     std::int32_t asset_id(const std::string& asset);
@@ -453,9 +456,12 @@ private:
     std::vector<ProductRow> rows_;
     std::vector<std::uint32_t> leaf_rows_;  ///< per leaf made: its row, or kNoRow
     std::vector<int> material_of_gltf_;  ///< glTF material -> Model material; -1 not yet
-    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string>,
+    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string,
+                        const std::string*>,
              std::uint32_t>
         material_ids_;
+    /// Embedded image bytes by glTF image index (Material::texture_image), read once.
+    std::map<int, std::shared_ptr<const std::string>> image_bytes_;
     int default_material_ = -1;
     std::unordered_map<std::string, std::uint32_t> name_ids_;
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_set_ids_;
@@ -798,6 +804,7 @@ std::uint32_t Converter::material_for(int material) {
                 // tinygltf keeps `uri` only for external images, not data URIs.
                 const bool external = image.bufferView < 0 && !image.uri.empty() && image.uri.rfind("data:", 0) != 0;
                 if (m.texture.empty()) m.texture = !image.name.empty() ? image.name : external ? image.uri : "";
+                if (image.bufferView >= 0) m.texture_image = embedded_image(source);
                 if (external) {
                     std::string decoded;  // percent-decoded (RFC 3986), as tinygltf looks it up
                     for (std::size_t i = 0; i < image.uri.size(); ++i) {
@@ -815,10 +822,27 @@ std::uint32_t Converter::material_for(int material) {
         }
     }
     const auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
-                                     m.texture_file, m.alpha_mask, m.name);
+                                     m.texture_file, m.alpha_mask, m.name, m.texture_image.get());
     const auto [it, inserted] = material_ids_.emplace(key, static_cast<std::uint32_t>(out_.materials.size()));
     if (inserted) out_.materials.push_back(std::move(m));
     known = static_cast<int>(it->second);
+    return it->second;
+}
+
+std::shared_ptr<const std::string> Converter::embedded_image(int image) {
+    const auto [it, fresh] = image_bytes_.try_emplace(image);
+    if (!fresh) return it->second;
+    const int view = g_.images[static_cast<std::size_t>(image)].bufferView;
+    if (view < 0 || static_cast<std::size_t>(view) >= g_.bufferViews.size()) return nullptr;
+    const tinygltf::BufferView& v = g_.bufferViews[static_cast<std::size_t>(view)];
+    if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= g_.buffers.size()) return nullptr;
+    const std::vector<unsigned char>& data = g_.buffers[static_cast<std::size_t>(v.buffer)].data;
+    if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) {
+        warn("image " + std::to_string(image) + " runs past the end of its buffer; ignored");
+        return nullptr;
+    }
+    it->second = std::make_shared<const std::string>(reinterpret_cast<const char*>(data.data()) + v.byteOffset,
+                                                     v.byteLength);
     return it->second;
 }
 

@@ -643,12 +643,17 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::map<std::string, int> asset_index;
     std::unordered_set<std::string> asset_file_seen;  // Model::asset_files, each once
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
-    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string>,
-             std::uint32_t>
-        material_ids;
+    // Every field of the material (rule materials have no texture_image).
+    const auto material_key = [](const Material& m) {
+        return std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
+                               m.texture_file, m.alpha_mask, m.name,
+                               std::make_tuple(m.emissive.r, m.emissive.g, m.emissive.b, m.normal_file,
+                                               m.emissive_file, m.occlusion_file, m.metallic_file, m.roughness_file,
+                                               m.texture_image.get()));
+    };
+    std::map<decltype(material_key(Material{})), std::uint32_t> material_ids;
     auto material_id = [&](const Material& m) {
-        auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
-                                   m.texture_file, m.alpha_mask, m.name);
+        auto key = material_key(m);
         auto [it, inserted] = material_ids.emplace(key, std::uint32_t(model.materials.size()));
         if (inserted) model.materials.push_back(m);
         return it->second;

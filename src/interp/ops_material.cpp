@@ -38,6 +38,17 @@ void set_colormap(Deriver& d, const Stmt& st, MaterialState& m, const std::strin
     m.mat.texture_file = d.shared_.assets.texture_file(path, st.loc, d.shared_.diags);
 }
 
+/// The image file of a texture channel that glTF has a slot for, by its
+/// material attribute (null for any other name).
+std::string* channel_file(Material& m, const std::string& name) {
+    if (name == "material.normalmap") return &m.normal_file;
+    if (name == "material.emissivemap") return &m.emissive_file;
+    if (name == "material.occlusionmap") return &m.occlusion_file;
+    if (name == "material.metallicmap") return &m.metallic_file;
+    if (name == "material.roughnessmap") return &m.roughness_file;
+    return nullptr;
+}
+
 }  // namespace
 
 bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
@@ -82,7 +93,9 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     const std::string& name = target.text;
     if (name.rfind("material.", 0) != 0) return false;
     const bool numeric = name == "material.color.r" || name == "material.color.g" || name == "material.color.b" ||
-                         name == "material.opacity" || name == "material.metallic" || name == "material.roughness";
+                         name == "material.opacity" || name == "material.metallic" || name == "material.roughness" ||
+                         name == "material.emissive.r" || name == "material.emissive.g" ||
+                         name == "material.emissive.b";
     double unit = 0.0;
     if (numeric && !unit_value(d, st, v.as_float(), name, unit)) return false;
     MaterialState& m = edit_material(cur);
@@ -100,6 +113,10 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     else if (name == "material.colormap" || name == "material.map") set_colormap(d, st, m, v.as_string());
     else if (name == "material.name") m.name = v.as_string();
     else if (name == "material.metallic") m.mat.metallic = float(unit);
+    else if (name == "material.emissive.r" || name == "material.emissive.g" || name == "material.emissive.b")
+        m.mat.emissive[name.back() == 'r' ? 0 : name.back() == 'g' ? 1 : 2] = srgb_to_linear(float(unit));
+    else if (std::string* file = channel_file(m.mat, name))
+        *file = d.shared_.assets.texture_file(v.as_string(), st.loc, d.shared_.diags);
     else if (name == "material.roughness") m.mat.roughness = float(unit);
     return false;
 }

@@ -462,9 +462,11 @@ private:
                      const char* type, const std::string& min_max = {});
     int add_blob(std::string bytes);
     int material_for(std::uint32_t material, bool has_uvs);
-    int add_material(std::size_t slot, int texture);
+    int add_material(std::size_t slot, int texture, bool channels);
     int texture_for(const Material& material);
+    int texture_of_image(int image, bool clamp);
     int image_for_file(const std::string& file);
+    int image_for_bytes(const std::shared_ptr<const std::string>& bytes);
     int sampler_for(bool clamp);
     void write_metadata();
     std::size_t layout_sections();
@@ -486,6 +488,7 @@ private:
     std::vector<std::array<int, 2>> material_of_slot_;
     std::vector<EmbeddedImage> images_;                    ///< glTF image i, stored after the blobs
     std::unordered_map<std::string, int> image_of_file_;   ///< normalized path -> image; -1 unusable
+    std::unordered_map<const std::string*, int> image_of_bytes_;  ///< Material::texture_image -> image; -1 unusable
     std::unordered_map<std::uint64_t, int> texture_of_pair_;  ///< (image, sampler) -> glTF texture
     int sampler_of_wrap_[2] = {-1, -1};                    ///< [clamp] -> glTF sampler
     std::string images_json_;
@@ -1123,20 +1126,35 @@ int GltfBuilder::add_blob(std::string bytes) {
 int GltfBuilder::material_for(std::uint32_t material, bool has_uvs) {
     const std::size_t slot = std::min<std::size_t>(material, model_.materials.size());
     std::array<int, 2>& variants = material_of_slot_[slot];
-    if (!has_uvs || slot == model_.materials.size() || model_.materials[slot].texture_file.empty()) {
-        if (variants[0] < 0) variants[0] = add_material(slot, -1);
+    const auto has_images = [](const Material& m) {
+        return !m.texture_file.empty() || m.texture_image || !m.normal_file.empty() || !m.emissive_file.empty() ||
+               !m.occlusion_file.empty() || !m.metallic_file.empty() || !m.roughness_file.empty();
+    };
+    if (!has_uvs || slot == model_.materials.size() || !has_images(model_.materials[slot])) {
+        if (variants[0] < 0) variants[0] = add_material(slot, -1, false);
         return variants[0];
     }
     if (variants[1] < 0) {
-        const int texture = texture_for(model_.materials[slot]);
-        if (texture >= 0) variants[1] = add_material(slot, texture);
-        else variants[1] = material_for(material, false);  // unusable file: reported, written untextured
+        // Unusable files are reported (once each) and left out.
+        const Material& m = model_.materials[slot];
+        const int texture = m.texture_file.empty() && !m.texture_image ? -1 : texture_for(m);
+        const bool other = !m.normal_file.empty() || !m.emissive_file.empty() || !m.occlusion_file.empty() ||
+                           !m.metallic_file.empty() || !m.roughness_file.empty();
+        variants[1] = texture < 0 && !other ? material_for(material, false) : add_material(slot, texture, true);
     }
     return variants[1];
 }
 
-// Writes one glTF material; `texture` is its base colour texture or -1.
-int GltfBuilder::add_material(std::size_t slot, int texture) {
+// Writes one glTF material; `texture` is its base colour texture or -1;
+// `channels`: with the material's other texture channels (a primitive with
+// uvs). CGA's channels go to glTF's slots as the CGA reference maps them:
+// normalmap -> normalTexture, emissivemap -> emissiveTexture, occlusionmap
+// -> occlusionTexture (R), metallicmap (B) and roughnessmap (G) ->
+// metallicRoughnessTexture, which is one image: they are written when they
+// name the same file or only one is set. A map replaces its scalar (CGA:
+// "if a map is present the corresponding scalar value is ignored"): its
+// factor is written as 1.
+int GltfBuilder::add_material(std::size_t slot, int texture, bool channels) {
     const Material m = slot < model_.materials.size() ? model_.materials[slot] : Material{};
     const auto unit = [](float v, float fallback) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback; };
     std::string& out = materials_.next();
@@ -1156,11 +1174,52 @@ int GltfBuilder::add_material(std::size_t slot, int texture) {
         append_uint(out, static_cast<std::uint64_t>(texture));
         out += '}';
     }
+    const auto channel = [&](const std::string& file) {
+        if (!channels || file.empty()) return -1;
+        const int image = image_for_file(file);
+        return image < 0 ? -1 : texture_of_image(image, false);
+    };
+    std::string mr_file = m.metallic_file.empty() ? m.roughness_file : m.metallic_file;
+    if (channels && !m.metallic_file.empty() && !m.roughness_file.empty() && m.metallic_file != m.roughness_file) {
+        diags_.warning({}, "material '" + (m.name.empty() ? "material_" + std::to_string(slot) : m.name) +
+                               "': metallicmap '" + m.metallic_file + "' and roughnessmap '" + m.roughness_file +
+                               "' are different images, and glTF has one metallicRoughnessTexture; both left out");
+        mr_file.clear();
+    }
+    const int metal_rough = channel(mr_file);
+    const bool metal_map = metal_rough >= 0 && (m.metallic_file == mr_file);
+    const bool rough_map = metal_rough >= 0 && (m.roughness_file == mr_file);
+    if (metal_rough >= 0) {
+        out += ",\"metallicRoughnessTexture\":{\"index\":";
+        append_uint(out, static_cast<std::uint64_t>(metal_rough));
+        out += '}';
+    }
     out += ",\"metallicFactor\":";
-    append_real(out, unit(m.metallic, 0.0f));
+    append_real(out, metal_map ? 1.0f : unit(m.metallic, 0.0f));
     out += ",\"roughnessFactor\":";
-    append_real(out, unit(m.roughness, 0.8f));
+    append_real(out, rough_map ? 1.0f : unit(m.roughness, 0.8f));
     out += '}';
+    const auto slot_texture = [&](const char* name, int index) {
+        if (index < 0) return;
+        out += ",\"";
+        out += name;
+        out += "\":{\"index\":";
+        append_uint(out, static_cast<std::uint64_t>(index));
+        out += '}';
+    };
+    slot_texture("normalTexture", channel(m.normal_file));
+    slot_texture("occlusionTexture", channel(m.occlusion_file));
+    const int emissive = channel(m.emissive_file);
+    slot_texture("emissiveTexture", emissive);
+    const glm::vec3 e = emissive >= 0 ? glm::vec3(1.0f) : m.emissive;
+    if (e != glm::vec3(0.0f)) {
+        out += ",\"emissiveFactor\":[";
+        for (int k = 0; k < 3; ++k) {
+            if (k) out += ',';
+            append_real(out, unit(e[k], 0.0f));
+        }
+        out += ']';
+    }
     // Alpha-tested (impostor quads, seen from both sides) wins over blending.
     if (m.alpha_mask) out += ",\"alphaMode\":\"MASK\",\"alphaCutoff\":0.5,\"doubleSided\":true";
     else if (unit(m.color.w, 1.0f) < 1.0f) out += ",\"alphaMode\":\"BLEND\"";
@@ -1171,12 +1230,18 @@ int GltfBuilder::add_material(std::size_t slot, int texture) {
     return static_cast<int>(materials_.size - 1);
 }
 
-// The glTF texture of a material's texture_file, or -1 when the file is not
-// usable (reported once per file).
+// The glTF texture of a material's texture_file (else its texture_image),
+// or -1 when the image is not usable (reported once per file).
 int GltfBuilder::texture_for(const Material& material) {
-    const int image = image_for_file(material.texture_file);
+    const int image =
+        !material.texture_file.empty() ? image_for_file(material.texture_file) : image_for_bytes(material.texture_image);
     if (image < 0) return -1;
-    const int sampler = sampler_for(material.alpha_mask);
+    return texture_of_image(image, material.alpha_mask);
+}
+
+// The glTF texture of an image with the clamped or repeating sampler.
+int GltfBuilder::texture_of_image(int image, bool clamp) {
+    const int sampler = sampler_for(clamp);
     const std::uint64_t key = static_cast<std::uint64_t>(image) << 32 | static_cast<std::uint32_t>(sampler);
     const auto [it, inserted] = texture_of_pair_.try_emplace(key, static_cast<int>(textures_.size));
     if (inserted) {
@@ -1205,6 +1270,28 @@ int GltfBuilder::image_for_file(const std::string& file) {
         diags_.warning({}, "texture file '" + file + "' " + why + "; material written untextured");
         return -1;
     }
+    images_.push_back(std::move(image));
+    it->second = static_cast<int>(images_.size() - 1);
+    return it->second;
+}
+
+// The glTF image of encoded bytes in memory (an image read back from a glTF
+// file), embedding them on first use; -1 (and a warning) when they are not
+// a PNG or JPEG image.
+int GltfBuilder::image_for_bytes(const std::shared_ptr<const std::string>& bytes) {
+    if (!bytes) return -1;
+    const auto [it, inserted] = image_of_bytes_.try_emplace(bytes.get(), -1);
+    if (!inserted) return it->second;
+    EmbeddedImage image;
+    image.bytes = *bytes;
+    image.size = bytes->size();
+    image.mime = image_mime_type(image.bytes);
+    if (!image.mime || image.size > kMaxImageBytes) {
+        diags_.warning({}, "an embedded texture image is not a PNG or JPEG image of at most 64 MiB; material "
+                           "written untextured");
+        return -1;
+    }
+    image.bytes.resize(round_up4(image.size), '\0');
     images_.push_back(std::move(image));
     it->second = static_cast<int>(images_.size() - 1);
     return it->second;

@@ -10,7 +10,9 @@
 // A material's texture_file (an image to use, e.g. a baked impostor) becomes
 // its map_Kd, as a path relative to the .mtl's folder when one exists, else
 // absolute; alpha-tested materials also get it as map_d. Without one, map_Kd
-// is the colormap path as written in the rules.
+// is the colormap path as written in the rules. The normal, emissive,
+// metallic and roughness maps become norm, map_Ke, map_Pm and map_Pr; the
+// emissive colour Ke. Texture coordinates are written with OBJ's v up.
 #include "proclod/io.hpp"
 #include "io/stage.hpp"
 #include "core/files.hpp"
@@ -103,7 +105,13 @@ std::string mtl_text(const Model& model, bool needs_default, const std::filesyst
         append_vec(out, "d", &m.color.w, 1);
         append_vec(out, "Pm", &m.metallic, 1);
         append_vec(out, "Pr", &m.roughness, 1);
+        if (m.emissive != glm::vec3(0.0f)) append_vec(out, "Ke", &m.emissive.x, 3);
         out += "illum 2\n";
+        // The other channels, as the PBR extension of MTL names them.
+        for (const auto& [statement, file] : {std::pair<const char*, const std::string*>{"norm", &m.normal_file},
+                                              {"map_Ke", &m.emissive_file}, {"map_Pm", &m.metallic_file},
+                                              {"map_Pr", &m.roughness_file}})
+            if (!file->empty() && !reference(*file).empty()) out += std::string(statement) + " " + reference(*file) + "\n";
         const std::string& map = !m.texture_file.empty() && !reference(m.texture_file).empty()
                                      ? reference(m.texture_file)
                                      : m.texture;
@@ -155,7 +163,11 @@ void append_leaf(std::string& out, const Model& model, std::size_t index, const 
     }
     const bool uv = mesh.uvs.size() == mesh.positions.size();
     if (uv)
-        for (const glm::vec2& t : mesh.uvs) append_vec(out, "vt", &t.x, 2);
+        for (const glm::vec2& t : mesh.uvs) {
+            // Meshes hold glTF's v (down); OBJ's grows upwards.
+            const glm::vec2 obj(t.x, 1.0f - t.y);
+            append_vec(out, "vt", &obj.x, 2);
+        }
     const glm::mat3 linear(m);
     const float det = glm::determinant(linear);
     const bool normal = mesh.normals.size() == mesh.positions.size() && det != 0.0f && std::isfinite(det);

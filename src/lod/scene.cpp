@@ -25,13 +25,14 @@ double max_scale(const glm::mat4& m) {
     return std::max({glm::length(glm::vec3(m[0])), glm::length(glm::vec3(m[1])), glm::length(glm::vec3(m[2]))});
 }
 
-/// A quad on the front (+z) face of the box lo..hi, uv 0..1.
+/// A quad on the front (+z) face of the box lo..hi, uv 0..1 with the image
+/// upright (glTF's convention: v = 0 at the top edge).
 TriMesh front_quad(const glm::vec3& lo, const glm::vec3& hi) {
     TriMesh q;
     if (lo.x > hi.x) return q;
     q.positions = {{lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
     q.normals.assign(4, glm::vec3(0, 0, 1));
-    q.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    q.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
     q.indices = {0, 1, 2, 0, 2, 3};
     return q;
 }
@@ -40,7 +41,9 @@ TriMesh front_quad(const glm::vec3& lo, const glm::vec3& hi) {
 
 std::string impostor_file(const std::string& dir, std::uint64_t asset_hash) {
     char name[24];
-    std::snprintf(name, sizeof name, "%016llx.png", static_cast<unsigned long long>(asset_hash));
+    // "-2": images stored top row first (earlier caches held them bottom row
+    // first, and would be drawn upside down now).
+    std::snprintf(name, sizeof name, "%016llx-2.png", static_cast<unsigned long long>(asset_hash));
     return (std::filesystem::path(dir) / name).string();
 }
 

@@ -8,6 +8,7 @@
 // initialises and gives a core context wins; the failures of the others are
 // kept for the error message.
 #include "render/gl_internal.hpp"
+#include "core/hash.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -332,8 +333,29 @@ GLuint GlContext::Impl::texture_for(const std::string& path, Diagnostics& diags)
         diags.warning({}, "render: texture " + why + "; drawn untextured");
         return 0;
     }
-    glGenTextures(1, &t.texture);
-    glBindTexture(GL_TEXTURE_2D, t.texture);
+    t.texture = upload_texture(image, "'" + path + "'", diags);
+    return t.texture;
+}
+
+GLuint GlContext::Impl::texture_for_image(const std::string& bytes, Diagnostics& diags) {
+    // Embedded images are keyed by their content (no file to stat).
+    const std::string key = "embedded:" + std::to_string(fnv1a64(bytes)) + ":" + std::to_string(bytes.size());
+    auto [it, fresh] = textures.try_emplace(key);
+    if (!fresh) return it->second.texture;
+    std::string why;
+    const Image image = decode_png(bytes, &why);
+    if (image.empty()) {
+        diags.warning({}, "render: an embedded texture cannot be drawn (" + why + "; PNG only); drawn untextured");
+        return 0;
+    }
+    it->second.texture = upload_texture(image, "an embedded image", diags);
+    return it->second.texture;
+}
+
+GLuint GlContext::Impl::upload_texture(const Image& image, const std::string& what, Diagnostics& diags) {
+    GLuint texture = 0;
+    glGenTextures(1, &texture);
+    glBindTexture(GL_TEXTURE_2D, texture);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     // Row 0 of the file goes to t = 0: uv (0, 0) is the top-left texel, as in glTF.
     glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
@@ -345,11 +367,11 @@ GLuint GlContext::Impl::texture_for(const std::string& path, Diagnostics& diags)
     }
     const std::string err = render::gl_error_text();
     if (!err.empty()) {
-        diags.warning({}, "render: cannot upload texture '" + path + "' (" + err + "); drawn untextured");
-        glDeleteTextures(1, &t.texture);
-        t.texture = 0;
+        diags.warning({}, "render: cannot upload texture " + what + " (" + err + "); drawn untextured");
+        glDeleteTextures(1, &texture);
+        texture = 0;
     }
-    return t.texture;
+    return texture;
 }
 
 GlContext::GlContext(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -109,6 +109,12 @@ struct GlContext::Impl {
     /// The texture of an image file, loading it on first use (or when the
     /// file changed); 0 when unusable (reported as a warning).
     GLuint texture_for(const std::string& path, Diagnostics& diags);
+    /// The texture of an encoded image in memory (Material::texture_image),
+    /// decoded on first use; 0 when unusable (reported as a warning).
+    GLuint texture_for_image(const std::string& bytes, Diagnostics& diags);
+    /// A new mipmapped sRGB texture of `image` (row 0 at t = 0); 0 when GL
+    /// refuses it (a warning naming `what`).
+    GLuint upload_texture(const Image& image, const std::string& what, Diagnostics& diags);
     /// Compiles the scene shader on first use; false when it does not build.
     bool ensure_program(Diagnostics& diags);
 };

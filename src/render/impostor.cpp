@@ -157,8 +157,9 @@ Image bake_impostor(GlContext& ctx, std::span<const TriMesh> meshes, std::span<c
     const render::ViewSetup view = front_view(box, impl.depth.reversed);
     std::vector<std::uint8_t> pixels = render::draw_scene(impl, scene, view, set, diags);
     if (pixels.empty()) return {};
-    // GL rows come bottom first: row 0 is min.y, where the quad has v = 0.
-    Image image = render::to_image(std::move(pixels), options.size, options.size, false);
+    // GL rows come bottom first; the image is stored top row first, as PNG
+    // viewers and glTF clients read it (the quad has v = 0 at max.y).
+    Image image = render::to_image(std::move(pixels), options.size, options.size, true);
     if (options.bleed) bleed_colors(image);
     return image;
 }

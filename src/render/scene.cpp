@@ -433,6 +433,7 @@ void set_material(GlContext::Impl& ctx, const SceneInput& s, const Draw& d, cons
     glUniform1i(ctx.scene.alpha_mode, m.alpha_mask ? 1 : translucent(m) ? 2 : 0);
     GLuint tex = 0;
     if (set.textures && d.has_uvs && !m.texture_file.empty()) tex = ctx.texture_for(m.texture_file, diags);
+    else if (set.textures && d.has_uvs && m.texture_image) tex = ctx.texture_for_image(*m.texture_image, diags);
     glUniform1i(ctx.scene.has_texture, tex ? 1 : 0);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, tex);

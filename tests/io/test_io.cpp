@@ -1758,8 +1758,9 @@ TEST_F(ObjTextureWriter, MapsAndTexcoords) {
     ASSERT_EQ(obj.size(), 2u + 16 + 2 * 22);
     EXPECT_EQ(obj[2], "o Impostor_0");
     EXPECT_EQ(obj[3], "usemtl material_0");
-    EXPECT_EQ(obj[8], "vt 0 1");
-    EXPECT_EQ(obj[10], "vt 1 0");
+    // OBJ's v grows upwards: the quad's bottom-left (glTF uv (0, 1)) is vt 0 0.
+    EXPECT_EQ(obj[8], "vt 0 0");
+    EXPECT_EQ(obj[10], "vt 1 1");
     EXPECT_EQ(count_prefix(obj, "vt "), 4u);
     EXPECT_EQ(obj[16], "f 1/1/1 2/2/2 3/3/3");
     EXPECT_EQ(obj[17], "f 1/1/1 3/3/3 4/4/4");
@@ -1770,7 +1771,7 @@ TEST_F(ObjTextureWriter, MapsAndTexcoords) {
 
     tinyobj::ObjReader reader;
     ASSERT_TRUE(reader.ParseFromFile(path("out/city.obj"))) << reader.Error();
-    EXPECT_EQ(reader.GetAttrib().texcoords, (std::vector<tinyobj::real_t>{0, 1, 1, 1, 1, 0, 0, 0}));
+    EXPECT_EQ(reader.GetAttrib().texcoords, (std::vector<tinyobj::real_t>{0, 0, 1, 0, 1, 1, 0, 1}));
     const auto& materials = reader.GetMaterials();
     ASSERT_EQ(materials.size(), 3u);
     EXPECT_EQ(materials[0].diffuse_texname, "../tex/impostor.png");

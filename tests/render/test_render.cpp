@@ -596,19 +596,20 @@ TEST(ImpostorBake, OrientationMatchesTheImpostorQuadUvs) {
     Diagnostics diags;
     const Image im = bake_impostor(*ctx, parts, mats, opt, diags);
     ASSERT_EQ(im.width, 64);
-    // The quad (LodScene::impostor_quad) has uv (0, 0) at (min.x, min.y) and
-    // (1, 1) at (max.x, max.y); in glTF, uv (u, v) is texel (u W, v H) from
-    // the top-left. The mark at uv (0.875, 0.875) is texel (56, 56).
-    expect_near_rgb(rgb(im, 56, 56), {255, 0, 0}, 1, "mark");
-    expect_near_rgb(rgb(im, 8, 56), {255, 255, 255}, 1, "min.x, max.y");
-    expect_near_rgb(rgb(im, 56, 8), {255, 255, 255}, 1, "max.x, min.y");
+    // The image is upright (row 0 the top): the quad (LodScene::impostor_quad)
+    // has uv (0, 0) at (min.x, max.y) and (1, 1) at (max.x, min.y); in glTF,
+    // uv (u, v) is texel (u W, v H) from the top-left. The mark at the
+    // top-right corner, uv (0.875, 0.125), is texel (56, 8).
+    expect_near_rgb(rgb(im, 56, 8), {255, 0, 0}, 1, "mark");
+    expect_near_rgb(rgb(im, 8, 8), {255, 255, 255}, 1, "min.x, max.y");
+    expect_near_rgb(rgb(im, 56, 56), {255, 255, 255}, 1, "max.x, min.y");
 
     // End to end: the quad with the baked image, rendered front-on, shows
     // the mark at the top-right, as the asset itself.
     const fs::path dir = temp_dir("orientation");
     ASSERT_TRUE(write_png(im, (dir / "imp.png").string(), diags));
     TriMesh q = quad({-1, -1, 0}, {1, 1, 0}, 0.01f);
-    q.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // as LodScene's front_quad
+    q.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};  // as LodScene's front_quad
     Material mat;
     mat.texture_file = (dir / "imp.png").string();
     mat.alpha_mask = true;
@@ -661,16 +662,16 @@ TEST(ImpostorBake, BakeImpostorsWritesTheFilesLodSceneNames) {
     opt.size = 32;
     EXPECT_EQ(bake_impostors(*ctx, m, dir.string(), opt, diags), 1);
     std::string error;
-    const Image im = read_png((dir / "abcdef0123456789.png").string(), &error);
+    const Image im = read_png((dir / "abcdef0123456789-2.png").string(), &error);
     EXPECT_EQ(im.width, 32) << error;
-    EXPECT_FALSE(fs::exists(dir / "0000000000000042.png"));
+    EXPECT_FALSE(fs::exists(dir / "0000000000000042-2.png"));
     EXPECT_EQ(bake_impostors(*ctx, m, dir.string(), opt, diags), 0);  // kept
     EXPECT_EQ(bake_impostors(*ctx, m, dir.string(), opt, diags, true), 1);
     EXPECT_FALSE(diags.has_errors());
 
     // What is not a readable PNG at the name (a FIFO, garbage) is not a baked
     // image: said, and baked over, without waiting on the FIFO.
-    const fs::path image = dir / "abcdef0123456789.png";
+    const fs::path image = dir / "abcdef0123456789-2.png";
     for (const bool fifo : {true, false}) {
         fs::remove(image);
         if (fifo) ASSERT_EQ(::mkfifo(image.c_str(), 0600), 0);
@@ -753,7 +754,7 @@ TEST(PngIo, CorruptOrHugeFilesAreErrors) {
 // once, and a huge sparse file without being read.
 TEST(PngIo, OnlyRegularFilesAreRead) {
     const fs::path dir = temp_dir("png_kinds");
-    const std::string pipe = (dir / "abcdef0123456789.png").string();
+    const std::string pipe = (dir / "abcdef0123456789-2.png").string();
     ASSERT_EQ(::mkfifo(pipe.c_str(), 0600), 0);
     std::string error;
     auto result = std::async(std::launch::async, [&] { return read_png(pipe, &error); });
