@@ -207,11 +207,23 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
     // unitSpace its sizes are metres on the surface (by the mean metres per
     // unit of the faces).
     vec2 uv_lo(0.0), uv_hi(0.0), metres(1.0);
+    bool stand_in = false;  // the coordinates were made here (the shape had none)
     if (uv) {
         if (!geometry::uv_bounds(faces, uv_set, uv_lo, uv_hi)) {
+            // Not documented, chosen: a shape without the set (a lot has no
+            // coordinates, a CityEngine street has) is split as if the set
+            // spanned its scope once: u along x, v along y (z on a flat
+            // shape), so street rules still cut their lots into bands.
+            const int second = cur.size.y > 1e-12 ? 1 : 2;
             d.shared_.diags.warning(st.loc, "split(" + axis_name + ") on a shape without texture coordinates in uv set " +
-                                                std::to_string(uv_set) + "; nothing made");
-            return true;
+                                                std::to_string(uv_set) + ": split as if they spanned the scope (u along x, v along " +
+                                                (second == 1 ? "y" : "z") + ")");
+            geometry::AffineUV m;
+            if (cur.size.x > 1e-12) m.u[0] = 1.0 / cur.size.x;
+            if (cur.size[second] > 1e-12) m.v[second] = 1.0 / cur.size[second];
+            for (Face& fc : faces.faces) geometry::set_uvs(fc, uv_set, m);
+            stand_in = true;
+            if (!geometry::uv_bounds(faces, uv_set, uv_lo, uv_hi)) return true;
         }
         if (unit_space) metres = geometry::mean_length_per_uv(faces, uv_set);
     }
@@ -255,7 +267,10 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
         c.split_total = total;
         if (uv) {
             const double a = uv_lo[axis] + lo / metres[axis], b = uv_lo[axis] + hi / metres[axis];
-            c.geom = make_poly(geometry::clip_uv_band(faces, uv_set, axis, a, b));
+            PolyMesh band = geometry::clip_uv_band(faces, uv_set, axis, a, b);
+            if (stand_in)
+                for (Face& fc : band.faces) geometry::delete_uvs(fc, uv_set);
+            c.geom = make_poly(std::move(band));
             if (!c.geom->empty()) fit_scope_to_geometry(c);
             if (it.part) d.run_part(st, it.part->seq, c, f, depth);
             if (d.aborted_) break;

@@ -106,16 +106,16 @@ TEST(Cli, SyntaxErrorsExitOneWithPositions) {
 
 TEST(Cli, CheckWarnsOfWhatIsNotSupportedAndStrictRefusesIt) {
     fs::path d = temp_dir("unsupported");
-    write(d / "uv.cga", "Lot --> extrude(10)\n    projectUV(0)\n    Mass.\n");
+    write(d / "uv.cga", "Lot --> extrude(10)\n    bakeUV(0)\n    Mass.\n");
     CliRun c = sh("check " + (d / "uv.cga").string());
     EXPECT_EQ(c.code, 0) << c.out;
-    EXPECT_NE(c.out.find("uv.cga:2:5: warning: 'projectUV' is not supported yet: it has no effect (texture "
-                         "coordinates are not computed)"),
+    EXPECT_NE(c.out.find("uv.cga:2:5: warning: 'bakeUV' is not supported yet: it has no effect (deprecated in "
+                         "CGA: use setupProjection and projectUV)"),
               std::string::npos)
         << c.out;
     CliRun strict = sh("check --strict " + (d / "uv.cga").string());
     EXPECT_EQ(strict.code, 1) << strict.out;
-    EXPECT_NE(strict.out.find("uv.cga:2:5: error: 'projectUV' is not supported yet"), std::string::npos) << strict.out;
+    EXPECT_NE(strict.out.find("uv.cga:2:5: error: 'bakeUV' is not supported yet"), std::string::npos) << strict.out;
     // Warnings only: the rules still derive.
     CliRun r = sh("derive " + (d / "uv.cga").string() + " --lot 10x10 -o " + (d / "out.glb").string());
     EXPECT_EQ(r.code, 0) << r.out;

@@ -256,10 +256,20 @@ TEST(OpsTexture, SplitUVSpace) {
     expect_range(w, "Y", {0, 1}, {10, 3});
 }
 
-TEST(OpsTexture, SplitUVWithoutCoordinatesWarns) {
-    Result r = run(kFacade + "Facade --> split(u, uvSpace, 0) { 0.5 : X. }*");
-    EXPECT_TRUE(leaves_named(r.model, "X").empty());
+TEST(OpsTexture, SplitUVWithoutCoordinatesSplitsTheScope) {
+    // Chosen: as if the set spanned the scope once (u along x), with a warning.
+    Result r = run(kFacade + "Facade --> split(u, unitSpace, 0) { 5 : X. }*");
+    const auto xs = leaves_named(r.model, "X");
+    ASSERT_EQ(xs.size(), 4u) << r.messages;
+    EXPECT_TRUE(r.model.meshes[std::size_t(xs[0]->mesh)].uvs.empty());  // the stand-in set is not kept
     EXPECT_NE(r.messages.find("without texture coordinates"), std::string::npos) << r.messages;
+    Result v = run("Lot --> split(v, uvSpace, 0) { 0.25 : X. }*");  // the flat lot: v along z (30 m)
+    const auto vs = leaves_named(v.model, "X");
+    ASSERT_EQ(vs.size(), 4u) << v.messages;
+    Box3 b;
+    for (const glm::vec3& p : v.model.meshes[std::size_t(vs[0]->mesh)].positions) b.extend(vec3(p));
+    EXPECT_NEAR(b.size().z, 7.5, 1e-5);
+    EXPECT_NEAR(b.size().x, 20.0, 1e-5);
 }
 
 TEST(OpsTexture, BadArguments) {

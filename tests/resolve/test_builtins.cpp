@@ -112,14 +112,14 @@ TEST(Builtins, PartialAndUnsupportedRowsSayWhatIsMissing) {
 }
 
 TEST(Builtins, UnsupportedOperationWarnsAtTheCall) {
-    Checked c = check("Lot -->\n  extrude(10)\n  comp(f) { top : projectUV(0) Roof. | all : X. }\n");
+    Checked c = check("Lot -->\n  extrude(10)\n  comp(f) { top : bakeUV(0) Roof. | all : X. }\n");
     ASSERT_EQ(c.errors, 0) << text(c);
     ASSERT_EQ(c.warnings, 1) << text(c);
     const Diagnostic& w = c.diags[0];
     EXPECT_EQ(w.severity, Severity::Warning);
     EXPECT_EQ(w.loc.line, 3);
     EXPECT_EQ(w.loc.column, 19);
-    EXPECT_EQ(w.message, "'projectUV' is not supported yet: it has no effect (texture coordinates are not computed)");
+    EXPECT_EQ(w.message, "'bakeUV' is not supported yet: it has no effect (deprecated in CGA: use setupProjection and projectUV)");
     EXPECT_EQ(w.str(), "support.cga:3:19: warning: " + w.message);
 }
 
@@ -154,10 +154,10 @@ TEST(Builtins, SupportedAndPartialElementsDoNotWarn) {
 }
 
 TEST(Builtins, StrictTurnsTheWarningsIntoErrors) {
-    Checked c = check("Lot --> extrude(5) setupProjection(0, scope.xy, 1, 1) X.\n", true);
+    Checked c = check("Lot --> extrude(5) setupUV(0, scope.xy, 1, 1) X.\n", true);
     EXPECT_EQ(c.warnings, 0) << text(c);
     ASSERT_EQ(c.errors, 1) << text(c);
     EXPECT_EQ(c.diags[0].str(),
-              "support.cga:1:20: error: 'setupProjection' is not supported yet: it has no effect (texture coordinates "
-              "are not computed)");
+              "support.cga:1:20: error: 'setupUV' is not supported yet: it has no effect (deprecated in CGA: use "
+              "setupProjection and projectUV)");
 }
