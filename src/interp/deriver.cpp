@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <tuple>
 #include <unordered_set>
 
 namespace proclod::interp {
@@ -454,7 +455,10 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
     leaf.tags = s.tags;
     leaf.keep = s.keep;
     if (s.geom && s.geom->asset && s.geom->lod) leaf.lod_group = s.lod_group;
-    if (s.material) leaf.material = s.material->mat;
+    if (s.material) {
+        leaf.material_state = s.material;
+        leaf.material = &s.material->mat;
+    }
     mat4 world = scope_matrix(s);
     // A leaf's record here and in the Model (one per material part of an asset).
     const std::uint64_t record = sizeof(LeafOut) + sizeof(Leaf);
@@ -473,11 +477,11 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
         for (std::size_t k = 0; k + 1 < n; ++k) {
             LeafOut p = leaf;
             p.part = std::uint16_t(k);
-            if (parts[k].has_material) p.material = parts[k].material;
+            if (parts[k].has_material) p.material = &parts[k].material;
             out_.leaves.push_back(std::move(p));
         }
         leaf.part = std::uint16_t(n - 1);
-        if (n - 1 < parts.size() && parts[n - 1].has_material) leaf.material = parts[n - 1].material;
+        if (n - 1 < parts.size() && parts[n - 1].has_material) leaf.material = &parts[n - 1].material;
     } else if (s.geom && !s.geom->poly.faces.empty()) {
         TriMesh m;
         std::vector<vec3> verts;
@@ -643,20 +647,27 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::map<std::string, int> asset_index;
     std::unordered_set<std::string> asset_file_seen;  // Model::asset_files, each once
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
-    // Every field of the material (rule materials have no texture_image).
-    const auto material_key = [](const Material& m) {
-        return std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
-                               m.texture_file, m.alpha_mask, m.name,
-                               std::make_tuple(m.emissive.r, m.emissive.g, m.emissive.b, m.normal_file,
-                                               m.emissive_file, m.occlusion_file, m.metallic_file, m.roughness_file,
-                                               m.texture_image.get()));
+    // Materials ordered by every field, compared in place: a leaf's lookup
+    // copies nothing (a city has a million leaves and a few materials).
+    struct MaterialLess {
+        static auto fields(const Material& m) {
+            return std::tie(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.alpha_mask,
+                            m.emissive.r, m.emissive.g, m.emissive.b, m.texture, m.texture_file, m.name, m.normal_file,
+                            m.emissive_file, m.occlusion_file, m.metallic_file, m.roughness_file);
+        }
+        bool operator()(const Material& a, const Material& b) const {
+            if (fields(a) != fields(b)) return fields(a) < fields(b);
+            return std::less<const std::string*>()(a.texture_image.get(), b.texture_image.get());
+        }
     };
-    std::map<decltype(material_key(Material{})), std::uint32_t> material_ids;
+    std::map<Material, std::uint32_t, MaterialLess> material_ids;
     auto material_id = [&](const Material& m) {
-        auto key = material_key(m);
-        auto [it, inserted] = material_ids.emplace(key, std::uint32_t(model.materials.size()));
-        if (inserted) model.materials.push_back(m);
-        return it->second;
+        auto it = material_ids.find(m);
+        if (it != material_ids.end()) return it->second;
+        const auto id = std::uint32_t(model.materials.size());
+        material_ids.emplace(m, id);
+        model.materials.push_back(m);
+        return id;
     };
     for (std::size_t lot = 0; lot < results.size(); ++lot) {
         LotResult& r = results[lot];
@@ -685,7 +696,8 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
             leaf.lot = std::uint32_t(lot);
             leaf.rule = l.symbol;
             leaf.tags = local_tags(l.tags);
-            leaf.material = material_id(l.material);
+            static const Material kDefault;
+            leaf.material = material_id(l.material ? *l.material : kDefault);
             leaf.keep = l.keep;
             leaf.transform = l.transform;
             if (l.lod_group >= 0) leaf.lod_group = group_base + l.lod_group;

@@ -104,7 +104,10 @@ struct LeafOut {
     std::shared_ptr<const Asset> asset;
     std::string asset_path;  ///< as written in the rules
     glm::mat4 transform{1.0f};
-    Material material;
+    /// The leaf's material (null: the default), not copied: the shape's
+    /// (kept alive by material_state) or its asset part's (kept alive by asset).
+    const Material* material = nullptr;
+    std::shared_ptr<const MaterialState> material_state;
     float keep = -1.0f;
     std::int32_t lod_group = -1;  ///< LotResult::groups index for InsertLoD products
     std::uint16_t part = 0, parts = 1;  ///< material part of the asset
