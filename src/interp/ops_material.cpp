@@ -115,7 +115,17 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     else if (name == "material.metallic") m.mat.metallic = float(unit);
     else if (name == "material.emissive.r" || name == "material.emissive.g" || name == "material.emissive.b")
         m.mat.emissive[name.back() == 'r' ? 0 : name.back() == 'g' ? 1 : 2] = srgb_to_linear(float(unit));
-    else if (std::string* file = channel_file(m.mat, name))
+    else if (name == "material.opacitymap.mode") {
+        // "mask": alpha-tested at the default cutoff 0.5 (glTF alphaMode
+        // MASK); "blend" and "opaque" (not representable apart: glTF's
+        // OPAQUE would also drop material.opacity) blend by the opacity.
+        const std::string mode = v.as_string();
+        if (mode != "mask" && mode != "blend" && mode != "opaque")
+            d.shared_.diags.warning(st.args[1]->loc, "material.opacitymap.mode is \"blend\", \"mask\" or \"opaque\", got '" +
+                                                          mode + "'; left as it was");
+        else
+            m.mat.alpha_mask = mode == "mask";
+    } else if (std::string* file = channel_file(m.mat, name))
         *file = d.shared_.assets.texture_file(v.as_string(), st.loc, d.shared_.diags);
     else if (name == "material.roughness") m.mat.roughness = float(unit);
     return false;

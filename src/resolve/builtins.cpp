@@ -85,9 +85,10 @@ constexpr OpInfo kOps[] = {
     {"roofPyramid", Op::RoofPyramid, 1, 2, false, "byAngle byHeight"},
     {"color", Op::Color, 1, 4, false, ""},
     partial({"set", Op::Set, 2, 2, false},
-            "rule attributes and material.color, opacity, colormap, normalmap, emissivemap, occlusionmap, "
+            "rule attributes and material.color, opacity, opacitymap.mode, colormap, normalmap, emissivemap, occlusionmap, "
             "metallicmap, roughnessmap, emissive, name, metallic, roughness; others (bumpmap, dirtmap, "
-            "specularmap, opacitymap and its mode, the maps' su/sv/tu/tv/rw, shader ...) are ignored; every map "
+            "specularmap, opacitymap, opacitymap.cutoff (0.5), the maps' su/sv/tu/tv/rw, shader ...) are ignored; "
+            "opacitymap.mode opaque blends as blend; every map "
             "is written with uv set 0"),
     partial({"texture", Op::Texture, 1, 1, false, ""},
             "the opacity map is not set from the image's alpha channel; PNG and JPEG images only"),

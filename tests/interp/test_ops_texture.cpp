@@ -300,6 +300,16 @@ TEST(OpsTexture, ColorWithOpacity) {
     EXPECT_NEAR(s.model.materials[w[0]->material].color.r, srgb_to_linear(128.0f / 255.0f), 1e-6);
 }
 
+TEST(OpsTexture, OpacityMapModeMask) {
+    Result r = run("Lot --> set(material.opacitymap.mode, \"mask\") A\nA --> X.");
+    ASSERT_EQ(r.errors + r.warnings, 0) << r.messages;
+    EXPECT_TRUE(r.model.materials[leaves_named(r.model, "X")[0]->material].alpha_mask);
+    Result b = run("Lot --> set(material.opacitymap.mode, \"mask\") set(material.opacitymap.mode, \"blend\") X.");
+    EXPECT_FALSE(b.model.materials[leaves_named(b.model, "X")[0]->material].alpha_mask);
+    Result w = run("Lot --> set(material.opacitymap.mode, \"cutout\") X.");
+    EXPECT_NE(w.messages.find("material.opacitymap.mode"), std::string::npos) << w.messages;
+}
+
 TEST(OpsTexture, TextureResolvesLikeAssets) {
     const fs::path dir = test::fresh_temp_dir("ops_texture", "resolve");
     { std::ofstream(dir / "bricks.png") << "not really a png"; }
