@@ -346,8 +346,9 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
                 }
                 if (has_uvs) {
                     if (ix.texcoord_index >= 0 && 2 * std::size_t(ix.texcoord_index) + 1 < at.texcoords.size()) {
+                        // OBJ's v grows upwards; meshes hold glTF's (v down).
                         const float* t = &at.texcoords[2 * std::size_t(ix.texcoord_index)];
-                        out.uvs.emplace_back(t[0], t[1]);
+                        out.uvs.emplace_back(t[0], 1.0f - t[1]);
                     } else {
                         out.uvs.emplace_back(0.0f, 0.0f);
                     }
@@ -494,7 +495,8 @@ static TriMesh unit_cube() {
         for (auto& k : corner) {
             m.positions.push_back(c + 0.5f * (k[0] * x + k[1] * y));
             m.normals.push_back(z);
-            m.uvs.emplace_back(0.5f * (k[0] + 1), 0.5f * (k[1] + 1));
+            // Each face's image upright: v = 0 (glTF: the image's top) at the top edge.
+            m.uvs.emplace_back(0.5f * (k[0] + 1), 0.5f * (1 - k[1]));
         }
         for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + i);
     }
@@ -572,6 +574,44 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
     }
     std::lock_guard lock(mutex_);
     return cache_.emplace(path, result).first->second;
+}
+
+std::string AssetLibrary::texture_file(const std::string& path, SourceLoc loc, Diagnostics& diags) {
+    if (path.empty()) return {};
+    {
+        std::lock_guard lock(mutex_);
+        auto it = texture_files_.find(path);
+        if (it != texture_files_.end()) return it->second;
+    }
+    std::string file = resolve(path);
+    if (path.rfind("builtin:", 0) == 0) {
+        diags.warning(loc, "texture '" + path + "' is a CityEngine built-in image, which proclod does not have; "
+                           "the material keeps only its name");
+        file.clear();
+    } else if (!path_within(file, allowed_)) {
+        diags.error(loc, "texture '" + path + "' is outside the folders assets may be read from (" +
+                             roots_text(allowed_) + "); refused");
+        file.clear();
+    } else {
+        std::uint64_t size = 0;
+        std::string why;
+        const std::string ext = lower_extension(file);
+        const InputStatus status = probe_input_file(file, size, why);
+        if (status == InputStatus::Missing) {
+            diags.warning(loc, "texture '" + path + "' not found (looked for " + file +
+                                   "); the material keeps only its name");
+            file.clear();
+        } else if (status != InputStatus::Ok) {
+            diags.warning(loc, "texture '" + path + "' (" + file + ") " + why + "; the material keeps only its name");
+            file.clear();
+        } else if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
+            diags.warning(loc, "texture '" + path + "': unsupported image format '" + ext +
+                                   "' (use .png or .jpg); the material keeps only its name");
+            file.clear();
+        }
+    }
+    std::lock_guard lock(mutex_);
+    return texture_files_.emplace(path, std::move(file)).first->second;
 }
 
 }  // namespace proclod

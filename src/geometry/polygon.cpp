@@ -1334,6 +1334,7 @@ PolyMesh clip_slab(const PolyMesh& mesh, int axis, double lo, double hi, bool ca
             continue;
         }
         pieces.clear();
+        // clip_face gives each cut piece the coordinates of its place.
         clip_face(f, n, lower, pieces);
         for (const Face& piece : pieces) clip_face(piece, n, upper, result.faces);
         in_plane.resize(result.faces.size(), 0);

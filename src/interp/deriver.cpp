@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <tuple>
 #include <unordered_set>
 
 namespace proclod::interp {
@@ -459,7 +460,10 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
     leaf.tags = s.tags;
     leaf.keep = s.keep;
     if (s.geom && s.geom->asset && s.geom->lod) leaf.lod_group = s.lod_group;
-    if (s.material) leaf.material = s.material->mat;
+    if (s.material) {
+        leaf.material_state = s.material;
+        leaf.material = &s.material->mat;
+    }
     mat4 world = scope_matrix(s);
     // A leaf's record here and in the Model (one per material part of an asset).
     const std::uint64_t record = sizeof(LeafOut) + sizeof(Leaf);
@@ -478,15 +482,19 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
         for (std::size_t k = 0; k + 1 < n; ++k) {
             LeafOut p = leaf;
             p.part = std::uint16_t(k);
-            if (parts[k].has_material) p.material = parts[k].material;
+            if (parts[k].has_material) p.material = &parts[k].material;
             out_.leaves.push_back(std::move(p));
         }
         leaf.part = std::uint16_t(n - 1);
-        if (n - 1 < parts.size() && parts[n - 1].has_material) leaf.material = parts[n - 1].material;
+        if (n - 1 < parts.size() && parts[n - 1].has_material) leaf.material = &parts[n - 1].material;
     } else if (s.geom && !s.geom->poly.faces.empty()) {
         TriMesh m;
         std::vector<vec3> verts;
         std::vector<std::uint32_t> idx;
+        // UV set 0 becomes the mesh's texture coordinates (TEXCOORD_0), in
+        // the meshes' convention (v down); a face without it gets (0, 0).
+        bool uvs = false;
+        for (const Face& face : s.geom->poly.faces) uvs = uvs || geometry::has_uv_set(face, 0);
         for (const Face& face : s.geom->poly.faces) {
             verts.clear();
             idx.clear();
@@ -499,12 +507,19 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
                 m.positions.emplace_back(glm::vec3(s.origin + s.rot * v));
                 m.normals.emplace_back(glm::vec3(n));
             }
+            if (uvs) {
+                // triangulate's vertices are the face's, outer loop then holes.
+                if (geometry::has_uv_set(face, 0) && face.uvs[0].size() == verts.size())
+                    for (const vec2& t : face.uvs[0]) m.uvs.emplace_back(float(t.x), float(1.0 - t.y));
+                else
+                    m.uvs.resize(m.positions.size(), glm::vec2(0.0f));
+            }
             for (std::uint32_t i : idx) m.indices.push_back(base + i);
         }
         if (!m.indices.empty()) {
             if (!count_triangles(m.indices.size() / 3, at)) return;
             if (!count_model_bytes(sizeof(TriMesh) + m.positions.size() * (sizeof(m.positions[0]) + sizeof(m.normals[0])) +
-                                       m.indices.size() * sizeof(m.indices[0]),
+                                       m.uvs.size() * sizeof(glm::vec2) + m.indices.size() * sizeof(m.indices[0]),
                                    at))
                 return;
             leaf.own_mesh = int(out_.meshes.size());
@@ -637,15 +652,27 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     std::map<std::string, int> asset_index;
     std::unordered_set<std::string> asset_file_seen;  // Model::asset_files, each once
     std::map<std::vector<std::uint32_t>, std::uint32_t> tag_ids;
-    std::map<std::tuple<float, float, float, float, float, float, std::string, std::string, bool, std::string>,
-             std::uint32_t>
-        material_ids;
+    // Materials ordered by every field, compared in place: a leaf's lookup
+    // copies nothing (a city has a million leaves and a few materials).
+    struct MaterialLess {
+        static auto fields(const Material& m) {
+            return std::tie(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.alpha_mask,
+                            m.emissive.r, m.emissive.g, m.emissive.b, m.texture, m.texture_file, m.name, m.normal_file,
+                            m.emissive_file, m.occlusion_file, m.metallic_file, m.roughness_file);
+        }
+        bool operator()(const Material& a, const Material& b) const {
+            if (fields(a) != fields(b)) return fields(a) < fields(b);
+            return std::less<const std::string*>()(a.texture_image.get(), b.texture_image.get());
+        }
+    };
+    std::map<Material, std::uint32_t, MaterialLess> material_ids;
     auto material_id = [&](const Material& m) {
-        auto key = std::make_tuple(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.texture,
-                                   m.texture_file, m.alpha_mask, m.name);
-        auto [it, inserted] = material_ids.emplace(key, std::uint32_t(model.materials.size()));
-        if (inserted) model.materials.push_back(m);
-        return it->second;
+        auto it = material_ids.find(m);
+        if (it != material_ids.end()) return it->second;
+        const auto id = std::uint32_t(model.materials.size());
+        material_ids.emplace(m, id);
+        model.materials.push_back(m);
+        return id;
     };
     for (std::size_t lot = 0; lot < results.size(); ++lot) {
         LotResult& r = results[lot];
@@ -674,7 +701,8 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
             leaf.lot = std::uint32_t(lot);
             leaf.rule = l.symbol;
             leaf.tags = local_tags(l.tags);
-            leaf.material = material_id(l.material);
+            static const Material kDefault;
+            leaf.material = material_id(l.material ? *l.material : kDefault);
             leaf.keep = l.keep;
             leaf.transform = l.transform;
             if (l.lod_group >= 0) leaf.lod_group = group_base + l.lod_group;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "assets/assets.hpp"
+#include "geometry/uv.hpp"
 #include "core/id_sets.hpp"
 #include "resolve/builtins.hpp"
 #include "grammar/ast.hpp"
@@ -12,6 +13,8 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <map>
@@ -104,6 +107,13 @@ struct MaterialState {
     }
 };
 
+/// The texture projections of setupProjection, one per UV set: the world
+/// position -> uv map that projectUV bakes into the faces (null when that
+/// set was never set up).
+struct Projections {
+    std::array<std::optional<geometry::AffineUV>, kUVSets> sets;
+};
+
 /// Attribute values set with set(attr, value) for a shape and its descendants.
 using AttrOverrides = std::vector<std::pair<int, Value>>;
 
@@ -125,6 +135,8 @@ struct Shape {
     GeometryPtr geom;
     std::shared_ptr<const MaterialState> material;
     std::shared_ptr<const AttrOverrides> overrides;
+    /// setupProjection's state; null on shapes that never set one up.
+    std::shared_ptr<const Projections> projections;
     std::uint32_t tags = 0;    ///< tag set id in the Deriver's table
     std::uint32_t symbol = 0;  ///< name id of the shape symbol (rule) that made it
     int split_index = 0, split_total = 1, comp_index = 0, comp_total = 1;
@@ -149,7 +161,10 @@ struct LeafOut {
     std::shared_ptr<const Asset> asset;
     std::string asset_path;  ///< as written in the rules
     glm::mat4 transform{1.0f};
-    Material material;
+    /// The leaf's material (null: the default), not copied: the shape's
+    /// (kept alive by material_state) or its asset part's (kept alive by asset).
+    const Material* material = nullptr;
+    std::shared_ptr<const MaterialState> material_state;
     float keep = -1.0f;
     std::int32_t lod_group = -1;  ///< LotResult::groups index for InsertLoD products
     std::uint16_t part = 0, parts = 1;  ///< material part of the asset

@@ -30,18 +30,41 @@ bool unit_value(Deriver& d, const Stmt& st, double x, const std::string& what, d
     return true;
 }
 
+/// The colour map: its name as written, and the image file it resolves to
+/// like an asset path (confined to the allowed folders; the writers embed
+/// it, and the CLI counts it among the run's inputs).
+void set_colormap(Deriver& d, const Stmt& st, MaterialState& m, const std::string& path) {
+    m.mat.texture = path;
+    m.mat.texture_file = d.shared_.assets.texture_file(path, st.loc, d.shared_.diags);
+}
+
+/// The image file of a texture channel that glTF has a slot for, by its
+/// material attribute (null for any other name).
+std::string* channel_file(Material& m, const std::string& name) {
+    if (name == "material.normalmap") return &m.normal_file;
+    if (name == "material.emissivemap") return &m.emissive_file;
+    if (name == "material.occlusionmap") return &m.occlusion_file;
+    if (name == "material.metallicmap") return &m.metallic_file;
+    if (name == "material.roughnessmap") return &m.roughness_file;
+    return nullptr;
+}
+
 }  // namespace
 
 bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     glm::dvec3 rgb(1.0);
     if (st.args.size() == 1) {
         std::string hex = d.eval(*st.args[0], cur, f).as_string();
-        const std::optional<glm::dvec3> parsed = geometry::parse_hex_color(hex);
+        const std::optional<glm::dvec4> parsed = geometry::parse_hex_color_opacity(hex);
         if (!parsed) {
-            d.shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\"");
+            d.shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\" or \"#rrggbboo\"");
             return false;
         }
-        rgb = *parsed;
+        MaterialState& m = edit_material(cur);
+        m.set_color(glm::dvec3(*parsed));
+        // "#rrggbb" sets the colour only; "#rrggbboo" the opacity as well.
+        if (hex.size() == 9) m.mat.color.a = float(parsed->a);
+        return false;
     } else {
         for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i)
             if (!unit_value(d, st, d.eval_float(*st.args[i], cur, f), "color component", rgb[int(i)])) return false;
@@ -74,7 +97,9 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     }
     if (name.rfind("material.", 0) != 0) return false;
     const bool numeric = name == "material.color.r" || name == "material.color.g" || name == "material.color.b" ||
-                         name == "material.opacity" || name == "material.metallic" || name == "material.roughness";
+                         name == "material.opacity" || name == "material.metallic" || name == "material.roughness" ||
+                         name == "material.emissive.r" || name == "material.emissive.g" ||
+                         name == "material.emissive.b";
     double unit = 0.0;
     if (numeric && !unit_value(d, st, v.as_float(), name, unit)) return false;
     MaterialState& m = edit_material(cur);
@@ -89,15 +114,30 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     else if (name == "material.color.rgb" || name == "material.color") {
         if (const std::optional<glm::dvec3> parsed = geometry::parse_hex_color(v.as_string())) m.set_color(*parsed);
     } else if (name == "material.opacity") m.mat.color.a = float(unit);
-    else if (name == "material.colormap" || name == "material.map") m.mat.texture = v.as_string();
+    else if (name == "material.colormap" || name == "material.map") set_colormap(d, st, m, v.as_string());
     else if (name == "material.name") m.name = v.as_string();
     else if (name == "material.metallic") m.mat.metallic = float(unit);
+    else if (name == "material.emissive.r" || name == "material.emissive.g" || name == "material.emissive.b")
+        m.mat.emissive[name.back() == 'r' ? 0 : name.back() == 'g' ? 1 : 2] = srgb_to_linear(float(unit));
+    else if (name == "material.opacitymap.mode") {
+        // "mask": alpha-tested at the default cutoff 0.5 (glTF alphaMode
+        // MASK); "blend" and "opaque" (not representable apart: glTF's
+        // OPAQUE would also drop material.opacity) blend by the opacity.
+        const std::string mode = v.as_string();
+        if (mode != "mask" && mode != "blend" && mode != "opaque")
+            d.shared_.diags.warning(st.args[1]->loc, "material.opacitymap.mode is \"blend\", \"mask\" or \"opaque\", got '" +
+                                                          mode + "'; left as it was");
+        else
+            m.mat.alpha_mask = mode == "mask";
+    } else if (std::string* file = channel_file(m.mat, name))
+        *file = d.shared_.assets.texture_file(v.as_string(), st.loc, d.shared_.diags);
     else if (name == "material.roughness") m.mat.roughness = float(unit);
     return false;
 }
 
 bool ops::texture(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    edit_material(cur).mat.texture = d.eval(*st.args[0], cur, f).as_string();
+    const std::string path = d.eval(*st.args[0], cur, f).as_string();
+    set_colormap(d, st, edit_material(cur), path);
     return false;
 }
 
