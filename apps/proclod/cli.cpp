@@ -368,6 +368,14 @@ void print_counts(const Diagnostics& diags) {
         std::fprintf(stderr, "%d warning(s), %d error(s)\n", diags.warning_count(), diags.error_count());
 }
 
+void write_prints(const Model& model) {
+    if (model.stats.prints.empty()) return;
+    std::fflush(stdout);
+    std::string out;
+    for (const PrintRecord& p : model.stats.prints) out += p.at + ": print: " + printable(p.text, 0, std::string::npos) + "\n";
+    std::fwrite(out.data(), 1, out.size(), stderr);
+}
+
 bool output_writable(const std::string& option, const std::string& path, bool model) {
     namespace fs = std::filesystem;
     if (path.empty()) return true;

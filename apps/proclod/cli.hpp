@@ -152,6 +152,10 @@ int nothing_written(const Diagnostics& diags);
 /// Prints "N warning(s), M error(s)" to stderr when there were any.
 void print_counts(const Diagnostics& diags);
 
+/// Writes the model's print(value) lines to stderr, in derivation order,
+/// each as "file:line:col: print: VALUE".
+void write_prints(const Model& model);
+
 /// Can `path` (the value of `option`) be written? Its folder must exist and
 /// be writable, and a model needs a known format. Checked before any work
 /// and reported as the command's own error: no input is at fault.

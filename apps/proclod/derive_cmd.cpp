@@ -64,6 +64,7 @@ public:
         if (!check_attr_overrides(*program, derive_)) return 2;
         if (int clash = files.check_read("imported rule file", program_files(*program))) return clash;
         Model model = derive(*program, lots, o, diags);
+        write_prints(model);
         if (int clash = files.check_read("asset", asset_files(model))) return clash;
         // Errors in the derivation (limits, assets, --attr, --start) write
         // nothing; neither does a model or statistics that cannot be written

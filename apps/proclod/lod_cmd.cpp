@@ -180,6 +180,7 @@ int LodCommand::run(Diagnostics& diags) {
     if (strategy_ == "ours") {
         const auto t0 = std::chrono::steady_clock::now();
         Model model = derive(*lp.rewritten, lots, o, diags);
+        write_prints(model);
         std::printf("derived %llu shapes, %zu leaves, %zu LoD groups in %.3f s (once for every frame)\n",
                     (unsigned long long)model.stats.shapes, model.leaves.size(), model.lod_groups.size(),
                     model.stats.seconds);
@@ -213,6 +214,8 @@ int LodCommand::run(Diagnostics& diags) {
                                    want_model ? &frame : nullptr);
             if (want_model)
                 if (int clash = files.check_read("asset", asset_files(frame))) return clash;
+            // Every frame derives again: its prints are said once, with the first frame's model.
+            if (want_model && i == first) write_prints(frame);
         }
         if (!path.empty() && s.impostor > 0 && settings.impostor_dir.empty() && !warned_untextured) {
             warned_untextured = true;

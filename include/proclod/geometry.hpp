@@ -46,6 +46,9 @@ struct TriMesh {
     std::vector<glm::vec3> normals;  ///< per vertex; empty or positions.size()
     std::vector<glm::vec2> uvs;      ///< per vertex; empty or positions.size()
     std::vector<std::uint32_t> indices;  ///< three per triangle
+    /// The polygons the triangles were made from (the faces of the shape as
+    /// generated); 0 when not known: every triangle is a face.
+    std::uint32_t polygons = 0;
 
     std::size_t triangle_count() const { return indices.size() / 3; }
 };

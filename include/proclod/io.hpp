@@ -81,7 +81,11 @@ bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags,
 /// Wavefront OBJ with a MTL file beside it (same stem), the MTL first.
 bool write_obj(const Model& model, const std::string& path, Diagnostics& diags);
 
-/// Stats JSON: triangles, shapes, leaves, inserts, tags, bbox, warnings, errors, seconds.
+/// Stats JSON: triangles, faces (polygons as generated, before triangulation;
+/// an asset's triangles), vertices (each leaf's mesh shares its vertices),
+/// shapes, leaves, inserts, tags, levels, bbox, reports (report(key, value):
+/// { key: { n, sum, avg, min, max[, strings] } }), prints (print(value), in
+/// derivation order), warnings, errors, seconds.
 std::string stats_json(const Model& model, const Diagnostics& diags);
 bool write_stats(const Model& model, const Diagnostics& diags, const std::string& path);
 

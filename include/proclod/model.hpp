@@ -81,10 +81,38 @@ struct FocusHit {
     Box3 box;
 };
 
+/// The values report(key, value) collected under one key over the whole run.
+struct ReportStats {
+    std::uint64_t n = 0;  ///< numeric values (floats, and bools as 0 or 1)
+    double sum = 0.0;     ///< their sum, per lot in derivation order, lots in lot order
+    double min = 0.0;     ///< (when n > 0)
+    double max = 0.0;
+    /// String values: how often each was reported.
+    std::map<std::string, std::uint64_t> strings;
+
+    /// Adds a numeric value.
+    void add(double v) {
+        min = n == 0 || v < min ? v : min;
+        max = n == 0 || v > max ? v : max;
+        sum += v;
+        ++n;
+    }
+    /// Adds what `other` collected after this (the merge of two lots).
+    void merge(const ReportStats& other);
+};
+
+/// One print(value): where it ran ("file:line:col") and str(value).
+struct PrintRecord {
+    std::string at;
+    std::string text;
+};
+
 /// Counters reported in the stats JSON.
 struct ModelStats {
     std::uint64_t shapes = 0;        ///< every shape the derivation created
     double seconds = 0.0;            ///< wall time of the derivation
+    std::map<std::string, ReportStats> reports;  ///< report(key, value), by key
+    std::vector<PrintRecord> prints;             ///< print(value), in derivation order (lots in lot order)
 };
 
 struct Model {
@@ -109,6 +137,12 @@ struct Model {
     int find_name_id(const std::string& name) const;
     /// Triangles of all leaves (an instanced mesh counts once per instance).
     std::uint64_t triangle_count() const;
+    /// Faces of all leaves as generated, before triangulation (TriMesh::polygons;
+    /// a mesh without a count counts its triangles), per instance.
+    std::uint64_t face_count() const;
+    /// Vertices of all leaves: each leaf's mesh shares its vertices (distinct
+    /// positions), nothing is merged across leaves; per instance.
+    std::uint64_t vertex_count() const;
     /// World-space bounding box of all leaves.
     Box3 bounds() const;
 };

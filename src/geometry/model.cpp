@@ -1,7 +1,8 @@
-// Model queries used by the writers and the stats: triangle count and the
-// world-space bounding box of all leaves.
+// Model queries used by the writers and the stats: triangle, face and vertex
+// counts, report merging and the world-space bounding box of all leaves.
 #include "proclod/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace proclod {
@@ -54,6 +55,48 @@ std::uint64_t Model::triangle_count() const {
             count += meshes[static_cast<std::size_t>(leaf.mesh)].triangle_count();
     }
     return count;
+}
+
+std::uint64_t Model::face_count() const {
+    std::uint64_t count = 0;
+    for (const Leaf& leaf : leaves) {
+        if (leaf.mesh < 0 || static_cast<std::size_t>(leaf.mesh) >= meshes.size()) continue;
+        const TriMesh& m = meshes[static_cast<std::size_t>(leaf.mesh)];
+        count += m.polygons ? m.polygons : m.triangle_count();
+    }
+    return count;
+}
+
+std::uint64_t Model::vertex_count() const {
+    // Distinct positions per mesh, counted once per mesh and then per leaf
+    // (an instanced asset counts once per instance).
+    std::vector<std::int64_t> per_mesh(meshes.size(), -1);
+    std::vector<glm::vec3> sorted;
+    std::uint64_t count = 0;
+    for (const Leaf& leaf : leaves) {
+        if (leaf.mesh < 0 || static_cast<std::size_t>(leaf.mesh) >= meshes.size()) continue;
+        const auto index = static_cast<std::size_t>(leaf.mesh);
+        if (per_mesh[index] < 0) {
+            sorted = meshes[index].positions;
+            const auto less = [](const glm::vec3& a, const glm::vec3& b) {
+                return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+            };
+            std::sort(sorted.begin(), sorted.end(), less);
+            per_mesh[index] = std::int64_t(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+        }
+        count += std::uint64_t(per_mesh[index]);
+    }
+    return count;
+}
+
+void ReportStats::merge(const ReportStats& other) {
+    if (other.n) {
+        min = n == 0 || other.min < min ? other.min : min;
+        max = n == 0 || other.max > max ? other.max : max;
+        sum += other.sum;
+        n += other.n;
+    }
+    for (const auto& [text, k] : other.strings) strings[text] += k;
 }
 
 Box3 Model::bounds() const {

@@ -487,6 +487,7 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
             idx.clear();
             geometry::triangulate(face, verts, idx);
             if (idx.empty()) continue;
+            ++m.polygons;  // (the stats count faces as generated)
             vec3 n = glm::normalize(s.rot * geometry::normal(face.outer));
             if (!std::isfinite(n.x)) n = vec3(0, 1, 0);
             std::uint32_t base = std::uint32_t(m.positions.size());
@@ -645,6 +646,8 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     for (std::size_t lot = 0; lot < results.size(); ++lot) {
         LotResult& r = results[lot];
         model.stats.shapes += r.shapes;
+        for (const auto& [key, stats] : r.reports) model.stats.reports[key].merge(stats);
+        for (PrintRecord& p : r.prints) model.stats.prints.push_back(std::move(p));
         std::unordered_map<std::uint32_t, std::uint32_t> local_ids;  // handle -> model set
         const auto local_tags = [&](std::uint32_t handle) {
             auto known = local_ids.find(handle);

@@ -109,6 +109,8 @@ struct LotResult {
     /// the merge materializes only the sets that leaves and groups hold.
     IdSets tag_table;
     std::uint64_t shapes = 0;
+    std::map<std::string, ReportStats> reports;  ///< report(key, value) of this lot
+    std::vector<PrintRecord> prints;             ///< print(value) of this lot, in derivation order
 };
 
 struct Shared {

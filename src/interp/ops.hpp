@@ -70,6 +70,14 @@ bool primitive_cylinder(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame
 bool primitive_sphere(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool primitive_cone(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool primitive_disk(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool insert_along_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- scattering points (ops_scatter.cpp) ----
+bool scatter(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- reports and prints (ops_report.cpp) ----
+bool report(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool print(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- material and attributes (ops_material.cpp) ----
 bool color(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);

@@ -77,17 +77,51 @@ ordered_json bbox_json(const Box3& box) {
     return {{"min", xyz(lo)}, {"max", xyz(hi)}};
 }
 
+// report(key, value) by key: n, sum, avg, min and max of the numeric values
+// (avg, min and max are null when there are none), and, when the key had
+// string values, how often each text was reported.
+ordered_json reports_json(const Model& model) {
+    ordered_json out = ordered_json::object();
+    for (const auto& [key, r] : model.stats.reports) {
+        ordered_json e;
+        e["n"] = r.n;
+        e["sum"] = r.sum;
+        if (r.n) {
+            e["avg"] = r.sum / double(r.n);
+            e["min"] = r.min;
+            e["max"] = r.max;
+        } else {
+            e["avg"] = nullptr;
+            e["min"] = nullptr;
+            e["max"] = nullptr;
+        }
+        if (!r.strings.empty()) {
+            ordered_json texts = ordered_json::object();
+            for (const auto& [text, count] : r.strings) texts[text] = count;
+            e["strings"] = texts;
+        }
+        out[key] = e;
+    }
+    return out;
+}
+
 }  // namespace
 
 std::string stats_json(const Model& model, const Diagnostics& diags) {
     ordered_json j;
     j["triangles"] = model.triangle_count();
+    j["faces"] = model.face_count();
+    j["vertices"] = model.vertex_count();
     j["shapes"] = model.stats.shapes;
     j["leaves"] = model.leaves.size();
     j["inserts"] = insert_counts(model);
     j["tags"] = tag_counts(model);
     j["levels"] = level_counts(model);
     j["bbox"] = bbox_json(model.bounds());
+    j["reports"] = reports_json(model);
+    ordered_json prints = ordered_json::array();
+    for (const PrintRecord& p : model.stats.prints) prints.push_back(p.text);
+    j["prints"] = prints;
     j["warnings"] = diags.warning_count();
     j["errors"] = diags.error_count();
     j["seconds"] = model.stats.seconds;

@@ -11,8 +11,7 @@ namespace {
 
 // CGA's insert modes and up axes (i, insert, InsertLoD).
 constexpr std::string_view kInsertKeywords =
-    "yUp zUp keepSizeAndPosition keepSizeAlignPosition alignSizeAndPosition alignSizeKeepPosition "
-    "keepSizeAdjustSize keepSize fitSize zeroScope zeroScopeCenter";
+    "yUp zUp keepSizeAndPosition keepSizeAlignPosition alignSizeAndPosition numericalCleanup noCleanup";
 
 // A row marked Partial or Unsupported, with a note of what is missing: a
 // clause that completes "'name' is not supported yet: ..." (for Unsupported
@@ -32,6 +31,10 @@ constexpr QueryInfo unsupported(QueryInfo row, std::string_view note) {
     return marked(row, Support::Unsupported, note);
 }
 
+constexpr std::string_view kInsertNote =
+    "numericalCleanup inserts the asset as read, as noCleanup does (short edges and small angles are not cleaned "
+    "up); OBJ, glTF and GLB assets only";
+
 constexpr std::string_view kNoUV = "it has no effect (texture coordinates are not computed)";
 
 constexpr OpInfo kOps[] = {
@@ -41,10 +44,8 @@ constexpr OpInfo kOps[] = {
             "comp(e), comp(v), comp(fe) ... make no components; inside, border and logical selectors select nothing"),
     partial({"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
             "u and v split along the scope's x and y (there are no texture coordinates)"),
-    partial({"i", Op::Insert, 1, 3, false, kInsertKeywords},
-            "zUp and the insert modes are ignored; OBJ, glTF and GLB assets only"),
-    partial({"insert", Op::Insert, 1, 3, false, kInsertKeywords},
-            "zUp and the insert modes are ignored; OBJ, glTF and GLB assets only"),
+    partial({"i", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
+    partial({"insert", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
     {"s", Op::Scale, 3, 3, false, ""},
     {"t", Op::Translate, 3, 3, false, ""},
     partial({"r", Op::Rotate, 3, 4, false, "scopeCenter scopeOrigin"},
@@ -90,13 +91,16 @@ constexpr OpInfo kOps[] = {
             "rule attributes and material.color, opacity, colormap, name, metallic, roughness; others are ignored"),
     partial({"texture", Op::Texture, 1, 1, false, ""},
             "the name is kept in the material; rule geometry has no texture coordinates"),
-    partial({"primitiveCube", Op::PrimitiveCube, 0, 3, false, ""},
-            "zero scope sizes become 1 m; the cube is not centred; no texture coordinates"),
-    partial({"primitiveQuad", Op::PrimitiveQuad, 0, 2, false, ""}, "always in the scope's xy plane"),
-    partial({"primitiveCylinder", Op::PrimitiveCylinder, 0, 3, false, ""}, "radius and height are ignored"),
-    unsupported({"primitiveSphere", Op::PrimitiveSphere, 0, 3, false, ""}, "a cylinder is made instead"),
-    partial({"primitiveCone", Op::PrimitiveCone, 0, 3, false, ""}, "radius and height are ignored"),
-    partial({"primitiveDisk", Op::PrimitiveDisk, 0, 1, false, ""}, "always 16 segments"),
+    {"primitiveCube", Op::PrimitiveCube, 0, 3, false, ""},
+    {"primitiveQuad", Op::PrimitiveQuad, 0, 2, false, ""},
+    {"primitiveCylinder", Op::PrimitiveCylinder, 0, 3, false, ""},
+    {"primitiveSphere", Op::PrimitiveSphere, 0, 3, false, ""},
+    {"primitiveCone", Op::PrimitiveCone, 0, 3, false, ""},
+    {"primitiveDisk", Op::PrimitiveDisk, 0, 2, false, ""},
+    {"insertAlongUV", Op::InsertAlongUV, 3, 5, false, "scope.y vertex.normal alignPosition keepPosition"},
+    {"scatter", Op::Scatter, 3, 5, true, "surface volume scope uniform gaussian center front back left right top bottom"},
+    {"report", Op::Report, 2, 2, false, ""},
+    {"print", Op::Print, 1, 1, false, ""},
     {"reverseNormals", Op::ReverseNormals, 0, 0, false, ""},
     unsupported({"footprint", Op::Footprint, 0, 1, false}, "the shape is unchanged"),
     unsupported({"envelope", Op::Envelope, 1, 8, false}, "the shape is unchanged"),
@@ -114,8 +118,6 @@ constexpr OpInfo kOps[] = {
     unsupported({"deleteUV", Op::NoEffect, 1, 1, false}, kNoUV),
     unsupported({"setupUV", Op::NoEffect, 1, 8, false}, kNoUV),
     unsupported({"bakeUV", Op::NoEffect, 1, 1, false}, kNoUV),
-    unsupported({"report", Op::NoEffect, 2, 2, false}, "it has no effect (reports are not collected)"),
-    unsupported({"print", Op::NoEffect, 1, 1, false}, "it has no effect (nothing is printed)"),
     unsupported({"label", Op::NoEffect, 1, 1, false}, "it has no effect (there are no occlusion or context queries)"),
     unsupported({"cleanupGeometry", Op::NoEffect, 2, 3, false}, "it has no effect (the geometry is not cleaned up)"),
     unsupported({"convexify", Op::NoEffect, 0, 2, false}, "it has no effect (concave polygons are kept)"),
@@ -127,9 +129,6 @@ constexpr OpInfo kOps[] = {
     unsupported({"trim", Op::NoEffect, 0, 0, false}, "it has no effect (there are no trim planes)"),
     unsupported({"tag", Op::NoEffect, 1, 1, false}, "it has no effect (component tags are not kept)"),
     unsupported({"deleteTags", Op::NoEffect, 0, 1, false}, "it has no effect (component tags are not kept)"),
-    unsupported({"scatter", Op::NoEffect, 2, 5, true},
-                "nothing is scattered (its { } block is skipped and the shape deleted)"),
-    unsupported({"insertAlongUV", Op::NoEffect, 2, 3, false}, "it has no effect (nothing is inserted)"),
     unsupported({"reduceGeometry", Op::NoEffect, 1, 2, false}, "it has no effect (the geometry is not reduced)"),
     unsupported({"rectify", Op::NoEffect, 0, 2, false}, "it has no effect (the angles are kept)"),
     unsupported({"modify", Op::NoEffect, 1, 4, false}, "it has no effect"),

@@ -13,6 +13,8 @@ enum class Op : int {
     Offset, Setback, InnerRectangle, ShapeL, ShapeU, ShapeO, RoofGable, RoofHip, RoofShed,
     RoofPyramid, Color, Set, Texture, PrimitiveCube, PrimitiveQuad, PrimitiveCylinder,
     PrimitiveSphere, PrimitiveCone, PrimitiveDisk, ReverseNormals, Footprint, Envelope,
+    // insert along uv, scattering (ops_insert.cpp, ops_scatter.cpp); reports (ops_report.cpp)
+    InsertAlongUV, Scatter, Report, Print,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
     // accepted, no geometric effect

@@ -85,11 +85,12 @@ TEST(UserNumbers, HugeOrNaNArrayIndexIsAnErrorAtTheIndex) {
 }
 
 TEST(UserNumbers, SegmentFaceAndEdgeIndicesTakeAnyNumber) {
-    // Huge counts clamp (3..256 segments), indices wrap; NaN is an error at the operation.
+    // Huge counts clamp (3..1024 segments, with a warning), indices wrap; NaN is an error at the argument.
     auto r = run("Lot --> primitiveCylinder(1e300) A\n");
     EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_TRUE(contains(r.messages, "argument 1 of 'primitiveCylinder' is 1e+300; it is taken as 1024")) << r.messages;
     r = run("Lot --> primitiveCone(0/0) A\n");
-    EXPECT_TRUE(contains(r.messages, "hardening.cga:1:9: error: 'primitiveCone' segment count is not a number"))
+    EXPECT_TRUE(contains(r.messages, "hardening.cga:1:24: error: argument 1 of 'primitiveCone' (a count) is not a number"))
         << r.messages;
     r = run("Lot --> extrude(2) alignScopeToGeometry(yUp, 1e300, 1e300) A\n");
     EXPECT_EQ(r.errors, 0) << r.messages;
