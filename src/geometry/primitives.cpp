@@ -67,7 +67,8 @@ PolyMesh cylinder_mesh(int sides) {
     m.faces.push_back(cap(sides, 1.0, true));
     for (int k = 0; k < sides; ++k) {
         const double u0 = double(k) / sides, u1 = double(k + 1) / sides;
-        const vec3 a = around(kTwoPi * u0, 0.5, 0.0), b = around(kTwoPi * u1, 0.5, 0.0);
+        // Positions by index modulo sides: the seam's two edges are one edge.
+        const vec3 a = around(kTwoPi * k / sides, 0.5, 0.0), b = around(kTwoPi * ((k + 1) % sides) / sides, 0.5, 0.0);
         m.faces.push_back(face_with_uvs({a, b, vec3(b.x, 1.0, b.z), vec3(a.x, 1.0, a.z)},
                                         {vec2(u0, 0), vec2(u1, 0), vec2(u1, 1), vec2(u0, 1)}));
     }
@@ -80,7 +81,8 @@ PolyMesh cone_mesh(int sides) {
     const vec3 apex(0.5, 1.0, 0.5);
     for (int k = 0; k < sides; ++k) {
         const double u0 = double(k) / sides, u1 = double(k + 1) / sides;
-        m.faces.push_back(face_with_uvs({around(kTwoPi * u0, 0.5, 0.0), around(kTwoPi * u1, 0.5, 0.0), apex},
+        m.faces.push_back(face_with_uvs({around(kTwoPi * k / sides, 0.5, 0.0),
+                                         around(kTwoPi * ((k + 1) % sides) / sides, 0.5, 0.0), apex},
                                         {vec2(u0, 0), vec2(u1, 0), vec2(0.5 * (u0 + u1), 1)}));
     }
     return m;
@@ -92,7 +94,7 @@ PolyMesh sphere_mesh(int sides, int rings) {
         if (i == 0) return vec3(0.5, 0.0, 0.5);
         if (i == rings) return vec3(0.5, 1.0, 0.5);
         const double phi = kPi * i / rings;
-        return around(kTwoPi * k / sides, 0.5 * std::sin(phi), 0.5 - 0.5 * std::cos(phi));
+        return around(kTwoPi * (k % sides) / sides, 0.5 * std::sin(phi), 0.5 - 0.5 * std::cos(phi));
     };
     for (int i = 0; i < rings; ++i) {
         const double v0 = double(i) / rings, v1 = double(i + 1) / rings;

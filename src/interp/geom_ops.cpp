@@ -58,6 +58,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
     out.poly.faces.reserve(g.poly.faces.size());
     for (const Face& f : g.poly.faces) {
         Face nf;
+        nf.uvs = f.uvs;  // (texture coordinates are per vertex: a map keeps them)
         nf.outer.reserve(f.outer.size());
         for (const vec3& p : f.outer) nf.outer.push_back(vec3(m * glm::dvec4(p, 1.0)));
         for (const auto& h : f.holes) {

@@ -113,5 +113,8 @@ bool selector_matches(const std::string& sel, int index, const vec3& n_scope, co
 /// Replaces the shape's geometry by the asset at `path` fitted to its scope;
 /// `lod`: inserted by InsertLoD (ops_insert.cpp).
 void insert_asset(Deriver& d, const std::string& path, SourceLoc loc, Shape& cur, bool lod = false);
+/// The call i(path[, upAxis[, insertMode[, cleanupMode]]]) (or InsertLoD with
+/// the same arguments, `lod`) on `cur` (ops_insert.cpp).
+void insert_call(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, bool lod);
 
 }  // namespace proclod::interp

@@ -287,6 +287,11 @@ void insert_asset(Deriver& d, const std::string& path, SourceLoc loc, Shape& cur
 }
 
 bool ops::insert(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    insert_call(d, st, cur, f, false);
+    return false;
+}
+
+void insert_call(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, bool lod) {
     const std::string path = d.eval(*st.args[0], cur, f).as_string();
     bool z_up = false;
     InsertMode mode = InsertMode::AlignSizeAndPosition;
@@ -294,11 +299,11 @@ bool ops::insert(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
         const std::string up = d.eval(*st.args[1], cur, f).as_string();
         if (up != "yUp" && up != "zUp") {
             d.shared_.diags.error(st.args[1]->loc, "up axis '" + up + "' of '" + st.name + "' is not yUp or zUp");
-            return false;
+            return;
         }
         z_up = up == "zUp";
     }
-    if (st.args.size() > 2 && !parse_mode(d, st, d.eval(*st.args[2], cur, f).as_string(), mode)) return false;
+    if (st.args.size() > 2 && !parse_mode(d, st, d.eval(*st.args[2], cur, f).as_string(), mode)) return;
     if (st.args.size() > 3) {
         // Assets are inserted as read (noCleanup); numericalCleanup (the
         // default) is marked partial in the built-in table.
@@ -306,11 +311,10 @@ bool ops::insert(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
         if (cleanup != "numericalCleanup" && cleanup != "noCleanup") {
             d.shared_.diags.error(st.args[3]->loc, "cleanup mode '" + cleanup + "' of '" + st.name +
                                                        "' is not numericalCleanup or noCleanup");
-            return false;
+            return;
         }
     }
-    place_asset(d, path, st.loc, cur, false, z_up, mode);
-    return false;
+    place_asset(d, path, st.loc, cur, lod, z_up, mode);
 }
 
 // ---- primitives ------------------------------------------------------------------

@@ -53,9 +53,8 @@ bool ops::conditional_lod(Deriver& d, const Stmt&, Shape& cur, const Frame&, int
 bool ops::insert_lod(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     // The product's level is picked per frame from its group's keep; a
     // product with no ConditionalLoD above is a group of its own.
-    std::string path = d.eval(*st.args[0], cur, f).as_string();
     if (cur.lod_group < 0) cur.lod_group = d.add_lod_group(cur);
-    insert_asset(d, path, st.loc, cur, true);
+    insert_call(d, st, cur, f, true);  // (the arguments of the i() it replaced)
     return false;
 }
 

@@ -106,7 +106,7 @@ constexpr OpInfo kOps[] = {
     unsupported({"envelope", Op::Envelope, 1, 8, false}, "the shape is unchanged"),
     {"Focus", Op::Focus, 2, 2, false, ""},
     {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false, ""},
-    {"InsertLoD", Op::InsertLoD, 1, 3, false, kInsertKeywords},
+    {"InsertLoD", Op::InsertLoD, 1, 4, false, kInsertKeywords},
     // Accepted without geometric effect (texturing, reporting, cleanup).
     unsupported({"setupProjection", Op::NoEffect, 1, 8, false}, kNoUV),
     unsupported({"projectUV", Op::NoEffect, 1, 1, false}, kNoUV),
