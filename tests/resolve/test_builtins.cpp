@@ -128,14 +128,15 @@ TEST(Builtins, EveryUseOfAnUnsupportedElementWarns) {
     Checked c = check(
         "attr hidden = inside()\n"
         "attr concave = geometry.isConcave\n"
-        "Lot --> report(\"area\", 1) footprint() report(\"x\", 2) A.\n");
+        "Lot --> label(\"area\") footprint() label(\"x\") A.\n");
     ASSERT_EQ(c.errors, 0) << text(c);
     ASSERT_EQ(c.warnings, 5) << text(c);
     // Rules are resolved first, then attributes.
     EXPECT_EQ(c.diags[0].str(),
-              "support.cga:3:9: warning: 'report' is not supported yet: it has no effect (reports are not collected)");
-    EXPECT_EQ(c.diags[1].str(), "support.cga:3:27: warning: 'footprint' is not supported yet: the shape is unchanged");
-    EXPECT_EQ(c.diags[2].loc.column, 39);
+              "support.cga:3:9: warning: 'label' is not supported yet: it has no effect (there are no occlusion or "
+              "context queries)");
+    EXPECT_EQ(c.diags[1].str(), "support.cga:3:23: warning: 'footprint' is not supported yet: the shape is unchanged");
+    EXPECT_EQ(c.diags[2].loc.column, 35);
     EXPECT_EQ(c.diags[2].message, c.diags[0].message);
     EXPECT_EQ(c.diags[3].str(),
               "support.cga:1:15: warning: 'inside' is not supported yet: it is always false (no shapes are kept "
