@@ -33,6 +33,7 @@ TriMesh front_quad(const glm::vec3& lo, const glm::vec3& hi) {
     q.normals.assign(4, glm::vec3(0, 0, 1));
     q.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     q.indices = {0, 1, 2, 0, 2, 3};
+    q.polygons = 1;  // one quad (the stats count faces as generated)
     return q;
 }
 
