@@ -82,7 +82,8 @@ bool write_gltf(const Model& model, const std::string& path, Diagnostics& diags,
 bool write_obj(const Model& model, const std::string& path, Diagnostics& diags);
 
 /// Stats JSON: triangles, faces (polygons as generated, before triangulation;
-/// an asset's triangles), vertices (each leaf's mesh shares its vertices),
+/// an OBJ asset's polygons, a glTF asset's triangles, per instance), vertices
+/// (each leaf's mesh shares its vertices, nothing merged across leaves),
 /// shapes, leaves, inserts, tags, levels, bbox, reports (report(key, value):
 /// { key: { n, sum, avg, min, max[, strings] } }), prints (print(value), in
 /// derivation order), warnings, errors, seconds.

@@ -263,6 +263,70 @@ std::vector<AssetPart> split_by_material(const TriMesh& all, const std::vector<i
     return parts;
 }
 
+/// The polygons (f lines of at least three corners) of an OBJ text, by the
+/// material of the usemtl line before them ("" before any usemtl): the
+/// faces the file was written with, before triangulation, for the stats.
+std::map<std::string, std::uint32_t> obj_polygons(std::string_view text) {
+    std::map<std::string, std::uint32_t> out;
+    std::string material;
+    for (std::size_t at = 0; at < text.size();) {
+        std::size_t end = text.find('\n', at);
+        if (end == std::string_view::npos) end = text.size();
+        std::string_view line = text.substr(at, end - at);
+        at = end + 1;
+        while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+        while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.remove_suffix(1);
+        if (line.size() > 7 && line.substr(0, 7) == "usemtl " ) {
+            std::string_view name = line.substr(7);
+            while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.remove_prefix(1);
+            material = std::string(name);
+        } else if (line.size() > 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
+            int corners = 0;
+            bool in_token = false;
+            for (char c : line.substr(1)) {
+                const bool space = c == ' ' || c == '\t';
+                if (!space && !in_token) ++corners;
+                in_token = !space;
+            }
+            if (corners >= 3) ++out[material];
+        }
+    }
+    return out;
+}
+
+/// Sets TriMesh::polygons of the parts (and of `all`) from the file's f lines:
+/// a part's polygons are those written under its material; where the count
+/// cannot be right (more polygons than triangles), it is left unknown (0).
+void set_obj_polygons(std::string_view text, TriMesh& all, std::vector<AssetPart>& parts,
+                      const std::vector<tinyobj::material_t>& materials, const std::vector<int>& face_material) {
+    const std::map<std::string, std::uint32_t> by_material = obj_polygons(text);
+    std::map<std::string, bool> known;  // usemtl names the library defines
+    for (const tinyobj::material_t& m : materials) known[m.name] = true;
+    std::uint32_t unmatched = 0, total = 0;
+    for (const auto& [name, n] : by_material) {
+        total += n;
+        if (!known.count(name)) unmatched += n;
+    }
+    // Parts in first-use order of their material index (split_by_material).
+    std::vector<int> part_material;
+    std::map<int, bool> seen;
+    for (int mid : face_material) {
+        if (mid < 0 || std::size_t(mid) >= materials.size()) mid = -1;
+        if (seen.emplace(mid, true).second) part_material.push_back(mid);
+    }
+    for (std::size_t k = 0; k < parts.size() && k < part_material.size(); ++k) {
+        const int mid = part_material[k];
+        std::uint32_t n = unmatched;
+        if (mid >= 0) {
+            auto it = by_material.find(materials[std::size_t(mid)].name);
+            n = it == by_material.end() ? 0 : it->second;
+        }
+        TriMesh& m = parts[k].mesh;
+        m.polygons = n > 0 && n <= m.triangle_count() ? n : 0;
+    }
+    all.polygons = total > 0 && total <= all.triangle_count() ? total : 0;
+}
+
 }  // namespace
 
 bool load_obj(const std::string& path, TriMesh& out, std::vector<AssetPart>& parts, AssetError& error,
@@ -372,6 +436,7 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
     if (!has_normals) geometry::compute_normals(out);
     for (glm::vec3& n : out.normals) n = geometry::unit_or(n, glm::vec3(0, 1, 0));
     parts = split_by_material(out, face_material, materials, folder);
+    set_obj_polygons(text, out, parts, materials, face_material);
     for (std::size_t k = 0; k < parts.size(); ++k) {
         const Material& m = parts[k].material;
         if (!m.texture_file.empty() && !path_within(m.texture_file, roots)) {

@@ -61,6 +61,23 @@ TEST_F(InsertOps, OneZeroScopeSizeTakesTheMeanScaleOfTheOthers) {
     // x: 20 / 2 = 10, z: 30 / 0.5 = 60; y takes (10 + 60) / 2 = 35: 35 m high.
     expect_box(world_box(r.model), {0, 0, -30}, {20, 35, 0});
     EXPECT_DOUBLE_EQ(report_sum(r.model, "sy"), 35.0);
+    // The asset counts the faces it was written with: 6 quads, 8 corners, 12 triangles.
+    EXPECT_EQ(r.model.face_count(), 6u);
+    EXPECT_EQ(r.model.vertex_count(), 8u);
+    EXPECT_EQ(r.model.triangle_count(), 12u);
+}
+
+TEST_F(InsertOps, AnAssetCountsItsPolygonsPerMaterialPartAndPerInstance) {
+    std::ofstream(dir_ / "m.mtl") << "newmtl red\nKd 1 0 0\nnewmtl green\nKd 0 1 0\n";
+    std::ofstream(dir_ / "two.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\n"
+                                       "usemtl red\nf 1 2 3 4\nf 1 5 6 2\nusemtl green\nf 1 4 5\nf 2 6 3\n"
+                                       "usemtl red\nf 4 3 6 5\n";
+    // Red: 3 quads (6 triangles), green: 2 triangles; inserted twice.
+    auto r = run("Lot --> split(x) { 10 : i(\"two.obj\") X. }*");
+    ASSERT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(r.model.leaves.size(), 4u);  // 2 instances x 2 parts
+    EXPECT_EQ(r.model.face_count(), 2u * (3 + 2));
+    EXPECT_EQ(r.model.triangle_count(), 2u * (6 + 2));
 }
 
 TEST_F(InsertOps, TwoZeroSizesScaleUniformlyAndMoveAlongTheZeroAxes) {
