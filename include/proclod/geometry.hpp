@@ -54,6 +54,9 @@ struct TriMesh {
     /// OBJ back).
     std::vector<glm::vec2> uvs;
     std::vector<std::uint32_t> indices;  ///< three per triangle
+    /// The polygons the triangles were made from (the faces of the shape as
+    /// generated); 0 when not known: every triangle is a face.
+    std::uint32_t polygons = 0;
 
     std::size_t triangle_count() const { return indices.size() / 3; }
 };

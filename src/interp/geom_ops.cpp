@@ -97,6 +97,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
         out.asset = g.asset;
         out.asset_path = g.asset_path;
         out.asset_xform = m * g.asset_xform;
+        out.lod = g.lod;  // a moved InsertLoD product still has its level picked per frame
         return out;
     }
     out.labels = g.labels;

@@ -75,6 +75,14 @@ bool primitive_cylinder(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame
 bool primitive_sphere(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool primitive_cone(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool primitive_disk(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool insert_along_uv(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- scattering points (ops_scatter.cpp) ----
+bool scatter(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- reports and prints (ops_report.cpp) ----
+bool report(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool print(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- material and attributes (ops_material.cpp) ----
 bool color(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
@@ -130,5 +138,8 @@ bool selector_matches(const std::string& sel, int index, const vec3& n_scope, co
 /// Replaces the shape's geometry by the asset at `path` fitted to its scope;
 /// `lod`: inserted by InsertLoD (ops_insert.cpp).
 void insert_asset(Deriver& d, const std::string& path, SourceLoc loc, Shape& cur, bool lod = false);
+/// The call i(path[, upAxis[, insertMode[, cleanupMode]]]) (or InsertLoD with
+/// the same arguments, `lod`) on `cur` (ops_insert.cpp).
+void insert_call(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, bool lod);
 
 }  // namespace proclod::interp

@@ -11,8 +11,7 @@ namespace {
 
 // CGA's insert modes and up axes (i, insert, InsertLoD).
 constexpr std::string_view kInsertKeywords =
-    "yUp zUp keepSizeAndPosition keepSizeAlignPosition alignSizeAndPosition alignSizeKeepPosition "
-    "keepSizeAdjustSize keepSize fitSize zeroScope zeroScopeCenter";
+    "yUp zUp keepSizeAndPosition keepSizeAlignPosition alignSizeAndPosition numericalCleanup noCleanup";
 
 // A row marked Partial or Unsupported, with a note of what is missing: a
 // clause that completes "'name' is not supported yet: ..." (for Unsupported
@@ -32,6 +31,10 @@ constexpr QueryInfo unsupported(QueryInfo row, std::string_view note) {
     return marked(row, Support::Unsupported, note);
 }
 
+constexpr std::string_view kInsertNote =
+    "numericalCleanup inserts the asset as read, as noCleanup does (short edges and small angles are not cleaned "
+    "up); OBJ, glTF and GLB assets only";
+
 
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
@@ -39,10 +42,8 @@ constexpr OpInfo kOps[] = {
     partial({"comp", Op::Comp, 1, 1, true, "f e v fe fv g"},
             "comp(e), comp(v), comp(fe) ... make no components; inside, border and logical selectors select nothing"),
     {"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
-    partial({"i", Op::Insert, 1, 3, false, kInsertKeywords},
-            "zUp and the insert modes are ignored; OBJ, glTF and GLB assets only"),
-    partial({"insert", Op::Insert, 1, 3, false, kInsertKeywords},
-            "zUp and the insert modes are ignored; OBJ, glTF and GLB assets only"),
+    partial({"i", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
+    partial({"insert", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
     {"s", Op::Scale, 3, 3, false, ""},
     {"t", Op::Translate, 3, 3, false, ""},
     {"r", Op::Rotate, 3, 4, false, "scopeCenter scopeOrigin"},
@@ -89,13 +90,16 @@ constexpr OpInfo kOps[] = {
             "is written with uv set 0"),
     partial({"texture", Op::Texture, 1, 1, false, ""},
             "the opacity map is not set from the image's alpha channel; PNG and JPEG images only"),
-    partial({"primitiveCube", Op::PrimitiveCube, 0, 3, false, ""},
-            "zero scope sizes become 1 m; the cube is not centred; no texture coordinates"),
-    partial({"primitiveQuad", Op::PrimitiveQuad, 0, 2, false, ""}, "always in the scope's xy plane"),
-    partial({"primitiveCylinder", Op::PrimitiveCylinder, 0, 3, false, ""}, "radius and height are ignored"),
-    unsupported({"primitiveSphere", Op::PrimitiveSphere, 0, 3, false, ""}, "a cylinder is made instead"),
-    partial({"primitiveCone", Op::PrimitiveCone, 0, 3, false, ""}, "radius and height are ignored"),
-    partial({"primitiveDisk", Op::PrimitiveDisk, 0, 1, false, ""}, "always 16 segments"),
+    {"primitiveCube", Op::PrimitiveCube, 0, 3, false, ""},
+    {"primitiveQuad", Op::PrimitiveQuad, 0, 2, false, ""},
+    {"primitiveCylinder", Op::PrimitiveCylinder, 0, 3, false, ""},
+    {"primitiveSphere", Op::PrimitiveSphere, 0, 3, false, ""},
+    {"primitiveCone", Op::PrimitiveCone, 0, 3, false, ""},
+    {"primitiveDisk", Op::PrimitiveDisk, 0, 2, false, ""},
+    {"insertAlongUV", Op::InsertAlongUV, 3, 5, false, "scope.y vertex.normal alignPosition keepPosition"},
+    {"scatter", Op::Scatter, 3, 5, true, "surface volume scope uniform gaussian center front back left right top bottom"},
+    {"report", Op::Report, 2, 2, false, ""},
+    {"print", Op::Print, 1, 1, false, ""},
     {"reverseNormals", Op::ReverseNormals, 0, 0, false, ""},
     {"footprint", Op::Footprint, 0, 0, false, ""},
     partial({"envelope", Op::Envelope, 4, 10, false, "normal world.up"},
@@ -104,7 +108,7 @@ constexpr OpInfo kOps[] = {
             "wing it does not face)"),
     {"Focus", Op::Focus, 2, 2, false, ""},
     {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false, ""},
-    {"InsertLoD", Op::InsertLoD, 1, 3, false, kInsertKeywords},
+    {"InsertLoD", Op::InsertLoD, 1, 4, false, kInsertKeywords},
     // Accepted without geometric effect (texturing, reporting, cleanup).
     // Texture coordinates (ops_texture.cpp).
     {"setupProjection", Op::SetupProjection, 4, 7, false,
@@ -121,8 +125,6 @@ constexpr OpInfo kOps[] = {
                 "it has no effect (deprecated in CGA: use setupProjection and projectUV)"),
     unsupported({"bakeUV", Op::NoEffect, 1, 1, false},
                 "it has no effect (deprecated in CGA: use setupProjection and projectUV)"),
-    unsupported({"report", Op::NoEffect, 2, 2, false}, "it has no effect (reports are not collected)"),
-    unsupported({"print", Op::NoEffect, 1, 1, false}, "it has no effect (nothing is printed)"),
     unsupported({"label", Op::NoEffect, 1, 1, false}, "it has no effect (there are no occlusion or context queries)"),
     unsupported({"cleanupGeometry", Op::NoEffect, 2, 3, false}, "it has no effect (the geometry is not cleaned up)"),
     unsupported({"convexify", Op::NoEffect, 0, 2, false}, "it has no effect (concave polygons are kept)"),
@@ -134,9 +136,6 @@ constexpr OpInfo kOps[] = {
     unsupported({"trim", Op::NoEffect, 0, 0, false}, "it has no effect (there are no trim planes)"),
     unsupported({"tag", Op::NoEffect, 1, 1, false}, "it has no effect (component tags are not kept)"),
     unsupported({"deleteTags", Op::NoEffect, 0, 1, false}, "it has no effect (component tags are not kept)"),
-    unsupported({"scatter", Op::NoEffect, 2, 5, true},
-                "nothing is scattered (its { } block is skipped and the shape deleted)"),
-    unsupported({"insertAlongUV", Op::NoEffect, 2, 3, false}, "it has no effect (nothing is inserted)"),
     unsupported({"reduceGeometry", Op::NoEffect, 1, 2, false}, "it has no effect (the geometry is not reduced)"),
     unsupported({"rectify", Op::NoEffect, 0, 2, false}, "it has no effect (the angles are kept)"),
     unsupported({"modify", Op::NoEffect, 1, 4, false}, "it has no effect"),

@@ -14,6 +14,8 @@ enum class Op : int {
     RoofPyramid, Color, Set, Texture, PrimitiveCube, PrimitiveQuad, PrimitiveCylinder,
     PrimitiveSphere, PrimitiveCone, PrimitiveDisk, ReverseNormals, Footprint, Envelope,
     RoofRidge, Taper,
+    // insert along uv, scattering (ops_insert.cpp, ops_scatter.cpp); reports (ops_report.cpp)
+    InsertAlongUV, Scatter, Report, Print,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
     // texture coordinates (ops_texture.cpp)
