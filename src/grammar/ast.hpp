@@ -126,7 +126,8 @@ using Seq = std::vector<Stmt>;
 struct Part {
     SourceLoc loc;
     ExprPtr key;            ///< split size / comp selector / setback selector
-    bool merge = false;     ///< written with '=' (comp merge form)
+    bool merge = false;     ///< written with '=' (comp merge form) or '=:'
+    bool connect = false;   ///< written with '=:' (merge = true too): one shape per connected set
     Seq seq;
     bool group = false;
     bool group_repeat = false;  ///< the group was followed by '*'

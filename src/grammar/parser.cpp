@@ -579,6 +579,8 @@ private:
         part.key = parse_expr();
         if (accept(Tok::Assign)) {
             part.merge = true;
+            // '=:' (comp's connecting operator) lexes as '=' then ':'.
+            if (accept(Tok::Colon)) part.connect = true;
         } else {
             expect(Tok::Colon, "':' after the split size or component selector");
         }

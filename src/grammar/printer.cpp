@@ -194,7 +194,7 @@ public:
             } else if (!p.key) {
                 seq(p.seq, indent + 1);
             } else {
-                out_ << expr(*p.key) << (p.merge ? " = " : " : ");
+                out_ << expr(*p.key) << (p.connect ? " =: " : p.merge ? " = " : " : ");
                 seq(p.seq, indent + 1);
             }
         }
@@ -325,7 +325,8 @@ bool same_parts(const std::vector<Part>& a, const std::vector<Part>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i) {
         const Part &x = a[i], &y = b[i];
-        if (x.group != y.group || x.group_repeat != y.group_repeat || x.merge != y.merge) return false;
+        if (x.group != y.group || x.group_repeat != y.group_repeat || x.merge != y.merge ||
+            x.connect != y.connect) return false;
         if (!same(x.key.get(), y.key.get()) || !same(x.seq, y.seq) || !same_parts(x.parts, y.parts))
             return false;
     }

@@ -108,6 +108,7 @@ constexpr FnRow kFnHandlers[] = {
     {Fn::Sum, fns::sum},
     {Fn::Avg, fns::avg},
     {Fn::GetHue, fns::get_hue},
+    {Fn::IsTagged, fns::is_tagged},
 };
 
 constexpr bool one_handler_per_fn_in_order() {

@@ -148,6 +148,9 @@ PROCLOD_FN(get_hue);
 PROCLOD_FN(print);
 PROCLOD_FN(convert);
 
+// ---- component tags (ops_comp.cpp) ----
+PROCLOD_FN(is_tagged);
+
 #undef PROCLOD_FN
 
 }  // namespace fns

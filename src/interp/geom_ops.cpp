@@ -49,6 +49,9 @@ mat4 scope_matrix(const Shape& s) {
 
 static Geometry transformed(const Geometry& g, const mat4& m) {
     Geometry out;
+    out.face_class = g.face_class;  // one to one with the faces
+    out.face_tags = g.face_tags;
+    out.edge_class = g.edge_class;
     if (g.asset) {
         out.asset = g.asset;
         out.asset_path = g.asset_path;
@@ -66,6 +69,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
             for (const vec3& p : h) nh.push_back(vec3(m * glm::dvec4(p, 1.0)));
             nf.holes.push_back(std::move(nh));
         }
+        nf.uvs = f.uvs;  // texture coordinates belong to the vertices, not the frame
         out.poly.faces.push_back(std::move(nf));
     }
     return out;

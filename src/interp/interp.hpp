@@ -35,9 +35,48 @@ struct Geometry {
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
 
+    // Per-face labels for comp's selectors, set by the operations that know
+    // them. Each is empty (no cost: most geometry) or has one entry per face
+    // of `poly`, in its order; transforms keep them, an operation that makes
+    // new faces sets its own or leaves them empty.
+    /// inside/border as the making operation decides it (offset: its offset
+    /// polygons Inside, its border faces Border, also where a positive
+    /// distance makes them overlap). Unknown (or empty): comp decides by
+    /// topology (a border face has an edge no other face shares).
+    enum class FaceClass : std::uint8_t { Unknown, Inside, Border };
+    std::vector<FaceClass> face_class;
+    /// Component tags of each face (CityEngine's auto-tags such as
+    /// "roof.bottom", "roof.side", "extrude.top"): comp's isTagged(query)
+    /// selects by them; roof-edge classification leaves out "roof.bottom" faces.
+    std::vector<std::vector<std::string>> face_tags;
+    /// Roof-edge class of each edge of each face's outer loop (edge k runs
+    /// from outer[k] to outer[k + 1]), for comp(e)'s eave/hip/valley/ridge
+    /// selectors; empty: comp classifies the edges geometrically.
+    enum class EdgeClass : std::uint8_t { None, Eave, Hip, Valley, Ridge };
+    std::vector<std::vector<EdgeClass>> edge_class;
+
     bool empty() const { return !asset && poly.faces.empty(); }
 };
 using GeometryPtr = std::shared_ptr<const Geometry>;
+
+/// Where a comp(f) ':' component's trim planes come from: the geometry the
+/// comp split (its faces give the shared edges) and its frame. The planes are
+/// built when an operation applies them (ops_trim.cpp), so shapes that never
+/// insert or trim pay one shared pointer.
+struct TrimPlane {
+    vec3 point{0.0};   ///< world
+    vec3 normal{0.0};  ///< world, unit: geometry with dot(normal, p - point) < 0 is cut away
+    bool horizontal = false;  ///< its edge is within 40 degrees of the split shape's xz-plane
+};
+struct TrimSource {
+    GeometryPtr geom;          ///< the split shape's geometry, in its scope frame
+    mat4 to_world{1.0};        ///< that scope frame -> world
+    vec3 up{0.0, 1.0, 0.0};    ///< world direction of the split shape's y axis (horizontal/vertical class)
+    /// The planes of each face, built on first use (trim_planes_of, ops_trim.cpp;
+    /// a lot is derived on one thread, so the cache needs no lock).
+    mutable std::vector<std::vector<TrimPlane>> planes;
+    mutable bool built = false;
+};
 
 struct MaterialState {
     Material mat;  ///< mat.color: the colour below, linear (set it with set_color)
@@ -73,6 +112,12 @@ struct Shape {
     std::uint32_t symbol = 0;  ///< name id of the shape symbol (rule) that made it
     int split_index = 0, split_total = 1, comp_index = 0, comp_total = 1;
     std::string comp_sel;
+    /// Trim planes: the comp(f) that made this shape (or an ancestor) and
+    /// the face it took (-1: none); trim.horizontal / trim.vertical switch
+    /// the two classes (CityEngine's defaults: off, on).
+    std::shared_ptr<const TrimSource> trim_source;
+    int trim_face = -1;
+    bool trim_horizontal = false, trim_vertical = true;
     std::uint64_t rng = 0;
     std::uint64_t children = 0;  ///< number of children spawned (seeds them)
     float keep = -1.0f;          ///< LoD keep factor set by ConditionalLoD

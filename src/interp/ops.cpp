@@ -80,6 +80,7 @@ constexpr OpRow kOpHandlers[] = {
     {Op::ReverseNormals, ops::reverse_normals},
     {Op::Footprint, ops::footprint},
     {Op::Envelope, ops::envelope},
+    {Op::Trim, ops::trim},
     {Op::Focus, ops::focus},
     {Op::ConditionalLoD, ops::conditional_lod},
     {Op::InsertLoD, ops::insert_lod},
@@ -100,7 +101,14 @@ static_assert(one_handler_per_op_in_order(),
 OpHandler op_handler(Op op) { return kOpHandlers[std::size_t(op)].handler; }
 
 bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    return kOpHandlers[std::size_t(builtins::op_info(st.res_index).op)].handler(*this, st, cur, f, depth);
+    const Op op = builtins::op_info(st.res_index).op;
+    const bool done = kOpHandlers[std::size_t(op)].handler(*this, st, cur, f, depth);
+    // An inserted asset or primitive is cut by the shape's trim planes (the
+    // reference: i(), insert and the primitive operations trim).
+    if (cur.trim_face >= 0 && !done &&
+        (op == Op::Insert || (op >= Op::PrimitiveCube && op <= Op::PrimitiveDisk)))
+        apply_trim_planes(*this, st.loc, cur);
+    return done;
 }
 
 }  // namespace proclod::interp

@@ -44,6 +44,9 @@ bool split(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int dept
 // ---- component split and its selectors (ops_comp.cpp) ----
 bool comp(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
+// ---- trim planes (ops_trim.cpp) ----
+bool trim(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
 // ---- polygon operations (ops_polygon.cpp) ----
 bool extrude(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool offset(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
@@ -101,6 +104,21 @@ inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(
 /// Does a comp or setback selector match a face or edge with normal
 /// `n_scope` (scope frame) and `n_world`? (ops_comp.cpp)
 bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world);
+
+/// Does the component-tag query `query` match `tag`? Subtags are separated
+/// by '.'; '?' matches one subtag, '*' one or more; a query matches the tags
+/// that start with what it matches ("Facade" matches "Facade.Front") (ops_comp.cpp).
+bool tag_query_matches(std::string_view query, std::string_view tag);
+
+/// The trim planes of the shape (those of the comp(f) face it came from; all
+/// of them, on or off), world coordinates (ops_trim.cpp).
+const std::vector<TrimPlane>& trim_planes_of(const Shape& s);
+/// Cuts the shape's geometry with its trim planes that trim.horizontal /
+/// trim.vertical switch on (an asset becomes polygons when a plane cuts
+/// it); true when it cut. For trim() and every operation that inserts.
+bool apply_trim_planes(Deriver& d, const SourceLoc& at, Shape& s);
+/// set(trim.horizontal | trim.vertical, value): false for any other name.
+bool set_trim_attribute(Shape& s, const std::string& name, const Value& v);
 
 /// Replaces the shape's geometry by the asset at `path` fitted to its scope;
 /// `lod`: inserted by InsertLoD (ops_insert.cpp).

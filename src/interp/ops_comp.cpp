@@ -1,15 +1,27 @@
-// comp: the component split of a shape into its faces, and the selectors
-// (front, side, world.north, vertical, an index ...) that comp and setback
-// share.
+// comp: the component split of a shape into its faces, edges, face edges,
+// vertices, face vertices, groups, materials or holes, and the selectors
+// (front, side, world.north, vertical, inside, eave, isTagged(...), logical
+// expressions, an index ...) that comp and setback share.
 //
 // Comp and its selectors follow P. Müller, P. Wonka, S. Haegler, A. Ulmer,
 // L. Van Gool, "Procedural Modeling of Buildings", ACM SIGGRAPH 2006
-// (section 4), as CityEngine's CGA defines them today.
+// (section 4), as CityEngine's CGA reference defines them today: component
+// order, component scopes, the three operators (':' one shape per
+// component, '=' one for all, '=:' one per connected set), comp.index /
+// comp.total / comp.sel per selector, and the trim planes of face
+// components (ops_trim.cpp builds and applies them).
+#include "interp/fns.hpp"
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
+#include "grammar/parser.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <numeric>
+#include <optional>
+#include <unordered_map>
 
 namespace proclod::interp {
 
@@ -17,108 +29,964 @@ using namespace ast;
 
 namespace {
 
-/// Direction class of a normal given in the scope frame.
-const char* direction_of(const vec3& n) {
-    double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
+using EdgeClass = Geometry::EdgeClass;
+using FaceClass = Geometry::FaceClass;
+
+/// The reference's angle classes: the angle a of a normal to the xz-plane of
+/// the frame, in degrees: horizontal ]78.75, 90] and [-90, -78.75],
+/// aslant ]11.25, 78.75], vertical ]-11.25, 11.25], nutant ]-78.75, -11.25].
+/// (The reference's table prints nutant's lower bound as -78.55, a typo: the
+/// classes would leave a gap; -78.75 mirrors aslant.)
+enum class Slope { Horizontal, Aslant, Vertical, Nutant };
+
+Slope slope_of(const vec3& n) {
+    const double a = glm::degrees(std::asin(std::clamp(n.y, -1.0, 1.0)));
+    if (a > 78.75 || a <= -78.75) return Slope::Horizontal;
+    if (a > 11.25) return Slope::Aslant;
+    if (a > -11.25) return Slope::Vertical;
+    return Slope::Nutant;
+}
+
+/// The quadrant of a direction (front +z, back -z, right +x, left -x, top
+/// +y, bottom -y) by its largest component; ties go to y, then z.
+const char* quadrant_of(const vec3& n) {
+    const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
     if (ay >= ax - 1e-9 && ay >= az - 1e-9) return n.y > 0 ? "top" : "bottom";
     if (az >= ax - 1e-9) return n.z > 0 ? "front" : "back";
     return n.x > 0 ? "right" : "left";
 }
 
+/// A quadrant, angle-class or side keyword on a direction `n` in the frame it names.
+std::optional<bool> frame_keyword(std::string_view key, const vec3& n) {
+    if (glm::dot(n, n) < 0.25) return false;  // degenerate component: no direction
+    if (key == "side") return slope_of(n) != Slope::Horizontal;
+    if (key == "horizontal") return slope_of(n) == Slope::Horizontal;
+    if (key == "vertical") return slope_of(n) == Slope::Vertical;
+    if (key == "aslant") return slope_of(n) == Slope::Aslant;
+    if (key == "nutant") return slope_of(n) == Slope::Nutant;
+    if (key == "front" || key == "back" || key == "left" || key == "right" || key == "top" || key == "bottom")
+        return key == quadrant_of(n);
+    return std::nullopt;
+}
+
+/// world.north = -z, south = +z, east = +x, west = -x, up = +y, down = -y.
+std::string_view world_key(std::string_view k) {
+    if (k == "north") return "back";
+    if (k == "south") return "front";
+    if (k == "east") return "right";
+    if (k == "west") return "left";
+    if (k == "up") return "top";
+    if (k == "down") return "bottom";
+    return k;
+}
+
+bool is_selector_word(std::string_view w) {
+    static constexpr std::string_view words[] = {"front", "back", "left", "right", "top", "bottom", "side",
+                                                 "all", "vertical", "horizontal", "aslant", "nutant",
+                                                 "inside", "border", "eave", "hip", "valley", "ridge"};
+    for (std::string_view x : words)
+        if (w == x) return true;
+    for (std::string_view prefix : {"object.", "world.", "street."})
+        if (w.substr(0, prefix.size()) == prefix) return true;
+    return false;
+}
+
+// ---- topology: welded vertices, edges and their faces ----------------------
+
+struct Topology {
+    std::vector<vec3> verts;
+    /// face -> loops (outer, then holes) -> vertex ids
+    std::vector<std::vector<std::vector<int>>> loops;
+    struct Edge {
+        int a = 0, b = 0;             ///< as first met (a -> b in that face's loop)
+        int face = 0, loop = 0, k = 0;  ///< where first met
+        std::vector<int> faces;       ///< every face using it (once per use)
+    };
+    std::vector<Edge> edges;  ///< in first-met order: CGA's edge indices
+    std::vector<std::vector<std::vector<int>>> loop_edges;  ///< face -> loop -> k -> edge id
+    std::vector<std::vector<int>> vert_faces;               ///< vertex -> faces using it
+};
+
+Topology build_topology(const PolyMesh& pm) {
+    Topology t;
+    Box3 box;
+    for (const Face& f : pm.faces)
+        for (const vec3& p : f.outer) box.extend(p);
+    const double ext = box.empty() ? 1.0 : std::max(1.0, glm::length(box.size()));
+    const double eps = 1e-7 * ext;
+    struct KeyHash {
+        std::size_t operator()(const std::array<long long, 3>& k) const {
+            std::uint64_t h = 1469598103934665603ull;
+            for (long long v : k) h = (h ^ std::uint64_t(v)) * 1099511628211ull;
+            return std::size_t(h);
+        }
+    };
+    std::unordered_map<std::array<long long, 3>, int, KeyHash> ids;
+    auto vid = [&](const vec3& p) {
+        std::array<long long, 3> key{std::llround(p.x / eps), std::llround(p.y / eps), std::llround(p.z / eps)};
+        auto [it, fresh] = ids.emplace(key, int(t.verts.size()));
+        if (fresh) {
+            t.verts.push_back(p);
+            t.vert_faces.emplace_back();
+        }
+        return it->second;
+    };
+    std::unordered_map<std::uint64_t, int> edge_ids;
+    t.loops.resize(pm.faces.size());
+    t.loop_edges.resize(pm.faces.size());
+    for (std::size_t fi = 0; fi < pm.faces.size(); ++fi) {
+        const Face& f = pm.faces[fi];
+        std::vector<const std::vector<vec3>*> ls{&f.outer};
+        for (const auto& h : f.holes) ls.push_back(&h);
+        for (std::size_t li = 0; li < ls.size(); ++li) {
+            std::vector<int> loop;
+            for (const vec3& p : *ls[li]) loop.push_back(vid(p));
+            for (int v : loop)
+                if (t.vert_faces[v].empty() || t.vert_faces[v].back() != int(fi)) t.vert_faces[v].push_back(int(fi));
+            std::vector<int> le(loop.size(), -1);
+            if (loop.size() >= 2) {
+                for (std::size_t k = 0; k < loop.size(); ++k) {
+                    int a = loop[k], b = loop[(k + 1) % loop.size()];
+                    if (a == b) continue;
+                    std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::uint32_t(std::max(a, b));
+                    auto [it, fresh] = edge_ids.emplace(key, int(t.edges.size()));
+                    if (fresh) {
+                        Topology::Edge e;
+                        e.a = a;
+                        e.b = b;
+                        e.face = int(fi);
+                        e.loop = int(li);
+                        e.k = int(k);
+                        t.edges.push_back(e);
+                    }
+                    t.edges[std::size_t(it->second)].faces.push_back(int(fi));
+                    le[k] = it->second;
+                }
+            }
+            t.loops[fi].push_back(std::move(loop));
+            t.loop_edges[fi].push_back(std::move(le));
+        }
+    }
+    return t;
+}
+
+vec3 safe_normal(const std::vector<vec3>& loop) {
+    vec3 n = loop.size() >= 3 ? geometry::normal(loop) : vec3(0.0);
+    return glm::length(n) > 0.5 ? glm::normalize(n) : vec3(0.0);
+}
+
+/// Any unit vector perpendicular to `z`, preferring `hint` projected.
+vec3 perpendicular(const vec3& z, const vec3& hint) {
+    vec3 x = hint - z * glm::dot(hint, z);
+    if (glm::length(x) < 1e-9) {
+        const vec3 alt = std::fabs(z.x) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0);
+        x = alt - z * glm::dot(alt, z);
+    }
+    return glm::normalize(x);
+}
+
+/// The roof-edge class of every edge, by the reference's definitions: on the
+/// roof surface (the faces not tagged "roof.bottom"), an eave is a
+/// horizontal border edge at the bottom of its face; a valley an inside edge
+/// whose two faces form a concavity; a hip an inside edge that meets an eave;
+/// a ridge any other inside edge. Used when the geometry carries no edge
+/// labels (Geometry::edge_class).
+std::vector<EdgeClass> classify_roof_edges(const PolyMesh& pm, const Geometry& g, const Topology& t) {
+    const std::size_t nf = pm.faces.size();
+    std::vector<char> surface(nf, 1);
+    std::vector<vec3> normals(nf);
+    std::vector<double> min_y(nf, 0.0);
+    for (std::size_t i = 0; i < nf; ++i) {
+        normals[i] = safe_normal(pm.faces[i].outer);
+        if (i < g.face_tags.size())
+            for (const std::string& tag : g.face_tags[i])
+                if (tag == "roof.bottom") surface[i] = 0;
+        double lo = 1e300;
+        for (const vec3& p : pm.faces[i].outer) lo = std::min(lo, p.y);
+        min_y[i] = lo;
+    }
+    std::vector<EdgeClass> out(t.edges.size(), EdgeClass::None);
+    std::vector<char> eave_vertex(t.verts.size(), 0);
+    std::vector<std::vector<int>> on_surface(t.edges.size());
+    for (std::size_t e = 0; e < t.edges.size(); ++e) {
+        for (int f : t.edges[e].faces)
+            if (surface[std::size_t(f)]) on_surface[e].push_back(f);
+        const Topology::Edge& ed = t.edges[e];
+        const vec3 a = t.verts[std::size_t(ed.a)], b = t.verts[std::size_t(ed.b)];
+        const double len = glm::length(b - a);
+        if (on_surface[e].size() != 1 || len <= 0) continue;
+        const int f = on_surface[e][0];
+        const double tol = 1e-6 * std::max(1.0, len);
+        if (std::fabs(a.y - b.y) <= tol && std::max(a.y, b.y) <= min_y[std::size_t(f)] + tol) {
+            out[e] = EdgeClass::Eave;
+            eave_vertex[std::size_t(ed.a)] = eave_vertex[std::size_t(ed.b)] = 1;
+        }
+    }
+    for (std::size_t e = 0; e < t.edges.size(); ++e) {
+        if (on_surface[e].size() != 2) continue;
+        const int f0 = on_surface[e][0], f1 = on_surface[e][1];
+        // Concave when the second face's centre lies in front of the first's plane.
+        vec3 c1(0.0);
+        for (const vec3& p : pm.faces[std::size_t(f1)].outer) c1 += p;
+        c1 /= double(std::max<std::size_t>(1, pm.faces[std::size_t(f1)].outer.size()));
+        const vec3 p0 = t.verts[std::size_t(t.edges[e].a)];
+        const double ext = glm::length(c1 - p0);
+        if (glm::dot(normals[std::size_t(f0)], c1 - p0) > 1e-6 * std::max(1.0, ext)) out[e] = EdgeClass::Valley;
+        else if (eave_vertex[std::size_t(t.edges[e].a)] || eave_vertex[std::size_t(t.edges[e].b)]) out[e] = EdgeClass::Hip;
+        else out[e] = EdgeClass::Ridge;
+    }
+    return out;
+}
+
+/// Does tag query `q` match tag `tag`? Subtags are separated by '.'; '?'
+/// matches exactly one subtag, '*' one or more; a query matches a tag that
+/// starts with subtags it matches ("Facade" matches "Facade.Front").
 }  // namespace
 
-/// Does a comp selector match a face with normal `n_scope` (scope frame) and `n_world`?
-bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world) {
-    if (sel == "all") return true;
-    std::string dir;
-    vec3 n = n_scope;
-    std::string key = sel;
-    if (sel.rfind("object.", 0) == 0 || sel.rfind("street.", 0) == 0) key = sel.substr(sel.find('.') + 1);
-    if (sel.rfind("world.", 0) == 0) {
-        key = sel.substr(6);
-        n = n_world;
-        // world.north = -z, south = +z, east = +x, west = -x (y up).
-        if (key == "north") key = "back";
-        else if (key == "south") key = "front";
-        else if (key == "east") key = "right";
-        else if (key == "west") key = "left";
-        else if (key == "up") key = "top";
-        else if (key == "down") key = "bottom";
+bool tag_query_matches(std::string_view q, std::string_view tag) {
+    auto head = [](std::string_view s) { return s.substr(0, std::min(s.find('.'), s.size())); };
+    auto tail = [](std::string_view s) {
+        const auto dot = s.find('.');
+        return dot == std::string_view::npos ? std::string_view() : s.substr(dot + 1);
+    };
+    if (q.empty()) return true;
+    if (tag.empty()) return false;
+    const std::string_view qh = head(q), th = head(tag);
+    if (qh == "*") {
+        // One or more subtags: try every split point.
+        for (std::string_view rest = tail(tag);; rest = tail(rest)) {
+            if (tag_query_matches(tail(q), rest)) return true;
+            if (rest.empty()) return false;
+        }
     }
-    double up = std::fabs(n_world.y);
-    if (key == "vertical") return up < std::sin(glm::radians(22.5));
-    if (key == "horizontal") return up > std::cos(glm::radians(22.5));
-    if (key == "aslant" || key == "nutant") return up >= std::sin(glm::radians(22.5)) && up <= std::cos(glm::radians(22.5));
+    if (qh != "?" && qh != th) return false;
+    return tag_query_matches(tail(q), tail(tag));
+}
+
+namespace {
+
+bool face_tagged(const Geometry& g, int face, std::string_view q) {
+    if (face < 0 || std::size_t(face) >= g.face_tags.size()) return false;
+    for (const std::string& t : g.face_tags[std::size_t(face)])
+        if (tag_query_matches(q, t)) return true;
+    return false;
+}
+
+enum class Kind { Faces, Edges, FaceEdges, Vertices, FaceVertices, Groups, Materials, Holes };
+
+/// One component: its geometry (in the split shape's scope frame), its
+/// axes, the direction its selectors classify, and what it touches.
+struct Component {
+    Face geom;                 ///< a face, or 2 points (edges), or 1 point (vertices)
+    std::vector<Face> extra;   ///< groups and materials: every face
+    mat3 axes{1.0};            ///< x, y, z in the scope frame
+    vec3 normal{0.0};          ///< the direction quadrant and angle selectors classify (scope frame)
+    std::vector<int> faces;    ///< source faces (faces, holes, fe, fv: one; edges, vertices: adjacent)
+    std::vector<int> verts;    ///< welded vertex ids (connectivity)
+    std::vector<int> edges;    ///< edge ids (connectivity of faces)
+    int edge = -1;             ///< the edge (e, fe)
+    int vert = -1;             ///< the vertex (v, fv)
+    bool border = false;
+};
+
+struct Ctx {
+    Deriver& d;
+    const Stmt& st;
+    Shape& cur;
+    const Frame& f;
+    Kind kind;
+    bool align = true;
+    const Geometry& g;
+    const PolyMesh& pm;
+    std::optional<Topology> topo;
+    std::vector<EdgeClass> roof;  ///< per edge (comp(e), when asked for)
+    bool roof_done = false;
+    mat3 to_object{1.0};          ///< world -> object frame
+    std::vector<vec3> streets;    ///< outward horizontal normals of the lot's street edges (world)
+    std::vector<Component> comps;
+
+    Ctx(Deriver& d_, const Stmt& st_, Shape& cur_, const Frame& f_, Kind k, const Geometry& g_, const PolyMesh& pm_)
+        : d(d_), st(st_), cur(cur_), f(f_), kind(k), g(g_), pm(pm_) {}
+
+    const Topology& topology() {
+        if (!topo) topo = build_topology(pm);
+        return *topo;
+    }
+};
+
+bool is_border_edge(const Topology& t, int e) { return e >= 0 && t.edges[std::size_t(e)].faces.size() == 1; }
+
+/// The component list of `kind`, in CGA's index order.
+void make_components(Ctx& c) {
+    const PolyMesh& pm = c.pm;
+    const std::size_t nf = pm.faces.size();
+    auto face_axes = [&](const std::vector<vec3>& loop, const vec3& n) {
+        vec3 x = loop.size() >= 2 ? loop[1] - loop[0] : vec3(1, 0, 0);
+        x = perpendicular(n, x);
+        return mat3(x, glm::cross(n, x), n);
+    };
+    switch (c.kind) {
+    case Kind::Faces:
+        for (std::size_t i = 0; i < nf; ++i) {
+            Component k;
+            k.geom = pm.faces[i];
+            k.normal = safe_normal(k.geom.outer);
+            if (k.normal != vec3(0.0)) k.axes = face_axes(k.geom.outer, k.normal);
+            k.faces = {int(i)};
+            c.comps.push_back(std::move(k));
+        }
+        break;
+    case Kind::Holes:
+        for (std::size_t i = 0; i < nf; ++i) {
+            for (const auto& h : pm.faces[i].holes) {
+                if (h.size() < 3) continue;
+                Component k;
+                // The hole as a face turned like its face (a hole runs the other
+                // way): backwards from its first vertex, as extrude's bottom.
+                k.geom.outer.assign(1, h[0]);
+                k.geom.outer.insert(k.geom.outer.end(), h.rbegin(), h.rend() - 1);
+                k.normal = safe_normal(k.geom.outer);
+                if (k.normal != vec3(0.0)) k.axes = face_axes(k.geom.outer, k.normal);
+                k.faces = {int(i)};
+                c.comps.push_back(std::move(k));
+            }
+        }
+        break;
+    case Kind::Groups:
+    case Kind::Materials: {
+        // Rule geometry is one group of one material; an asset's material
+        // parts are its materials and its groups (OBJ groups are not kept
+        // apart from materials when assets are read).
+        std::vector<std::vector<Face>> sets;
+        if (c.g.asset && c.g.asset->parts.size() > 1) {
+            for (const AssetPart& part : c.g.asset->parts) {
+                std::vector<Face> fs;
+                const TriMesh& t = part.mesh;
+                for (std::size_t i = 0; i + 2 < t.indices.size(); i += 3) {
+                    Face fc;
+                    for (int q = 0; q < 3; ++q)
+                        fc.outer.push_back(vec3(c.g.asset_xform * glm::dvec4(vec3(t.positions[t.indices[i + q]]), 1.0)));
+                    fs.push_back(std::move(fc));
+                }
+                sets.push_back(std::move(fs));
+            }
+        } else {
+            sets.push_back(pm.faces);
+        }
+        for (auto& s : sets) {
+            if (s.empty()) continue;
+            Component k;
+            k.geom = s[0];
+            k.normal = safe_normal(k.geom.outer);
+            k.extra = std::move(s);
+            c.comps.push_back(std::move(k));
+        }
+        break;
+    }
+    case Kind::Edges: {
+        const Topology& t = c.topology();
+        for (std::size_t e = 0; e < t.edges.size(); ++e) {
+            const Topology::Edge& ed = t.edges[e];
+            Component k;
+            vec3 avg(0.0);
+            for (int fi : ed.faces) avg += safe_normal(pm.faces[std::size_t(fi)].outer);
+            vec3 a = t.verts[std::size_t(ed.a)], b = t.verts[std::size_t(ed.b)];
+            k.geom.outer = {a, b};
+            k.faces = ed.faces;
+            k.verts = {ed.a, ed.b};
+            k.edge = int(e);
+            k.border = ed.faces.size() == 1;
+            vec3 x = b - a;
+            if (glm::length(x) > 0) x = glm::normalize(x);
+            vec3 z = glm::length(avg) > 1e-9 ? glm::normalize(avg) : vec3(0.0);
+            k.normal = z;
+            if (glm::length(x) > 0) {
+                z = perpendicular(x, z == vec3(0.0) ? perpendicular(x, vec3(0, 1, 0)) : z);
+                k.axes = mat3(x, glm::cross(z, x), z);
+            }
+            c.comps.push_back(std::move(k));
+        }
+        break;
+    }
+    case Kind::FaceEdges:
+    case Kind::FaceVertices: {
+        const Topology& t = c.topology();
+        for (std::size_t i = 0; i < nf; ++i) {
+            const vec3 n = safe_normal(pm.faces[i].outer);
+            for (std::size_t li = 0; li < t.loops[i].size(); ++li) {
+                const std::vector<int>& loop = t.loops[i][li];
+                const std::size_t m = loop.size();
+                for (std::size_t q = 0; q < m; ++q) {
+                    const vec3 p = t.verts[std::size_t(loop[q])];
+                    const vec3 next = t.verts[std::size_t(loop[(q + 1) % m])];
+                    const vec3 prev = t.verts[std::size_t(loop[(q + m - 1) % m])];
+                    Component k;
+                    k.faces = {int(i)};
+                    vec3 x;
+                    if (c.kind == Kind::FaceEdges) {
+                        k.geom.outer = {p, next};
+                        k.verts = {loop[q], loop[(q + 1) % m]};
+                        k.edge = t.loop_edges[i][li][q];
+                        k.border = is_border_edge(t, k.edge);
+                        x = next - p;
+                    } else {
+                        k.geom.outer = {p};
+                        k.verts = {loop[q]};
+                        k.vert = loop[q];
+                        // The tangent: the mean of the directions of the two edges at the vertex.
+                        const vec3 d0 = glm::length(p - prev) > 0 ? glm::normalize(p - prev) : vec3(0.0);
+                        const vec3 d1 = glm::length(next - p) > 0 ? glm::normalize(next - p) : vec3(0.0);
+                        x = d0 + d1;
+                        if (glm::length(x) < 1e-9) x = d1;
+                    }
+                    if (glm::length(x) > 0 && n != vec3(0.0)) {
+                        x = perpendicular(n, x);
+                        // y along the face normal, z out of the face (right-handed).
+                        k.axes = mat3(x, n, glm::cross(x, n));
+                        k.normal = glm::cross(x, n);
+                    }
+                    c.comps.push_back(std::move(k));
+                }
+            }
+        }
+        if (c.kind == Kind::FaceVertices) {
+            std::vector<char> border(t.verts.size(), 0);
+            for (const Topology::Edge& e : t.edges)
+                if (e.faces.size() == 1) border[std::size_t(e.a)] = border[std::size_t(e.b)] = 1;
+            for (Component& k : c.comps) k.border = border[std::size_t(k.vert)];
+        }
+        break;
+    }
+    case Kind::Vertices: {
+        const Topology& t = c.topology();
+        std::vector<char> border(t.verts.size(), 0);
+        for (std::size_t e = 0; e < t.edges.size(); ++e)
+            if (t.edges[e].faces.size() == 1) border[std::size_t(t.edges[e].a)] = border[std::size_t(t.edges[e].b)] = 1;
+        const vec3 hint = vec3(1, 0, 0);  // the split shape's scope x, projected
+        for (std::size_t v = 0; v < t.verts.size(); ++v) {
+            Component k;
+            k.geom.outer = {t.verts[v]};
+            k.faces = t.vert_faces[v];
+            k.verts = {int(v)};
+            k.vert = int(v);
+            k.border = border[v];
+            vec3 avg(0.0);
+            for (int fi : k.faces) avg += safe_normal(pm.faces[std::size_t(fi)].outer);
+            if (glm::length(avg) > 1e-9) {
+                const vec3 z = glm::normalize(avg);
+                const vec3 x = perpendicular(z, hint);
+                k.axes = mat3(x, glm::cross(z, x), z);
+                k.normal = z;
+            }
+            c.comps.push_back(std::move(k));
+        }
+        break;
+    }
+    }
+}
+
+/// Whether any selector reads inside or border (faces and holes then need
+/// the topology; others never pay for it).
+bool mentions_border(const Expr& e) {
+    if (e.kind == ExprKind::Ident && (e.text == "inside" || e.text == "border")) return true;
+    if (e.kind == ExprKind::Call || (e.kind == ExprKind::Ident && e.res_kind == RefKind::Function)) return true;
+    for (const auto& k : e.kids)
+        if (mentions_border(*k)) return true;
+    return false;
+}
+
+void classify_face_borders(Ctx& c) {
+    const auto face_border = [&](std::size_t i) {
+        if (i < c.g.face_class.size() && c.g.face_class[i] != FaceClass::Unknown)
+            return c.g.face_class[i] == FaceClass::Border;
+        const Topology& t = c.topology();
+        for (const auto& le : t.loop_edges[i])
+            for (int e : le)
+                if (is_border_edge(t, e)) return true;
+        return false;
+    };
+    for (Component& k : c.comps)
+        if (!k.faces.empty()) k.border = face_border(std::size_t(k.faces[0]));
+}
+
+// ---- selectors ----------------------------------------------------------------
+
+struct Selecting {
+    Ctx& c;
+    std::size_t index = 0;  ///< the component being tested
+    std::optional<Shape> shape;  ///< the component as a shape (built when an expression needs one)
+};
+
+Shape component_shape(Ctx& c, const std::vector<std::size_t>& which);
+
+/// The street classes of a world direction: front when it faces one of the
+/// lot's street edges (within 45 degrees of its outward normal); else back,
+/// left or right relative to the first street edge. Horizontal directions
+/// are none of them.
+std::optional<bool> street_keyword(const Ctx& c, std::string_view key, const vec3& nw) {
+    vec3 h(nw.x, 0.0, nw.z);
+    if (glm::length(h) < 1e-9 || slope_of(nw) == Slope::Horizontal) return false;
+    h = glm::normalize(h);
+    const double c45 = std::sqrt(0.5);
+    bool front = false;
+    for (const vec3& s : c.streets) front |= glm::dot(h, s) >= c45 - 1e-12;
+    const vec3 s0 = c.streets[0];
+    const vec3 r0 = glm::cross(vec3(0, 1, 0), s0);
+    const char* cls = front ? "front" : glm::dot(h, s0) <= -c45 ? "back" : glm::dot(h, r0) > 0 ? "right" : "left";
+    if (key == "side") return std::string_view(cls) == "left" || std::string_view(cls) == "right";
+    return key == cls;
+}
+
+bool keyword_matches(Ctx& c, std::size_t i, std::string_view key) {
+    const Component& k = c.comps[i];
+    if (key == "all") return true;
+    if (key == "inside") return !k.border;
+    if (key == "border") return k.border;
+    if (key == "eave" || key == "hip" || key == "valley" || key == "ridge") {
+        if (k.edge < 0 || c.kind != Kind::Edges) return false;  // edge components only (the reference)
+        EdgeClass want = key == "eave" ? EdgeClass::Eave : key == "hip" ? EdgeClass::Hip
+                       : key == "valley" ? EdgeClass::Valley : EdgeClass::Ridge;
+        if (!c.roof_done) {
+            c.roof_done = true;
+            const Topology& t = c.topology();
+            if (!c.g.edge_class.empty()) {
+                c.roof.assign(t.edges.size(), EdgeClass::None);
+                for (std::size_t fi = 0; fi < c.g.edge_class.size() && fi < t.loop_edges.size(); ++fi)
+                    for (std::size_t q = 0; q < c.g.edge_class[fi].size() && q < t.loop_edges[fi][0].size(); ++q) {
+                        const int e = t.loop_edges[fi][0][q];
+                        if (e >= 0 && c.g.edge_class[fi][q] != EdgeClass::None) c.roof[std::size_t(e)] = c.g.edge_class[fi][q];
+                    }
+            } else {
+                c.roof = classify_roof_edges(c.pm, c.g, t);
+            }
+        }
+        return c.roof[std::size_t(k.edge)] == want;
+    }
+    const auto any_face = [&](auto&& test) {
+        if (k.extra.empty()) return test(k.normal);
+        for (const Face& fc : k.extra)
+            if (test(safe_normal(fc.outer))) return true;
+        return false;
+    };
+    if (key.substr(0, 6) == "world.")
+        return any_face([&](const vec3& n) { return frame_keyword(world_key(key.substr(6)), c.cur.rot * n).value_or(false); });
+    if (key.substr(0, 7) == "object.")
+        return any_face([&](const vec3& n) {
+            return frame_keyword(key.substr(7), c.to_object * (c.cur.rot * n)).value_or(false);
+        });
+    if (key.substr(0, 7) == "street.") {
+        if (c.streets.empty())  // no street edges: CityEngine falls back to object.*
+            return any_face([&](const vec3& n) {
+                return frame_keyword(key.substr(7), c.to_object * (c.cur.rot * n)).value_or(false);
+            });
+        return any_face([&](const vec3& n) { return street_keyword(c, key.substr(7), c.cur.rot * n).value_or(false); });
+    }
+    return any_face([&](const vec3& n) { return frame_keyword(key, n).value_or(false); });
+}
+
+/// isTagged(query [, e | v]) on component i: its faces' tags (a face's tags
+/// identify its edges and vertices); with e (v), also the faces that share an
+/// edge (a vertex) with it.
+bool is_tagged(Ctx& c, Selecting& s, const Expr& call) {
+    if (c.g.face_tags.empty() || call.kids.empty()) return false;
+    const std::string q = c.d.eval(*call.kids[0], c.cur, c.f).as_string();
+    std::string sub;
+    if (call.kids.size() > 1) sub = c.d.eval(*call.kids[1], c.cur, c.f).as_string();
+    const Component& k = c.comps[s.index];
+    std::vector<int> faces = k.faces;
+    if (c.kind == Kind::FaceEdges && k.edge >= 0) faces = c.topology().edges[std::size_t(k.edge)].faces;
+    if (c.kind == Kind::FaceVertices && k.vert >= 0) faces = c.topology().vert_faces[std::size_t(k.vert)];
+    if (c.kind == Kind::Groups || c.kind == Kind::Materials) {
+        faces.resize(c.pm.faces.size());
+        std::iota(faces.begin(), faces.end(), 0);
+    }
+    if (sub == "e" || sub == "v") {
+        const Topology& t = c.topology();
+        std::vector<int> more = faces;
+        for (int fi : faces) {
+            if (sub == "e") {
+                for (const auto& le : t.loop_edges[std::size_t(fi)])
+                    for (int e : le)
+                        if (e >= 0) more.insert(more.end(), t.edges[std::size_t(e)].faces.begin(), t.edges[std::size_t(e)].faces.end());
+            } else {
+                for (const auto& loop : t.loops[std::size_t(fi)])
+                    for (int v : loop) more.insert(more.end(), t.vert_faces[std::size_t(v)].begin(), t.vert_faces[std::size_t(v)].end());
+            }
+        }
+        if (c.kind == Kind::Edges || c.kind == Kind::FaceEdges || c.kind == Kind::Vertices || c.kind == Kind::FaceVertices)
+            for (int v : k.verts) more.insert(more.end(), t.vert_faces[std::size_t(v)].begin(), t.vert_faces[std::size_t(v)].end());
+        faces = std::move(more);
+    }
+    for (int fi : faces)
+        if (face_tagged(c.g, fi, q)) return true;
+    return false;
+}
+
+bool is_keyword_ident(const Expr& e) {
+    return e.kind == ExprKind::Ident && e.res_kind == RefKind::Unresolved && is_selector_word(e.text);
+}
+
+/// Whether the value of `e` can differ between components (it reads the
+/// shape, or calls a function that may).
+bool per_component(const Expr& e) {
+    if (e.kind == ExprKind::Call) return true;
+    if (e.kind == ExprKind::Ident && (e.res_kind == RefKind::Builtin || e.res_kind == RefKind::Function ||
+                                      is_keyword_ident(e)))
+        return true;
+    for (const auto& k : e.kids)
+        if (per_component(*k)) return true;
+    return false;
+}
+
+/// A selector expression as a condition on component s.index.
+bool test(Selecting& s, const Expr& e) {
+    Ctx& c = s.c;
+    switch (e.kind) {
+    case ExprKind::Ident:
+        if (is_keyword_ident(e)) return keyword_matches(c, s.index, e.text);
+        break;
+    case ExprKind::Bool: return e.boolean;
+    case ExprKind::Unary:
+        if (e.unary_op == UnaryOp::Not) return !test(s, *e.kids[0]);
+        break;
+    case ExprKind::Binary:
+        if (!e.elementwise && e.binary_op == BinaryOp::Or) return test(s, *e.kids[0]) || test(s, *e.kids[1]);
+        if (!e.elementwise && e.binary_op == BinaryOp::And) return test(s, *e.kids[0]) && test(s, *e.kids[1]);
+        break;
+    case ExprKind::Call:
+        if (e.text == "isTagged" && e.res_kind == RefKind::Builtin) return is_tagged(c, s, e);
+        break;
+    default: break;
+    }
+    if (!s.shape) s.shape = component_shape(c, {s.index});
+    return c.d.eval(e, *s.shape, c.f).as_bool();
+}
+
+/// Whether a value matches component i: a number is its index, a bool
+/// itself, a string a selector keyword.
+bool value_matches(Ctx& c, std::size_t i, const Value& v) {
+    if (v.is_float()) return v.as_float() == double(i);
+    if (v.is_string()) return is_selector_word(v.as_string()) && keyword_matches(c, i, v.as_string());
+    return v.as_bool();
+}
+
+/// A selector that reads the component: logical expressions of selectors
+/// are conditions (test); any other value matches as value_matches says.
+bool top_test(Selecting& s, const Expr& e) {
+    const bool logic = is_keyword_ident(e) || e.kind == ExprKind::Bool ||
+                       (e.kind == ExprKind::Unary && e.unary_op == UnaryOp::Not) ||
+                       (e.kind == ExprKind::Binary && !e.elementwise &&
+                        (e.binary_op == BinaryOp::Or || e.binary_op == BinaryOp::And)) ||
+                       (e.kind == ExprKind::Call && e.text == "isTagged" && e.res_kind == RefKind::Builtin);
+    if (logic) return test(s, e);
+    if (!s.shape) s.shape = component_shape(s.c, {s.index});
+    return value_matches(s.c, s.index, s.c.d.eval(e, *s.shape, s.c.f));
+}
+
+bool mentions_street(const Expr& e) {
+    if (e.kind == ExprKind::Ident && e.text.rfind("street.", 0) == 0) return true;
+    for (const auto& k : e.kids)
+        if (mentions_street(*k)) return true;
+    return false;
+}
+
+/// One block entry's selector, prepared once per comp.
+struct Sel {
+    const Expr* key = nullptr;
+    enum { All, Index, Keyword, Never, Test } how = All;
+    long long index = 0;
+    std::string word;
+    std::string text;  ///< comp.sel
+};
+
+Sel prepare(Ctx& c, const Part& p) {
+    Sel s;
+    s.key = p.key.get();
+    if (!p.key) {
+        s.text = "all";
+        return s;
+    }
+    const Expr& e = *p.key;
+    s.text = e.kind == ExprKind::Ident ? e.text : print_expr(e);
+    if (is_keyword_ident(e)) {
+        s.how = Sel::Keyword;
+        s.word = e.text;
+        return s;
+    }
+    if (per_component(e)) {
+        s.how = Sel::Test;  // evaluated on each component (top_test)
+        return s;
+    }
+    Value v = c.d.eval(e, c.cur, c.f);
+    if (v.is_float()) {
+        const double x = v.as_float();
+        if (std::isfinite(x) && std::fabs(x) < 1e15 && x == std::floor(x) && x >= 0) {
+            s.how = Sel::Index;
+            s.index = (long long)x;
+        } else {
+            s.how = Sel::Never;  // not an index: selects nothing
+        }
+    } else if (v.is_bool()) {
+        s.how = v.as_bool() ? Sel::All : Sel::Never;
+    } else {
+        s.how = Sel::Keyword;
+        s.word = v.as_string();
+        if (!is_selector_word(s.word)) s.how = Sel::Never;
+    }
+    return s;
+}
+
+// ---- component shapes -----------------------------------------------------------
+
+Shape component_shape(Ctx& c, const std::vector<std::size_t>& which) {
+    Shape out = c.cur;
+    out.children = 0;
+    const Component& first = c.comps[which[0]];
+    PolyMesh pm;
+    auto g = std::make_shared<Geometry>();
+    const bool face_kind = c.kind == Kind::Faces || c.kind == Kind::Holes;
+    for (std::size_t i : which) {
+        const Component& k = c.comps[i];
+        if (!k.extra.empty()) {
+            for (const Face& fc : k.extra) pm.faces.push_back(fc);
+        } else {
+            pm.faces.push_back(k.geom);
+        }
+        // Component tags: a face keeps its own; edges and vertices carry those of their faces.
+        if (!c.g.face_tags.empty()) {
+            std::vector<std::string> tags;
+            for (int fi : k.faces)
+                if (std::size_t(fi) < c.g.face_tags.size())
+                    tags.insert(tags.end(), c.g.face_tags[std::size_t(fi)].begin(), c.g.face_tags[std::size_t(fi)].end());
+            g->face_tags.resize(pm.faces.size());
+            g->face_tags.back() = std::move(tags);
+        }
+        if (face_kind && c.kind == Kind::Faces && !c.g.edge_class.empty() && std::size_t(k.faces[0]) < c.g.edge_class.size()) {
+            g->edge_class.resize(pm.faces.size());
+            g->edge_class.back() = c.g.edge_class[std::size_t(k.faces[0])];
+        }
+    }
+    if (!g->face_tags.empty()) g->face_tags.resize(pm.faces.size());
+    if (!g->edge_class.empty()) g->edge_class.resize(pm.faces.size());
+    g->poly = std::move(pm);
+    out.geom = g;
+    if (c.align && c.kind != Kind::Groups && c.kind != Kind::Materials) {
+        realign_scope(out, first.axes);
+    } else {
+        fit_scope_to_geometry(out);  // noAlign (and groups, materials): orientation kept
+    }
+    if (c.kind == Kind::Faces || c.kind == Kind::Holes) out.size.z = c.align ? 0.0 : out.size.z;
+    return out;
+}
+
+/// The connected sets of `mine` (component indices): faces connect through
+/// a shared edge, components without faces through a shared vertex. Sets in
+/// the order of their first component.
+std::vector<std::vector<std::size_t>> connect_sets(Ctx& c, const std::vector<std::size_t>& mine) {
+    const Topology& t = c.topology();
+    std::vector<std::size_t> parent(mine.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](std::size_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    std::unordered_map<int, std::size_t> seen;  // edge or vertex id -> first member
+    for (std::size_t j = 0; j < mine.size(); ++j) {
+        const Component& k = c.comps[mine[j]];
+        std::vector<int> keys;
+        if (c.kind == Kind::Faces) {
+            for (const auto& le : t.loop_edges[std::size_t(k.faces[0])])
+                for (int e : le)
+                    if (e >= 0) keys.push_back(e);
+        } else if (c.kind == Kind::Holes || c.kind == Kind::Groups || c.kind == Kind::Materials) {
+            keys.push_back(int(mine[j]));  // holes, groups and materials are their own sets
+        } else {
+            keys = k.verts;
+        }
+        for (int key : keys) {
+            auto [it, fresh] = seen.emplace(key, j);
+            if (!fresh) parent[find(j)] = find(it->second);
+        }
+    }
+    std::vector<std::vector<std::size_t>> sets;
+    std::unordered_map<std::size_t, std::size_t> set_of;
+    for (std::size_t j = 0; j < mine.size(); ++j) {
+        auto [it, fresh] = set_of.emplace(find(j), sets.size());
+        if (fresh) sets.emplace_back();
+        sets[it->second].push_back(mine[j]);
+    }
+    return sets;
+}
+
+std::optional<Kind> kind_of(const std::string& m) {
+    if (m == "f" || m == "faces") return Kind::Faces;
+    if (m == "e" || m == "edges") return Kind::Edges;
+    if (m == "fe") return Kind::FaceEdges;
+    if (m == "v" || m == "vertices") return Kind::Vertices;
+    if (m == "fv") return Kind::FaceVertices;
+    if (m == "g" || m == "groups") return Kind::Groups;
+    if (m == "m" || m == "materials") return Kind::Materials;
+    if (m == "h" || m == "holes") return Kind::Holes;
+    return std::nullopt;
+}
+
+/// The outward horizontal normals of the lot's street edges: edge i of the
+/// lot's outer loop is on a street when the lot's streetWidth attribute (a
+/// list of one width per edge, as CityEngine's street width attribute map
+/// gives it) has a width above 0 for it.
+std::vector<vec3> street_normals(const Lot& lot) {
+    std::vector<vec3> out;
+    auto it = lot.attributes.find("streetWidth");
+    if (it == lot.attributes.end()) return out;
+    const std::string& text = it->second;
+    std::vector<double> widths;
+    for (std::size_t i = 0; i < text.size();) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str() + i, &end);
+        if (end == text.c_str() + i) {
+            ++i;
+            continue;
+        }
+        widths.push_back(v);
+        i = std::size_t(end - text.c_str());
+    }
+    const auto& o = lot.polygon.outer;
+    for (std::size_t i = 0; i < widths.size() && i < o.size(); ++i) {
+        if (!(widths[i] > 0)) continue;
+        const vec3 d = o[(i + 1) % o.size()] - o[i];
+        vec3 n(-d.z, 0.0, d.x);  // outward for a loop counter-clockwise seen from above
+        if (glm::length(n) > 0) out.push_back(glm::normalize(n));
+    }
+    return out;
+}
+
+}  // namespace
+
+/// Does a comp or setback selector match a face or edge with normal
+/// `n_scope` (scope frame) and `n_world`? Quadrants and angle classes in the
+/// scope frame, world.* in the world; object.* and street.* are taken in the
+/// scope frame here (comp itself uses the initial shape's frame and the
+/// lot's street edges).
+bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world) {
     (void)index;
-    const char* d = direction_of(n);
-    if (key == "side") return std::string(d) != "top" && std::string(d) != "bottom";
-    return key == d;
+    if (sel == "all") return true;
+    std::string_view key = sel;
+    if (key.substr(0, 7) == "object." || key.substr(0, 7) == "street.") key = key.substr(7);
+    if (key.substr(0, 6) == "world.") return frame_keyword(world_key(key.substr(6)), n_world).value_or(false);
+    return frame_keyword(key, n_scope).value_or(false);
+}
+
+/// isTagged(query [, e | v]) read on a shape (a comp selector reads it per
+/// component, in `test`): whether a face of its geometry has a tag the query
+/// matches. The edges and vertices of the shape's faces carry their faces'
+/// tags, so the subcomponent makes no difference on a whole shape.
+Value fns::is_tagged(Deriver&, const Expr&, Shape& s, std::span<const Value> args) {
+    if (!s.geom || s.geom->face_tags.empty()) return Value(false);
+    const std::string q = str_arg(args, 0);
+    for (std::size_t i = 0; i < s.geom->face_tags.size(); ++i)
+        if (face_tagged(*s.geom, int(i), q)) return Value(true);
+    return Value(false);
 }
 
 bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    std::string mode = d.eval(*st.args[0], cur, f).as_string();
-    if (mode != "f" && mode != "faces") {
-        d.shared_.diags.warning(st.loc, "comp(" + mode + ") is not supported yet (only comp(f)); no components made");
+    const std::string mode = d.eval(*st.args[0], cur, f).as_string();
+    const std::optional<Kind> kind = kind_of(mode);
+    if (!kind) {
+        d.shared_.diags.error(st.args[0]->loc, "comp: unknown component '" + mode +
+                                                   "' (f, e, fe, v, fv, g, m or h); no components made");
         return true;
     }
+    bool align = true;
+    if (st.args.size() > 1) {
+        const std::string a = d.eval(*st.args[1], cur, f).as_string();
+        if (a == "noAlign") align = false;
+        else if (a != "zUp") {
+            d.shared_.diags.error(st.args[1]->loc, "comp: unknown scope alignment '" + a + "' (zUp or noAlign)");
+            return true;
+        }
+    }
     if (!cur.geom || cur.geom->empty()) return true;
-    PolyMesh faces = geometry_faces(*cur.geom);
-    std::size_t nf = faces.faces.size();
-    // Selector of each part: keyword text or face index.
-    std::vector<std::string> sels;
+    const PolyMesh faces = geometry_faces(*cur.geom);
+    Ctx c(d, st, cur, f, *kind, *cur.geom, faces);
+    c.align = align;
+    c.to_object = glm::transpose(d.initial_.rot);
+    make_components(c);
+    const std::size_t n = c.comps.size();
+    std::vector<Sel> sels;
+    sels.reserve(st.parts.size());
+    bool streets = false;
     for (const Part& p : st.parts) {
-        if (!p.key) { sels.push_back("all"); continue; }
-        Value v = d.eval(*p.key, cur, f);
-        if (v.is_float()) {
-            // A face index; anything not a representable index selects nothing.
-            const double x = v.as_float();
-            sels.push_back(std::isfinite(x) && std::fabs(x) < 1e9 ? "#" + std::to_string(long(x)) : "#none");
-        } else {
-            sels.push_back(v.as_string());
+        sels.push_back(prepare(c, p));
+        streets |= p.key && mentions_street(*p.key);
+    }
+    if (streets) c.streets = street_normals(d.lot_);
+    if (c.kind == Kind::Faces || c.kind == Kind::Holes) {
+        bool borders = false;
+        for (const Part& p : st.parts) borders |= p.key && mentions_border(*p.key);
+        if (borders) classify_face_borders(c);
+    }
+    // Exclusive, left to right: the first selector that matches takes the component.
+    std::vector<int> owner(n, -1);
+    for (std::size_t i = 0; i < n && !d.aborted_; ++i) {
+        const Component& k = c.comps[i];
+        if (c.kind == Kind::Faces && k.normal == vec3(0.0)) continue;  // degenerate face
+        Selecting s{c, i, std::nullopt};
+        for (std::size_t j = 0; j < sels.size(); ++j) {
+            const Sel& sel = sels[j];
+            bool m = false;
+            switch (sel.how) {
+            case Sel::All: m = true; break;
+            case Sel::Index: m = (long long)i == sel.index; break;
+            case Sel::Keyword: m = keyword_matches(c, i, sel.word); break;
+            case Sel::Never: m = false; break;
+            case Sel::Test: m = top_test(s, *sel.key); break;
+            }
+            if (m) {
+                owner[i] = int(j);
+                break;
+            }
         }
     }
-    std::vector<int> owner(nf, -1);
-    std::vector<vec3> normals(nf);
-    for (std::size_t i = 0; i < nf; ++i) {
-        vec3 n = geometry::normal(faces.faces[i].outer);
-        normals[i] = n;
-        if (glm::length(n) < 0.5) continue;  // degenerate face
-        vec3 nw = cur.rot * n;
-        for (std::size_t k = 0; k < sels.size(); ++k) {
-            const std::string& sel = sels[k];
-            bool m = sel[0] == '#' ? std::to_string(i) == sel.substr(1) : selector_matches(sel, int(i), n, nw);
-            if (m) { owner[i] = int(k); break; }
-        }
-    }
-    for (std::size_t k = 0; k < st.parts.size(); ++k) {
-        const Part& part = st.parts[k];
+    // Trim planes come from the faces of a ':' split (only they have them).
+    std::shared_ptr<const TrimSource> trims;
+    for (std::size_t j = 0; j < st.parts.size() && !d.aborted_; ++j) {
+        const Part& part = st.parts[j];
         std::vector<std::size_t> mine;
-        for (std::size_t i = 0; i < nf; ++i)
-            if (owner[i] == int(k)) mine.push_back(i);
+        for (std::size_t i = 0; i < n; ++i)
+            if (owner[i] == int(j)) mine.push_back(i);
         if (mine.empty()) continue;
-        auto face_shape = [&](const std::vector<std::size_t>& which, int idx, int tot) {
-            Shape c = d.child_of(cur);
-            c.comp_index = idx;
-            c.comp_total = tot;
-            c.comp_sel = sels[k];
-            const Face& first = faces.faces[which[0]];
-            vec3 z = glm::normalize(normals[which[0]]);
-            vec3 x = first.outer[1] - first.outer[0];
-            x -= z * glm::dot(x, z);
-            if (glm::length(x) < 1e-12) x = std::fabs(z.x) < 0.9 ? glm::cross(vec3(1, 0, 0), z) : glm::cross(vec3(0, 1, 0), z);
-            x = glm::normalize(x);
-            vec3 y = glm::cross(z, x);
-            PolyMesh pm;
-            for (std::size_t i : which) pm.faces.push_back(faces.faces[i]);
-            c.geom = make_poly(std::move(pm));
-            realign_scope(c, mat3(x, y, z));
-            c.size.z = 0.0;
-            d.run_part(st, part.seq, c, f, depth);
+        auto emit = [&](const std::vector<std::size_t>& which, int idx, int tot) {
+            Shape made = component_shape(c, which);
+            Shape ch = d.child_of(cur);
+            ch.origin = made.origin;
+            ch.rot = made.rot;
+            ch.size = made.size;
+            ch.geom = std::move(made.geom);
+            ch.comp_index = idx;
+            ch.comp_total = tot;
+            ch.comp_sel = sels[j].text;
+            ch.trim_source.reset();
+            ch.trim_face = -1;
+            if (c.kind == Kind::Faces && !part.merge) {
+                if (!trims) {
+                    auto t = std::make_shared<TrimSource>();
+                    t->geom = cur.geom->asset ? make_poly(faces) : cur.geom;
+                    t->to_world = scope_matrix(cur);
+                    t->up = cur.rot[1];
+                    trims = std::move(t);
+                }
+                ch.trim_source = trims;
+                ch.trim_face = int(which[0]);
+            }
+            d.run_part(st, part.seq, ch, f, depth);
         };
-        if (part.merge) {
-            face_shape(mine, 0, 1);
+        if (part.connect) {
+            const auto sets = connect_sets(c, mine);
+            for (std::size_t q = 0; q < sets.size() && !d.aborted_; ++q) emit(sets[q], int(q), int(sets.size()));
+        } else if (part.merge) {
+            emit(mine, 0, 1);
         } else {
-            for (std::size_t j = 0; j < mine.size() && !d.aborted_; ++j) face_shape({mine[j]}, int(j), int(mine.size()));
+            for (std::size_t q = 0; q < mine.size() && !d.aborted_; ++q) emit({mine[q]}, int(q), int(mine.size()));
         }
     }
     return true;

@@ -68,6 +68,7 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
         return false;
     }
     const std::string& name = target.text;
+    if (set_trim_attribute(cur, name, v)) return false;
     if (name.rfind("material.", 0) != 0) return false;
     const bool numeric = name == "material.color.r" || name == "material.color.g" || name == "material.color.b" ||
                          name == "material.opacity" || name == "material.metallic" || name == "material.roughness";

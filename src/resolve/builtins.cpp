@@ -37,8 +37,7 @@ constexpr std::string_view kNoUV = "it has no effect (texture coordinates are no
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
             "every face is extruded along the first face's normal; vertex.normal is taken as face.normal"),
-    partial({"comp", Op::Comp, 1, 1, true, "f e v fe fv g"},
-            "comp(e), comp(v), comp(fe) ... make no components; inside, border and logical selectors select nothing"),
+    {"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
     partial({"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
             "u and v split along the scope's x and y (there are no texture coordinates)"),
     partial({"i", Op::Insert, 1, 3, false, kInsertKeywords},
@@ -124,7 +123,7 @@ constexpr OpInfo kOps[] = {
     unsupported({"resetMaterial", Op::NoEffect, 0, 0, false}, "it has no effect (the material is kept)"),
     unsupported({"resetGeometry", Op::NoEffect, 0, 0, false}, "it has no effect (the geometry is kept)"),
     unsupported({"deleteHoles", Op::NoEffect, 0, 2, false}, "it has no effect (holes are kept)"),
-    unsupported({"trim", Op::NoEffect, 0, 0, false}, "it has no effect (there are no trim planes)"),
+    {"trim", Op::Trim, 0, 0, false, ""},
     unsupported({"tag", Op::NoEffect, 1, 1, false}, "it has no effect (component tags are not kept)"),
     unsupported({"deleteTags", Op::NoEffect, 0, 1, false}, "it has no effect (component tags are not kept)"),
     unsupported({"scatter", Op::NoEffect, 2, 5, true},
@@ -240,6 +239,7 @@ constexpr FnInfo kFns[] = {
     unsupported({"readFloatTable", Fn::ReadFloatTable, 1, 1}, "it is always an empty array (files are not read)"),
     {"sum", Fn::Sum, 1, 1},
     {"avg", Fn::Avg, 1, 1},
+    {"isTagged", Fn::IsTagged, 1, 2, "e v"},
 };
 
 /// One row per Query, in its order (checked below).

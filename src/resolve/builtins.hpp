@@ -13,6 +13,8 @@ enum class Op : int {
     Offset, Setback, InnerRectangle, ShapeL, ShapeU, ShapeO, RoofGable, RoofHip, RoofShed,
     RoofPyramid, Color, Set, Texture, PrimitiveCube, PrimitiveQuad, PrimitiveCylinder,
     PrimitiveSphere, PrimitiveCone, PrimitiveDisk, ReverseNormals, Footprint, Envelope,
+    // trim planes (ops_trim.cpp)
+    Trim,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
     // accepted, no geometric effect
@@ -70,6 +72,7 @@ enum class Fn : int {
     GeometryIsRectangular, GeometryIsPlanar, GeometryIsClosed, GeometryAngle, InsideQuery,
     OverlapsQuery, TouchesQuery, ContextCount, OcclusionQuery, ImageInfo, PrintFn, ConvertFn,
     FindFirst, MinimumDistance, ListLast, ListFirst, NRows, NColumns, ReadTextFile, ReadStringTable, ReadFloatTable, Sum, Avg, GetHue,
+    IsTagged,  // comp's isTagged(query [, e | v]) (ops_comp.cpp)
     Count_
 };
 

@@ -14,6 +14,7 @@
 #include "core/names.hpp"
 #include "grammar/parser.hpp"
 #include "resolve/builtins.hpp"
+#include "resolve/comp_selectors.hpp"
 
 #include <sys/stat.h>
 
@@ -123,7 +124,7 @@ bool is_keyword_symbol(const std::string& s) {
         "center", "origin", "elevation", "street", "streetSide", "streetSides", "noStreetSide",
         "byLongestEdge", "byStreetWidth", "flatTop", "centered", "everyVertex", "extend",
         "longest", "shortest", "occlude", "intersect", "line", "auto", "segment", "corner",
-        "ridge", "gable", "hip", "xzUp", "surface", "volume", "largestArea", "any", "zDown",
+        "ridge", "gable", "hip", "eave", "valley", "xzUp", "surface", "volume", "largestArea", "any", "zDown",
         "noStreetSides", "yDown", "scopeOrigin.x", "cornerCenter", "localScope", "largest",
         "smallest", "collectiveAllFaces", "separatePerFace", "uv", "uvUniform", "maxSlope", "azimuth",
         "zenith", "pos", "dir", "orient", "nonManifold", "kept", "trimmed",
@@ -522,6 +523,7 @@ private:
             // Keywords are bare arguments (split(x)), each operation its own.
             for (auto& a : s.args) resolve_expr(*a, sc, info.keywords);
             for (Part& part : s.parts) resolve_part(part, sc, info.op == builtins::Op::Split);
+            if (info.op == builtins::Op::Comp) builtins::check_comp_selectors(s, d_);
             // A Focus label becomes a tag: give it a name id before derivation.
             if (info.op == builtins::Op::Focus && arity == 2 && s.args[1]->kind == ExprKind::String)
                 p_.intern_name(s.args[1]->text);
