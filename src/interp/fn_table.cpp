@@ -166,6 +166,8 @@ constexpr QueryRow kQueryHandlers[] = {
     {Query::Inf, queries::inf},
     {Query::ShapeSymbol, queries::shape_symbol},
     {Query::ShapeTags, queries::shape_tags},
+    {Query::TrimHorizontal, queries::trim_horizontal},
+    {Query::TrimVertical, queries::trim_vertical},
 };
 
 constexpr bool one_handler_per_query_in_order() {

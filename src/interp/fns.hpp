@@ -200,6 +200,9 @@ PROCLOD_QUERY(nan);
 PROCLOD_QUERY(inf);
 PROCLOD_QUERY(shape_symbol);
 PROCLOD_QUERY(shape_tags);
+// the trim attribute (ops_trim.cpp)
+PROCLOD_QUERY(trim_horizontal);
+PROCLOD_QUERY(trim_vertical);
 
 #undef PROCLOD_QUERY
 

@@ -66,12 +66,16 @@ using GeometryPtr = std::shared_ptr<const Geometry>;
 struct TrimPlane {
     vec3 point{0.0};   ///< world
     vec3 normal{0.0};  ///< world, unit: geometry with dot(normal, p - point) < 0 is cut away
-    bool horizontal = false;  ///< its edge is within 40 degrees of the split shape's xz-plane
+    bool horizontal = false;  ///< its edge is within 40 degrees of the xz-plane of the component's pivot
 };
 struct TrimSource {
     GeometryPtr geom;          ///< the split shape's geometry, in its scope frame
     mat4 to_world{1.0};        ///< that scope frame -> world
-    vec3 up{0.0, 1.0, 0.0};    ///< world direction of the split shape's y axis (horizontal/vertical class)
+    /// The pivot whose xz-plane classifies the planes: each face's own
+    /// (x along its first edge, z its normal: comp's zUp) when `per_face`,
+    /// else the split shape's (noAlign keeps the pivot), whose y is `up` (world).
+    bool per_face = true;
+    vec3 up{0.0, 1.0, 0.0};
     /// The planes of each face, built on first use (trim_planes_of, ops_trim.cpp;
     /// a lot is derived on one thread, so the cache needs no lock).
     mutable std::vector<std::vector<TrimPlane>> planes;

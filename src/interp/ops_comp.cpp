@@ -14,6 +14,7 @@
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
 #include "grammar/parser.hpp"
 
 #include <algorithm>
@@ -277,7 +278,8 @@ enum class Kind { Faces, Edges, FaceEdges, Vertices, FaceVertices, Groups, Mater
 /// One component: its geometry (in the split shape's scope frame), its
 /// axes, the direction its selectors classify, and what it touches.
 struct Component {
-    Face geom;                 ///< a face, or 2 points (edges), or 1 point (vertices)
+    Face geom;                 ///< a hole as a face, or 2 points (edges), or 1 point (vertices); faces: empty (see `own`)
+    bool own = true;           ///< false: the geometry is face faces[0] of the split shape (no copy)
     std::vector<Face> extra;   ///< groups and materials: every face
     mat3 axes{1.0};            ///< x, y, z in the scope frame
     vec3 normal{0.0};          ///< the direction quadrant and angle selectors classify (scope frame)
@@ -329,9 +331,9 @@ void make_components(Ctx& c) {
     case Kind::Faces:
         for (std::size_t i = 0; i < nf; ++i) {
             Component k;
-            k.geom = pm.faces[i];
-            k.normal = safe_normal(k.geom.outer);
-            if (k.normal != vec3(0.0)) k.axes = face_axes(k.geom.outer, k.normal);
+            k.own = false;
+            k.normal = safe_normal(pm.faces[i].outer);
+            if (k.normal != vec3(0.0)) k.axes = face_axes(pm.faces[i].outer, k.normal);
             k.faces = {int(i)};
             c.comps.push_back(std::move(k));
         }
@@ -345,6 +347,7 @@ void make_components(Ctx& c) {
                 // way): backwards from its first vertex, as extrude's bottom.
                 k.geom.outer.assign(1, h[0]);
                 k.geom.outer.insert(k.geom.outer.end(), h.rbegin(), h.rend() - 1);
+                if (!pm.faces[i].uvs.empty()) geometry::carry_uvs(pm.faces[i], k.geom);
                 k.normal = safe_normal(k.geom.outer);
                 if (k.normal != vec3(0.0)) k.axes = face_axes(k.geom.outer, k.normal);
                 k.faces = {int(i)};
@@ -750,7 +753,7 @@ Shape component_shape(Ctx& c, const std::vector<std::size_t>& which) {
         if (!k.extra.empty()) {
             for (const Face& fc : k.extra) pm.faces.push_back(fc);
         } else {
-            pm.faces.push_back(k.geom);
+            pm.faces.push_back(k.own ? k.geom : c.pm.faces[std::size_t(k.faces[0])]);  // uvs come along
         }
         // Component tags: a face keeps its own; edges and vertices carry those of their faces.
         if (!c.g.face_tags.empty()) {
@@ -906,8 +909,11 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
         }
     }
     if (!cur.geom || cur.geom->empty()) return true;
-    const PolyMesh faces = geometry_faces(*cur.geom);
-    Ctx c(d, st, cur, f, *kind, *cur.geom, faces);
+    const GeometryPtr keep = cur.geom;  // the split geometry stays alive while its components run
+    PolyMesh asset_faces;
+    if (keep->asset) asset_faces = geometry_faces(*keep);
+    const PolyMesh& faces = keep->asset ? asset_faces : keep->poly;
+    Ctx c(d, st, cur, f, *kind, *keep, faces);
     c.align = align;
     c.to_object = glm::transpose(d.initial_.rot);
     make_components(c);
@@ -970,9 +976,10 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
             if (c.kind == Kind::Faces && !part.merge) {
                 if (!trims) {
                     auto t = std::make_shared<TrimSource>();
-                    t->geom = cur.geom->asset ? make_poly(faces) : cur.geom;
+                    t->geom = keep->asset ? make_poly(faces) : keep;
                     t->to_world = scope_matrix(cur);
                     t->up = cur.rot[1];
+                    t->per_face = c.align;
                     trims = std::move(t);
                 }
                 ch.trim_source = trims;

@@ -5,6 +5,7 @@
 // cut and horizontal ones do not); trim() cuts the shape's geometry with the
 // planes that are on, and inserting an asset or a primitive does the same
 // (Deriver::exec_op calls apply_trim_planes after those operations).
+#include "interp/fns.hpp"
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
@@ -48,13 +49,17 @@ void build_planes(const TrimSource& src) {
         vec3 a, b;
     };
     std::unordered_map<std::uint64_t, std::vector<Use>> uses;
-    std::vector<vec3> normals(nf, vec3(0.0));
+    std::vector<vec3> normals(nf, vec3(0.0)), ups(nf, vec3(0.0));
     for (std::size_t i = 0; i < nf; ++i) {
         const Face& f = pm.faces[i];
         if (f.outer.size() < 3) continue;
         const vec3 n = geometry::normal(f.outer);
         if (glm::length(n) < 0.5) continue;
         normals[i] = glm::normalize(n);
+        // The face's pivot y (comp's zUp frame): the normal cross the first edge.
+        vec3 x = f.outer[1] - f.outer[0];
+        x -= normals[i] * glm::dot(x, normals[i]);
+        if (glm::length(x) > 1e-12) ups[i] = glm::normalize(glm::cross(normals[i], glm::normalize(x)));
         std::vector<const std::vector<vec3>*> loops{&f.outer};
         for (const auto& h : f.holes) loops.push_back(&h);
         for (const auto* loop : loops)
@@ -67,7 +72,7 @@ void build_planes(const TrimSource& src) {
             }
     }
     const mat3 rot(src.to_world);
-    const vec3 up = glm::length(src.up) > 0 ? glm::normalize(src.up) : vec3(0, 1, 0);
+    const vec3 shape_up = glm::length(src.up) > 0 ? glm::normalize(src.up) : vec3(0, 1, 0);
     const double sin40 = std::sin(glm::radians(40.0));
     for (const auto& [key, list] : uses) {
         for (const Use& u : list) {
@@ -85,8 +90,9 @@ void build_planes(const TrimSource& src) {
                 TrimPlane p;
                 p.point = vec3(src.to_world * glm::dvec4(u.a, 1.0));
                 p.normal = glm::normalize(rot * m);
-                const vec3 dworld = glm::normalize(rot * du);
-                p.horizontal = std::fabs(glm::dot(dworld, up)) < sin40;
+                // The edge's angle to the pivot's xz-plane: below 40 degrees it is horizontal.
+                const vec3 up = src.per_face ? ups[std::size_t(u.face)] : glm::transpose(rot) * shape_up;
+                p.horizontal = std::fabs(glm::dot(du, up)) < sin40;
                 src.planes[std::size_t(u.face)].push_back(p);
                 break;  // one plane per edge of the face
             }
@@ -169,6 +175,9 @@ bool set_trim_attribute(Shape& s, const std::string& name, const Value& v) {
     else return false;
     return true;
 }
+
+Value queries::trim_horizontal(Deriver&, Shape& s) { return Value(s.trim_horizontal); }
+Value queries::trim_vertical(Deriver&, Shape& s) { return Value(s.trim_vertical); }
 
 bool ops::trim(Deriver& d, const Stmt& st, Shape& cur, const Frame&, int) {
     apply_trim_planes(d, st.loc, cur);

@@ -37,7 +37,8 @@ constexpr std::string_view kNoUV = "it has no effect (texture coordinates are no
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
             "every face is extruded along the first face's normal; vertex.normal is taken as face.normal"),
-    {"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
+    partial({"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
+            "comp(g) splits an asset by its materials (its OBJ groups are not kept apart when it is read)"),
     partial({"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
             "u and v split along the scope's x and y (there are no texture coordinates)"),
     partial({"i", Op::Insert, 1, 3, false, kInsertKeywords},
@@ -284,6 +285,8 @@ constexpr QueryInfo kQueries[] = {
     {"inf", Query::Inf},
     {"shape.symbol", Query::ShapeSymbol},
     {"shape.tags", Query::ShapeTags},
+    {"trim.horizontal", Query::TrimHorizontal},
+    {"trim.vertical", Query::TrimVertical},
 };
 
 constexpr bool queries_in_order() {

@@ -105,6 +105,7 @@ enum class Query : int {
     GeometryArea, GeometryHeight, GeometryNVertices, GeometryNFaces, GeometryIsRectangular,
     GeometryIsPlanar, GeometryIsClosed, GeometryIsConcave,
     Seedian, Pi, Nan, Inf, ShapeSymbol, ShapeTags,
+    TrimHorizontal, TrimVertical,  // the trim attribute (ops_trim.cpp)
     Count_
 };
 

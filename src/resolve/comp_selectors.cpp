@@ -158,8 +158,10 @@ void check_comp_selectors(const Stmt& st, Diagnostics& diags) {
     for (const Part& p : st.parts) {
         if (!p.key) continue;
         const Expr& e = *p.key;
-        if (e.kind == ExprKind::Number) {
-            if (!(e.number >= 0) || e.number != std::floor(e.number))
+        const bool negated = e.kind == ExprKind::Unary && e.unary_op == UnaryOp::Neg &&
+                             e.kids[0]->kind == ExprKind::Number && e.kids[0]->number != 0;
+        if (e.kind == ExprKind::Number || negated) {
+            if (negated || !(e.number >= 0) || e.number != std::floor(e.number))
                 diags.warning(e.loc, "comp selector " + print_expr(e) +
                                          " is not a component index (0, 1, 2 ...); it never matches");
             continue;

@@ -157,7 +157,7 @@ const std::vector<std::string>& unmodelled_cga_names() {
             "pivot.px", "pivot.py", "pivot.pz", "pivot.ox", "pivot.oy", "pivot.oz",
             "initialShape.origin.px", "initialShape.origin.py", "initialShape.origin.pz",
             "initialShape.origin.ox", "initialShape.origin.oy", "initialShape.origin.oz",
-            "initialShape.startRule", "trim.horizontal", "trim.vertical",
+            "initialShape.startRule",
             "material.shader", "material.shininess", "material.reflectivity", "material.bumpValue",
             "material.opacitymap.mode", "material.opacitymap.cutoff",
             "material.ambient.r", "material.ambient.g", "material.ambient.b",

@@ -1,6 +1,7 @@
 // Trim planes: comp(f) ':' makes them at shared edges, set(trim.*) switches
 // them, trim(), i() and the primitives cut with them (the CGA reference's
 // comp, trim and trim-attribute pages, hand computed).
+#include "interp/ops.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -131,4 +132,50 @@ TEST(TrimOps, ConcaveAndConvexCornersMitre) {
     // Without the planes the slab reaches world x = 2.
     Result r2 = run("Lot --> extrude(5) comp(f) { 3 : X }\nX --> s(10, '1, 2) t(-2, 0, 0) set(trim.vertical, false) primitiveCube() C.\n", {lot});
     EXPECT_NEAR(box_named(r2, "C").min.x, 2, kEps);
+}
+
+TEST(TrimOps, PlaneClassesFollowTheFacesPivot) {
+    // A 45 degree hip roof on a 4 x 2 rectangle (ridge at height 1). The
+    // front plane's pivot: x along its eave, y up the slope. Its hip edges
+    // rise atan(sqrt 2) = 54.7 degrees from the pivot's xz-plane: vertical
+    // planes; the ridge lies in it: a horizontal plane; the eave is shared
+    // with no face: no plane.
+    using interp::Shape;
+    using interp::TrimSource;
+    PolyMesh roof;
+    roof.faces.push_back(Face{{vec3(0, 0, 0), vec3(4, 0, 0), vec3(3, 1, -1), vec3(1, 1, -1)}, {}, {}});
+    roof.faces.push_back(Face{{vec3(4, 0, 0), vec3(4, 0, -2), vec3(3, 1, -1)}, {}, {}});
+    roof.faces.push_back(Face{{vec3(4, 0, -2), vec3(0, 0, -2), vec3(1, 1, -1), vec3(3, 1, -1)}, {}, {}});
+    roof.faces.push_back(Face{{vec3(0, 0, -2), vec3(0, 0, 0), vec3(1, 1, -1)}, {}, {}});
+    auto src = std::make_shared<TrimSource>();
+    src->geom = interp::make_poly(roof);
+    Shape s;
+    s.trim_source = src;
+    s.trim_face = 0;
+    const auto& planes = interp::trim_planes_of(s);
+    ASSERT_EQ(planes.size(), 3u);
+    int horizontal = 0;
+    for (const auto& p : planes) {
+        horizontal += p.horizontal;
+        EXPECT_NEAR(glm::length(p.normal), 1.0, 1e-9);
+        // The front plane's centre (2, 0.5, -0.5) is on the kept side of each.
+        EXPECT_GT(glm::dot(p.normal, vec3(2, 0.5, -0.5) - p.point), 0.0);
+    }
+    EXPECT_EQ(horizontal, 1);
+    // The triangle's planes: its two hip edges, both vertical in its own pivot
+    // (x along its eave, the hips rise 54.7 degrees too).
+    s.trim_face = 1;
+    const auto& tri = interp::trim_planes_of(s);
+    ASSERT_EQ(tri.size(), 2u);
+    EXPECT_FALSE(tri[0].horizontal);
+    EXPECT_FALSE(tri[1].horizontal);
+}
+
+TEST(TrimOps, TrimAttributeReadsBack) {
+    Result r = run("Lot --> X\nX --> case trim.vertical && !trim.horizontal : set(trim.horizontal, true) set(trim.vertical, false) Y else : Bad.\n"
+                   "Y --> case trim.horizontal && !trim.vertical : Ok. else : Bad.");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    std::size_t ok = 0;
+    for (const Leaf& l : r.model.leaves) ok += r.model.names[l.rule] == "Ok";
+    EXPECT_EQ(ok, 1u) << r.messages;
 }
