@@ -104,9 +104,12 @@ bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
     const Op op = builtins::op_info(st.res_index).op;
     const bool done = kOpHandlers[std::size_t(op)].handler(*this, st, cur, f, depth);
     // An inserted asset or primitive is cut by the shape's trim planes (the
-    // reference: i(), insert and the primitive operations trim).
+    // reference: i(), insert and the primitive operations trim). InsertLoD
+    // is the LoD rewrite's i(): it trims the same, so the rewritten rules
+    // derive the original geometry (a cut asset is the shape's own polygons
+    // then, shown at every level).
     if (cur.trim_face >= 0 && !done &&
-        (op == Op::Insert || (op >= Op::PrimitiveCube && op <= Op::PrimitiveDisk)))
+        (op == Op::Insert || op == Op::InsertLoD || (op >= Op::PrimitiveCube && op <= Op::PrimitiveDisk)))
         apply_trim_planes(*this, st.loc, cur);
     return done;
 }
