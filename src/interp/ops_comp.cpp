@@ -741,9 +741,8 @@ Sel prepare(Ctx& c, const Part& p) {
 
 // ---- component shapes -----------------------------------------------------------
 
-Shape component_shape(Ctx& c, const std::vector<std::size_t>& which) {
-    Shape out = c.cur;
-    out.children = 0;
+/// Gives `out` (a copy of the split shape) the components' geometry and scope.
+void fill_component(Ctx& c, const std::vector<std::size_t>& which, Shape& out) {
     const Component& first = c.comps[which[0]];
     PolyMesh pm;
     auto g = std::make_shared<Geometry>();
@@ -779,6 +778,12 @@ Shape component_shape(Ctx& c, const std::vector<std::size_t>& which) {
         fit_scope_to_geometry(out);  // noAlign (and groups, materials): orientation kept
     }
     if (c.kind == Kind::Faces || c.kind == Kind::Holes) out.size.z = c.align ? 0.0 : out.size.z;
+}
+
+Shape component_shape(Ctx& c, const std::vector<std::size_t>& which) {
+    Shape out = c.cur;
+    out.children = 0;
+    fill_component(c, which, out);
     return out;
 }
 
@@ -962,12 +967,8 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
             if (owner[i] == int(j)) mine.push_back(i);
         if (mine.empty()) continue;
         auto emit = [&](const std::vector<std::size_t>& which, int idx, int tot) {
-            Shape made = component_shape(c, which);
             Shape ch = d.child_of(cur);
-            ch.origin = made.origin;
-            ch.rot = made.rot;
-            ch.size = made.size;
-            ch.geom = std::move(made.geom);
+            fill_component(c, which, ch);
             ch.comp_index = idx;
             ch.comp_total = tot;
             ch.comp_sel = sels[j].text;
