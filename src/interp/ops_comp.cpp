@@ -318,6 +318,31 @@ struct Ctx {
 
 bool is_border_edge(const Topology& t, int e) { return e >= 0 && t.edges[std::size_t(e)].faces.size() == 1; }
 
+/// The roof-edge class of every edge: the geometry's labels, else by the definitions.
+const std::vector<EdgeClass>& roof_classes(Ctx& c) {
+    if (c.roof_done) return c.roof;
+    c.roof_done = true;
+    const Topology& t = c.topology();
+    if (!c.g.edge_class.empty()) {
+        c.roof.assign(t.edges.size(), EdgeClass::None);
+        for (std::size_t fi = 0; fi < c.g.edge_class.size() && fi < t.loop_edges.size(); ++fi)
+            for (std::size_t q = 0; q < c.g.edge_class[fi].size() && q < t.loop_edges[fi][0].size(); ++q) {
+                const int e = t.loop_edges[fi][0][q];
+                if (e >= 0 && c.g.edge_class[fi][q] != EdgeClass::None) c.roof[std::size_t(e)] = c.g.edge_class[fi][q];
+            }
+    } else {
+        c.roof = classify_roof_edges(c.pm, c.g, t);
+    }
+    return c.roof;
+}
+
+bool is_roof_bottom(const Geometry& g, int face) {
+    if (face < 0 || std::size_t(face) >= g.face_tags.size()) return false;
+    for (const std::string& tag : g.face_tags[std::size_t(face)])
+        if (tag == "roof.bottom") return true;
+    return false;
+}
+
 /// The component list of `kind`, in CGA's index order.
 void make_components(Ctx& c) {
     const PolyMesh& pm = c.pm;
@@ -388,15 +413,36 @@ void make_components(Ctx& c) {
     }
     case Kind::Edges: {
         const Topology& t = c.topology();
+        const std::vector<EdgeClass>& roof = roof_classes(c);
         for (std::size_t e = 0; e < t.edges.size(); ++e) {
             const Topology::Edge& ed = t.edges[e];
             Component k;
             vec3 avg(0.0);
             for (int fi : ed.faces) avg += safe_normal(pm.faces[std::size_t(fi)].outer);
-            vec3 a = t.verts[std::size_t(ed.a)], b = t.verts[std::size_t(ed.b)];
+            // Roof edges are oriented as the reference says: an eave
+            // anti-clockwise around its roof face (as that face's loop runs),
+            // hips, valleys and ridges upwards (ending higher); other edges
+            // as first met.
+            int ia = ed.a, ib = ed.b;
+            const EdgeClass rc = roof[e];
+            if (rc == EdgeClass::Eave) {
+                for (int fi : ed.faces) {
+                    if (is_roof_bottom(c.g, fi)) continue;
+                    for (std::size_t li = 0; li < t.loops[std::size_t(fi)].size(); ++li)
+                        for (std::size_t q = 0; q < t.loops[std::size_t(fi)][li].size(); ++q)
+                            if (t.loop_edges[std::size_t(fi)][li][q] == int(e)) {
+                                ia = t.loops[std::size_t(fi)][li][q];
+                                ib = t.loops[std::size_t(fi)][li][(q + 1) % t.loops[std::size_t(fi)][li].size()];
+                            }
+                    break;
+                }
+            } else if (rc != EdgeClass::None && t.verts[std::size_t(ia)].y > t.verts[std::size_t(ib)].y) {
+                std::swap(ia, ib);
+            }
+            vec3 a = t.verts[std::size_t(ia)], b = t.verts[std::size_t(ib)];
             k.geom.outer = {a, b};
             k.faces = ed.faces;
-            k.verts = {ed.a, ed.b};
+            k.verts = {ia, ib};
             k.edge = int(e);
             k.border = ed.faces.size() == 1;
             vec3 x = b - a;
@@ -549,21 +595,7 @@ bool keyword_matches(Ctx& c, std::size_t i, std::string_view key) {
         if (k.edge < 0 || c.kind != Kind::Edges) return false;  // edge components only (the reference)
         EdgeClass want = key == "eave" ? EdgeClass::Eave : key == "hip" ? EdgeClass::Hip
                        : key == "valley" ? EdgeClass::Valley : EdgeClass::Ridge;
-        if (!c.roof_done) {
-            c.roof_done = true;
-            const Topology& t = c.topology();
-            if (!c.g.edge_class.empty()) {
-                c.roof.assign(t.edges.size(), EdgeClass::None);
-                for (std::size_t fi = 0; fi < c.g.edge_class.size() && fi < t.loop_edges.size(); ++fi)
-                    for (std::size_t q = 0; q < c.g.edge_class[fi].size() && q < t.loop_edges[fi][0].size(); ++q) {
-                        const int e = t.loop_edges[fi][0][q];
-                        if (e >= 0 && c.g.edge_class[fi][q] != EdgeClass::None) c.roof[std::size_t(e)] = c.g.edge_class[fi][q];
-                    }
-            } else {
-                c.roof = classify_roof_edges(c.pm, c.g, t);
-            }
-        }
-        return c.roof[std::size_t(k.edge)] == want;
+        return roof_classes(c)[std::size_t(k.edge)] == want;
     }
     const auto any_face = [&](auto&& test) {
         if (k.extra.empty()) return test(k.normal);

@@ -337,6 +337,23 @@ TEST(CompOps, RoofEdges) {
     EXPECT_EQ(count(r2, "V"), 1u);
 }
 
+TEST(CompOps, RoofEdgesPointUpwards) {
+    // Hips run from the eave corners up to the ridge (5.77 m high on the
+    // 30 degree roof): a 1 m cube at each hip's pivot sits at the bottom.
+    Result r = run("Lot --> roofHip(30) comp(e) { hip : s(1, 0.1, 0.1) primitiveCube() H. | eave : s(1, 0.1, 0.1) primitiveCube() E. }");
+    auto hips = named(r, "H");
+    ASSERT_EQ(hips.size(), 4u) << r.messages;
+    for (const Leaf* l : hips) EXPECT_LT(box_of(r, *l).min.y, 0.2);
+    // Eaves run anti-clockwise around the roof seen from above: the first
+    // eave of the lot's loop starts at (0, 0, 0) and runs along +x.
+    bool along_x = false;
+    for (const Leaf* l : named(r, "E")) {
+        Box3 b = box_of(r, *l);
+        along_x |= std::fabs(b.min.x) < 1e-3 && std::fabs(b.max.x - 1) < 1e-3 && b.max.z > -0.2;
+    }
+    EXPECT_TRUE(along_x);
+}
+
 TEST(CompOps, TagQueries) {
     EXPECT_TRUE(interp::tag_query_matches("Facade", "Facade.Front"));
     EXPECT_TRUE(interp::tag_query_matches("Facade.Front", "Facade.Front"));
