@@ -108,6 +108,7 @@ constexpr FnRow kFnHandlers[] = {
     {Fn::Sum, fns::sum},
     {Fn::Avg, fns::avg},
     {Fn::GetHue, fns::get_hue},
+    {Fn::IsTagged, fns::is_tagged},
 };
 
 constexpr bool one_handler_per_fn_in_order() {
@@ -177,6 +178,8 @@ constexpr QueryRow kQueryHandlers[] = {
     {Query::Inf, queries::inf},
     {Query::ShapeSymbol, queries::shape_symbol},
     {Query::ShapeTags, queries::shape_tags},
+    {Query::TrimHorizontal, queries::trim_horizontal},
+    {Query::TrimVertical, queries::trim_vertical},
 };
 
 constexpr bool one_handler_per_query_in_order() {

@@ -148,6 +148,9 @@ PROCLOD_FN(get_hue);
 PROCLOD_FN(print);
 PROCLOD_FN(convert);
 
+// ---- component tags (ops_comp.cpp) ----
+PROCLOD_FN(is_tagged);
+
 #undef PROCLOD_FN
 
 }  // namespace fns
@@ -209,6 +212,9 @@ PROCLOD_QUERY(nan);
 PROCLOD_QUERY(inf);
 PROCLOD_QUERY(shape_symbol);
 PROCLOD_QUERY(shape_tags);
+// the trim attribute (ops_trim.cpp)
+PROCLOD_QUERY(trim_horizontal);
+PROCLOD_QUERY(trim_vertical);
 
 #undef PROCLOD_QUERY
 

@@ -93,6 +93,9 @@ mat4 object_frame(const Deriver& d, const Shape&) {
 
 static Geometry transformed(const Geometry& g, const mat4& m) {
     Geometry out;
+    out.face_class = g.face_class;  // one to one with the faces
+    out.face_tags = g.face_tags;
+    out.edge_class = g.edge_class;
     if (g.asset) {
         out.asset = g.asset;
         out.asset_path = g.asset_path;
@@ -100,7 +103,6 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
         out.lod = g.lod;  // a moved InsertLoD product still has its level picked per frame
         return out;
     }
-    out.labels = g.labels;
     out.poly.faces.reserve(g.poly.faces.size());
     for (const Face& f : g.poly.faces) {
         Face nf;

@@ -32,7 +32,8 @@ namespace proclod::interp {
 constexpr double kMaxCoordinate = 1e12;
 
 /// The semantic component tag CGA gives a face an operation made
-/// (extrude's "extrude.top", a roof's "roof.side" ...; face_tag_name).
+/// (extrude's "extrude.top", a roof's "roof.side" ...; face_tag_name gives
+/// the name Geometry::face_tags holds).
 enum class FaceTag : std::uint8_t {
     None,
     ExtrudeBottom, ExtrudeSideOuter, ExtrudeSideInner, ExtrudeTop,
@@ -58,17 +59,6 @@ const char* face_tag_name(FaceTag tag);
 /// no overhang).
 enum class EdgeClass : std::uint8_t { None, Eave, Hip, Valley, Ridge };
 
-/// What the faces and edges of an operation's geometry are (set by extrude,
-/// taper, envelope and the roofs; comp reads them for its selectors and
-/// isTagged). Faces are in Geometry::poly's order; edges, when present, per
-/// face: edge k of the outer loop runs from vertex k to k + 1, then each
-/// hole's edges in the same way. The classes of an edge are the same on
-/// every face that has it.
-struct ComponentLabels {
-    std::vector<FaceTag> faces;                 ///< one per face
-    std::vector<std::vector<EdgeClass>> edges;  ///< empty, or one list per face
-};
-
 /// Shape geometry in the shape's scope frame: polygons, or an inserted asset
 /// placed by `asset_xform` (asset coordinates -> scope frame).
 struct Geometry {
@@ -77,20 +67,55 @@ struct Geometry {
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
-    /// The operation's labels of poly's faces and edges, or null. Valid only
-    /// while they match the faces (labels_of checks it): an operation that
-    /// makes other faces makes a new Geometry without them; transforms
-    /// (realign_scope, transform_geometry) keep them.
-    std::shared_ptr<const ComponentLabels> labels;
 
-    /// The labels when they describe poly's faces, else null.
-    const ComponentLabels* labels_of() const {
-        return labels && labels->faces.size() == poly.faces.size() ? labels.get() : nullptr;
-    }
+    // Per-face labels for comp's selectors, set by the operations that know
+    // them. Each is empty (no cost: most geometry) or has one entry per face
+    // of `poly`, in its order; transforms keep them, an operation that makes
+    // new faces sets its own or leaves them empty.
+    /// inside/border as the making operation decides it (offset: its offset
+    /// polygons Inside, its border faces Border, also where a positive
+    /// distance makes them overlap). Unknown (or empty): comp decides by
+    /// topology (a border face has an edge no other face shares).
+    enum class FaceClass : std::uint8_t { Unknown, Inside, Border };
+    std::vector<FaceClass> face_class;
+    /// Component tags of each face (CityEngine's auto-tags such as
+    /// "roof.bottom", "roof.side", "extrude.top", named by face_tag_name
+    /// where extrude, taper, envelope and the roofs set them): comp's
+    /// isTagged(query) selects by them; roof-edge classification leaves out
+    /// "roof.bottom" faces.
+    std::vector<std::vector<std::string>> face_tags;
+    /// Roof-edge class of each edge of each face (edge k of the outer loop
+    /// runs from outer[k] to outer[k + 1], then each hole's edges alike),
+    /// set by the roofs for comp(e)'s eave/hip/valley/ridge selectors;
+    /// empty: comp classifies the edges geometrically.
+    std::vector<std::vector<EdgeClass>> edge_class;
 
     bool empty() const { return !asset && poly.faces.empty(); }
 };
 using GeometryPtr = std::shared_ptr<const Geometry>;
+
+/// Where a comp(f) ':' component's trim planes come from: the geometry the
+/// comp split (its faces give the shared edges) and its frame. The planes are
+/// built when an operation applies them (ops_trim.cpp), so shapes that never
+/// insert or trim pay one shared pointer.
+struct TrimPlane {
+    vec3 point{0.0};   ///< world
+    vec3 normal{0.0};  ///< world, unit: geometry with dot(normal, p - point) < 0 is cut away
+    bool horizontal = false;  ///< its edge is within 40 degrees of the xz-plane of the component's pivot
+};
+struct TrimSource {
+    GeometryPtr geom;          ///< the split shape's geometry, in its scope frame
+    mat4 to_world{1.0};        ///< that scope frame -> world
+    /// The pivot whose xz-plane classifies the planes: each face's own
+    /// (x along its first edge, z its normal: comp's zUp) when `per_face`,
+    /// else the split shape's (noAlign keeps the pivot), whose y is `up` (world).
+    bool per_face = true;
+    vec3 up{0.0, 1.0, 0.0};
+    /// The planes of each face, built on first use (trim_planes_of, ops_trim.cpp;
+    /// a lot is derived on one thread, so the cache needs no lock).
+    mutable std::vector<std::vector<TrimPlane>> planes;
+    mutable bool built = false;
+};
 
 struct MaterialState {
     Material mat;  ///< mat.color: the colour below, linear (set it with set_color)
@@ -141,6 +166,12 @@ struct Shape {
     std::uint32_t symbol = 0;  ///< name id of the shape symbol (rule) that made it
     int split_index = 0, split_total = 1, comp_index = 0, comp_total = 1;
     std::string comp_sel;
+    /// Trim planes: the comp(f) that made this shape (or an ancestor) and
+    /// the face it took (-1: none); trim.horizontal / trim.vertical switch
+    /// the two classes (CityEngine's defaults: off, on).
+    std::shared_ptr<const TrimSource> trim_source;
+    int trim_face = -1;
+    bool trim_horizontal = false, trim_vertical = true;
     std::uint64_t rng = 0;
     std::uint64_t children = 0;  ///< number of children spawned (seeds them)
     float keep = -1.0f;          ///< LoD keep factor set by ConditionalLoD

@@ -87,6 +87,7 @@ constexpr OpRow kOpHandlers[] = {
     {Op::Scatter, ops::scatter},
     {Op::Report, ops::report},
     {Op::Print, ops::print},
+    {Op::Trim, ops::trim},
     {Op::Focus, ops::focus},
     {Op::ConditionalLoD, ops::conditional_lod},
     {Op::InsertLoD, ops::insert_lod},
@@ -116,7 +117,17 @@ static_assert(one_handler_per_op_in_order(),
 OpHandler op_handler(Op op) { return kOpHandlers[std::size_t(op)].handler; }
 
 bool Deriver::exec_op(const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    return kOpHandlers[std::size_t(builtins::op_info(st.res_index).op)].handler(*this, st, cur, f, depth);
+    const Op op = builtins::op_info(st.res_index).op;
+    const bool done = kOpHandlers[std::size_t(op)].handler(*this, st, cur, f, depth);
+    // An inserted asset or primitive is cut by the shape's trim planes (the
+    // reference: i(), insert and the primitive operations trim). InsertLoD
+    // is the LoD rewrite's i(): it trims the same, so the rewritten rules
+    // derive the original geometry (a cut asset is the shape's own polygons
+    // then, shown at every level).
+    if (cur.trim_face >= 0 && !done &&
+        (op == Op::Insert || op == Op::InsertLoD || (op >= Op::PrimitiveCube && op <= Op::PrimitiveDisk)))
+        apply_trim_planes(*this, st.loc, cur);
+    return done;
 }
 
 }  // namespace proclod::interp

@@ -3,7 +3,7 @@
 // face gets its roof in its own plane; the roof geometry is, per face, the
 // face itself turned over (roof.bottom, keeping its texture coordinates)
 // and the roof's faces, labelled with CGA's component tags and, on the
-// edges, eave / hip / valley / ridge (ComponentLabels) for comp.
+// edges, eave / hip / valley / ridge (Geometry::face_tags and edge_class) for comp.
 #include "interp/numbers.hpp"
 #include "interp/ops.hpp"
 
@@ -162,7 +162,8 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
     const PolyMesh base = geometry_faces(*cur.geom);
     if (!d.shape_vertices_ok(8 * geometry::vertex_count(base) + 16, st.loc, st.name.c_str())) return false;
 
-    auto labels = std::make_shared<ComponentLabels>();
+    std::vector<std::vector<std::string>> face_tags;
+    std::vector<std::vector<EdgeClass>> edge_class;
     PolyMesh pm;
     vec3 first_normal(0.0);
     std::string why;
@@ -226,10 +227,11 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
                 }
             }
             pm.faces.push_back(std::move(w));
-            labels->faces.push_back(tag_of(m.parts[i], kind));
+            face_tags.emplace_back();
+            if (const FaceTag t = tag_of(m.parts[i], kind); t != FaceTag::None) face_tags.back().emplace_back(face_tag_name(t));
             std::vector<EdgeClass> ec;
             for (geometry::RoofEdge e : m.edges[i]) ec.push_back(class_of(e));
-            labels->edges.push_back(std::move(ec));
+            edge_class.push_back(std::move(ec));
         }
     }
     if (holes_ignored)
@@ -244,7 +246,8 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
     }
     auto g = std::make_shared<Geometry>();
     g->poly = std::move(pm);
-    g->labels = std::move(labels);
+    g->face_tags = std::move(face_tags);
+    g->edge_class = std::move(edge_class);
     cur.geom = std::move(g);
     realign_scope(cur, axes_keeping_x(first_normal));
     return false;

@@ -39,8 +39,8 @@ constexpr std::string_view kInsertNote =
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
             "an edge shape (made by comp(e) or comp(fe)) is not extruded"),
-    partial({"comp", Op::Comp, 1, 1, true, "f e v fe fv g"},
-            "comp(e), comp(v), comp(fe) ... make no components; inside, border and logical selectors select nothing"),
+    partial({"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
+            "comp(g) splits an asset by its materials (its OBJ groups are not kept apart when it is read)"),
     {"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
     partial({"i", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
     partial({"insert", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
@@ -133,7 +133,7 @@ constexpr OpInfo kOps[] = {
     unsupported({"resetMaterial", Op::NoEffect, 0, 0, false}, "it has no effect (the material is kept)"),
     unsupported({"resetGeometry", Op::NoEffect, 0, 0, false}, "it has no effect (the geometry is kept)"),
     unsupported({"deleteHoles", Op::NoEffect, 0, 2, false}, "it has no effect (holes are kept)"),
-    unsupported({"trim", Op::NoEffect, 0, 0, false}, "it has no effect (there are no trim planes)"),
+    {"trim", Op::Trim, 0, 0, false, ""},
     unsupported({"tag", Op::NoEffect, 1, 1, false}, "it has no effect (component tags are not kept)"),
     unsupported({"deleteTags", Op::NoEffect, 0, 1, false}, "it has no effect (component tags are not kept)"),
     unsupported({"reduceGeometry", Op::NoEffect, 1, 2, false}, "it has no effect (the geometry is not reduced)"),
@@ -247,6 +247,7 @@ constexpr FnInfo kFns[] = {
     unsupported({"readFloatTable", Fn::ReadFloatTable, 1, 1}, "it is always an empty array (files are not read)"),
     {"sum", Fn::Sum, 1, 1},
     {"avg", Fn::Avg, 1, 1},
+    {"isTagged", Fn::IsTagged, 1, 2, "e v"},
 };
 
 /// One row per Query, in its order (checked below).
@@ -304,6 +305,8 @@ constexpr QueryInfo kQueries[] = {
     {"inf", Query::Inf},
     {"shape.symbol", Query::ShapeSymbol},
     {"shape.tags", Query::ShapeTags},
+    {"trim.horizontal", Query::TrimHorizontal},
+    {"trim.vertical", Query::TrimVertical},
 };
 
 constexpr bool queries_in_order() {

@@ -16,6 +16,8 @@ enum class Op : int {
     RoofRidge, Taper,
     // insert along uv, scattering (ops_insert.cpp, ops_scatter.cpp); reports (ops_report.cpp)
     InsertAlongUV, Scatter, Report, Print,
+    // trim planes (ops_trim.cpp)
+    Trim,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
     // texture coordinates (ops_texture.cpp)
@@ -75,6 +77,7 @@ enum class Fn : int {
     GeometryIsRectangular, GeometryIsPlanar, GeometryIsClosed, GeometryAngle, InsideQuery,
     OverlapsQuery, TouchesQuery, ContextCount, OcclusionQuery, ImageInfo, PrintFn, ConvertFn,
     FindFirst, MinimumDistance, ListLast, ListFirst, NRows, NColumns, ReadTextFile, ReadStringTable, ReadFloatTable, Sum, Avg, GetHue,
+    IsTagged,  // comp's isTagged(query [, e | v]) (ops_comp.cpp)
     Count_
 };
 
@@ -110,6 +113,7 @@ enum class Query : int {
     GeometryArea, GeometryHeight, GeometryNVertices, GeometryNFaces, GeometryIsRectangular,
     GeometryIsPlanar, GeometryIsClosed, GeometryIsConcave,
     Seedian, Pi, Nan, Inf, ShapeSymbol, ShapeTags,
+    TrimHorizontal, TrimVertical,  // the trim attribute (ops_trim.cpp)
     Count_
 };
 
