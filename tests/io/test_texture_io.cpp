@@ -4,6 +4,8 @@
 #include "proclod/io.hpp"
 #include "test_support.hpp"
 
+#include "proclod/render.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -18,9 +20,15 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// The writers check an image's signature only: a PNG signature and a few bytes.
-void fake_png(const fs::path& p) {
-    std::ofstream(p, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << "pixels" << p.filename().string();
+// A real 2 x 2 PNG (the glTF validator decodes embedded images) whose
+// colour depends on the file's name, so that files differ.
+void small_png(const fs::path& p) {
+    Image im;
+    im.width = im.height = 2;
+    const std::string name = p.filename().string();
+    const auto shade = std::uint8_t(std::hash<std::string>{}(name) & 0xff);
+    for (int i = 0; i < 4; ++i) im.rgba.insert(im.rgba.end(), {shade, std::uint8_t(255 - shade), 64, 255});
+    std::ofstream(p, std::ios::binary) << encode_png(im);
 }
 
 test::Derived derive_in(const fs::path& dir, const std::string& rules) {
@@ -32,7 +40,7 @@ const std::string kTextured = "Lot --> extrude(9) comp(f) { front : Facade }\n"
 
 TEST(TextureIo, GltfHasTexcoordsAndTheEmbeddedColormap) {
     const fs::path dir = test::fresh_temp_dir("texture_io", "gltf");
-    fake_png(dir / "t.png");
+    small_png(dir / "t.png");
     const test::Derived r = derive_in(dir, kTextured);
     ASSERT_EQ(r.errors + r.warnings, 0) << r.messages;
     Diagnostics diags;
@@ -78,7 +86,7 @@ TEST(TextureIo, GltfHasTexcoordsAndTheEmbeddedColormap) {
 
 TEST(TextureIo, ObjWritesVUpAndTheMapKd) {
     const fs::path dir = test::fresh_temp_dir("texture_io", "obj");
-    fake_png(dir / "t.png");
+    small_png(dir / "t.png");
     const test::Derived r = derive_in(dir, kTextured);
     ASSERT_EQ(r.errors, 0) << r.messages;
     Diagnostics diags;
@@ -106,7 +114,7 @@ TEST(TextureIo, ObjWritesVUpAndTheMapKd) {
 
 TEST(TextureIo, OtherChannelsGoToTheirGltfSlots) {
     const fs::path dir = test::fresh_temp_dir("texture_io", "channels");
-    for (const char* f : {"t.png", "n.png", "e.png", "o.png", "mr.png"}) fake_png(dir / f);
+    for (const char* f : {"t.png", "n.png", "e.png", "o.png", "mr.png"}) small_png(dir / f);
     const test::Derived r = derive_in(
         dir, "Lot --> extrude(9) comp(f) { front : Facade }\n"
              "Facade --> setupProjection(0, scope.xy, 2, 3) projectUV(0) texture(\"t.png\")\n"
