@@ -64,6 +64,12 @@ void collect(const ClipperLib::PolyNode* node, std::vector<Polygon>& out) {
     }
 }
 
+double signed_area_2d(const Loop& l) {
+    double a = 0.0;
+    for (std::size_t i = 1; i + 1 < l.size(); ++i) a += (l[i].x - l[0].x) * (l[i + 1].y - l[0].y) - (l[i + 1].x - l[0].x) * (l[i].y - l[0].y);
+    return 0.5 * a;
+}
+
 }  // namespace
 
 std::vector<Polygon> boolean(const std::vector<Polygon>& a, const std::vector<Polygon>& b, BoolOp op) {
@@ -92,6 +98,278 @@ double area(const std::vector<Polygon>& ps) {
             if (in_range(h)) t -= std::fabs(ClipperLib::Area(to_path(h)));
     }
     return t / (kScale * kScale);
+}
+
+// ---- per-edge insets -------------------------------------------------------------
+
+namespace {
+
+double cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+/// One loop edge with its inward normal and distance.
+struct InsetEdge {
+    vec2 a, b, u, n;
+    double d = 0.0;
+    int prev = -1, next = -1;  ///< neighbour edges in the same loop
+};
+
+/// Where edge e's moved line meets neighbour o's at vertex v (e follows o when
+/// `o_before`): the mitre, the neighbour's own line when it stays and the
+/// corner is convex, else the perpendicular foot.
+vec2 corner(const InsetEdge& e, const InsetEdge& o, vec2 v, bool o_before) {
+    const vec2 perp = v + e.n * e.d;
+    // Turn at v: left (convex for the inward side) when > 0.
+    const double turn = o_before ? cross2(o.u, e.u) : cross2(e.u, o.u);
+    if (std::fabs(turn) < 0.1) return perp;  // nearly straight: the lines meet far away
+    const double dov = std::max(o.d, 0.0);
+    if (dov <= 0.0 && turn < 0.0) return perp;
+    // Solve dot(x, e.n) = e.d, dot(x, o.n) = dov (x relative to v).
+    const double det = e.n.x * o.n.y - e.n.y * o.n.x;
+    if (std::fabs(det) < 1e-12) return perp;
+    vec2 x((e.d * o.n.y - e.n.y * dov) / det, (e.n.x * dov - e.d * o.n.x) / det);
+    // A reflex mitre between very different distances runs off: cut it.
+    if (turn < 0.0 && glm::length(x) > 4.0 * std::max(e.d, dov)) return perp;
+    return v + x;
+}
+
+/// The strip shape of edge e: a trapezoid (a, b, b', a') or, turned inside
+/// out, the triangle of its end lines.
+Loop strip_shape(const InsetEdge& e, const std::vector<InsetEdge>& edges) {
+    vec2 a2 = corner(e, edges[std::size_t(e.prev)], e.a, true);
+    vec2 b2 = corner(e, edges[std::size_t(e.next)], e.b, false);
+    if (glm::dot(b2 - a2, e.u) > 1e-12) return {e.a, e.b, b2, a2};
+    // The end lines a -> a2 and b -> b2 meet at the apex.
+    vec2 da = a2 - e.a, db = b2 - e.b;
+    double den = cross2(da, db);
+    vec2 apex = 0.5 * (a2 + b2);
+    if (std::fabs(den) > 1e-15) {
+        double t = cross2(e.b - e.a, db) / den;
+        if (t > 0.0 && t < 1e6) apex = e.a + da * t;
+    }
+    return {e.a, e.b, apex};
+}
+
+double orient(vec2 a, vec2 b, vec2 c) { return cross2(b - a, c - a); }
+
+/// Whether point q is strictly inside the convex counter-clockwise loop c.
+bool strictly_inside(const Loop& c, vec2 q, double eps) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const vec2 a = c[i], b = c[(i + 1) % c.size()];
+        const double len = glm::length(b - a);
+        if (len <= 0.0) continue;
+        if (orient(a, b, q) / len <= eps) return false;
+    }
+    return true;
+}
+
+/// Whether segment (p, q) enters the interior of the convex loop c.
+bool enters(const Loop& c, vec2 p, vec2 q, double eps) {
+    if (strictly_inside(c, p, eps) || strictly_inside(c, q, eps) || strictly_inside(c, 0.5 * (p + q), eps)) return true;
+    const double lpq = glm::length(q - p);
+    if (lpq <= 0.0) return false;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+        const vec2 a = c[i], b = c[(i + 1) % c.size()];
+        const double lab = glm::length(b - a);
+        if (lab <= 0.0) continue;
+        const double o1 = orient(a, b, p) / lab, o2 = orient(a, b, q) / lab;
+        const double o3 = orient(p, q, a) / lpq, o4 = orient(p, q, b) / lpq;
+        if (((o1 > eps && o2 < -eps) || (o1 < -eps && o2 > eps)) && ((o3 > eps && o4 < -eps) || (o3 < -eps && o4 > eps)))
+            return true;
+    }
+    return false;
+}
+
+struct Bounds2 {
+    vec2 lo{1e300}, hi{-1e300};
+    void add(vec2 p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+    bool overlaps(const Bounds2& o, double eps) const {
+        return lo.x < o.hi.x - eps && o.lo.x < hi.x - eps && lo.y < o.hi.y - eps && o.lo.y < hi.y - eps;
+    }
+};
+
+Bounds2 bounds_of(const Loop& l) {
+    Bounds2 b;
+    for (const vec2& p : l) b.add(p);
+    return b;
+}
+
+/// A uniform grid of the polygon's edges, so that a strip finds the edges
+/// near it without visiting all of them (lots with many corners).
+struct EdgeGrid {
+    Bounds2 box;
+    double cell = 1.0;
+    int nx = 1, ny = 1;
+    std::vector<std::vector<int>> cells;
+    mutable std::vector<int> stamp;
+    mutable int now = 0;
+
+    EdgeGrid(const std::vector<InsetEdge>& edges, const Bounds2& b) : box(b) {
+        const vec2 size = glm::max(b.hi - b.lo, vec2(1e-9));
+        const double n = double(edges.size());
+        cell = std::max(std::sqrt(size.x * size.y / n) * 2.0, std::max(size.x, size.y) / 1024.0);
+        nx = std::clamp(int(size.x / cell) + 1, 1, 1024);
+        ny = std::clamp(int(size.y / cell) + 1, 1, 1024);
+        cells.resize(std::size_t(nx) * std::size_t(ny));
+        stamp.assign(edges.size(), 0);
+        for (std::size_t k = 0; k < edges.size(); ++k) {
+            Bounds2 eb;
+            eb.add(edges[k].a);
+            eb.add(edges[k].b);
+            visit(eb, [&](std::vector<int>& c) { c.push_back(int(k)); });
+        }
+    }
+    template <class F>
+    void visit(const Bounds2& q, F&& f) {
+        int x0 = std::clamp(int((q.lo.x - box.lo.x) / cell), 0, nx - 1), x1 = std::clamp(int((q.hi.x - box.lo.x) / cell), 0, nx - 1);
+        int y0 = std::clamp(int((q.lo.y - box.lo.y) / cell), 0, ny - 1), y1 = std::clamp(int((q.hi.y - box.lo.y) / cell), 0, ny - 1);
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) f(cells[std::size_t(y) * std::size_t(nx) + std::size_t(x)]);
+    }
+    /// Calls f(k) once for each edge whose cells the box touches.
+    template <class F>
+    void near(const Bounds2& q, F&& f) {
+        ++now;
+        visit(q, [&](std::vector<int>& c) {
+            for (int k : c)
+                if (stamp[std::size_t(k)] != now) {
+                    stamp[std::size_t(k)] = now;
+                    f(k);
+                }
+        });
+    }
+};
+
+/// The loops of p with the outer counter-clockwise and holes clockwise, as edges.
+std::vector<InsetEdge> inset_edge_list(const Polygon& p, const std::vector<double>& dist, Bounds2& box) {
+    std::vector<InsetEdge> edges;
+    auto add_loop = [&](Loop l, bool hole) {
+        if (l.size() < 3) return;
+        const bool ccw = signed_area_2d(l) > 0.0;
+        if (ccw == hole) std::reverse(l.begin(), l.end());
+        const int first = int(edges.size()), n = int(l.size());
+        for (int i = 0; i < n; ++i) {
+            InsetEdge e;
+            e.a = l[std::size_t(i)];
+            e.b = l[std::size_t((i + 1) % n)];
+            const vec2 d = e.b - e.a;
+            const double len = glm::length(d);
+            e.u = len > 0.0 ? d / len : vec2(1, 0);
+            e.n = vec2(-e.u.y, e.u.x);
+            e.prev = first + (i + n - 1) % n;
+            e.next = first + (i + 1) % n;
+            box.add(e.a);
+            edges.push_back(e);
+        }
+    };
+    add_loop(p.outer, false);
+    for (const Loop& h : p.holes) add_loop(h, true);
+    // Edge numbers follow the input's loops; a reversed loop keeps them by
+    // position only, so distances are read in the input's order.
+    const double extent = glm::length(box.hi - box.lo);
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+        double d = k < dist.size() && std::isfinite(dist[k]) ? dist[k] : 0.0;
+        edges[k].d = std::clamp(d, 0.0, extent);
+    }
+    return edges;
+}
+
+std::vector<Loop> all_strip_shapes(const std::vector<InsetEdge>& edges) {
+    std::vector<Loop> shapes(edges.size());
+    for (std::size_t k = 0; k < edges.size(); ++k)
+        if (edges[k].d > 0.0 && glm::length(edges[k].b - edges[k].a) > 0.0) shapes[k] = strip_shape(edges[k], edges);
+    return shapes;
+}
+
+/// polygon minus the union of the shapes (read non-zero: they are counter-clockwise).
+std::vector<Polygon> minus_shapes(const std::vector<Polygon>& subject, const std::vector<Loop>& shapes) {
+    ClipperLib::Clipper c;
+    c.AddPaths(to_paths(subject), ClipperLib::ptSubject, true);
+    ClipperLib::Paths clip;
+    for (const Loop& l : shapes)
+        if (l.size() >= 3 && in_range(l)) {
+            ClipperLib::Path path = to_path(l);
+            if (!ClipperLib::Orientation(path)) std::reverse(path.begin(), path.end());
+            clip.push_back(std::move(path));
+        }
+    c.AddPaths(clip, ClipperLib::ptClip, true);
+    ClipperLib::PolyTree tree;
+    c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftEvenOdd, ClipperLib::pftNonZero);
+    std::vector<Polygon> out;
+    collect(&tree, out);
+    return out;
+}
+
+}  // namespace
+
+EdgeInset inset_edges(const Polygon& p, const std::vector<double>& dist, const std::vector<char>& want) {
+    EdgeInset r;
+    Bounds2 box;
+    std::vector<InsetEdge> edges = inset_edge_list(p, dist, box);
+    const std::vector<Loop> shapes = all_strip_shapes(edges);
+    r.strips.resize(edges.size());
+    const std::vector<Polygon> whole{p};
+    r.remainder = minus_shapes(whole, shapes);
+    // Strips asked for, by priority: larger distance first, then edge number.
+    std::vector<int> order;
+    for (std::size_t k = 0; k < edges.size(); ++k)
+        if (k < want.size() && want[k] && shapes[k].size() >= 3) order.push_back(int(k));
+    if (order.empty()) return r;
+    std::vector<int> rank(edges.size(), 0);
+    {
+        std::vector<int> all;
+        for (std::size_t k = 0; k < edges.size(); ++k)
+            if (shapes[k].size() >= 3) all.push_back(int(k));
+        std::stable_sort(all.begin(), all.end(), [&](int x, int y) { return edges[std::size_t(x)].d > edges[std::size_t(y)].d; });
+        for (std::size_t i = 0; i < all.size(); ++i) rank[std::size_t(all[i])] = int(i) + 1;
+    }
+    const double eps = 1e-7 * std::max(1.0, glm::length(box.hi - box.lo));
+    EdgeGrid grid(edges, box);
+    std::vector<Bounds2> sb(edges.size());
+    for (std::size_t k = 0; k < edges.size(); ++k)
+        if (shapes[k].size() >= 3) sb[k] = bounds_of(shapes[k]);
+    // Shapes indexed by their own boxes for the overlap search.
+    std::vector<InsetEdge> shape_boxes;  // reuse EdgeGrid on box diagonals
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+        InsetEdge e;
+        e.a = shapes[k].size() >= 3 ? sb[k].lo : vec2(box.lo);
+        e.b = shapes[k].size() >= 3 ? sb[k].hi : vec2(box.lo);
+        shape_boxes.push_back(e);
+    }
+    Bounds2 all_box = box;
+    for (std::size_t k = 0; k < edges.size(); ++k)
+        if (shapes[k].size() >= 3) { all_box.add(sb[k].lo); all_box.add(sb[k].hi); }
+    EdgeGrid shape_grid(shape_boxes, all_box);
+    for (int k : order) {
+        const Loop& q = shapes[std::size_t(k)];
+        // Clip to the polygon only when one of its edges reaches inside the strip.
+        bool inside = true;
+        grid.near(sb[std::size_t(k)], [&](int j) {
+            if (!inside || j == k) return;
+            if (enters(q, edges[std::size_t(j)].a, edges[std::size_t(j)].b, eps)) inside = false;
+        });
+        std::vector<Polygon> strip{Polygon{q, {}}};
+        if (!inside) strip = boolean(strip, whole, BoolOp::Intersection);
+        // Strips of higher priority that overlap take their part.
+        std::vector<Loop> over;
+        const InsetEdge& e = edges[std::size_t(k)];
+        shape_grid.near(sb[std::size_t(k)], [&](int j) {
+            if (j == k || shapes[std::size_t(j)].size() < 3 || rank[std::size_t(j)] > rank[std::size_t(k)]) return;
+            if (!sb[std::size_t(j)].overlaps(sb[std::size_t(k)], eps)) return;
+            // Neighbouring trapezoids share their end line and do not overlap.
+            const bool neighbour = j == e.prev || j == e.next;
+            if (neighbour && shapes[std::size_t(j)].size() == 4 && q.size() == 4) return;
+            over.push_back(shapes[std::size_t(j)]);
+        });
+        if (!over.empty()) strip = minus_shapes(strip, over);
+        r.strips[std::size_t(k)] = std::move(strip);
+    }
+    return r;
+}
+
+double inset_edges_remainder_area(const Polygon& p, const std::vector<double>& dist) {
+    Bounds2 box;
+    std::vector<InsetEdge> edges = inset_edge_list(p, dist, box);
+    return area(minus_shapes({p}, all_strip_shapes(edges)));
 }
 
 Polygon rectangle(vec2 lo, vec2 hi) { return Polygon{{lo, vec2(hi.x, lo.y), hi, vec2(lo.x, hi.y)}, {}}; }

@@ -25,6 +25,31 @@ std::vector<Polygon> boolean(const std::vector<Polygon>& a, const std::vector<Po
 
 double area(const std::vector<Polygon>& ps);
 
+/// The edges of a polygon moved inward, each by its own distance: the
+/// regions they sweep (strips) and what is left (the remainder).
+///
+/// Edges are numbered the outer loop's first (edge i runs from vertex i to
+/// i + 1), then each hole's in order. Edge k moves inward (to its left: the
+/// outer loop counter-clockwise, holes clockwise) by dist[k] (<= 0 or
+/// missing: it stays). Its strip is the trapezoid between the edge and the
+/// moved line, bounded at each end by the line from the vertex to where the
+/// moved line meets the neighbour's moved line (a mitre; for a neighbour that
+/// stays, its own line at a convex corner, the perpendicular at a reflex or
+/// straight one); a trapezoid the distance turns inside out becomes the
+/// triangle its end lines make. Strips are clipped to the polygon; where
+/// strips overlap, the one of larger distance keeps the overlap (equal
+/// distances: the lower edge number). The remainder is the polygon minus
+/// every strip. Distances beyond the polygon's extent act as its extent.
+struct EdgeInset {
+    std::vector<std::vector<Polygon>> strips;  ///< per edge; empty when not asked for or not moved
+    std::vector<Polygon> remainder;
+};
+/// `want[k]`: compute edge k's strip (missing: no); the remainder is always made.
+EdgeInset inset_edges(const Polygon& p, const std::vector<double>& dist, const std::vector<char>& want);
+/// The area of the remainder of inset_edges alone (no strips): for searches
+/// of a distance by area.
+double inset_edges_remainder_area(const Polygon& p, const std::vector<double>& dist);
+
 /// Axis-aligned rectangle [lo, hi] as a polygon.
 Polygon rectangle(vec2 lo, vec2 hi);
 

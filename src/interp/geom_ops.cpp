@@ -56,8 +56,10 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
         return out;
     }
     out.poly.faces.reserve(g.poly.faces.size());
+    out.face_class = g.face_class;
     for (const Face& f : g.poly.faces) {
         Face nf;
+        nf.uvs = f.uvs;
         nf.outer.reserve(f.outer.size());
         for (const vec3& p : f.outer) nf.outer.push_back(vec3(m * glm::dvec4(p, 1.0)));
         for (const auto& h : f.holes) {

@@ -34,6 +34,14 @@ struct Geometry {
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
+    /// What made each face of `poly`, for comp's inside / border selectors:
+    /// empty (the usual case: no face is marked), or one entry per face,
+    /// FaceClass values. offset sets it; operations that keep faces in place
+    /// keep it (transformed copies), others drop it.
+    std::vector<std::uint8_t> face_class;
+
+    /// The values of face_class.
+    enum FaceClass : std::uint8_t { kNoClass = 0, kInside = 1, kBorder = 2 };
 
     bool empty() const { return !asset && poly.faces.empty(); }
 };

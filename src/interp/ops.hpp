@@ -55,6 +55,21 @@ bool shape_o(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int de
 bool reverse_normals(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool footprint(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool envelope(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool setback_per_edge(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool setback_to_area(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool split_and_setback_perimeter(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- splitArea (ops_split.cpp) ----
+bool split_area(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- geometry clean-up (ops_cleanup.cpp) ----
+bool convexify(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool delete_holes(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool cleanup_geometry(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool rectify(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool reduce_geometry(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool reset_geometry(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool modify(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- roofs (ops_roof.cpp) ----
 bool roof_gable(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);

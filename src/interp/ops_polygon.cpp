@@ -1,10 +1,11 @@
-// Operations on polygons: extrude, offset, setback, innerRectangle and
-// shapeL / shapeU / shapeO, reverseNormals; footprint and envelope (not
-// supported yet).
+// Operations on polygons: extrude, offset, setback, setbackPerEdge,
+// setbackToArea, innerRectangle and shapeL / shapeU / shapeO,
+// reverseNormals; footprint and envelope (not supported yet).
 #include "interp/ops.hpp"
 
 #include "geometry/boolean2d.hpp"
 #include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,146 +58,432 @@ bool ops::extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
 
 namespace {
 
-/// Clips a planar face (2D, in its own plane) by the half-plane dot(p, nrm) >= c.
-std::vector<vec2> clip_half(const std::vector<vec2>& poly, vec2 nrm, double c) {
-    std::vector<vec2> out;
-    std::size_t n = poly.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        vec2 a = poly[i], b = poly[(i + 1) % n];
-        double da = glm::dot(a, nrm) - c, db = glm::dot(b, nrm) - c;
-        if (da >= 0) out.push_back(a);
-        if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+/// A planar face seen in its own plane: origin, axes (ex along the first
+/// edge, ey = n x ex) and the 2D polygon (outer counter-clockwise, holes
+/// clockwise, as the face's loops are seen from its normal side).
+struct FacePlane {
+    vec3 o{0.0}, ex{1, 0, 0}, ey{0, 1, 0}, n{0, 0, 1};
+    geometry::Polygon poly;
+    std::size_t face = 0;  ///< index in the shape's faces
+};
+
+bool face_plane(const Face& fc, std::size_t index, FacePlane& fp) {
+    if (fc.outer.size() < 3) return false;
+    vec3 n = geometry::normal(fc.outer);
+    if (glm::length(n) < 0.5) return false;
+    vec3 ex(0.0);
+    for (std::size_t i = 0; i + 1 < fc.outer.size() && glm::length(ex) < 1e-12; ++i) {
+        ex = fc.outer[i + 1] - fc.outer[i];
+        ex -= n * glm::dot(ex, n);
+    }
+    if (glm::length(ex) < 1e-12) return false;
+    fp.n = n;
+    fp.ex = glm::normalize(ex);
+    fp.ey = glm::cross(n, fp.ex);
+    fp.o = fc.outer[0];
+    fp.face = index;
+    auto to2 = [&](const std::vector<vec3>& l) {
+        geometry::Loop r;
+        r.reserve(l.size());
+        for (const vec3& p : l) r.emplace_back(glm::dot(p - fp.o, fp.ex), glm::dot(p - fp.o, fp.ey));
+        return r;
+    };
+    fp.poly.outer = to2(fc.outer);
+    for (const auto& h : fc.holes)
+        if (h.size() >= 3) fp.poly.holes.push_back(to2(h));
+    return true;
+}
+
+std::vector<vec3> lift_loop(const FacePlane& fp, const geometry::Loop& l) {
+    std::vector<vec3> r;
+    r.reserve(l.size());
+    for (const vec2& q : l) r.push_back(fp.o + fp.ex * q.x + fp.ey * q.y);
+    return r;
+}
+
+/// A 2D polygon of fp's plane as a face, with the texture coordinates of
+/// `src` (the face it lies in).
+Face lift(const FacePlane& fp, const geometry::Polygon& p, const Face& src) {
+    Face fc;
+    fc.outer = lift_loop(fp, p.outer);
+    for (const auto& h : p.holes) fc.holes.push_back(lift_loop(fp, h));
+    if (!src.uvs.empty()) geometry::carry_uvs(src, fc);
+    return fc;
+}
+
+/// The planar faces of the shape (degenerate faces are left out).
+std::vector<FacePlane> face_planes(const Shape& s, PolyMesh& faces) {
+    std::vector<FacePlane> out;
+    if (!s.geom || s.geom->empty()) return out;
+    faces = geometry_faces(*s.geom);
+    out.reserve(faces.faces.size());
+    for (std::size_t i = 0; i < faces.faces.size(); ++i) {
+        FacePlane fp;
+        if (face_plane(faces.faces[i], i, fp)) out.push_back(std::move(fp));
     }
     return out;
+}
+
+/// An edge of a face, in face-edge order (each face's outer loop, then its
+/// holes): the order of setback's distance arrays and of comp(fe).
+struct FaceEdge {
+    std::size_t plane = 0;  ///< index in the FacePlane list
+    vec2 a, b;              ///< in the plane
+    vec3 a3, b3;            ///< in the scope frame
+    vec3 out_scope;         ///< outward normal in the face plane, scope frame
+};
+
+std::vector<FaceEdge> face_edges(const std::vector<FacePlane>& planes) {
+    std::vector<FaceEdge> out;
+    for (std::size_t k = 0; k < planes.size(); ++k) {
+        const FacePlane& fp = planes[k];
+        auto add = [&](const geometry::Loop& l) {
+            for (std::size_t i = 0; i < l.size(); ++i) {
+                FaceEdge e;
+                e.plane = k;
+                e.a = l[i];
+                e.b = l[(i + 1) % l.size()];
+                e.a3 = fp.o + fp.ex * e.a.x + fp.ey * e.a.y;
+                e.b3 = fp.o + fp.ex * e.b.x + fp.ey * e.b.y;
+                vec2 dir = e.b - e.a;
+                double len = glm::length(dir);
+                vec2 out_n = len > 0 ? vec2(dir.y, -dir.x) / len : vec2(0.0);
+                e.out_scope = fp.ex * out_n.x + fp.ey * out_n.y;
+                out.push_back(e);
+            }
+        };
+        add(fp.poly.outer);
+        for (const auto& h : fp.poly.holes) add(h);
+    }
+    return out;
+}
+
+/// A setback selector, evaluated once per operation.
+struct EdgeSelector {
+    enum Kind { All, None, Index, Name, Remainder } kind = All;
+    long long index = 0;
+    std::string name;
+};
+
+std::vector<EdgeSelector> edge_selectors(Deriver& d, const Stmt& st, Shape& cur, const Frame& f) {
+    std::vector<EdgeSelector> out;
+    for (const Part& p : st.parts) {
+        EdgeSelector s;
+        if (p.key) {
+            Value v = d.eval(*p.key, cur, f);
+            if (v.is_float()) {
+                const double x = v.as_float();
+                if (std::isfinite(x) && std::fabs(x) < 9e18) {
+                    s.kind = EdgeSelector::Index;
+                    s.index = (long long)std::floor(x);
+                } else {
+                    s.kind = EdgeSelector::None;
+                }
+            } else if (v.is_bool()) {
+                s.kind = v.as_bool() ? EdgeSelector::All : EdgeSelector::None;
+            } else {
+                s.name = v.as_string();
+                s.kind = s.name == "remainder" ? EdgeSelector::Remainder : s.name == "all" ? EdgeSelector::All : EdgeSelector::Name;
+            }
+        }
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+/// The part that takes each edge: the first selector that matches it (-1: none).
+std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::vector<FaceEdge>& edges, const Shape& cur) {
+    std::vector<int> owner(edges.size(), -1);
+    const long long n = (long long)edges.size();
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        const vec3 w = cur.rot * edges[e].out_scope;
+        for (std::size_t k = 0; k < sels.size(); ++k) {
+            const EdgeSelector& s = sels[k];
+            bool m = false;
+            switch (s.kind) {
+                case EdgeSelector::All: m = true; break;
+                case EdgeSelector::None:
+                case EdgeSelector::Remainder: m = false; break;
+                // Too large and negative indices wrap (modulo the edge count).
+                case EdgeSelector::Index: m = n > 0 && ((s.index % n) + n) % n == (long long)e; break;
+                case EdgeSelector::Name: m = selector_matches(s.name, int(e), edges[e].out_scope, w); break;
+            }
+            if (m) {
+                owner[e] = int(k);
+                break;
+            }
+        }
+    }
+    return owner;
+}
+
+/// Emits the setback's parts: the strips of the edges each part owns, and
+/// the remainder, per part in block order. `dist`: per edge, already 0 for
+/// edges no part owns. A ':' part makes a shape of each polygon, '=' one
+/// shape of all of them.
+void emit_setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth, const PolyMesh& faces,
+                  const std::vector<FacePlane>& planes, const std::vector<FaceEdge>& edges,
+                  const std::vector<EdgeSelector>& sels, const std::vector<int>& owner,
+                  const std::vector<double>& dist) {
+    // Per plane: its edges' distances and which strips are wanted.
+    std::vector<std::vector<double>> pd(planes.size());
+    std::vector<std::vector<char>> want(planes.size());
+    std::vector<std::size_t> first(planes.size() + 1, 0);
+    for (std::size_t e = 0; e < edges.size(); ++e) first[edges[e].plane + 1] = e + 1;
+    for (std::size_t k = 1; k <= planes.size(); ++k) first[k] = std::max(first[k], first[k - 1]);
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        pd[edges[e].plane].push_back(dist[e]);
+        want[edges[e].plane].push_back(owner[e] >= 0 && !st.parts[std::size_t(owner[e])].seq.empty() ? 1 : 0);
+    }
+    bool need_rest = false;
+    for (const EdgeSelector& s : sels) need_rest = need_rest || s.kind == EdgeSelector::Remainder;
+    std::vector<geometry::EdgeInset> res(planes.size());
+    for (std::size_t k = 0; k < planes.size(); ++k) res[k] = geometry::inset_edges(planes[k].poly, pd[k], want[k]);
+    (void)need_rest;
+    auto make = [&](std::vector<Face> fs, const Part& part) {
+        if (fs.empty()) return;
+        Shape c = d.child_of(cur);
+        PolyMesh pm;
+        pm.faces = std::move(fs);
+        c.geom = make_poly(std::move(pm));
+        fit_scope_to_geometry(c);
+        d.run_part(st, part.seq, c, f, depth);
+    };
+    auto keep = [](const geometry::Polygon& p) { return p.outer.size() >= 3 && std::fabs(geometry::signed_area(p.outer)) > 1e-9; };
+    for (std::size_t k = 0; k < st.parts.size() && !d.aborted_; ++k) {
+        const Part& part = st.parts[k];
+        std::vector<Face> all;
+        auto add = [&](const FacePlane& fp, const geometry::Polygon& p) {
+            if (!keep(p)) return;
+            Face fc = lift(fp, p, faces.faces[fp.face]);
+            if (part.merge) all.push_back(std::move(fc));
+            else make({std::move(fc)}, part);
+        };
+        if (sels[k].kind == EdgeSelector::Remainder) {
+            for (std::size_t q = 0; q < planes.size() && !d.aborted_; ++q)
+                for (const geometry::Polygon& p : res[q].remainder) add(planes[q], p);
+        } else {
+            for (std::size_t e = 0; e < edges.size() && !d.aborted_; ++e) {
+                if (owner[e] != int(k)) continue;
+                const std::size_t q = edges[e].plane;
+                for (const geometry::Polygon& p : res[q].strips[e - first[q]]) add(planes[q], p);
+            }
+        }
+        if (part.merge) make(std::move(all), part);
+    }
+}
+
+/// Per-edge distances from argument `i`: a number for every edge, or an
+/// array in face-edge order (missing entries: 0). False after an error.
+bool edge_distances(Deriver& d, const Stmt& st, std::size_t i, Shape& cur, const Frame& f, std::size_t n,
+                    std::vector<double>& out) {
+    const Value v = d.eval(*st.args[i], cur, f);
+    out.assign(n, 0.0);
+    if (v.is_array()) {
+        const Array& a = v.as_array();
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            const double x = a[k].as_float();
+            if (!std::isfinite(x)) {
+                d.shared_.diags.error(st.args[i]->loc, "element " + std::to_string(k) + " of argument " +
+                                                           std::to_string(i + 1) + " of '" + st.name + "' is " +
+                                                           a[k].as_string() + ", not a finite number");
+                return false;
+            }
+            if (k < n) out[k] = std::clamp(x, 0.0, kMaxCoordinate);
+        }
+        return true;
+    }
+    const double x = v.as_float();
+    if (!std::isfinite(x)) {
+        d.shared_.diags.error(st.args[i]->loc, "argument " + std::to_string(i + 1) + " of '" + st.name + "' is " +
+                                                   v.as_string() + ", not a finite number");
+        return false;
+    }
+    out.assign(n, std::clamp(x, 0.0, kMaxCoordinate));
+    return true;
 }
 
 }  // namespace
 
 bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    if (!cur.geom || cur.geom->poly.faces.empty()) return true;
-    const Face& face = cur.geom->poly.faces[0];
-    vec3 n = geometry::normal(face.outer);
-    if (glm::length(n) < 0.5) return true;
-    double dist = 0.0;
-    if (!finite_arg(d, st, 0, cur, f, dist)) return true;
-    dist = std::clamp(dist, 0.0, kMaxCoordinate);
-    vec3 ex = glm::normalize(face.outer[1] - face.outer[0]);
-    vec3 ey = glm::cross(n, ex);
-    vec3 o = face.outer[0];
-    std::vector<vec2> p2;
-    for (const vec3& p : face.outer) p2.emplace_back(glm::dot(p - o, ex), glm::dot(p - o, ey));
-    std::size_t ne = p2.size();
-    // Which part each edge goes to (selectors on the edge's outward direction).
-    std::vector<int> owner(ne, -1);
-    int remainder_part = -1;
-    std::vector<std::string> sels;
-    for (const Part& p : st.parts) sels.push_back(p.key ? d.eval(*p.key, cur, f).as_string() : "all");
-    for (std::size_t k = 0; k < sels.size(); ++k)
-        if (sels[k] == "remainder") remainder_part = int(k);
-    for (std::size_t e = 0; e < ne; ++e) {
-        vec2 a = p2[e], b = p2[(e + 1) % ne];
-        vec2 dir = b - a;
-        vec2 out_n = glm::normalize(vec2(dir.y, -dir.x));
-        vec3 out3 = ex * out_n.x + ey * out_n.y;  // scope frame
-        vec3 w = cur.rot * out3;
-        for (std::size_t k = 0; k < sels.size(); ++k) {
-            if (int(k) == remainder_part) continue;
-            const std::string& s = sels[k];
-            bool m = s == "all" || (s[0] >= '0' && s[0] <= '9' && std::to_string(e) == s) ||
-                     selector_matches(s, int(e), out3, w);
-            if (m) { owner[e] = int(k); break; }
+    PolyMesh faces;
+    std::vector<FacePlane> planes = face_planes(cur, faces);
+    std::vector<FaceEdge> edges = face_edges(planes);
+    std::vector<double> dist;
+    if (!edge_distances(d, st, 0, cur, f, edges.size(), dist)) return true;
+    if (planes.empty()) return true;
+    std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
+    std::vector<int> owner = edge_owners(sels, edges, cur);
+    for (std::size_t e = 0; e < edges.size(); ++e)
+        if (owner[e] < 0) dist[e] = 0.0;
+    emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
+    return true;
+}
+
+bool ops::setback_per_edge(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
+    PolyMesh faces;
+    std::vector<FacePlane> planes = face_planes(cur, faces);
+    std::vector<FaceEdge> edges = face_edges(planes);
+    if (planes.empty()) return true;
+    // The distance is evaluated once per face edge, on the edge's component
+    // shape (as comp(fe) makes it): the edge as geometry, scope x along it,
+    // y along the face normal, comp.index its face-edge index.
+    std::vector<double> dist(edges.size(), 0.0);
+    for (std::size_t e = 0; e < edges.size() && !d.aborted_; ++e) {
+        Shape c = d.child_of(cur);
+        c.comp_index = int(e);
+        c.comp_total = int(edges.size());
+        c.comp_sel = "all";
+        Face ef;
+        ef.outer = {edges[e].a3, edges[e].b3};
+        PolyMesh pm;
+        pm.faces.push_back(std::move(ef));
+        c.geom = make_poly(std::move(pm));
+        vec3 x = edges[e].b3 - edges[e].a3;
+        if (glm::length(x) < 1e-12) continue;
+        x = glm::normalize(x);
+        const vec3 y = planes[edges[e].plane].n;
+        realign_scope(c, mat3(x, y, glm::cross(x, y)));
+        double v = 0.0;
+        if (!finite_arg(d, st, 0, c, f, v)) return true;
+        dist[e] = std::clamp(v, 0.0, kMaxCoordinate);
+    }
+    std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
+    std::vector<int> owner = edge_owners(sels, edges, cur);
+    for (std::size_t e = 0; e < edges.size(); ++e)
+        if (owner[e] < 0) dist[e] = 0.0;
+    emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
+    return true;
+}
+
+bool ops::setback_to_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
+    PolyMesh faces;
+    std::vector<FacePlane> planes = face_planes(cur, faces);
+    std::vector<FaceEdge> edges = face_edges(planes);
+    double target = 0.0;
+    if (!finite_arg(d, st, 0, cur, f, target)) return true;
+    if (target <= 0.0) {
+        d.shared_.diags.warning(st.args[0]->loc, "setbackToArea needs an area > 0; the remainder is empty");
+        target = 0.0;
+    }
+    // setbackToArea(area [, minDistances [, maxDistances]] [, uvSet]): arrays are the bounds.
+    std::vector<double> lo(edges.size(), 0.0), hi(edges.size(), kMaxCoordinate);
+    for (std::size_t i = 1, arrays = 0; i < st.args.size(); ++i) {
+        const Value v = d.eval(*st.args[i], cur, f);
+        if (!v.is_array()) continue;  // the uv set (uv selectors)
+        std::vector<double>& out = arrays++ == 0 ? lo : hi;
+        std::vector<double> got;
+        if (!edge_distances(d, st, i, cur, f, edges.size(), got)) return true;
+        // A missing entry of maxDistances does not bound its edge.
+        const Array& a = v.as_array();
+        for (std::size_t k = 0; k < edges.size(); ++k)
+            if (&out == &lo || k < a.size()) out[k] = got[k];
+    }
+    if (planes.empty()) return true;
+    std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
+    std::vector<int> owner = edge_owners(sels, edges, cur);
+    // Distances: each selected edge's minimum plus a common offset t, within
+    // its maximum; t is found by bisection on the remainder's area (which
+    // shrinks as t grows). A target out of reach takes the nearest: no
+    // offset when the shape is already smaller, the largest when even that
+    // leaves more.
+    auto dists_for = [&](double t) {
+        std::vector<double> r(edges.size(), 0.0);
+        for (std::size_t e = 0; e < edges.size(); ++e)
+            if (owner[e] >= 0) r[e] = std::min(std::max(lo[e] + t, lo[e]), std::max(hi[e], lo[e]));
+        return r;
+    };
+    auto rest_area = [&](const std::vector<double>& ds) {
+        double a = 0.0;
+        for (std::size_t q = 0, e0 = 0; q < planes.size(); ++q) {
+            std::vector<double> pd;
+            while (e0 < edges.size() && edges[e0].plane == q) pd.push_back(ds[e0++]);
+            a += geometry::inset_edges_remainder_area(planes[q].poly, pd);
+        }
+        return a;
+    };
+    Box3 b;
+    for (const FaceEdge& e : edges) b.extend(e.a3);
+    const double extent = b.empty() ? 0.0 : glm::length(b.size());
+    double t_lo = 0.0, t_hi = extent;
+    if (rest_area(dists_for(0.0)) <= target) {
+        t_hi = 0.0;
+    } else if (rest_area(dists_for(extent)) > target) {
+        t_lo = extent;
+    } else {
+        for (int it = 0; it < 48 && t_hi - t_lo > 1e-7 * std::max(1.0, extent); ++it) {
+            const double mid = 0.5 * (t_lo + t_hi);
+            (rest_area(dists_for(mid)) > target ? t_lo : t_hi) = mid;
         }
     }
-    auto emit = [&](std::vector<vec2> poly2, int part) {
-        if (poly2.size() < 3 || part < 0) return;
-        if (std::fabs(geometry::signed_area(poly2)) < 1e-9) return;
-        Shape c = d.child_of(cur);
-        Face fc;
-        for (const vec2& q : poly2) fc.outer.push_back(o + ex * q.x + ey * q.y);
-        PolyMesh pm;
-        pm.faces.push_back(std::move(fc));
-        c.geom = make_poly(std::move(pm));
-        fit_scope_to_geometry(c);
-        d.run_part(st, st.parts[part].seq, c, f, depth);
-    };
-    std::vector<vec2> rest = p2;
-    for (std::size_t e = 0; e < ne; ++e) {
-        if (owner[e] < 0) continue;
-        vec2 a = p2[e], b = p2[(e + 1) % ne];
-        vec2 dir = glm::normalize(b - a);
-        vec2 in_n(-dir.y, dir.x);  // inward for CCW
-        double c0 = glm::dot(a, in_n);
-        // The strip: within `dist` of this edge, outside strips of earlier edges.
-        std::vector<vec2> strip = clip_half(rest, -in_n, -(c0 + dist));
-        emit(strip, owner[e]);
-        rest = clip_half(rest, in_n, c0 + dist);
-    }
-    emit(rest, remainder_part);
+    emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dists_for(0.5 * (t_lo + t_hi)));
     return true;
 }
 
 bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    if (!cur.geom || cur.geom->poly.faces.empty()) return false;
-    const Face& face = cur.geom->poly.faces[0];
-    vec3 n = geometry::normal(face.outer);
-    if (glm::length(n) < 0.5) return false;
+    if (!cur.geom || cur.geom->empty()) return false;
     double dist = 0.0;
     if (!finite_arg(d, st, 0, cur, f, dist)) return false;
     dist = std::clamp(dist, -kMaxCoordinate, kMaxCoordinate);
-    vec3 ex = glm::normalize(face.outer[1] - face.outer[0]);
-    vec3 ey = glm::cross(n, ex);
-    vec3 o = face.outer[0];
-    auto to2 = [&](const std::vector<vec3>& l) {
-        std::vector<vec2> r;
-        for (const vec3& p : l) r.emplace_back(glm::dot(p - o, ex), glm::dot(p - o, ey));
-        return r;
-    };
-    auto to3 = [&](const std::vector<vec2>& l) {
-        std::vector<vec3> r;
-        for (const vec2& q : l) r.push_back(o + ex * q.x + ey * q.y);
-        return r;
-    };
-    std::vector<std::vector<vec2>> loops{to2(face.outer)};
-    for (const auto& h : face.holes) loops.push_back(to2(h));
-    // CGA: offset(d) grows for d > 0, shrinks for d < 0; geometry::offset insets for d > 0.
-    auto result = geometry::offset(loops, -dist);
-    PolyMesh inside;
-    for (const auto& polyloops : result) {
-        Face fc;
-        fc.outer = to3(polyloops[0]);
-        for (std::size_t k = 1; k < polyloops.size(); ++k) fc.holes.push_back(to3(polyloops[k]));
-        inside.faces.push_back(std::move(fc));
-    }
     std::string mode = st.args.size() > 1 ? d.eval(*st.args[1], cur, f).as_string() : "all";
-    if (!st.has_block) {
-        PolyMesh keep = inside;
-        if (mode == "border" && dist < 0) {
-            keep.faces.clear();
-            Face fc = face;
-            for (const Face& in : inside.faces) fc.holes.push_back(geometry::reversed(in.outer));
-            keep.faces.push_back(std::move(fc));
+    PolyMesh faces;
+    std::vector<FacePlane> planes = face_planes(cur, faces);
+    // Per face: the offset polygons (inside) and the border faces, the
+    // difference of the face and its offset. Growing (dist > 0), the border
+    // lies outside the face and is turned over (its normal points away), so
+    // that inside + border = the face in both cases, as in CityEngine.
+    PolyMesh inside, border;
+    for (const FacePlane& fp : planes) {
+        const Face& src = faces.faces[fp.face];
+        std::vector<std::vector<vec2>> loops{fp.poly.outer};
+        for (const auto& h : fp.poly.holes) loops.push_back(h);
+        // CGA: offset(d) grows for d > 0, shrinks for d < 0; geometry::offset insets for d > 0.
+        std::vector<geometry::Polygon> in;
+        for (auto& pl : geometry::offset(loops, -dist)) {
+            geometry::Polygon p;
+            p.outer = std::move(pl[0]);
+            for (std::size_t k = 1; k < pl.size(); ++k) p.holes.push_back(std::move(pl[k]));
+            in.push_back(std::move(p));
         }
-        cur.geom = make_poly(std::move(keep));
+        if (mode != "border")
+            for (const geometry::Polygon& p : in) inside.faces.push_back(lift(fp, p, src));
+        if (mode == "inside" || dist == 0.0) continue;
+        const std::vector<geometry::Polygon> self{fp.poly};
+        std::vector<geometry::Polygon> ring = dist < 0 ? geometry::boolean(self, in, geometry::BoolOp::Difference)
+                                                       : geometry::boolean(in, self, geometry::BoolOp::Difference);
+        for (const geometry::Polygon& p : ring) {
+            if (p.outer.size() < 3) continue;
+            Face fc = lift(fp, p, src);
+            if (dist > 0) geometry::flip(fc);
+            border.faces.push_back(std::move(fc));
+        }
+    }
+    auto classed = [](PolyMesh a, PolyMesh b) {
+        auto g = std::make_shared<Geometry>();
+        g->face_class.assign(a.faces.size(), Geometry::kInside);
+        g->face_class.resize(a.faces.size() + b.faces.size(), Geometry::kBorder);
+        g->poly = std::move(a);
+        for (Face& fc : b.faces) g->poly.faces.push_back(std::move(fc));
+        return g;
+    };
+    if (!st.has_block) {
+        // Inside faces first, then the border faces (the order comp(f) sees).
+        cur.geom = classed(std::move(inside), std::move(border));
         fit_scope_to_geometry(cur);
         return false;
     }
+    // proclod's block form, offset(d) { inside : A | border : B }, the same as
+    // offset(d) comp(f) { inside = A | border = B }.
     for (const Part& p : st.parts) {
         std::string sel = p.key ? d.eval(*p.key, cur, f).as_string() : "inside";
         Shape c = d.child_of(cur);
-        if (sel == "inside") {
-            c.geom = make_poly(inside);
-        } else if (sel == "border") {
-            Face fc = face;
-            for (const Face& in : inside.faces) fc.holes.push_back(geometry::reversed(in.outer));
-            PolyMesh pm;
-            pm.faces.push_back(std::move(fc));
-            c.geom = make_poly(std::move(pm));
-        } else {
-            continue;
-        }
+        if (sel == "inside") c.geom = classed(inside, {});
+        else if (sel == "border") c.geom = classed({}, border);
+        else continue;
         if (c.geom->empty()) continue;
         fit_scope_to_geometry(c);
         d.run_part(st, p.seq, c, f, depth);
+        if (d.aborted_) break;
     }
     return true;
 }
@@ -205,20 +492,24 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
 
 namespace {
 
-/// A planar shape seen in the plane of two scope axes (u, v), the third axis
-/// (w) along the face normal: lots use (x, z), facades (x, y).
-struct Plane2D {
+/// A planar face seen along the scope axis closest to its normal (w): its
+/// loops in the plane of the other two (u, v), counter-clockwise seen from
+/// the normal side; lifted back onto the face's own plane.
+struct AxisPlane {
     int u = 0, v = 2, w = 1;
-    double wpos = 0.0;
-    bool flip = false;  ///< mapping (u, v, w) is left-handed relative to the face normal
-    std::vector<geometry::Polygon> polys;
+    bool flip = false;  ///< (u, v) is clockwise seen from the normal side
+    vec3 n{0.0};
+    double c = 0.0;     ///< plane: dot(n, p) = c
+    geometry::Polygon poly;
 };
 
-bool to_plane(const Shape& s, Plane2D& pl) {
-    if (!s.geom || s.geom->asset || s.geom->poly.faces.empty()) return false;
-    vec3 n = geometry::normal(s.geom->poly.faces[0].outer);
+bool axis_plane(const Face& fc, AxisPlane& pl) {
+    if (fc.outer.size() < 3) return false;
+    vec3 n = geometry::normal(fc.outer);
     if (glm::length(n) < 0.5) return false;
-    int w = std::fabs(n.y) >= std::fabs(n.x) && std::fabs(n.y) >= std::fabs(n.z) ? 1 : std::fabs(n.z) >= std::fabs(n.x) ? 2 : 0;
+    const int w = std::fabs(n.y) >= std::fabs(n.x) && std::fabs(n.y) >= std::fabs(n.z) ? 1
+                  : std::fabs(n.z) >= std::fabs(n.x)                                 ? 2
+                                                                                     : 0;
     pl.w = w;
     pl.u = w == 0 ? 2 : 0;
     pl.v = w == 1 ? 2 : 1;
@@ -226,116 +517,215 @@ bool to_plane(const Shape& s, Plane2D& pl) {
     eu[pl.u] = 1;
     ev[pl.v] = 1;
     pl.flip = glm::dot(glm::cross(eu, ev), n) < 0;
-    pl.wpos = s.geom->poly.faces[0].outer[0][w];
-    for (const Face& f : s.geom->poly.faces) {
-        geometry::Polygon p;
-        for (const vec3& q : f.outer) p.outer.emplace_back(q[pl.u], q[pl.v]);
-        for (const auto& h : f.holes) {
-            geometry::Loop l;
-            for (const vec3& q : h) l.emplace_back(q[pl.u], q[pl.v]);
-            p.holes.push_back(std::move(l));
-        }
-        if (pl.flip) {
-            std::reverse(p.outer.begin(), p.outer.end());
-            for (auto& h : p.holes) std::reverse(h.begin(), h.end());
-        }
-        pl.polys.push_back(std::move(p));
-    }
+    pl.n = n;
+    pl.c = glm::dot(n, fc.outer[0]);
+    auto to2 = [&](const std::vector<vec3>& l) {
+        geometry::Loop r;
+        for (const vec3& q : l) r.emplace_back(q[pl.u], q[pl.v]);
+        if (pl.flip) std::reverse(r.begin(), r.end());
+        return r;
+    };
+    pl.poly.outer = to2(fc.outer);
+    for (const auto& h : fc.holes)
+        if (h.size() >= 3) pl.poly.holes.push_back(to2(h));
     return true;
 }
 
-PolyMesh from_plane(const Plane2D& pl, const std::vector<geometry::Polygon>& ps) {
-    PolyMesh m;
+Face axis_lift(const AxisPlane& pl, const geometry::Polygon& p, const Face& src) {
     auto lift = [&](const geometry::Loop& l) {
         std::vector<vec3> out;
         for (const vec2& q : l) {
-            vec3 p(0.0);
-            p[pl.u] = q.x;
-            p[pl.v] = q.y;
-            p[pl.w] = pl.wpos;
-            out.push_back(p);
+            vec3 x(0.0);
+            x[pl.u] = q.x;
+            x[pl.v] = q.y;
+            x[pl.w] = (pl.c - pl.n[pl.u] * q.x - pl.n[pl.v] * q.y) / pl.n[pl.w];
+            out.push_back(x);
         }
         if (pl.flip) std::reverse(out.begin(), out.end());
         return out;
     };
-    for (const geometry::Polygon& p : ps) {
-        Face f;
-        f.outer = lift(p.outer);
-        for (const auto& h : p.holes) f.holes.push_back(lift(h));
-        m.faces.push_back(std::move(f));
-    }
-    return m;
+    Face fc;
+    fc.outer = lift(p.outer);
+    for (const auto& h : p.holes) fc.holes.push_back(lift(h));
+    if (!src.uvs.empty()) geometry::carry_uvs(src, fc);
+    return fc;
 }
 
-bool subshape(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth, Op op) {
-    Plane2D pl;
-    if (!to_plane(cur, pl)) {
-        d.shared_.diags.warning(st.loc, "'" + st.name + "' needs a planar polygon; nothing made");
-        return true;
+geometry::Loop rotated(const geometry::Loop& l, double c, double s) {
+    geometry::Loop r;
+    r.reserve(l.size());
+    for (const vec2& p : l) r.emplace_back(c * p.x - s * p.y, s * p.x + c * p.y);
+    return r;
+}
+
+geometry::Polygon rotated(const geometry::Polygon& p, double c, double s) {
+    geometry::Polygon r;
+    r.outer = rotated(p.outer, c, s);
+    for (const auto& h : p.holes) r.holes.push_back(rotated(h, c, s));
+    return r;
+}
+
+/// The largest rectangle inside p with sides along the (u, v) axes, or, for
+/// `along_edges`, with a side parallel to one of its edges: of each loop the
+/// edges longer than a quarter of that loop's longest (as CityEngine).
+geometry::Polygon inner_rectangle_of(const geometry::Polygon& p, bool along_edges) {
+    std::vector<double> angles{0.0};
+    if (along_edges) {
+        angles.clear();
+        auto add = [&](const geometry::Loop& l) {
+            double longest = 0.0;
+            for (std::size_t i = 0; i < l.size(); ++i) longest = std::max(longest, glm::length(l[(i + 1) % l.size()] - l[i]));
+            for (std::size_t i = 0; i < l.size(); ++i) {
+                const vec2 dv = l[(i + 1) % l.size()] - l[i];
+                if (glm::length(dv) <= 0.25 * longest || glm::length(dv) <= 0.0) continue;
+                // Directions a quarter turn apart give the same rectangles.
+                double a = std::fmod(std::atan2(dv.y, dv.x) + 4.0 * M_PI, 0.5 * M_PI);
+                bool seen = false;
+                for (double b : angles) seen = seen || std::fabs(a - b) < 1e-9 || std::fabs(std::fabs(a - b) - 0.5 * M_PI) < 1e-9;
+                if (!seen) angles.push_back(a);
+            }
+        };
+        add(p.outer);
+        for (const auto& h : p.holes) add(h);
+        if (angles.empty()) angles.push_back(0.0);
     }
-    Box3 b;
-    for (const auto& p : pl.polys)
-        for (const vec2& q : p.outer) b.extend(vec3(q, 0.0));
-    vec2 lo(b.min), hi(b.max);
-    std::vector<geometry::Polygon> shape;
-    if (op == Op::InnerRectangle) {
-        vec2 rlo, rhi;
-        geometry::largest_inner_rectangle(pl.polys, rlo, rhi);
-        if (rhi.x > rlo.x && rhi.y > rlo.y) shape.push_back(geometry::rectangle(rlo, rhi));
-    } else {
-        // Strip widths: a negative one is 0, one wider than the shape is the shape.
-        std::vector<double> w;
-        const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-        for (std::size_t i = 0; i < st.args.size(); ++i) {
-            double x = 0.0;
-            if (!finite_arg(d, st, i, cur, f, x)) return true;
-            w.push_back(std::clamp(x, 0.0, extent));
+    geometry::Polygon best;
+    double best_area = 0.0;
+    for (double a : angles) {
+        const double c = std::cos(a), s = std::sin(a);
+        // Rotate by -a so the edge lies along u, find the axis-aligned rectangle, rotate back.
+        const geometry::Polygon q = rotated(p, c, -s);
+        vec2 lo, hi;
+        geometry::largest_inner_rectangle({q}, lo, hi);
+        const double ar = (hi.x - lo.x) * (hi.y - lo.y);
+        if (hi.x > lo.x && hi.y > lo.y && ar > best_area * (1.0 + 1e-9)) {
+            best_area = ar;
+            best = rotated(geometry::rectangle(lo, hi), c, s);
         }
-        // In the scope's (u, v) plane the front edge is at high v (lots) or low v (facades: bottom).
-        bool lot = pl.w == 1;
-        auto front = [&](double t) { return lot ? geometry::rectangle(vec2(lo.x, hi.y - t), hi) : geometry::rectangle(lo, vec2(hi.x, lo.y + t)); };
-        auto back = [&](double t) { return lot ? geometry::rectangle(lo, vec2(hi.x, lo.y + t)) : geometry::rectangle(vec2(lo.x, hi.y - t), hi); };
-        auto left = [&](double t) { return geometry::rectangle(lo, vec2(lo.x + t, hi.y)); };
-        auto right = [&](double t) { return geometry::rectangle(vec2(hi.x - t, lo.y), hi); };
-        std::vector<geometry::Polygon> strips;
-        if (op == Op::ShapeL) strips = {front(w[0]), left(w[1])};
-        else if (op == Op::ShapeU) strips = {front(w[0]), right(w[1]), left(w[2])};
-        else strips = {front(w[0]), right(w[1]), back(w[2]), left(w[3])};
-        std::vector<geometry::Polygon> u = geometry::boolean(strips, {}, geometry::BoolOp::Union);
-        shape = geometry::boolean(pl.polys, u, geometry::BoolOp::Intersection);
     }
-    std::vector<geometry::Polygon> rest = geometry::boolean(pl.polys, shape, geometry::BoolOp::Difference);
+    return best;
+}
+
+/// Runs a `shape` / `remainder` block: per face the shape polygons and the
+/// rest; ':' makes a shape of each polygon, '=' one of all.
+void emit_shape_remainder(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth,
+                          const std::vector<std::vector<Face>>& shape, const std::vector<std::vector<Face>>& rest) {
     for (const Part& part : st.parts) {
-        std::string sel = part.key ? d.eval(*part.key, cur, f).as_string() : "shape";
-        const std::vector<geometry::Polygon>& which = sel == "remainder" ? rest : shape;
-        if (sel != "remainder" && sel != "shape") continue;
-        if (geometry::area(which) < 1e-9) continue;
-        Shape c = d.child_of(cur);
-        c.geom = make_poly(from_plane(pl, which));
-        fit_scope_to_geometry(c);
-        d.run_part(st, part.seq, c, f, depth);
         if (d.aborted_) break;
+        const std::string sel = part.key ? d.eval(*part.key, cur, f).as_string() : "shape";
+        if (sel != "remainder" && sel != "shape") continue;
+        const auto& which = sel == "remainder" ? rest : shape;
+        std::vector<Face> all;
+        auto make = [&](std::vector<Face> fs) {
+            if (fs.empty()) return;
+            Shape c = d.child_of(cur);
+            PolyMesh pm;
+            pm.faces = std::move(fs);
+            c.geom = make_poly(std::move(pm));
+            fit_scope_to_geometry(c);
+            d.run_part(st, part.seq, c, f, depth);
+        };
+        for (const auto& per_face : which)
+            for (const Face& fc : per_face) {
+                if (geometry::area(fc) < 1e-9) continue;
+                if (part.merge) all.push_back(fc);
+                else if (!d.aborted_) make({fc});
+            }
+        if (part.merge) make(std::move(all));
     }
-    return true;
 }
 
 }  // namespace
 
 bool ops::inner_rectangle(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    return st.has_block && subshape(d, st, cur, f, depth, Op::InnerRectangle);
+    if (!st.has_block) return false;
+    const std::string align = st.args.empty() ? "scope" : d.eval(*st.args[0], cur, f).as_string();
+    if (align != "scope" && align != "edge") {
+        d.shared_.diags.error(st.args[0]->loc, "innerRectangle alignment must be scope or edge, got '" + align + "'");
+        return true;
+    }
+    if (!cur.geom || cur.geom->empty()) return true;
+    PolyMesh faces = geometry_faces(*cur.geom);
+    std::vector<std::vector<Face>> shape, rest;
+    for (const Face& fc : faces.faces) {
+        AxisPlane pl;
+        if (!axis_plane(fc, pl)) continue;
+        const geometry::Polygon r = inner_rectangle_of(pl.poly, align == "edge");
+        std::vector<Face> s1, r1;
+        std::vector<geometry::Polygon> sh;
+        if (r.outer.size() >= 3) sh.push_back(r);
+        for (const geometry::Polygon& p : sh) s1.push_back(axis_lift(pl, p, fc));
+        for (const geometry::Polygon& p : geometry::boolean({pl.poly}, sh, geometry::BoolOp::Difference))
+            r1.push_back(axis_lift(pl, p, fc));
+        shape.push_back(std::move(s1));
+        rest.push_back(std::move(r1));
+    }
+    emit_shape_remainder(d, st, cur, f, depth, shape, rest);
+    return true;
 }
 
+namespace {
+
+/// shapeL / shapeU / shapeO: a setback of the edges facing front, right, back
+/// and left (comp(fe)'s selectors in the scope frame) by the given widths,
+/// the shape being the union of the strips, per face.
+bool shape_luo(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth, std::vector<const char*> sides) {
+    if (!st.has_block) return false;
+    std::vector<double> w;
+    for (std::size_t i = 0; i < st.args.size(); ++i) {
+        double x = 0.0;
+        if (!finite_arg(d, st, i, cur, f, x)) return true;
+        w.push_back(std::clamp(x, 0.0, kMaxCoordinate));
+    }
+    PolyMesh faces;
+    std::vector<FacePlane> planes = face_planes(cur, faces);
+    std::vector<FaceEdge> edges = face_edges(planes);
+    std::vector<std::vector<Face>> shape(planes.size()), rest(planes.size());
+    std::vector<double> pd;
+    std::size_t e = 0;
+    for (std::size_t q = 0; q < planes.size(); ++q) {
+        pd.clear();
+        for (; e < edges.size() && edges[e].plane == q; ++e) {
+            double dist = 0.0;
+            for (std::size_t k = 0; k < sides.size() && k < w.size(); ++k)
+                if (selector_matches(sides[k], int(e), edges[e].out_scope, cur.rot * edges[e].out_scope)) {
+                    dist = w[k];
+                    break;
+                }
+            pd.push_back(dist);
+        }
+        std::vector<char> want(pd.size());
+        for (std::size_t k = 0; k < pd.size(); ++k) want[k] = pd[k] > 0.0;
+        geometry::EdgeInset r = geometry::inset_edges(planes[q].poly, pd, want);
+        std::vector<geometry::Polygon> strips;
+        for (auto& sv : r.strips)
+            for (auto& p : sv) strips.push_back(std::move(p));
+        const Face& src = faces.faces[planes[q].face];
+        for (const geometry::Polygon& p : geometry::boolean(strips, {}, geometry::BoolOp::Union))
+            shape[q].push_back(lift(planes[q], p, src));
+        for (const geometry::Polygon& p : r.remainder) rest[q].push_back(lift(planes[q], p, src));
+    }
+    emit_shape_remainder(d, st, cur, f, depth, shape, rest);
+    return true;
+}
+
+}  // namespace
+
 bool ops::shape_l(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    return st.has_block && subshape(d, st, cur, f, depth, Op::ShapeL);
+    return shape_luo(d, st, cur, f, depth, {"front", "left"});
 }
 
 bool ops::shape_u(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    return st.has_block && subshape(d, st, cur, f, depth, Op::ShapeU);
+    return shape_luo(d, st, cur, f, depth, {"front", "right", "left"});
 }
 
 bool ops::shape_o(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    return st.has_block && subshape(d, st, cur, f, depth, Op::ShapeO);
+    return shape_luo(d, st, cur, f, depth, {"front", "right", "back", "left"});
 }
+
+// ---- splitAndSetbackPerimeter --------------------------------------------------------
+
+bool ops::split_and_setback_perimeter(Deriver&, const Stmt&, Shape&, const Frame&, int) { return true; }
 
 // ---- reverseNormals ----------------------------------------------------------------
 

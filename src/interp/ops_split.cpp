@@ -8,6 +8,7 @@
 #include "interp/ops.hpp"
 
 #include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -242,6 +243,127 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
         }
         if (it.part) d.run_part(st, it.part->seq, c, f, depth);
         if (d.aborted_) break;
+    }
+    return true;
+}
+
+// ---- splitArea --------------------------------------------------------------------
+
+namespace {
+
+/// The faces' parts with p[axis] in [lo, hi], each with its face's texture coordinates.
+PolyMesh slab_of(const PolyMesh& faces, int axis, double lo, double hi) {
+    PolyMesh out;
+    for (const Face& fc : faces.faces) {
+        PolyMesh one;
+        one.faces.push_back(fc);
+        PolyMesh piece = geometry::clip_slab(one, axis, lo, hi, false);
+        if (!fc.uvs.empty()) geometry::carry_uvs(fc, piece.faces);
+        for (Face& p : piece.faces) out.faces.push_back(std::move(p));
+    }
+    return out;
+}
+
+double mesh_area(const PolyMesh& m) {
+    double a = 0.0;
+    for (const Face& f : m.faces) a += geometry::area(f);
+    return a;
+}
+
+}  // namespace
+
+/// splitArea(axis [, adjust | noAdjust]) { area : ... }: cuts perpendicular
+/// to the scope axis such that each part's geometry has the given area
+/// (absolute, ' relative to the geometry's area, ~ floating), with repeats
+/// as split has them. The cut for each part is found by bisection on the
+/// area below a plane (monotone along the axis).
+bool ops::split_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
+    const std::string axis_name = d.eval(*st.args[0], cur, f).as_string();
+    const int axis = axis_name == "x" ? 0 : axis_name == "y" ? 1 : axis_name == "z" ? 2 : -1;
+    if (axis < 0) {
+        d.shared_.diags.error(st.args[0]->loc, "splitArea axis must be x, y or z, got '" + axis_name + "'");
+        return true;
+    }
+    bool adjust = true;
+    if (st.args.size() > 1) {
+        const std::string m = d.eval(*st.args[1], cur, f).as_string();
+        if (m != "adjust" && m != "noAdjust") {
+            d.shared_.diags.error(st.args[1]->loc, "splitArea mode must be adjust or noAdjust, got '" + m + "'");
+            return true;
+        }
+        adjust = m == "adjust";
+    }
+    if (!cur.geom || cur.geom->empty()) return true;
+    const PolyMesh faces = geometry_faces(*cur.geom);
+    const double total = mesh_area(faces);
+    const std::uint64_t max_shapes = d.shared_.options.limits.max_shapes;
+    SplitPlanner planner{d, cur, f, total, double(max_shapes)};
+    std::vector<SplitItem> items = planner.plan(st.parts, st.repeat, total);
+    if (planner.over) {
+        d.shared_.diags.error(st.loc, "splitArea makes more parts than --max-shapes (" + std::to_string(max_shapes) +
+                                          ") allows");
+        d.aborted_ = true;
+        return true;
+    }
+    double fixed = 0.0, floating = 0.0;
+    for (const SplitItem& it : items) (it.floating ? floating : fixed) += it.size;
+    const double scale = floating > 0 ? std::max(0.0, total - fixed) / floating : 1.0;
+    Box3 b = geometry_bounds(*cur.geom);
+    const double lo_all = b.min[axis], hi_all = b.max[axis];
+    // The plane below which the geometry has area `a`.
+    auto cut_at = [&](double a) {
+        if (a <= 0.0) return lo_all;
+        if (a >= total) return hi_all;
+        double lo = lo_all, hi = hi_all;
+        for (int it = 0; it < 60 && hi - lo > 1e-9 * std::max(1.0, hi_all - lo_all); ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (mesh_area(slab_of(faces, axis, lo_all - 1.0, mid)) < a ? lo : hi) = mid;
+        }
+        return 0.5 * (lo + hi);
+    };
+    struct Piece {
+        const Part* part;
+        double lo, hi;
+    };
+    std::vector<Piece> pieces;
+    double cum = 0.0, at = lo_all;
+    for (const SplitItem& it : items) {
+        const double sz = it.floating ? it.size * scale : it.size;
+        if (sz <= 0.0 || cum >= total * (1.0 - 1e-12)) {
+            cum += sz;
+            continue;
+        }
+        cum += sz;
+        const double next = cut_at(std::min(cum, total));
+        pieces.push_back(Piece{it.part, at, next});
+        at = next;
+    }
+    int index = 0;
+    const int count = int(pieces.size());
+    for (const Piece& p : pieces) {
+        if (d.aborted_) break;
+        Shape c = d.child_of(cur);
+        c.split_index = index++;
+        c.split_total = count;
+        // The piece's scope: the slab of the parent's scope between the cuts.
+        const double lo = p.lo - b.min[axis] + 0.0, hi = p.hi - b.min[axis];
+        vec3 shift(0.0);
+        shift[axis] = p.lo;
+        c.origin = cur.origin + cur.rot * shift;
+        c.size[axis] = std::max(0.0, hi - lo);
+        PolyMesh piece = slab_of(faces, axis, p.lo, p.hi);
+        for (Face& fc : piece.faces) {
+            for (vec3& q : fc.outer) q[axis] -= p.lo;
+            for (auto& h : fc.holes)
+                for (vec3& q : h) q[axis] -= p.lo;
+        }
+        c.geom = make_poly(std::move(piece));
+        if (adjust && !c.geom->empty()) {
+            const vec3 keep = c.size;
+            fit_scope_to_geometry(c);
+            if (c.size[axis] <= 1e-12) c.size[axis] = keep[axis];
+        }
+        if (p.part) d.run_part(st, p.part->seq, c, f, depth);
     }
     return true;
 }

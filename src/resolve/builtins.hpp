@@ -13,6 +13,9 @@ enum class Op : int {
     Offset, Setback, InnerRectangle, ShapeL, ShapeU, ShapeO, RoofGable, RoofHip, RoofShed,
     RoofPyramid, Color, Set, Texture, PrimitiveCube, PrimitiveQuad, PrimitiveCylinder,
     PrimitiveSphere, PrimitiveCone, PrimitiveDisk, ReverseNormals, Footprint, Envelope,
+    // polygon operations (ops_polygon.cpp) and geometry clean-up (ops_cleanup.cpp)
+    SetbackPerEdge, SetbackToArea, SplitAndSetbackPerimeter, SplitArea, Convexify, DeleteHoles,
+    CleanupGeometry, Rectify, ReduceGeometry, ResetGeometry, Modify,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
     // accepted, no geometric effect

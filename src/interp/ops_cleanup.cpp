@@ -1,0 +1,138 @@
+// Geometry clean-up and reshaping: convexify, deleteHoles, cleanupGeometry,
+// rectify, reduceGeometry, resetGeometry, and modify (not supported yet).
+#include "interp/ops.hpp"
+
+#include "geometry/cleanup.hpp"
+#include "geometry/polygon.hpp"
+#include "geometry/uv.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace proclod::interp {
+
+using namespace ast;
+
+namespace {
+
+/// The shape's polygons to reshape, or false (with nothing changed) for an
+/// asset or no geometry: assets stay as inserted.
+bool polygons(const Shape& cur, PolyMesh& out) {
+    if (!cur.geom || cur.geom->asset || cur.geom->poly.faces.empty()) return false;
+    out = cur.geom->poly;
+    return true;
+}
+
+/// Sets the reshaped polygons; the scope keeps its orientation and fits them.
+void set_polygons(Shape& cur, PolyMesh m, std::vector<std::uint8_t> classes = {}) {
+    auto g = std::make_shared<Geometry>();
+    g->poly = std::move(m);
+    if (classes.size() == g->poly.faces.size()) g->face_class = std::move(classes);
+    cur.geom = g;
+    fit_scope_to_geometry(cur);
+}
+
+}  // namespace
+
+bool ops::convexify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    double max_len = 1e300;
+    if (!st.args.empty()) {
+        if (!finite_arg(d, st, 0, cur, f, max_len)) return false;
+        max_len = std::max(max_len, 0.0);
+    }
+    PolyMesh m;
+    if (!polygons(cur, m)) return false;
+    PolyMesh out;
+    std::vector<std::uint8_t> classes;
+    const auto& fc = cur.geom->face_class;
+    for (std::size_t i = 0; i < m.faces.size(); ++i) {
+        std::vector<Face> pieces = geometry::convex_pieces(m.faces[i], max_len);
+        for (Face& p : pieces) {
+            out.faces.push_back(std::move(p));
+            if (!fc.empty()) classes.push_back(fc[i]);
+        }
+    }
+    if (!d.shape_vertices_ok(geometry::vertex_count(out), st.loc, "convexify")) return false;
+    set_polygons(cur, std::move(out), std::move(classes));
+    return false;
+}
+
+bool ops::delete_holes(Deriver&, const Stmt&, Shape& cur, const Frame&, int) {
+    PolyMesh m;
+    if (!polygons(cur, m)) return false;
+    bool any = false;
+    for (Face& fc : m.faces) {
+        if (fc.holes.empty()) continue;
+        any = true;
+        fc.holes.clear();
+        // Each set lists the outer loop's coordinates first: keep those.
+        for (auto& set : fc.uvs)
+            if (!set.empty()) set.resize(fc.outer.size());
+    }
+    if (!any) return false;
+    auto g = std::make_shared<Geometry>(*cur.geom);
+    g->poly = std::move(m);
+    cur.geom = g;  // the outer loops are unchanged: so is the scope
+    return false;
+}
+
+bool ops::cleanup_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const std::string what = d.eval(*st.args[0], cur, f).as_string();
+    double tol = 0.0;
+    if (!finite_arg(d, st, 1, cur, f, tol)) return false;
+    if (what != "vertices" && what != "edges" && what != "faces" && what != "all") {
+        d.shared_.diags.error(st.args[0]->loc,
+                              "cleanupGeometry components must be vertices, edges, faces or all, got '" + what + "'");
+        return false;
+    }
+    tol = std::clamp(tol, 0.0, 1.0);
+    PolyMesh m;
+    if (!polygons(cur, m)) return false;
+    // Tolerance 0: exact matches only; 1: 1 m, 10 degrees, 1 m2 (linear between).
+    const double dist = tol * 1.0, angle = glm::radians(10.0 * tol), area = tol * 1.0;
+    geometry::merge_vertices(m, dist);
+    if (what == "vertices" || what == "all") geometry::remove_collinear(m, angle);
+    if (what == "faces" || what == "all") geometry::remove_duplicate_faces(m, area, dist);
+    if (what == "edges" || what == "all") geometry::merge_coplanar(m, angle, dist);
+    // Faces were merged or dropped: the inside / border marks no longer apply.
+    set_polygons(cur, std::move(m));
+    return false;
+}
+
+bool ops::rectify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    double angle = 0.0;
+    if (!finite_arg(d, st, 0, cur, f, angle)) return false;
+    angle = std::clamp(angle, 0.0, 45.0);
+    PolyMesh m;
+    if (!polygons(cur, m)) return false;
+    geometry::rectify(m, glm::radians(angle));
+    set_polygons(cur, std::move(m), cur.geom->face_class);
+    return false;
+}
+
+bool ops::reduce_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    double t = 0.0;
+    if (!finite_arg(d, st, 0, cur, f, t)) return false;
+    PolyMesh m;
+    if (!polygons(cur, m)) return false;
+    geometry::reduce_vertices(m, std::clamp(t, 0.0, 1.0));
+    set_polygons(cur, std::move(m), cur.geom->face_class);
+    return false;
+}
+
+bool ops::reset_geometry(Deriver& d, const Stmt&, Shape& cur, const Frame&, int) {
+    // The initial shape's geometry, scope (and pivot); attributes, material
+    // and everything else the shape carries stay.
+    cur.geom = d.initial_.geom;
+    cur.origin = d.initial_.origin;
+    cur.rot = d.initial_.rot;
+    cur.size = d.initial_.size;
+    return false;
+}
+
+// The resolver's row says, at every use, that modify is not supported
+// (recomposing edited components into the shape is not implemented): the
+// shape is kept as it is.
+bool ops::modify(Deriver&, const Stmt&, Shape&, const Frame&, int) { return false; }
+
+}  // namespace proclod::interp
