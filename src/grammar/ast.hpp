@@ -126,7 +126,12 @@ using Seq = std::vector<Stmt>;
 struct Part {
     SourceLoc loc;
     ExprPtr key;            ///< split size / comp selector / setback selector
+    /// `length : depth : seq` (splitAndSetbackPerimeter): the section's depth.
+    ExprPtr depth;
     bool merge = false;     ///< written with '=' (comp merge form)
+    /// In the operation's second block, `op(...) { ... } { remainder : seq }`
+    /// (splitAndSetbackPerimeter); these parts follow the first block's in Stmt::parts.
+    bool second_block = false;
     Seq seq;
     bool group = false;
     bool group_repeat = false;  ///< the group was followed by '*'

@@ -515,6 +515,20 @@ private:
             }
             expect_closing(Tok::RBrace, "'}' closing the operation block", open);
             if (accept(Tok::Star)) s.repeat = true;
+            // A second block: splitAndSetbackPerimeter(...) { ... } { remainder : ... }.
+            if (at(Tok::LBrace)) {
+                const Token& open2 = take();
+                std::vector<Part> more;
+                {
+                    Nest nest(*this, open2.loc);
+                    more = parse_parts();
+                }
+                expect_closing(Tok::RBrace, "'}' closing the operation's second block", open2);
+                for (Part& p : more) {
+                    p.second_block = true;
+                    s.parts.push_back(std::move(p));
+                }
+            }
         }
         if (at(Tok::Dot)) {
             take();
@@ -581,9 +595,31 @@ private:
             part.merge = true;
         } else {
             expect(Tok::Colon, "':' after the split size or component selector");
+            if (at_part_depth()) {
+                part.depth = parse_expr();
+                expect(Tok::Colon, "':' after the section's setback depth");
+            }
         }
         part.seq = parse_seq();
         return part;
+    }
+
+    /// After `length :`, whether a depth and a second ':' follow
+    /// (`length : depth : seq`): a ':' before the part ends, outside
+    /// brackets, where the part's sequence does not start a case or
+    /// stochastic chain (whose branches have colons of their own).
+    bool at_part_depth() const {
+        if (at_ident("case") || at_stochastic() || at(Tok::LBracket)) return false;
+        int depth = 0;
+        for (std::size_t i = p_; i < t_.size(); ++i) {
+            const Tok k = t_[i].kind;
+            if (k == Tok::LParen || k == Tok::LBracket || k == Tok::LBrace) ++depth;
+            else if (k == Tok::RParen || k == Tok::RBracket || k == Tok::RBrace) {
+                if (--depth < 0) return false;
+            } else if (depth == 0 && (k == Tok::Pipe || k == Tok::End || k == Tok::Arrow)) return false;
+            else if (depth == 0 && k == Tok::Colon) return true;
+        }
+        return false;
     }
 
     std::vector<ExprPtr> parse_args() {

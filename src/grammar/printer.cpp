@@ -169,11 +169,22 @@ public:
             }
             if (s.has_parens) out_ << '(' << args(s.args) << ')';
             if (s.has_block) {
+                // Parts of a second block (splitAndSetbackPerimeter) follow the first's.
+                std::size_t split = 0;
+                while (split < s.parts.size() && !s.parts[split].second_block) ++split;
+                std::vector<const Part*> first, second;
+                for (std::size_t i = 0; i < s.parts.size(); ++i) (i < split ? first : second).push_back(&s.parts[i]);
                 out_ << " {";
-                parts(s.parts, indent + 1);
+                parts(first, indent + 1);
                 newline(indent);
                 out_ << '}';
                 if (s.repeat) out_ << '*';
+                if (!second.empty()) {
+                    out_ << " {";
+                    parts(second, indent + 1);
+                    newline(indent);
+                    out_ << '}';
+                }
             }
             if (s.dot) out_ << '.';
             return;
@@ -181,10 +192,16 @@ public:
     }
 
     void parts(const std::vector<Part>& ps, int indent) {
+        std::vector<const Part*> all;
+        for (const Part& p : ps) all.push_back(&p);
+        parts(all, indent);
+    }
+
+    void parts(const std::vector<const Part*>& ps, int indent) {
         for (std::size_t i = 0; i < ps.size(); ++i) {
             newline(indent);
             out_ << (i ? "| " : "  ");
-            const Part& p = ps[i];
+            const Part& p = *ps[i];
             if (p.group) {
                 out_ << '{';
                 parts(p.parts, indent + 1);
@@ -195,6 +212,7 @@ public:
                 seq(p.seq, indent + 1);
             } else {
                 out_ << expr(*p.key) << (p.merge ? " = " : " : ");
+                if (p.depth) out_ << expr(*p.depth) << " : ";
                 seq(p.seq, indent + 1);
             }
         }
@@ -325,8 +343,11 @@ bool same_parts(const std::vector<Part>& a, const std::vector<Part>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i) {
         const Part &x = a[i], &y = b[i];
-        if (x.group != y.group || x.group_repeat != y.group_repeat || x.merge != y.merge) return false;
-        if (!same(x.key.get(), y.key.get()) || !same(x.seq, y.seq) || !same_parts(x.parts, y.parts))
+        if (x.group != y.group || x.group_repeat != y.group_repeat || x.merge != y.merge ||
+            x.second_block != y.second_block)
+            return false;
+        if (!same(x.key.get(), y.key.get()) || !same(x.depth.get(), y.depth.get()) || !same(x.seq, y.seq) ||
+            !same_parts(x.parts, y.parts))
             return false;
     }
     return true;

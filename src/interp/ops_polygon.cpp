@@ -2,6 +2,7 @@
 // setbackToArea, innerRectangle and shapeL / shapeU / shapeO,
 // reverseNormals; footprint and envelope (not supported yet).
 #include "interp/ops.hpp"
+#include "interp/polygon_faces.hpp"
 
 #include "geometry/boolean2d.hpp"
 #include "geometry/polygon.hpp"
@@ -58,15 +59,6 @@ bool ops::extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
 
 namespace {
 
-/// A planar face seen in its own plane: origin, axes (ex along the first
-/// edge, ey = n x ex) and the 2D polygon (outer counter-clockwise, holes
-/// clockwise, as the face's loops are seen from its normal side).
-struct FacePlane {
-    vec3 o{0.0}, ex{1, 0, 0}, ey{0, 1, 0}, n{0, 0, 1};
-    geometry::Polygon poly;
-    std::size_t face = 0;  ///< index in the shape's faces
-};
-
 bool face_plane(const Face& fc, std::size_t index, FacePlane& fp) {
     if (fc.outer.size() < 3) return false;
     vec3 n = geometry::normal(fc.outer);
@@ -101,6 +93,8 @@ std::vector<vec3> lift_loop(const FacePlane& fp, const geometry::Loop& l) {
     return r;
 }
 
+}  // namespace
+
 /// A 2D polygon of fp's plane as a face, with the texture coordinates of
 /// `src` (the face it lies in).
 Face lift(const FacePlane& fp, const geometry::Polygon& p, const Face& src) {
@@ -123,15 +117,6 @@ std::vector<FacePlane> face_planes(const Shape& s, PolyMesh& faces) {
     }
     return out;
 }
-
-/// An edge of a face, in face-edge order (each face's outer loop, then its
-/// holes): the order of setback's distance arrays and of comp(fe).
-struct FaceEdge {
-    std::size_t plane = 0;  ///< index in the FacePlane list
-    vec2 a, b;              ///< in the plane
-    vec3 a3, b3;            ///< in the scope frame
-    vec3 out_scope;         ///< outward normal in the face plane, scope frame
-};
 
 std::vector<FaceEdge> face_edges(const std::vector<FacePlane>& planes) {
     std::vector<FaceEdge> out;
@@ -157,6 +142,8 @@ std::vector<FaceEdge> face_edges(const std::vector<FacePlane>& planes) {
     }
     return out;
 }
+
+namespace {
 
 /// A setback selector, evaluated once per operation.
 struct EdgeSelector {
@@ -722,10 +709,6 @@ bool ops::shape_u(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
 bool ops::shape_o(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
     return shape_luo(d, st, cur, f, depth, {"front", "right", "back", "left"});
 }
-
-// ---- splitAndSetbackPerimeter --------------------------------------------------------
-
-bool ops::split_and_setback_perimeter(Deriver&, const Stmt&, Shape&, const Frame&, int) { return true; }
 
 // ---- reverseNormals ----------------------------------------------------------------
 

@@ -6,7 +6,9 @@
 // A. Ulmer, L. Van Gool, "Procedural Modeling of Buildings", ACM SIGGRAPH
 // 2006 (sections 3-5), as CityEngine's CGA defines them today.
 #include "interp/ops.hpp"
+#include "interp/polygon_faces.hpp"
 
+#include "geometry/boolean2d.hpp"
 #include "geometry/polygon.hpp"
 #include "geometry/uv.hpp"
 
@@ -55,6 +57,7 @@ struct SplitPlanner {
     std::vector<Entry> entries(const std::vector<Part>& parts) {
         std::vector<Entry> out;
         for (const Part& p : parts) {
+            if (p.second_block) continue;  // splitAndSetbackPerimeter's { remainder : ... }
             if (p.group) {
                 if (p.group_repeat) {
                     out.push_back(Entry{nullptr, &p, 0.0, false});
@@ -364,6 +367,211 @@ bool ops::split_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int
             if (c.size[axis] <= 1e-12) c.size[axis] = keep[axis];
         }
         if (p.part) d.run_part(st, p.part->seq, c, f, depth);
+    }
+    return true;
+}
+
+// ---- splitAndSetbackPerimeter -----------------------------------------------------------
+
+/// splitAndSetbackPerimeter(offset [, firstEdge, mask]) { length : depth : ... }[*] { remainder : ... }:
+/// the selected edges, from firstEdge on in face-edge order, make a chain;
+/// the split pattern (split's sizes, ' relative to the chain's length, and
+/// repeats) runs along it from `offset`, wrapping round; each section of the
+/// chain is set back by its depth (evaluated per section, with split.index)
+/// like a setback of the edge pieces it covers: mitred where it turns a
+/// corner, cut square where sections meet, and where sections overlap the
+/// deeper one keeps the overlap. A section is one shape; the remainder is
+/// the second block's.
+bool ops::split_and_setback_perimeter(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
+    PolyMesh faces;
+    std::vector<FacePlane> planes = face_planes(cur, faces);
+    std::vector<FaceEdge> edges = face_edges(planes);
+    const std::size_t ne = edges.size();
+    if (ne == 0) return true;
+    // The chain: selected edges from firstEdge on, wrapping round.
+    long long first = 0;
+    if (st.args.size() > 1) {
+        double x = 0.0;
+        if (!finite_arg(d, st, 1, cur, f, x)) return true;
+        const long long n = (long long)ne;
+        first = std::fabs(x) < 9e18 ? ((((long long)std::floor(x)) % n) + n) % n : 0;
+    }
+    std::vector<char> selected(ne, 1);
+    if (st.args.size() > 2) {
+        const Value m = d.eval(*st.args[2], cur, f);
+        // Missing entries are not selected.
+        const Array& a = m.as_array();
+        for (std::size_t k = 0; k < ne; ++k) selected[k] = k < a.size() && a[k].as_bool();
+    }
+    std::vector<std::size_t> chain;
+    std::vector<double> start;  // chain position of each chain edge's start
+    double L = 0.0;
+    for (std::size_t k = 0; k < ne; ++k) {
+        const std::size_t e = (std::size_t(first) + k) % ne;
+        if (!selected[e]) continue;
+        const double len = glm::length(edges[e].b - edges[e].a);
+        if (len <= 0.0) continue;
+        chain.push_back(e);
+        start.push_back(L);
+        L += len;
+    }
+    double offset = 0.0;
+    {
+        const double x = size_arg(d, *st.args[0], cur, f, L);
+        if (!std::isfinite(x)) {
+            d.shared_.diags.error(st.args[0]->loc, "argument 1 of '" + st.name + "' is not a finite number");
+            return true;
+        }
+        offset = L > 0.0 ? std::fmod(std::fmod(x, L) + L, L) : 0.0;
+    }
+    // The sections along the chain (split's plan over the chain's length).
+    const std::uint64_t max_shapes = d.shared_.options.limits.max_shapes;
+    SplitPlanner planner{d, cur, f, L, double(max_shapes)};
+    std::vector<SplitItem> items = planner.plan(st.parts, st.repeat, L);
+    if (planner.over) {
+        d.shared_.diags.error(st.loc, "splitAndSetbackPerimeter makes more sections than --max-shapes (" +
+                                          std::to_string(max_shapes) + ") allows");
+        d.aborted_ = true;
+        return true;
+    }
+    double fixed = 0.0, floating = 0.0;
+    for (const SplitItem& it : items) (it.floating ? floating : fixed) += it.size;
+    const double scale = floating > 0 ? std::max(0.0, L - fixed) / floating : 1.0;
+    struct Section {
+        const Part* part;
+        double lo, hi;  // pattern positions (from offset)
+        double depth = 0.0;
+        Shape shape;
+    };
+    std::vector<Section> sections;
+    double pos = 0.0;
+    for (const SplitItem& it : items) {
+        const double sz = it.floating ? it.size * scale : it.size;
+        const double lo = pos, hi = std::min(pos + sz, L);
+        pos += sz;
+        if (hi - lo <= 1e-9 || lo >= L - 1e-9) continue;
+        sections.push_back(Section{it.part, lo, hi, 0.0, Shape{}});
+    }
+    // Each section's depth, evaluated on its own shape (split.index set).
+    for (std::size_t k = 0; k < sections.size(); ++k) {
+        Section& s = sections[k];
+        s.shape = d.child_of(cur);
+        s.shape.split_index = int(k);
+        s.shape.split_total = int(sections.size());
+        if (!s.part || !s.part->depth) continue;
+        const double x = d.eval_float(*s.part->depth, s.shape, f);
+        if (!std::isfinite(x)) {
+            d.shared_.diags.error(s.part->depth->loc, "the setback depth of '" + st.name + "' is not a finite number");
+            return true;
+        }
+        s.depth = std::clamp(x, 0.0, kMaxCoordinate);
+    }
+    // Chain position -> section (pattern position = chain position - offset, wrapped).
+    auto section_at = [&](double chain_pos) -> int {
+        const double p = std::fmod(chain_pos - offset + 2.0 * L, L);
+        auto it = std::upper_bound(sections.begin(), sections.end(), p, [](double v, const Section& s) { return v < s.lo; });
+        if (it == sections.begin()) return -1;
+        --it;
+        return p < it->hi ? int(it - sections.begin()) : -1;
+    };
+    // Cuts: every section boundary, as chain positions.
+    std::vector<double> cuts;
+    for (const Section& s : sections) {
+        cuts.push_back(std::fmod(s.lo + offset, L));
+        cuts.push_back(std::fmod(s.hi + offset, L));
+    }
+    std::sort(cuts.begin(), cuts.end());
+    // Refined loops: each chain edge split at the cuts inside it, each piece
+    // with its section. Per plane, the refined polygon and its edges' sections.
+    std::vector<int> chain_of(ne, -1);
+    for (std::size_t c = 0; c < chain.size(); ++c) chain_of[chain[c]] = int(c);
+    std::vector<geometry::Polygon> refined(planes.size());
+    std::vector<std::vector<int>> piece_section(planes.size());
+    std::vector<std::vector<double>> piece_depth(planes.size());
+    {
+        std::size_t e = 0;
+        for (std::size_t q = 0; q < planes.size(); ++q) {
+            auto do_loop = [&](const geometry::Loop& loop, geometry::Loop& out) {
+                for (std::size_t i = 0; i < loop.size(); ++i, ++e) {
+                    const int c = chain_of[e];
+                    const vec2 a = loop[i], b = loop[(i + 1) % loop.size()];
+                    std::vector<double> ts{0.0};
+                    if (c >= 0) {
+                        const double c0 = start[std::size_t(c)], len = glm::length(b - a);
+                        for (double x : cuts) {
+                            // A cut may also sit a whole chain length further (wrapped).
+                            for (double y : {x, x + L})
+                                if (y > c0 + 1e-9 && y < c0 + len - 1e-9) ts.push_back((y - c0) / len);
+                        }
+                        std::sort(ts.begin(), ts.end());
+                    }
+                    ts.push_back(1.0);
+                    for (std::size_t j = 0; j + 1 < ts.size(); ++j) {
+                        out.push_back(a + (b - a) * ts[j]);
+                        int sec = -1;
+                        if (c >= 0) {
+                            const double mid = start[std::size_t(c)] + 0.5 * (ts[j] + ts[j + 1]) * glm::length(b - a);
+                            sec = section_at(mid);
+                        }
+                        piece_section[q].push_back(sec);
+                        piece_depth[q].push_back(sec >= 0 ? sections[std::size_t(sec)].depth : 0.0);
+                    }
+                }
+            };
+            do_loop(planes[q].poly.outer, refined[q].outer);
+            for (const auto& h : planes[q].poly.holes) {
+                refined[q].holes.emplace_back();
+                do_loop(h, refined[q].holes.back());
+            }
+        }
+    }
+    // The setback of the refined pieces, and each section's strips.
+    std::vector<std::vector<Face>> section_faces(sections.size());
+    std::vector<Face> rest;
+    for (std::size_t q = 0; q < planes.size(); ++q) {
+        std::vector<char> want(piece_section[q].size());
+        for (std::size_t k = 0; k < want.size(); ++k) want[k] = piece_section[q][k] >= 0 && piece_depth[q][k] > 0.0;
+        geometry::EdgeInset r = geometry::inset_edges(refined[q], piece_depth[q], want);
+        std::vector<std::vector<geometry::Polygon>> by_section(sections.size());
+        for (std::size_t k = 0; k < r.strips.size(); ++k)
+            if (piece_section[q][k] >= 0)
+                for (auto& p : r.strips[k]) by_section[std::size_t(piece_section[q][k])].push_back(std::move(p));
+        const Face& src = faces.faces[planes[q].face];
+        for (std::size_t s = 0; s < sections.size(); ++s) {
+            if (by_section[s].empty()) continue;
+            for (const geometry::Polygon& p : geometry::boolean(by_section[s], {}, geometry::BoolOp::Union))
+                section_faces[s].push_back(lift(planes[q], p, src));
+        }
+        for (const geometry::Polygon& p : r.remainder) rest.push_back(lift(planes[q], p, src));
+    }
+    auto run_on = [&](Shape& c, std::vector<Face> fs, const Part& part) {
+        PolyMesh pm;
+        pm.faces = std::move(fs);
+        c.geom = make_poly(std::move(pm));
+        fit_scope_to_geometry(c);
+        d.run_part(st, part.seq, c, f, depth);
+    };
+    for (std::size_t s = 0; s < sections.size() && !d.aborted_; ++s) {
+        if (!sections[s].part || section_faces[s].empty()) continue;
+        run_on(sections[s].shape, std::move(section_faces[s]), *sections[s].part);
+    }
+    for (const Part& part : st.parts) {
+        if (!part.second_block || d.aborted_) continue;
+        if (!part.key || d.eval(*part.key, cur, f).as_string() != "remainder") {
+            d.shared_.diags.warning(part.loc, "the second block of '" + st.name + "' takes only 'remainder'");
+            continue;
+        }
+        for (const Face& fc : rest) {
+            if (d.aborted_) break;
+            if (geometry::area(fc) < 1e-9) continue;
+            if (part.merge) {
+                Shape c = d.child_of(cur);
+                run_on(c, rest, part);
+                break;
+            }
+            Shape c = d.child_of(cur);
+            run_on(c, {fc}, part);
+        }
     }
     return true;
 }

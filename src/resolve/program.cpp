@@ -521,7 +521,8 @@ private:
             if (s.has_block && !info.block) d_.error(s.loc, "operation '" + s.name + "' takes no { } block");
             // Keywords are bare arguments (split(x)), each operation its own.
             for (auto& a : s.args) resolve_expr(*a, sc, info.keywords);
-            for (Part& part : s.parts) resolve_part(part, sc, info.op == builtins::Op::Split);
+            for (Part& part : s.parts)
+                resolve_part(part, sc, info.op == builtins::Op::Split || info.op == builtins::Op::SplitArea);
             // A Focus label becomes a tag: give it a name id before derivation.
             if (info.op == builtins::Op::Focus && arity == 2 && s.args[1]->kind == ExprKind::String)
                 p_.intern_name(s.args[1]->text);
@@ -574,6 +575,7 @@ private:
     void resolve_part(Part& part, const Scope& sc, bool is_split) {
         // Split sizes are expressions; comp/setback selectors are keywords.
         if (part.key) resolve_expr(*part.key, sc, is_split ? std::string_view() : builtins::kAnyKeyword);
+        if (part.depth) resolve_expr(*part.depth, sc);
         resolve_seq(part.seq, sc);
         for (Part& p : part.parts) resolve_part(p, sc, is_split);
     }

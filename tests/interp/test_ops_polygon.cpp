@@ -4,6 +4,7 @@
 // clean-up operations (convexify, deleteHoles, cleanupGeometry, rectify,
 // reduceGeometry, resetGeometry).
 #include "test_support.hpp"
+#include "grammar/parser.hpp"
 
 #include <gtest/gtest.h>
 
@@ -328,6 +329,52 @@ TEST(SplitArea, NoAdjustKeepsTheSlabScope) {
     EXPECT_EQ(leaves_named(r.model, "Slab").size(), 1u);
     auto a = run("Lot --> splitArea(x) { '0.7 : G | '0.3 : Y }\n" + rules, {tri});
     EXPECT_EQ(leaves_named(a.model, "Fitted").size(), 1u);
+}
+
+// ---- splitAndSetbackPerimeter ---------------------------------------------------------
+
+TEST(SplitAndSetbackPerimeter, SectionsAlongThePerimeter) {
+    // Perimeter 100 of 20 x 30: the front edge (0-20) by 2, the right edge
+    // (20-50) by 3, mitred at their corner (17, 2): A = (20 + 17) / 2 * 2 = 37,
+    // B = (30 + 28) / 2 * 3 = 87; the rest stays.
+    auto r = run("Lot --> splitAndSetbackPerimeter(0) { 20 : 2 : A | 30 : 3 : B } { remainder : R }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_NEAR(total_area(r.model, "A"), 37.0, 1e-3);
+    EXPECT_NEAR(total_area(r.model, "B"), 87.0, 1e-3);
+    EXPECT_NEAR(total_area(r.model, "R"), 600.0 - 124.0, 1e-3);
+    // A section inside an edge is cut square: offset 5, 10 long, 2 deep.
+    auto s = run("Lot --> splitAndSetbackPerimeter(5) { 10 : 2 : A } { remainder : R }");
+    EXPECT_NEAR(total_area(s.model, "A"), 20.0, 1e-3);
+    const Box3 a = leaf_box(s.model, *leaves_named(s.model, "A").at(0));
+    EXPECT_NEAR(a.min.x, 5.0, 1e-4);
+    EXPECT_NEAR(a.size().x, 10.0, 1e-4);
+    EXPECT_NEAR(total_area(s.model, "R"), 580.0, 1e-3);
+}
+
+TEST(SplitAndSetbackPerimeter, RepeatAndRelativeLengths) {
+    // ~25 repeated: four sections round the perimeter, each 1 deep: the
+    // strips of a 1 m setback of every edge, 600 - 18 x 28 = 96.
+    auto r = run("Lot --> splitAndSetbackPerimeter(0) { ~25 : 1 : A }* { remainder : R }");
+    EXPECT_EQ(leaves_named(r.model, "A").size(), 4u);
+    EXPECT_NEAR(total_area(r.model, "A"), 96.0, 1e-3);
+    EXPECT_NEAR(total_area(r.model, "R"), 504.0, 1e-3);
+    // From '0.1 of 100, '0.2 long: 10..20 on the front edge, 0..10 up the right one.
+    auto q = run("Lot --> splitAndSetbackPerimeter('0.1) { '0.2 : 1 : A } { remainder : R }");
+    EXPECT_EQ(leaves_named(q.model, "A").size(), 1u);
+    // Cut square at both ends, mitred at the corner (19, 1): 9.5 + 9.5.
+    EXPECT_NEAR(total_area(q.model, "A"), 19.0, 1e-3);
+}
+
+TEST(SplitAndSetbackPerimeter, PrintsBackAsWritten) {
+    Diagnostics d;
+    auto f = parse_source("Lot --> splitAndSetbackPerimeter(0) { 20 : 2 : A | ~1 : 0 : NIL }* { remainder : R }\n",
+                          "p.cga", d);
+    ASSERT_EQ(d.error_count(), 0);
+    const std::string text = print_file(*f);
+    EXPECT_NE(text.find("20 : 2 : A"), std::string::npos) << text;
+    EXPECT_NE(text.find("}* {"), std::string::npos) << text;
+    auto again = parse_source(text, "again.cga", d);
+    EXPECT_TRUE(same_ast(*f, *again)) << text;
 }
 
 // ---- clean-up ----------------------------------------------------------------------
