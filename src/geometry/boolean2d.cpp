@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace proclod::geometry {
 
@@ -120,7 +121,9 @@ vec2 corner(const InsetEdge& e, const InsetEdge& o, vec2 v, bool o_before) {
     const vec2 perp = v + e.n * e.d;
     // Turn at v: left (convex for the inward side) when > 0.
     const double turn = o_before ? cross2(o.u, e.u) : cross2(e.u, o.u);
-    if (std::fabs(turn) < 0.1) return perp;  // nearly straight: the lines meet far away
+    // Nearly straight on: the lines meet far away (a hairpin, nearly turning
+    // back, keeps its mitre: the strip then ends on the bisector).
+    if (std::fabs(turn) < 0.1 && glm::dot(e.u, o.u) > 0.0) return perp;
     const double dov = std::max(o.d, 0.0);
     if (dov <= 0.0 && turn < 0.0) return perp;
     // Solve dot(x, e.n) = e.d, dot(x, o.n) = dov (x relative to v).
@@ -177,6 +180,29 @@ bool enters(const Loop& c, vec2 p, vec2 q, double eps) {
             return true;
     }
     return false;
+}
+
+/// Whether two convex loops overlap by more than touching (separating axes).
+bool convex_overlap(const Loop& a, const Loop& b, double eps) {
+    for (const Loop* l : {&a, &b}) {
+        for (std::size_t i = 0; i < l->size(); ++i) {
+            const vec2 e = (*l)[(i + 1) % l->size()] - (*l)[i];
+            const double len = glm::length(e);
+            if (len <= 0.0) continue;
+            const vec2 n(-e.y / len, e.x / len);
+            double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+            for (const vec2& p : a) {
+                amin = std::min(amin, glm::dot(p, n));
+                amax = std::max(amax, glm::dot(p, n));
+            }
+            for (const vec2& p : b) {
+                bmin = std::min(bmin, glm::dot(p, n));
+                bmax = std::max(bmax, glm::dot(p, n));
+            }
+            if (amax <= bmin + eps || bmax <= amin + eps) return false;
+        }
+    }
+    return true;
 }
 
 struct Bounds2 {
@@ -239,6 +265,58 @@ struct EdgeGrid {
     }
 };
 
+/// The polygon cut into tiles by a quadtree, so that a strip is clipped to
+/// the few tiles near it rather than to the whole polygon (lots with many
+/// corners: the cost is O(n log n) once, then small per strip).
+struct TileTree {
+    struct Node {
+        Bounds2 box;
+        std::vector<Polygon> piece;
+        int child[4] = {-1, -1, -1, -1};
+    };
+    std::vector<Node> nodes;
+
+    static std::size_t vertices(const std::vector<Polygon>& ps) {
+        std::size_t n = 0;
+        for (const Polygon& p : ps) {
+            n += p.outer.size();
+            for (const Loop& h : p.holes) n += h.size();
+        }
+        return n;
+    }
+    TileTree(const Polygon& p, const Bounds2& box) { build({p}, box, 0); }
+    int build(std::vector<Polygon> piece, const Bounds2& box, int depth) {
+        const int id = int(nodes.size());
+        nodes.push_back(Node{box, {}, {-1, -1, -1, -1}});
+        if (vertices(piece) <= 256 || depth >= 10) {
+            nodes[std::size_t(id)].piece = std::move(piece);
+            return id;
+        }
+        const vec2 mid = 0.5 * (box.lo + box.hi);
+        for (int q = 0; q < 4; ++q) {
+            Bounds2 b;
+            b.lo = vec2(q & 1 ? mid.x : box.lo.x, q & 2 ? mid.y : box.lo.y);
+            b.hi = vec2(q & 1 ? box.hi.x : mid.x, q & 2 ? box.hi.y : mid.y);
+            std::vector<Polygon> sub = boolean(piece, {rectangle(b.lo, b.hi)}, BoolOp::Intersection);
+            const int c = sub.empty() ? -1 : build(std::move(sub), b, depth + 1);
+            nodes[std::size_t(id)].child[q] = c;
+        }
+        return id;
+    }
+    /// The tiles' pieces that the box touches.
+    void near(const Bounds2& q, std::vector<Polygon>& out, int id = 0) const {
+        const Node& n = nodes[std::size_t(id)];
+        if (!(n.box.lo.x <= q.hi.x && q.lo.x <= n.box.hi.x && n.box.lo.y <= q.hi.y && q.lo.y <= n.box.hi.y)) return;
+        bool leaf = true;
+        for (int c : n.child)
+            if (c >= 0) {
+                leaf = false;
+                near(q, out, c);
+            }
+        if (leaf) out.insert(out.end(), n.piece.begin(), n.piece.end());
+    }
+};
+
 /// The loops of p with the outer counter-clockwise and holes clockwise, as edges.
 std::vector<InsetEdge> inset_edge_list(const Polygon& p, const std::vector<double>& dist, Bounds2& box) {
     std::vector<InsetEdge> edges;
@@ -280,6 +358,23 @@ std::vector<Loop> all_strip_shapes(const std::vector<InsetEdge>& edges) {
     return shapes;
 }
 
+/// The union of paths [lo, hi) (non-zero), as paths: halves first, so that
+/// the contours Clipper joins grow with the group, not with every shape
+/// (a union of thousands of touching strips in one pass is quadratic).
+ClipperLib::Paths union_paths(const ClipperLib::Paths& in, std::size_t lo, std::size_t hi) {
+    ClipperLib::Clipper c;
+    if (hi - lo <= 64) {
+        for (std::size_t i = lo; i < hi; ++i) c.AddPath(in[i], ClipperLib::ptSubject, true);
+    } else {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        c.AddPaths(union_paths(in, lo, mid), ClipperLib::ptSubject, true);
+        c.AddPaths(union_paths(in, mid, hi), ClipperLib::ptSubject, true);
+    }
+    ClipperLib::Paths out;
+    c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    return out;
+}
+
 /// polygon minus the union of the shapes (read non-zero: they are counter-clockwise).
 std::vector<Polygon> minus_shapes(const std::vector<Polygon>& subject, const std::vector<Loop>& shapes) {
     ClipperLib::Clipper c;
@@ -291,9 +386,17 @@ std::vector<Polygon> minus_shapes(const std::vector<Polygon>& subject, const std
             if (!ClipperLib::Orientation(path)) std::reverse(path.begin(), path.end());
             clip.push_back(std::move(path));
         }
+    if (clip.size() > 64) clip = union_paths(clip, 0, clip.size());
     c.AddPaths(clip, ClipperLib::ptClip, true);
+    // Paths first, then the polygon tree from them: building the tree while
+    // clipping costs O(outputs^2) when many shapes touch (Clipper's
+    // FixupFirstLefts), the second pass over the few result paths does not.
+    ClipperLib::Paths paths;
+    c.Execute(ClipperLib::ctDifference, paths, ClipperLib::pftEvenOdd, ClipperLib::pftNonZero);
+    ClipperLib::Clipper c2;
+    c2.AddPaths(paths, ClipperLib::ptSubject, true);
     ClipperLib::PolyTree tree;
-    c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftEvenOdd, ClipperLib::pftNonZero);
+    c2.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
     std::vector<Polygon> out;
     collect(&tree, out);
     return out;
@@ -339,6 +442,7 @@ EdgeInset inset_edges(const Polygon& p, const std::vector<double>& dist, const s
     for (std::size_t k = 0; k < edges.size(); ++k)
         if (shapes[k].size() >= 3) { all_box.add(sb[k].lo); all_box.add(sb[k].hi); }
     EdgeGrid shape_grid(shape_boxes, all_box);
+    std::unique_ptr<TileTree> tiles;  // made when a strip of a large polygon needs it
     for (int k : order) {
         const Loop& q = shapes[std::size_t(k)];
         // Clip to the polygon only when one of its edges reaches inside the strip.
@@ -348,7 +452,16 @@ EdgeInset inset_edges(const Polygon& p, const std::vector<double>& dist, const s
             if (enters(q, edges[std::size_t(j)].a, edges[std::size_t(j)].b, eps)) inside = false;
         });
         std::vector<Polygon> strip{Polygon{q, {}}};
-        if (!inside) strip = boolean(strip, whole, BoolOp::Intersection);
+        if (!inside) {
+            if (edges.size() <= 256) {
+                strip = boolean(strip, whole, BoolOp::Intersection);
+            } else {
+                if (!tiles) tiles = std::make_unique<TileTree>(p, box);
+                std::vector<Polygon> local;
+                tiles->near(sb[std::size_t(k)], local);
+                strip = boolean(strip, local, BoolOp::Intersection);
+            }
+        }
         // Strips of higher priority that overlap take their part.
         std::vector<Loop> over;
         const InsetEdge& e = edges[std::size_t(k)];
@@ -358,6 +471,7 @@ EdgeInset inset_edges(const Polygon& p, const std::vector<double>& dist, const s
             // Neighbouring trapezoids share their end line and do not overlap.
             const bool neighbour = j == e.prev || j == e.next;
             if (neighbour && shapes[std::size_t(j)].size() == 4 && q.size() == 4) return;
+            if (!convex_overlap(q, shapes[std::size_t(j)], eps)) return;
             over.push_back(shapes[std::size_t(j)]);
         });
         if (!over.empty()) strip = minus_shapes(strip, over);

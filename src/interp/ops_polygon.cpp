@@ -220,13 +220,16 @@ void emit_setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
     for (std::size_t k = 1; k <= planes.size(); ++k) first[k] = std::max(first[k], first[k - 1]);
     for (std::size_t e = 0; e < edges.size(); ++e) {
         pd[edges[e].plane].push_back(dist[e]);
-        want[edges[e].plane].push_back(owner[e] >= 0 && !st.parts[std::size_t(owner[e])].seq.empty() ? 1 : 0);
+        // A part that deletes its shapes (`all = NIL`) needs no strips.
+        bool made = false;
+        if (owner[e] >= 0) {
+            const Seq& seq = st.parts[std::size_t(owner[e])].seq;
+            made = !seq.empty() && !(seq.size() == 1 && seq[0].kind == StmtKind::Nil);
+        }
+        want[edges[e].plane].push_back(made ? 1 : 0);
     }
-    bool need_rest = false;
-    for (const EdgeSelector& s : sels) need_rest = need_rest || s.kind == EdgeSelector::Remainder;
     std::vector<geometry::EdgeInset> res(planes.size());
     for (std::size_t k = 0; k < planes.size(); ++k) res[k] = geometry::inset_edges(planes[k].poly, pd[k], want[k]);
-    (void)need_rest;
     auto make = [&](std::vector<Face> fs, const Part& part) {
         if (fs.empty()) return;
         Shape c = d.child_of(cur);
