@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace proclod::interp {
 
@@ -178,10 +179,62 @@ std::vector<EdgeSelector> edge_selectors(Deriver& d, const Stmt& st, Shape& cur,
     return out;
 }
 
+/// Whether edge e matches a uv selector (uv.left, uv.right, uv.bottom,
+/// uv.top: its outward normal mapped into texture space, classified by its
+/// larger component; uv.uMin, uv.uMax, uv.vMin, uv.vMax: both ends at the
+/// geometry's extreme coordinate) in set `set`. Edges of faces without that
+/// set match none.
+struct UvEdges {
+    std::vector<char> has;
+    std::vector<vec2> a, b, out;
+    vec2 lo{1e300}, hi{-1e300};
+
+    UvEdges(const PolyMesh& faces, const std::vector<FacePlane>& planes, const std::vector<FaceEdge>& edges, int set) {
+        has.assign(edges.size(), 0);
+        a.resize(edges.size());
+        b.resize(edges.size());
+        out.resize(edges.size());
+        std::vector<std::optional<geometry::AffineUV>> maps(planes.size());
+        for (std::size_t q = 0; q < planes.size(); ++q) {
+            const Face& fc = faces.faces[planes[q].face];
+            maps[q] = geometry::fit_affine_uv(fc, set);
+            if (!maps[q] || !geometry::has_uv_set(fc, set)) continue;
+            for (const vec2& t : fc.uvs[std::size_t(set)]) {
+                lo = glm::min(lo, t);
+                hi = glm::max(hi, t);
+            }
+        }
+        for (std::size_t e = 0; e < edges.size(); ++e) {
+            const auto& m = maps[edges[e].plane];
+            if (!m) continue;
+            has[e] = 1;
+            a[e] = (*m)(edges[e].a3);
+            b[e] = (*m)(edges[e].b3);
+            out[e] = (*m)(edges[e].a3 + edges[e].out_scope) - a[e];
+        }
+    }
+    bool matches(const std::string& sel, std::size_t e) const {
+        if (!has[e]) return false;
+        const double eps = 1e-6 * std::max(1.0, glm::length(hi - lo));
+        if (sel == "uv.uMin") return std::fabs(a[e].x - lo.x) <= eps && std::fabs(b[e].x - lo.x) <= eps;
+        if (sel == "uv.uMax") return std::fabs(a[e].x - hi.x) <= eps && std::fabs(b[e].x - hi.x) <= eps;
+        if (sel == "uv.vMin") return std::fabs(a[e].y - lo.y) <= eps && std::fabs(b[e].y - lo.y) <= eps;
+        if (sel == "uv.vMax") return std::fabs(a[e].y - hi.y) <= eps && std::fabs(b[e].y - hi.y) <= eps;
+        const vec2 o = out[e];
+        if (glm::length(o) <= 0.0) return false;
+        const char* d = std::fabs(o.x) >= std::fabs(o.y) ? (o.x > 0 ? "uv.right" : "uv.left") : (o.y > 0 ? "uv.top" : "uv.bottom");
+        return sel == d;
+    }
+};
+
 /// The part that takes each edge: the first selector that matches it (-1: none).
-std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::vector<FaceEdge>& edges, const Shape& cur) {
+std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::vector<FaceEdge>& edges, const Shape& cur,
+                             const PolyMesh& faces, const std::vector<FacePlane>& planes, int uv_set) {
     std::vector<int> owner(edges.size(), -1);
     const long long n = (long long)edges.size();
+    std::optional<UvEdges> uv;
+    for (const EdgeSelector& s : sels)
+        if (s.kind == EdgeSelector::Name && s.name.rfind("uv.", 0) == 0 && !uv) uv.emplace(faces, planes, edges, uv_set);
     for (std::size_t e = 0; e < edges.size(); ++e) {
         const vec3 w = cur.rot * edges[e].out_scope;
         for (std::size_t k = 0; k < sels.size(); ++k) {
@@ -193,7 +246,10 @@ std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::v
                 case EdgeSelector::Remainder: m = false; break;
                 // Too large and negative indices wrap (modulo the edge count).
                 case EdgeSelector::Index: m = n > 0 && ((s.index % n) + n) % n == (long long)e; break;
-                case EdgeSelector::Name: m = selector_matches(s.name, int(e), edges[e].out_scope, w); break;
+                case EdgeSelector::Name:
+                    m = s.name.rfind("uv.", 0) == 0 ? uv->matches(s.name, e)
+                                                    : selector_matches(s.name, int(e), edges[e].out_scope, w);
+                    break;
             }
             if (m) {
                 owner[e] = int(k);
@@ -202,6 +258,13 @@ std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::v
         }
     }
     return owner;
+}
+
+/// The uv set of argument `i` when given (0 otherwise, or outside 0..5).
+int uv_set_arg(Deriver& d, const Stmt& st, std::size_t i, Shape& cur, const Frame& f) {
+    if (i >= st.args.size()) return 0;
+    const double x = d.eval(*st.args[i], cur, f).as_float();
+    return std::isfinite(x) && x >= 0 && x < kUVSets ? int(x) : 0;
 }
 
 /// Emits the setback's parts: the strips of the edges each part owns, and
@@ -303,7 +366,7 @@ bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
     if (!edge_distances(d, st, 0, cur, f, edges.size(), dist)) return true;
     if (planes.empty()) return true;
     std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur);
+    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
     for (std::size_t e = 0; e < edges.size(); ++e)
         if (owner[e] < 0) dist[e] = 0.0;
     emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
@@ -339,7 +402,7 @@ bool ops::setback_per_edge(Deriver& d, const Stmt& st, Shape& cur, const Frame& 
         dist[e] = std::clamp(v, 0.0, kMaxCoordinate);
     }
     std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur);
+    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
     for (std::size_t e = 0; e < edges.size(); ++e)
         if (owner[e] < 0) dist[e] = 0.0;
     emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
@@ -358,9 +421,13 @@ bool ops::setback_to_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
     }
     // setbackToArea(area [, minDistances [, maxDistances]] [, uvSet]): arrays are the bounds.
     std::vector<double> lo(edges.size(), 0.0), hi(edges.size(), kMaxCoordinate);
+    int uv_set = 0;
     for (std::size_t i = 1, arrays = 0; i < st.args.size(); ++i) {
         const Value v = d.eval(*st.args[i], cur, f);
-        if (!v.is_array()) continue;  // the uv set (uv selectors)
+        if (!v.is_array()) {  // the uv set (uv selectors)
+            uv_set = uv_set_arg(d, st, i, cur, f);
+            continue;
+        }
         std::vector<double>& out = arrays++ == 0 ? lo : hi;
         std::vector<double> got;
         if (!edge_distances(d, st, i, cur, f, edges.size(), got)) return true;
@@ -371,7 +438,7 @@ bool ops::setback_to_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
     }
     if (planes.empty()) return true;
     std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur);
+    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set);
     // Distances: each selected edge's minimum plus a common offset t, within
     // its maximum; t is found by bisection on the remainder's area (which
     // shrinks as t grows). A target out of reach takes the nearest: no

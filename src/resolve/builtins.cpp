@@ -34,8 +34,8 @@ constexpr QueryInfo unsupported(QueryInfo row, std::string_view note) {
 
 constexpr std::string_view kNoUV = "it has no effect (texture coordinates are not computed)";
 constexpr std::string_view kSetbackNote =
-    "uv.* edge selectors select no edge (the uvSet argument is not read), street.* selectors are the object.* ones, "
-    "and no setback.* component tags are made";
+    "street.* selectors are the object.* ones, a logical selector expression is evaluated once for the shape "
+    "(not per edge), and no setback.* component tags are made";
 
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},

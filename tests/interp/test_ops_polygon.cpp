@@ -211,6 +211,21 @@ TEST(Setback, NonFiniteArrayElementIsAnError) {
         << r.messages;
 }
 
+TEST(Setback, UvSelectorsReadTheEdgesTextureCoordinates) {
+    // The lot's uv set 1 runs u along x (0..1 over 20 m), v across it (0..1 over 30 m).
+    Lot lot = rectangle_lot(20, 30);
+    lot.polygon.uvs.resize(2);
+    lot.polygon.uvs[1] = {vec2(0, 0), vec2(1, 0), vec2(1, 1), vec2(0, 1)};
+    auto r = run("Lot --> setback(2, 1) { uv.bottom : A | uv.uMax : B | remainder : R }", {lot});
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_NEAR(total_area(r.model, "A"), 38.0, 1e-3);  // the front edge, v = 0, mitred with the right
+    EXPECT_NEAR(total_area(r.model, "B"), 58.0, 1e-3);  // the right edge, u = 1
+    EXPECT_NEAR(total_area(r.model, "R"), 18.0 * 28.0, 1e-3);
+    // Set 0 has no coordinates: no edge matches.
+    auto none = run("Lot --> setback(2) { uv.bottom : A | remainder : R }", {lot});
+    EXPECT_TRUE(leaves_named(none.model, "A").empty());
+}
+
 TEST(SetbackPerEdge, DistanceIsEvaluatedOnEachEdge) {
     // comp.index + 1: the same as [1, 2, 3, 4].
     auto r = run("Lot --> setbackPerEdge(comp.index + 1) { all = A | remainder : R }");
