@@ -33,6 +33,7 @@ constexpr QueryInfo unsupported(QueryInfo row, std::string_view note) {
 }
 
 constexpr std::string_view kNoUV = "it has no effect (texture coordinates are not computed)";
+constexpr std::string_view kAssetKept = "an inserted asset's mesh is left as it is (polygon geometry only)";
 constexpr std::string_view kSetbackNote =
     "street.* selectors are the object.* ones, a logical selector expression is evaluated once for the shape "
     "(not per edge), and no setback.* component tags are made";
@@ -77,14 +78,13 @@ constexpr OpInfo kOps[] = {
     {"shapeO", Op::ShapeO, 4, 4, true, ""},
     partial({"splitAndSetbackPerimeter", Op::SplitAndSetbackPerimeter, 1, 3, true, ""}, kSetbackNote),
     {"splitArea", Op::SplitArea, 1, 2, true, "x y z adjust noAdjust"},
-    {"convexify", Op::Convexify, 0, 1, false, ""},
-    {"deleteHoles", Op::DeleteHoles, 0, 0, false, ""},
-    partial({"cleanupGeometry", Op::CleanupGeometry, 2, 2, false, "vertices edges faces all"},
-            "texture coordinates are dropped where faces merge, and edges between faces of a triangulated asset are "
-            "merged only where the faces share their vertices"),
-    {"rectify", Op::Rectify, 1, 1, false, ""},
+    partial({"convexify", Op::Convexify, 0, 1, false, ""}, kAssetKept),
+    partial({"deleteHoles", Op::DeleteHoles, 0, 0, false, ""}, kAssetKept),
+    partial({"cleanupGeometry", Op::CleanupGeometry, 2, 2, false, "vertices edges faces all"}, kAssetKept),
+    partial({"rectify", Op::Rectify, 1, 1, false, ""}, kAssetKept),
     partial({"reduceGeometry", Op::ReduceGeometry, 1, 1, false, ""},
-            "each polygon loop is reduced on its own (faces of a triangle mesh keep their three corners)"),
+            "each polygon loop loses its vertices on its own (not edge collapses over a shared mesh), and an inserted "
+            "asset's mesh is left as it is"),
     partial({"resetGeometry", Op::ResetGeometry, 0, 0, false, ""}, "trim planes are not removed"),
     unsupported({"modify", Op::Modify, 1, 2, true, "f e v fe fv noAlign"},
                 "nothing is modified (its { } block is skipped and the shape kept): shape recomposition is not implemented"),
