@@ -613,6 +613,8 @@ private:
         int depth = 0;
         for (std::size_t i = p_; i < t_.size(); ++i) {
             const Tok k = t_[i].kind;
+            // A declaration ends the (unclosed) block: no depth.
+            if (i > p_ && decl_start(i)) return false;
             if (k == Tok::LParen || k == Tok::LBracket || k == Tok::LBrace) ++depth;
             else if (k == Tok::RParen || k == Tok::RBracket || k == Tok::RBrace) {
                 if (--depth < 0) return false;
