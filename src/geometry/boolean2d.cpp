@@ -84,7 +84,23 @@ std::vector<Polygon> boolean(const std::vector<Polygon>& a, const std::vector<Po
     // Union merges overlapping inputs (non-zero); the other operations read
     // each side's loops even-odd, so holes need no particular winding.
     ClipperLib::PolyFillType fill = op == BoolOp::Union ? ClipperLib::pftNonZero : ClipperLib::pftEvenOdd;
-    c.Execute(ct, tree, fill, fill);
+    std::size_t n = 0;
+    for (const auto* side : {&a, &b})
+        for (const Polygon& p : *side) {
+            n += p.outer.size();
+            for (const Loop& h : p.holes) n += h.size();
+        }
+    if (n > 4096) {
+        // Large inputs: paths first, then the tree from them (building the
+        // tree while clipping is quadratic in the outputs, see minus_shapes).
+        ClipperLib::Paths paths;
+        c.Execute(ct, paths, fill, fill);
+        ClipperLib::Clipper c2;
+        c2.AddPaths(paths, ClipperLib::ptSubject, true);
+        c2.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    } else {
+        c.Execute(ct, tree, fill, fill);
+    }
     std::vector<Polygon> out;
     collect(&tree, out);
     return out;
