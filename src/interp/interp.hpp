@@ -67,15 +67,15 @@ struct Geometry {
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
-
     // Per-face labels for comp's selectors, set by the operations that know
     // them. Each is empty (no cost: most geometry) or has one entry per face
     // of `poly`, in its order; transforms keep them, an operation that makes
     // new faces sets its own or leaves them empty.
     /// inside/border as the making operation decides it (offset: its offset
     /// polygons Inside, its border faces Border, also where a positive
-    /// distance makes them overlap). Unknown (or empty): comp decides by
-    /// topology (a border face has an edge no other face shares).
+    /// distance makes them overlap; convexify's pieces, rectify and
+    /// reduceGeometry keep their face's). Unknown (or empty): comp decides
+    /// by topology (a border face has an edge no other face shares).
     enum class FaceClass : std::uint8_t { Unknown, Inside, Border };
     std::vector<FaceClass> face_class;
     /// Component tags of each face (CityEngine's auto-tags such as

@@ -18,6 +18,9 @@ enum class Op : int {
     InsertAlongUV, Scatter, Report, Print,
     // trim planes (ops_trim.cpp)
     Trim,
+    // polygon operations (ops_polygon.cpp) and geometry clean-up (ops_cleanup.cpp)
+    SetbackPerEdge, SetbackToArea, SplitAndSetbackPerimeter, SplitArea, Convexify, DeleteHoles,
+    CleanupGeometry, Rectify, ReduceGeometry, ResetGeometry, Modify,
     // LoD commands (paper §5.1)
     Focus, ConditionalLoD, InsertLoD,
     // texture coordinates (ops_texture.cpp)
