@@ -364,10 +364,16 @@ TEST(CompOps, TagQueries) {
     EXPECT_TRUE(interp::tag_query_matches("Facade.*.Left", "Facade.TypeA.Side.Left"));
     EXPECT_FALSE(interp::tag_query_matches("Facade.*.Left", "Facade.Left"));
     EXPECT_TRUE(interp::tag_query_matches("envelope.side", "envelope.side.slope"));
-    // Untagged geometry: isTagged selects nothing.
-    Result r = run("Lot --> extrude(5) comp(f) { isTagged(\"extrude.top\") : T | all : O }");
+    // extrude tags its faces: isTagged selects its top, and a prefix its sides.
+    Result r = run("Lot --> extrude(5) comp(f) { isTagged(\"extrude.top\") : T | isTagged(\"extrude.side\") : S | all : O }");
     EXPECT_EQ(r.errors, 0) << r.messages;
-    EXPECT_EQ(count(r, "O"), 6u);
+    EXPECT_EQ(count(r, "T"), 1u);
+    EXPECT_EQ(count(r, "S"), 4u);
+    EXPECT_EQ(count(r, "O"), 1u);
+    // Untagged geometry (a lot): isTagged selects nothing.
+    Result lot = run("Lot --> comp(f) { isTagged(\"extrude.top\") : T | all : O }");
+    EXPECT_EQ(count(lot, "T"), 0u);
+    EXPECT_EQ(count(lot, "O"), 1u);
 }
 
 TEST(CompOps, SelectorsThatCanNeverMatchWarn) {

@@ -283,3 +283,19 @@ TEST_F(InsertOps, InsertAlongUVWithoutTextureCoordinatesWarnsAtTheCall) {
 }
 
 }  // namespace
+
+// A product of InsertLoD stays one whose level a frame picks when later
+// operations move, scale or turn it (the rewrite puts InsertLoD where i()
+// was, and rules go on transforming the inserted shape).
+TEST_F(InsertOps, InsertLoDProductKeepsItsGroupThroughTransforms) {
+    auto r = run("Lot --> ConditionalLoD() InsertLoD(\"box.obj\") t(1, 0, 0) s(2, 2, 2) r(0, 30, 0) X.");
+    ASSERT_EQ(r.errors, 0) << r.messages;
+    ASSERT_EQ(r.model.lod_groups.size(), 1u);
+    int products = 0;
+    for (const Leaf& l : r.model.leaves)
+        if (l.mesh >= 0) {
+            ++products;
+            EXPECT_EQ(l.lod_group, 0);
+        }
+    EXPECT_EQ(products, 1);
+}
