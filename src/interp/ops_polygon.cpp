@@ -438,6 +438,67 @@ bool ops::setback_to_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
     return true;
 }
 
+namespace {
+
+/// CityEngine's border faces of an offset: one quad per edge of the face,
+/// between the edge and its offset line (the edge first, as the reference's
+/// figures mark it), loops in order (the outer, then each hole). `s` is how
+/// far each edge moves to its left, into the face (s > 0 shrinks; s < 0
+/// grows, and the quads come out clockwise, turned over as CityEngine's
+/// are). The corners are the mitre points of neighbouring offset lines; the
+/// quads are used only when `in` (the offset, computed by the 2D kernel) is
+/// exactly those mitre loops. Empty when the offset changed the face's
+/// topology (a loop vanished or split, or a sharp corner was cut off): the
+/// caller then takes the difference of the face and its offset as one border.
+std::vector<geometry::Polygon> border_quads(const geometry::Polygon& face, const std::vector<geometry::Polygon>& in,
+                                            double s) {
+    if (in.size() != 1 || in[0].holes.size() != face.holes.size()) return {};
+    std::vector<const std::vector<vec2>*> src{&face.outer}, dst{&in[0].outer};
+    for (const auto& h : face.holes) src.push_back(&h);
+    for (const auto& h : in[0].holes) dst.push_back(&h);
+    double extent = 0.0;
+    for (const vec2& p : face.outer) extent = std::max({extent, std::fabs(p.x), std::fabs(p.y)});
+    const double tol = 1e-4 + 1e-7 * extent;
+    std::vector<bool> used(dst.size(), false);
+    std::vector<geometry::Polygon> quads;
+    for (const std::vector<vec2>* loop : src) {
+        const std::vector<vec2>& l = *loop;
+        const std::size_t n = l.size();
+        if (n < 3) return {};
+        std::vector<vec2> m(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec2 e0 = l[i] - l[(i + n - 1) % n], e1 = l[(i + 1) % n] - l[i];
+            if (glm::length(e0) <= 0.0 || glm::length(e1) <= 0.0) return {};
+            const vec2 d0 = glm::normalize(e0), d1 = glm::normalize(e1);
+            const vec2 n0(-d0.y, d0.x), n1(-d1.y, d1.x);
+            const double denom = 1.0 + glm::dot(n0, n1);
+            if (denom < 1e-6) return {};  // a hairpin corner: its mitre point is far away
+            m[i] = l[i] + s * (n0 + n1) / denom;
+        }
+        // The result loop that is these mitre points, in order from any start.
+        bool found = false;
+        for (std::size_t k = 0; k < dst.size() && !found; ++k) {
+            const std::vector<vec2>& r = *dst[k];
+            if (used[k] || r.size() != n) continue;
+            std::size_t j0 = 0;
+            for (std::size_t j = 1; j < n; ++j)
+                if (glm::length(r[j] - m[0]) < glm::length(r[j0] - m[0])) j0 = j;
+            bool same = true;
+            for (std::size_t i = 0; i < n && same; ++i) same = glm::length(r[(j0 + i) % n] - m[i]) <= tol;
+            if (same) found = used[k] = true;
+        }
+        if (!found) return {};
+        for (std::size_t i = 0; i < n; ++i) {
+            geometry::Polygon q;
+            q.outer = {l[i], l[(i + 1) % n], m[(i + 1) % n], m[i]};
+            quads.push_back(std::move(q));
+        }
+    }
+    return quads;
+}
+
+}  // namespace
+
 bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
     if (!cur.geom || cur.geom->empty()) return false;
     double dist = 0.0;
@@ -466,6 +527,11 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
         if (mode != "border")
             for (const geometry::Polygon& p : in) inside.faces.push_back(lift(fp, p, src));
         if (mode == "inside" || dist == 0.0) continue;
+        std::vector<geometry::Polygon> quads = border_quads(fp.poly, in, -dist);
+        if (!quads.empty()) {
+            for (const geometry::Polygon& p : quads) border.faces.push_back(lift(fp, p, src));
+            continue;
+        }
         const std::vector<geometry::Polygon> self{fp.poly};
         std::vector<geometry::Polygon> ring = dist < 0 ? geometry::boolean(self, in, geometry::BoolOp::Difference)
                                                        : geometry::boolean(in, self, geometry::BoolOp::Difference);

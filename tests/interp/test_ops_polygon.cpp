@@ -78,13 +78,28 @@ Lot l_lot() { return lot_of({{0, 0}, {10, 0}, {10, 4}, {4, 4}, {4, 10}, {0, 10}}
 // ---- offset ------------------------------------------------------------------------
 
 TEST(Offset, WithoutSelectorKeepsInsetAndBorderFaces) {
-    // offset(-1) of 20 x 30: the inset 18 x 28 = 504 m2 first, then the border ring (96 m2).
+    // offset(-1) of 20 x 30: the inset 18 x 28 = 504 m2 first, then one border
+    // quad per edge, in edge order, each starting with its edge (as the
+    // reference's figures mark it): (20 + 18) / 2 = 19 and (30 + 28) / 2 = 29.
     auto r = run("Lot --> offset(-1) comp(f) { all : F }");
     EXPECT_EQ(r.errors, 0) << r.messages;
     auto a = areas(r.model, "F");
-    ASSERT_EQ(a.size(), 2u);
+    ASSERT_EQ(a.size(), 5u);
     EXPECT_NEAR(a[0], 504.0, 1e-3);
-    EXPECT_NEAR(a[1], 96.0, 1e-3);
+    EXPECT_NEAR(a[1], 19.0, 1e-3);
+    EXPECT_NEAR(a[2], 29.0, 1e-3);
+    EXPECT_NEAR(a[3], 19.0, 1e-3);
+    EXPECT_NEAR(a[4], 29.0, 1e-3);
+    // The selectors of the reference's example.
+    auto sel = run("Lot --> offset(-1) comp(f) { inside : I | border : B }");
+    EXPECT_EQ(areas(sel.model, "I").size(), 1u);
+    EXPECT_EQ(areas(sel.model, "B").size(), 4u);
+    // Each border quad's first edge is the lot's edge, so its scope x runs
+    // along it and scope.sx is the edge's length: two 30 m and two 20 m.
+    auto sx = run("Lot --> offset(-1) comp(f) { border : B }\nB --> case scope.sx > 25 : Long. else : Short.");
+    EXPECT_EQ(sx.errors, 0) << sx.messages;
+    EXPECT_EQ(leaves_named(sx.model, "Long").size(), 2u);
+    EXPECT_EQ(leaves_named(sx.model, "Short").size(), 2u);
     // As one shape: inside + border = the lot.
     auto whole = run("Lot --> offset(-1) X.");
     EXPECT_NEAR(total_area(whole.model, "X"), 600.0, 1e-3);
@@ -97,20 +112,26 @@ TEST(Offset, KeepFacesInsideOrBorder) {
 }
 
 TEST(Offset, GrowingTurnsTheBorderOver) {
-    // offset(1): the grown 22 x 32 polygon (704 m2, facing up) and the border
-    // ring outside the lot (104 m2), turned over: inside + border = original.
+    // offset(1): the grown 22 x 32 polygon (704 m2, facing up) and the four
+    // border quads outside the lot ((20 + 22) / 2 = 21, (30 + 32) / 2 = 31),
+    // turned over (clockwise): inside + border = original.
     auto r = run("Lot --> offset(1) comp(f) { all : F }");
     auto a = areas(r.model, "F");
-    ASSERT_EQ(a.size(), 2u);
+    ASSERT_EQ(a.size(), 5u);
     EXPECT_NEAR(a[0], 704.0, 1e-3);
-    EXPECT_NEAR(a[1], 104.0, 1e-3);
+    EXPECT_NEAR(a[1], 21.0, 1e-3);
+    EXPECT_NEAR(a[2], 31.0, 1e-3);
+    EXPECT_NEAR(a[3] + a[4], 52.0, 1e-3);
     auto fs = leaves_named(r.model, "F");
+    ASSERT_EQ(fs.size(), 5u);
     const TriMesh& up = r.model.meshes[std::size_t(fs[0]->mesh)];
-    const TriMesh& down = r.model.meshes[std::size_t(fs[1]->mesh)];
     ASSERT_FALSE(up.normals.empty());
-    ASSERT_FALSE(down.normals.empty());
     EXPECT_GT((fs[0]->transform * glm::vec4(up.normals[0], 0.0f)).y, 0.9f);
-    EXPECT_LT((fs[1]->transform * glm::vec4(down.normals[0], 0.0f)).y, -0.9f);
+    for (std::size_t k = 1; k < fs.size(); ++k) {
+        const TriMesh& down = r.model.meshes[std::size_t(fs[k]->mesh)];
+        ASSERT_FALSE(down.normals.empty());
+        EXPECT_LT((fs[k]->transform * glm::vec4(down.normals[0], 0.0f)).y, -0.9f) << "border " << k;
+    }
 }
 
 TEST(Offset, EveryFaceOfAMultiFaceShape) {
@@ -118,8 +139,8 @@ TEST(Offset, EveryFaceOfAMultiFaceShape) {
     // hole grown to 6 x 4 (24 m2).
     auto r = run("Lot --> offset(-1, inside) X.", {holed_lot()});
     EXPECT_NEAR(total_area(r.model, "X"), 24.0, 1e-3);
-    // Two faces (the 16 x 26 inset and the ring around it), each inset by 1:
-    // 14 x 24 = 336, and the ring's inset: 18 x 28 minus 18 x 28 = nothing.
+    // Five faces (the 16 x 26 inset and four border quads 2 m deep), each
+    // inset by 1: 14 x 24 = 336, and the quads' insets have no area.
     auto two = run("Lot --> offset(-2) offset(-1, inside) X.");
     EXPECT_NEAR(total_area(two.model, "X"), 336.0, 1e-3);
 }
