@@ -121,14 +121,17 @@ bool ops::reduce_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
 }
 
 bool ops::reset_geometry(Deriver& d, const Stmt&, Shape& cur, const Frame&, int) {
-    // The initial shape's geometry, scope (and pivot); attributes, material
-    // and everything else the shape carries stay.
+    // The initial shape's geometry, scope and pivot, and no trim planes;
+    // attributes, material, projections and everything else the shape
+    // carries stay (CGA reference, resetGeometry).
     cur.geom = d.initial_.geom;
     cur.origin = d.initial_.origin;
     cur.rot = d.initial_.rot;
     cur.size = d.initial_.size;
     cur.pivot_origin = d.initial_.pivot_origin;
     cur.pivot_rot = d.initial_.pivot_rot;
+    cur.trim_source.reset();  // and its trim planes are removed
+    cur.trim_face = -1;
     return false;
 }
 

@@ -80,7 +80,7 @@ constexpr OpInfo kOps[] = {
     partial({"reduceGeometry", Op::ReduceGeometry, 1, 1, false, ""},
             "each polygon loop loses its vertices on its own (not edge collapses over a shared mesh), and an inserted "
             "asset's mesh is left as it is"),
-    partial({"resetGeometry", Op::ResetGeometry, 0, 0, false, ""}, "trim planes are not removed"),
+    {"resetGeometry", Op::ResetGeometry, 0, 0, false, ""},
     unsupported({"modify", Op::Modify, 1, 2, true, "f e v fe fv noAlign"},
                 "nothing is modified (its { } block is skipped and the shape kept): shape recomposition is not implemented"),
     partial({"roofGable", Op::RoofGable, 1, 5, false, "byAngle byHeight"},

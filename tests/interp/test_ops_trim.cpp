@@ -179,3 +179,14 @@ TEST(TrimOps, TrimAttributeReadsBack) {
     for (const Leaf& l : r.model.leaves) ok += r.model.names[l.rule] == "Ok";
     EXPECT_EQ(ok, 1u) << r.messages;
 }
+
+// resetGeometry removes the trim planes with the geometry (CGA reference,
+// resetGeometry): a cube put back on the lot's scope is not cut.
+TEST(TrimOps, ResetGeometryRemovesThePlanes) {
+    Result r = run(kBox + "X --> resetGeometry() s(30, 14, 2) center(xyz) primitiveCube() C.\n");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    Box3 b = box_named(r, "C");
+    EXPECT_NEAR(b.min.x, -5, kEps);
+    EXPECT_NEAR(b.max.x, 25, kEps);
+    EXPECT_NEAR(b.size().z, 2, kEps);
+}
