@@ -675,6 +675,18 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         model.materials.push_back(m);
         return id;
     };
+    // Leaves point at their shape's material, which many share: each
+    // material object is looked up once (the results outlive this loop).
+    std::unordered_map<const Material*, std::uint32_t> material_of_object;
+    static const Material kDefault;
+    auto leaf_material = [&](const Material* m) {
+        if (!m) m = &kDefault;
+        auto it = material_of_object.find(m);
+        if (it != material_of_object.end()) return it->second;
+        const std::uint32_t id = material_id(*m);
+        material_of_object.emplace(m, id);
+        return id;
+    };
     for (std::size_t lot = 0; lot < results.size(); ++lot) {
         LotResult& r = results[lot];
         model.stats.shapes += r.shapes;
@@ -704,8 +716,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
             leaf.lot = std::uint32_t(lot);
             leaf.rule = l.symbol;
             leaf.tags = local_tags(l.tags);
-            static const Material kDefault;
-            leaf.material = material_id(l.material ? *l.material : kDefault);
+            leaf.material = leaf_material(l.material);
             leaf.keep = l.keep;
             leaf.transform = l.transform;
             if (l.lod_group >= 0) leaf.lod_group = group_base + l.lod_group;

@@ -93,9 +93,7 @@ mat4 object_frame(const Deriver& d, const Shape&) {
 
 static Geometry transformed(const Geometry& g, const mat4& m) {
     Geometry out;
-    out.face_class = g.face_class;  // one to one with the faces
-    out.face_tags = g.face_tags;
-    out.edge_class = g.edge_class;
+    out.labels = g.labels;  // one to one with the faces, shared
     if (g.asset) {
         out.asset = g.asset;
         out.asset_path = g.asset_path;

@@ -67,28 +67,49 @@ struct Geometry {
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
-    // Per-face labels for comp's selectors, set by the operations that know
-    // them. Each is empty (no cost: most geometry) or has one entry per face
-    // of `poly`, in its order; transforms keep them, an operation that makes
-    // new faces sets its own or leaves them empty.
-    /// inside/border as the making operation decides it (offset: its offset
-    /// polygons Inside, its border faces Border, also where a positive
-    /// distance makes them overlap; convexify's pieces, rectify and
-    /// reduceGeometry keep their face's). Unknown (or empty): comp decides
-    /// by topology (a border face has an edge no other face shares).
+    /// inside/border of a face as the making operation decides it.
     enum class FaceClass : std::uint8_t { Unknown, Inside, Border };
-    std::vector<FaceClass> face_class;
-    /// Component tags of each face (CityEngine's auto-tags such as
-    /// "roof.bottom", "roof.side", "extrude.top", named by face_tag_name
-    /// where extrude, taper, envelope and the roofs set them): comp's
-    /// isTagged(query) selects by them; roof-edge classification leaves out
-    /// "roof.bottom" faces.
-    std::vector<std::vector<std::string>> face_tags;
-    /// Roof-edge class of each edge of each face (edge k of the outer loop
-    /// runs from outer[k] to outer[k + 1], then each hole's edges alike),
-    /// set by the roofs for comp(e)'s eave/hip/valley/ridge selectors;
-    /// empty: comp classifies the edges geometrically.
-    std::vector<std::vector<EdgeClass>> edge_class;
+    /// Per-face labels for comp's selectors, set by the operations that know
+    /// them. Each list is empty or has one entry per face of `poly`, in its
+    /// order; transforms keep them (sharing one Labels), an operation that
+    /// makes new faces sets its own or leaves them empty.
+    struct Labels {
+        /// offset: its offset polygons Inside, its border faces Border (also
+        /// where a positive distance makes them overlap); convexify's pieces,
+        /// rectify and reduceGeometry keep their face's. Unknown (or empty):
+        /// comp decides by topology (a border face has an edge no other face
+        /// shares).
+        std::vector<FaceClass> face_class;
+        /// Component tags (CityEngine's auto-tags such as "roof.bottom",
+        /// "roof.side", "extrude.top", named by face_tag_name where extrude,
+        /// taper, envelope and the roofs set them): comp's isTagged(query)
+        /// selects by them; roof-edge classification leaves out "roof.bottom".
+        std::vector<std::vector<std::string>> face_tags;
+        /// Roof-edge class of each edge (edge k of the outer loop runs from
+        /// outer[k] to outer[k + 1], then each hole's edges alike), set by
+        /// the roofs for comp(e)'s eave/hip/valley/ridge selectors; empty:
+        /// comp classifies the edges geometrically.
+        std::vector<std::vector<EdgeClass>> edge_class;
+    };
+    /// Null (most geometry: no labels, no cost) or the faces' labels.
+    std::shared_ptr<const Labels> labels;
+
+    const std::vector<FaceClass>& face_class() const { return labels ? labels->face_class : no_labels().face_class; }
+    const std::vector<std::vector<std::string>>& face_tags() const {
+        return labels ? labels->face_tags : no_labels().face_tags;
+    }
+    const std::vector<std::vector<EdgeClass>>& edge_class() const {
+        return labels ? labels->edge_class : no_labels().edge_class;
+    }
+    /// The labels to change: this geometry's own (copied first when shared).
+    Labels& edit_labels() {
+        if (!labels || labels.use_count() > 1) labels = std::make_shared<Labels>(labels ? *labels : Labels{});
+        return const_cast<Labels&>(*labels);  // made here, never const
+    }
+    static const Labels& no_labels() {
+        static const Labels none;
+        return none;
+    }
 
     bool empty() const { return !asset && poly.faces.empty(); }
 };

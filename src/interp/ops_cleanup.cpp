@@ -27,7 +27,7 @@ bool polygons(const Shape& cur, PolyMesh& out) {
 void set_polygons(Shape& cur, PolyMesh m, std::vector<Geometry::FaceClass> classes = {}) {
     auto g = std::make_shared<Geometry>();
     g->poly = std::move(m);
-    if (classes.size() == g->poly.faces.size()) g->face_class = std::move(classes);
+    if (classes.size() == g->poly.faces.size()) g->edit_labels().face_class = std::move(classes);
     cur.geom = g;
     fit_scope_to_geometry(cur);
 }
@@ -44,7 +44,7 @@ bool ops::convexify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int)
     if (!polygons(cur, m)) return false;
     PolyMesh out;
     std::vector<Geometry::FaceClass> classes;
-    const auto& fc = cur.geom->face_class;
+    const auto& fc = cur.geom->face_class();
     for (std::size_t i = 0; i < m.faces.size(); ++i) {
         std::vector<Face> pieces = geometry::convex_pieces(m.faces[i], max_len);
         for (Face& p : pieces) {
@@ -106,7 +106,7 @@ bool ops::rectify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     PolyMesh m;
     if (!polygons(cur, m)) return false;
     geometry::rectify(m, glm::radians(angle));
-    set_polygons(cur, std::move(m), cur.geom->face_class);
+    set_polygons(cur, std::move(m), cur.geom->face_class());
     return false;
 }
 
@@ -116,7 +116,7 @@ bool ops::reduce_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
     PolyMesh m;
     if (!polygons(cur, m)) return false;
     geometry::reduce_vertices(m, std::clamp(t, 0.0, 1.0));
-    set_polygons(cur, std::move(m), cur.geom->face_class);
+    set_polygons(cur, std::move(m), cur.geom->face_class());
     return false;
 }
 

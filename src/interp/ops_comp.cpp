@@ -198,8 +198,8 @@ std::vector<EdgeClass> classify_roof_edges(const PolyMesh& pm, const Geometry& g
     std::vector<double> min_y(nf, 0.0);
     for (std::size_t i = 0; i < nf; ++i) {
         normals[i] = safe_normal(pm.faces[i].outer);
-        if (i < g.face_tags.size())
-            for (const std::string& tag : g.face_tags[i])
+        if (i < g.face_tags().size())
+            for (const std::string& tag : g.face_tags()[i])
                 if (tag == "roof.bottom") surface[i] = 0;
         double lo = 1e300;
         for (const vec3& p : pm.faces[i].outer) lo = std::min(lo, p.y);
@@ -266,8 +266,8 @@ bool tag_query_matches(std::string_view q, std::string_view tag) {
 namespace {
 
 bool face_tagged(const Geometry& g, int face, std::string_view q) {
-    if (face < 0 || std::size_t(face) >= g.face_tags.size()) return false;
-    for (const std::string& t : g.face_tags[std::size_t(face)])
+    if (face < 0 || std::size_t(face) >= g.face_tags().size()) return false;
+    for (const std::string& t : g.face_tags()[std::size_t(face)])
         if (tag_query_matches(q, t)) return true;
     return false;
 }
@@ -322,12 +322,12 @@ const std::vector<EdgeClass>& roof_classes(Ctx& c) {
     if (c.roof_done) return c.roof;
     c.roof_done = true;
     const Topology& t = c.topology();
-    if (!c.g.edge_class.empty()) {
+    if (!c.g.edge_class().empty()) {
         c.roof.assign(t.edges.size(), EdgeClass::None);
-        for (std::size_t fi = 0; fi < c.g.edge_class.size() && fi < t.loop_edges.size(); ++fi)
-            for (std::size_t q = 0; q < c.g.edge_class[fi].size() && q < t.loop_edges[fi][0].size(); ++q) {
+        for (std::size_t fi = 0; fi < c.g.edge_class().size() && fi < t.loop_edges.size(); ++fi)
+            for (std::size_t q = 0; q < c.g.edge_class()[fi].size() && q < t.loop_edges[fi][0].size(); ++q) {
                 const int e = t.loop_edges[fi][0][q];
-                if (e >= 0 && c.g.edge_class[fi][q] != EdgeClass::None) c.roof[std::size_t(e)] = c.g.edge_class[fi][q];
+                if (e >= 0 && c.g.edge_class()[fi][q] != EdgeClass::None) c.roof[std::size_t(e)] = c.g.edge_class()[fi][q];
             }
     } else {
         c.roof = classify_roof_edges(c.pm, c.g, t);
@@ -336,8 +336,8 @@ const std::vector<EdgeClass>& roof_classes(Ctx& c) {
 }
 
 bool is_roof_bottom(const Geometry& g, int face) {
-    if (face < 0 || std::size_t(face) >= g.face_tags.size()) return false;
-    for (const std::string& tag : g.face_tags[std::size_t(face)])
+    if (face < 0 || std::size_t(face) >= g.face_tags().size()) return false;
+    for (const std::string& tag : g.face_tags()[std::size_t(face)])
         if (tag == "roof.bottom") return true;
     return false;
 }
@@ -545,8 +545,8 @@ bool mentions_border(const Expr& e) {
 
 void classify_face_borders(Ctx& c) {
     const auto face_border = [&](std::size_t i) {
-        if (i < c.g.face_class.size() && c.g.face_class[i] != FaceClass::Unknown)
-            return c.g.face_class[i] == FaceClass::Border;
+        if (i < c.g.face_class().size() && c.g.face_class()[i] != FaceClass::Unknown)
+            return c.g.face_class()[i] == FaceClass::Border;
         const Topology& t = c.topology();
         for (const auto& le : t.loop_edges[i])
             for (int e : le)
@@ -622,7 +622,7 @@ bool keyword_matches(Ctx& c, std::size_t i, std::string_view key) {
 /// identify its edges and vertices); with e (v), also the faces that share an
 /// edge (a vertex) with it.
 bool is_tagged(Ctx& c, Selecting& s, const Expr& call) {
-    if (c.g.face_tags.empty() || call.kids.empty()) return false;
+    if (c.g.face_tags().empty() || call.kids.empty()) return false;
     const std::string q = c.d.eval(*call.kids[0], c.cur, c.f).as_string();
     std::string sub;
     if (call.kids.size() > 1) sub = c.d.eval(*call.kids[1], c.cur, c.f).as_string();
@@ -786,21 +786,23 @@ void fill_component(Ctx& c, const std::vector<std::size_t>& which, Shape& out) {
             pm.faces.push_back(k.own ? k.geom : c.pm.faces[std::size_t(k.faces[0])]);  // uvs come along
         }
         // Component tags: a face keeps its own; edges and vertices carry those of their faces.
-        if (!c.g.face_tags.empty()) {
+        if (!c.g.face_tags().empty()) {
             std::vector<std::string> tags;
             for (int fi : k.faces)
-                if (std::size_t(fi) < c.g.face_tags.size())
-                    tags.insert(tags.end(), c.g.face_tags[std::size_t(fi)].begin(), c.g.face_tags[std::size_t(fi)].end());
-            g->face_tags.resize(pm.faces.size());
-            g->face_tags.back() = std::move(tags);
+                if (std::size_t(fi) < c.g.face_tags().size())
+                    tags.insert(tags.end(), c.g.face_tags()[std::size_t(fi)].begin(), c.g.face_tags()[std::size_t(fi)].end());
+            auto& own = g->edit_labels().face_tags;
+            own.resize(pm.faces.size());
+            own.back() = std::move(tags);
         }
-        if (face_kind && c.kind == Kind::Faces && !c.g.edge_class.empty() && std::size_t(k.faces[0]) < c.g.edge_class.size()) {
-            g->edge_class.resize(pm.faces.size());
-            g->edge_class.back() = c.g.edge_class[std::size_t(k.faces[0])];
+        if (face_kind && c.kind == Kind::Faces && !c.g.edge_class().empty() && std::size_t(k.faces[0]) < c.g.edge_class().size()) {
+            auto& own = g->edit_labels().edge_class;
+            own.resize(pm.faces.size());
+            own.back() = c.g.edge_class()[std::size_t(k.faces[0])];
         }
     }
-    if (!g->face_tags.empty()) g->face_tags.resize(pm.faces.size());
-    if (!g->edge_class.empty()) g->edge_class.resize(pm.faces.size());
+    if (!g->face_tags().empty()) g->edit_labels().face_tags.resize(pm.faces.size());
+    if (!g->edge_class().empty()) g->edit_labels().edge_class.resize(pm.faces.size());
     g->poly = std::move(pm);
     out.geom = g;
     if (c.align && c.kind != Kind::Groups && c.kind != Kind::Materials) {
@@ -924,9 +926,9 @@ bool selector_matches(const std::string& sel, int index, const vec3& n_scope, co
 /// matches. The edges and vertices of the shape's faces carry their faces'
 /// tags, so the subcomponent makes no difference on a whole shape.
 Value fns::is_tagged(Deriver&, const Expr&, Shape& s, std::span<const Value> args) {
-    if (!s.geom || s.geom->face_tags.empty()) return Value(false);
+    if (!s.geom || s.geom->face_tags().empty()) return Value(false);
     const std::string q = str_arg(args, 0);
-    for (std::size_t i = 0; i < s.geom->face_tags.size(); ++i)
+    for (std::size_t i = 0; i < s.geom->face_tags().size(); ++i)
         if (face_tagged(*s.geom, int(i), q)) return Value(true);
     return Value(false);
 }

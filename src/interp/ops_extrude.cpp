@@ -35,10 +35,11 @@ int first_valid_face(const PolyMesh& m) {
 void set_extruded(Shape& cur, PolyMesh mesh, std::vector<FaceTag> tags, const vec3& y, double distance) {
     auto g = std::make_shared<Geometry>();
     g->poly = std::move(mesh);
-    g->face_tags.reserve(tags.size());
+    auto& face_tags = g->edit_labels().face_tags;
+    face_tags.reserve(tags.size());
     for (FaceTag t : tags) {
-        g->face_tags.emplace_back();
-        if (t != FaceTag::None) g->face_tags.back().emplace_back(face_tag_name(t));
+        face_tags.emplace_back();
+        if (t != FaceTag::None) face_tags.back().emplace_back(face_tag_name(t));
     }
     cur.geom = std::move(g);
     realign_scope(cur, axes_keeping_x(y));

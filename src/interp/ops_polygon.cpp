@@ -544,8 +544,9 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
     }
     auto classed = [](PolyMesh a, PolyMesh b) {
         auto g = std::make_shared<Geometry>();
-        g->face_class.assign(a.faces.size(), Geometry::FaceClass::Inside);
-        g->face_class.resize(a.faces.size() + b.faces.size(), Geometry::FaceClass::Border);
+        auto& classes = g->edit_labels().face_class;
+        classes.assign(a.faces.size(), Geometry::FaceClass::Inside);
+        classes.resize(a.faces.size() + b.faces.size(), Geometry::FaceClass::Border);
         g->poly = std::move(a);
         for (Face& fc : b.faces) g->poly.faces.push_back(std::move(fc));
         return g;

@@ -246,8 +246,8 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
     }
     auto g = std::make_shared<Geometry>();
     g->poly = std::move(pm);
-    g->face_tags = std::move(face_tags);
-    g->edge_class = std::move(edge_class);
+    g->edit_labels().face_tags = std::move(face_tags);
+    g->edit_labels().edge_class = std::move(edge_class);
     cur.geom = std::move(g);
     realign_scope(cur, axes_keeping_x(first_normal));
     return false;
