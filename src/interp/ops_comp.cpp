@@ -12,6 +12,7 @@
 // components (ops_trim.cpp builds and applies them).
 #include "interp/fns.hpp"
 #include "interp/ops.hpp"
+#include "resolve/comp_selectors.hpp"
 
 #include "geometry/polygon.hpp"
 #include "geometry/uv.hpp"
@@ -69,16 +70,6 @@ std::optional<bool> frame_keyword(std::string_view key, const vec3& n) {
     return std::nullopt;
 }
 
-/// world.north = -z, south = +z, east = +x, west = -x, up = +y, down = -y.
-std::string_view world_key(std::string_view k) {
-    if (k == "north") return "back";
-    if (k == "south") return "front";
-    if (k == "east") return "right";
-    if (k == "west") return "left";
-    if (k == "up") return "top";
-    if (k == "down") return "bottom";
-    return k;
-}
 
 bool is_selector_word(std::string_view w) {
     static constexpr std::string_view words[] = {"front", "back", "left", "right", "top", "bottom", "side",
@@ -603,7 +594,7 @@ bool keyword_matches(Ctx& c, std::size_t i, std::string_view key) {
         return false;
     };
     if (key.substr(0, 6) == "world.")
-        return any_face([&](const vec3& n) { return frame_keyword(world_key(key.substr(6)), c.cur.rot * n).value_or(false); });
+        return any_face([&](const vec3& n) { return frame_keyword(builtins::world_alias(key.substr(6)), c.cur.rot * n).value_or(false); });
     if (key.substr(0, 7) == "object.")
         return any_face([&](const vec3& n) {
             return frame_keyword(key.substr(7), c.to_object * (c.cur.rot * n)).value_or(false);
@@ -917,7 +908,7 @@ bool selector_matches(const std::string& sel, int index, const vec3& n_scope, co
     if (sel == "all") return true;
     std::string_view key = sel;
     if (key.substr(0, 7) == "object." || key.substr(0, 7) == "street.") key = key.substr(7);
-    if (key.substr(0, 6) == "world.") return frame_keyword(world_key(key.substr(6)), n_world).value_or(false);
+    if (key.substr(0, 6) == "world.") return frame_keyword(builtins::world_alias(key.substr(6)), n_world).value_or(false);
     return frame_keyword(key, n_scope).value_or(false);
 }
 

@@ -347,7 +347,10 @@ bool ops::primitive_disk(Deriver& d, const Stmt& st, Shape& cur, const Frame& f,
     return false;
 }
 
-bool ops::primitive_cylinder(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+namespace {
+
+/// primitiveCylinder and primitiveCone: (), (sides) or (sides, radius, height).
+bool round_primitive(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, PolyMesh (*mesh)(int)) {
     if (st.args.size() == 2) return arity_error(d, st, "0, 1 or 3");
     int n = 16;
     if (!st.args.empty() && !count_arg(d, st, 0, cur, f, 3, n)) return false;
@@ -355,20 +358,18 @@ bool ops::primitive_cylinder(Deriver& d, const Stmt& st, Shape& cur, const Frame
     if (st.args.size() == 3 && (!size_arg_of(d, st, 1, cur, f, radius) || !size_arg_of(d, st, 2, cur, f, height)))
         return false;
     const vec3 size(2 * radius, height, 2 * radius);
-    place_solid(cur, geometry::cylinder_mesh(n), st.args.size() == 3 ? &size : nullptr);
+    place_solid(cur, mesh(n), st.args.size() == 3 ? &size : nullptr);
     return false;
 }
 
+}  // namespace
+
+bool ops::primitive_cylinder(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    return round_primitive(d, st, cur, f, geometry::cylinder_mesh);
+}
+
 bool ops::primitive_cone(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    if (st.args.size() == 2) return arity_error(d, st, "0, 1 or 3");
-    int n = 16;
-    if (!st.args.empty() && !count_arg(d, st, 0, cur, f, 3, n)) return false;
-    double radius = 0.0, height = 0.0;
-    if (st.args.size() == 3 && (!size_arg_of(d, st, 1, cur, f, radius) || !size_arg_of(d, st, 2, cur, f, height)))
-        return false;
-    const vec3 size(2 * radius, height, 2 * radius);
-    place_solid(cur, geometry::cone_mesh(n), st.args.size() == 3 ? &size : nullptr);
-    return false;
+    return round_primitive(d, st, cur, f, geometry::cone_mesh);
 }
 
 bool ops::primitive_sphere(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {

@@ -56,16 +56,6 @@ std::optional<bool> frame_word(std::string_view k, const Dir& d) {
     return std::nullopt;
 }
 
-std::string_view world_alias(std::string_view k) {
-    if (k == "north") return "back";
-    if (k == "south") return "front";
-    if (k == "east") return "right";
-    if (k == "west") return "left";
-    if (k == "up") return "top";
-    if (k == "down") return "bottom";
-    return k;
-}
-
 /// nullopt: the expression is not made of selector keywords only.
 std::optional<bool> eval(const Expr& e, const World& w, bool edges) {
     switch (e.kind) {
@@ -176,6 +166,16 @@ void check_comp_selectors(const Stmt& st, Diagnostics& diags) {
                                      "; this part makes no shapes");
         }
     }
+}
+
+std::string_view world_alias(std::string_view k) {
+    if (k == "north") return "back";
+    if (k == "south") return "front";
+    if (k == "east") return "right";
+    if (k == "west") return "left";
+    if (k == "up") return "top";
+    if (k == "down") return "bottom";
+    return k;
 }
 
 }  // namespace proclod::builtins
