@@ -58,12 +58,19 @@ struct CellKey {
 };
 struct CellHash {
     std::size_t operator()(const CellKey& k) const {
-        return std::size_t(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+        // Unsigned: the products wrap instead of overflowing.
+        return std::size_t(std::uint64_t(k.x) * 73856093ull ^ std::uint64_t(k.y) * 19349663ull ^
+                           std::uint64_t(k.z) * 83492791ull);
     }
 };
 
 CellKey cell_of(const vec3& p, double cell) {
-    return {(long long)std::floor(p.x / cell), (long long)std::floor(p.y / cell), (long long)std::floor(p.z / cell)};
+    // Clamped into long long's range (a coordinate far beyond the cell size
+    // gives a far cell, never an overflowing conversion).
+    const auto index = [cell](double c) {
+        return (long long)std::clamp(std::floor(c / cell), -9.0e18, 9.0e18);
+    };
+    return {index(p.x), index(p.y), index(p.z)};
 }
 
 }  // namespace
