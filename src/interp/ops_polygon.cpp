@@ -319,6 +319,23 @@ bool edge_distances(Deriver& d, const Stmt& st, std::size_t i, Shape& cur, const
 
 }  // namespace
 
+namespace {
+
+/// setback and setbackPerEdge once each edge has its distance: the block's
+/// selectors pick the edges (an edge no part selects is not set back) and
+/// the strips and remainder are made.
+void setback_selected(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth, const PolyMesh& faces,
+                      const std::vector<FacePlane>& planes, const std::vector<FaceEdge>& edges,
+                      std::vector<double>& dist) {
+    std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
+    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
+    for (std::size_t e = 0; e < edges.size(); ++e)
+        if (owner[e] < 0) dist[e] = 0.0;
+    emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
+}
+
+}  // namespace
+
 bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
     PolyMesh faces;
     std::vector<FacePlane> planes = face_planes(cur, faces);
@@ -326,11 +343,7 @@ bool ops::setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
     std::vector<double> dist;
     if (!edge_distances(d, st, 0, cur, f, edges.size(), dist)) return true;
     if (planes.empty()) return true;
-    std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
-    for (std::size_t e = 0; e < edges.size(); ++e)
-        if (owner[e] < 0) dist[e] = 0.0;
-    emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
+    setback_selected(d, st, cur, f, depth, faces, planes, edges, dist);
     return true;
 }
 
@@ -362,11 +375,7 @@ bool ops::setback_per_edge(Deriver& d, const Stmt& st, Shape& cur, const Frame& 
         if (!finite_arg(d, st, 0, c, f, v)) return true;
         dist[e] = std::clamp(v, 0.0, kMaxCoordinate);
     }
-    std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
-    for (std::size_t e = 0; e < edges.size(); ++e)
-        if (owner[e] < 0) dist[e] = 0.0;
-    emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
+    setback_selected(d, st, cur, f, depth, faces, planes, edges, dist);
     return true;
 }
 
