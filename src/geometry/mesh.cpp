@@ -1,6 +1,7 @@
 // Triangle mesh utilities: unit vectors, vertex normals, content hashes.
 #include "geometry/mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace proclod::geometry {
@@ -30,6 +31,25 @@ std::uint64_t content_hash(const TriMesh& m, std::uint64_t h) {
     h = fnv1a64_span(m.normals, h);
     h = fnv1a64_span(m.uvs, h);
     return fnv1a64_span(m.indices, h);
+}
+
+VertexWelder::VertexWelder(const PolyMesh& mesh) {
+    Box3 box;
+    for (const Face& f : mesh.faces)
+        for (const vec3& p : f.outer) box.extend(p);
+    eps_ = 1e-7 * (box.empty() ? 1.0 : std::max(1.0, glm::length(box.size())));
+}
+
+std::size_t VertexWelder::KeyHash::operator()(const std::array<long long, 3>& k) const {
+    std::uint64_t h = kFnv1a64Basis;
+    for (long long v : k) h = (h ^ std::uint64_t(v)) * 1099511628211ull;
+    return std::size_t(h);
+}
+
+std::pair<int, bool> VertexWelder::id(const vec3& p) {
+    const std::array<long long, 3> key{std::llround(p.x / eps_), std::llround(p.y / eps_), std::llround(p.z / eps_)};
+    auto [it, fresh] = ids_.emplace(key, int(ids_.size()));
+    return {it->second, fresh};
 }
 
 }  // namespace proclod::geometry

@@ -5,8 +5,11 @@
 #include "core/hash.hpp"
 #include "proclod/geometry.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace proclod::geometry {
@@ -28,5 +31,23 @@ void compute_normals(TriMesh& m);
 /// FNV-1a over the mesh's positions, normals, uvs and indices (as bytes, one
 /// after the other), continuing from `h`: the content key of an asset mesh.
 std::uint64_t content_hash(const TriMesh& m, std::uint64_t h = kFnv1a64Basis);
+
+/// Welds the vertices of a polygon mesh: positions closer than a tolerance
+/// (1e-7 of the extent of the mesh's outer loops, at least 1e-7) get one id,
+/// numbered from 0 in the order they are first seen. Used where faces must
+/// know which edges and vertices they share.
+class VertexWelder {
+public:
+    explicit VertexWelder(const PolyMesh& mesh);
+    /// The id of `p`, and whether this call saw it first.
+    std::pair<int, bool> id(const vec3& p);
+
+private:
+    struct KeyHash {
+        std::size_t operator()(const std::array<long long, 3>& k) const;
+    };
+    double eps_ = 1e-7;
+    std::unordered_map<std::array<long long, 3>, int, KeyHash> ids_;
+};
 
 }  // namespace proclod::geometry

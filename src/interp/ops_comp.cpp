@@ -14,6 +14,7 @@
 #include "interp/ops.hpp"
 #include "resolve/comp_selectors.hpp"
 
+#include "geometry/mesh.hpp"
 #include "geometry/polygon.hpp"
 #include "geometry/uv.hpp"
 #include "grammar/parser.hpp"
@@ -100,27 +101,14 @@ struct Topology {
 
 Topology build_topology(const PolyMesh& pm) {
     Topology t;
-    Box3 box;
-    for (const Face& f : pm.faces)
-        for (const vec3& p : f.outer) box.extend(p);
-    const double ext = box.empty() ? 1.0 : std::max(1.0, glm::length(box.size()));
-    const double eps = 1e-7 * ext;
-    struct KeyHash {
-        std::size_t operator()(const std::array<long long, 3>& k) const {
-            std::uint64_t h = 1469598103934665603ull;
-            for (long long v : k) h = (h ^ std::uint64_t(v)) * 1099511628211ull;
-            return std::size_t(h);
-        }
-    };
-    std::unordered_map<std::array<long long, 3>, int, KeyHash> ids;
+    geometry::VertexWelder weld(pm);
     auto vid = [&](const vec3& p) {
-        std::array<long long, 3> key{std::llround(p.x / eps), std::llround(p.y / eps), std::llround(p.z / eps)};
-        auto [it, fresh] = ids.emplace(key, int(t.verts.size()));
+        const auto [id, fresh] = weld.id(p);
         if (fresh) {
             t.verts.push_back(p);
             t.vert_faces.emplace_back();
         }
-        return it->second;
+        return id;
     };
     std::unordered_map<std::uint64_t, int> edge_ids;
     t.loops.resize(pm.faces.size());

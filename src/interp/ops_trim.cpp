@@ -8,6 +8,7 @@
 #include "interp/fns.hpp"
 #include "interp/ops.hpp"
 
+#include "geometry/mesh.hpp"
 #include "geometry/polygon.hpp"
 
 #include <array>
@@ -27,22 +28,8 @@ void build_planes(const TrimSource& src) {
     const PolyMesh& pm = src.geom->poly;
     const std::size_t nf = pm.faces.size();
     src.planes.assign(nf, {});
-    Box3 box;
-    for (const Face& f : pm.faces)
-        for (const vec3& p : f.outer) box.extend(p);
-    const double eps = 1e-7 * (box.empty() ? 1.0 : std::max(1.0, glm::length(box.size())));
-    struct KeyHash {
-        std::size_t operator()(const std::array<long long, 3>& k) const {
-            std::uint64_t h = 1469598103934665603ull;
-            for (long long v : k) h = (h ^ std::uint64_t(v)) * 1099511628211ull;
-            return std::size_t(h);
-        }
-    };
-    std::unordered_map<std::array<long long, 3>, int, KeyHash> ids;
-    auto vid = [&](const vec3& p) {
-        std::array<long long, 3> key{std::llround(p.x / eps), std::llround(p.y / eps), std::llround(p.z / eps)};
-        return ids.emplace(key, int(ids.size())).first->second;
-    };
+    geometry::VertexWelder weld(pm);
+    auto vid = [&](const vec3& p) { return weld.id(p).first; };
     // Every directed face edge, by its undirected key.
     struct Use {
         int face;
