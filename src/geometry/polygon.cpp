@@ -641,10 +641,10 @@ struct SidedLoop {
     std::size_t inside = 0;
 };
 
-SidedLoop classify(const CutPlane& pl, const std::vector<vec3>& loop) {
-    SidedLoop sl;
-    sl.pts = loop;
+void classify(const CutPlane& pl, const std::vector<vec3>& loop, SidedLoop& sl) {
+    sl.pts.assign(loop.begin(), loop.end());
     sl.s.resize(loop.size());
+    sl.inside = 0;
     for (std::size_t i = 0; i < loop.size(); ++i) {
         double s = side(pl, sl.pts[i]);
         if (std::abs(s) <= pl.eps) {
@@ -654,18 +654,21 @@ SidedLoop classify(const CutPlane& pl, const std::vector<vec3>& loop) {
         sl.s[i] = s;
         if (s > pl.eps) ++sl.inside;
     }
-    return sl;
 }
 
 /// Cuts a partly inside loop into its inside chains.
-void cut_into_chains(const CutPlane& pl, const SidedLoop& sl, const vec3& line_dir, std::vector<Chain>& chains) {
+/// `chains` holds `count` chains in use; the storage of the others is reused.
+void cut_into_chains(const CutPlane& pl, const SidedLoop& sl, const vec3& line_dir, std::vector<Chain>& chains,
+                     std::size_t& count) {
     const std::size_t n = sl.pts.size();
     auto in = [&](std::size_t i) { return sl.s[i % n] > pl.eps; };
     std::size_t i0 = 0;
     while (!(in(i0) && !in(i0 + n - 1))) ++i0;  // an entry: outside -> inside
     std::size_t i = i0;
     do {
-        Chain ch;
+        if (count == chains.size()) chains.emplace_back();
+        Chain& ch = chains[count++];
+        ch.pts.clear();
         const std::size_t p = (i + n - 1) % n;
         ch.pts.push_back(cut_point(pl, sl.pts[p], sl.s[p], sl.pts[i % n], sl.s[i % n]));
         while (in(i)) ch.pts.push_back(sl.pts[i++ % n]);
@@ -673,7 +676,6 @@ void cut_into_chains(const CutPlane& pl, const SidedLoop& sl, const vec3& line_d
         ch.pts.push_back(cut_point(pl, sl.pts[l], sl.s[l], sl.pts[i % n], sl.s[i % n]));
         ch.t_entry = glm::dot(ch.pts.front(), line_dir);
         ch.t_exit = glm::dot(ch.pts.back(), line_dir);
-        chains.push_back(std::move(ch));
         while (!in(i)) ++i;
         i %= n;
     } while (i != i0);
@@ -690,8 +692,15 @@ void close_deduped(std::vector<vec3>& loop, double eps) {
 /// Joins chains into loops: the cut line is walked in direction line_dir, so
 /// inside the face each interval of it runs from an exit to the next entry;
 /// pairing sorted exits with sorted entries rebuilds the boundary.
-std::vector<std::vector<vec3>> join_chains(const std::vector<Chain>& chains, double eps) {
-    const std::size_t n = chains.size();
+void join_chains(const std::vector<Chain>& chains, std::size_t n, double eps, std::vector<std::vector<vec3>>& loops) {
+    if (n == 1) {  // the usual cut of a convex face: the chain closes on itself
+        std::vector<vec3> loop;
+        loop.reserve(chains[0].pts.size());
+        for (const vec3& p : chains[0].pts) append_deduped(loop, p, eps);
+        close_deduped(loop, eps);
+        loops.push_back(std::move(loop));
+        return;
+    }
     std::vector<std::size_t> by_exit(n), by_entry(n), next(n);
     std::iota(by_exit.begin(), by_exit.end(), 0);
     std::iota(by_entry.begin(), by_entry.end(), 0);
@@ -700,7 +709,6 @@ std::vector<std::vector<vec3>> join_chains(const std::vector<Chain>& chains, dou
                      [&](std::size_t a, std::size_t b) { return chains[a].t_entry < chains[b].t_entry; });
     for (std::size_t k = 0; k < n; ++k) next[by_exit[k]] = by_entry[k];
 
-    std::vector<std::vector<vec3>> loops;
     std::vector<char> used(n, 0);
     for (std::size_t start = 0; start < n; ++start) {
         if (used[start]) continue;
@@ -714,7 +722,6 @@ std::vector<std::vector<vec3>> join_chains(const std::vector<Chain>& chains, dou
         close_deduped(loop, eps);
         loops.push_back(std::move(loop));
     }
-    return loops;
 }
 
 double loop_area_along(const std::vector<vec3>& loop, const vec3& n) { return 0.5 * glm::dot(twice_area_vector(loop), n); }
@@ -763,45 +770,68 @@ void start_like_source(std::vector<vec3>& loop, const vec3& along, const vec3& u
     std::rotate(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(best), loop.end());
 }
 
+/// How many of `loop`'s vertices are on the kept side, farther than eps.
+std::size_t count_inside(const CutPlane& pl, const std::vector<vec3>& loop) {
+    std::size_t k = 0;
+    for (const vec3& p : loop) k += side(pl, p) > pl.eps ? 1 : 0;
+    return k;
+}
+
 /// Clips one face (normal n, not lying in the plane) to the kept side.
 void clip_face(const Face& face, const vec3& n, const CutPlane& pl, std::vector<Face>& out) {
-    std::vector<SidedLoop> loops;
-    loops.reserve(1 + face.holes.size());
-    loops.push_back(classify(pl, face.outer));
-    if (loops[0].inside == 0) return;
-    bool all_inside = loops[0].inside == face.outer.size();
+    // Wholly cut away, or wholly kept (no vertex to snap): no loop is copied.
+    const std::size_t outer_inside = count_inside(pl, face.outer);
+    if (outer_inside == 0) return;
+    if (outer_inside == face.outer.size() &&
+        std::all_of(face.holes.begin(), face.holes.end(),
+                    [&](const auto& h) { return h.size() < 3 || count_inside(pl, h) == h.size(); })) {
+        out.push_back(face);
+        return;
+    }
+    // Scratch storage kept between calls (clip_face does not recurse; a lot
+    // is derived on one thread, and each thread has its own).
+    struct Scratch {
+        std::vector<SidedLoop> loops;
+        std::vector<Chain> chains;
+        std::vector<std::vector<vec3>> outers, holes;
+        std::vector<Face> pieces;
+    };
+    static thread_local Scratch scratch;
+    std::vector<SidedLoop>& loops = scratch.loops;
+    std::size_t nloops = 0;
+    auto next_loop = [&]() -> SidedLoop& {
+        if (nloops == loops.size()) loops.emplace_back();
+        return loops[nloops++];
+    };
+    classify(pl, face.outer, next_loop());
     for (const auto& hole : face.holes) {
         if (hole.size() < 3) continue;
-        loops.push_back(classify(pl, hole));
-        SidedLoop& h = loops.back();
+        SidedLoop& h = next_loop();
+        classify(pl, hole, h);
         if (glm::dot(twice_area_vector(h.pts), n) > 0) {  // holes must run clockwise
             std::reverse(h.pts.begin(), h.pts.end());
             std::reverse(h.s.begin(), h.s.end());
         }
-        all_inside = all_inside && h.inside == hole.size();
-    }
-    if (all_inside) {
-        out.push_back(face);
-        return;
     }
 
     vec3 grad(0.0);
     grad[pl.axis] = pl.sign;
     const vec3 line_dir = glm::cross(grad, n);  // kept side on its left within the face
-    std::vector<Chain> chains;
-    std::vector<std::vector<vec3>> outers, holes;
-    for (std::size_t li = 0; li < loops.size(); ++li) {
+    std::size_t nchains = 0;
+    std::vector<std::vector<vec3>>& outers = scratch.outers;
+    std::vector<std::vector<vec3>>& holes = scratch.holes;
+    outers.clear();
+    holes.clear();
+    for (std::size_t li = 0; li < nloops; ++li) {
         const SidedLoop& sl = loops[li];
         if (sl.inside == 0) continue;
         if (sl.inside == sl.pts.size()) (li == 0 ? outers : holes).push_back(sl.pts);
-        else cut_into_chains(pl, sl, line_dir, chains);
+        else cut_into_chains(pl, sl, line_dir, scratch.chains, nchains);
     }
-    if (!chains.empty()) {
-        auto joined = join_chains(chains, pl.eps);
-        outers.insert(outers.end(), std::make_move_iterator(joined.begin()), std::make_move_iterator(joined.end()));
-    }
+    if (nchains > 0) join_chains(scratch.chains, nchains, pl.eps, outers);
 
-    std::vector<Face> pieces;
+    std::vector<Face>& pieces = scratch.pieces;
+    pieces.clear();
     vec3 along = face.outer[1] - face.outer[0];
     along -= n * glm::dot(along, n);
     const double along_len = glm::length(along);
@@ -814,6 +844,7 @@ void clip_face(const Face& face, const vec3& n, const CutPlane& pl, std::vector<
     assign_holes(pieces, holes, n);
     carry_uvs(face, pieces);
     for (Face& f : pieces) out.push_back(std::move(f));
+    pieces.clear();
 }
 
 // ---------------------------------------------------------------------------
@@ -1331,6 +1362,19 @@ PolyMesh clip_slab(const PolyMesh& mesh, int axis, double lo, double hi, bool ca
                 result.faces.push_back(snapped_to_plane(f, axis, at_lo ? lo : hi));
                 in_plane.push_back(1);
             }
+            continue;
+        }
+        // Wholly between the planes (no vertex within eps of either): kept
+        // as it is, which is what the two cuts below would give.
+        double fmin = kInf, fmax = -kInf;
+        for (const vec3& p : f.outer) {
+            fmin = std::min(fmin, p[axis]);
+            fmax = std::max(fmax, p[axis]);
+        }
+        if (fmax - lo <= eps || hi - fmin <= eps) continue;  // no vertex inside: nothing kept
+        if (fmin - lo > eps && hi - fmax > eps && f.holes.empty()) {
+            result.faces.push_back(f);
+            in_plane.push_back(0);
             continue;
         }
         pieces.clear();
