@@ -3,7 +3,10 @@
 #include "proclod/model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace proclod {
 
@@ -25,6 +28,8 @@ bool is_axis_aligned(const glm::mat4& m) {
     return m[0][1] == 0 && m[0][2] == 0 && m[1][0] == 0 && m[1][2] == 0 && m[2][0] == 0 &&
            m[2][1] == 0 && m[0][3] == 0 && m[1][3] == 0 && m[2][3] == 0 && m[3][3] == 1;
 }
+
+bool is_affine(const glm::mat4& m) { return m[0][3] == 0 && m[1][3] == 0 && m[2][3] == 0 && m[3][3] == 1; }
 
 vec3 transform_point(const glm::dmat4& m, const vec3& p) {
     const glm::dvec4 q = m * glm::dvec4(p, 1.0);
@@ -104,6 +109,14 @@ Box3 Model::bounds() const {
     // many leaves, and most transforms are axis aligned (translate + scale).
     std::vector<Box3> local(meshes.size());
     std::vector<bool> have_local(meshes.size(), false);
+    struct Rotated {
+        glm::mat3 lin;
+        /// The vertices lowest and highest along x, y and z once turned by lin.
+        std::array<std::uint32_t, 6> extreme{};
+        bool any = false;
+    };
+    constexpr std::size_t kRotationsPerMesh = 8;
+    std::vector<std::vector<Rotated>> rotated(meshes.size());
     Box3 world;
     for (const Leaf& leaf : leaves) {
         if (leaf.mesh < 0 || static_cast<std::size_t>(leaf.mesh) >= meshes.size()) continue;
@@ -116,8 +129,39 @@ Box3 Model::bounds() const {
                 have_local[index] = true;
             }
             if (!local[index].empty()) extend_transformed_box(world, local[index], m);
+        } else if (is_affine(leaf.transform)) {
+            // A rotated box would overestimate, so the mesh's vertices are
+            // turned; the instances of a mesh on one facade share their
+            // rotation, so each mesh remembers the bounds of its last few
+            // rotated copies and an instance adds only its translation.
+            std::vector<Rotated>& seen = rotated[index];
+            const glm::mat3 lin(leaf.transform);
+            const Rotated* hit = nullptr;
+            for (const Rotated& r : seen)
+                if (r.lin == lin) {
+                    hit = &r;
+                    break;
+                }
+            if (!hit) {
+                Rotated r{lin, {}};
+                const glm::dmat3 dl(lin);
+                vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+                for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+                    const vec3 q = dl * vec3(mesh.positions[v]);
+                    for (int k = 0; k < 3; ++k) {
+                        if (q[k] < lo[k]) lo[k] = q[k], r.extreme[std::size_t(k)] = std::uint32_t(v);
+                        if (q[k] > hi[k]) hi[k] = q[k], r.extreme[std::size_t(3 + k)] = std::uint32_t(v);
+                    }
+                }
+                r.any = !mesh.positions.empty();
+                if (seen.size() >= kRotationsPerMesh) seen.erase(seen.begin());
+                seen.push_back(r);
+                hit = &seen.back();
+            }
+            // Only the extreme vertices are transformed, exactly as every vertex would be.
+            if (hit->any)
+                for (std::uint32_t v : hit->extreme) world.extend(transform_point(m, vec3(mesh.positions[v])));
         } else {
-            // A rotated box would overestimate: transform every vertex.
             for (const glm::vec3& p : mesh.positions) world.extend(transform_point(m, vec3(p)));
         }
     }
