@@ -29,7 +29,7 @@ struct Face {
     /// per vertex, the outer loop's first, then each hole's in order. uvs
     /// itself is empty when the face has no set at all (most faces: it costs
     /// nothing then).
-    std::vector<std::vector<vec2>> uvs;
+    std::vector<std::vector<vec2>> uvs{};
 };
 
 /// The number of texture coordinate sets a face can carry: CGA's ten, one
