@@ -1,4 +1,4 @@
-// Built-in functions: colours and print (convert is in fn_frames.cpp).
+// Built-in functions: colours (convert is in fn_frames.cpp, print in ops_report.cpp).
 #include "interp/fns.hpp"
 
 namespace proclod::interp {
@@ -9,8 +9,5 @@ using Args = std::span<const Value>;
 Value fns::color_ramp(Deriver&, const Expr&, Shape&, Args) { return Value(std::string("#ffffff")); }
 Value fns::compute_color(Deriver&, const Expr&, Shape&, Args) { return Value(std::string("#ffffff")); }
 Value fns::get_hue(Deriver&, const Expr&, Shape&, Args) { return Value(0.0); }
-
-// print(x) is x (nothing is printed).
-Value fns::print(Deriver&, const Expr&, Shape&, Args a) { return a.empty() ? Value(0.0) : a[0]; }
 
 }  // namespace proclod::interp

@@ -1,4 +1,4 @@
-// report(key, value) and print(value): what a derivation tells its user
+// report(key, value) and print(value) (the operation and the function): what a derivation tells its user
 // besides geometry. Each lot collects its own (lots derive in parallel);
 // derive() merges them in lot order, so the sums and the order of the
 // prints do not depend on the threads.
@@ -8,6 +8,7 @@
 // counted per distinct text (CityEngine keeps string collections apart from
 // numeric ones under the same key: here they are the key's `strings`). An
 // array is an error at the value (the reference takes float, bool or string).
+#include "interp/fns.hpp"
 #include "interp/ops.hpp"
 
 #include <cmath>
@@ -45,15 +46,30 @@ bool ops::report(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     return false;
 }
 
+namespace {
+
+/// Appends `v` to the run's prints (at `at`, the print's position).
+void record_print(Deriver& d, const Value& v, const SourceLoc& at, const SourceLoc& value_at) {
+    std::string text = v.as_string();
+    // A print is part of the model (its stats): it counts against the size limit.
+    if (!d.string_fits(text.size(), value_at) || !d.count_model_bytes(sizeof(PrintRecord) + text.size(), at)) return;
+    d.out_.prints.push_back(PrintRecord{at.str(), std::move(text)});
+}
+
+}  // namespace
+
 bool ops::print(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     const Value v = d.eval(*st.args[0], cur, f);
     if (d.aborted_) return false;
-    std::string text = v.as_string();
-    // A print is part of the model (its stats): it counts against the size limit.
-    if (!d.string_fits(text.size(), st.args[0]->loc) || !d.count_model_bytes(sizeof(PrintRecord) + text.size(), st.loc))
-        return false;
-    d.out_.prints.push_back(PrintRecord{st.loc.str(), std::move(text)});
+    record_print(d, v, st.loc, st.args[0]->loc);
     return false;
+}
+
+// The print function prints like the operation and returns its argument.
+Value fns::print(Deriver& d, const Expr& call, Shape&, std::span<const Value> a) {
+    if (a.empty()) return Value(0.0);
+    if (!d.aborted_) record_print(d, a[0], call.loc, call.kids.empty() ? call.loc : call.kids[0]->loc);
+    return a[0];
 }
 
 }  // namespace proclod::interp

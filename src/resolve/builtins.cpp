@@ -233,7 +233,7 @@ constexpr FnInfo kFns[] = {
     unsupported({"occlusionQuery", Fn::OcclusionQuery, 0, 3, kAnyKeyword},
                 "it is always false (no shapes are kept for occlusion queries)"),
     unsupported({"imageInfo", Fn::ImageInfo, 2, 2, kAnyKeyword}, "it is always 0 (images are not read)"),
-    partial({"print", Fn::PrintFn, 1, 1}, "it returns its argument without printing it"),
+    {"print", Fn::PrintFn, 1, 1},
     {"convert", Fn::ConvertFn, 4, 7, "x y z scope pivot object world pos orient"},
     partial({"findFirst", Fn::FindFirst, 2, 2}, "arrays only, compared exactly (no epsilon)"),
     unsupported({"minimumDistance", Fn::MinimumDistance, 0, 3, kAnyKeyword},

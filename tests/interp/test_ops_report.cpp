@@ -88,6 +88,20 @@ TEST(Print, AppendsStrOfTheValueInDerivationOrder) {
     EXPECT_EQ(r.model.stats.prints[0].at, "report.cga:1:9");
 }
 
+TEST(Print, TheFunctionPrintsAndReturnsItsValue) {
+    // The reference's print function: prints its argument and returns it, so
+    // the extrusion is 5 high and "5" is printed once, at the call.
+    auto r = run("Lot --> extrude(print(2 + 3)) X.");
+    ASSERT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(prints(r.model), (std::vector<std::string>{"5"}));
+    ASSERT_EQ(r.model.stats.prints.size(), 1u);
+    EXPECT_EQ(r.model.stats.prints[0].at, "report.cga:1:17");
+    EXPECT_NEAR(r.model.bounds().max.y, 5.0, 1e-9);
+    // Every evaluation prints: once per split piece, in derivation order.
+    r = run("Lot --> extrude(8) split(y) { 2 : s('1, print(split.index + 1), '1) X. }*");
+    EXPECT_EQ(prints(r.model), (std::vector<std::string>{"1", "2", "3", "4"}));
+}
+
 TEST(Counts, FacesAsGeneratedAndVerticesSharedPerLeafOnly) {
     // One box leaf: 6 faces, 8 shared vertices, 12 triangles.
     auto r = run("Lot --> extrude(10) X.");
