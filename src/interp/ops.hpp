@@ -152,6 +152,10 @@ inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(
 /// Does a comp or setback selector match a face or edge with normal
 /// `n_scope` (scope frame) and `n_world`? (ops_comp.cpp)
 bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world);
+/// Is `w` a comp or setback selector keyword (front, side, world.*, ...)? (ops_comp.cpp)
+bool selector_word(std::string_view w);
+/// Does face `face` of `g` carry a component tag that `query` matches? (ops_comp.cpp)
+bool face_has_tag(const Geometry& g, int face, std::string_view query);
 
 /// Does the component-tag query `query` match `tag`? Subtags are separated
 /// by '.'; '?' matches one subtag, '*' one or more; a query matches the tags

@@ -886,6 +886,10 @@ std::vector<vec3> street_normals(const Lot& lot) {
 
 }  // namespace
 
+bool selector_word(std::string_view w) { return is_selector_word(w); }
+
+bool face_has_tag(const Geometry& g, int face, std::string_view query) { return face_tagged(g, face, query); }
+
 /// Does a comp or setback selector match a face or edge with normal
 /// `n_scope` (scope frame) and `n_world`? Quadrants and angle classes in the
 /// scope frame, world.* in the world; object.* and street.* are taken in the

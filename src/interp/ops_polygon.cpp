@@ -108,17 +108,40 @@ std::vector<FaceEdge> face_edges(const std::vector<FacePlane>& planes) {
 namespace {
 
 /// A setback selector, evaluated once per operation.
+/// Logic: a logical expression of selectors (`front || back`, `!side`,
+/// isTagged(...)), tested per edge.
 struct EdgeSelector {
-    enum Kind { All, None, Index, Name, Remainder } kind = All;
+    enum Kind { All, None, Index, Name, Remainder, Logic } kind = All;
     long long index = 0;
     std::string name;
+    const Expr* logic = nullptr;
 };
+
+bool is_keyword_ident(const Expr& e) {
+    return e.kind == ExprKind::Ident && e.res_kind == RefKind::Unresolved &&
+           (selector_word(e.text) || e.text.rfind("uv.", 0) == 0);
+}
+
+/// Whether `e` is a selector to test per edge: a logical expression whose
+/// leaves include selector keywords or isTagged (a plain keyword, number or
+/// condition is evaluated once for the operation).
+bool per_edge_logic(const Expr& e) {
+    if (e.kind == ExprKind::Call && e.text == "isTagged" && e.res_kind == RefKind::Builtin) return true;
+    if (e.kind == ExprKind::Unary && e.unary_op == UnaryOp::Not) return is_keyword_ident(*e.kids[0]) || per_edge_logic(*e.kids[0]);
+    if (e.kind == ExprKind::Binary && !e.elementwise && (e.binary_op == BinaryOp::Or || e.binary_op == BinaryOp::And))
+        return is_keyword_ident(*e.kids[0]) || is_keyword_ident(*e.kids[1]) || per_edge_logic(*e.kids[0]) ||
+               per_edge_logic(*e.kids[1]);
+    return false;
+}
 
 std::vector<EdgeSelector> edge_selectors(Deriver& d, const Stmt& st, Shape& cur, const Frame& f) {
     std::vector<EdgeSelector> out;
     for (const Part& p : st.parts) {
         EdgeSelector s;
-        if (p.key) {
+        if (p.key && per_edge_logic(*p.key)) {
+            s.kind = EdgeSelector::Logic;
+            s.logic = p.key.get();
+        } else if (p.key) {
             Value v = d.eval(*p.key, cur, f);
             if (v.is_float()) {
                 const double x = v.as_float();
@@ -188,15 +211,59 @@ struct UvEdges {
     }
 };
 
+bool mentions_uv(const Expr& e) {
+    if (e.kind == ExprKind::Ident && e.text.rfind("uv.", 0) == 0) return true;
+    for (const auto& k : e.kids)
+        if (mentions_uv(*k)) return true;
+    return false;
+}
+
 /// The part that takes each edge: the first selector that matches it (-1: none).
-std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::vector<FaceEdge>& edges, const Shape& cur,
-                             const PolyMesh& faces, const std::vector<FacePlane>& planes, int uv_set) {
+std::vector<int> edge_owners(Deriver& d, const Frame& f, const std::vector<EdgeSelector>& sels,
+                             const std::vector<FaceEdge>& edges, Shape& cur, const PolyMesh& faces,
+                             const std::vector<FacePlane>& planes, int uv_set) {
     std::vector<int> owner(edges.size(), -1);
     const long long n = (long long)edges.size();
     std::optional<UvEdges> uv;
     for (const EdgeSelector& s : sels)
-        if (s.kind == EdgeSelector::Name && s.name.rfind("uv.", 0) == 0 && !uv) uv.emplace(faces, planes, edges, uv_set);
-    for (std::size_t e = 0; e < edges.size(); ++e) {
+        if (!uv && ((s.kind == EdgeSelector::Name && s.name.rfind("uv.", 0) == 0) ||
+                    (s.kind == EdgeSelector::Logic && mentions_uv(*s.logic))))
+            uv.emplace(faces, planes, edges, uv_set);
+    auto name_matches = [&](const std::string& name, std::size_t e, const vec3& w) {
+        if (name == "all") return true;
+        return name.rfind("uv.", 0) == 0 ? uv->matches(name, e) : selector_matches(name, int(e), edges[e].out_scope, w);
+    };
+    // A logical selector on edge e: keywords classify the edge, isTagged
+    // reads the tags of the face the edge bounds, anything else is a
+    // condition evaluated on the shape.
+    auto logic = [&](auto&& self, const Expr& x, std::size_t e, const vec3& w) -> bool {
+        switch (x.kind) {
+        case ExprKind::Ident:
+            if (is_keyword_ident(x)) return name_matches(x.text, e, w);
+            break;
+        case ExprKind::Bool: return x.boolean;
+        case ExprKind::Unary:
+            if (x.unary_op == UnaryOp::Not) return !self(self, *x.kids[0], e, w);
+            break;
+        case ExprKind::Binary:
+            if (!x.elementwise && x.binary_op == BinaryOp::Or) return self(self, *x.kids[0], e, w) || self(self, *x.kids[1], e, w);
+            if (!x.elementwise && x.binary_op == BinaryOp::And) return self(self, *x.kids[0], e, w) && self(self, *x.kids[1], e, w);
+            break;
+        case ExprKind::Call:
+            if (x.text == "isTagged" && x.res_kind == RefKind::Builtin && !x.kids.empty()) {
+                if (!cur.geom) return false;
+                const std::string q = d.eval(*x.kids[0], cur, f).as_string();
+                return face_has_tag(*cur.geom, int(planes[edges[e].plane].face), q);
+            }
+            break;
+        default: break;
+        }
+        const Value v = d.eval(x, cur, f);
+        if (v.is_float()) return n > 0 && std::isfinite(v.as_float()) && v.as_float() == double(e);
+        if (v.is_string()) return selector_word(v.as_string()) && name_matches(v.as_string(), e, w);
+        return v.as_bool();
+    };
+    for (std::size_t e = 0; e < edges.size() && !d.aborted_; ++e) {
         const vec3 w = cur.rot * edges[e].out_scope;
         for (std::size_t k = 0; k < sels.size(); ++k) {
             const EdgeSelector& s = sels[k];
@@ -207,10 +274,8 @@ std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::v
                 case EdgeSelector::Remainder: m = false; break;
                 // Too large and negative indices wrap (modulo the edge count).
                 case EdgeSelector::Index: m = n > 0 && ((s.index % n) + n) % n == (long long)e; break;
-                case EdgeSelector::Name:
-                    m = s.name.rfind("uv.", 0) == 0 ? uv->matches(s.name, e)
-                                                    : selector_matches(s.name, int(e), edges[e].out_scope, w);
-                    break;
+                case EdgeSelector::Name: m = name_matches(s.name, e, w); break;
+                case EdgeSelector::Logic: m = logic(logic, *s.logic, e, w); break;
             }
             if (m) {
                 owner[e] = int(k);
@@ -328,7 +393,7 @@ void setback_selected(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, in
                       const std::vector<FacePlane>& planes, const std::vector<FaceEdge>& edges,
                       std::vector<double>& dist) {
     std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
+    std::vector<int> owner = edge_owners(d, f, sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
     for (std::size_t e = 0; e < edges.size(); ++e)
         if (owner[e] < 0) dist[e] = 0.0;
     emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
@@ -408,7 +473,7 @@ bool ops::setback_to_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
     }
     if (planes.empty()) return true;
     std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set);
+    std::vector<int> owner = edge_owners(d, f, sels, edges, cur, faces, planes, uv_set);
     // Distances: each selected edge's minimum plus a common offset t, within
     // its maximum; t is found by bisection on the remainder's area (which
     // shrinks as t grows). A target out of reach takes the nearest: no

@@ -198,6 +198,44 @@ TEST(Setback, IndexSelectorsWrap) {
     EXPECT_NEAR(total_area(r.model, "R"), 16.0 * 30.0, 1e-3);
 }
 
+TEST(Setback, LogicalSelectorsAreTestedPerEdge) {
+    // front || back: only those two edges are set back, so their strips are
+    // 20 x 3 rectangles and the remainder is 20 x 24.
+    auto r = run("Lot --> setback(3) { front || back : A | remainder : R }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    auto a = areas(r.model, "A");
+    ASSERT_EQ(a.size(), 2u);
+    EXPECT_NEAR(a[0], 60.0, 1e-3);
+    EXPECT_NEAR(a[1], 60.0, 1e-3);
+    EXPECT_NEAR(total_area(r.model, "R"), 480.0, 1e-3);
+    // !front: the other three edges.
+    auto n = run("Lot --> setback(3) { !front : A | remainder : R }");
+    EXPECT_EQ(areas(n.model, "A").size(), 3u);
+    // A condition on the shape combines with a keyword: scope.sx > 10 holds, so left && ... is left.
+    auto c = run("Lot --> setback(3) { left && scope.sx > 10 : A | remainder : R }");
+    ASSERT_EQ(areas(c.model, "A").size(), 1u);
+    EXPECT_NEAR(areas(c.model, "A")[0], 90.0, 1e-3);
+    auto none = run("Lot --> setback(3) { left && scope.sx > 100 : A | remainder : R }");
+    EXPECT_TRUE(areas(none.model, "A").empty());
+    EXPECT_NEAR(total_area(none.model, "R"), 600.0, 1e-3);
+}
+
+TEST(Setback, IsTaggedSelectsTheEdgesOfTaggedFaces) {
+    // The top of an extrusion is tagged extrude.top: every edge of it is selected.
+    auto r = run("Lot --> extrude(5) comp(f) { top : T }\n"
+                 "T --> setback(2) { isTagged(\"extrude.top\") = A | remainder : R }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_NEAR(total_area(r.model, "A"), 600.0 - 16.0 * 26.0, 1e-3);
+    // No roof.top here, so the expression is its keyword: the top face's
+    // edges lie in its scope's xy-plane, the left one (-x) is one of the
+    // 30 m edges (the face's x runs along the lot's first, 20 m edge).
+    auto n = run("Lot --> extrude(5) comp(f) { top : T }\n"
+                 "T --> setback(2) { isTagged(\"roof.top\") || left : A | remainder : R }");
+    ASSERT_EQ(areas(n.model, "A").size(), 1u);
+    EXPECT_NEAR(areas(n.model, "A")[0], 60.0, 1e-3);
+    EXPECT_NEAR(total_area(n.model, "R"), 540.0, 1e-3);
+}
+
 TEST(Setback, FaceWithAHoleSetsBackTheHoleEdgesToo) {
     // 10 x 8 with a 4 x 2 courtyard, setback(1) on every edge: the remainder
     // is 8 x 6 minus 6 x 4 = 24; the strips 72 - 24 = 48.
