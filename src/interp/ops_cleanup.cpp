@@ -15,10 +15,20 @@ using namespace ast;
 
 namespace {
 
-/// The shape's polygons to reshape, or false (with nothing changed) for an
-/// asset or no geometry: assets stay as inserted.
-bool polygons(const Shape& cur, PolyMesh& out) {
-    if (!cur.geom || cur.geom->asset || cur.geom->poly.faces.empty()) return false;
+/// The shape's polygons to reshape, or false (with nothing changed) for no
+/// geometry or an inserted asset. An asset stays as inserted: reshaping it
+/// would make it the shape's own polygons and lose its materials, so the
+/// operation says so (once per position) unless `exact_on_assets` (the
+/// operation would not change its triangles anyway).
+bool polygons(Deriver& d, const Stmt& st, const Shape& cur, PolyMesh& out, bool exact_on_assets = false) {
+    if (!cur.geom) return false;
+    if (cur.geom->asset) {
+        if (!exact_on_assets)
+            d.shared_.diags.warning(st.loc, "'" + st.name +
+                                                "' on an inserted asset is not supported: the asset is left as it is");
+        return false;
+    }
+    if (cur.geom->poly.faces.empty()) return false;
     out = cur.geom->poly;
     return true;
 }
@@ -41,7 +51,7 @@ bool ops::convexify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int)
         max_len = std::max(max_len, 0.0);
     }
     PolyMesh m;
-    if (!polygons(cur, m)) return false;
+    if (!polygons(d, st, cur, m, max_len >= 1e300)) return false;
     PolyMesh out;
     std::vector<Geometry::FaceClass> classes;
     const auto& fc = cur.geom->face_class();
@@ -57,9 +67,9 @@ bool ops::convexify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int)
     return false;
 }
 
-bool ops::delete_holes(Deriver&, const Stmt&, Shape& cur, const Frame&, int) {
+bool ops::delete_holes(Deriver& d, const Stmt& st, Shape& cur, const Frame&, int) {
     PolyMesh m;
-    if (!polygons(cur, m)) return false;
+    if (!polygons(d, st, cur, m, true)) return false;
     bool any = false;
     for (Face& fc : m.faces) {
         if (fc.holes.empty()) continue;
@@ -87,7 +97,7 @@ bool ops::cleanup_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& 
     }
     tol = std::clamp(tol, 0.0, 1.0);
     PolyMesh m;
-    if (!polygons(cur, m)) return false;
+    if (!polygons(d, st, cur, m)) return false;
     // Tolerance 0: exact matches only; 1: 1 m, 10 degrees, 1 m2 (linear between).
     const double dist = tol * 1.0, angle = glm::radians(10.0 * tol), area = tol * 1.0;
     geometry::merge_vertices(m, dist);
@@ -104,7 +114,7 @@ bool ops::rectify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     if (!finite_arg(d, st, 0, cur, f, angle)) return false;
     angle = std::clamp(angle, 0.0, 45.0);
     PolyMesh m;
-    if (!polygons(cur, m)) return false;
+    if (!polygons(d, st, cur, m)) return false;
     geometry::rectify(m, glm::radians(angle));
     set_polygons(cur, std::move(m), cur.geom->face_class());
     return false;
@@ -114,7 +124,7 @@ bool ops::reduce_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
     double t = 0.0;
     if (!finite_arg(d, st, 0, cur, f, t)) return false;
     PolyMesh m;
-    if (!polygons(cur, m)) return false;
+    if (!polygons(d, st, cur, m)) return false;
     geometry::reduce_vertices(m, std::clamp(t, 0.0, 1.0));
     set_polygons(cur, std::move(m), cur.geom->face_class());
     return false;

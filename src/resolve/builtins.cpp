@@ -35,7 +35,6 @@ constexpr std::string_view kInsertNote =
     "numericalCleanup inserts the asset as read, as noCleanup does (short edges and small angles are not cleaned "
     "up); OBJ, glTF and GLB assets only";
 
-constexpr std::string_view kAssetKept = "an inserted asset's mesh is left as it is (polygon geometry only)";
 constexpr std::string_view kSetbackNote =
     "street.* selectors are the object.* ones, and no setback.* component tags are made";
 
@@ -72,13 +71,16 @@ constexpr OpInfo kOps[] = {
     {"shapeO", Op::ShapeO, 4, 4, true, ""},
     partial({"splitAndSetbackPerimeter", Op::SplitAndSetbackPerimeter, 1, 3, true, ""}, kSetbackNote),
     {"splitArea", Op::SplitArea, 1, 2, true, "x y z adjust noAdjust"},
-    partial({"convexify", Op::Convexify, 0, 1, false, ""}, kAssetKept),
-    partial({"deleteHoles", Op::DeleteHoles, 0, 0, false, ""}, kAssetKept),
-    partial({"cleanupGeometry", Op::CleanupGeometry, 2, 2, false, "vertices edges faces all"}, kAssetKept),
-    partial({"rectify", Op::Rectify, 1, 1, false, ""}, kAssetKept),
+    // On an inserted asset (read as triangles: convex, without holes)
+    // convexify without a maximum edge length and deleteHoles change
+    // nothing, which is exact; the other reshaping operations leave it as it
+    // is and warn at derive time (ops_cleanup.cpp).
+    {"convexify", Op::Convexify, 0, 1, false, ""},
+    {"deleteHoles", Op::DeleteHoles, 0, 0, false, ""},
+    {"cleanupGeometry", Op::CleanupGeometry, 2, 2, false, "vertices edges faces all"},
+    {"rectify", Op::Rectify, 1, 1, false, ""},
     partial({"reduceGeometry", Op::ReduceGeometry, 1, 1, false, ""},
-            "each polygon loop loses its vertices on its own (not edge collapses over a shared mesh), and an inserted "
-            "asset's mesh is left as it is"),
+            "each polygon loop loses its vertices on its own (not edge collapses over a shared mesh)"),
     {"resetGeometry", Op::ResetGeometry, 0, 0, false, ""},
     unsupported({"modify", Op::Modify, 1, 2, true, "f e v fe fv noAlign"},
                 "nothing is modified (its { } block is skipped and the shape kept): shape recomposition is not implemented"),

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <algorithm>
 #include <cmath>
 
@@ -488,6 +491,28 @@ TEST(CleanupGeometry, MergesCoplanarFacesAndCollinearVertices) {
     // An unknown component is an error at its argument.
     auto bad = run("Lot --> cleanupGeometry(\"corners\", 0) X.");
     EXPECT_EQ(bad.errors, 1) << bad.messages;
+}
+
+TEST(CleanupGeometry, OnAnInsertedAssetWarnsAndKeepsIt) {
+    // Reshaping an asset would make it polygons without its materials: it is
+    // kept, with a warning at the operation; deleteHoles and convexify
+    // without a length change nothing on its triangles, silently.
+    const auto dir = test::fresh_temp_dir("ops_polygon", "asset_reshape");
+    std::ofstream(dir / "box.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+    const std::string path = (dir / "r.cga").string();
+    for (const char* op : {"cleanupGeometry(all, 0)", "rectify(5)", "reduceGeometry(0.5)", "convexify(1)", "reverseNormals"}) {
+        auto r = test::derive_text(std::string("Lot --> i(\"box.obj\") ") + op + " X.", {rectangle_lot(20, 30)}, {}, path);
+        EXPECT_EQ(r.errors, 0) << r.messages;
+        EXPECT_NE(r.messages.find("on an inserted asset is not supported"), std::string::npos) << op << r.messages;
+        EXPECT_EQ(r.model.triangle_count(), 12u) << op;
+    }
+    for (const char* op : {"deleteHoles", "convexify"}) {
+        auto r = test::derive_text(std::string("Lot --> i(\"box.obj\") ") + op + " X.", {rectangle_lot(20, 30)}, {}, path);
+        EXPECT_EQ(r.warnings, 0) << op << r.messages;
+        EXPECT_EQ(r.model.triangle_count(), 12u) << op;
+    }
+    std::filesystem::remove_all(dir);
 }
 
 TEST(Rectify, AlignsNearlyAxisParallelEdges) {
