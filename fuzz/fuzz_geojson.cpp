@@ -29,6 +29,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<Lot> lots = read_lots(path, diags);
     for (const Lot& lot : lots) {
         if (lot.polygon.outer.size() < 3) __builtin_trap();
+        // Street edges name outer edges, ascending, each once.
+        for (std::size_t k = 0; k < lot.street_edges.size(); ++k)
+            if (lot.street_edges[k] < 0 || std::size_t(lot.street_edges[k]) >= lot.polygon.outer.size() ||
+                (k > 0 && lot.street_edges[k] <= lot.street_edges[k - 1]))
+                __builtin_trap();
         for (const vec3& p : lot.polygon.outer)
             if (!std::isfinite(p.x) || p.y != 0.0 || !std::isfinite(p.z)) __builtin_trap();
         for (const auto& hole : lot.polygon.holes) {

@@ -41,7 +41,8 @@
 // normal, cast from its midpoint, meets a street centre line
 // (LotSource::streets: the file's highway=* lines) soonest, within 60 m and
 // before it crosses the footprint itself; a lot with no such edge keeps its
-// first edge. "longest" takes the longest edge.
+// first edge. "longest" takes the longest edge. A lot's street edges
+// (Lot::street_edges) are renumbered with its ring.
 //
 // Numbers are read from the property's text like OSM writes them: "17",
 // "17.5", "17 m", "56 ft", "3;4" (the first value); a text that is no number is
@@ -103,6 +104,19 @@ void apply_lot_map(const LotMap& map, std::vector<Lot>& lots, Diagnostics& diags
 /// first_edge = "street"), or -1 when none does within `reach` metres.
 int street_front_edge(const Face& lot, const std::vector<std::vector<vec3>>& streets,
                       double reach = kStreetFrontReach);
+
+/// Street edges are found this far from a footprint (edge to centre line), in metres.
+inline constexpr double kStreetEdgeReach = 25.0;
+
+/// Gives each lot that has none (Lot::street_edges empty) the outer edges
+/// that face a street centre line of `streets` (world coordinates): an edge
+/// of 1 m or more faces a street when the ray cast from its midpoint along
+/// its outward normal meets a centre-line segment within `reach` metres,
+/// that segment runs along the edge (within 30 degrees of parallel), and the
+/// ray crosses neither the lot itself nor another lot before it. Several
+/// edges of a lot may face streets (a corner lot, a curved street).
+void assign_street_edges(std::vector<Lot>& lots, const std::vector<std::vector<vec3>>& streets,
+                         double reach = kStreetEdgeReach);
 
 /// "#rrggbb" of "#RRGGBB", "#rgb" or a common colour name (case and
 /// spaces ignored: "Light Grey"); nullopt for anything else.

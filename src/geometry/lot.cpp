@@ -10,6 +10,7 @@ Lot rectangle_lot(double width, double depth) {
     std::ostringstream name;
     name << "lot " << width << "x" << depth;
     lot.name = name.str();
+    lot.street_edges = {0};
     return lot;
 }
 

@@ -149,9 +149,25 @@ bool finite_arg(Deriver& d, const ast::Stmt& st, std::size_t i, Shape& s, const 
 
 inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+/// The initial shape's street edges for the street.* selectors
+/// (ops_comp.cpp): the outward horizontal normals (world) of the lot's
+/// street edges (Lot::street_edges, else its streetWidth attribute: a list
+/// of one width per edge, a width above 0 a street edge) and `front`, their
+/// mean weighted by the edges' lengths. Empty: the lot has no street edges,
+/// and street.* selectors act as object.*.
+struct StreetFrame {
+    std::vector<vec3> normals;
+    vec3 front{0.0};
+    bool empty() const { return normals.empty(); }
+};
+StreetFrame street_frame(const Lot& lot);
+
 /// Does a comp or setback selector match a face or edge with normal
-/// `n_scope` (scope frame) and `n_world`? (ops_comp.cpp)
-bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world);
+/// `n_scope` (scope frame) and `n_world`? street.* selectors classify
+/// `n_world` by `streets` (object.* in `to_object`, the world -> object
+/// rotation, when it is empty or null). (ops_comp.cpp)
+bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world,
+                      const StreetFrame* streets = nullptr, const mat3* to_object = nullptr);
 
 /// Does the component-tag query `query` match `tag`? Subtags are separated
 /// by '.'; '?' matches one subtag, '*' one or more; a query matches the tags

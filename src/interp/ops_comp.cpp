@@ -282,7 +282,7 @@ struct Ctx {
     std::vector<EdgeClass> roof;  ///< per edge (comp(e), when asked for)
     bool roof_done = false;
     mat3 to_object{1.0};          ///< world -> object frame
-    std::vector<vec3> streets;    ///< outward horizontal normals of the lot's street edges (world)
+    StreetFrame streets;          ///< the lot's street edges (when a selector reads street.*)
     std::vector<Component> comps;
 
     Ctx(Deriver& d_, const Stmt& st_, Shape& cur_, const Frame& f_, Kind k, const Geometry& g_, const PolyMesh& pm_)
@@ -546,23 +546,11 @@ struct Selecting {
 
 Shape component_shape(Ctx& c, const std::vector<std::size_t>& which);
 
-/// The street classes of a world direction: front when it faces one of the
-/// lot's street edges (within 45 degrees of its outward normal); else back,
-/// left or right relative to the first street edge. Horizontal directions
-/// are none of them.
-std::optional<bool> street_keyword(const Ctx& c, std::string_view key, const vec3& nw) {
-    vec3 h(nw.x, 0.0, nw.z);
-    if (glm::length(h) < 1e-9 || slope_of(nw) == Slope::Horizontal) return false;
-    h = glm::normalize(h);
-    const double c45 = std::sqrt(0.5);
-    bool front = false;
-    for (const vec3& s : c.streets) front |= glm::dot(h, s) >= c45 - 1e-12;
-    const vec3 s0 = c.streets[0];
-    const vec3 r0 = glm::cross(vec3(0, 1, 0), s0);
-    const char* cls = front ? "front" : glm::dot(h, s0) <= -c45 ? "back" : glm::dot(h, r0) > 0 ? "right" : "left";
-    if (key == "side") return std::string_view(cls) == "left" || std::string_view(cls) == "right";
-    return key == cls;
-}
+}  // namespace
+
+bool street_keyword(const StreetFrame& sf, std::string_view key, const vec3& nw);
+
+namespace {
 
 bool keyword_matches(Ctx& c, std::size_t i, std::string_view key) {
     const Component& k = c.comps[i];
@@ -592,7 +580,20 @@ bool keyword_matches(Ctx& c, std::size_t i, std::string_view key) {
             return any_face([&](const vec3& n) {
                 return frame_keyword(key.substr(7), c.to_object * (c.cur.rot * n)).value_or(false);
             });
-        return any_face([&](const vec3& n) { return street_keyword(c, key.substr(7), c.cur.rot * n).value_or(false); });
+        vec3 n = k.normal;
+        // A border edge of a horizontal face (comp(e) of a lot): its
+        // direction is its outward normal in the face, as setback's edges.
+        if (c.kind == Kind::Edges && k.edge >= 0 && k.faces.size() == 1) {
+            const Topology& t = c.topology();
+            const Topology::Edge& ed = t.edges[std::size_t(k.edge)];
+            const vec3 fn = safe_normal(c.pm.faces[std::size_t(ed.face)].outer);
+            if (slope_of(c.cur.rot * fn) == Slope::Horizontal) {
+                const vec3 out = glm::cross(t.verts[std::size_t(ed.b)] - t.verts[std::size_t(ed.a)], fn);
+                if (glm::length(out) > 0) n = glm::normalize(out);
+            }
+        }
+        if (!k.extra.empty()) return any_face([&](const vec3& fnrm) { return street_keyword(c.streets, key.substr(7), c.cur.rot * fnrm); });
+        return street_keyword(c.streets, key.substr(7), c.cur.rot * n);
     }
     return any_face([&](const vec3& n) { return frame_keyword(key, n).value_or(false); });
 }
@@ -854,47 +855,88 @@ std::optional<Kind> kind_of(const std::string& m) {
     return std::nullopt;
 }
 
-/// The outward horizontal normals of the lot's street edges: edge i of the
-/// lot's outer loop is on a street when the lot's streetWidth attribute (a
-/// list of one width per edge, as CityEngine's street width attribute map
-/// gives it) has a width above 0 for it.
-std::vector<vec3> street_normals(const Lot& lot) {
-    std::vector<vec3> out;
-    auto it = lot.attributes.find("streetWidth");
-    if (it == lot.attributes.end()) return out;
-    const std::string& text = it->second;
-    std::vector<double> widths;
-    for (std::size_t i = 0; i < text.size();) {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str() + i, &end);
-        if (end == text.c_str() + i) {
-            ++i;
-            continue;
-        }
-        widths.push_back(v);
-        i = std::size_t(end - text.c_str());
-    }
+}  // namespace
+
+StreetFrame street_frame(const Lot& lot) {
+    StreetFrame out;
     const auto& o = lot.polygon.outer;
-    for (std::size_t i = 0; i < widths.size() && i < o.size(); ++i) {
-        if (!(widths[i] > 0)) continue;
-        const vec3 d = o[(i + 1) % o.size()] - o[i];
-        vec3 n(-d.z, 0.0, d.x);  // outward for a loop counter-clockwise seen from above
-        if (glm::length(n) > 0) out.push_back(glm::normalize(n));
+    // A streetWidth attribute (CityEngine's per-edge street widths, given as
+    // text: --attr streetWidth="[0, 8, 0, 0]") overrides the lot's street edges.
+    std::vector<int> edges;
+    bool widths = false;
+    if (auto it = lot.attributes.find("streetWidth"); it != lot.attributes.end()) {
+        const std::string& text = it->second;
+        for (std::size_t i = 0, k = 0; i < text.size();) {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str() + i, &end);
+            if (end == text.c_str() + i) {
+                ++i;
+                continue;
+            }
+            if (v > 0) edges.push_back(int(k));
+            ++k;
+            widths = true;
+            i = std::size_t(end - text.c_str());
+        }
     }
+    if (!widths) edges = lot.street_edges;
+    vec3 sum(0.0);
+    for (int i : edges) {
+        if (i < 0 || std::size_t(i) >= o.size()) continue;
+        const vec3 d = o[(std::size_t(i) + 1) % o.size()] - o[std::size_t(i)];
+        const vec3 n(-d.z, 0.0, d.x);  // outward for a loop counter-clockwise seen from above
+        const double len = glm::length(n);
+        if (len <= 0) continue;
+        out.normals.push_back(n / len);
+        sum += n;
+    }
+    // Streets on opposite sides (a through lot) cancel: the first street edge is the front then.
+    double total = 0.0;
+    for (int i : edges)
+        if (i >= 0 && std::size_t(i) < o.size()) total += glm::length(o[(std::size_t(i) + 1) % o.size()] - o[std::size_t(i)]);
+    out.front = glm::length(sum) > 1e-9 * total ? glm::normalize(sum) : out.normals.empty() ? vec3(0.0) : out.normals[0];
     return out;
 }
 
-}  // namespace
+/// street.front, back, left, right or side (`key`) on a component whose
+/// direction (its normal; an edge's, its outward normal in its face) is
+/// `nw` (world). The reference: components adjacent to a street are front,
+/// rear ones back, the ones in between left and right. proclod's rule (the
+/// reference gives none): a direction within 45 degrees of the outward
+/// normal of one of the lot's street edges is front (a facade over a street
+/// edge faces it; so does one set back from it); else one within 45 degrees
+/// of the opposite of the street frame's `front` (the street edges' mean
+/// normal) is back; the others are left or right as seen from the street
+/// looking into the lot. Horizontal directions (roofs, the lot face) are none.
+bool street_keyword(const StreetFrame& sf, std::string_view key, const vec3& nw) {
+    vec3 h(nw.x, 0.0, nw.z);
+    if (glm::length(h) < 1e-9 || slope_of(nw) == Slope::Horizontal) return false;
+    h = glm::normalize(h);
+    const double c45 = std::sqrt(0.5) - 1e-12;
+    bool front = false;
+    for (const vec3& s : sf.normals) front = front || glm::dot(h, s) >= c45;
+    const vec3 left = glm::cross(vec3(0, 1, 0), -sf.front);  // looking from the street into the lot
+    const std::string_view cls = front ? "front" : glm::dot(h, -sf.front) >= c45 ? "back"
+                                               : glm::dot(h, left) > 0             ? "left"
+                                                                                   : "right";
+    if (key == "side") return cls == "left" || cls == "right";
+    return key == cls;
+}
 
 /// Does a comp or setback selector match a face or edge with normal
 /// `n_scope` (scope frame) and `n_world`? Quadrants and angle classes in the
-/// scope frame, world.* in the world; object.* and street.* are taken in the
-/// scope frame here (comp itself uses the initial shape's frame and the
-/// lot's street edges).
-bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world) {
+/// scope frame, world.* in the world; object.* in the object frame when
+/// `to_object` is given (else the scope frame); street.* by `streets`, or
+/// as object.* when the lot has no street edges.
+bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world,
+                      const StreetFrame* streets, const mat3* to_object) {
     (void)index;
     if (sel == "all") return true;
     std::string_view key = sel;
+    if (key.substr(0, 7) == "street." && streets && !streets->empty())
+        return street_keyword(*streets, key.substr(7), n_world);
+    if ((key.substr(0, 7) == "object." || key.substr(0, 7) == "street.") && to_object)
+        return frame_keyword(key.substr(7), *to_object * n_world).value_or(false);
     if (key.substr(0, 7) == "object." || key.substr(0, 7) == "street.") key = key.substr(7);
     if (key.substr(0, 6) == "world.") return frame_keyword(builtins::world_alias(key.substr(6)), n_world).value_or(false);
     return frame_keyword(key, n_scope).value_or(false);
@@ -946,7 +988,7 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
         sels.push_back(prepare(c, p));
         streets |= p.key && mentions_street(*p.key);
     }
-    if (streets) c.streets = street_normals(d.lot_);
+    if (streets) c.streets = street_frame(d.lot_);
     if (c.kind == Kind::Faces || c.kind == Kind::Holes) {
         bool borders = false;
         for (const Part& p : st.parts) borders |= p.key && mentions_border(*p.key);

@@ -189,13 +189,17 @@ struct UvEdges {
 };
 
 /// The part that takes each edge: the first selector that matches it (-1: none).
-std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::vector<FaceEdge>& edges, const Shape& cur,
-                             const PolyMesh& faces, const std::vector<FacePlane>& planes, int uv_set) {
+std::vector<int> edge_owners(const Deriver& d, const std::vector<EdgeSelector>& sels, const std::vector<FaceEdge>& edges,
+                             const Shape& cur, const PolyMesh& faces, const std::vector<FacePlane>& planes, int uv_set) {
     std::vector<int> owner(edges.size(), -1);
     const long long n = (long long)edges.size();
     std::optional<UvEdges> uv;
-    for (const EdgeSelector& s : sels)
+    std::optional<StreetFrame> streets;  // the lot's street edges, when a selector reads street.*
+    for (const EdgeSelector& s : sels) {
         if (s.kind == EdgeSelector::Name && s.name.rfind("uv.", 0) == 0 && !uv) uv.emplace(faces, planes, edges, uv_set);
+        if (s.kind == EdgeSelector::Name && s.name.rfind("street.", 0) == 0 && !streets) streets = street_frame(d.lot_);
+    }
+    const mat3 to_object = glm::transpose(d.initial_.rot);
     for (std::size_t e = 0; e < edges.size(); ++e) {
         const vec3 w = cur.rot * edges[e].out_scope;
         for (std::size_t k = 0; k < sels.size(); ++k) {
@@ -209,7 +213,8 @@ std::vector<int> edge_owners(const std::vector<EdgeSelector>& sels, const std::v
                 case EdgeSelector::Index: m = n > 0 && ((s.index % n) + n) % n == (long long)e; break;
                 case EdgeSelector::Name:
                     m = s.name.rfind("uv.", 0) == 0 ? uv->matches(s.name, e)
-                                                    : selector_matches(s.name, int(e), edges[e].out_scope, w);
+                                                    : selector_matches(s.name, int(e), edges[e].out_scope, w,
+                                                                       streets ? &*streets : nullptr, &to_object);
                     break;
             }
             if (m) {
@@ -328,7 +333,7 @@ void setback_selected(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, in
                       const std::vector<FacePlane>& planes, const std::vector<FaceEdge>& edges,
                       std::vector<double>& dist) {
     std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
+    std::vector<int> owner = edge_owners(d, sels, edges, cur, faces, planes, uv_set_arg(d, st, 1, cur, f));
     for (std::size_t e = 0; e < edges.size(); ++e)
         if (owner[e] < 0) dist[e] = 0.0;
     emit_setback(d, st, cur, f, depth, faces, planes, edges, sels, owner, dist);
@@ -408,7 +413,7 @@ bool ops::setback_to_area(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
     }
     if (planes.empty()) return true;
     std::vector<EdgeSelector> sels = edge_selectors(d, st, cur, f);
-    std::vector<int> owner = edge_owners(sels, edges, cur, faces, planes, uv_set);
+    std::vector<int> owner = edge_owners(d, sels, edges, cur, faces, planes, uv_set);
     // Distances: each selected edge's minimum plus a common offset t, within
     // its maximum; t is found by bisection on the remainder's area (which
     // shrinks as t grows). A target out of reach takes the nearest: no

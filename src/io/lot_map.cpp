@@ -362,6 +362,76 @@ void apply_lot_map(const LotMap& map, std::vector<Lot>& lots, Diagnostics& diags
         if (map.first_edge == LotMap::FirstEdge::Street)
             first = std::size_t(std::max(0, street_front_edge(lot.polygon, streets)));
         std::rotate(ring.begin(), ring.begin() + std::ptrdiff_t(first), ring.end());
+        const int n = int(ring.size());
+        for (int& e : lot.street_edges) e = ((e - int(first)) % n + n) % n;
+        std::sort(lot.street_edges.begin(), lot.street_edges.end());
+    }
+}
+
+void assign_street_edges(std::vector<Lot>& lots, const std::vector<std::vector<vec3>>& streets, double reach) {
+    if (streets.empty() || lots.empty()) return;
+    const auto map = [](const vec3& p) { return glm::dvec2(p.x, -p.z); };
+    struct Box {
+        glm::dvec2 lo{1e300}, hi{-1e300};
+        void add(glm::dvec2 p) { lo = glm::min(lo, p), hi = glm::max(hi, p); }
+        bool meets(const Box& o) const { return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y; }
+    };
+    std::vector<Box> boxes(lots.size());
+    for (std::size_t l = 0; l < lots.size(); ++l)
+        for (const vec3& p : lots[l].polygon.outer) boxes[l].add(map(p));
+    // The street segments, with their boxes, so that a ray only tests the near ones.
+    struct Seg {
+        glm::dvec2 a, b;
+        Box box;
+    };
+    std::vector<Seg> segs;
+    for (const auto& street : streets)
+        for (std::size_t k = 0; k + 1 < street.size(); ++k) {
+            Seg s{map(street[k]), map(street[k + 1]), {}};
+            s.box.add(s.a);
+            s.box.add(s.b);
+            if (glm::length(s.b - s.a) > 0.0) segs.push_back(s);
+        }
+    const double cos30 = std::cos(glm::radians(30.0));
+    const auto crosses = [&](const std::vector<vec3>& loop, glm::dvec2 o, glm::dvec2 d, double t, long skip) {
+        for (std::size_t k = 0; k < loop.size(); ++k) {
+            if (long(k) == skip) continue;
+            const double h = ray_hit(o, d, map(loop[k]), map(loop[(k + 1) % loop.size()]));
+            if (h > 1e-9 && h < t) return true;
+        }
+        return false;
+    };
+    for (std::size_t l = 0; l < lots.size(); ++l) {
+        Lot& lot = lots[l];
+        if (!lot.street_edges.empty()) continue;
+        const auto& ring = lot.polygon.outer;
+        const std::size_t n = ring.size();
+        Box near = boxes[l];
+        near.lo -= glm::dvec2(reach), near.hi += glm::dvec2(reach);
+        for (std::size_t i = 0; i < n; ++i) {
+            const glm::dvec2 a = map(ring[i]), b = map(ring[(i + 1) % n]);
+            const double len = glm::length(b - a);
+            if (len < 1.0) continue;
+            // Outer rings run counter-clockwise on the map: the outward normal is the direction turned clockwise.
+            const glm::dvec2 dir = (b - a) / len, normal(dir.y, -dir.x), mid = 0.5 * (a + b);
+            double t = reach;
+            for (const Seg& s : segs) {
+                if (!s.box.meets(near)) continue;
+                const glm::dvec2 sd = glm::normalize(s.b - s.a);
+                if (std::abs(glm::dot(sd, dir)) < cos30) continue;
+                const double h = ray_hit(mid, normal, s.a, s.b);
+                if (h > 0.0 && h <= t) t = h;
+            }
+            if (!(t < reach)) continue;
+            bool blocked = crosses(ring, mid, normal, t, long(i));
+            for (const auto& hole : lot.polygon.holes) blocked = blocked || crosses(hole, mid, normal, t, -1);
+            Box ray;
+            ray.add(mid);
+            ray.add(mid + t * normal);
+            for (std::size_t o = 0; o < lots.size() && !blocked; ++o)
+                if (o != l && boxes[o].meets(ray)) blocked = crosses(lots[o].polygon.outer, mid, normal, t, -1);
+            if (!blocked) lot.street_edges.push_back(int(i));
+        }
     }
 }
 

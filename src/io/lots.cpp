@@ -17,6 +17,7 @@
 // taken to be metric. LineStrings with a "highway" property are street centre
 // lines (LotSource::streets), not lots.
 #include "proclod/io.hpp"
+#include "proclod/lot_map.hpp"
 #include "core/paths.hpp"
 #include "core/files.hpp"
 #include "assets/assets.hpp"
@@ -252,12 +253,20 @@ private:
     void read_crs(const json& root);
     void project_geographic();
     void drop_crossing_polygons();
+    void read_street_edges(const json& properties, const Origin& origin);
+    std::vector<int> street_edges_of(const std::vector<vec2>& ring, const Origin& origin) const;
 
     const std::string& path_;
     Diagnostics& diags_;
     const Limits& limits_;
     std::vector<Lot> lots_;
     LotSource source_;
+    // The feature's "streetEdges" (or "streetWidth" array) property: edge
+    // indices of its outer rings as written, and those rings' positions
+    // (set while its polygons are read). has_street_: the property was given.
+    bool has_street_ = false;
+    std::vector<long long> street_given_;
+    std::vector<vec2> raw_ring_;
     enum class Crs { Unknown, Geographic, WebMercator, Metric } crs_ = Crs::Unknown;
 };
 
@@ -318,6 +327,7 @@ std::vector<Lot> GeoJsonReader::read() {
     read_root(root);
     project_geographic();
     drop_crossing_polygons();
+    assign_street_edges(lots_, source_.streets);
     return std::move(lots_);
 }
 
@@ -350,8 +360,12 @@ void GeoJsonReader::read_feature(const json& feature, const std::string& where) 
         return;
     }
     Lot base;
-    if (const auto properties = feature.find("properties"); properties != feature.end())
+    has_street_ = false;
+    street_given_.clear();
+    if (const auto properties = feature.find("properties"); properties != feature.end()) {
         apply_properties(*properties, base);
+        read_street_edges(*properties, origin);
+    }
     const auto geometry = feature.find("geometry");
     if (geometry == feature.end() || geometry->is_null()) {
         warn(origin, "feature has no geometry; skipped");
@@ -374,6 +388,88 @@ void GeoJsonReader::apply_properties(const json& properties, Lot& lot) const {
         if (key == "start_rule" || key == "startRule") lot.start_rule = text;
         else lot.attributes[key] = text;
     }
+}
+
+// A lot's street edges, as CityEngine's street selectors want them: the
+// property "streetEdges", an array of outer-edge indices (edge i runs from
+// position i to position i + 1 of the outer ring as written; the last edge
+// closes the ring), or, failing it, a "streetWidth" array (CityEngine's
+// street width attribute map: one width per edge, an edge with a width
+// above 0 faces a street). Anything else in them is warned about and the
+// property ignored.
+void GeoJsonReader::read_street_edges(const json& properties, const Origin& origin) {
+    if (!properties.is_object()) return;
+    const auto edges = properties.find("streetEdges");
+    const auto widths = properties.find("streetWidth");
+    if (edges != properties.end()) {
+        bool ok = edges->is_array();
+        for (std::size_t i = 0; ok && i < edges->size(); ++i) {
+            const json& v = (*edges)[i];
+            ok = v.is_number_integer() || v.is_number_unsigned() ||
+                 (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>());
+            ok = ok && v.get<double>() >= 0.0 && v.get<double>() < 1e9;
+            if (ok) street_given_.push_back((long long)v.get<double>());
+        }
+        if (!ok) {
+            warn(origin, "property \"streetEdges\" must be an array of edge indices (whole numbers 0, 1, 2 ...; "
+                         "edge i runs from position i to i + 1 of the outer ring); it is ignored");
+            street_given_.clear();
+            return;
+        }
+        has_street_ = true;
+        return;
+    }
+    if (widths == properties.end() || !widths->is_array()) return;  // a number stays the attribute it is
+    for (std::size_t i = 0; i < widths->size(); ++i) {
+        const json& v = (*widths)[i];
+        if (!v.is_number() || !std::isfinite(v.get<double>())) {
+            warn(origin, "property \"streetWidth\" must be an array of numbers, one street width per edge "
+                         "(0: no street); it is ignored");
+            street_given_.clear();
+            return;
+        }
+        if (v.get<double>() > 0.0) street_given_.push_back((long long)i);
+    }
+    has_street_ = true;
+}
+
+// The street edges of a lot whose outer ring is `ring` (as stored: repeated
+// points and spikes removed, in the file's orientation), from the property
+// indices of the ring as written (raw_ring_): an edge of `ring` is a street
+// edge when it lies along one of the given edges.
+std::vector<int> GeoJsonReader::street_edges_of(const std::vector<vec2>& ring, const Origin& origin) const {
+    std::vector<vec2> raw = raw_ring_;
+    if (raw.size() > 1 && raw.front() == raw.back()) raw.pop_back();
+    const std::size_t m = raw.size(), n = ring.size();
+    std::vector<int> out;
+    double extent = 0.0;
+    for (const vec2& p : raw) extent = std::max({extent, std::abs(p.x), std::abs(p.y)});
+    const double tol = 1e-9 * std::max(1.0, extent);
+    const auto on = [tol](vec2 p, vec2 a, vec2 b) {
+        const vec2 d = b - a;
+        const double len2 = glm::dot(d, d);
+        const double t = len2 > 0 ? std::clamp(glm::dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+        return glm::length(p - (a + t * d)) <= tol;
+    };
+    std::vector<char> given(m, 0);
+    for (long long i : street_given_) {
+        if (i < 0 || std::size_t(i) >= m) {
+            diags_.warning(file_loc(path_), origin.prefix() + "street edge " + std::to_string(i) +
+                                                " is not an edge of the polygon (its outer ring has " +
+                                                std::to_string(m) + " edges); it is ignored");
+            continue;
+        }
+        given[std::size_t(i)] = 1;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+        const vec2 a = ring[j], b = ring[(j + 1) % n];
+        for (std::size_t i = 0; i < m; ++i)
+            if (given[i] && on(a, raw[i], raw[(i + 1) % m]) && on(b, raw[i], raw[(i + 1) % m])) {
+                out.push_back(int(j));
+                break;
+            }
+    }
+    return out;
 }
 
 void GeoJsonReader::read_geometry(const json& geometry, const Lot& base, const std::string& where) {
@@ -457,6 +553,7 @@ void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origi
             warn(origin, problem + "; polygon skipped");
             return;
         }
+        if (outer && has_street_) raw_ring_ = ring;
         drop_repeated_points(ring);
         const std::size_t spikes = ring.size() >= 3 ? remove_spikes(ring) : 0;
         const char* degenerate = ring.size() < 3 ? (spikes ? "zero area: it is nothing but spikes (edges running "
@@ -487,6 +584,14 @@ void GeoJsonReader::read_polygon(const json& rings, const Lot& base, const Origi
         if (degenerate) {
             warn(origin, "hole " + std::to_string(r) + " has " + degenerate + "; hole ignored");
             continue;
+        }
+        if (outer && has_street_) {
+            // Edge j of `ring` is edge n-2-j (mod n) once to_world reverses it.
+            lot.street_edges = street_edges_of(ring, origin);
+            const long long n = (long long)ring.size();
+            if (!(geometry::signed_area(ring) > 0))
+                for (int& e : lot.street_edges) e = int(((n - 2 - e) % n + n) % n);
+            std::sort(lot.street_edges.begin(), lot.street_edges.end());
         }
         if (outer) lot.polygon.outer = to_world(ring, true);
         else lot.polygon.holes.push_back(to_world(ring, false));

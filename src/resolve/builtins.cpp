@@ -37,7 +37,7 @@ constexpr std::string_view kInsertNote =
 
 constexpr std::string_view kAssetKept = "an inserted asset's mesh is left as it is (polygon geometry only)";
 constexpr std::string_view kSetbackNote =
-    "street.* selectors are the object.* ones, a logical selector expression is evaluated once for the shape "
+    "a logical selector expression is evaluated once for the shape "
     "(not per edge), and no setback.* component tags are made";
 
 constexpr OpInfo kOps[] = {
