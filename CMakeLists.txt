@@ -107,7 +107,7 @@ proclod_room(grammar DEPS geometry LIBS fmt::fmt tomlplusplus::tomlplusplus)
 proclod_room(resolve DEPS grammar LIBS fmt::fmt)
 proclod_room(graph DEPS resolve LIBS fmt::fmt)
 proclod_room(rewrite DEPS graph LIBS fmt::fmt)
-proclod_room(assets DEPS geometry LIBS tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+proclod_room(assets DEPS geometry LIBS tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json stb)
 proclod_room(interp DEPS resolve assets LIBS fmt::fmt TBB::tbb)
 proclod_room(simplify DEPS geometry LIBS meshoptimizer::meshoptimizer)
 proclod_room(lod DEPS rewrite interp simplify LIBS fmt::fmt TBB::tbb)
@@ -128,7 +128,7 @@ target_compile_definitions(proclod PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(proclod PUBLIC glm::glm fmt::fmt
                               PRIVATE nlohmann_json::nlohmann_json TBB::tbb tinyobjloader::tinyobjloader
                                       meshoptimizer::meshoptimizer tomlplusplus::tomlplusplus TinyGLTF::TinyGLTF
-                                      PkgConfig::POLYCLIPPING PkgConfig::EPOXY PkgConfig::EGL PkgConfig::SPNG)
+                                      PkgConfig::POLYCLIPPING PkgConfig::EPOXY PkgConfig::EGL PkgConfig::SPNG stb)
 # The project's own programs (CLI, tests, fuzzers, benchmarks) also use the
 # internal headers of every room.
 add_library(proclod_internal INTERFACE)

@@ -4,6 +4,8 @@
 
 #include "proclod/geometry.hpp"
 
+#include <array>
+#include <compare>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -17,6 +19,21 @@ namespace proclod {
 /// conversion of the project: Material::color, the renderer's overrides and
 /// markers all use it (the render shader encodes its output with the inverse).
 float srgb_to_linear(float c);
+
+/// A texture map's placement: CGA's material.<map>.su, .sv (scale), .tu,
+/// .tv (translation) and .rw (rotation about w = u x v, degrees), applied to
+/// the map's texture coordinates (CGA's: v up) as uv' = R(rw) S(su, sv) uv +
+/// (tu, tv), the order KHR_texture_transform uses (the reference does not
+/// give one). The glTF writer writes it as KHR_texture_transform.
+struct TextureTransform {
+    float su = 1.0f, sv = 1.0f, tu = 0.0f, tv = 0.0f, rw = 0.0f;
+    bool identity() const { return su == 1.0f && sv == 1.0f && tu == 0.0f && tv == 0.0f && rw == 0.0f; }
+    bool operator==(const TextureTransform&) const = default;
+    auto operator<=>(const TextureTransform&) const = default;
+};
+
+/// The texture maps that glTF has a place for, indexing Material::transforms.
+enum TextureMap : int { kColorMap, kOpacityMap, kNormalMap, kEmissiveMap, kOcclusionMap, kMetallicMap, kRoughnessMap, kTextureMaps };
 
 struct Material {
     /// Name from the asset's material library (MTL `newmtl`, glTF material
@@ -42,7 +59,15 @@ struct Material {
     /// occlusionTexture and metallicRoughnessTexture.
     std::string normal_file, emissive_file, occlusion_file, metallic_file, roughness_file;
     glm::vec3 emissive{0.0f, 0.0f, 0.0f};  ///< linear emissive colour (glTF emissiveFactor)
-    bool alpha_mask = false;  ///< alpha-tested (glTF alphaMode MASK, cutoff 0.5)
+    bool alpha_mask = false;  ///< alpha-tested (glTF alphaMode MASK at alpha_cutoff)
+    float alpha_cutoff = 0.5f;  ///< CGA's material.opacitymap.cutoff (glTF alphaCutoff)
+    /// CGA's material.opacitymap, resolved like texture_file (empty: none).
+    /// glTF has no opacity slot; as the CGA reference maps it, it is the base
+    /// colour texture's alpha: the glTF writer embeds the colour map with its
+    /// alpha multiplied by this map's (its alpha channel, else its luminance).
+    std::string opacity_file;
+    /// Each map's placement (material.<map>.su ... .rw), by TextureMap.
+    std::array<TextureTransform, kTextureMaps> transforms{};
 
     bool operator==(const Material&) const = default;
 };

@@ -659,7 +659,8 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
         static auto fields(const Material& m) {
             return std::tie(m.color.r, m.color.g, m.color.b, m.color.a, m.metallic, m.roughness, m.alpha_mask,
                             m.emissive.r, m.emissive.g, m.emissive.b, m.texture, m.texture_file, m.name, m.normal_file,
-                            m.emissive_file, m.occlusion_file, m.metallic_file, m.roughness_file);
+                            m.emissive_file, m.occlusion_file, m.metallic_file, m.roughness_file, m.opacity_file,
+                            m.alpha_cutoff, m.transforms);
         }
         bool operator()(const Material& a, const Material& b) const {
             if (fields(a) != fields(b)) return fields(a) < fields(b);

@@ -49,6 +49,39 @@ std::string* channel_file(Material& m, const std::string& name) {
     return nullptr;
 }
 
+/// The TextureMap of "material.<map>" (-1 for a map glTF has no place for,
+/// and for any other name).
+int texture_map_index(std::string_view map) {
+    static constexpr std::pair<std::string_view, int> maps[] = {
+        {"material.colormap", kColorMap},       {"material.opacitymap", kOpacityMap},
+        {"material.normalmap", kNormalMap},     {"material.emissivemap", kEmissiveMap},
+        {"material.occlusionmap", kOcclusionMap}, {"material.metallicmap", kMetallicMap},
+        {"material.roughnessmap", kRoughnessMap}};
+    for (const auto& [name, index] : maps)
+        if (map == name) return index;
+    return -1;
+}
+
+/// set(material.<map>.su|sv|tu|tv|rw, v): the map's placement. True when
+/// `name` is one of these (maps without a glTF place are left alone: the
+/// resolver warns that they are not written).
+bool set_map_transform(Deriver& d, const Stmt& st, Shape& cur, const std::string& name, const Value& v) {
+    const std::size_t dot = name.rfind('.');
+    if (dot == std::string::npos || dot < 9) return false;
+    const std::string_view field = std::string_view(name).substr(dot + 1);
+    if (field != "su" && field != "sv" && field != "tu" && field != "tv" && field != "rw") return false;
+    const int map = texture_map_index(std::string_view(name).substr(0, dot));
+    if (map < 0) return true;
+    const double x = v.as_float();
+    if (!std::isfinite(x)) {
+        d.shared_.diags.error(st.loc, name + " is not a finite number; nothing set");
+        return true;
+    }
+    TextureTransform& t = edit_material(cur).mat.transforms[std::size_t(map)];
+    (field == "su" ? t.su : field == "sv" ? t.sv : field == "tu" ? t.tu : field == "tv" ? t.tv : t.rw) = float(x);
+    return true;
+}
+
 }  // namespace
 
 bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
@@ -97,10 +130,11 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
         return false;
     }
     if (name.rfind("material.", 0) != 0) return false;
+    if (set_map_transform(d, st, cur, name, v)) return false;
     const bool numeric = name == "material.color.r" || name == "material.color.g" || name == "material.color.b" ||
                          name == "material.opacity" || name == "material.metallic" || name == "material.roughness" ||
                          name == "material.emissive.r" || name == "material.emissive.g" ||
-                         name == "material.emissive.b";
+                         name == "material.emissive.b" || name == "material.opacitymap.cutoff";
     double unit = 0.0;
     if (numeric && !unit_value(d, st, v.as_float(), name, unit)) return false;
     MaterialState& m = edit_material(cur);
@@ -130,6 +164,11 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
                                                           mode + "'; left as it was");
         else
             m.mat.alpha_mask = mode == "mask";
+    } else if (name == "material.opacitymap.cutoff") {
+        m.mat.alpha_cutoff = float(unit);
+    } else if (name == "material.opacitymap") {
+        m.mat.opacity_file = v.as_string().empty() ? std::string()
+                                                   : d.shared_.assets.texture_file(v.as_string(), st.loc, d.shared_.diags);
     } else if (std::string* file = channel_file(m.mat, name))
         *file = d.shared_.assets.texture_file(v.as_string(), st.loc, d.shared_.diags);
     else if (name == "material.roughness") m.mat.roughness = float(unit);

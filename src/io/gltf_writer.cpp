@@ -65,6 +65,13 @@
 // .gltf: inside the base64 data URI), however many materials use it. A
 // textured material also has an untextured variant, for primitives without
 // uvs (a baseColorTexture needs TEXCOORD_0 on every primitive that uses it).
+// A JPEG is decoded once before it is embedded (a broken one is left out
+// with a warning). CGA's opacitymap has no glTF slot: as the CGA reference
+// maps it, it becomes the base colour texture's alpha (the colour map, or
+// white, with its alpha multiplied by the opacity map's alpha channel, else
+// luminance; embedded as a PNG, alphaMode BLEND or MASK at
+// material.opacitymap.cutoff). Each map's placement (material.<map>.su, sv,
+// tu, tv, rw) is its textureInfo's KHR_texture_transform (append_texture_info).
 //
 // No host paths: the files are self-contained, and no string in them names a
 // file of the machine that wrote them. Material extras.texture (the colormap
@@ -80,6 +87,7 @@
 // written as a list of pieces, so the binary data is not copied.
 #include "proclod/io.hpp"
 #include "io/stage.hpp"
+#include "assets/image_codec.hpp"
 #include "core/paths.hpp"
 #include "core/files.hpp"
 #include "geometry/mesh.hpp"
@@ -101,6 +109,7 @@
 #include <fstream>
 #include <limits>
 #include <new>
+#include <numbers>
 #include <map>
 #include <unordered_map>
 #include <unordered_set>
@@ -308,6 +317,12 @@ bool read_image(const std::string& file, EmbeddedImage& image, std::string& why)
         why = "is not a PNG or JPEG image";
         return false;
     }
+    // A JPEG is decoded once here: a viewer refuses the whole file for a
+    // broken one (PNGs are checked by their chunks' CRCs when decoded).
+    if (std::string_view(image.mime) == "image/jpeg") {
+        assets::RgbaImage decoded;
+        if (!assets::decode_image(std::string_view(image.bytes).substr(0, image.size), decoded, why)) return false;
+    }
     return true;
 }
 
@@ -467,6 +482,8 @@ private:
     int texture_of_image(int image, bool clamp);
     int image_for_file(const std::string& file);
     int image_for_bytes(const std::shared_ptr<const std::string>& bytes);
+    int image_with_opacity(const Material& material);
+    void append_texture_info(std::string& out, const char* name, int texture, const TextureTransform& t);
     int sampler_for(bool clamp);
     void write_metadata();
     std::size_t layout_sections();
@@ -515,6 +532,8 @@ private:
     std::string metadata_schema_, extensions_used_;
     std::size_t table_rows_ = 0;
     bool has_mesh_features_ = false, has_instance_features_ = false;
+    bool has_texture_transform_ = false;                   ///< a textureInfo has KHR_texture_transform
+    std::unordered_map<std::string, int> image_of_opacity_;  ///< (colour image, opacity file) -> image; -1 unusable
     std::vector<glm::vec3> scratch_positions_, scratch_normals_;
     std::vector<glm::vec2> scratch_uvs_;
     std::vector<float> scratch_features_;
@@ -1128,7 +1147,8 @@ int GltfBuilder::material_for(std::uint32_t material, bool has_uvs) {
     std::array<int, 2>& variants = material_of_slot_[slot];
     const auto has_images = [](const Material& m) {
         return !m.texture_file.empty() || m.texture_image || !m.normal_file.empty() || !m.emissive_file.empty() ||
-               !m.occlusion_file.empty() || !m.metallic_file.empty() || !m.roughness_file.empty();
+               !m.occlusion_file.empty() || !m.metallic_file.empty() || !m.roughness_file.empty() ||
+               !m.opacity_file.empty();
     };
     if (!has_uvs || slot == model_.materials.size() || !has_images(model_.materials[slot])) {
         if (variants[0] < 0) variants[0] = add_material(slot, -1, false);
@@ -1137,7 +1157,7 @@ int GltfBuilder::material_for(std::uint32_t material, bool has_uvs) {
     if (variants[1] < 0) {
         // Unusable files are reported (once each) and left out.
         const Material& m = model_.materials[slot];
-        const int texture = m.texture_file.empty() && !m.texture_image ? -1 : texture_for(m);
+        const int texture = m.texture_file.empty() && !m.texture_image && m.opacity_file.empty() ? -1 : texture_for(m);
         const bool other = !m.normal_file.empty() || !m.emissive_file.empty() || !m.occlusion_file.empty() ||
                            !m.metallic_file.empty() || !m.roughness_file.empty();
         variants[1] = texture < 0 && !other ? material_for(material, false) : add_material(slot, texture, true);
@@ -1169,11 +1189,15 @@ int GltfBuilder::add_material(std::size_t slot, int texture, bool channels) {
         append_real(out, unit(m.color[k], 1.0f));
     }
     out += ']';
-    if (texture >= 0) {
-        out += ",\"baseColorTexture\":{\"index\":";
-        append_uint(out, static_cast<std::uint64_t>(texture));
-        out += '}';
-    }
+    // The base colour texture is placed as the colour map (as the opacity
+    // map when it stands alone).
+    const bool color_map = !m.texture_file.empty() || m.texture_image;
+    if (color_map && !m.opacity_file.empty() && texture >= 0 &&
+        m.transforms[kColorMap] != m.transforms[kOpacityMap])
+        diags_.warning({}, "material '" + (m.name.empty() ? "material_" + std::to_string(slot) : m.name) +
+                               "': the opacitymap is placed unlike the colormap (su, sv, tu, tv, rw), and glTF has the "
+                               "opacity in the base colour texture's alpha; it is written with the colormap's placement");
+    if (texture >= 0) append_texture_info(out, "baseColorTexture", texture, m.transforms[color_map ? kColorMap : kOpacityMap]);
     const auto channel = [&](const std::string& file) {
         if (!channels || file.empty()) return -1;
         const int image = image_for_file(file);
@@ -1189,28 +1213,18 @@ int GltfBuilder::add_material(std::size_t slot, int texture, bool channels) {
     const int metal_rough = channel(mr_file);
     const bool metal_map = metal_rough >= 0 && (m.metallic_file == mr_file);
     const bool rough_map = metal_rough >= 0 && (m.roughness_file == mr_file);
-    if (metal_rough >= 0) {
-        out += ",\"metallicRoughnessTexture\":{\"index\":";
-        append_uint(out, static_cast<std::uint64_t>(metal_rough));
-        out += '}';
-    }
+    if (metal_rough >= 0)
+        append_texture_info(out, "metallicRoughnessTexture", metal_rough,
+                            m.transforms[metal_map ? kMetallicMap : kRoughnessMap]);
     out += ",\"metallicFactor\":";
     append_real(out, metal_map ? 1.0f : unit(m.metallic, 0.0f));
     out += ",\"roughnessFactor\":";
     append_real(out, rough_map ? 1.0f : unit(m.roughness, 0.8f));
     out += '}';
-    const auto slot_texture = [&](const char* name, int index) {
-        if (index < 0) return;
-        out += ",\"";
-        out += name;
-        out += "\":{\"index\":";
-        append_uint(out, static_cast<std::uint64_t>(index));
-        out += '}';
-    };
-    slot_texture("normalTexture", channel(m.normal_file));
-    slot_texture("occlusionTexture", channel(m.occlusion_file));
+    append_texture_info(out, "normalTexture", channel(m.normal_file), m.transforms[kNormalMap]);
+    append_texture_info(out, "occlusionTexture", channel(m.occlusion_file), m.transforms[kOcclusionMap]);
     const int emissive = channel(m.emissive_file);
-    slot_texture("emissiveTexture", emissive);
+    append_texture_info(out, "emissiveTexture", emissive, m.transforms[kEmissiveMap]);
     const glm::vec3 e = emissive >= 0 ? glm::vec3(1.0f) : m.emissive;
     if (e != glm::vec3(0.0f)) {
         out += ",\"emissiveFactor\":[";
@@ -1221,8 +1235,13 @@ int GltfBuilder::add_material(std::size_t slot, int texture, bool channels) {
         out += ']';
     }
     // Alpha-tested (impostor quads, seen from both sides) wins over blending.
-    if (m.alpha_mask) out += ",\"alphaMode\":\"MASK\",\"alphaCutoff\":0.5,\"doubleSided\":true";
-    else if (unit(m.color.w, 1.0f) < 1.0f) out += ",\"alphaMode\":\"BLEND\"";
+    if (m.alpha_mask) {
+        out += ",\"alphaMode\":\"MASK\",\"alphaCutoff\":";
+        append_real(out, unit(m.alpha_cutoff, 0.5f));
+        out += ",\"doubleSided\":true";
+    } else if (unit(m.color.w, 1.0f) < 1.0f || (texture >= 0 && !m.opacity_file.empty())) {
+        out += ",\"alphaMode\":\"BLEND\"";
+    }
     // The colormap path as written in the rules is kept for tools (as a file
     // name when it is absolute: no host path in the file).
     if (!m.texture.empty()) out += ",\"extras\":{\"texture\":" + json_quoted(portable_path(m.texture)) + "}";
@@ -1233,8 +1252,10 @@ int GltfBuilder::add_material(std::size_t slot, int texture, bool channels) {
 // The glTF texture of a material's texture_file (else its texture_image),
 // or -1 when the image is not usable (reported once per file).
 int GltfBuilder::texture_for(const Material& material) {
-    const int image =
-        !material.texture_file.empty() ? image_for_file(material.texture_file) : image_for_bytes(material.texture_image);
+    int image = -1;
+    if (!material.opacity_file.empty()) image = image_with_opacity(material);
+    if (image < 0 && !material.texture_file.empty()) image = image_for_file(material.texture_file);
+    else if (image < 0 && material.texture_image) image = image_for_bytes(material.texture_image);
     if (image < 0) return -1;
     return texture_of_image(image, material.alpha_mask);
 }
@@ -1291,6 +1312,84 @@ int GltfBuilder::image_for_bytes(const std::shared_ptr<const std::string>& bytes
                            "written untextured");
         return -1;
     }
+    image.bytes.resize(round_up4(image.size), '\0');
+    images_.push_back(std::move(image));
+    it->second = static_cast<int>(images_.size() - 1);
+    return it->second;
+}
+
+// A textureInfo member `name` of texture `texture` (nothing when it is -1),
+// with its map's placement as KHR_texture_transform. CGA's texture
+// coordinates have v up, glTF's v down (g = (u, 1 - v)); CGA's
+// uv' = R(rw) S uv + t is, in glTF's, uv' = R'(rw) S uv + o with the
+// extension's rotation R' (clockwise in math terms: its "counter-clockwise"
+// is in the image, v down) and o = (tu - sv sin rw, 1 - tv - sv cos rw).
+void GltfBuilder::append_texture_info(std::string& out, const char* name, int texture, const TextureTransform& t) {
+    if (texture < 0) return;
+    out += ",\"";
+    out += name;
+    out += "\":{\"index\":";
+    append_uint(out, static_cast<std::uint64_t>(texture));
+    const auto finite = [](float v, float fallback) { return std::isfinite(v) ? v : fallback; };
+    const TextureTransform p{finite(t.su, 1.0f), finite(t.sv, 1.0f), finite(t.tu, 0.0f), finite(t.tv, 0.0f),
+                             finite(t.rw, 0.0f)};
+    if (!p.identity()) {
+        has_texture_transform_ = true;
+        const double r = double(p.rw) * std::numbers::pi / 180.0;
+        const double ox = double(p.tu) - double(p.sv) * std::sin(r), oy = 1.0 - double(p.tv) - double(p.sv) * std::cos(r);
+        out += ",\"extensions\":{\"KHR_texture_transform\":{\"offset\":[";
+        append_real(out, float(ox));
+        out += ',';
+        append_real(out, float(oy));
+        out += "],\"rotation\":";
+        append_real(out, float(r));
+        out += ",\"scale\":[";
+        append_real(out, p.su);
+        out += ',';
+        append_real(out, p.sv);
+        out += "]}}";
+    }
+    out += '}';
+}
+
+// The colour map (file or bytes; white without one) with the opacity map
+// in its alpha (assets::with_opacity), embedded as a PNG once per pair; -1
+// (and a warning, once) when either image cannot be read or decoded (the
+// colour map alone is used then).
+int GltfBuilder::image_with_opacity(const Material& m) {
+    const std::string color_key = !m.texture_file.empty() ? "file:" + m.texture_file
+                                  : m.texture_image         ? "bytes:" + std::to_string(reinterpret_cast<std::uintptr_t>(m.texture_image.get()))
+                                                            : std::string("none");
+    const auto [it, inserted] = image_of_opacity_.try_emplace(color_key + "\n" + m.opacity_file, -1);
+    if (!inserted) return it->second;
+    assets::RgbaImage color, opacity;
+    std::string why;
+    EmbeddedImage raw;
+    if (!read_image(m.opacity_file, raw, why) ||
+        !assets::decode_image(std::string_view(raw.bytes).substr(0, raw.size), opacity, why)) {
+        diags_.warning({}, "opacity map '" + m.opacity_file + "' " + why + "; material written without it");
+        return -1;
+    }
+    if (!m.texture_file.empty() || m.texture_image) {
+        std::string bytes;
+        if (!m.texture_file.empty()) {
+            EmbeddedImage c;
+            if (!read_image(m.texture_file, c, why)) return -1;  // image_for_file says why
+            bytes = c.bytes.substr(0, c.size);
+        } else {
+            bytes = *m.texture_image;
+        }
+        if (!assets::decode_image(bytes, color, why)) {
+            diags_.warning({}, "texture '" + (m.texture_file.empty() ? std::string("(embedded)") : m.texture_file) +
+                                   "' " + why + "; its opacity map is not applied");
+            return -1;
+        }
+    }
+    EmbeddedImage image;
+    image.bytes = assets::encode_png(assets::with_opacity(color, opacity));
+    image.size = image.bytes.size();
+    image.mime = "image/png";
+    if (image.size == 0 || image.size > kMaxImageBytes) return -1;
     image.bytes.resize(round_up4(image.size), '\0');
     images_.push_back(std::move(image));
     it->second = static_cast<int>(images_.size() - 1);
@@ -1488,6 +1587,7 @@ std::vector<std::string_view> GltfBuilder::finish(const std::string& path) {
     use("EXT_mesh_features", has_mesh_features_);
     use("EXT_instance_features", has_instance_features_);
     use("EXT_structural_metadata", !columns_.empty());
+    use("KHR_texture_transform", has_texture_transform_);
     if (!used.empty()) extensions_used_ = ",\"extensionsUsed\":[" + used + "]";
     if (!groups_.empty()) extensions_used_ += ",\"extensionsRequired\":[\"EXT_mesh_gpu_instancing\"]";
 

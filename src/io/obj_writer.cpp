@@ -112,10 +112,17 @@ std::string mtl_text(const Model& model, bool needs_default, const std::filesyst
                                               {"map_Ke", &m.emissive_file}, {"map_Pm", &m.metallic_file},
                                               {"map_Pr", &m.roughness_file}})
             if (!file->empty() && !reference(*file).empty()) out += std::string(statement) + " " + reference(*file) + "\n";
+        // CGA's opacitymap is MTL's map_d (the OBJ format has the slot glTF lacks).
+        const bool opacity = !m.opacity_file.empty() && !reference(m.opacity_file).empty();
+        if (opacity) out += "map_d " + reference(m.opacity_file) + "\n";
         const std::string& map = !m.texture_file.empty() && !reference(m.texture_file).empty()
                                      ? reference(m.texture_file)
                                      : m.texture;
         if (map.empty()) return;
+        if (opacity) {
+            out += "map_Kd " + map + "\n";
+            return;
+        }
         out += "map_Kd " + map + "\n";
         if (m.alpha_mask) out += "map_d " + map + "\n";  // alpha-tested by the map's alpha
     };

@@ -92,11 +92,11 @@ constexpr OpInfo kOps[] = {
             "on a face with holes the pyramid stands on the outer outline (the holes are not roofed around)"),
     {"color", Op::Color, 1, 4, false, ""},
     partial({"set", Op::Set, 2, 2, false},
-            "rule attributes and material.color, opacity, opacitymap.mode, colormap, normalmap, emissivemap, occlusionmap, "
-            "metallicmap, roughnessmap, emissive, name, metallic, roughness; others (bumpmap, dirtmap, "
-            "specularmap, opacitymap, opacitymap.cutoff (0.5), the maps' su/sv/tu/tv/rw, shader ...) are ignored; "
-            "opacitymap.mode opaque blends as blend; every map "
-            "is written with uv set 0"),
+            "rule attributes and material.color, opacity, opacitymap, opacitymap.mode, opacitymap.cutoff, colormap, "
+            "normalmap, emissivemap, occlusionmap, metallicmap, roughnessmap and these maps' su/sv/tu/tv/rw, emissive, "
+            "name, metallic, roughness; bumpmap, dirtmap and specularmap are not written (warned at the call), "
+            "others (shader ...) are ignored; opacitymap.mode opaque blends as blend; every map is written with uv "
+            "set 0's coordinates (CGA's opacitymap and normalmap have uv sets 4 and 5)"),
     partial({"texture", Op::Texture, 1, 1, false, ""},
             "the opacity map is not set from the image's alpha channel; PNG and JPEG images only"),
     {"primitiveCube", Op::PrimitiveCube, 0, 3, false, ""},

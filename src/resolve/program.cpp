@@ -522,6 +522,8 @@ private:
             for (Part& part : s.parts)
                 resolve_part(part, sc, info.op == builtins::Op::Split || info.op == builtins::Op::SplitArea);
             if (info.op == builtins::Op::Comp) builtins::check_comp_selectors(s, d_);
+            if (info.op == builtins::Op::Set) warn_unwritten_map(s);
+            if (info.op == builtins::Op::ProjectUV) warn_unwritten_uv_set(s);
             // A Focus label becomes a tag: give it a name id before derivation.
             if (info.op == builtins::Op::Focus && arity == 2 && s.args[1]->kind == ExprKind::String)
                 p_.intern_name(s.args[1]->text);
@@ -732,6 +734,33 @@ private:
 
     /// Every use of a built-in that is not supported yet is a warning, so
     /// that nothing is ignored silently (--strict makes it an error).
+    /// set(material.bumpmap | dirtmap | specularmap [.su ...], v): CGA's
+    /// legacy maps, which glTF has no place for (the CGA reference's export
+    /// table): said at the call, as the value is not written.
+    void warn_unwritten_map(const Stmt& s) {
+        if (s.args.empty() || s.args[0]->kind != ExprKind::Ident) return;
+        const std::string& t = s.args[0]->text;
+        for (const std::string_view map : {"material.bumpmap", "material.dirtmap", "material.specularmap"})
+            if (t.rfind(map, 0) == 0 && (t.size() == map.size() || t[map.size()] == '.'))
+                d_.warning(s.args[0]->loc, "set(" + t + ", ...): glTF has no place for CGA's " +
+                                               std::string(map.substr(9)) + " (nor does proclod's OBJ output); "
+                                               "the map is not written");
+    }
+
+    /// projectUV(4) / projectUV(5): the coordinates of the opacity map and
+    /// the normal map (the CGA texturing page's uv sets 4 and 5). glTF output
+    /// carries uv set 0 only (TEXCOORD_0), which those maps then use, as
+    /// CGA does for a map whose set is not defined: said at the call.
+    void warn_unwritten_uv_set(const Stmt& s) {
+        if (s.args.empty() || s.args[0]->kind != ExprKind::Number) return;
+        const double n = s.args[0]->number;
+        if (n != 4 && n != 5) return;
+        d_.warning(s.args[0]->loc, std::string("projectUV(") + (n == 4 ? "4" : "5") +
+                                       "): uv set " + (n == 4 ? "4 (the opacitymap's)" : "5 (the normalmap's)") +
+                                       " is not written; the glTF output has uv set 0 only, and the map is written "
+                                       "with its coordinates");
+    }
+
     void warn_if_unsupported(SourceLoc loc, const std::string& name, builtins::Support support,
                              std::string_view note) {
         if (support != builtins::Support::Unsupported) return;

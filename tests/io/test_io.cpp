@@ -4,6 +4,7 @@
 #include "proclod/io.hpp"
 #include "test_support.hpp"
 #include "core/files.hpp"
+#include "assets/image_codec.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -1653,8 +1654,13 @@ TEST_F(GltfTextureWriter, NonImagesAreWarningsAndJpegIsRecognized) {
     std::string big("\x89PNG\r\n\x1a\n", 8);
     const std::string huge = write_text("huge.png", big);
     fs::resize_file(huge, (std::uintmax_t{64} << 20) + 1);  // sparse: one byte over the cap
-    // The JPEG signature (SOI, then a marker) is all the writer checks.
-    const std::string jpeg = write_text("photo.jpg", std::string("\xff\xd8\xff\xe0\0\x10JFIF\0", 11));
+    // A real JPEG (the writer decodes a JPEG once: a broken one is refused,
+    // tests/io/test_texture_maps.cpp).
+    assets::RgbaImage grey;
+    grey.width = grey.height = 8;
+    grey.rgba.assign(8 * 8 * 4, 128);
+    const std::string jpeg_bytes = assets::encode_jpeg(grey);
+    const std::string jpeg = write_text("photo.jpg", jpeg_bytes);
     Model m = textured_model(write_text("notes.png", "not an image"));
     m.meshes[1] = m.meshes[0];  // every leaf has uvs
     for (const std::string& file : {path("folder.png"), huge, jpeg}) {
@@ -1677,7 +1683,7 @@ TEST_F(GltfTextureWriter, NonImagesAreWarningsAndJpegIsRecognized) {
     EXPECT_EQ(all[2].message, "texture file '" + huge + "' is larger than 64 MiB; material written untextured");
     const json doc = parse_glb(read_file(path("m.glb"))).doc;
     EXPECT_EQ(doc["images"], json::parse(R"([{"bufferView":6,"mimeType":"image/jpeg"}])"));
-    EXPECT_EQ(doc["bufferViews"][6]["byteLength"], 11);
+    EXPECT_EQ(doc["bufferViews"][6]["byteLength"], jpeg_bytes.size());
 }
 
 class GltfTextureValidator : public GltfValidator {};
