@@ -8,6 +8,8 @@
 // initialises and gives a core context wins; the failures of the others are
 // kept for the error message.
 #include "render/gl_internal.hpp"
+#include "assets/image_codec.hpp"
+#include "core/files.hpp"
 #include "core/hash.hpp"
 
 #include <algorithm>
@@ -318,6 +320,44 @@ std::vector<std::uint8_t> GlContext::Impl::read_pixels() {
     return pixels;
 }
 
+namespace {
+
+/// A texture image from its encoded bytes: PNG through libspng (as every
+/// PNG the renderer reads), JPEG through stb_image. Empty, with `why` set,
+/// when it is neither or broken.
+Image decode_texture(std::string_view bytes, std::string& why) {
+    if (!assets::is_jpeg(bytes)) {
+        Image image = decode_png(bytes, &why);
+        if (image.empty() && !assets::is_png(bytes)) why = "is not a PNG or JPEG image";
+        return image;
+    }
+    assets::RgbaImage decoded;
+    if (!assets::decode_image(bytes, decoded, why)) return {};
+    Image image;
+    image.width = decoded.width;
+    image.height = decoded.height;
+    image.rgba = std::move(decoded.rgba);
+    return image;
+}
+
+/// A texture file (PNG or JPEG) of at most 256 MiB.
+Image read_texture(const std::string& path, std::string& why) {
+    InputReadOptions read;
+    read.max_bytes = kMaxPngFileBytes;
+    read.limit_name = "texture size limit";
+    read.raise_with = nullptr;
+    std::string bytes, failure;
+    if (const InputStatus status = read_input_file(path, bytes, failure, read); status != InputStatus::Ok) {
+        why = status == InputStatus::TooLarge ? "'" + path + "' is larger than 256 MiB" : "'" + path + "' " + failure;
+        return {};
+    }
+    Image image = decode_texture(bytes, why);
+    if (image.empty()) why = "'" + path + "' " + why;
+    return image;
+}
+
+}  // namespace
+
 GLuint GlContext::Impl::texture_for(const std::string& path, Diagnostics& diags) {
     std::error_code ec;
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
@@ -328,7 +368,7 @@ GLuint GlContext::Impl::texture_for(const std::string& path, Diagnostics& diags)
     if (t.texture) glDeleteTextures(1, &t.texture);
     t = {0, size, time};
     std::string why;
-    const Image image = read_png(path, &why);
+    const Image image = read_texture(path, why);
     if (image.empty()) {
         diags.warning({}, "render: texture " + why + "; drawn untextured");
         return 0;
@@ -343,9 +383,9 @@ GLuint GlContext::Impl::texture_for_image(const std::string& bytes, Diagnostics&
     auto [it, fresh] = textures.try_emplace(key);
     if (!fresh) return it->second.texture;
     std::string why;
-    const Image image = decode_png(bytes, &why);
+    const Image image = decode_texture(bytes, why);
     if (image.empty()) {
-        diags.warning({}, "render: an embedded texture cannot be drawn (" + why + "; PNG only); drawn untextured");
+        diags.warning({}, "render: an embedded texture cannot be drawn (it " + why + "); drawn untextured");
         return 0;
     }
     it->second.texture = upload_texture(image, "an embedded image", diags);
