@@ -168,6 +168,10 @@ StreetFrame street_frame(const Lot& lot);
 /// rotation, when it is empty or null). (ops_comp.cpp)
 bool selector_matches(const std::string& sel, int index, const vec3& n_scope, const vec3& n_world,
                       const StreetFrame* streets = nullptr, const mat3* to_object = nullptr);
+/// Is `w` a comp or setback selector keyword (front, side, world.*, ...)? (ops_comp.cpp)
+bool selector_word(std::string_view w);
+/// Does face `face` of `g` carry a component tag that `query` matches? (ops_comp.cpp)
+bool face_has_tag(const Geometry& g, int face, std::string_view query);
 
 /// Does the component-tag query `query` match `tag`? Subtags are separated
 /// by '.'; '?' matches one subtag, '*' one or more; a query matches the tags

@@ -37,8 +37,7 @@ constexpr std::string_view kInsertNote =
 
 constexpr std::string_view kAssetKept = "an inserted asset's mesh is left as it is (polygon geometry only)";
 constexpr std::string_view kSetbackNote =
-    "a logical selector expression is evaluated once for the shape "
-    "(not per edge), and no setback.* component tags are made";
+    "no setback.* component tags are made";
 
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
@@ -233,7 +232,7 @@ constexpr FnInfo kFns[] = {
     unsupported({"occlusionQuery", Fn::OcclusionQuery, 0, 3, kAnyKeyword},
                 "it is always false (no shapes are kept for occlusion queries)"),
     unsupported({"imageInfo", Fn::ImageInfo, 2, 2, kAnyKeyword}, "it is always 0 (images are not read)"),
-    partial({"print", Fn::PrintFn, 1, 1}, "it returns its argument without printing it"),
+    {"print", Fn::PrintFn, 1, 1},
     {"convert", Fn::ConvertFn, 4, 7, "x y z scope pivot object world pos orient"},
     partial({"findFirst", Fn::FindFirst, 2, 2}, "arrays only, compared exactly (no epsilon)"),
     unsupported({"minimumDistance", Fn::MinimumDistance, 0, 3, kAnyKeyword},
