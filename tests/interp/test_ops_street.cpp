@@ -153,6 +153,19 @@ TEST(StreetSelectors, SetbackOnStreetFront) {
     EXPECT_NEAR(rest.max.z - rest.min.z, 30.0, kEps);
 }
 
+TEST(StreetSelectors, LogicalSetbackSelectorsReadTheStreetEdges) {
+    // !street.front on the 20 x 30 lot whose street is edge 1 (x = 20): the
+    // three other edges are set back by 2, the rest is x 2..20, z -2..-28.
+    Lot lot = rectangle_lot(20, 30);
+    lot.street_edges = {1};
+    Result r = run("Lot --> setback(2) { !street.front = Back | remainder : Rest }", {lot});
+    const Box3 rest = only(r, "Rest");
+    EXPECT_NEAR(rest.min.x, 2.0, kEps);
+    EXPECT_NEAR(rest.max.x, 20.0, kEps);
+    EXPECT_NEAR(rest.max.z, -2.0, kEps);
+    EXPECT_NEAR(rest.min.z, -28.0, kEps);
+}
+
 TEST(StreetSelectors, EdgesOfTheLot) {
     // comp(e) on the lot: the edge along the street is the front, 20 long.
     Lot lot = rectangle_lot(20, 30);
