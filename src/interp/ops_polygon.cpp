@@ -218,6 +218,13 @@ bool mentions_uv(const Expr& e) {
     return false;
 }
 
+bool mentions_street(const Expr& e) {
+    if (e.kind == ExprKind::Ident && e.text.rfind("street.", 0) == 0) return true;
+    for (const auto& k : e.kids)
+        if (mentions_street(*k)) return true;
+    return false;
+}
+
 /// The part that takes each edge: the first selector that matches it (-1: none).
 std::vector<int> edge_owners(Deriver& d, const Frame& f, const std::vector<EdgeSelector>& sels,
                              const std::vector<FaceEdge>& edges, Shape& cur, const PolyMesh& faces,
@@ -229,9 +236,17 @@ std::vector<int> edge_owners(Deriver& d, const Frame& f, const std::vector<EdgeS
         if (!uv && ((s.kind == EdgeSelector::Name && s.name.rfind("uv.", 0) == 0) ||
                     (s.kind == EdgeSelector::Logic && mentions_uv(*s.logic))))
             uv.emplace(faces, planes, edges, uv_set);
+    std::optional<StreetFrame> streets;  // the lot's street edges, when a selector reads street.*
+    for (const EdgeSelector& s : sels)
+        if (!streets && ((s.kind == EdgeSelector::Name && s.name.rfind("street.", 0) == 0) ||
+                         (s.kind == EdgeSelector::Logic && mentions_street(*s.logic))))
+            streets = street_frame(d.lot_);
+    const mat3 to_object = glm::transpose(d.initial_.rot);
     auto name_matches = [&](const std::string& name, std::size_t e, const vec3& w) {
         if (name == "all") return true;
-        return name.rfind("uv.", 0) == 0 ? uv->matches(name, e) : selector_matches(name, int(e), edges[e].out_scope, w);
+        return name.rfind("uv.", 0) == 0 ? uv->matches(name, e)
+                                         : selector_matches(name, int(e), edges[e].out_scope, w,
+                                                            streets ? &*streets : nullptr, &to_object);
     };
     // A logical selector on edge e: keywords classify the edge, isTagged
     // reads the tags of the face the edge bounds, anything else is a
