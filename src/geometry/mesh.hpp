@@ -50,4 +50,15 @@ private:
     std::unordered_map<std::array<long long, 3>, int, KeyHash> ids_;
 };
 
+/// Normals for smooth shading, per face corner (each face's outer loop
+/// first, then its holes, in order; the result has one list per face of
+/// `mesh`). Corners of faces that meet at a (welded, VertexWelder) vertex
+/// share a normal when the faces are joined around it across edges at
+/// which their normals differ by less than `angle_deg` degrees: the
+/// normalized sum of those faces' unit normals. At an edge where they meet
+/// at `angle_deg` or more the shading is hard; 0 gives every corner its
+/// face's normal (flat), 180 averages across every edge but a fold back.
+/// A degenerate face's corners get (0, 0, 0).
+std::vector<std::vector<vec3>> smooth_corner_normals(const PolyMesh& mesh, double angle_deg);
+
 }  // namespace proclod::geometry

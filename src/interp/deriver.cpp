@@ -6,6 +6,7 @@
 // hash lookup and shapes carry a 32-bit id.
 #include "interp/interp.hpp"
 
+#include "geometry/mesh.hpp"
 #include "geometry/polygon.hpp"
 #include "resolve/attr_value.hpp"
 
@@ -482,11 +483,12 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
         for (std::size_t k = 0; k + 1 < n; ++k) {
             LeafOut p = leaf;
             p.part = std::uint16_t(k);
-            if (parts[k].has_material) p.material = &parts[k].material;
+            if (parts[k].has_material && !s.geom->default_materials) p.material = &parts[k].material;
             out_.leaves.push_back(std::move(p));
         }
         leaf.part = std::uint16_t(n - 1);
-        if (n - 1 < parts.size() && parts[n - 1].has_material) leaf.material = &parts[n - 1].material;
+        if (n - 1 < parts.size() && parts[n - 1].has_material && !s.geom->default_materials)
+            leaf.material = &parts[n - 1].material;
     } else if (s.geom && !s.geom->poly.faces.empty()) {
         TriMesh m;
         std::vector<vec3> verts;
@@ -495,7 +497,12 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
         // the meshes' convention (v down); a face without it gets (0, 0).
         bool uvs = false;
         for (const Face& face : s.geom->poly.faces) uvs = uvs || geometry::has_uv_set(face, 0);
-        for (const Face& face : s.geom->poly.faces) {
+        // setNormals / softenNormals: corner normals averaged across soft
+        // edges; otherwise (and at hard edges) each face is flat.
+        std::vector<std::vector<vec3>> smooth;
+        if (s.soften_angle > 0.0f) smooth = geometry::smooth_corner_normals(s.geom->poly, double(s.soften_angle));
+        for (std::size_t fi = 0; fi < s.geom->poly.faces.size(); ++fi) {
+            const Face& face = s.geom->poly.faces[fi];
             verts.clear();
             idx.clear();
             geometry::triangulate(face, verts, idx);
@@ -504,9 +511,11 @@ void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
             vec3 n = glm::normalize(s.rot * geometry::normal(face.outer));
             if (!std::isfinite(n.x)) n = vec3(0, 1, 0);
             std::uint32_t base = std::uint32_t(m.positions.size());
-            for (const vec3& v : verts) {
-                m.positions.emplace_back(glm::vec3(s.origin + s.rot * v));
-                m.normals.emplace_back(glm::vec3(n));
+            const bool soft = !smooth.empty() && smooth[fi].size() == verts.size();
+            for (std::size_t k = 0; k < verts.size(); ++k) {
+                m.positions.emplace_back(glm::vec3(s.origin + s.rot * verts[k]));
+                if (soft && smooth[fi][k] != vec3(0.0)) m.normals.emplace_back(glm::vec3(s.rot * smooth[fi][k]));
+                else m.normals.emplace_back(glm::vec3(n));
             }
             if (uvs) {
                 // triangulate's vertices are the face's, outer loop then holes.

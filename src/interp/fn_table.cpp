@@ -109,6 +109,8 @@ constexpr FnRow kFnHandlers[] = {
     {Fn::Avg, fns::avg},
     {Fn::GetHue, fns::get_hue},
     {Fn::IsTagged, fns::is_tagged},
+    {Fn::GeometryHasTags, fns::geometry_has_tags},
+    {Fn::GeometryTags, fns::geometry_tags},
 };
 
 constexpr bool one_handler_per_fn_in_order() {

@@ -150,6 +150,9 @@ PROCLOD_FN(convert);
 
 // ---- component tags (ops_comp.cpp) ----
 PROCLOD_FN(is_tagged);
+// geometry.hasTags, geometry.tags (ops_tags.cpp)
+PROCLOD_FN(geometry_has_tags);
+PROCLOD_FN(geometry_tags);
 
 #undef PROCLOD_FN
 

@@ -99,6 +99,7 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
         out.asset_path = g.asset_path;
         out.asset_xform = m * g.asset_xform;
         out.lod = g.lod;  // a moved InsertLoD product still has its level picked per frame
+        out.default_materials = g.default_materials;
         return out;
     }
     out.poly.faces.reserve(g.poly.faces.size());

@@ -67,6 +67,9 @@ struct Geometry {
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
+    /// resetMaterial(geometry | all): the asset's own materials are dropped
+    /// (its parts take the shape's material, as parts without one do).
+    bool default_materials = false;
     /// inside/border of a face as the making operation decides it.
     enum class FaceClass : std::uint8_t { Unknown, Inside, Border };
     /// Per-face labels for comp's selectors, set by the operations that know
@@ -197,6 +200,11 @@ struct Shape {
     std::uint64_t children = 0;  ///< number of children spawned (seeds them)
     float keep = -1.0f;          ///< LoD keep factor set by ConditionalLoD
     std::int32_t lod_group = -1; ///< LotResult::groups index set by ConditionalLoD
+    /// setNormals / softenNormals: the angle in degrees below which faces
+    /// that meet at an edge are shaded smooth across it (180: soft, 30:
+    /// auto); 0 (hard, conform) or never set: each face flat, as the leaf
+    /// writes it without any cost (emit_leaf).
+    float soften_angle = 0.0f;
 };
 
 /// The rule parameters of the rule or function being evaluated.

@@ -111,6 +111,12 @@ constexpr OpRow kOpHandlers[] = {
     {Op::NormalizeUV, ops::normalize_uv},
     {Op::DeleteUV, ops::delete_uv},
     {Op::CopyUV, ops::copy_uv},
+    {Op::Tag, ops::tag},
+    {Op::DeleteTags, ops::delete_tags},
+    {Op::SetNormals, ops::set_normals},
+    {Op::SoftenNormals, ops::soften_normals},
+    {Op::ResetMaterial, ops::reset_material},
+    {Op::SetMaterial, ops::set_material},
     {Op::NoEffect, ops::no_effect},
 };
 

@@ -106,6 +106,14 @@ bool print(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int dept
 bool color(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool set(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool texture(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool reset_material(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool set_material(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool set_normals(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool soften_normals(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- component tags (ops_tags.cpp) ----
+bool tag(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool delete_tags(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- texture coordinates (ops_texture.cpp) ----
 bool setup_projection(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);

@@ -78,31 +78,18 @@ bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     return false;
 }
 
-bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
-    const Expr& target = *st.args[0];
-    Value v = d.eval(*st.args[1], cur, f);
-    if (target.kind == ExprKind::Ident && target.res_kind == RefKind::Attr) {
-        auto o = std::make_shared<AttrOverrides>(cur.overrides ? *cur.overrides : AttrOverrides{});
-        bool found = false;
-        for (auto& [id, val] : *o)
-            if (id == target.res_index) { val = v; found = true; }
-        if (!found) o->emplace_back(target.res_index, v);
-        cur.overrides = o;
-        return false;
-    }
-    const std::string& name = target.text;
-    if (set_trim_attribute(cur, name, v)) return false;
-    if (name.rfind("scope.", 0) == 0 || name.rfind("pivot.", 0) == 0) {
-        set_scope_attribute(d, st, cur, name, v);
-        return false;
-    }
-    if (name.rfind("material.", 0) != 0) return false;
+namespace {
+
+/// set(material.NAME, v) (and setMaterial's pairs): `value_at` is where the
+/// value is written, for its diagnostics.
+void set_material_attribute(Deriver& d, const Stmt& st, Shape& cur, const std::string& name, const Value& v,
+                            SourceLoc value_at) {
     const bool numeric = name == "material.color.r" || name == "material.color.g" || name == "material.color.b" ||
                          name == "material.opacity" || name == "material.metallic" || name == "material.roughness" ||
                          name == "material.emissive.r" || name == "material.emissive.g" ||
                          name == "material.emissive.b";
     double unit = 0.0;
-    if (numeric && !unit_value(d, st, v.as_float(), name, unit)) return false;
+    if (numeric && !unit_value(d, st, v.as_float(), name, unit)) return;
     MaterialState& m = edit_material(cur);
     auto component = [&](int k) {
         glm::dvec3 rgb = m.srgb;
@@ -126,19 +113,144 @@ bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
         // OPAQUE would also drop material.opacity) blend by the opacity.
         const std::string mode = v.as_string();
         if (mode != "mask" && mode != "blend" && mode != "opaque")
-            d.shared_.diags.warning(st.args[1]->loc, "material.opacitymap.mode is \"blend\", \"mask\" or \"opaque\", got '" +
+            d.shared_.diags.warning(value_at, "material.opacitymap.mode is \"blend\", \"mask\" or \"opaque\", got '" +
                                                           mode + "'; left as it was");
         else
             m.mat.alpha_mask = mode == "mask";
     } else if (std::string* file = channel_file(m.mat, name))
         *file = d.shared_.assets.texture_file(v.as_string(), st.loc, d.shared_.diags);
     else if (name == "material.roughness") m.mat.roughness = float(unit);
+}
+
+}  // namespace
+
+bool ops::set(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const Expr& target = *st.args[0];
+    Value v = d.eval(*st.args[1], cur, f);
+    if (target.kind == ExprKind::Ident && target.res_kind == RefKind::Attr) {
+        auto o = std::make_shared<AttrOverrides>(cur.overrides ? *cur.overrides : AttrOverrides{});
+        bool found = false;
+        for (auto& [id, val] : *o)
+            if (id == target.res_index) { val = v; found = true; }
+        if (!found) o->emplace_back(target.res_index, v);
+        cur.overrides = o;
+        return false;
+    }
+    const std::string& name = target.text;
+    if (set_trim_attribute(cur, name, v)) return false;
+    if (name.rfind("scope.", 0) == 0 || name.rfind("pivot.", 0) == 0) {
+        set_scope_attribute(d, st, cur, name, v);
+        return false;
+    }
+    if (name.rfind("material.", 0) != 0) return false;
+    set_material_attribute(d, st, cur, name, v, st.args[1]->loc);
     return false;
 }
 
 bool ops::texture(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     const std::string path = d.eval(*st.args[0], cur, f).as_string();
     set_colormap(d, st, edit_material(cur), path);
+    return false;
+}
+
+// ---- resetMaterial, setMaterial ----------------------------------------------
+
+namespace {
+
+/// Is "material." + `key` one of CGA's material attributes (the reference's
+/// list of material shape attributes)? setMaterial's keys must be.
+bool is_material_key(const std::string& key) {
+    static const char* const kPlain[] = {
+        "name", "shader", "color.r", "color.g", "color.b", "color.rgb", "ambient.r", "ambient.g", "ambient.b",
+        "specular.r", "specular.g", "specular.b", "emissive.r", "emissive.g", "emissive.b", "opacity",
+        "reflectivity", "shininess", "bumpValue", "metallic", "roughness", "doubleSided", "opacitymap.mode",
+        "opacitymap.cutoff", "color", "map"};
+    for (const char* k : kPlain)
+        if (key == k) return true;
+    static const char* const kMaps[] = {"colormap", "bumpmap", "dirtmap", "specularmap", "opacitymap",
+                                        "normalmap", "emissivemap", "occlusionmap", "roughnessmap", "metallicmap"};
+    for (const char* m : kMaps) {
+        const std::string map = m;
+        if (key == map) return true;
+        if (key.size() == map.size() + 3 && key.compare(0, map.size() + 1, map + ".") == 0) {
+            const std::string t = key.substr(map.size() + 1);
+            if (t == "su" || t == "sv" || t == "tu" || t == "tv" || t == "rw") return true;
+        }
+    }
+    return false;
+}
+
+}  // namespace
+
+bool ops::reset_material(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const std::string target = st.args.empty() ? "shape" : d.eval(*st.args[0], cur, f).as_string();
+    if (target != "shape" && target != "geometry" && target != "all") {
+        d.shared_.diags.error(st.args[0]->loc, "resetMaterial: unknown target '" + target +
+                                                   "' (shape, geometry or all); nothing reset");
+        return false;
+    }
+    // The shape's material: back to CGA's default (white, opaque, no maps).
+    if (target != "geometry") cur.material.reset();
+    // The geometry's: only an inserted asset has materials of its own; its
+    // parts then take the shape's material, as parts without one do.
+    if (target != "shape" && cur.geom && cur.geom->asset && !cur.geom->default_materials) {
+        auto g = std::make_shared<Geometry>(*cur.geom);
+        g->default_materials = true;
+        cur.geom = std::move(g);
+    }
+    return false;
+}
+
+bool ops::set_material(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const Value v = d.eval(*st.args[0], cur, f);
+    const SourceLoc at = st.args[0]->loc;
+    if (!v.is_array()) {
+        d.shared_.diags.error(at, "setMaterial: the material is a " + std::string(v.type_name()) +
+                                      ", not an array of names and values; nothing set");
+        return false;
+    }
+    const Array& a = v.as_array();
+    if (a.size() % 2 != 0) {
+        d.shared_.diags.error(at, "setMaterial: the material has " + std::to_string(a.size()) +
+                                      " elements, not pairs of a name and a value; nothing set");
+        return false;
+    }
+    // Every key is checked before anything is set, so a bad array sets nothing.
+    for (std::size_t i = 0; i < a.size(); i += 2) {
+        const std::string key = a[i].as_string();
+        if (!a[i].is_string() || !is_material_key(key)) {
+            d.shared_.diags.error(at, "setMaterial: element " + std::to_string(i) + " ('" + key +
+                                          "') is not a material attribute (names are written without "
+                                          "\"material.\", as \"color.r\" or \"colormap\"); nothing set");
+            return false;
+        }
+    }
+    for (std::size_t i = 0; i < a.size() && !d.aborted_; i += 2)
+        set_material_attribute(d, st, cur, "material." + a[i].as_string(), a[i + 1], at);
+    return false;
+}
+
+// ---- normals -----------------------------------------------------------------
+
+bool ops::set_normals(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const std::string mode = d.eval(*st.args[0], cur, f).as_string();
+    // The reference's equivalences: hard = softenNormals(0), soft = 180,
+    // auto = 30. conform is hard here (its consistent re-orientation of the
+    // faces is not made; the row says so).
+    if (mode == "hard" || mode == "conform") cur.soften_angle = 0.0f;
+    else if (mode == "soft") cur.soften_angle = 180.0f;
+    else if (mode == "auto") cur.soften_angle = 30.0f;
+    else
+        d.shared_.diags.error(st.args[0]->loc, "setNormals: unknown mode '" + mode +
+                                                   "' (hard, conform, soft or auto); the normals are left as they were");
+    return false;
+}
+
+bool ops::soften_normals(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    double angle = 0.0;
+    if (!finite_arg(d, st, 0, cur, f, angle)) return false;
+    // Angles outside 0..180 degrees mean the same as the nearest end.
+    cur.soften_angle = float(std::clamp(angle, 0.0, 180.0));
     return false;
 }
 

@@ -25,6 +25,8 @@ enum class Op : int {
     Focus, ConditionalLoD, InsertLoD,
     // texture coordinates (ops_texture.cpp)
     SetupProjection, ProjectUV, TileUV, ScaleUV, TranslateUV, RotateUV, NormalizeUV, DeleteUV, CopyUV,
+    // component tags (ops_tags.cpp); normals and materials (ops_material.cpp)
+    Tag, DeleteTags, SetNormals, SoftenNormals, ResetMaterial, SetMaterial,
     // accepted, no geometric effect
     NoEffect,
     Count
@@ -81,6 +83,7 @@ enum class Fn : int {
     OverlapsQuery, TouchesQuery, ContextCount, OcclusionQuery, ImageInfo, PrintFn, ConvertFn,
     FindFirst, MinimumDistance, ListLast, ListFirst, NRows, NColumns, ReadTextFile, ReadStringTable, ReadFloatTable, Sum, Avg, GetHue,
     IsTagged,  // comp's isTagged(query [, e | v]) (ops_comp.cpp)
+    GeometryHasTags, GeometryTags,  // component tags (ops_tags.cpp)
     Count_
 };
 

@@ -128,7 +128,7 @@ TEST(Builtins, EveryUseOfAnUnsupportedElementWarns) {
     Checked c = check(
         "attr hidden = inside()\n"
         "attr concave = geometry.isConcave\n"
-        "Lot --> label(\"area\") softenNormals(30) label(\"x\") A.\n");
+        "Lot --> label(\"area\") bakeUV(\"uv\") label(\"x\") A.\n");
     ASSERT_EQ(c.errors, 0) << text(c);
     ASSERT_EQ(c.warnings, 5) << text(c);
     // Rules are resolved first, then attributes.
@@ -136,9 +136,9 @@ TEST(Builtins, EveryUseOfAnUnsupportedElementWarns) {
               "support.cga:3:9: warning: 'label' is not supported yet: it has no effect (there are no occlusion or "
               "context queries)");
     EXPECT_EQ(c.diags[1].str(),
-              "support.cga:3:23: warning: 'softenNormals' is not supported yet: it has no effect (normals are always "
-              "flat)");
-    EXPECT_EQ(c.diags[2].loc.column, 41);
+              "support.cga:3:23: warning: 'bakeUV' is not supported yet: it has no effect (deprecated in CGA: use "
+              "setupProjection and projectUV)");
+    EXPECT_EQ(c.diags[2].loc.column, 36);
     EXPECT_EQ(c.diags[2].message, c.diags[0].message);
     EXPECT_EQ(c.diags[3].str(),
               "support.cga:1:15: warning: 'inside' is not supported yet: it is always false (no shapes are kept "

@@ -1,0 +1,144 @@
+// Component tags: tag and deleteTags, and the functions geometry.hasTags and
+// geometry.tags that read them. Tags live where the operations' auto-tags
+// do (Geometry::Labels::face_tags, one list per face), so comp's isTagged
+// selects user tags as it selects "extrude.top", and every operation that
+// keeps the labels (transforms share them; comp gives each component its
+// face's) keeps user tags too.
+//
+// Edges and vertices carry no tags of their own here: tag(name, edges) and
+// tag(name, vertices) tag nothing (the row says so), deleteTags(q, edges)
+// finds nothing to delete, and geometry.hasTags / geometry.tags with edges
+// or vertices see no tags (the reference's note: those functions test only
+// the component's own tags, not the ones it inherits from its faces).
+#include "interp/fns.hpp"
+#include "interp/ops.hpp"
+
+#include "geometry/polygon.hpp"
+
+#include <algorithm>
+
+namespace proclod::interp {
+
+using namespace ast;
+
+namespace {
+
+/// The components argument `i` of a call: "" when absent, else the keyword.
+/// Not one of `allowed`: an error at the argument, and nullopt.
+std::optional<std::string> components_arg(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, std::size_t i,
+                                          std::initializer_list<const char*> allowed) {
+    if (st.args.size() <= i) return std::string();
+    const Value v = d.eval(*st.args[i], cur, f);
+    const std::string w = v.as_string();
+    for (const char* a : allowed)
+        if (w == a) return w;
+    std::string list;
+    for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+    d.shared_.diags.error(st.args[i]->loc, st.name + ": unknown components '" + w + "' (" + list + "); nothing done");
+    return std::nullopt;
+}
+
+/// A string argument: the value, or an error at the argument (nullopt) when
+/// it is not a string.
+std::optional<std::string> string_arg(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, std::size_t i,
+                                      const char* what) {
+    const Value v = d.eval(*st.args[i], cur, f);
+    if (!v.is_string()) {
+        d.shared_.diags.error(st.args[i]->loc, st.name + ": the " + std::string(what) + " is a " + v.type_name() +
+                                                   " (" + v.as_string() + "), not a string; nothing done");
+        return std::nullopt;
+    }
+    return v.as_string();
+}
+
+/// The number of faces labels index: the polygons, or an asset's triangles
+/// as comp takes them (geometry_faces).
+std::size_t labelled_faces(const Geometry& g) {
+    return g.asset ? geometry_faces(g).faces.size() : g.poly.faces.size();
+}
+
+/// A copy of the shape's geometry whose labels it may change (the geometry
+/// itself is shared and immutable).
+Geometry& own_geometry(Shape& cur) {
+    auto g = std::make_shared<Geometry>(*cur.geom);
+    cur.geom = g;
+    return *g;
+}
+
+bool wants_faces(const std::string& components) { return components.empty() || components == "all" ||
+                                                          components == "auto" || components == "faces"; }
+
+}  // namespace
+
+bool ops::tag(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    const std::optional<std::string> name = string_arg(d, st, cur, f, 0, "tag name");
+    if (!name) return false;
+    const std::optional<std::string> comps = components_arg(d, st, cur, f, 1, {"auto", "faces", "edges", "vertices"});
+    if (!comps || !wants_faces(*comps)) return false;
+    // The reserved wildcards are filtered out of the name, as the reference
+    // says. A name that is empty then is no tag (it could never be queried
+    // apart from every other tag); nothing is tagged.
+    std::string t;
+    for (char c : *name)
+        if (c != '?' && c != '*') t += c;
+    if (t.empty() || !cur.geom || cur.geom->empty()) return false;
+    const std::size_t n = labelled_faces(*cur.geom);
+    if (n == 0) return false;
+    Geometry& g = own_geometry(cur);
+    auto& tags = g.edit_labels().face_tags;
+    tags.resize(n);
+    for (auto& list : tags)
+        if (std::find(list.begin(), list.end(), t) == list.end()) list.push_back(t);
+    return false;
+}
+
+bool ops::delete_tags(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
+    std::optional<std::string> query = std::string();
+    if (!st.args.empty()) query = string_arg(d, st, cur, f, 0, "tag query");
+    if (!query) return false;
+    const std::optional<std::string> comps = components_arg(d, st, cur, f, 1, {"all", "faces", "edges", "vertices"});
+    if (!comps || !wants_faces(*comps)) return false;
+    if (!cur.geom || cur.geom->face_tags().empty()) return false;
+    bool any = false;
+    for (const auto& list : cur.geom->face_tags())
+        for (const std::string& t : list) any = any || tag_query_matches(*query, t);
+    if (!any) return false;
+    Geometry& g = own_geometry(cur);
+    auto& tags = g.edit_labels().face_tags;
+    for (auto& list : tags)
+        list.erase(std::remove_if(list.begin(), list.end(),
+                                  [&](const std::string& t) { return tag_query_matches(*query, t); }),
+                   list.end());
+    if (std::all_of(tags.begin(), tags.end(), [](const auto& l) { return l.empty(); })) tags.clear();
+    return false;
+}
+
+namespace {
+
+/// The sorted, distinct face tags of the shape that `args` (query [, components]) select.
+std::vector<std::string> selected_tags(const Shape& s, std::span<const Value> args) {
+    std::vector<std::string> out;
+    const std::string comps = str_arg(args, 1);
+    if (!s.geom || !wants_faces(comps)) return out;
+    const std::string q = str_arg(args, 0);
+    for (const auto& list : s.geom->face_tags())
+        for (const std::string& t : list)
+            if (tag_query_matches(q, t)) out.push_back(t);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+}  // namespace
+
+Value fns::geometry_has_tags(Deriver&, const Expr&, Shape& s, std::span<const Value> args) {
+    return Value(!selected_tags(s, args).empty());
+}
+
+Value fns::geometry_tags(Deriver&, const Expr&, Shape& s, std::span<const Value> args) {
+    Array a;
+    for (std::string& t : selected_tags(s, args)) a.emplace_back(std::move(t));
+    return Value(std::move(a));
+}
+
+}  // namespace proclod::interp
