@@ -205,7 +205,8 @@ bool ops::set_material(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, i
     const Value v = d.eval(*st.args[0], cur, f);
     const SourceLoc at = st.args[0]->loc;
     if (!v.is_array()) {
-        d.shared_.diags.error(at, "setMaterial: the material is a " + std::string(v.type_name()) +
+        const std::string type = v.type_name();
+        d.shared_.diags.error(at, "setMaterial: the material is " + std::string(type == "array" ? "an " : "a ") + type +
                                       ", not an array of names and values; nothing set");
         return false;
     }

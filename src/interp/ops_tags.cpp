@@ -44,7 +44,8 @@ std::optional<std::string> string_arg(Deriver& d, const Stmt& st, Shape& cur, co
                                       const char* what) {
     const Value v = d.eval(*st.args[i], cur, f);
     if (!v.is_string()) {
-        d.shared_.diags.error(st.args[i]->loc, st.name + ": the " + std::string(what) + " is a " + v.type_name() +
+        const std::string type = v.type_name();
+        d.shared_.diags.error(st.args[i]->loc, st.name + ": the " + std::string(what) + (type == "array" ? " is an " : " is a ") + type +
                                                    " (" + v.as_string() + "), not a string; nothing done");
         return std::nullopt;
     }
