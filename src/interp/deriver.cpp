@@ -585,6 +585,49 @@ static void compile_focus_selections(const Program& program, std::unordered_map<
     }
 }
 
+// Whether an expression, statement sequence or block reads component tags.
+static bool reads_tags(const ast::Expr& e) {
+    if (e.kind == ast::ExprKind::Call && e.res_kind == ast::RefKind::Builtin &&
+        (e.text == "isTagged" || e.text == "geometry.hasTags" || e.text == "geometry.tags"))
+        return true;
+    // comp(e)'s roof-edge selectors tell the roof surface by "roof.bottom".
+    if (e.kind == ast::ExprKind::Ident &&
+        (e.text == "eave" || e.text == "hip" || e.text == "valley" || e.text == "ridge"))
+        return true;
+    for (const auto& k : e.kids)
+        if (k && reads_tags(*k)) return true;
+    return false;
+}
+static bool reads_tags(const ast::Seq& seq);
+static bool reads_tags(const std::vector<ast::Part>& parts) {
+    for (const ast::Part& p : parts)
+        if ((p.key && reads_tags(*p.key)) || (p.depth && reads_tags(*p.depth)) || reads_tags(p.seq) ||
+            reads_tags(p.parts))
+            return true;
+    return false;
+}
+static bool reads_tags(const ast::Seq& seq) {
+    for (const ast::Stmt& st : seq) {
+        for (const auto& a : st.args)
+            if (a && reads_tags(*a)) return true;
+        for (const auto& [name, a] : st.import_args)
+            if (a && reads_tags(*a)) return true;
+        for (const ast::Branch& b : st.branches)
+            if ((b.cond && reads_tags(*b.cond)) || reads_tags(b.seq)) return true;
+        if (reads_tags(st.body) || reads_tags(st.parts)) return true;
+    }
+    return false;
+}
+static bool program_reads_tags(const Program& program) {
+    for (const RuleInfo& r : program.rules)
+        if (r.rule && reads_tags(r.rule->body)) return true;
+    for (const auto& fn : program.functions)
+        if (fn.fn && fn.fn->body && reads_tags(*fn.fn->body)) return true;
+    for (const auto& a : program.attrs)
+        if (a.value && reads_tags(*a.value)) return true;
+    return false;
+}
+
 // The value of an attribute given as text, typed by its declaration.
 static Value attr_text_value(const AttrText& t) {
     switch (t.type) {
@@ -628,6 +671,7 @@ Model derive(const Program& program, const std::vector<Lot>& lots, const DeriveO
     }
 
     compile_focus_selections(program, shared.focus_exprs, diags);
+    shared.reads_tags = program_reads_tags(program);
     int default_start = program.start_rule(options.start_rule, diags);
     std::vector<LotResult> results(lots.size());
     auto derive_lot = [&](std::size_t i) {

@@ -262,6 +262,12 @@ struct Shared {
     /// The folders every file a rule names (assets, and the files of
     /// fileExists, imageInfo, readTextFile ...) must lie in (path_within).
     std::vector<std::string> file_roots;
+    /// Whether the rules read component tags anywhere (isTagged,
+    /// geometry.hasTags, geometry.tags, comp(e)'s roof-edge selectors): only
+    /// then do split, extrude, the roofs and the polygon operations carry
+    /// the tags of their faces to the faces they make (inherit_face_tags),
+    /// so rules that never read them pay nothing for it.
+    bool reads_tags = false;
 };
 
 class Deriver {

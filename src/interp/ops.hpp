@@ -166,6 +166,19 @@ bool selector_matches(const std::string& sel, int index, const vec3& n_scope, co
 /// that start with what it matches ("Facade" matches "Facade.Front") (ops_comp.cpp).
 bool tag_query_matches(std::string_view query, std::string_view tag);
 
+/// Component tags that follow the faces an operation makes (ops_tags.cpp):
+/// face j of `out` gets the tags of face source_of[j] of `source` (none for
+/// -1 or past the end), except those the query `replaced` matches (the
+/// operation's own auto-tags: a second extrude replaces the first one's, as
+/// the reference says), followed by the tags `out` already has. Does nothing
+/// when the rules never read tags (Shared::reads_tags) or `source` has none.
+void inherit_face_tags(const Deriver& d, const Geometry& source, Geometry& out, const std::vector<int>& source_of,
+                       std::string_view replaced = {});
+/// For each face of `pieces` (made from `source`'s faces and lying in their
+/// planes, as split's pieces do), the face of `source` in whose plane it
+/// lies and that holds its centre; -1 for a face in no face's plane (a cap).
+std::vector<int> source_faces_by_plane(const PolyMesh& source, const PolyMesh& pieces);
+
 /// The trim planes of the shape (those of the comp(f) face it came from; all
 /// of them, on or off), world coordinates (ops_trim.cpp).
 const std::vector<TrimPlane>& trim_planes_of(const Shape& s);

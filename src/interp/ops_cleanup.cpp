@@ -24,10 +24,14 @@ bool polygons(const Shape& cur, PolyMesh& out) {
 }
 
 /// Sets the reshaped polygons; the scope keeps its orientation and fits them.
-void set_polygons(Shape& cur, PolyMesh m, std::vector<Geometry::FaceClass> classes = {}) {
+/// With `d`, face i gets the component tags of the old face from[i] (the
+/// reference: the clean-up operations keep tags; reduceGeometry clears them).
+void set_polygons(Shape& cur, PolyMesh m, std::vector<Geometry::FaceClass> classes = {}, const Deriver* d = nullptr,
+                  const std::vector<int>& from = {}) {
     auto g = std::make_shared<Geometry>();
     g->poly = std::move(m);
     if (classes.size() == g->poly.faces.size()) g->edit_labels().face_class = std::move(classes);
+    if (d && cur.geom) inherit_face_tags(*d, *cur.geom, *g, from);
     cur.geom = g;
     fit_scope_to_geometry(cur);
 }
@@ -44,16 +48,18 @@ bool ops::convexify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int)
     if (!polygons(cur, m)) return false;
     PolyMesh out;
     std::vector<Geometry::FaceClass> classes;
+    std::vector<int> from;
     const auto& fc = cur.geom->face_class();
     for (std::size_t i = 0; i < m.faces.size(); ++i) {
         std::vector<Face> pieces = geometry::convex_pieces(m.faces[i], max_len);
         for (Face& p : pieces) {
             out.faces.push_back(std::move(p));
             if (!fc.empty()) classes.push_back(fc[i]);
+            from.push_back(int(i));
         }
     }
     if (!d.shape_vertices_ok(geometry::vertex_count(out), st.loc, "convexify")) return false;
-    set_polygons(cur, std::move(out), std::move(classes));
+    set_polygons(cur, std::move(out), std::move(classes), &d, from);
     return false;
 }
 
@@ -90,12 +96,19 @@ bool ops::cleanup_geometry(Deriver& d, const Stmt& st, Shape& cur, const Frame& 
     if (!polygons(cur, m)) return false;
     // Tolerance 0: exact matches only; 1: 1 m, 10 degrees, 1 m2 (linear between).
     const double dist = tol * 1.0, angle = glm::radians(10.0 * tol), area = tol * 1.0;
+    const bool tagged = d.shared_.reads_tags && !cur.geom->face_tags().empty();
+    PolyMesh before;
+    if (tagged) before = m;
     geometry::merge_vertices(m, dist);
     if (what == "vertices" || what == "all") geometry::remove_collinear(m, angle);
     if (what == "faces" || what == "all") geometry::remove_duplicate_faces(m, area, dist);
     if (what == "edges" || what == "all") geometry::merge_coplanar(m, angle, dist);
     // Faces were merged or dropped: the inside / border marks no longer apply.
-    set_polygons(cur, std::move(m));
+    // Tags: each face keeps those of the face it lies in (coplanar faces with
+    // different tags are still merged here: not the reference's rule).
+    std::vector<int> from;
+    if (tagged) from = source_faces_by_plane(before, m);
+    set_polygons(cur, std::move(m), {}, tagged ? &d : nullptr, from);
     return false;
 }
 
@@ -105,8 +118,13 @@ bool ops::rectify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     angle = std::clamp(angle, 0.0, 45.0);
     PolyMesh m;
     if (!polygons(cur, m)) return false;
+    const std::size_t n = m.faces.size();
     geometry::rectify(m, glm::radians(angle));
-    set_polygons(cur, std::move(m), cur.geom->face_class());
+    // One face for one: each keeps its tags (if rectify kept the count).
+    std::vector<int> from;
+    if (m.faces.size() == n)
+        for (std::size_t i = 0; i < n; ++i) from.push_back(int(i));
+    set_polygons(cur, std::move(m), cur.geom->face_class(), &d, from);
     return false;
 }
 

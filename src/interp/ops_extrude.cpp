@@ -53,6 +53,32 @@ void set_extruded(Shape& cur, PolyMesh mesh, std::vector<FaceTag> tags, const ve
     }
 }
 
+/// The reference: every face an extrusion makes from a face (its bottom,
+/// sides and top) gets that face's tags; the operation's own earlier
+/// auto-tags (under `replaced`) give way to the new ones. `parts` runs per
+/// valid face of `base`: a bottom first, its top last.
+template <class Part>
+void keep_source_tags(const Deriver& d, const Geometry& source, const PolyMesh& base, const std::vector<Part>& parts,
+                      Shape& cur, std::string_view replaced) {
+    if (!d.shared_.reads_tags || source.face_tags().empty()) return;
+    std::vector<int> from;
+    from.reserve(parts.size());
+    int face = -1;
+    for (const Part part : parts) {
+        if (part == Part::Bottom) {
+            // The next face of the base the kernel extruded (it skips degenerate ones).
+            for (++face; face < int(base.faces.size()); ++face) {
+                const Face& fc = base.faces[std::size_t(face)];
+                if (fc.outer.size() >= 3 && geometry::normal(fc.outer) != vec3(0.0)) break;
+            }
+        }
+        from.push_back(face);
+    }
+    auto g = std::make_shared<Geometry>(*cur.geom);
+    inherit_face_tags(d, source, *g, from, replaced);
+    cur.geom = std::move(g);
+}
+
 /// The world's up direction in the scope frame.
 vec3 world_up(const Shape& s) { return glm::normalize(glm::transpose(s.rot) * vec3(0, 1, 0)); }
 
@@ -115,7 +141,9 @@ bool ops::extrude(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
             for (const vec3& q : fc.outer) lo = std::min(lo, glm::dot(q, y)), hi = std::max(hi, glm::dot(q, y));
         signed_distance = h >= 0.0 ? std::max(lo + h, hi) - lo : std::min(hi + h, lo) - hi;
     }
+    const GeometryPtr source = cur.geom;
     set_extruded(cur, std::move(ex.mesh), std::move(tags), y, signed_distance);
+    keep_source_tags(d, *source, base, ex.parts, cur, "extrude");
     return false;
 }
 
@@ -137,7 +165,10 @@ bool ops::taper(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     std::vector<FaceTag> tags;
     for (geometry::TaperedPart part : t.parts)
         tags.push_back(part == geometry::TaperedPart::Bottom ? FaceTag::TaperBottom : FaceTag::TaperSide);
+    const GeometryPtr source = cur.geom;
+    const std::vector<geometry::TaperedPart> parts = t.parts;
     set_extruded(cur, std::move(t.mesh), std::move(tags), geometry::normal(face.outer), h);
+    keep_source_tags(d, *source, base, parts, cur, "taper");
     return false;
 }
 

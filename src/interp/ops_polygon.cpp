@@ -259,7 +259,15 @@ void emit_setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
         Shape c = d.child_of(cur);
         PolyMesh pm;
         pm.faces = std::move(fs);
-        c.geom = make_poly(std::move(pm));
+        if (d.shared_.reads_tags && cur.geom && !cur.geom->face_tags().empty()) {
+            // The pieces lie in their faces' planes and keep their tags.
+            auto g = std::make_shared<Geometry>();
+            g->poly = std::move(pm);
+            inherit_face_tags(d, *cur.geom, *g, source_faces_by_plane(faces, g->poly));
+            c.geom = std::move(g);
+        } else {
+            c.geom = make_poly(std::move(pm));
+        }
         fit_scope_to_geometry(c);
         d.run_part(st, part.seq, c, f, depth);
     };
@@ -551,13 +559,17 @@ bool ops::offset(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
             border.faces.push_back(std::move(fc));
         }
     }
-    auto classed = [](PolyMesh a, PolyMesh b) {
+    const GeometryPtr source = cur.geom;
+    auto classed = [&](PolyMesh a, PolyMesh b) {
         auto g = std::make_shared<Geometry>();
         auto& classes = g->edit_labels().face_class;
         classes.assign(a.faces.size(), Geometry::FaceClass::Inside);
         classes.resize(a.faces.size() + b.faces.size(), Geometry::FaceClass::Border);
         g->poly = std::move(a);
         for (Face& fc : b.faces) g->poly.faces.push_back(std::move(fc));
+        // The inside and border faces lie in their face's plane and keep its tags.
+        if (d.shared_.reads_tags && !source->face_tags().empty())
+            inherit_face_tags(d, *source, *g, source_faces_by_plane(faces, g->poly));
         return g;
     };
     if (!st.has_block) {

@@ -164,6 +164,7 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
 
     std::vector<std::vector<std::string>> face_tags;
     std::vector<std::vector<EdgeClass>> edge_class;
+    std::vector<int> from;  // each roof face's base face (its tags follow it)
     PolyMesh pm;
     vec3 first_normal(0.0);
     std::string why;
@@ -227,6 +228,7 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
                 }
             }
             pm.faces.push_back(std::move(w));
+            from.push_back(int(&face - base.faces.data()));
             face_tags.emplace_back();
             if (const FaceTag t = tag_of(m.parts[i], kind); t != FaceTag::None) face_tags.back().emplace_back(face_tag_name(t));
             std::vector<EdgeClass> ec;
@@ -248,6 +250,7 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
     g->poly = std::move(pm);
     g->edit_labels().face_tags = std::move(face_tags);
     g->edit_labels().edge_class = std::move(edge_class);
+    inherit_face_tags(d, *cur.geom, *g, from, "roof");  // a new roof's tags replace an old one's
     cur.geom = std::move(g);
     realign_scope(cur, axes_keeping_x(first_normal));
     return false;

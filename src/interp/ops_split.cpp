@@ -171,6 +171,20 @@ struct SplitPlanner {
 
 }  // namespace
 
+namespace {
+
+/// A uv band of `faces` (the shape's, `source`) as geometry, with the tags of the faces its pieces lie in.
+GeometryPtr pieces_with_tags(const Deriver& d, const Geometry* source, const PolyMesh& faces, PolyMesh band) {
+    if (!source || !d.shared_.reads_tags || source->face_tags().empty()) return make_poly(std::move(band));
+    const std::vector<int> from = source_faces_by_plane(faces, band);
+    auto g = std::make_shared<Geometry>();
+    g->poly = std::move(band);
+    inherit_face_tags(d, *source, *g, from);
+    return g;
+}
+
+}  // namespace
+
 bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
     std::string axis_name = st.args.empty() ? "x" : d.eval(*st.args[0], cur, f).as_string();
     int axis = axis_index(axis_name);
@@ -251,6 +265,8 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
     double scale = floating > 0 ? std::max(0.0, length - fixed) / floating : 1.0;
 
     bool cap = faces.faces.size() > 1;
+    // The reference: cut faces keep their tags; the caps that close a cut volume have none.
+    const bool tagged = have_geom && d.shared_.reads_tags && !cur.geom->face_tags().empty();
     double pos = 0.0;
     int total = 0;
     for (const SplitItem& it : items) {
@@ -273,7 +289,7 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
             PolyMesh band = geometry::clip_uv_band(faces, uv_set, axis, a, b);
             if (stand_in)
                 for (Face& fc : band.faces) geometry::delete_uvs(fc, uv_set);
-            c.geom = make_poly(std::move(band));
+            c.geom = pieces_with_tags(d, cur.geom.get(), faces, std::move(band));
             if (!c.geom->empty()) fit_scope_to_geometry(c);
             if (it.part) d.run_part(st, it.part->seq, c, f, depth);
             if (d.aborted_) break;
@@ -285,12 +301,22 @@ bool ops::split(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dept
         c.size[axis] = hi - lo;
         if (have_geom) {
             PolyMesh piece = geometry::clip_slab(faces, axis, lo, hi, cap);
+            std::vector<int> from;  // the tags' source faces, found before the piece moves
+            if (tagged) from = faces.faces.size() == 1 ? std::vector<int>(piece.faces.size(), 0)
+                                                       : source_faces_by_plane(faces, piece);
             for (Face& fc : piece.faces) {
                 for (vec3& p : fc.outer) p[axis] -= lo;
                 for (auto& h : fc.holes)
                     for (vec3& p : h) p[axis] -= lo;
             }
-            c.geom = make_poly(std::move(piece));
+            if (tagged) {
+                auto g = std::make_shared<Geometry>();
+                g->poly = std::move(piece);
+                inherit_face_tags(d, *cur.geom, *g, from);
+                c.geom = std::move(g);
+            } else {
+                c.geom = make_poly(std::move(piece));
+            }
             if (adjust && !c.geom->empty()) {
                 vec3 keep_size = c.size;
                 fit_scope_to_geometry(c);

@@ -16,6 +16,7 @@
 #include "geometry/polygon.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace proclod::interp {
 
@@ -140,6 +141,85 @@ Value fns::geometry_tags(Deriver&, const Expr&, Shape& s, std::span<const Value>
     Array a;
     for (std::string& t : selected_tags(s, args)) a.emplace_back(std::move(t));
     return Value(std::move(a));
+}
+
+// ---- tags that follow the faces operations make -----------------------------
+
+void inherit_face_tags(const Deriver& d, const Geometry& source, Geometry& out, const std::vector<int>& source_of,
+                       std::string_view replaced) {
+    if (!d.shared_.reads_tags || source.face_tags().empty()) return;
+    const auto& from = source.face_tags();
+    const std::size_t n = out.asset ? labelled_faces(out) : out.poly.faces.size();
+    std::vector<std::vector<std::string>> tags(n);
+    bool any = false;
+    for (std::size_t j = 0; j < n && j < source_of.size(); ++j) {
+        const int s = source_of[j];
+        if (s < 0 || std::size_t(s) >= from.size()) continue;
+        for (const std::string& t : from[std::size_t(s)])
+            if (replaced.empty() || !tag_query_matches(replaced, t)) tags[j].push_back(t);
+        any = any || !tags[j].empty();
+    }
+    if (!any) return;
+    const auto& own = out.face_tags();
+    for (std::size_t j = 0; j < n && j < own.size(); ++j)
+        for (const std::string& t : own[j])
+            if (std::find(tags[j].begin(), tags[j].end(), t) == tags[j].end()) tags[j].push_back(t);
+    out.edit_labels().face_tags = std::move(tags);
+}
+
+std::vector<int> source_faces_by_plane(const PolyMesh& source, const PolyMesh& pieces) {
+    struct Plane {
+        vec3 n{0.0};
+        double d = 0.0;
+    };
+    std::vector<Plane> planes(source.faces.size());
+    double extent = 1.0;
+    for (std::size_t i = 0; i < source.faces.size(); ++i) {
+        const Face& f = source.faces[i];
+        const vec3 n = f.outer.size() >= 3 ? geometry::normal(f.outer) : vec3(0.0);
+        const double len = glm::length(n);
+        if (!(len > 0.0) || !std::isfinite(len) || f.outer.empty()) continue;
+        planes[i] = {n / len, glm::dot(n / len, f.outer[0])};
+        for (const vec3& p : f.outer) extent = std::max(extent, glm::length(p - f.outer[0]));
+    }
+    const double tol = 1e-6 * extent;
+    // Is `p` inside the outer loop of face i (even-odd, across the dominant normal axis)?
+    auto inside = [&](std::size_t i, const vec3& p) {
+        const vec3 a = glm::abs(planes[i].n);
+        const int k = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
+        const int u = (k + 1) % 3, v = (k + 2) % 3;
+        const auto& loop = source.faces[i].outer;
+        bool in = false;
+        for (std::size_t q = 0, r = loop.size() - 1; q < loop.size(); r = q++) {
+            const vec3 &A = loop[q], &B = loop[r];
+            if ((A[v] > p[v]) != (B[v] > p[v]) && p[u] < (B[u] - A[u]) * (p[v] - A[v]) / (B[v] - A[v]) + A[u]) in = !in;
+        }
+        return in;
+    };
+    std::vector<int> out(pieces.faces.size(), -1);
+    for (std::size_t j = 0; j < pieces.faces.size(); ++j) {
+        const Face& f = pieces.faces[j];
+        if (f.outer.size() < 3) continue;
+        vec3 c(0.0);
+        for (const vec3& p : f.outer) c += p;
+        c /= double(f.outer.size());
+        const vec3 nj = geometry::normal(f.outer);
+        const double lj = glm::length(nj);
+        if (!(lj > 0.0)) continue;
+        int first = -1;
+        for (std::size_t i = 0; i < planes.size(); ++i) {
+            if (planes[i].n == vec3(0.0) || glm::dot(planes[i].n, nj / lj) < 1.0 - 1e-6 ||
+                std::fabs(glm::dot(planes[i].n, c) - planes[i].d) > tol)
+                continue;
+            if (first < 0) first = int(i);
+            if (inside(i, c)) {
+                first = int(i);
+                break;
+            }
+        }
+        out[j] = first;
+    }
+    return out;
 }
 
 }  // namespace proclod::interp

@@ -158,3 +158,72 @@ TEST(TagOps, TagIsNoLongerUnsupported) {
     EXPECT_EQ(r.warnings, 0) << r.messages;
     EXPECT_EQ(r.errors, 0) << r.messages;
 }
+
+// ---- tags through the operations that make faces from faces ----------------------
+
+TEST(TagPropagation, SplitKeepsTheCutFacesTagsAndTheCapsHaveNone) {
+    // The reference: cut faces keep their tags; the faces that close a cut volume have none.
+    // Each 3 m piece of the 6 m box: its bottom or top, 4 sides tagged, the cap not.
+    Result r = run("Lot --> extrude(6) tag(\"B\") split(y) { 3 : comp(f) { isTagged(\"B\") : T | all : U } }*");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(count(r, "T"), 10u);
+    EXPECT_EQ(count(r, "U"), 2u);
+    // The auto-tags too: the lower piece's cap is no "extrude.top".
+    Result top = run("Lot --> extrude(6) split(y) { 3 : comp(f) { isTagged(\"extrude.top\") : T | all : U } }*");
+    EXPECT_EQ(count(top, "T"), 1u) << top.messages;
+    EXPECT_EQ(count(top, "U"), 11u);
+    // A face split into pieces: every piece keeps its tags.
+    Result flat = run("Lot --> tag(\"G\") split(x) { 5 : X }*\nX --> case geometry.hasTags(\"G\") : Ok. else : Bad.");
+    EXPECT_EQ(count(flat, "Ok"), 4u) << flat.messages;
+    EXPECT_EQ(count(flat, "Bad"), 0u);
+}
+
+TEST(TagPropagation, ExtrudedFacesGetTheirFacesTags) {
+    // The reference's example: roofGable then extrude: every face has roof and extrude tags.
+    Result r = run("Lot --> roofGable(byHeight, 4) extrude(1)\n"
+                   "    comp(f) { isTagged(\"roof\") && isTagged(\"extrude\") : Both | all : One }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_GT(count(r, "Both"), 0u);
+    EXPECT_EQ(count(r, "One"), 0u);
+    // A user tag goes to the bottom, the sides and the top.
+    Result user = run("Lot --> tag(\"L\") extrude(3) comp(f) { isTagged(\"L\") : T | all : U }");
+    EXPECT_EQ(count(user, "T"), 6u) << user.messages;
+    EXPECT_EQ(count(user, "U"), 0u);
+    // A second extrude replaces the first one's tags: only the new top is extrude.top.
+    Result again = run("Lot --> extrude(3) comp(f) { top : extrude(2) comp(f) { isTagged(\"extrude.top\") : T | all : U } }");
+    EXPECT_EQ(count(again, "T"), 1u) << again.messages;
+    EXPECT_EQ(count(again, "U"), 5u);
+    // taper: the pyramid's faces all come from the base.
+    Result taper = run("Lot --> tag(\"P\") taper(4) comp(f) { isTagged(\"P\") && isTagged(\"taper\") : T | all : U }");
+    EXPECT_EQ(count(taper, "T"), 5u) << taper.messages;
+    EXPECT_EQ(count(taper, "U"), 0u);
+}
+
+TEST(TagPropagation, RoofFacesGetTheirBaseFacesTags) {
+    Result r = run("Lot --> tag(\"R\") roofHip(byAngle, 30) comp(f) { isTagged(\"R\") && isTagged(\"roof\") : T | all : U }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(count(r, "T"), 5u);  // four roof planes and the bottom
+    EXPECT_EQ(count(r, "U"), 0u);
+}
+
+TEST(TagPropagation, OffsetSetbackAndCleanUpPiecesKeepTheirFacesTags) {
+    Result off = run("Lot --> extrude(3) tag(\"W\") comp(f) { front : offset(-1) comp(f) { inside : X | border : X } }\n"
+                     "X --> case geometry.hasTags(\"W\") && geometry.hasTags(\"extrude.side\") : Ok. else : Bad.");
+    EXPECT_EQ(off.errors, 0) << off.messages;
+    EXPECT_EQ(count(off, "Ok"), 5u);  // the inset and four border quads
+    EXPECT_EQ(count(off, "Bad"), 0u);
+    Result sb = run("Lot --> tag(\"S\") setback(2) { front : X | remainder : X }\n"
+                    "X --> case geometry.hasTags(\"S\") : Ok. else : Bad.");
+    EXPECT_EQ(count(sb, "Ok"), 2u) << sb.messages;
+    EXPECT_EQ(count(sb, "Bad"), 0u);
+    Lot l;
+    for (auto [x, y] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0}, {10, 4}, {4, 4}, {4, 10}, {0, 10}})
+        l.polygon.outer.push_back(vec3(x, 0, -y));
+    l.name = "L";
+    Result cvx = run("Lot --> tag(\"C\") convexify() comp(f) { isTagged(\"C\") : T | all : U }", {l});
+    EXPECT_EQ(count(cvx, "T"), 2u) << cvx.messages;
+    EXPECT_EQ(count(cvx, "U"), 0u);
+    Result clean = run("Lot --> extrude(3) tag(\"K\") cleanupGeometry(all, 0) comp(f) { isTagged(\"K\") : T | all : U }");
+    EXPECT_EQ(count(clean, "T"), 6u) << clean.messages;
+    EXPECT_EQ(count(clean, "U"), 0u);
+}
