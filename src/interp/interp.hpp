@@ -93,6 +93,11 @@ struct Geometry {
         /// the roofs for comp(e)'s eave/hip/valley/ridge selectors; empty:
         /// comp classifies the edges geometrically.
         std::vector<std::vector<EdgeClass>> edge_class;
+        /// Component tags of the edges, indexed as edge_class (per face,
+        /// its outer loop's edges then each hole's): tag(name, edges) and
+        /// the setbacks' auto-tags ("setback.front", ...); comp(e)'s
+        /// isTagged and geometry.hasTags(q, edges) read them. Empty: none.
+        std::vector<std::vector<std::vector<std::string>>> edge_tags;
     };
     /// Null (most geometry: no labels, no cost) or the faces' labels.
     std::shared_ptr<const Labels> labels;
@@ -103,6 +108,9 @@ struct Geometry {
     }
     const std::vector<std::vector<EdgeClass>>& edge_class() const {
         return labels ? labels->edge_class : no_labels().edge_class;
+    }
+    const std::vector<std::vector<std::vector<std::string>>>& edge_tags() const {
+        return labels ? labels->edge_tags : no_labels().edge_tags;
     }
     /// The labels to change: this geometry's own (copied first when shared).
     Labels& edit_labels() {

@@ -597,15 +597,36 @@ bool keyword_matches(Ctx& c, std::size_t i, std::string_view key) {
     return any_face([&](const vec3& n) { return frame_keyword(key, n).value_or(false); });
 }
 
+/// The edge tags (Geometry::edge_tags) of every face's loop edge on edge `e`
+/// of the topology.
+std::vector<std::string> tags_of_edge(Ctx& c, int e) {
+    std::vector<std::string> out;
+    if (e < 0 || c.g.edge_tags().empty()) return out;
+    const Topology& t = c.topology();
+    for (std::size_t fi = 0; fi < t.loop_edges.size() && fi < c.g.edge_tags().size(); ++fi) {
+        std::size_t at = 0;
+        for (const auto& loop : t.loop_edges[fi])
+            for (std::size_t q = 0; q < loop.size(); ++q, ++at)
+                if (loop[q] == e && at < c.g.edge_tags()[fi].size())
+                    for (const std::string& tag : c.g.edge_tags()[fi][at])
+                        if (std::find(out.begin(), out.end(), tag) == out.end()) out.push_back(tag);
+    }
+    return out;
+}
+
 /// isTagged(query [, e | v]) on component i: its faces' tags (a face's tags
-/// identify its edges and vertices); with e (v), also the faces that share an
-/// edge (a vertex) with it.
+/// identify its edges and vertices), and an edge component's own edge tags;
+/// with e (v), also the faces that share an edge (a vertex) with it.
 bool is_tagged(Ctx& c, Selecting& s, const Expr& call) {
-    if (c.g.face_tags().empty() || call.kids.empty()) return false;
+    if ((c.g.face_tags().empty() && c.g.edge_tags().empty()) || call.kids.empty()) return false;
     const std::string q = c.d.eval(*call.kids[0], c.cur, c.f).as_string();
     std::string sub;
     if (call.kids.size() > 1) sub = c.d.eval(*call.kids[1], c.cur, c.f).as_string();
     const Component& k = c.comps[s.index];
+    if ((c.kind == Kind::Edges || c.kind == Kind::FaceEdges) && !c.g.edge_tags().empty())
+        for (const std::string& t : tags_of_edge(c, k.edge))
+            if (tag_query_matches(q, t)) return true;
+    if (c.g.face_tags().empty()) return false;
     std::vector<int> faces = k.faces;
     if (c.kind == Kind::FaceEdges && k.edge >= 0) faces = c.topology().edges[std::size_t(k.edge)].faces;
     if (c.kind == Kind::FaceVertices && k.vert >= 0) faces = c.topology().vert_faces[std::size_t(k.vert)];
@@ -774,6 +795,15 @@ void fill_component(Ctx& c, const std::vector<std::size_t>& which, Shape& out) {
             own.resize(pm.faces.size());
             own.back() = std::move(tags);
         }
+        // Edge tags: a face keeps its edges'; an edge (2 points, 2 loop edges) its own.
+        if (!c.g.edge_tags().empty()) {
+            auto& own = g->edit_labels().edge_tags;
+            own.resize(pm.faces.size());
+            if (c.kind == Kind::Faces && std::size_t(k.faces[0]) < c.g.edge_tags().size())
+                own.back() = c.g.edge_tags()[std::size_t(k.faces[0])];
+            else if ((c.kind == Kind::Edges || c.kind == Kind::FaceEdges) && k.own)
+                own.back().assign(k.geom.outer.size(), tags_of_edge(c, k.edge));
+        }
         if (face_kind && c.kind == Kind::Faces && !c.g.edge_class().empty() && std::size_t(k.faces[0]) < c.g.edge_class().size()) {
             auto& own = g->edit_labels().edge_class;
             own.resize(pm.faces.size());
@@ -782,6 +812,7 @@ void fill_component(Ctx& c, const std::vector<std::size_t>& which, Shape& out) {
     }
     if (!g->face_tags().empty()) g->edit_labels().face_tags.resize(pm.faces.size());
     if (!g->edge_class().empty()) g->edit_labels().edge_class.resize(pm.faces.size());
+    if (!g->edge_tags().empty()) g->edit_labels().edge_tags.resize(pm.faces.size());
     g->poly = std::move(pm);
     out.geom = g;
     if (c.align && c.kind != Kind::Groups && c.kind != Kind::Materials) {

@@ -232,6 +232,112 @@ int uv_set_arg(Deriver& d, const Stmt& st, std::size_t i, Shape& cur, const Fram
 /// the remainder, per part in block order. `dist`: per edge, already 0 for
 /// edges no part owns. A ':' part makes a shape of each polygon, '=' one
 /// shape of all of them.
+/// The setbacks' edge auto-tags of a piece `p` of plane polygon `poly`
+/// (distances `dist` per loop edge, outer loop then holes): per edge of p
+/// (outer loop, then holes). A strip of edge `strip` (-1: the remainder):
+/// its edge on that edge "setback.front", on its inset line "setback.back",
+/// the mitre towards a neighbouring strip none, its other ends
+/// "setback.side". The remainder: its edges on the polygon's edges
+/// "setback.remainder", on an inset line "setback.back", the others (along
+/// a strip's end) "setback.side". `strip` -2: the union of the strips
+/// (shapeL/U/O), front on the set-back edges. The reference's pictures show these
+/// classes; whether "front" follows the selector's name is not said: chosen,
+/// it is the set-back edge whatever selected it.
+std::vector<std::vector<std::string>> setback_edge_tags(const geometry::Polygon& p, const geometry::Polygon& poly,
+                                                        const std::vector<double>& dist, int strip,
+                                                        const std::vector<std::vector<geometry::Polygon>>& strips) {
+    struct Edge {
+        vec2 a, b, in;  ///< in: unit normal into the polygon
+        double d;
+        int prev, next;  ///< neighbouring edges of its loop
+    };
+    std::vector<Edge> edges;
+    double extent = 1.0;
+    auto add_loop = [&](const geometry::Loop& l) {
+        const int base = int(edges.size()), n = int(l.size());
+        for (int i = 0; i < n; ++i) {
+            const vec2 a = l[std::size_t(i)], b = l[std::size_t((i + 1) % n)];
+            const vec2 dir = b - a;
+            const double len = glm::length(dir);
+            const double dd = std::size_t(base + i) < dist.size() ? dist[std::size_t(base + i)] : 0.0;
+            edges.push_back({a, b, len > 0 ? vec2(-dir.y, dir.x) / len : vec2(0.0), dd, base + (i + n - 1) % n,
+                             base + (i + 1) % n});
+            extent = std::max(extent, glm::length(a - l[0]));
+        }
+    };
+    add_loop(poly.outer);
+    for (const auto& h : poly.holes) add_loop(h);
+    const double tol = 1e-6 * extent;
+    // Both ends within tol of the line through a with normal n (and, if
+    // `within`, the midpoint over the segment a-b).
+    auto on_line = [&](const vec2& a, const vec2& b, const vec2& n, const vec2& u, const vec2& v, bool within) {
+        if (n == vec2(0.0)) return false;
+        if (std::fabs(glm::dot(u - a, n)) > tol || std::fabs(glm::dot(v - a, n)) > tol) return false;
+        if (!within) return true;
+        const vec2 dir = b - a;
+        const double t = glm::dot((u + v) * 0.5 - a, dir) / glm::dot(dir, dir);
+        return t > -1e-9 && t < 1.0 + 1e-9;
+    };
+    auto on_edge = [&](const Edge& e, const vec2& u, const vec2& v) { return on_line(e.a, e.b, e.in, u, v, true); };
+    auto on_inset = [&](const Edge& e, const vec2& u, const vec2& v) {
+        return e.d > 0 && on_line(e.a + e.in * e.d, e.b + e.in * e.d, e.in, u, v, false);
+    };
+    // Do segments a-b and u-v lie on one line and overlap by more than tol?
+    auto overlap = [&](const vec2& a, const vec2& b, const vec2& u, const vec2& v) {
+        const vec2 dir = b - a;
+        const double len = glm::length(dir);
+        if (len <= tol) return false;
+        const vec2 n(-dir.y / len, dir.x / len);
+        if (std::fabs(glm::dot(u - a, n)) > tol || std::fabs(glm::dot(v - a, n)) > tol) return false;
+        const double tu = glm::dot(u - a, dir) / len, tv = glm::dot(v - a, dir) / len;
+        return std::min(len, std::max(tu, tv)) - std::max(0.0, std::min(tu, tv)) > tol;
+    };
+    auto tag_of = [&](const vec2& u, const vec2& v) -> const char* {
+        if (strip == -2) {  // the union of every strip (shapeL/U/O's shape)
+            for (const Edge& o : edges)
+                if (o.d > 0 && on_edge(o, u, v)) return "setback.front";
+            for (const Edge& o : edges)
+                if (on_inset(o, u, v)) return "setback.back";
+            return "setback.side";
+        }
+        if (strip >= 0 && std::size_t(strip) < edges.size()) {
+            const Edge& e = edges[std::size_t(strip)];
+            if (on_edge(e, u, v)) return "setback.front";
+            if (on_inset(e, u, v)) return "setback.back";
+            // An edge another strip shares lies between two strips: none.
+            for (std::size_t j = 0; j < strips.size(); ++j) {
+                if (int(j) == strip) continue;
+                for (const geometry::Polygon& o : strips[j]) {
+                    auto shares = [&](const geometry::Loop& l) {
+                        for (std::size_t i = 0; i < l.size(); ++i)
+                            if (overlap(l[i], l[(i + 1) % l.size()], u, v)) return true;
+                        return false;
+                    };
+                    if (shares(o.outer)) return nullptr;
+                    for (const auto& h : o.holes)
+                        if (shares(h)) return nullptr;
+                }
+            }
+            return "setback.side";
+        }
+        for (const Edge& o : edges)
+            if (on_edge(o, u, v)) return "setback.remainder";
+        for (const Edge& o : edges)
+            if (on_inset(o, u, v)) return "setback.back";
+        return "setback.side";
+    };
+    std::vector<std::vector<std::string>> out;
+    auto tag_loop = [&](const geometry::Loop& l) {
+        for (std::size_t i = 0; i < l.size(); ++i) {
+            out.emplace_back();
+            if (const char* t = tag_of(l[i], l[(i + 1) % l.size()])) out.back().emplace_back(t);
+        }
+    };
+    tag_loop(p.outer);
+    for (const auto& h : p.holes) tag_loop(h);
+    return out;
+}
+
 void emit_setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth, const PolyMesh& faces,
                   const std::vector<FacePlane>& planes, const std::vector<FaceEdge>& edges,
                   const std::vector<EdgeSelector>& sels, const std::vector<int>& owner,
@@ -254,16 +360,21 @@ void emit_setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
     }
     std::vector<geometry::EdgeInset> res(planes.size());
     for (std::size_t k = 0; k < planes.size(); ++k) res[k] = geometry::inset_edges(planes[k].poly, pd[k], want[k]);
-    auto make = [&](std::vector<Face> fs, const Part& part) {
+    // The reference: setbacks tag the pieces' edges ("setback.front", ...),
+    // and the pieces keep their faces' tags (only made when rules read tags).
+    const bool tags = d.shared_.reads_tags;
+    using EdgeTags = std::vector<std::vector<std::string>>;
+    auto make = [&](std::vector<Face> fs, std::vector<EdgeTags> etags, const Part& part) {
         if (fs.empty()) return;
         Shape c = d.child_of(cur);
         PolyMesh pm;
         pm.faces = std::move(fs);
-        if (d.shared_.reads_tags && cur.geom && !cur.geom->face_tags().empty()) {
-            // The pieces lie in their faces' planes and keep their tags.
+        if (tags) {
             auto g = std::make_shared<Geometry>();
             g->poly = std::move(pm);
-            inherit_face_tags(d, *cur.geom, *g, source_faces_by_plane(faces, g->poly));
+            g->edit_labels().edge_tags = std::move(etags);
+            if (cur.geom && !cur.geom->face_tags().empty())
+                inherit_face_tags(d, *cur.geom, *g, source_faces_by_plane(faces, g->poly));
             c.geom = std::move(g);
         } else {
             c.geom = make_poly(std::move(pm));
@@ -275,23 +386,31 @@ void emit_setback(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
     for (std::size_t k = 0; k < st.parts.size() && !d.aborted_; ++k) {
         const Part& part = st.parts[k];
         std::vector<Face> all;
-        auto add = [&](const FacePlane& fp, const geometry::Polygon& p) {
+        std::vector<EdgeTags> all_tags;
+        auto add = [&](std::size_t q, const geometry::Polygon& p, int strip) {
             if (!keep(p)) return;
+            const FacePlane& fp = planes[q];
             Face fc = lift(fp, p, faces.faces[fp.face]);
-            if (part.merge) all.push_back(std::move(fc));
-            else make({std::move(fc)}, part);
+            EdgeTags et;
+            if (tags) et = setback_edge_tags(p, fp.poly, pd[q], strip, res[q].strips);
+            if (part.merge) {
+                all.push_back(std::move(fc));
+                all_tags.push_back(std::move(et));
+            } else {
+                make({std::move(fc)}, {std::move(et)}, part);
+            }
         };
         if (sels[k].kind == EdgeSelector::Remainder) {
             for (std::size_t q = 0; q < planes.size() && !d.aborted_; ++q)
-                for (const geometry::Polygon& p : res[q].remainder) add(planes[q], p);
+                for (const geometry::Polygon& p : res[q].remainder) add(q, p, -1);
         } else {
             for (std::size_t e = 0; e < edges.size() && !d.aborted_; ++e) {
                 if (owner[e] != int(k)) continue;
                 const std::size_t q = edges[e].plane;
-                for (const geometry::Polygon& p : res[q].strips[e - first[q]]) add(planes[q], p);
+                for (const geometry::Polygon& p : res[q].strips[e - first[q]]) add(q, p, int(e - first[q]));
             }
         }
-        if (part.merge) make(std::move(all), part);
+        if (part.merge) make(std::move(all), std::move(all_tags), part);
     }
 }
 
@@ -714,30 +833,51 @@ geometry::Polygon inner_rectangle_of(const geometry::Polygon& p, bool along_edge
 
 /// Runs a `shape` / `remainder` block: per face the shape polygons and the
 /// rest; ':' makes a shape of each polygon, '=' one of all.
+/// `shape_tags` and `rest_tags` (empty, or parallel to `shape` and `rest`):
+/// the edge tags of each face (setback_edge_tags).
+using FaceEdgeTags = std::vector<std::vector<std::string>>;
 void emit_shape_remainder(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth,
-                          const std::vector<std::vector<Face>>& shape, const std::vector<std::vector<Face>>& rest) {
+                          const std::vector<std::vector<Face>>& shape, const std::vector<std::vector<Face>>& rest,
+                          const std::vector<std::vector<FaceEdgeTags>>& shape_tags = {},
+                          const std::vector<std::vector<FaceEdgeTags>>& rest_tags = {}) {
     for (const Part& part : st.parts) {
         if (d.aborted_) break;
         const std::string sel = part.key ? d.eval(*part.key, cur, f).as_string() : "shape";
         if (sel != "remainder" && sel != "shape") continue;
         const auto& which = sel == "remainder" ? rest : shape;
+        const auto& which_tags = sel == "remainder" ? rest_tags : shape_tags;
         std::vector<Face> all;
-        auto make = [&](std::vector<Face> fs) {
+        std::vector<FaceEdgeTags> all_tags;
+        auto make = [&](std::vector<Face> fs, std::vector<FaceEdgeTags> etags) {
             if (fs.empty()) return;
             Shape c = d.child_of(cur);
             PolyMesh pm;
             pm.faces = std::move(fs);
-            c.geom = make_poly(std::move(pm));
+            if (!which_tags.empty()) {
+                auto g = std::make_shared<Geometry>();
+                g->poly = std::move(pm);
+                g->edit_labels().edge_tags = std::move(etags);
+                c.geom = std::move(g);
+            } else {
+                c.geom = make_poly(std::move(pm));
+            }
             fit_scope_to_geometry(c);
             d.run_part(st, part.seq, c, f, depth);
         };
-        for (const auto& per_face : which)
-            for (const Face& fc : per_face) {
+        for (std::size_t q = 0; q < which.size(); ++q)
+            for (std::size_t i = 0; i < which[q].size(); ++i) {
+                const Face& fc = which[q][i];
                 if (geometry::area(fc) < 1e-9) continue;
-                if (part.merge) all.push_back(fc);
-                else if (!d.aborted_) make({fc});
+                FaceEdgeTags et;
+                if (q < which_tags.size() && i < which_tags[q].size()) et = which_tags[q][i];
+                if (part.merge) {
+                    all.push_back(fc);
+                    all_tags.push_back(std::move(et));
+                } else if (!d.aborted_) {
+                    make({fc}, {std::move(et)});
+                }
             }
-        if (part.merge) make(std::move(all));
+        if (part.merge) make(std::move(all), std::move(all_tags));
     }
 }
 
@@ -787,6 +927,9 @@ bool shape_luo(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
     std::vector<FacePlane> planes = face_planes(cur, faces);
     std::vector<FaceEdge> edges = face_edges(planes);
     std::vector<std::vector<Face>> shape(planes.size()), rest(planes.size());
+    // The reference: shapeL/U/O tag their pieces' edges as setback does.
+    const bool tags = d.shared_.reads_tags;
+    std::vector<std::vector<FaceEdgeTags>> shape_tags(tags ? planes.size() : 0), rest_tags(tags ? planes.size() : 0);
     std::vector<double> pd;
     std::size_t e = 0;
     for (std::size_t q = 0; q < planes.size(); ++q) {
@@ -807,11 +950,16 @@ bool shape_luo(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
         for (auto& sv : r.strips)
             for (auto& p : sv) strips.push_back(std::move(p));
         const Face& src = faces.faces[planes[q].face];
-        for (const geometry::Polygon& p : geometry::boolean(strips, {}, geometry::BoolOp::Union))
+        for (const geometry::Polygon& p : geometry::boolean(strips, {}, geometry::BoolOp::Union)) {
             shape[q].push_back(lift(planes[q], p, src));
-        for (const geometry::Polygon& p : r.remainder) rest[q].push_back(lift(planes[q], p, src));
+            if (tags) shape_tags[q].push_back(setback_edge_tags(p, planes[q].poly, pd, -2, {}));
+        }
+        for (const geometry::Polygon& p : r.remainder) {
+            rest[q].push_back(lift(planes[q], p, src));
+            if (tags) rest_tags[q].push_back(setback_edge_tags(p, planes[q].poly, pd, -1, {}));
+        }
     }
-    emit_shape_remainder(d, st, cur, f, depth, shape, rest);
+    emit_shape_remainder(d, st, cur, f, depth, shape, rest, shape_tags, rest_tags);
     return true;
 }
 

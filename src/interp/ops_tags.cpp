@@ -5,11 +5,14 @@
 // keeps the labels (transforms share them; comp gives each component its
 // face's) keeps user tags too.
 //
-// Edges and vertices carry no tags of their own here: tag(name, edges) and
-// tag(name, vertices) tag nothing (the row says so), deleteTags(q, edges)
-// finds nothing to delete, and geometry.hasTags / geometry.tags with edges
-// or vertices see no tags (the reference's note: those functions test only
-// the component's own tags, not the ones it inherits from its faces).
+// Edges carry tags of their own (Labels::edge_tags, per face and loop edge):
+// tag(name, edges) and the setbacks' auto-tags set them, comp keeps them on
+// its face and edge components, and comp(e)'s isTagged, geometry.hasTags
+// and geometry.tags read them; the other operations that make new faces drop
+// them. Vertices carry none: tag(name, vertices) tags nothing (the row says
+// so), and geometry.hasTags / geometry.tags with vertices see no tags (the
+// reference's note: those functions test only the component's own tags, not
+// the ones it inherits from its faces).
 #include "interp/fns.hpp"
 #include "interp/ops.hpp"
 
@@ -69,6 +72,27 @@ Geometry& own_geometry(Shape& cur) {
 
 bool wants_faces(const std::string& components) { return components.empty() || components == "all" ||
                                                           components == "auto" || components == "faces"; }
+bool wants_edges(const std::string& components) { return components.empty() || components == "all" ||
+                                                          components == "edges"; }
+
+/// The number of edges of each face's loops (outer loop, then the holes).
+std::vector<std::size_t> loop_edge_counts(const Geometry& g) {
+    std::vector<std::size_t> out;
+    auto count = [&](const PolyMesh& m) {
+        for (const Face& f : m.faces) {
+            std::size_t n = f.outer.size();
+            for (const auto& h : f.holes) n += h.size();
+            out.push_back(n);
+        }
+    };
+    if (g.asset) count(geometry_faces(g));
+    else count(g.poly);
+    return out;
+}
+
+void add_once(std::vector<std::string>& list, const std::string& t) {
+    if (std::find(list.begin(), list.end(), t) == list.end()) list.push_back(t);
+}
 
 }  // namespace
 
@@ -76,7 +100,7 @@ bool ops::tag(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     const std::optional<std::string> name = string_arg(d, st, cur, f, 0, "tag name");
     if (!name) return false;
     const std::optional<std::string> comps = components_arg(d, st, cur, f, 1, {"auto", "faces", "edges", "vertices"});
-    if (!comps || !wants_faces(*comps)) return false;
+    if (!comps || *comps == "vertices") return false;
     // The reserved wildcards are filtered out of the name, as the reference
     // says. A name that is empty then is no tag (it could never be queried
     // apart from every other tag); nothing is tagged.
@@ -84,13 +108,24 @@ bool ops::tag(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     for (char c : *name)
         if (c != '?' && c != '*') t += c;
     if (t.empty() || !cur.geom || cur.geom->empty()) return false;
+    if (*comps == "edges") {
+        const std::vector<std::size_t> counts = loop_edge_counts(*cur.geom);
+        if (counts.empty()) return false;
+        Geometry& g = own_geometry(cur);
+        auto& tags = g.edit_labels().edge_tags;
+        tags.resize(counts.size());
+        for (std::size_t i = 0; i < counts.size(); ++i) {
+            tags[i].resize(counts[i]);
+            for (auto& list : tags[i]) add_once(list, t);
+        }
+        return false;
+    }
     const std::size_t n = labelled_faces(*cur.geom);
     if (n == 0) return false;
     Geometry& g = own_geometry(cur);
     auto& tags = g.edit_labels().face_tags;
     tags.resize(n);
-    for (auto& list : tags)
-        if (std::find(list.begin(), list.end(), t) == list.end()) list.push_back(t);
+    for (auto& list : tags) add_once(list, t);
     return false;
 }
 
@@ -99,19 +134,38 @@ bool ops::delete_tags(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, in
     if (!st.args.empty()) query = string_arg(d, st, cur, f, 0, "tag query");
     if (!query) return false;
     const std::optional<std::string> comps = components_arg(d, st, cur, f, 1, {"all", "faces", "edges", "vertices"});
-    if (!comps || !wants_faces(*comps)) return false;
-    if (!cur.geom || cur.geom->face_tags().empty()) return false;
+    if (!comps || !cur.geom) return false;
+    const bool faces = wants_faces(*comps) && *comps != "auto", edges = wants_edges(*comps);
+    auto matching = [&](const std::vector<std::string>& list) {
+        for (const std::string& t : list)
+            if (tag_query_matches(*query, t)) return true;
+        return false;
+    };
     bool any = false;
-    for (const auto& list : cur.geom->face_tags())
-        for (const std::string& t : list) any = any || tag_query_matches(*query, t);
+    if (faces)
+        for (const auto& list : cur.geom->face_tags()) any = any || matching(list);
+    if (edges)
+        for (const auto& face : cur.geom->edge_tags())
+            for (const auto& list : face) any = any || matching(list);
     if (!any) return false;
     Geometry& g = own_geometry(cur);
-    auto& tags = g.edit_labels().face_tags;
-    for (auto& list : tags)
+    auto drop = [&](std::vector<std::string>& list) {
         list.erase(std::remove_if(list.begin(), list.end(),
                                   [&](const std::string& t) { return tag_query_matches(*query, t); }),
                    list.end());
-    if (std::all_of(tags.begin(), tags.end(), [](const auto& l) { return l.empty(); })) tags.clear();
+    };
+    if (faces) {
+        auto& tags = g.edit_labels().face_tags;
+        for (auto& list : tags) drop(list);
+        if (std::all_of(tags.begin(), tags.end(), [](const auto& l) { return l.empty(); })) tags.clear();
+    }
+    if (edges) {
+        auto& tags = g.edit_labels().edge_tags;
+        bool left = false;
+        for (auto& face : tags)
+            for (auto& list : face) drop(list), left = left || !list.empty();
+        if (!left) tags.clear();
+    }
     return false;
 }
 
@@ -121,11 +175,17 @@ namespace {
 std::vector<std::string> selected_tags(const Shape& s, std::span<const Value> args) {
     std::vector<std::string> out;
     const std::string comps = str_arg(args, 1);
-    if (!s.geom || !wants_faces(comps)) return out;
+    if (!s.geom) return out;
     const std::string q = str_arg(args, 0);
-    for (const auto& list : s.geom->face_tags())
-        for (const std::string& t : list)
-            if (tag_query_matches(q, t)) out.push_back(t);
+    if (wants_faces(comps) && comps != "auto")
+        for (const auto& list : s.geom->face_tags())
+            for (const std::string& t : list)
+                if (tag_query_matches(q, t)) out.push_back(t);
+    if (wants_edges(comps))
+        for (const auto& face : s.geom->edge_tags())
+            for (const auto& list : face)
+                for (const std::string& t : list)
+                    if (tag_query_matches(q, t)) out.push_back(t);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;

@@ -37,8 +37,11 @@ constexpr std::string_view kInsertNote =
 
 constexpr std::string_view kAssetKept = "an inserted asset's mesh is left as it is (polygon geometry only)";
 constexpr std::string_view kSetbackNote =
+    "street.* selectors are the object.* ones, and a logical selector expression is evaluated once for the shape "
+    "(not per edge)";
+constexpr std::string_view kPerimeterNote =
     "street.* selectors are the object.* ones, a logical selector expression is evaluated once for the shape "
-    "(not per edge), and no setback.* component tags are made";
+    "(not per edge), and no setback.* edge tags are made";
 
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
@@ -71,7 +74,7 @@ constexpr OpInfo kOps[] = {
     {"shapeL", Op::ShapeL, 2, 2, true, ""},
     {"shapeU", Op::ShapeU, 3, 3, true, ""},
     {"shapeO", Op::ShapeO, 4, 4, true, ""},
-    partial({"splitAndSetbackPerimeter", Op::SplitAndSetbackPerimeter, 1, 3, true, ""}, kSetbackNote),
+    partial({"splitAndSetbackPerimeter", Op::SplitAndSetbackPerimeter, 1, 3, true, ""}, kPerimeterNote),
     {"splitArea", Op::SplitArea, 1, 2, true, "x y z adjust noAdjust"},
     partial({"convexify", Op::Convexify, 0, 1, false, ""}, kAssetKept),
     partial({"deleteHoles", Op::DeleteHoles, 0, 0, false, ""}, kAssetKept),
@@ -143,7 +146,8 @@ constexpr OpInfo kOps[] = {
             "each attribute as set() sets it (the attributes set() ignores are ignored here too)"),
     {"trim", Op::Trim, 0, 0, false, ""},
     partial({"tag", Op::Tag, 1, 2, false, "auto faces edges vertices"},
-            "tags are kept on faces (tag(name, edges) and tag(name, vertices) tag nothing)"),
+            "vertices carry no tags (tag(name, vertices) tags nothing); edge tags are kept by transforms and comp, "
+            "not by the operations that make new edges (split, extrude, ...)"),
     {"deleteTags", Op::DeleteTags, 0, 2, false, "all faces edges vertices"},
     {"roofRidge", Op::RoofRidge, 2, 2, false, "byAngle byHeight"},
     {"taper", Op::Taper, 1, 1, false, ""},
@@ -253,9 +257,9 @@ constexpr FnInfo kFns[] = {
     {"avg", Fn::Avg, 1, 1},
     {"isTagged", Fn::IsTagged, 1, 2, "e v"},
     partial({"geometry.hasTags", Fn::GeometryHasTags, 0, 2, "all faces edges vertices"},
-            "tags are kept on faces only (edges and vertices have none)"),
+            "vertices carry no tags"),
     partial({"geometry.tags", Fn::GeometryTags, 0, 2, "all faces edges vertices"},
-            "tags are kept on faces only (edges and vertices have none)"),
+            "vertices carry no tags"),
 };
 
 /// One row per Query, in its order (checked below).

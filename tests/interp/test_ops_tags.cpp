@@ -131,12 +131,50 @@ TEST(TagOps, OperationsThatReplaceTheGeometryClearTags) {
     }
 }
 
-TEST(TagOps, TagOnEdgesOrVerticesTagsNoFace) {
+TEST(TagOps, EdgeTagsAreTheEdgesOwnAndVerticesHaveNone) {
     Result r = run("Lot --> extrude(5) tag(\"E\", edges) tag(\"V\", vertices) tag(\"F\", faces) tag(\"A\", auto) Check\n"
-                   "Check --> case geometry.hasTags(\"F\") && geometry.hasTags(\"A\") && !geometry.hasTags(\"E\") &&\n"
+                   "Check --> case geometry.hasTags(\"F\", faces) && geometry.hasTags(\"A\") && !geometry.hasTags(\"E\", faces) &&\n"
+                   "         geometry.hasTags(\"E\", edges) && geometry.hasTags(\"E\") && !geometry.hasTags(\"F\", edges) &&\n"
                    "         !geometry.hasTags(\"V\") : Ok. else : Bad.");
     EXPECT_EQ(r.errors, 0) << r.messages;
     EXPECT_EQ(count(r, "Ok"), 1u);
+    // comp(e) selects the tagged edges; comp(f)'s faces keep their edges' tags.
+    Result e = run("Lot --> extrude(5) comp(f) { top : tag(\"Rim\", edges) X | all : X }\n"
+                   "X --> comp(e) { isTagged(\"Rim\") : T | all : U }");
+    EXPECT_EQ(count(e, "T"), 4u) << e.messages;
+    EXPECT_EQ(count(e, "U"), 20u);
+    Result f = run("Lot --> tag(\"Rim\", edges) extrude(5) comp(f) { top : X }\n"
+                   "X --> case geometry.hasTags(\"Rim\", edges) : Bad. else : Ok.");
+    EXPECT_EQ(count(f, "Ok"), 1u) << f.messages;  // extrude makes new edges (not carried: the row says so)
+    Result del = run("Lot --> tag(\"Rim\", edges) tag(\"Rim\") deleteTags(\"Rim\", edges) Check\n"
+                     "Check --> case geometry.hasTags(\"Rim\", faces) && !geometry.hasTags(\"Rim\", edges) : Ok. else : Bad.");
+    EXPECT_EQ(count(del, "Ok"), 1u) << del.messages;
+}
+
+TEST(TagOps, SetbackTagsItsPiecesEdges) {
+    // The reference's example: the front strip's edge on the lot edge is
+    // setback.front, its inner edge setback.back, its two ends setback.side.
+    Result r = run("Lot --> setback(4) { front : comp(e) { isTagged(\"setback.front\") : Fr | isTagged(\"setback.back\") : Ba |\n"
+                   "                                       isTagged(\"setback.side\") : Si | all : No } }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(count(r, "Fr"), 1u);
+    EXPECT_EQ(count(r, "Ba"), 1u);
+    EXPECT_EQ(count(r, "Si"), 2u);
+    EXPECT_EQ(count(r, "No"), 0u);
+    // The remainder: its edge along the strip setback.back, the lot's edges setback.remainder.
+    Result rem = run("Lot --> setback(4) { front : NIL | remainder : comp(e) { isTagged(\"setback.remainder\") : Re |\n"
+                     "    isTagged(\"setback.back\") : Ba | isTagged(\"setback.side\") : Si | all : No } }");
+    EXPECT_EQ(count(rem, "Re"), 3u) << rem.messages;
+    EXPECT_EQ(count(rem, "Ba"), 1u);
+    EXPECT_EQ(count(rem, "Si"), 0u);
+    EXPECT_EQ(count(rem, "No"), 0u);
+    // Two strips that meet at a corner: the mitre between them is neither
+    // (the reference's picture draws it untagged); each strip keeps its
+    // front, back and outer end.
+    Result two = run("Lot --> setback(4) { front : comp(e) { isTagged(\"setback\") : T | all : No } |\n"
+                     "                      left : comp(e) { isTagged(\"setback\") : T | all : No } }");
+    EXPECT_EQ(count(two, "No"), 2u) << two.messages;
+    EXPECT_EQ(count(two, "T"), 6u);
 }
 
 TEST(TagOps, BadArgumentsAreErrorsAtTheArgument) {
@@ -226,4 +264,23 @@ TEST(TagPropagation, OffsetSetbackAndCleanUpPiecesKeepTheirFacesTags) {
     Result clean = run("Lot --> extrude(3) tag(\"K\") cleanupGeometry(all, 0) comp(f) { isTagged(\"K\") : T | all : U }");
     EXPECT_EQ(count(clean, "T"), 6u) << clean.messages;
     EXPECT_EQ(count(clean, "U"), 0u);
+}
+
+TEST(TagPropagation, ShapeLTagsItsShapesAndRemaindersEdges) {
+    // shapeL(4, 3) on 20 x 30: the L's two outer edges on the lot are
+    // setback.front, its two inner edges setback.back, its two ends
+    // setback.side; the remainder's two inner edges setback.back, its two
+    // lot edges setback.remainder.
+    Result r = run("Lot --> shapeL(4, 3) { shape : comp(e) { isTagged(\"setback.front\") : Fr | isTagged(\"setback.back\") : Ba |\n"
+                   "                                        isTagged(\"setback.side\") : Si | all : No }\n"
+                   "                      | remainder : comp(e) { isTagged(\"setback.remainder\") : Re | isTagged(\"setback.back\") : RBa |\n"
+                   "                                              all : RNo } }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(count(r, "Fr"), 2u);
+    EXPECT_EQ(count(r, "Ba"), 2u);
+    EXPECT_EQ(count(r, "Si"), 2u);
+    EXPECT_EQ(count(r, "No"), 0u);
+    EXPECT_EQ(count(r, "Re"), 2u);
+    EXPECT_EQ(count(r, "RBa"), 2u);
+    EXPECT_EQ(count(r, "RNo"), 0u);
 }
