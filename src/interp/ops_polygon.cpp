@@ -838,8 +838,10 @@ geometry::Polygon inner_rectangle_of(const geometry::Polygon& p, bool along_edge
 using FaceEdgeTags = std::vector<std::vector<std::string>>;
 void emit_shape_remainder(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth,
                           const std::vector<std::vector<Face>>& shape, const std::vector<std::vector<Face>>& rest,
-                          const std::vector<std::vector<FaceEdgeTags>>& shape_tags = {},
+                          const PolyMesh& faces, const std::vector<std::vector<FaceEdgeTags>>& shape_tags = {},
                           const std::vector<std::vector<FaceEdgeTags>>& rest_tags = {}) {
+    // The pieces lie in the planes of the shape's `faces` and keep their tags.
+    const bool face_tags = d.shared_.reads_tags && cur.geom && !cur.geom->face_tags().empty();
     for (const Part& part : st.parts) {
         if (d.aborted_) break;
         const std::string sel = part.key ? d.eval(*part.key, cur, f).as_string() : "shape";
@@ -853,10 +855,11 @@ void emit_shape_remainder(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
             Shape c = d.child_of(cur);
             PolyMesh pm;
             pm.faces = std::move(fs);
-            if (!which_tags.empty()) {
+            if (!which_tags.empty() || face_tags) {
                 auto g = std::make_shared<Geometry>();
                 g->poly = std::move(pm);
-                g->edit_labels().edge_tags = std::move(etags);
+                if (!which_tags.empty()) g->edit_labels().edge_tags = std::move(etags);
+                if (face_tags) inherit_face_tags(d, *cur.geom, *g, source_faces_by_plane(faces, g->poly));
                 c.geom = std::move(g);
             } else {
                 c.geom = make_poly(std::move(pm));
@@ -906,7 +909,7 @@ bool ops::inner_rectangle(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
         shape.push_back(std::move(s1));
         rest.push_back(std::move(r1));
     }
-    emit_shape_remainder(d, st, cur, f, depth, shape, rest);
+    emit_shape_remainder(d, st, cur, f, depth, shape, rest, faces);
     return true;
 }
 
@@ -959,7 +962,7 @@ bool shape_luo(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
             if (tags) rest_tags[q].push_back(setback_edge_tags(p, planes[q].poly, pd, -1, {}));
         }
     }
-    emit_shape_remainder(d, st, cur, f, depth, shape, rest, shape_tags, rest_tags);
+    emit_shape_remainder(d, st, cur, f, depth, shape, rest, faces, shape_tags, rest_tags);
     return true;
 }
 

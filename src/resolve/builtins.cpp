@@ -147,7 +147,8 @@ constexpr OpInfo kOps[] = {
     {"trim", Op::Trim, 0, 0, false, ""},
     partial({"tag", Op::Tag, 1, 2, false, "auto faces edges vertices"},
             "vertices carry no tags (tag(name, vertices) tags nothing); edge tags are kept by transforms and comp, "
-            "not by the operations that make new edges (split, extrude, ...)"),
+            "not by the operations that make new edges (split, extrude, ...); envelope's and "
+            "splitAndSetbackPerimeter's faces do not take their face's tags"),
     {"deleteTags", Op::DeleteTags, 0, 2, false, "all faces edges vertices"},
     {"roofRidge", Op::RoofRidge, 2, 2, false, "byAngle byHeight"},
     {"taper", Op::Taper, 1, 1, false, ""},

@@ -283,4 +283,12 @@ TEST(TagPropagation, ShapeLTagsItsShapesAndRemaindersEdges) {
     EXPECT_EQ(count(r, "Re"), 2u);
     EXPECT_EQ(count(r, "RBa"), 2u);
     EXPECT_EQ(count(r, "RNo"), 0u);
+    // Both keep their face's tags, and so do innerRectangle's.
+    Result kept = run("Lot --> tag(\"Q\") shapeL(4, 3) { shape : X | remainder : X }\n"
+                      "X --> case geometry.hasTags(\"Q\", faces) : Ok. else : Bad.");
+    EXPECT_EQ(count(kept, "Ok"), 2u) << kept.messages;
+    Result inner = run("Lot --> tag(\"Q\") innerRectangle(scope) { shape : X | remainder : X }\n"
+                       "X --> case geometry.hasTags(\"Q\") : Ok. else : Bad.");
+    EXPECT_GE(count(inner, "Ok"), 1u) << inner.messages;
+    EXPECT_EQ(count(inner, "Bad"), 0u);
 }
