@@ -591,7 +591,8 @@ static bool reads_tags(const ast::Expr& e) {
         (e.text == "isTagged" || e.text == "geometry.hasTags" || e.text == "geometry.tags"))
         return true;
     // comp(e)'s roof-edge selectors tell the roof surface by "roof.bottom".
-    if (e.kind == ast::ExprKind::Ident &&
+    // (a keyword, not a parameter or attribute of that name)
+    if (e.kind == ast::ExprKind::Ident && e.res_kind == ast::RefKind::Unresolved &&
         (e.text == "eave" || e.text == "hip" || e.text == "valley" || e.text == "ridge"))
         return true;
     for (const auto& k : e.kids)
