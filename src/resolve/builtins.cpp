@@ -35,13 +35,10 @@ constexpr std::string_view kInsertNote =
     "numericalCleanup inserts the asset as read, as noCleanup does (short edges and small angles are not cleaned "
     "up); OBJ, glTF and GLB assets only";
 
-constexpr std::string_view kAssetKept = "an inserted asset's mesh is left as it is (polygon geometry only)";
 constexpr std::string_view kSetbackNote =
-    "street.* selectors are the object.* ones, and a logical selector expression is evaluated once for the shape "
-    "(not per edge)";
+    "street.* selectors are the object.* ones";
 constexpr std::string_view kPerimeterNote =
-    "street.* selectors are the object.* ones, a logical selector expression is evaluated once for the shape "
-    "(not per edge), and no setback.* edge tags are made";
+    "street.* selectors are the object.* ones, and no setback.* edge tags are made";
 
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
@@ -76,13 +73,16 @@ constexpr OpInfo kOps[] = {
     {"shapeO", Op::ShapeO, 4, 4, true, ""},
     partial({"splitAndSetbackPerimeter", Op::SplitAndSetbackPerimeter, 1, 3, true, ""}, kPerimeterNote),
     {"splitArea", Op::SplitArea, 1, 2, true, "x y z adjust noAdjust"},
-    partial({"convexify", Op::Convexify, 0, 1, false, ""}, kAssetKept),
-    partial({"deleteHoles", Op::DeleteHoles, 0, 0, false, ""}, kAssetKept),
-    partial({"cleanupGeometry", Op::CleanupGeometry, 2, 2, false, "vertices edges faces all"}, kAssetKept),
-    partial({"rectify", Op::Rectify, 1, 1, false, ""}, kAssetKept),
+    // On an inserted asset (read as triangles: convex, without holes)
+    // convexify without a maximum edge length and deleteHoles change
+    // nothing, which is exact; the other reshaping operations leave it as it
+    // is and warn at derive time (ops_cleanup.cpp).
+    {"convexify", Op::Convexify, 0, 1, false, ""},
+    {"deleteHoles", Op::DeleteHoles, 0, 0, false, ""},
+    {"cleanupGeometry", Op::CleanupGeometry, 2, 2, false, "vertices edges faces all"},
+    {"rectify", Op::Rectify, 1, 1, false, ""},
     partial({"reduceGeometry", Op::ReduceGeometry, 1, 1, false, ""},
-            "each polygon loop loses its vertices on its own (not edge collapses over a shared mesh), and an inserted "
-            "asset's mesh is left as it is"),
+            "each polygon loop loses its vertices on its own (not edge collapses over a shared mesh)"),
     {"resetGeometry", Op::ResetGeometry, 0, 0, false, ""},
     unsupported({"modify", Op::Modify, 1, 2, true, "f e v fe fv noAlign"},
                 "nothing is modified (its { } block is skipped and the shape kept): shape recomposition is not implemented"),
@@ -242,7 +242,7 @@ constexpr FnInfo kFns[] = {
     unsupported({"occlusionQuery", Fn::OcclusionQuery, 0, 3, kAnyKeyword},
                 "it is always false (no shapes are kept for occlusion queries)"),
     unsupported({"imageInfo", Fn::ImageInfo, 2, 2, kAnyKeyword}, "it is always 0 (images are not read)"),
-    partial({"print", Fn::PrintFn, 1, 1}, "it returns its argument without printing it"),
+    {"print", Fn::PrintFn, 1, 1},
     {"convert", Fn::ConvertFn, 4, 7, "x y z scope pivot object world pos orient"},
     partial({"findFirst", Fn::FindFirst, 2, 2}, "arrays only, compared exactly (no epsilon)"),
     unsupported({"minimumDistance", Fn::MinimumDistance, 0, 3, kAnyKeyword},

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <algorithm>
 #include <cmath>
 
@@ -196,6 +199,44 @@ TEST(Setback, IndexSelectorsWrap) {
     EXPECT_NEAR(a.size().x, 2.0, 1e-4);
     EXPECT_NEAR(b.max.x, 20.0, 1e-4);
     EXPECT_NEAR(total_area(r.model, "R"), 16.0 * 30.0, 1e-3);
+}
+
+TEST(Setback, LogicalSelectorsAreTestedPerEdge) {
+    // front || back: only those two edges are set back, so their strips are
+    // 20 x 3 rectangles and the remainder is 20 x 24.
+    auto r = run("Lot --> setback(3) { front || back : A | remainder : R }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    auto a = areas(r.model, "A");
+    ASSERT_EQ(a.size(), 2u);
+    EXPECT_NEAR(a[0], 60.0, 1e-3);
+    EXPECT_NEAR(a[1], 60.0, 1e-3);
+    EXPECT_NEAR(total_area(r.model, "R"), 480.0, 1e-3);
+    // !front: the other three edges.
+    auto n = run("Lot --> setback(3) { !front : A | remainder : R }");
+    EXPECT_EQ(areas(n.model, "A").size(), 3u);
+    // A condition on the shape combines with a keyword: scope.sx > 10 holds, so left && ... is left.
+    auto c = run("Lot --> setback(3) { left && scope.sx > 10 : A | remainder : R }");
+    ASSERT_EQ(areas(c.model, "A").size(), 1u);
+    EXPECT_NEAR(areas(c.model, "A")[0], 90.0, 1e-3);
+    auto none = run("Lot --> setback(3) { left && scope.sx > 100 : A | remainder : R }");
+    EXPECT_TRUE(areas(none.model, "A").empty());
+    EXPECT_NEAR(total_area(none.model, "R"), 600.0, 1e-3);
+}
+
+TEST(Setback, IsTaggedSelectsTheEdgesOfTaggedFaces) {
+    // The top of an extrusion is tagged extrude.top: every edge of it is selected.
+    auto r = run("Lot --> extrude(5) comp(f) { top : T }\n"
+                 "T --> setback(2) { isTagged(\"extrude.top\") = A | remainder : R }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_NEAR(total_area(r.model, "A"), 600.0 - 16.0 * 26.0, 1e-3);
+    // No roof.top here, so the expression is its keyword: the top face's
+    // edges lie in its scope's xy-plane, the left one (-x) is one of the
+    // 30 m edges (the face's x runs along the lot's first, 20 m edge).
+    auto n = run("Lot --> extrude(5) comp(f) { top : T }\n"
+                 "T --> setback(2) { isTagged(\"roof.top\") || left : A | remainder : R }");
+    ASSERT_EQ(areas(n.model, "A").size(), 1u);
+    EXPECT_NEAR(areas(n.model, "A")[0], 60.0, 1e-3);
+    EXPECT_NEAR(total_area(n.model, "R"), 540.0, 1e-3);
 }
 
 TEST(Setback, FaceWithAHoleSetsBackTheHoleEdgesToo) {
@@ -450,6 +491,28 @@ TEST(CleanupGeometry, MergesCoplanarFacesAndCollinearVertices) {
     // An unknown component is an error at its argument.
     auto bad = run("Lot --> cleanupGeometry(\"corners\", 0) X.");
     EXPECT_EQ(bad.errors, 1) << bad.messages;
+}
+
+TEST(CleanupGeometry, OnAnInsertedAssetWarnsAndKeepsIt) {
+    // Reshaping an asset would make it polygons without its materials: it is
+    // kept, with a warning at the operation; deleteHoles and convexify
+    // without a length change nothing on its triangles, silently.
+    const auto dir = test::fresh_temp_dir("ops_polygon", "asset_reshape");
+    std::ofstream(dir / "box.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+    const std::string path = (dir / "r.cga").string();
+    for (const char* op : {"cleanupGeometry(all, 0)", "rectify(5)", "reduceGeometry(0.5)", "convexify(1)", "reverseNormals"}) {
+        auto r = test::derive_text(std::string("Lot --> i(\"box.obj\") ") + op + " X.", {rectangle_lot(20, 30)}, {}, path);
+        EXPECT_EQ(r.errors, 0) << r.messages;
+        EXPECT_NE(r.messages.find("on an inserted asset is not supported"), std::string::npos) << op << r.messages;
+        EXPECT_EQ(r.model.triangle_count(), 12u) << op;
+    }
+    for (const char* op : {"deleteHoles", "convexify"}) {
+        auto r = test::derive_text(std::string("Lot --> i(\"box.obj\") ") + op + " X.", {rectangle_lot(20, 30)}, {}, path);
+        EXPECT_EQ(r.warnings, 0) << op << r.messages;
+        EXPECT_EQ(r.model.triangle_count(), 12u) << op;
+    }
+    std::filesystem::remove_all(dir);
 }
 
 TEST(Rectify, AlignsNearlyAxisParallelEdges) {
