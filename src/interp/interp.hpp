@@ -67,6 +67,9 @@ struct Geometry {
     std::string asset_path;  ///< as written in the rules
     mat4 asset_xform{1.0};
     bool lod = false;  ///< inserted by InsertLoD: its level is picked per frame
+    /// resetMaterial(geometry | all): the asset's own materials are dropped
+    /// (its parts take the shape's material, as parts without one do).
+    bool default_materials = false;
     /// inside/border of a face as the making operation decides it.
     enum class FaceClass : std::uint8_t { Unknown, Inside, Border };
     /// Per-face labels for comp's selectors, set by the operations that know
@@ -90,6 +93,11 @@ struct Geometry {
         /// the roofs for comp(e)'s eave/hip/valley/ridge selectors; empty:
         /// comp classifies the edges geometrically.
         std::vector<std::vector<EdgeClass>> edge_class;
+        /// Component tags of the edges, indexed as edge_class (per face,
+        /// its outer loop's edges then each hole's): tag(name, edges) and
+        /// the setbacks' auto-tags ("setback.front", ...); comp(e)'s
+        /// isTagged and geometry.hasTags(q, edges) read them. Empty: none.
+        std::vector<std::vector<std::vector<std::string>>> edge_tags;
     };
     /// Null (most geometry: no labels, no cost) or the faces' labels.
     std::shared_ptr<const Labels> labels;
@@ -100,6 +108,9 @@ struct Geometry {
     }
     const std::vector<std::vector<EdgeClass>>& edge_class() const {
         return labels ? labels->edge_class : no_labels().edge_class;
+    }
+    const std::vector<std::vector<std::vector<std::string>>>& edge_tags() const {
+        return labels ? labels->edge_tags : no_labels().edge_tags;
     }
     /// The labels to change: this geometry's own (copied first when shared).
     Labels& edit_labels() {
@@ -197,6 +208,11 @@ struct Shape {
     std::uint64_t children = 0;  ///< number of children spawned (seeds them)
     float keep = -1.0f;          ///< LoD keep factor set by ConditionalLoD
     std::int32_t lod_group = -1; ///< LotResult::groups index set by ConditionalLoD
+    /// setNormals / softenNormals: the angle in degrees below which faces
+    /// that meet at an edge are shaded smooth across it (180: soft, 30:
+    /// auto); 0 (hard, conform) or never set: each face flat, as the leaf
+    /// writes it without any cost (emit_leaf).
+    float soften_angle = 0.0f;
 };
 
 /// The rule parameters of the rule or function being evaluated.
@@ -254,6 +270,12 @@ struct Shared {
     /// The folders every file a rule names (assets, and the files of
     /// fileExists, imageInfo, readTextFile ...) must lie in (path_within).
     std::vector<std::string> file_roots;
+    /// Whether the rules read component tags anywhere (isTagged,
+    /// geometry.hasTags, geometry.tags, comp(e)'s roof-edge selectors): only
+    /// then do split, extrude, the roofs and the polygon operations carry
+    /// the tags of their faces to the faces they make (inherit_face_tags),
+    /// so rules that never read them pay nothing for it.
+    bool reads_tags = false;
 };
 
 class Deriver {

@@ -106,6 +106,14 @@ bool print(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int dept
 bool color(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool set(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 bool texture(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool reset_material(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool set_material(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool set_normals(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool soften_normals(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+
+// ---- component tags (ops_tags.cpp) ----
+bool tag(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
+bool delete_tags(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
 
 // ---- texture coordinates (ops_texture.cpp) ----
 bool setup_projection(Deriver& d, const ast::Stmt& st, Shape& cur, const Frame& f, int depth);
@@ -177,6 +185,19 @@ bool face_has_tag(const Geometry& g, int face, std::string_view query);
 /// by '.'; '?' matches one subtag, '*' one or more; a query matches the tags
 /// that start with what it matches ("Facade" matches "Facade.Front") (ops_comp.cpp).
 bool tag_query_matches(std::string_view query, std::string_view tag);
+
+/// Component tags that follow the faces an operation makes (ops_tags.cpp):
+/// face j of `out` gets the tags of face source_of[j] of `source` (none for
+/// -1 or past the end), except those the query `replaced` matches (the
+/// operation's own auto-tags: a second extrude replaces the first one's, as
+/// the reference says), followed by the tags `out` already has. Does nothing
+/// when the rules never read tags (Shared::reads_tags) or `source` has none.
+void inherit_face_tags(const Deriver& d, const Geometry& source, Geometry& out, const std::vector<int>& source_of,
+                       std::string_view replaced = {});
+/// For each face of `pieces` (made from `source`'s faces and lying in their
+/// planes, as split's pieces do), the face of `source` in whose plane it
+/// lies and that holds its centre; -1 for a face in no face's plane (a cap).
+std::vector<int> source_faces_by_plane(const PolyMesh& source, const PolyMesh& pieces);
 
 /// The trim planes of the shape (those of the comp(f) face it came from; all
 /// of them, on or off), world coordinates (ops_trim.cpp).

@@ -35,8 +35,7 @@ constexpr std::string_view kInsertNote =
     "numericalCleanup inserts the asset as read, as noCleanup does (short edges and small angles are not cleaned "
     "up); OBJ, glTF and GLB assets only";
 
-constexpr std::string_view kSetbackNote =
-    "no setback.* component tags are made";
+constexpr std::string_view kPerimeterNote = "no setback.* edge tags are made";
 
 constexpr OpInfo kOps[] = {
     partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
@@ -61,15 +60,15 @@ constexpr OpInfo kOps[] = {
     {"alignScopeToGeometry", Op::AlignScopeToGeometry, 2, 3, false, "yUp zUp largest any longest world.lowest"},
     {"alignScopeToGeometryBBox", Op::AlignScopeToGeometryBBox, 1, 1, false, "xy yx xz zx yz zy"},
     {"offset", Op::Offset, 1, 2, true, "inside border all"},
-    partial({"setback", Op::Setback, 1, 2, true, ""}, kSetbackNote),
-    partial({"setbackPerEdge", Op::SetbackPerEdge, 1, 2, true, ""}, kSetbackNote),
-    partial({"setbackToArea", Op::SetbackToArea, 1, 4, true, ""}, kSetbackNote),
+    {"setback", Op::Setback, 1, 2, true, ""},
+    {"setbackPerEdge", Op::SetbackPerEdge, 1, 2, true, ""},
+    {"setbackToArea", Op::SetbackToArea, 1, 4, true, ""},
     {"innerRectangle", Op::InnerRectangle, 0, 1, true, "edge scope"},
     {"innerRect", Op::InnerRectangle, 0, 1, true, "edge scope"},
     {"shapeL", Op::ShapeL, 2, 2, true, ""},
     {"shapeU", Op::ShapeU, 3, 3, true, ""},
     {"shapeO", Op::ShapeO, 4, 4, true, ""},
-    partial({"splitAndSetbackPerimeter", Op::SplitAndSetbackPerimeter, 1, 3, true, ""}, kSetbackNote),
+    partial({"splitAndSetbackPerimeter", Op::SplitAndSetbackPerimeter, 1, 3, true, ""}, kPerimeterNote),
     {"splitArea", Op::SplitArea, 1, 2, true, "x y z adjust noAdjust"},
     // On an inserted asset (read as triangles: convex, without holes)
     // convexify without a maximum edge length and deleteHoles change
@@ -136,12 +135,18 @@ constexpr OpInfo kOps[] = {
     unsupported({"bakeUV", Op::NoEffect, 1, 1, false},
                 "it has no effect (deprecated in CGA: use setupProjection and projectUV)"),
     unsupported({"label", Op::NoEffect, 1, 1, false}, "it has no effect (there are no occlusion or context queries)"),
-    unsupported({"setNormals", Op::NoEffect, 1, 1, false}, "it has no effect (normals are always flat)"),
-    unsupported({"softenNormals", Op::NoEffect, 1, 1, false}, "it has no effect (normals are always flat)"),
-    unsupported({"resetMaterial", Op::NoEffect, 0, 0, false}, "it has no effect (the material is kept)"),
+    partial({"setNormals", Op::SetNormals, 1, 1, false, "hard conform soft auto"},
+            "conform is hard (face orientations are not made consistent); an inserted asset keeps its own normals"),
+    partial({"softenNormals", Op::SoftenNormals, 1, 1, false, ""}, "an inserted asset keeps its own normals"),
+    {"resetMaterial", Op::ResetMaterial, 0, 1, false, "shape geometry all"},
+    partial({"setMaterial", Op::SetMaterial, 1, 1, false, ""},
+            "each attribute as set() sets it (the attributes set() ignores are ignored here too)"),
     {"trim", Op::Trim, 0, 0, false, ""},
-    unsupported({"tag", Op::NoEffect, 1, 1, false}, "it has no effect (component tags are not kept)"),
-    unsupported({"deleteTags", Op::NoEffect, 0, 1, false}, "it has no effect (component tags are not kept)"),
+    partial({"tag", Op::Tag, 1, 2, false, "auto faces edges vertices"},
+            "vertices carry no tags (tag(name, vertices) tags nothing); edge tags are kept by transforms and comp, "
+            "not by the operations that make new edges (split, extrude, ...); envelope's and "
+            "splitAndSetbackPerimeter's faces do not take their face's tags"),
+    {"deleteTags", Op::DeleteTags, 0, 2, false, "all faces edges vertices"},
     {"roofRidge", Op::RoofRidge, 2, 2, false, "byAngle byHeight"},
     {"taper", Op::Taper, 1, 1, false, ""},
     unsupported({"polygon", Op::NoEffect, 1, -1, false}, "it has no effect (the geometry is kept)"),
@@ -249,6 +254,10 @@ constexpr FnInfo kFns[] = {
     {"sum", Fn::Sum, 1, 1},
     {"avg", Fn::Avg, 1, 1},
     {"isTagged", Fn::IsTagged, 1, 2, "e v"},
+    partial({"geometry.hasTags", Fn::GeometryHasTags, 0, 2, "all faces edges vertices"},
+            "vertices carry no tags"),
+    partial({"geometry.tags", Fn::GeometryTags, 0, 2, "all faces edges vertices"},
+            "vertices carry no tags"),
 };
 
 /// One row per Query, in its order (checked below).
