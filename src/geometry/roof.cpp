@@ -226,6 +226,29 @@ std::vector<EdgeLine> edge_lines(const std::vector<vec2>& p) {
     return lines;
 }
 
+// The same for several loops in one array: edge i runs from p[i] to p[next[i]].
+std::vector<EdgeLine> edge_lines(const std::vector<vec2>& p, const std::vector<int>& next) {
+    std::vector<EdgeLine> lines;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const vec2 d = glm::normalize(p[std::size_t(next[i])] - p[i]);
+        const vec2 n(-d.y, d.x);
+        lines.push_back({p[i], d, n, glm::dot(n, p[i])});
+    }
+    return lines;
+}
+
+// Strictly inside the loop (crossing number), and farther than eps from its edges.
+bool strictly_inside(const vec2& q, const std::vector<vec2>& loop, double eps) {
+    bool in = false;
+    const std::size_t n = loop.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const vec2 &a = loop[i], &b = loop[j];
+        if (point_segment_distance(q, a, b) <= eps) return false;
+        if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x) in = !in;
+    }
+    return in;
+}
+
 // Velocity of a wavefront vertex between two edges moving at unit speed
 // along their normals: the v with dot(n_in, v) = dot(n_out, v) = 1. None for
 // antiparallel edges (a zero-width spike, where the vertex is undefined).
@@ -253,10 +276,18 @@ struct Segment {
     int from, to;
 };
 
+// The footprint may have holes: its loops are one array of vertices, `next`
+// giving each vertex's successor in its loop (the outer loop counter-clockwise,
+// holes clockwise, so the footprint is on the left of every edge). The
+// wavefront is worked on as groups of cycles: an outer cycle and the hole
+// cycles inside it, which interact (a reflex vertex of one reaching an edge or
+// vertex of another joins the two cycles into one) until one cycle is left,
+// which then shrinks as a footprint without holes does.
 class Wavefront {
 public:
-    Wavefront(const std::vector<vec2>& polygon, const std::vector<EdgeLine>& lines, double eps)
-        : polygon_(polygon), lines_(lines), eps_(eps), segments_(lines.size()) {}
+    Wavefront(const std::vector<vec2>& polygon, const std::vector<int>& next, const std::vector<EdgeLine>& lines,
+              double eps)
+        : polygon_(polygon), next_(next), lines_(lines), eps_(eps), segments_(lines.size()) {}
 
     /// Runs the simulation; false if it met a configuration it cannot resolve.
     bool run();
@@ -274,11 +305,12 @@ private:
         bool moving;  // vel is set
     };
     using Cycle = std::vector<int>;
+    using Group = std::vector<Cycle>;  // an outer cycle and the hole cycles inside it, in any order
     // Check: look for events at time t; Event: an event is due at t; Stable: find the next event.
     enum class Mode { Check, Event, Stable };
     enum class Step { Unchanged, Changed, Failed };
     struct Work {
-        Cycle cycle;
+        Group group;
         double t;
         Mode mode;
     };
@@ -289,22 +321,25 @@ private:
     int node_at(const vec2& p, double t);
     int add_vertex(int in, int out, int node, double t);
     void end_vertex(int v, int node);
-    void push(Cycle c, double t) { work_.push_back({std::move(c), t, Mode::Check}); }
+    void push(Group g, double t) { work_.push_back({std::move(g), t, Mode::Check}); }
+    Step push_regrouped(Group loops, double t);
+    Step push_rest(const Group& g, std::size_t drop, double t);
 
-    Step restructure(const Cycle& c, double t);
+    Step restructure(const Group& g, double t);
     void collapse(const Cycle& c, const std::vector<vec2>& pts, double t);
-    Step merge_runs(const Cycle& c, const std::vector<vec2>& pts, double t);
-    bool split_at_vertex(const Cycle& c, const std::vector<vec2>& pts, double t);
-    bool split_at_edge(const Cycle& c, const std::vector<vec2>& pts, double t);
+    Step merge_runs(const Cycle& c, const std::vector<vec2>& pts, double t, Cycle& merged);
+    Step split_at_vertex(const Group& g, const std::vector<std::vector<vec2>>& pts, double t);
+    Step split_at_edge(const Group& g, const std::vector<std::vector<vec2>>& pts, double t);
     bool on_edge(const vec2& q, const vec2& x, const vec2& y, int f, double t) const;
-    bool start_moving(const Cycle& c);
+    bool start_moving(const Group& g);
 
-    double next_event(const Cycle& c, double t) const;
+    double next_event(const Group& g, double t) const;
     double edge_event(const Cycle& c, const std::vector<vec2>& pts, std::size_t i) const;
-    double split_event(const Cycle& c, const std::vector<vec2>& pts, std::size_t i, std::size_t j,
+    double split_event(int vid, const vec2& pv, const Cycle& c, const std::vector<vec2>& pts, std::size_t j,
                        double t, double best) const;
 
     const std::vector<vec2>& polygon_;
+    const std::vector<int>& next_;
     const std::vector<EdgeLine>& lines_;
     double eps_;
     std::vector<SkelNode> nodes_;
@@ -320,11 +355,19 @@ void append_cyclic(std::vector<int>& out, const std::vector<int>& c, std::size_t
 
 bool Wavefront::run() {
     const int n = static_cast<int>(polygon_.size());
-    Cycle all;
+    std::vector<int> prev(polygon_.size());
+    for (int i = 0; i < n; ++i) prev[std::size_t(next_[std::size_t(i)])] = i;
     for (int i = 0; i < n; ++i) {
         nodes_.push_back({polygon_[i], 0.0});
-        verts_.push_back({i, polygon_[i], 0.0, vec2(0.0), (i + n - 1) % n, i, false});
-        all.push_back(i);
+        verts_.push_back({i, polygon_[i], 0.0, vec2(0.0), prev[std::size_t(i)], i, false});
+    }
+    Group all;
+    std::vector<char> seen(polygon_.size(), 0);
+    for (int s0 = 0; s0 < n; ++s0) {
+        if (seen[std::size_t(s0)]) continue;
+        Cycle c;
+        for (int v = s0; !seen[std::size_t(v)]; v = next_[std::size_t(v)]) seen[std::size_t(v)] = 1, c.push_back(v);
+        all.push_back(std::move(c));
     }
     push(std::move(all), 0.0);
     // Every event removes a vertex or splits a cycle, so a few passes per
@@ -335,17 +378,17 @@ bool Wavefront::run() {
         Work w = std::move(work_.back());
         work_.pop_back();
         if (w.mode == Mode::Stable) {
-            const double dt = next_event(w.cycle, w.t);
+            const double dt = next_event(w.group, w.t);
             if (!std::isfinite(dt)) return false;  // a closed wavefront always shrinks somewhere
-            work_.push_back({std::move(w.cycle), w.t + dt, Mode::Event});
+            work_.push_back({std::move(w.group), w.t + dt, Mode::Event});
             continue;
         }
-        const Step step = restructure(w.cycle, w.t);
+        const Step step = restructure(w.group, w.t);
         if (step == Step::Failed) return false;
         if (step == Step::Unchanged) {
             // An announced event that the snapshot does not see would repeat forever.
-            if (w.mode == Mode::Event || !start_moving(w.cycle)) return false;
-            work_.push_back({std::move(w.cycle), w.t, Mode::Stable});
+            if (w.mode == Mode::Event || !start_moving(w.group)) return false;
+            work_.push_back({std::move(w.group), w.t, Mode::Stable});
         }
     }
     return true;
@@ -386,15 +429,85 @@ void Wavefront::end_vertex(int v, int node) {
     segments_[w.out].push_back({node, w.node});
 }
 
-Wavefront::Step Wavefront::restructure(const Cycle& c, double t) {
-    const std::vector<vec2> pts = positions(c, t);
-    if (c.size() <= 2 || std::abs(signed_area(pts)) <= eps_ * perimeter(pts)) {
-        collapse(c, pts, t);
+// Sorts cycles into groups: each cycle of positive area with the cycles of
+// negative area (holes) inside it; a cycle without area is a group of its own
+// (it collapses). A hole inside no outer cycle cannot be resolved.
+Wavefront::Step Wavefront::push_regrouped(Group loops, double t) {
+    std::vector<std::vector<vec2>> pts;
+    std::vector<int> kind;  // 1 outer, -1 hole, 0 flat
+    std::size_t outers = 0, holes = 0;
+    for (const Cycle& c : loops) {
+        pts.push_back(positions(c, t));
+        const double a = signed_area(pts.back());
+        kind.push_back(c.size() <= 2 || std::abs(a) <= eps_ * perimeter(pts.back()) ? 0 : (a > 0.0 ? 1 : -1));
+        outers += kind.back() == 1;
+        holes += kind.back() == -1;
+    }
+    if (holes == 0 || outers == 1) {
+        if (holes > 0) {
+            Group g;
+            for (std::size_t l = 0; l < loops.size(); ++l)
+                if (kind[l] != 0) g.push_back(std::move(loops[l]));
+            for (std::size_t l = 0; l < loops.size(); ++l)
+                if (kind[l] == 0) push(Group{std::move(loops[l])}, t);
+            push(std::move(g), t);
+            return Step::Changed;
+        }
+        for (Cycle& c : loops) push(Group{std::move(c)}, t);
         return Step::Changed;
     }
-    if (const Step s = merge_runs(c, pts, t); s != Step::Unchanged) return s;
-    if (split_at_vertex(c, pts, t) || split_at_edge(c, pts, t)) return Step::Changed;
-    return Step::Unchanged;
+    if (outers == 0) return Step::Failed;
+    std::vector<Group> groups(loops.size());
+    for (std::size_t l = 0; l < loops.size(); ++l)
+        if (kind[l] != -1) groups[l].push_back(loops[l]);
+    for (std::size_t h = 0; h < loops.size(); ++h) {
+        if (kind[h] != -1) continue;
+        std::size_t pick = loops.size(), best = 0;
+        for (std::size_t o = 0; o < loops.size(); ++o) {
+            if (kind[o] != 1) continue;
+            std::size_t in = 0;
+            for (const vec2& q : pts[h]) in += strictly_inside(q, pts[o], eps_);
+            if (pick == loops.size() || in > best) pick = o, best = in;
+        }
+        if (best == 0) return Step::Failed;
+        groups[pick].push_back(loops[h]);
+    }
+    for (Group& g : groups)
+        if (!g.empty()) push(std::move(g), t);
+    return Step::Changed;
+}
+
+// The group without cycle `drop` (which has ended).
+Wavefront::Step Wavefront::push_rest(const Group& g, std::size_t drop, double t) {
+    Group rest;
+    for (std::size_t l = 0; l < g.size(); ++l)
+        if (l != drop) rest.push_back(g[l]);
+    return rest.empty() ? Step::Changed : push_regrouped(std::move(rest), t);
+}
+
+Wavefront::Step Wavefront::restructure(const Group& g, double t) {
+    std::vector<std::vector<vec2>> pts;
+    pts.reserve(g.size());
+    for (const Cycle& c : g) pts.push_back(positions(c, t));
+    for (std::size_t l = 0; l < g.size(); ++l) {
+        if (g[l].size() <= 2 || std::abs(signed_area(pts[l])) <= eps_ * perimeter(pts[l])) {
+            collapse(g[l], pts[l], t);
+            return push_rest(g, l, t);
+        }
+    }
+    for (std::size_t l = 0; l < g.size(); ++l) {
+        Cycle merged;
+        const Step s = merge_runs(g[l], pts[l], t, merged);
+        if (s == Step::Failed) return s;
+        if (s == Step::Unchanged) continue;
+        if (merged.empty()) return push_rest(g, l, t);  // the whole cycle met in one point
+        Group ng = g;
+        ng[l] = std::move(merged);
+        push(std::move(ng), t);
+        return Step::Changed;
+    }
+    if (const Step s = split_at_vertex(g, pts, t); s != Step::Unchanged) return s;
+    return split_at_edge(g, pts, t);
 }
 
 // A cycle without area is a tree of ridges: every vertex stops, and every
@@ -413,7 +526,7 @@ void Wavefront::collapse(const Cycle& c, const std::vector<vec2>& pts, double t)
 
 // Edge events: each run of coincident neighbours becomes one vertex joining
 // the edges before and after the run.
-Wavefront::Step Wavefront::merge_runs(const Cycle& c, const std::vector<vec2>& pts, double t) {
+Wavefront::Step Wavefront::merge_runs(const Cycle& c, const std::vector<vec2>& pts, double t, Cycle& merged) {
     const std::size_t m = c.size();
     std::vector<char> same(m);
     for (std::size_t i = 0; i < m; ++i) same[i] = glm::distance(pts[i], pts[(i + 1) % m]) <= eps_;
@@ -422,9 +535,8 @@ Wavefront::Step Wavefront::merge_runs(const Cycle& c, const std::vector<vec2>& p
     while (start < m && same[(start + m - 1) % m]) ++start;
     if (start == m) {
         collapse(c, pts, t);
-        return Step::Changed;
+        return Step::Changed;  // merged stays empty
     }
-    Cycle merged;
     for (std::size_t k = 0; k < m; ++k) {
         const std::size_t first = k;
         while (k + 1 < m && same[(start + k) % m]) ++k;
@@ -441,61 +553,116 @@ Wavefront::Step Wavefront::merge_runs(const Cycle& c, const std::vector<vec2>& p
         if (in == out) return Step::Failed;  // two pieces of one edge cannot meet again
         merged.push_back(add_vertex(in, out, node, t));
     }
-    push(std::move(merged), t);
     return Step::Changed;
 }
 
-// Vertex events: a reflex vertex meets another, non-adjacent vertex; the
-// cycle splits into two, each with a new vertex at the meeting point.
-bool Wavefront::split_at_vertex(const Cycle& c, const std::vector<vec2>& pts, double t) {
-    const std::size_t m = c.size();
-    for (std::size_t i = 0; i < m; ++i) {
-        if (!reflex(c[i])) continue;
-        for (std::size_t j = 0; j < m; ++j) {
-            if (j == i || j == (i + 1) % m || j == (i + m - 1) % m) continue;
-            if (glm::distance(pts[i], pts[j]) > eps_) continue;
-            const int v = c[i], z = c[j];
-            const int node = node_at(pts[i], t);
-            end_vertex(v, node);
-            end_vertex(z, node);
-            const int v_in = verts_[v].in, v_out = verts_[v].out, z_in = verts_[z].in, z_out = verts_[z].out;
-            Cycle a{add_vertex(v_in, z_out, node, t)};
-            append_cyclic(a, c, (j + 1) % m, (i + m - j - 1) % m);
-            Cycle b{add_vertex(z_in, v_out, node, t)};
-            append_cyclic(b, c, (i + 1) % m, (j + m - i - 1) % m);
-            push(std::move(a), t);
-            push(std::move(b), t);
-            return true;
+// Vertex events: a reflex vertex meets another, non-adjacent vertex. In one
+// cycle, the cycle splits into two, each with a new vertex at the meeting
+// point; between two cycles (around a hole), they join into one.
+Wavefront::Step Wavefront::split_at_vertex(const Group& g, const std::vector<std::vector<vec2>>& pts, double t) {
+    for (std::size_t la = 0; la < g.size(); ++la) {
+        const Cycle& c = g[la];
+        const std::size_t m = c.size();
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!reflex(c[i])) continue;
+            for (std::size_t lb = 0; lb < g.size(); ++lb) {
+                const Cycle& e = g[lb];
+                const std::size_t me = e.size();
+                for (std::size_t j = 0; j < me; ++j) {
+                    if (lb == la && (j == i || j == (i + 1) % m || j == (i + m - 1) % m)) continue;
+                    if (glm::distance(pts[la][i], pts[lb][j]) > eps_) continue;
+                    const int v = c[i], z = e[j];
+                    const int node = node_at(pts[la][i], t);
+                    end_vertex(v, node);
+                    end_vertex(z, node);
+                    const int v_in = verts_[v].in, v_out = verts_[v].out, z_in = verts_[z].in, z_out = verts_[z].out;
+                    if (lb == la) {
+                        Cycle a{add_vertex(v_in, z_out, node, t)};
+                        append_cyclic(a, c, (j + 1) % m, (i + m - j - 1) % m);
+                        Cycle b{add_vertex(z_in, v_out, node, t)};
+                        append_cyclic(b, c, (i + 1) % m, (j + m - i - 1) % m);
+                        if (g.size() == 1) {
+                            push(Group{std::move(a)}, t);
+                            push(Group{std::move(b)}, t);
+                            return Step::Changed;
+                        }
+                        Group loops;
+                        for (std::size_t l = 0; l < g.size(); ++l)
+                            if (l != la) loops.push_back(g[l]);
+                        loops.push_back(std::move(a));
+                        loops.push_back(std::move(b));
+                        return push_regrouped(std::move(loops), t);
+                    }
+                    Cycle joined{add_vertex(v_in, z_out, node, t)};
+                    append_cyclic(joined, e, (j + 1) % me, me - 1);
+                    joined.push_back(add_vertex(z_in, v_out, node, t));
+                    append_cyclic(joined, c, (i + 1) % m, m - 1);
+                    Group ng;
+                    for (std::size_t l = 0; l < g.size(); ++l)
+                        if (l != la && l != lb) ng.push_back(g[l]);
+                    ng.push_back(std::move(joined));
+                    push(std::move(ng), t);
+                    return Step::Changed;
+                }
+            }
         }
     }
-    return false;
+    return Step::Unchanged;
 }
 
 // Split events: a reflex vertex reaches the inside of a non-adjacent edge,
-// which is cut in two; each half closes one of the two new cycles.
-bool Wavefront::split_at_edge(const Cycle& c, const std::vector<vec2>& pts, double t) {
-    const std::size_t m = c.size();
-    for (std::size_t i = 0; i < m; ++i) {
-        if (!reflex(c[i])) continue;
-        for (std::size_t j = 0; j < m; ++j) {
-            const std::size_t k = (j + 1) % m;
-            if (j == i || k == i) continue;
-            const int f = verts_[c[j]].out;
-            if (!on_edge(pts[i], pts[j], pts[k], f, t)) continue;
-            const int v = c[i];
-            const int node = node_at(pts[i], t);
-            end_vertex(v, node);
-            const int v_in = verts_[v].in, v_out = verts_[v].out;
-            Cycle a{add_vertex(v_in, f, node, t)};
-            append_cyclic(a, c, k, (i + m - j - 1) % m);
-            Cycle b{add_vertex(f, v_out, node, t)};
-            append_cyclic(b, c, (i + 1) % m, (j + m - i) % m);
-            push(std::move(a), t);
-            push(std::move(b), t);
-            return true;
+// which is cut in two; in one cycle each half closes one of the two new
+// cycles, between two cycles the edge's cycle is spliced into the vertex's.
+Wavefront::Step Wavefront::split_at_edge(const Group& g, const std::vector<std::vector<vec2>>& pts, double t) {
+    for (std::size_t la = 0; la < g.size(); ++la) {
+        const Cycle& c = g[la];
+        const std::size_t m = c.size();
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!reflex(c[i])) continue;
+            for (std::size_t lb = 0; lb < g.size(); ++lb) {
+                const Cycle& e = g[lb];
+                const std::size_t me = e.size();
+                for (std::size_t j = 0; j < me; ++j) {
+                    const std::size_t k = (j + 1) % me;
+                    if (e[j] == c[i] || e[k] == c[i]) continue;
+                    const int f = verts_[e[j]].out;
+                    if (!on_edge(pts[la][i], pts[lb][j], pts[lb][k], f, t)) continue;
+                    const int v = c[i];
+                    const int node = node_at(pts[la][i], t);
+                    end_vertex(v, node);
+                    const int v_in = verts_[v].in, v_out = verts_[v].out;
+                    if (lb == la) {
+                        Cycle a{add_vertex(v_in, f, node, t)};
+                        append_cyclic(a, c, k, (i + m - j - 1) % m);
+                        Cycle b{add_vertex(f, v_out, node, t)};
+                        append_cyclic(b, c, (i + 1) % m, (j + m - i) % m);
+                        if (g.size() == 1) {
+                            push(Group{std::move(a)}, t);
+                            push(Group{std::move(b)}, t);
+                            return Step::Changed;
+                        }
+                        Group loops;
+                        for (std::size_t l = 0; l < g.size(); ++l)
+                            if (l != la) loops.push_back(g[l]);
+                        loops.push_back(std::move(a));
+                        loops.push_back(std::move(b));
+                        return push_regrouped(std::move(loops), t);
+                    }
+                    Cycle joined{add_vertex(v_in, f, node, t)};
+                    append_cyclic(joined, e, k, me);
+                    joined.push_back(add_vertex(f, v_out, node, t));
+                    append_cyclic(joined, c, (i + 1) % m, m - 1);
+                    Group ng;
+                    for (std::size_t l = 0; l < g.size(); ++l)
+                        if (l != la && l != lb) ng.push_back(g[l]);
+                    ng.push_back(std::move(joined));
+                    push(std::move(ng), t);
+                    return Step::Changed;
+                }
+            }
         }
     }
-    return false;
+    return Step::Unchanged;
 }
 
 // q lies on the wavefront edge x-y of footprint edge f at time t. The same
@@ -506,26 +673,33 @@ bool Wavefront::on_edge(const vec2& q, const vec2& x, const vec2& y, int f, doub
            glm::dot(y - q, l.d) >= -eps_;
 }
 
-bool Wavefront::start_moving(const Cycle& c) {
-    for (int v : c) {
-        Vertex& w = verts_[v];
-        if (w.moving) continue;
-        const std::optional<vec2> vel = vertex_velocity(lines_[w.in], lines_[w.out]);
-        if (w.in == w.out || !vel) return false;  // a leftover spike: the snapshot missed a split
-        w.vel = *vel;
-        w.moving = true;
-    }
+bool Wavefront::start_moving(const Group& g) {
+    for (const Cycle& c : g)
+        for (int v : c) {
+            Vertex& w = verts_[v];
+            if (w.moving) continue;
+            const std::optional<vec2> vel = vertex_velocity(lines_[w.in], lines_[w.out]);
+            if (w.in == w.out || !vel) return false;  // a leftover spike: the snapshot missed a split
+            w.vel = *vel;
+            w.moving = true;
+        }
     return true;
 }
 
-double Wavefront::next_event(const Cycle& c, double t) const {
-    const std::vector<vec2> pts = positions(c, t);
+double Wavefront::next_event(const Group& g, double t) const {
+    std::vector<std::vector<vec2>> pts;
+    pts.reserve(g.size());
+    for (const Cycle& c : g) pts.push_back(positions(c, t));
     double best = kInf;
-    for (std::size_t i = 0; i < c.size(); ++i) best = std::min(best, edge_event(c, pts, i));
-    for (std::size_t i = 0; i < c.size(); ++i) {
-        if (!reflex(c[i])) continue;
-        for (std::size_t j = 0; j < c.size(); ++j) best = std::min(best, split_event(c, pts, i, j, t, best));
-    }
+    for (std::size_t l = 0; l < g.size(); ++l)
+        for (std::size_t i = 0; i < g[l].size(); ++i) best = std::min(best, edge_event(g[l], pts[l], i));
+    for (std::size_t la = 0; la < g.size(); ++la)
+        for (std::size_t i = 0; i < g[la].size(); ++i) {
+            if (!reflex(g[la][i])) continue;
+            for (std::size_t lb = 0; lb < g.size(); ++lb)
+                for (std::size_t j = 0; j < g[lb].size(); ++j)
+                    best = std::min(best, split_event(g[la][i], pts[la][i], g[lb], pts[lb], j, t, best));
+        }
     return best;
 }
 
@@ -542,18 +716,18 @@ double Wavefront::edge_event(const Cycle& c, const std::vector<vec2>& pts, std::
 
 // Time until reflex vertex i reaches the wavefront edge from j to j+1 (kInf
 // if it misses it or not before `best`).
-double Wavefront::split_event(const Cycle& c, const std::vector<vec2>& pts, std::size_t i, std::size_t j,
-                              double t, double best) const {
+double Wavefront::split_event(int vid, const vec2& pv, const Cycle& c, const std::vector<vec2>& pts,
+                              std::size_t j, double t, double best) const {
     const std::size_t k = (j + 1) % c.size();
-    if (j == i || k == i) return kInf;
-    const Vertex& v = verts_[c[i]];
+    if (c[j] == vid || c[k] == vid) return kInf;
+    const Vertex& v = verts_[vid];
     const EdgeLine& f = lines_[verts_[c[j]].out];
     const double closing = 1.0 - glm::dot(f.n, v.vel);  // the edge line moves at unit speed
-    const double gap = offset_of(f, pts[i]) - t;
+    const double gap = offset_of(f, pv) - t;
     if (closing <= kRate || gap < -eps_) return kInf;
     const double dt = std::max(gap, 0.0) / closing;
     if (dt >= best) return kInf;
-    const vec2 hit = pts[i] + v.vel * dt;
+    const vec2 hit = pv + v.vel * dt;
     const vec2 x = pts[j] + verts_[c[j]].vel * dt;
     const vec2 y = pts[k] + verts_[c[k]].vel * dt;
     if (glm::dot(hit - x, f.d) < -eps_ || glm::dot(y - hit, f.d) < -eps_) return kInf;
@@ -564,7 +738,8 @@ double Wavefront::split_event(const Cycle& c, const std::vector<vec2>& pts, std:
 // Faces of the skeleton.
 
 struct Skeleton {
-    std::vector<vec2> polygon;  // the footprint the skeleton was computed on
+    std::vector<vec2> polygon;  // the footprint the skeleton was computed on: its loops, one after the other
+    std::vector<int> next, prev;  // each vertex's neighbours in its loop (edge i runs from i to next[i])
     std::vector<EdgeLine> lines;
     std::vector<SkelNode> nodes;           // node i < n is footprint vertex i
     std::vector<std::vector<int>> faces;   // face e: node loop starting e, e+1
@@ -579,9 +754,9 @@ double clockwise_angle(const vec2& r, const vec2& o) {
 // Walks the segments of face f from the end of its footprint edge back to its
 // start. Where the face touches itself at a node, the continuation is the
 // first one clockwise from the way back, which keeps the face on the left.
-std::optional<std::vector<int>> chain_face(int f, int n, const std::vector<Segment>& segs,
+std::optional<std::vector<int>> chain_face(int f, int next, const std::vector<Segment>& segs,
                                            const std::vector<SkelNode>& nodes) {
-    std::vector<int> loop{f, (f + 1) % n};
+    std::vector<int> loop{f, next};
     std::vector<char> used(segs.size(), 0);
     for (std::size_t step = 0; step <= segs.size(); ++step) {
         const int cur = loop.back(), prev = loop[loop.size() - 2];
@@ -655,18 +830,20 @@ bool faces_consistent(const Skeleton& sk, double eps) {
         if (a < -tol * perimeter(pts)) return false;
         total += a;
     }
-    const double area = signed_area(sk.polygon);
+    double area = 0.0;  // the loops' signed areas: the holes' count negative
+    for (std::size_t i = 0; i < sk.polygon.size(); ++i) area += 0.5 * cross2(sk.polygon[i], sk.polygon[std::size_t(sk.next[i])]);
     return std::abs(total - area) <= 1e-6 * area;
 }
 
-std::optional<Skeleton> compute_skeleton(const std::vector<vec2>& polygon, double eps) {
-    Skeleton sk{polygon, edge_lines(polygon), {}, {}};
-    Wavefront wavefront(sk.polygon, sk.lines, eps);
+std::optional<Skeleton> compute_skeleton(const std::vector<vec2>& polygon, const std::vector<int>& next, double eps) {
+    Skeleton sk{polygon, next, std::vector<int>(polygon.size()), edge_lines(polygon, next), {}, {}};
+    for (std::size_t i = 0; i < next.size(); ++i) sk.prev[std::size_t(next[i])] = int(i);
+    Wavefront wavefront(sk.polygon, sk.next, sk.lines, eps);
     if (!wavefront.run()) return std::nullopt;
     sk.nodes = wavefront.nodes();
     const int n = static_cast<int>(polygon.size());
     for (int f = 0; f < n; ++f) {
-        const std::optional<std::vector<int>> loop = chain_face(f, n, wavefront.segments()[f], sk.nodes);
+        const std::optional<std::vector<int>> loop = chain_face(f, next[std::size_t(f)], wavefront.segments()[f], sk.nodes);
         if (!loop) return std::nullopt;
         sk.faces.push_back(without_repeats(*loop, sk.nodes, eps));
     }
@@ -688,13 +865,25 @@ std::vector<vec2> perturbed(const std::vector<vec2>& p, int attempt, double amou
     return out;
 }
 
-std::optional<Skeleton> straight_skeleton(const std::vector<vec2>& polygon, double eps) {
-    if (std::optional<Skeleton> sk = compute_skeleton(polygon, eps)) return sk;
+// Each loop of `p` (see Skeleton::next) simple.
+bool loops_simple(const std::vector<vec2>& p, const std::vector<int>& next, double eps) {
+    std::vector<char> seen(p.size(), 0);
+    for (std::size_t s0 = 0; s0 < p.size(); ++s0) {
+        if (seen[s0]) continue;
+        std::vector<vec2> loop;
+        for (std::size_t v = s0; !seen[v]; v = std::size_t(next[v])) seen[v] = 1, loop.push_back(p[v]);
+        if (!is_simple(loop, eps)) return false;
+    }
+    return true;
+}
+
+std::optional<Skeleton> straight_skeleton(const std::vector<vec2>& polygon, const std::vector<int>& next, double eps) {
+    if (std::optional<Skeleton> sk = compute_skeleton(polygon, next, eps)) return sk;
     const double size = eps / kRelEps;
     for (int attempt = 1; attempt <= 3; ++attempt) {
         const std::vector<vec2> p = perturbed(polygon, attempt, 1e-6 * size);
-        if (!is_simple(p, eps)) continue;
-        if (std::optional<Skeleton> sk = compute_skeleton(p, eps)) return sk;
+        if (!loops_simple(p, next, eps)) continue;
+        if (std::optional<Skeleton> sk = compute_skeleton(p, next, eps)) return sk;
     }
     return std::nullopt;
 }
@@ -716,8 +905,7 @@ std::vector<vec3> without_repeats(const std::vector<vec3>& loop, double eps) {
 // outwards by h_prev and h_next, meet; at height z (the plane's eave height).
 vec3 eave_corner(const Skeleton& sk, std::size_t i, double h_prev, double h_next, double z) {
     if (h_prev <= 0.0 && h_next <= 0.0) return vec3(sk.polygon[i], 0.0);
-    const std::size_t n = sk.polygon.size();
-    const EdgeLine& a = sk.lines[(i + n - 1) % n];
+    const EdgeLine& a = sk.lines[std::size_t(sk.prev[i])];
     const EdgeLine& b = sk.lines[i];
     const double det = cross2(a.n, b.n);
     if (std::abs(det) <= kParallel) return vec3(sk.polygon[i] - a.n * h_prev, z);
@@ -736,9 +924,8 @@ struct GableEnd {
 // The point of the ridge between the planes of edges e-1 and e+1 above the
 // line of edge e pushed outwards by h.
 std::optional<vec3> ridge_end(const Skeleton& sk, std::size_t e, double h, double tan_a) {
-    const std::size_t n = sk.lines.size();
-    const EdgeLine& a = sk.lines[(e + n - 1) % n];
-    const EdgeLine& b = sk.lines[(e + 1) % n];
+    const EdgeLine& a = sk.lines[std::size_t(sk.prev[e])];
+    const EdgeLine& b = sk.lines[std::size_t(sk.next[e])];
     const EdgeLine& w = sk.lines[e];
     const vec2 r1 = a.n - b.n;  // equal heights: dot(r1, p) = k1
     const double k1 = a.c - b.c;
@@ -752,12 +939,11 @@ std::optional<vec3> ridge_end(const Skeleton& sk, std::size_t e, double h, doubl
 // Edge e's face is a triangle whose apex ends the ridge between its
 // neighbours' faces: the gable end for it, if the ridge stands over the edge.
 std::optional<GableEnd> gable_end(const Skeleton& sk, std::size_t e, double h, double tan_a, double eps) {
-    const std::size_t n = sk.faces.size();
     const std::vector<int>& tri = sk.faces[e];
     if (tri.size() != 3) return std::nullopt;
     const vec2 apex = sk.nodes[tri[2]].p;
-    const std::vector<int>& before = sk.faces[(e + n - 1) % n];
-    const std::vector<int>& after = sk.faces[(e + 1) % n];
+    const std::vector<int>& before = sk.faces[std::size_t(sk.prev[e])];
+    const std::vector<int>& after = sk.faces[std::size_t(sk.next[e])];
     if (glm::distance(sk.nodes[before[2]].p, apex) > eps || glm::distance(sk.nodes[after.back()].p, apex) > eps)
         return std::nullopt;
     const std::optional<vec3> wall = ridge_end(sk, e, 0.0, tan_a);
@@ -765,7 +951,7 @@ std::optional<GableEnd> gable_end(const Skeleton& sk, std::size_t e, double h, d
     if (!wall || !roof) return std::nullopt;
     const EdgeLine& l = sk.lines[e];
     const double s = glm::dot(vec2(*wall) - l.a, l.d);
-    const double len = glm::distance(sk.polygon[e], sk.polygon[(e + 1) % n]);
+    const double len = glm::distance(sk.polygon[e], sk.polygon[std::size_t(sk.next[e])]);
     if (s <= eps || s >= len - eps || wall->z <= eps * tan_a) return std::nullopt;
     // A ridge falling steeply towards the wall (a regular hexagon's) makes a
     // stunted gable; such an end stays hipped. Slightly tapering footprints pass.
@@ -779,11 +965,11 @@ std::vector<std::optional<GableEnd>> choose_gables(const Skeleton& sk, double h,
     const std::size_t n = sk.polygon.size();
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t{0});
-    auto length = [&](std::size_t e) { return glm::distance(sk.polygon[e], sk.polygon[(e + 1) % n]); };
+    auto length = [&](std::size_t e) { return glm::distance(sk.polygon[e], sk.polygon[std::size_t(sk.next[e])]); };
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length(a) < length(b); });
     std::vector<std::optional<GableEnd>> gables(n);
     for (std::size_t e : order) {
-        if (gables[(e + n - 1) % n] || gables[(e + 1) % n]) continue;
+        if (gables[std::size_t(sk.prev[e])] || gables[std::size_t(sk.next[e])]) continue;
         gables[e] = gable_end(sk, e, h, tan_a, eps);
     }
     return gables;
@@ -796,7 +982,7 @@ std::vector<std::optional<GableEnd>> choose_gables(const Skeleton& sk, double h,
 // share out its triangle exactly whatever meets at the apex.
 std::vector<vec3> sloped_face(const Skeleton& sk, std::size_t f, double hx, double hy, double tan_a,
                               const std::vector<std::optional<GableEnd>>& gables, double eps) {
-    const std::size_t n = sk.polygon.size(), next = (f + 1) % n, prev = (f + n - 1) % n;
+    const std::size_t next = std::size_t(sk.next[f]), prev = std::size_t(sk.prev[f]);
     const std::vector<int>& loop = sk.faces[f];
     const std::optional<GableEnd>& gn = gables[next];
     const std::optional<GableEnd>& gp = gables[prev];
@@ -873,11 +1059,27 @@ void make_even(std::vector<Face>& faces, double eps) {
             if (q.z > eps) q.z = mean;
 }
 
-std::vector<Face> skeleton_roof(const CleanFootprint& fp, const RoofParams& params, bool gable,
-                                std::vector<RoofPart>* parts) {
+// Hip and gable roofs; with holes (clockwise, relative to the footprint's
+// origin), the skeleton of the footprint with its holes: a courtyard building
+// gets its roof planes rising from the courtyard's edges too.
+std::vector<Face> skeleton_roof(const CleanFootprint& fp, const std::vector<std::vector<vec2>>& holes,
+                                const RoofParams& params, bool gable, std::vector<RoofPart>* parts) {
     if (!params.use_height && !valid_angle(params.angle_deg)) return {};
     if (params.use_height && !(std::isfinite(params.height) && params.height > 0.0)) return {};
-    const std::optional<Skeleton> sk = straight_skeleton(fp.pts, fp.eps);
+    std::vector<vec2> pts = fp.pts;
+    std::vector<int> next;
+    for (std::size_t i = 0; i < pts.size(); ++i) next.push_back(int((i + 1) % pts.size()));
+    for (std::vector<vec2> h : holes) {
+        remove_redundant(h, fp.eps);
+        if (h.size() < 3) continue;
+        if (pts.size() + h.size() > kMaxVertices) return {};
+        const int base = int(pts.size());
+        for (std::size_t i = 0; i < h.size(); ++i) {
+            pts.push_back(h[i]);
+            next.push_back(base + int((i + 1) % h.size()));
+        }
+    }
+    const std::optional<Skeleton> sk = straight_skeleton(pts, next, fp.eps);
     if (!sk) return {};
     double tan_a = slope_tangent(params.angle_deg);
     if (params.use_height) {
@@ -894,7 +1096,7 @@ std::vector<Face> skeleton_roof(const CleanFootprint& fp, const RoofParams& para
     std::vector<Face> faces;
     for (std::size_t f = 0; f < n; ++f) {
         if (gables[f]) {
-            faces.push_back(make_face({vec3(sk->polygon[f], 0.0), vec3(sk->polygon[(f + 1) % n], 0.0),
+            faces.push_back(make_face({vec3(sk->polygon[f], 0.0), vec3(sk->polygon[std::size_t(sk->next[f])], 0.0),
                                        gables[f]->wall_apex}));
         } else {
             faces.push_back(make_face(sloped_face(*sk, f, hx, hy, tan_a, gables, fp.eps)));
@@ -996,7 +1198,13 @@ std::vector<Face> shed_roof(const std::vector<vec2>& raw, const CleanFootprint& 
     return faces;
 }
 
-std::vector<Face> pyramid_roof(const CleanFootprint& fp, const RoofParams& params, std::vector<RoofPart>* parts) {
+// With holes, the courtyards are cut out of the roof triangles (seen from
+// above) and vertical inner walls rise from the holes' edges to the roof,
+// as on shed and ridge roofs. (The reference does not say what roofPyramid
+// does with holes; a pyramid over a courtyard that covered the courtyard
+// would hide it, and a fan to the hole's corners would fold over itself.)
+std::vector<Face> pyramid_roof(const CleanFootprint& fp, const std::vector<std::vector<vec2>>& holes,
+                               const RoofParams& params, std::vector<RoofPart>* parts) {
     // The apex stands over the mean of the corners; by angle, the first roof
     // triangle rises at the angle (its edge's line is the apex's distance away).
     const std::size_t n = fp.pts.size();
@@ -1014,9 +1222,68 @@ std::vector<Face> pyramid_roof(const CleanFootprint& fp, const RoofParams& param
     }
     const vec3 apex(c, height);
     std::vector<Face> faces;
+    if (holes.empty()) {
+        for (std::size_t i = 0; i < n; ++i) {
+            faces.push_back(make_face({vec3(fp.pts[i], 0.0), vec3(fp.pts[(i + 1) % n], 0.0), apex}));
+            if (parts) parts->push_back(RoofPart::Plane);
+        }
+        return faces;
+    }
+    std::vector<Polygon> cut;
+    for (const auto& h : holes) cut.push_back(Polygon{std::vector<vec2>(h.rbegin(), h.rend()), {}});
+    // The height of the whole roof above a point: the triangle it lies under.
+    auto z_on = [&](const vec2& a, const vec2& b, const vec2& q) {
+        const EdgeLine l = edge_lines({a, b, c})[0];
+        const double dc = offset_of(l, c);
+        return std::abs(dc) > 0.0 ? height * offset_of(l, q) / dc : 0.0;
+    };
     for (std::size_t i = 0; i < n; ++i) {
-        faces.push_back(make_face({vec3(fp.pts[i], 0.0), vec3(fp.pts[(i + 1) % n], 0.0), apex}));
-        if (parts) parts->push_back(RoofPart::Plane);
+        const vec2 a = fp.pts[i], b = fp.pts[(i + 1) % n];
+        for (const Polygon& piece : boolean({Polygon{{a, b, c}, {}}}, cut, BoolOp::Difference)) {
+            Face f;
+            for (const vec2& q : piece.outer) f.outer.push_back(vec3(q, z_on(a, b, q)));
+            for (const auto& h : piece.holes) {
+                f.holes.emplace_back();
+                for (const vec2& q : h) f.holes.back().push_back(vec3(q, z_on(a, b, q)));
+            }
+            faces.push_back(std::move(f));
+            if (parts) parts->push_back(RoofPart::Plane);
+        }
+    }
+    // Inner walls: per hole edge, per roof triangle it passes under.
+    auto z_at = [&](const vec2& q) {
+        // The roof height over q: the lowest of the triangles' planes (the
+        // pyramid over a convex footprint is the lower envelope of its planes).
+        double z = kInf;
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec2 a = fp.pts[i], b = fp.pts[(i + 1) % n];
+            if (cross2(b - a, c - a) <= 0.0) continue;
+            if (cross2(c - b, q - b) >= -fp.eps && cross2(a - c, q - c) >= -fp.eps) z = std::min(z, z_on(a, b, q));
+        }
+        return std::isfinite(z) ? z : 0.0;
+    };
+    for (const auto& h : holes) {
+        for (std::size_t k = 0; k < h.size(); ++k) {
+            const vec2 a = h[k], b = h[(k + 1) % h.size()];
+            // Split the edge where it crosses the lines from the apex to the corners.
+            std::vector<double> cuts{0.0, 1.0};
+            for (const vec2& p : fp.pts) {
+                const double den = cross2(b - a, p - c);
+                if (std::abs(den) <= kParallel) continue;
+                const double s = cross2(c - a, p - c) / den;
+                if (s > 1e-9 && s < 1.0 - 1e-9) cuts.push_back(s);
+            }
+            std::sort(cuts.begin(), cuts.end());
+            std::vector<vec3> top;
+            for (double s : cuts) top.push_back(vec3(a + (b - a) * s, 0.0));
+            for (vec3& q : top) q.z = z_at(vec2(q));
+            std::vector<vec3> loop{vec3(a, 0.0), vec3(b, 0.0)};
+            for (std::size_t q = top.size(); q-- > 0;) loop.push_back(top[q]);
+            loop = without_repeats(loop, fp.eps);
+            if (loop.size() < 3) continue;
+            faces.push_back(make_face(std::move(loop)));
+            if (parts) parts->push_back(RoofPart::WallInner);
+        }
     }
     return faces;
 }
@@ -1209,10 +1476,10 @@ RoofMesh build_roof_mesh(const std::vector<vec2>& footprint, const std::vector<s
     std::vector<Face> faces;
     std::vector<RoofPart> parts;
     switch (params.kind) {
-        case RoofKind::Hip: faces = skeleton_roof(*fp, params, false, &parts); break;
-        case RoofKind::Gable: faces = skeleton_roof(*fp, params, true, &parts); break;
+        case RoofKind::Hip: faces = skeleton_roof(*fp, hs, params, false, &parts); break;
+        case RoofKind::Gable: faces = skeleton_roof(*fp, hs, params, true, &parts); break;
         case RoofKind::Shed: faces = shed_roof(footprint, *fp, hs, params, &parts); break;
-        case RoofKind::Pyramid: faces = pyramid_roof(*fp, params, &parts); break;
+        case RoofKind::Pyramid: faces = pyramid_roof(*fp, hs, params, &parts); break;
         case RoofKind::Ridge: faces = ridge_roof(*fp, hs, params, &parts); break;
     }
     if (faces.empty()) {

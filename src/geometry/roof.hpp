@@ -61,9 +61,12 @@ struct RoofMesh {
 /// The roof over `footprint` (simple, counter-clockwise seen from +z,
 /// possibly concave) with `holes` (clockwise), as build_roof makes it, and
 /// first the bottom: the footprint and its holes (as given) facing -z, each
-/// loop turned over from its first vertex (v0, vn-1, ..., v1). Shed and ridge
-/// roofs stand on the holes too (with inner walls); hip, gable and pyramid
-/// roofs cover the outer loop only. Empty when build_roof is.
+/// loop turned over from its first vertex (v0, vn-1, ..., v1). Every kind
+/// keeps the holes open: hip and gable roofs rise from the holes' edges too
+/// (the straight skeleton of the footprint with its holes); shed, ridge and
+/// pyramid roofs have the holes cut out of their planes and inner walls
+/// (RoofPart::WallInner) from the holes' edges up to the planes. Empty when
+/// build_roof is.
 RoofMesh build_roof_mesh(const std::vector<vec2>& footprint, const std::vector<std::vector<vec2>>& holes,
                          const RoofParams& params, std::string* why = nullptr);
 

@@ -167,7 +167,7 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
     PolyMesh pm;
     vec3 first_normal(0.0);
     std::string why;
-    bool some_failed = false, holes_ignored = false;
+    bool some_failed = false;
     for (const Face& face : base.faces) {
         if (face.outer.size() < 3) continue;
         const vec3 n = geometry::normal(face.outer);
@@ -204,9 +204,6 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
             rp.ridge_dir = fp[(e + 1) % fp.size()] - fp[e];
             rp.even = false;
         }
-        if (!holes.empty() && (rp.kind == geometry::RoofKind::Hip || rp.kind == geometry::RoofKind::Gable ||
-                               rp.kind == geometry::RoofKind::Pyramid))
-            holes_ignored = true;
         std::string reason;
         geometry::RoofMesh m = geometry::build_roof_mesh(fp, holes, rp, &reason);
         if (m.faces.empty()) {
@@ -234,9 +231,6 @@ bool roof(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, geometry::Roof
             edge_class.push_back(std::move(ec));
         }
     }
-    if (holes_ignored)
-        d.shared_.diags.warning(st.loc, "'" + st.name + "' on a face with holes roofs its outer outline (the holes "
-                                        "are not roofed around)");
     if (some_failed)
         d.shared_.diags.warning(st.loc, "'" + st.name + "': " + (why.empty() ? std::string("no roof made") : why) +
                                             "; no roof made" + (pm.faces.empty() ? "" : " on that face"));

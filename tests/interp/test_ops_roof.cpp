@@ -203,10 +203,12 @@ TEST(OpsRoof, LotsWithHoles) {
     Result r = run("Lot --> roofRidge(byHeight, 4) X.", {holed_lot()});
     EXPECT_EQ(r.errors, 0) << r.messages;
     EXPECT_NEAR(r.model.bounds().max.y, 4.0, 1e-5);
-    // A hip roof roofs the outline, and says so.
+    // A hip roof rises from the courtyard's edges too (test_ops_roof_holes.cpp):
+    // the ring is 3 m wide, the ridges 1.5 tan(30) up.
     Result h = run("Lot --> roofHip(30) X.", {holed_lot()});
     EXPECT_EQ(h.errors, 0);
-    EXPECT_NE(h.messages.find("the holes are not roofed around"), std::string::npos) << h.messages;
+    EXPECT_EQ(h.messages.find("warning"), std::string::npos) << h.messages;
+    EXPECT_NEAR(h.model.bounds().max.y, 1.5 * tan_deg(30), 1e-5);
 }
 
 TEST(OpsRoof, EveryFaceOfTheShapeGetsARoof) {
