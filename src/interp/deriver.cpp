@@ -455,6 +455,10 @@ bool Deriver::run_seq(const Seq& seq, Shape& cur, const Frame& f, int depth) {
 }
 
 void Deriver::emit_leaf(const Shape& s, const SourceLoc& at) {
+    if (capture_) {  // inside modify: the shape goes back into the modified geometry
+        capture_->push_back(s);
+        return;
+    }
     LeafOut leaf;
     leaf.symbol = s.symbol;
     leaf.tags = s.tags;

@@ -329,6 +329,9 @@ public:
     std::uint32_t current_rule_ = 0;  ///< for diagnostics
     int call_depth_ = 0;
     bool aborted_ = false;
+    /// While modify runs a component's operations: the leaves they end in are
+    /// collected here (for the recomposition) instead of going to the model.
+    std::vector<Shape>* capture_ = nullptr;
     std::uint64_t eval_steps_ = 0;     ///< expression nodes evaluated for this lot
     std::uintptr_t stack_floor_ = 0;   ///< frames below this address are refused (0: unknown)
     std::size_t stack_bytes_ = 0;      ///< size of the thread's stack (for messages)

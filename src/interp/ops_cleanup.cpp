@@ -1,5 +1,5 @@
 // Geometry clean-up and reshaping: convexify, deleteHoles, cleanupGeometry,
-// rectify, reduceGeometry, resetGeometry, and modify (not supported yet).
+// rectify, reduceGeometry and resetGeometry (modify is with comp, in ops_comp.cpp).
 #include "interp/ops.hpp"
 
 #include "geometry/cleanup.hpp"
@@ -134,10 +134,5 @@ bool ops::reset_geometry(Deriver& d, const Stmt&, Shape& cur, const Frame&, int)
     cur.trim_face = -1;
     return false;
 }
-
-// The resolver's row says, at every use, that modify is not supported
-// (recomposing edited components into the shape is not implemented): the
-// shape is kept as it is.
-bool ops::modify(Deriver&, const Stmt&, Shape&, const Frame&, int) { return false; }
 
 }  // namespace proclod::interp

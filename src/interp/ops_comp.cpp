@@ -1016,4 +1016,340 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
     return true;
 }
 
+// ---- modify: comp with the edited components recomposed into the shape ------
+//
+// modify(f | e | fe | v | fv [, noAlign]) { selector operator operations | ... }
+// runs each selected component's operations as comp does, but the shapes
+// they end in (their leaves; a part without a successor ends in the
+// component itself) go back into the current shape's geometry instead of
+// the model, and the shape keeps its place in the tree (no successors).
+// The recomposition, as the reference describes it:
+//  - a component that comes back as one shape with the same vertices (the
+//    same loops, e.g. moved, scaled or rotated) moves its vertices, and
+//    every face sharing them follows (modify(f) { top: s('0.5, '0.5, '0.5) X. }
+//    slants the facades; modify(e) { ridge: t(0, 2, 0) X. } moves a ridge
+//    with the roof planes at it). e and v move the welded vertex in every
+//    face; fe and fv only in the component's own face. A vertex moved by
+//    several components goes to the mean of their positions.
+//  - an edge that comes back in several pieces (split along it) puts the
+//    pieces' inner points into the faces that use it;
+//  - a face that comes back otherwise (split, extruded, several shapes) is
+//    replaced by the faces of what came back; deleted (NIL), it is removed.
+//    An edge or vertex that is deleted stays where it was.
+// Then the scope is fitted to the new geometry, orientation kept. The
+// untouched faces keep their tags, edge classes and texture coordinates;
+// moved faces keep theirs too (vertex for vertex). Materials the operations
+// set stay with the component's shape and are not recomposed.
+namespace {
+
+struct Recomposition {
+    const Ctx& c;
+    std::vector<Shape> results;  ///< per component
+    struct Mover {
+        vec3 sum{0.0};
+        int n = 0;
+    };
+    std::unordered_map<int, Mover> moved;                    ///< welded vertex -> its new place (e, v, and faces)
+    std::unordered_map<std::uint64_t, Mover> moved_in_face;  ///< (face, vertex) -> its new place (fe, fv)
+    /// Edge id (e) or (face, edge id) key (fe) -> the points inside the edge from its a to its b.
+    std::unordered_map<std::uint64_t, std::pair<int, std::vector<vec3>>> inserts;
+    std::vector<char> replaced;                  ///< per face
+    std::vector<std::vector<Face>> replacement;  ///< per face
+    std::vector<std::vector<std::vector<std::string>>> replacement_tags;
+};
+
+std::uint64_t face_key(int face, int id) { return (std::uint64_t(std::uint32_t(face)) << 32) | std::uint32_t(id); }
+
+void move_vertex(Recomposition& r, int face, int v, const vec3& p) {
+    Recomposition::Mover& m = face < 0 ? r.moved[v] : r.moved_in_face[face_key(face, v)];
+    m.sum += p;
+    ++m.n;
+}
+
+/// The points of the shapes that came back, in the split shape's scope frame.
+std::vector<std::vector<vec3>> result_points(const Shape& cur, const std::vector<Shape>& got) {
+    const mat3 inv = glm::transpose(cur.rot);
+    std::vector<std::vector<vec3>> out;
+    for (const Shape& s : got) {
+        if (!s.geom || s.geom->empty()) {
+            // A piece of an edge that split made keeps no geometry: its
+            // scope's x is the piece.
+            out.push_back({inv * (s.origin - cur.origin), inv * (s.origin + s.rot[0] * s.size.x - cur.origin)});
+            continue;
+        }
+        const PolyMesh pm = geometry_faces(*s.geom);
+        for (const Face& fc : pm.faces) {
+            out.emplace_back();
+            for (const vec3& v : fc.outer) out.back().push_back(inv * (s.origin + s.rot * v - cur.origin));
+        }
+    }
+    return out;
+}
+
+/// Faces of the shapes that came back, in the split shape's scope frame (with their tags).
+void result_faces(const Shape& cur, const std::vector<Shape>& got, std::vector<Face>& faces,
+                  std::vector<std::vector<std::string>>& tags) {
+    const mat3 inv = glm::transpose(cur.rot);
+    auto map = [&](const Shape& s, std::vector<vec3>& loop) {
+        for (vec3& v : loop) v = inv * (s.origin + s.rot * v - cur.origin);
+    };
+    for (const Shape& s : got) {
+        if (!s.geom || s.geom->empty()) continue;
+        PolyMesh pm = geometry_faces(*s.geom);
+        for (std::size_t k = 0; k < pm.faces.size(); ++k) {
+            Face fc = std::move(pm.faces[k]);
+            if (fc.outer.size() < 3) continue;
+            map(s, fc.outer);
+            for (auto& h : fc.holes) map(s, h);
+            faces.push_back(std::move(fc));
+            tags.push_back(k < s.geom->face_tags().size() ? s.geom->face_tags()[k] : std::vector<std::string>{});
+        }
+    }
+}
+
+/// Records what component `i` (its shapes `got`) does to the geometry.
+void recompose_component(Recomposition& r, std::size_t i, const std::vector<Shape>& got, bool deleted) {
+    const Ctx& c = r.c;
+    const Component& k = c.comps[i];
+    const Topology& t = *c.topo;
+    const bool per_face = c.kind == Kind::FaceEdges || c.kind == Kind::FaceVertices;
+    const int face = per_face ? k.faces[0] : -1;
+    if (c.kind == Kind::Faces) {
+        const std::size_t fi = std::size_t(k.faces[0]);
+        const Face& orig = c.pm.faces[fi];
+        // One shape with one face of the same loops: its vertices move.
+        if (got.size() == 1 && got[0].geom && !got[0].geom->asset && got[0].geom->poly.faces.size() == 1) {
+            const Face& g0 = got[0].geom->poly.faces[0];
+            bool same = g0.outer.size() == orig.outer.size() && g0.holes.size() == orig.holes.size();
+            for (std::size_t h = 0; same && h < orig.holes.size(); ++h) same = g0.holes[h].size() == orig.holes[h].size();
+            if (same) {
+                const mat3 inv = glm::transpose(c.cur.rot);
+                const Shape& s = got[0];
+                for (std::size_t li = 0; li < t.loops[fi].size(); ++li) {
+                    const std::vector<vec3>& loop = li == 0 ? g0.outer : g0.holes[li - 1];
+                    for (std::size_t q = 0; q < loop.size(); ++q)
+                        move_vertex(r, -1, t.loops[fi][li][q], inv * (s.origin + s.rot * loop[q] - c.cur.origin));
+                }
+                return;
+            }
+        }
+        r.replaced[fi] = 1;
+        if (!deleted) result_faces(c.cur, got, r.replacement[fi], r.replacement_tags[fi]);
+        return;
+    }
+    if (deleted) return;
+    const std::vector<std::vector<vec3>> pts = result_points(c.cur, got);
+    if (c.kind == Kind::Vertices || c.kind == Kind::FaceVertices) {
+        if (!pts.empty() && !pts[0].empty()) move_vertex(r, face, k.vert, pts[0][0]);
+        return;
+    }
+    // Edges: the pieces that came back, end to end, from the edge's a to its b.
+    std::vector<vec3> chain;
+    const double eps = 1e-9 * (1.0 + glm::length(c.cur.size));
+    for (const auto& piece : pts)
+        for (const vec3& p : piece)
+            if (chain.empty() || glm::distance(chain.back(), p) > eps) chain.push_back(p);
+    if (chain.size() < 2 || k.verts.size() != 2) {
+        if (chain.size() == 1 && k.verts.size() == 2) {  // collapsed to a point
+            move_vertex(r, face, k.verts[0], chain[0]);
+            move_vertex(r, face, k.verts[1], chain[0]);
+        }
+        return;
+    }
+    move_vertex(r, face, k.verts[0], chain.front());
+    move_vertex(r, face, k.verts[1], chain.back());
+    if (chain.size() > 2)
+        r.inserts[per_face ? face_key(face, k.edge) : std::uint64_t(std::uint32_t(k.edge))] = {
+            k.verts[0], std::vector<vec3>(chain.begin() + 1, chain.end() - 1)};
+}
+
+/// The recomposed geometry.
+GeometryPtr recomposed(Recomposition& r) {
+    const Ctx& c = r.c;
+    const Geometry& g = c.g;
+    const bool topo = c.topo.has_value();
+    PolyMesh out;
+    std::vector<std::vector<std::string>> tags;
+    std::vector<std::vector<EdgeClass>> classes;
+    const bool has_tags = !g.face_tags().empty(), has_classes = !g.edge_class().empty();
+    bool any_tags = has_tags;
+    auto place = [&](std::size_t fi, int v, const vec3& p) {
+        if (auto it = r.moved_in_face.find(face_key(int(fi), v)); it != r.moved_in_face.end())
+            return it->second.sum / double(it->second.n);
+        if (auto it = r.moved.find(v); it != r.moved.end()) return it->second.sum / double(it->second.n);
+        return p;
+    };
+    for (std::size_t fi = 0; fi < c.pm.faces.size(); ++fi) {
+        const Face& orig = c.pm.faces[fi];
+        if (!r.replaced.empty() && r.replaced[fi]) {
+            for (std::size_t q = 0; q < r.replacement[fi].size(); ++q) {
+                out.faces.push_back(std::move(r.replacement[fi][q]));
+                tags.push_back(std::move(r.replacement_tags[fi][q]));
+                any_tags = any_tags || !tags.back().empty();
+                classes.emplace_back();
+            }
+            continue;
+        }
+        Face nf = orig;
+        std::vector<EdgeClass> ec = has_classes && fi < g.edge_class().size() ? g.edge_class()[fi] : std::vector<EdgeClass>{};
+        if (topo) {
+            bool grew = false;
+            std::vector<EdgeClass> nec;
+            std::size_t ei = 0;  // edge index over the loops, for the classes
+            for (std::size_t li = 0; li < c.topo->loops[fi].size(); ++li) {
+                const std::vector<vec3>& src = li == 0 ? orig.outer : orig.holes[li - 1];
+                const std::vector<int>& ids = c.topo->loops[fi][li];
+                std::vector<vec3> loop;
+                for (std::size_t q = 0; q < ids.size(); ++q, ++ei) {
+                    loop.push_back(place(fi, ids[q], src[q]));
+                    const EdgeClass cls = ei < ec.size() ? ec[ei] : EdgeClass::None;
+                    nec.push_back(cls);
+                    const int e = c.topo->loop_edges[fi][li][q];
+                    if (e < 0 || r.inserts.empty()) continue;
+                    const auto it = r.inserts.find(c.kind == Kind::FaceEdges ? face_key(int(fi), e)
+                                                                             : std::uint64_t(std::uint32_t(e)));
+                    if (it == r.inserts.end()) continue;
+                    const std::vector<vec3>& mid = it->second.second;
+                    if (ids[q] == it->second.first) loop.insert(loop.end(), mid.begin(), mid.end());
+                    else loop.insert(loop.end(), mid.rbegin(), mid.rend());
+                    nec.insert(nec.end(), mid.size(), cls);
+                    grew = true;
+                }
+                (li == 0 ? nf.outer : nf.holes[li - 1]) = std::move(loop);
+            }
+            if (grew) {
+                nf.uvs.clear();  // new vertices: no coordinates for them
+                ec = std::move(nec);
+            }
+        }
+        out.faces.push_back(std::move(nf));
+        tags.push_back(has_tags && fi < g.face_tags().size() ? g.face_tags()[fi] : std::vector<std::string>{});
+        classes.push_back(std::move(ec));
+    }
+    auto ng = std::make_shared<Geometry>();
+    ng->poly = std::move(out);
+    if (any_tags) ng->edit_labels().face_tags = std::move(tags);
+    if (has_classes) ng->edit_labels().edge_class = std::move(classes);
+    return ng;
+}
+
+}  // namespace
+
+bool ops::modify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
+    const std::string mode = d.eval(*st.args[0], cur, f).as_string();
+    const std::optional<Kind> kind = kind_of(mode);
+    if (!kind || *kind == Kind::Groups || *kind == Kind::Materials || *kind == Kind::Holes) {
+        d.shared_.diags.error(st.args[0]->loc, "modify: unknown component '" + mode +
+                                                   "' (f, e, fe, v or fv); nothing modified");
+        return false;
+    }
+    bool align = true;
+    if (st.args.size() > 1) {
+        const std::string a = d.eval(*st.args[1], cur, f).as_string();
+        if (a == "noAlign") align = false;
+        else if (a != "zUp") {
+            d.shared_.diags.error(st.args[1]->loc, "modify: unknown scope alignment '" + a + "' (zUp or noAlign)");
+            return false;
+        }
+    }
+    if (!cur.geom || cur.geom->empty()) return false;
+    const GeometryPtr keep = cur.geom;
+    PolyMesh asset_faces;
+    if (keep->asset) asset_faces = geometry_faces(*keep);
+    const PolyMesh& faces = keep->asset ? asset_faces : keep->poly;
+    Ctx c(d, st, cur, f, *kind, *keep, faces);
+    c.align = align;
+    c.to_object = glm::transpose(d.initial_.rot);
+    make_components(c);
+    c.topology();  // the recomposition welds through it
+    const std::size_t n = c.comps.size();
+    std::vector<Sel> sels;
+    bool streets = false, borders = false;
+    for (const Part& p : st.parts) {
+        sels.push_back(prepare(c, p));
+        streets |= p.key && mentions_street(*p.key);
+        borders |= p.key && mentions_border(*p.key);
+    }
+    if (streets) c.streets = street_normals(d.lot_);
+    if (borders && c.kind == Kind::Faces) classify_face_borders(c);
+    // The selection is comp's: exclusive, left to right.
+    std::vector<int> owner(n, -1);
+    for (std::size_t i = 0; i < n && !d.aborted_; ++i) {
+        if (c.kind == Kind::Faces && c.comps[i].normal == vec3(0.0)) continue;
+        Selecting s{c, i, std::nullopt};
+        for (std::size_t j = 0; j < sels.size(); ++j) {
+            bool m = false;
+            switch (sels[j].how) {
+            case Sel::All: m = true; break;
+            case Sel::Index: m = (long long)i == sels[j].index; break;
+            case Sel::Keyword: m = keyword_matches(c, i, sels[j].word); break;
+            case Sel::Never: m = false; break;
+            case Sel::Test: m = top_test(s, *sels[j].key); break;
+            }
+            if (m) {
+                owner[i] = int(j);
+                break;
+            }
+        }
+    }
+    Recomposition r{c, {}, {}, {}, {}, std::vector<char>(faces.faces.size(), 0),
+                    std::vector<std::vector<Face>>(faces.faces.size()),
+                    std::vector<std::vector<std::vector<std::string>>>(faces.faces.size())};
+    bool changed = false;
+    for (std::size_t j = 0; j < st.parts.size() && !d.aborted_; ++j) {
+        const Part& part = st.parts[j];
+        std::vector<std::size_t> mine;
+        for (std::size_t i = 0; i < n; ++i)
+            if (owner[i] == int(j)) mine.push_back(i);
+        if (mine.empty()) continue;
+        auto run = [&](const std::vector<std::size_t>& which, int idx, int tot) {
+            Shape ch = d.child_of(cur);
+            fill_component(c, which, ch);
+            ch.comp_index = idx;
+            ch.comp_total = tot;
+            ch.comp_sel = sels[j].text;
+            ch.trim_source.reset();
+            ch.trim_face = -1;
+            std::vector<Shape> got;
+            std::vector<Shape>* const saved = d.capture_;
+            d.capture_ = &got;
+            bool produced = true;
+            if (d.shape_finite(ch, st.loc, st.name, "makes")) produced = d.run_seq(part.seq, ch, f, depth);
+            d.capture_ = saved;
+            if (d.aborted_) return;
+            if (!produced) got.push_back(std::move(ch));  // the part ended in the component itself
+            changed = true;
+            if (which.size() == 1) {
+                recompose_component(r, which[0], got, got.empty());
+                return;
+            }
+            // '=' and '=:': the components went as one shape; faces are
+            // replaced by what came back (the first takes it all), edges and
+            // vertices are moved only when each came back alone.
+            for (std::size_t q = 0; q < which.size(); ++q) {
+                if (c.kind == Kind::Faces) {
+                    r.replaced[std::size_t(c.comps[which[q]].faces[0])] = 1;
+                    if (q == 0 && !got.empty())
+                        result_faces(cur, got, r.replacement[std::size_t(c.comps[which[0]].faces[0])],
+                                     r.replacement_tags[std::size_t(c.comps[which[0]].faces[0])]);
+                }
+            }
+        };
+        if (part.connect) {
+            const auto sets = connect_sets(c, mine);
+            for (std::size_t q = 0; q < sets.size() && !d.aborted_; ++q) run(sets[q], int(q), int(sets.size()));
+        } else if (part.merge) {
+            run(mine, 0, 1);
+        } else {
+            for (std::size_t q = 0; q < mine.size() && !d.aborted_; ++q) run({mine[q]}, int(q), int(mine.size()));
+        }
+    }
+    if (!changed || d.aborted_) return false;
+    cur.geom = recomposed(r);
+    cur.trim_source.reset();
+    cur.trim_face = -1;
+    fit_scope_to_geometry(cur);
+    return false;
+}
+
 }  // namespace proclod::interp
