@@ -368,9 +368,16 @@ bool load_obj_text(const std::string& path, const std::string& text, TriMesh& ou
     std::map<std::tuple<int, int, int>, std::uint32_t> remap;
     out = TriMesh{};
     std::vector<int> face_material;
+    std::map<std::string, std::uint32_t> group_of;  // tinyobjloader starts a shape at every g and o line
+    if (options.groups) *options.groups = {};
     for (const tinyobj::shape_t& sh : shapes) {
         for (std::size_t f = 0; f < sh.mesh.indices.size() / 3; ++f)
             face_material.push_back(f < sh.mesh.material_ids.size() ? sh.mesh.material_ids[f] : -1);
+        if (options.groups && !sh.mesh.indices.empty()) {
+            const auto [g, fresh] = group_of.emplace(sh.name, std::uint32_t(options.groups->names.size()));
+            if (fresh) options.groups->names.push_back(sh.name);
+            options.groups->of_triangle.insert(options.groups->of_triangle.end(), sh.mesh.indices.size() / 3, g->second);
+        }
         for (const tinyobj::index_t& ix : sh.mesh.indices) {
             // Every index a face gives must name an element of the file
             // (tinyobjloader only warns, with the line: that is the message).
@@ -499,9 +506,17 @@ bool load_gltf_asset(const std::string& path, TriMesh& out, std::vector<AssetPar
         for (std::uint32_t i : m.indices) dst.indices.push_back(base + i);
     };
     std::map<int, std::size_t> part_of;  // Model material (-1: none) -> part
+    std::map<std::string, std::uint32_t> group_of;  // a node's name (else its mesh's) -> group
+    if (options.groups) *options.groups = {};
     for (const Leaf& leaf : model.leaves) {
         if (leaf.mesh < 0) continue;
         const TriMesh& src = model.meshes[std::size_t(leaf.mesh)];
+        if (options.groups) {
+            const std::string& name = leaf.rule < model.names.size() ? model.names[leaf.rule] : std::string();
+            const auto [g, fresh] = group_of.emplace(name, std::uint32_t(options.groups->names.size()));
+            if (fresh) options.groups->names.push_back(name);
+            options.groups->of_triangle.insert(options.groups->of_triangle.end(), src.indices.size() / 3, g->second);
+        }
         const glm::dmat4 xf(leaf.transform);
         const glm::dmat3 linear(xf);
         const double det = glm::determinant(linear);
@@ -600,6 +615,7 @@ std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLo
         options.max_vertices = max_vertices_;
         options.allowed_roots = allowed_;
         options.files_read = &asset->files;
+        options.groups = &asset->groups;
         std::string text;
         AssetError why;
         std::uint64_t size = 0;

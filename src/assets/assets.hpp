@@ -23,12 +23,21 @@ struct AssetPart {
     bool has_material = false;  ///< false: the inserting shape's material applies
 };
 
+/// The groups of an asset: OBJ `g` and `o` names, glTF node names (else
+/// their meshes'), in first-use order (faces before any name are group ""),
+/// and the group of every triangle of the asset's mesh.
+struct AssetGroups {
+    std::vector<std::string> names;
+    std::vector<std::uint32_t> of_triangle;
+};
+
 struct Asset {
     std::string path;        ///< resolved file path (or "builtin:...")
     TriMesh mesh;            ///< all triangles with normals (computed when missing)
     /// The same triangles split by material, in first-use order; one part
     /// without material when the file names none.
     std::vector<AssetPart> parts;
+    AssetGroups groups;      ///< empty for built-in assets (one group)
     Box3 bounds;             ///< of mesh positions
     std::uint64_t hash = 0;  ///< content hash of the file (FNV-1a 64)
     /// Every file read to make the asset: the file itself, then the material
@@ -47,6 +56,8 @@ struct AssetReadOptions {
     /// When set, every file the asset names that is read (material libraries,
     /// external buffers and images) is appended here.
     std::vector<std::string>* files_read = nullptr;
+    /// When set, the asset's groups (see AssetGroups) are written here.
+    AssetGroups* groups = nullptr;
 };
 
 /// Why an asset could not be read.

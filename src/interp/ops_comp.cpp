@@ -360,11 +360,17 @@ void make_components(Ctx& c) {
         break;
     case Kind::Groups:
     case Kind::Materials: {
-        // Rule geometry is one group of one material; an asset's material
-        // parts are its materials and its groups (OBJ groups are not kept
-        // apart from materials when assets are read).
+        // Rule geometry is one group of one material. An inserted asset's
+        // groups are its OBJ g / o groups or glTF nodes (AssetGroups), each
+        // its triangles in the asset's order, groups in first-use order; its
+        // materials are its material parts.
         std::vector<std::vector<Face>> sets;
-        if (c.g.asset && c.g.asset->parts.size() > 1) {
+        const AssetGroups* groups = c.g.asset ? &c.g.asset->groups : nullptr;
+        if (c.kind == Kind::Groups && groups && groups->names.size() > 1 &&
+            groups->of_triangle.size() == pm.faces.size()) {
+            sets.resize(groups->names.size());
+            for (std::size_t i = 0; i < nf; ++i) sets[groups->of_triangle[i]].push_back(pm.faces[i]);
+        } else if (c.g.asset && c.g.asset->parts.size() > 1) {
             for (const AssetPart& part : c.g.asset->parts) {
                 std::vector<Face> fs;
                 const TriMesh& t = part.mesh;
