@@ -101,6 +101,15 @@ static Geometry transformed(const Geometry& g, const mat4& m) {
         out.lod = g.lod;  // a moved InsertLoD product still has its level picked per frame
         return out;
     }
+    if (g.labels && !g.labels->edge_normal.empty()) {
+        // Edge directions turn with the geometry (normals: the inverse transpose).
+        const mat3 nm = glm::transpose(glm::inverse(mat3(m)));
+        auto& en = out.edit_labels().edge_normal;
+        for (vec3& v : en) {
+            const vec3 t = nm * v;
+            v = glm::length(t) > 0.0 ? glm::normalize(t) : v;
+        }
+    }
     out.poly.faces.reserve(g.poly.faces.size());
     for (const Face& f : g.poly.faces) {
         Face nf;

@@ -90,6 +90,12 @@ struct Geometry {
         /// the roofs for comp(e)'s eave/hip/valley/ridge selectors; empty:
         /// comp classifies the edges geometrically.
         std::vector<std::vector<EdgeClass>> edge_class;
+        /// Per face: for an edge (a face of 2 points) that comp(e) or
+        /// comp(fe) made, the direction extrude takes it along by default,
+        /// unit, in the scope frame (comp(e): the mean of its faces'
+        /// normals; comp(fe): out of its face, in the face's plane); empty:
+        /// none (transforms turn them with the geometry).
+        std::vector<vec3> edge_normal;
     };
     /// Null (most geometry: no labels, no cost) or the faces' labels.
     std::shared_ptr<const Labels> labels;

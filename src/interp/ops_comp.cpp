@@ -780,6 +780,12 @@ void fill_component(Ctx& c, const std::vector<std::size_t>& which, Shape& out) {
             own.resize(pm.faces.size());
             own.back() = std::move(tags);
         }
+        if (c.kind == Kind::Edges || c.kind == Kind::FaceEdges) {
+            // The edge's default extrusion direction (extrude of edges).
+            auto& en = g->edit_labels().edge_normal;
+            en.resize(pm.faces.size(), vec3(0.0));
+            en.back() = k.normal;
+        }
         if (face_kind && c.kind == Kind::Faces && !c.g.edge_class().empty() && std::size_t(k.faces[0]) < c.g.edge_class().size()) {
             auto& own = g->edit_labels().edge_class;
             own.resize(pm.faces.size());

@@ -41,10 +41,8 @@ constexpr std::string_view kSetbackNote =
     "(not per edge), and no setback.* component tags are made";
 
 constexpr OpInfo kOps[] = {
-    partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
-            "an edge shape (made by comp(e) or comp(fe)) is not extruded"),
-    partial({"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
-            "comp(g) splits an asset by its materials (its OBJ groups are not kept apart when it is read)"),
+    {"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
+    {"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
     {"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
     partial({"i", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
     partial({"insert", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
@@ -108,10 +106,7 @@ constexpr OpInfo kOps[] = {
     {"print", Op::Print, 1, 1, false, ""},
     {"reverseNormals", Op::ReverseNormals, 0, 0, false, ""},
     {"footprint", Op::Footprint, 0, 0, false, ""},
-    partial({"envelope", Op::Envelope, 4, 10, false, "normal world.up"},
-            "street.front/back/left/right sides are told apart by the scope's object directions (streetWidth "
-            "is not read), and each slope cuts along its edge's whole line (on a concave face it may cut a "
-            "wing it does not face)"),
+    {"envelope", Op::Envelope, 4, 10, false, "normal world.up"},
     {"Focus", Op::Focus, 2, 2, false, ""},
     {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false, ""},
     {"InsertLoD", Op::InsertLoD, 1, 4, false, kInsertKeywords},
