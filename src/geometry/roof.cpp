@@ -325,7 +325,7 @@ private:
     Step push_regrouped(Group loops, double t);
     Step push_rest(const Group& g, std::size_t drop, double t);
 
-    Step restructure(const Group& g, double t);
+    Step restructure(Group& g, double t);
     void collapse(const Cycle& c, const std::vector<vec2>& pts, double t);
     Step merge_runs(const Cycle& c, const std::vector<vec2>& pts, double t, Cycle& merged);
     Step split_at_vertex(const Group& g, const std::vector<std::vector<vec2>>& pts, double t);
@@ -346,7 +346,21 @@ private:
     std::vector<Vertex> verts_;
     std::vector<std::vector<Segment>> segments_;
     std::vector<Work> work_;
+    /// The cycles' positions at an event time (restructure, next_event): one
+    /// buffer reused, so a step allocates nothing for them once warm.
+    mutable std::vector<std::vector<vec2>> pts_buf_;
+    const std::vector<std::vector<vec2>>& positions_of(const Group& g, double t) const;
 };
+
+const std::vector<std::vector<vec2>>& Wavefront::positions_of(const Group& g, double t) const {
+    if (pts_buf_.size() < g.size()) pts_buf_.resize(g.size());
+    for (std::size_t l = 0; l < g.size(); ++l) {
+        std::vector<vec2>& p = pts_buf_[l];
+        p.clear();
+        for (int v : g[l]) p.push_back(position(v, t));
+    }
+    return pts_buf_;
+}
 
 // Appends count elements of the cyclic sequence c, starting at index first.
 void append_cyclic(std::vector<int>& out, const std::vector<int>& c, std::size_t first, std::size_t count) {
@@ -485,10 +499,9 @@ Wavefront::Step Wavefront::push_rest(const Group& g, std::size_t drop, double t)
     return rest.empty() ? Step::Changed : push_regrouped(std::move(rest), t);
 }
 
-Wavefront::Step Wavefront::restructure(const Group& g, double t) {
-    std::vector<std::vector<vec2>> pts;
-    pts.reserve(g.size());
-    for (const Cycle& c : g) pts.push_back(positions(c, t));
+// `g` may be moved from when the step changes it.
+Wavefront::Step Wavefront::restructure(Group& g, double t) {
+    const std::vector<std::vector<vec2>>& pts = positions_of(g, t);
     for (std::size_t l = 0; l < g.size(); ++l) {
         if (g[l].size() <= 2 || std::abs(signed_area(pts[l])) <= eps_ * perimeter(pts[l])) {
             collapse(g[l], pts[l], t);
@@ -501,9 +514,8 @@ Wavefront::Step Wavefront::restructure(const Group& g, double t) {
         if (s == Step::Failed) return s;
         if (s == Step::Unchanged) continue;
         if (merged.empty()) return push_rest(g, l, t);  // the whole cycle met in one point
-        Group ng = g;
-        ng[l] = std::move(merged);
-        push(std::move(ng), t);
+        g[l] = std::move(merged);
+        push(std::move(g), t);
         return Step::Changed;
     }
     if (const Step s = split_at_vertex(g, pts, t); s != Step::Unchanged) return s;
@@ -687,9 +699,7 @@ bool Wavefront::start_moving(const Group& g) {
 }
 
 double Wavefront::next_event(const Group& g, double t) const {
-    std::vector<std::vector<vec2>> pts;
-    pts.reserve(g.size());
-    for (const Cycle& c : g) pts.push_back(positions(c, t));
+    const std::vector<std::vector<vec2>>& pts = positions_of(g, t);
     double best = kInf;
     for (std::size_t l = 0; l < g.size(); ++l)
         for (std::size_t i = 0; i < g[l].size(); ++i) best = std::min(best, edge_event(g[l], pts[l], i));

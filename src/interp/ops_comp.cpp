@@ -1056,7 +1056,6 @@ namespace {
 
 struct Recomposition {
     const Ctx& c;
-    std::vector<Shape> results;  ///< per component
     struct Mover {
         vec3 sum{0.0};
         int n = 0;
@@ -1304,7 +1303,7 @@ bool ops::modify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
             }
         }
     }
-    Recomposition r{c, {}, {}, {}, {}, std::vector<char>(faces.faces.size(), 0),
+    Recomposition r{c, {}, {}, {}, std::vector<char>(faces.faces.size(), 0),
                     std::vector<std::vector<Face>>(faces.faces.size()),
                     std::vector<std::vector<std::vector<std::string>>>(faces.faces.size())};
     bool changed = false;
