@@ -1335,8 +1335,24 @@ bool ops::modify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
                 return;
             }
             // '=' and '=:': the components went as one shape; faces are
-            // replaced by what came back (the first takes it all), edges and
-            // vertices are moved only when each came back alone.
+            // replaced by what came back (the first takes it all); edges and
+            // vertices move when the shape came back with them one to one
+            // (as many edges or points, in order: moved, scaled, rotated).
+            if (c.kind != Kind::Faces) {
+                const std::vector<std::vector<vec3>> pts = result_points(cur, got);
+                if (pts.size() != which.size()) return;
+                const bool per_face = c.kind == Kind::FaceEdges || c.kind == Kind::FaceVertices;
+                for (std::size_t q = 0; q < which.size(); ++q) {
+                    const Component& k = c.comps[which[q]];
+                    if (pts[q].size() != k.verts.size()) return;
+                }
+                for (std::size_t q = 0; q < which.size(); ++q) {
+                    const Component& k = c.comps[which[q]];
+                    for (std::size_t v = 0; v < k.verts.size(); ++v)
+                        move_vertex(r, per_face ? k.faces[0] : -1, k.verts[v], pts[q][v]);
+                }
+                return;
+            }
             for (std::size_t q = 0; q < which.size(); ++q) {
                 if (c.kind == Kind::Faces) {
                     r.replaced[std::size_t(c.comps[which[q]].faces[0])] = 1;

@@ -146,3 +146,13 @@ TEST(OpsModify, WrongComponentIsAnError) {
     EXPECT_GT(r.errors, 0);
     EXPECT_NE(r.messages.find("modify: unknown component 'g'"), std::string::npos) << r.messages;
 }
+
+TEST(OpsModify, MergedEdgesMoveTogether) {
+    // modify(e) { all = t(0, 0, 2) X. }: the lot's four edges as one shape,
+    // lifted 2 m along their scope z (the face normal, up): the whole lot.
+    Result r = run("Lot --> modify(e) { all = t(0, 0, 2) X. }");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_NEAR(r.model.bounds().min.y, 2.0, 1e-6);
+    EXPECT_NEAR(r.model.bounds().max.y, 2.0, 1e-6);
+    EXPECT_NEAR(r.model.bounds().max.x - r.model.bounds().min.x, 20.0, 1e-6);
+}
