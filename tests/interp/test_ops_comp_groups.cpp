@@ -25,6 +25,9 @@ protected:
                                              "g roof\nf 4 3 7 8\n"
                                              "g walls\nf 6 5 8 7\n"
                                              "o door\nf 5 1 4 8\n";
+        // Two nodes, "left" and "right" (2 m to the right), sharing one
+        // triangle mesh: two groups.
+        std::ofstream(dir_ / "two.gltf") << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],"nodes":[{"name":"left","mesh":0},{"name":"right","mesh":0,"translation":[2,0,0]}],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAA="}],"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]})";
     }
     void TearDown() override { fs::remove_all(dir_); }
 
@@ -62,6 +65,18 @@ TEST_F(CompGroups, AnObjSplitsIntoItsGroups) {
     // Its materials: no material, one part: one component.
     auto m = run("Lot --> s(1, 1, 1) i(\"house.obj\") comp(m) { all : M. }");
     EXPECT_EQ(count(m, "M"), 1u);
+}
+
+TEST_F(CompGroups, AGltfSplitsIntoItsNodes) {
+    // Each node's triangle (0.5 m2) is a group; the second lies 2 m to the right.
+    auto r = run("Lot --> s(3, 1, 0) i(\"two.gltf\", yUp, keepSizeAndPosition) comp(g) { all : G }\n"
+                 "G --> case comp.index == 0 && abs(geometry.area - 0.5) < 1e-6 && abs(scope.tx) < 1e-6 : Left.\n"
+                 "      case comp.index == 1 && abs(geometry.area - 0.5) < 1e-6 && abs(scope.tx - 2) < 1e-6 : Right.\n"
+                 "      else : Wrong.");
+    EXPECT_EQ(r.errors, 0) << r.messages;
+    EXPECT_EQ(count(r, "Left"), 1u) << r.messages;
+    EXPECT_EQ(count(r, "Right"), 1u);
+    EXPECT_EQ(count(r, "Wrong"), 0u);
 }
 
 TEST_F(CompGroups, RuleGeometryIsOneGroup) {
