@@ -98,6 +98,12 @@ struct Geometry {
         /// the setbacks' auto-tags ("setback.front", ...); comp(e)'s
         /// isTagged and geometry.hasTags(q, edges) read them. Empty: none.
         std::vector<std::vector<std::vector<std::string>>> edge_tags;
+        /// Per face: for an edge (a face of 2 points) that comp(e) or
+        /// comp(fe) made, the direction extrude takes it along by default,
+        /// unit, in the scope frame (comp(e): the mean of its faces'
+        /// normals; comp(fe): out of its face, in the face's plane); empty:
+        /// none (transforms turn them with the geometry).
+        std::vector<vec3> edge_normal;
     };
     /// Null (most geometry: no labels, no cost) or the faces' labels.
     std::shared_ptr<const Labels> labels;
@@ -351,6 +357,9 @@ public:
     std::uint32_t current_rule_ = 0;  ///< for diagnostics
     int call_depth_ = 0;
     bool aborted_ = false;
+    /// While modify runs a component's operations: the leaves they end in are
+    /// collected here (for the recomposition) instead of going to the model.
+    std::vector<Shape>* capture_ = nullptr;
     std::uint64_t eval_steps_ = 0;     ///< expression nodes evaluated for this lot
     std::uintptr_t stack_floor_ = 0;   ///< frames below this address are refused (0: unknown)
     std::size_t stack_bytes_ = 0;      ///< size of the thread's stack (for messages)

@@ -38,10 +38,8 @@ constexpr std::string_view kInsertNote =
 constexpr std::string_view kPerimeterNote = "no setback.* edge tags are made";
 
 constexpr OpInfo kOps[] = {
-    partial({"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
-            "an edge shape (made by comp(e) or comp(fe)) is not extruded"),
-    partial({"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
-            "comp(g) splits an asset by its materials (its OBJ groups are not kept apart when it is read)"),
+    {"extrude", Op::Extrude, 1, 2, false, "world.y world.up world.up.flatTop face.normal vertex.normal"},
+    {"comp", Op::Comp, 1, 2, true, "f e v fe fv g m h faces edges vertices groups materials holes zUp noAlign"},
     {"split", Op::Split, 1, 3, true, "x y z u v adjust noAdjust unitSpace uvSpace"},
     partial({"i", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
     partial({"insert", Op::Insert, 1, 4, false, kInsertKeywords}, kInsertNote),
@@ -81,15 +79,12 @@ constexpr OpInfo kOps[] = {
     partial({"reduceGeometry", Op::ReduceGeometry, 1, 1, false, ""},
             "each polygon loop loses its vertices on its own (not edge collapses over a shared mesh)"),
     {"resetGeometry", Op::ResetGeometry, 0, 0, false, ""},
-    unsupported({"modify", Op::Modify, 1, 2, true, "f e v fe fv noAlign"},
-                "nothing is modified (its { } block is skipped and the shape kept): shape recomposition is not implemented"),
-    partial({"roofGable", Op::RoofGable, 1, 5, false, "byAngle byHeight"},
-            "on a face with holes the roof covers the outer outline (the holes are not roofed around)"),
-    partial({"roofHip", Op::RoofHip, 1, 4, false, "byAngle byHeight"},
-            "on a face with holes the roof covers the outer outline (the holes are not roofed around)"),
+    partial({"modify", Op::Modify, 1, 2, true, "f e v fe fv faces edges vertices noAlign zUp"},
+            "the materials the component operations set are not recomposed (the faces keep the shape's)"),
+    {"roofGable", Op::RoofGable, 1, 5, false, "byAngle byHeight"},
+    {"roofHip", Op::RoofHip, 1, 4, false, "byAngle byHeight"},
     {"roofShed", Op::RoofShed, 1, 3, false, "byAngle byHeight"},
-    partial({"roofPyramid", Op::RoofPyramid, 1, 2, false, "byAngle byHeight"},
-            "on a face with holes the pyramid stands on the outer outline (the holes are not roofed around)"),
+    {"roofPyramid", Op::RoofPyramid, 1, 2, false, "byAngle byHeight"},
     {"color", Op::Color, 1, 4, false, ""},
     partial({"set", Op::Set, 2, 2, false},
             "rule attributes and material.color, opacity, opacitymap, opacitymap.mode, opacitymap.cutoff, colormap, "
@@ -111,10 +106,7 @@ constexpr OpInfo kOps[] = {
     {"print", Op::Print, 1, 1, false, ""},
     {"reverseNormals", Op::ReverseNormals, 0, 0, false, ""},
     {"footprint", Op::Footprint, 0, 0, false, ""},
-    partial({"envelope", Op::Envelope, 4, 10, false, "normal world.up"},
-            "street.front/back/left/right sides are told apart by the scope's object directions (streetWidth "
-            "is not read), and each slope cuts along its edge's whole line (on a concave face it may cut a "
-            "wing it does not face)"),
+    {"envelope", Op::Envelope, 4, 10, false, "normal world.up"},
     {"Focus", Op::Focus, 2, 2, false, ""},
     {"ConditionalLoD", Op::ConditionalLoD, 0, 1, false, ""},
     {"InsertLoD", Op::InsertLoD, 1, 4, false, kInsertKeywords},
