@@ -1358,7 +1358,7 @@ bool ops::modify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
         streets |= p.key && mentions_street(*p.key);
         borders |= p.key && mentions_border(*p.key);
     }
-    if (streets) c.streets = street_normals(d.lot_);
+    if (streets) c.streets = street_frame(d.lot_);
     if (borders && c.kind == Kind::Faces) classify_face_borders(c);
     // The selection is comp's: exclusive, left to right.
     std::vector<int> owner(n, -1);

@@ -182,7 +182,9 @@ TEST(TextureMaps, MapPlacementIsKhrTextureTransform) {
     // placement alone gives none.
     ASSERT_TRUE(write_gltf(r.model, (dir / "m.glb").string(), diags));
     const json v = validate(dir / "m.glb");
-    if (!v.is_null()) EXPECT_EQ(v.value("numErrors", -1), 0) << v.dump();
+    if (!v.is_null()) {
+        EXPECT_EQ(v.value("numErrors", -1), 0) << v.dump();
+    }
     const test::Derived color = derive_in(dir, std::string(kQuad) + "texture(\"c.png\") set(material.colormap.su, 2) "
                                                                    "set(material.colormap.rw, 30) set(material.colormap.tv, -1) X.");
     ASSERT_TRUE(write_gltf(color.model, (dir / "c.glb").string(), diags));
