@@ -170,6 +170,18 @@ struct MaterialState {
     }
 };
 
+/// A colour a shape's material was given (color(), ops_material.cpp), kept
+/// so that the next shape giving the same material the same colour shares
+/// the result instead of copying it: a facade's thousand walls coloured
+/// alike hold one material, not a thousand.
+struct ColorMemo {
+    std::shared_ptr<const MaterialState> base;  ///< the material coloured (null: the default)
+    glm::dvec3 srgb{0.0};
+    float alpha = 1.0f;
+    bool sets_alpha = false;
+    std::shared_ptr<const MaterialState> result;
+};
+
 /// The texture projections of setupProjection, one per UV set: the world
 /// position -> uv map that projectUV bakes into the faces (null when that
 /// set was never set up).
@@ -360,6 +372,8 @@ public:
     /// While modify runs a component's operations: the leaves they end in are
     /// collected here (for the recomposition) instead of going to the model.
     std::vector<Shape>* capture_ = nullptr;
+    std::array<ColorMemo, 8> color_memo_{};  ///< the last colours set (ops_material.cpp)
+    std::uint8_t color_memo_next_ = 0;
     std::uint64_t eval_steps_ = 0;     ///< expression nodes evaluated for this lot
     std::uintptr_t stack_floor_ = 0;   ///< frames below this address are refused (0: unknown)
     std::size_t stack_bytes_ = 0;      ///< size of the thread's stack (for messages)

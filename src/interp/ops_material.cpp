@@ -84,6 +84,29 @@ bool set_map_transform(Deriver& d, const Stmt& st, Shape& cur, const std::string
 
 }  // namespace
 
+namespace {
+
+/// Gives the shape's material the colour `srgb` (and the opacity `alpha`
+/// when `sets_alpha`). Materials are immutable once shapes hold them, so a
+/// result is shared by every shape that colours the same material alike.
+void set_shape_color(Deriver& d, Shape& cur, const glm::dvec3& srgb, bool sets_alpha, float alpha) {
+    for (const ColorMemo& m : d.color_memo_)
+        if (m.result && m.base == cur.material && m.srgb == srgb && m.sets_alpha == sets_alpha &&
+            (!sets_alpha || m.alpha == alpha)) {
+            cur.material = m.result;
+            return;
+        }
+    ColorMemo memo{cur.material, srgb, alpha, sets_alpha, nullptr};
+    MaterialState& m = edit_material(cur);
+    m.set_color(srgb);
+    if (sets_alpha) m.mat.color.a = alpha;
+    memo.result = cur.material;
+    d.color_memo_[d.color_memo_next_] = std::move(memo);
+    d.color_memo_next_ = std::uint8_t((d.color_memo_next_ + 1) % d.color_memo_.size());
+}
+
+}  // namespace
+
 bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     glm::dvec3 rgb(1.0);
     if (st.args.size() == 1) {
@@ -93,10 +116,8 @@ bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
             d.shared_.diags.warning(st.loc, "color '" + hex + "' is not of the form \"#rrggbb\" or \"#rrggbboo\"");
             return false;
         }
-        MaterialState& m = edit_material(cur);
-        m.set_color(glm::dvec3(*parsed));
         // "#rrggbb" sets the colour only; "#rrggbboo" the opacity as well.
-        if (hex.size() == 9) m.mat.color.a = float(parsed->a);
+        set_shape_color(d, cur, glm::dvec3(*parsed), hex.size() == 9, float(parsed->a));
         return false;
     } else {
         for (std::size_t i = 0; i < 3 && i < st.args.size(); ++i)
@@ -105,9 +126,7 @@ bool ops::color(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     double alpha = 1.0;
     if (st.args.size() > 3 && !unit_value(d, st, d.eval_float(*st.args[3], cur, f), "color opacity", alpha))
         return false;
-    MaterialState& m = edit_material(cur);
-    m.set_color(rgb);
-    if (st.args.size() > 3) m.mat.color.a = float(alpha);
+    set_shape_color(d, cur, rgb, st.args.size() > 3, float(alpha));
     return false;
 }
 

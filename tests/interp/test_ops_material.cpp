@@ -127,3 +127,27 @@ TEST(MaterialOps, ResetMaterialOfTheGeometryDropsTheAssetsMaterials) {
     EXPECT_EQ(materials_of(recolored, "X")[0]->color, glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
     std::filesystem::remove_all(dir);
 }
+
+TEST(MaterialOps, AColourSharedBetweenShapesKeepsEachShapesOtherAttributes) {
+    // Shapes that colour the same material alike share the result; a shape
+    // whose material differs otherwise (its name, its opacity) keeps that.
+    Result r = run("Lot --> split(x) { 5 : set(material.name, \"a\") color(\"#ff0000\") A\n"
+                   "                 | 5 : color(\"#ff0000\") B\n"
+                   "                 | 5 : set(material.opacity, 0.5) color(\"#ff0000\") C\n"
+                   "                 | 5 : color(\"#ff000080\") D }");
+    ASSERT_EQ(r.errors, 0) << r.messages;
+    const auto a = materials_of(r, "A"), b = materials_of(r, "B"), c = materials_of(r, "C"), d = materials_of(r, "D");
+    ASSERT_EQ(a.size(), 1u);
+    ASSERT_EQ(b.size(), 1u);
+    ASSERT_EQ(c.size(), 1u);
+    ASSERT_EQ(d.size(), 1u);
+    EXPECT_EQ(a[0]->color, b[0]->color);
+    EXPECT_FLOAT_EQ(b[0]->color.a, 1.0f);
+    EXPECT_FLOAT_EQ(c[0]->color.a, 0.5f);            // color("#rrggbb") leaves the opacity alone
+    EXPECT_NEAR(d[0]->color.a, 128.0 / 255.0, 1e-6);  // "#rrggbboo" sets it
+    EXPECT_EQ(d[0]->color.r, b[0]->color.r);
+    // And many shapes coloured alike: one material in the model.
+    Result many = run("Lot --> split(x) { 1 : color(\"#336699\") W }*");
+    EXPECT_EQ(count(many, "W"), 20u);
+    EXPECT_EQ(many.model.materials.size(), 1u);
+}
