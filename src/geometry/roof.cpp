@@ -323,6 +323,10 @@ private:
     void end_vertex(int v, int node);
     void push(Group g, double t) { work_.push_back({std::move(g), t, Mode::Check}); }
     Step push_regrouped(Group loops, double t);
+    /// Cycle `la` of `g` split into `a` and `b` (an event inside one cycle).
+    Step replace_split(const Group& g, std::size_t la, Cycle a, Cycle b, double t);
+    /// Cycles `la` and `lb` of `g` joined into `joined` (an event between two).
+    Step replace_joined(const Group& g, std::size_t la, std::size_t lb, Cycle joined, double t);
     Step push_rest(const Group& g, std::size_t drop, double t);
 
     Step restructure(Group& g, double t);
@@ -568,6 +572,29 @@ Wavefront::Step Wavefront::merge_runs(const Cycle& c, const std::vector<vec2>& p
     return Step::Changed;
 }
 
+Wavefront::Step Wavefront::replace_split(const Group& g, std::size_t la, Cycle a, Cycle b, double t) {
+    if (g.size() == 1) {
+        push(Group{std::move(a)}, t);
+        push(Group{std::move(b)}, t);
+        return Step::Changed;
+    }
+    Group loops;
+    for (std::size_t l = 0; l < g.size(); ++l)
+        if (l != la) loops.push_back(g[l]);
+    loops.push_back(std::move(a));
+    loops.push_back(std::move(b));
+    return push_regrouped(std::move(loops), t);
+}
+
+Wavefront::Step Wavefront::replace_joined(const Group& g, std::size_t la, std::size_t lb, Cycle joined, double t) {
+    Group ng;
+    for (std::size_t l = 0; l < g.size(); ++l)
+        if (l != la && l != lb) ng.push_back(g[l]);
+    ng.push_back(std::move(joined));
+    push(std::move(ng), t);
+    return Step::Changed;
+}
+
 // Vertex events: a reflex vertex meets another, non-adjacent vertex. In one
 // cycle, the cycle splits into two, each with a new vertex at the meeting
 // point; between two cycles (around a hole), they join into one.
@@ -593,28 +620,13 @@ Wavefront::Step Wavefront::split_at_vertex(const Group& g, const std::vector<std
                         append_cyclic(a, c, (j + 1) % m, (i + m - j - 1) % m);
                         Cycle b{add_vertex(z_in, v_out, node, t)};
                         append_cyclic(b, c, (i + 1) % m, (j + m - i - 1) % m);
-                        if (g.size() == 1) {
-                            push(Group{std::move(a)}, t);
-                            push(Group{std::move(b)}, t);
-                            return Step::Changed;
-                        }
-                        Group loops;
-                        for (std::size_t l = 0; l < g.size(); ++l)
-                            if (l != la) loops.push_back(g[l]);
-                        loops.push_back(std::move(a));
-                        loops.push_back(std::move(b));
-                        return push_regrouped(std::move(loops), t);
+                        return replace_split(g, la, std::move(a), std::move(b), t);
                     }
                     Cycle joined{add_vertex(v_in, z_out, node, t)};
                     append_cyclic(joined, e, (j + 1) % me, me - 1);
                     joined.push_back(add_vertex(z_in, v_out, node, t));
                     append_cyclic(joined, c, (i + 1) % m, m - 1);
-                    Group ng;
-                    for (std::size_t l = 0; l < g.size(); ++l)
-                        if (l != la && l != lb) ng.push_back(g[l]);
-                    ng.push_back(std::move(joined));
-                    push(std::move(ng), t);
-                    return Step::Changed;
+                    return replace_joined(g, la, lb, std::move(joined), t);
                 }
             }
         }
@@ -648,28 +660,13 @@ Wavefront::Step Wavefront::split_at_edge(const Group& g, const std::vector<std::
                         append_cyclic(a, c, k, (i + m - j - 1) % m);
                         Cycle b{add_vertex(f, v_out, node, t)};
                         append_cyclic(b, c, (i + 1) % m, (j + m - i) % m);
-                        if (g.size() == 1) {
-                            push(Group{std::move(a)}, t);
-                            push(Group{std::move(b)}, t);
-                            return Step::Changed;
-                        }
-                        Group loops;
-                        for (std::size_t l = 0; l < g.size(); ++l)
-                            if (l != la) loops.push_back(g[l]);
-                        loops.push_back(std::move(a));
-                        loops.push_back(std::move(b));
-                        return push_regrouped(std::move(loops), t);
+                        return replace_split(g, la, std::move(a), std::move(b), t);
                     }
                     Cycle joined{add_vertex(v_in, f, node, t)};
                     append_cyclic(joined, e, k, me);
                     joined.push_back(add_vertex(f, v_out, node, t));
                     append_cyclic(joined, c, (i + 1) % m, m - 1);
-                    Group ng;
-                    for (std::size_t l = 0; l < g.size(); ++l)
-                        if (l != la && l != lb) ng.push_back(g[l]);
-                    ng.push_back(std::move(joined));
-                    push(std::move(ng), t);
-                    return Step::Changed;
+                    return replace_joined(g, la, lb, std::move(joined), t);
                 }
             }
         }

@@ -898,6 +898,30 @@ std::optional<Kind> kind_of(const std::string& m) {
     return std::nullopt;
 }
 
+/// comp's and modify's arguments: the component kind (`kinds` lists the
+/// ones `verb` takes, for the message) and the scope alignment (zUp, the
+/// default, or noAlign). Empty after an error at the argument.
+std::optional<std::pair<Kind, bool>> component_args(Deriver& d, const Stmt& st, Shape& cur, const Frame& f,
+                                                    const char* verb, const char* kinds, bool edits) {
+    const std::string mode = d.eval(*st.args[0], cur, f).as_string();
+    const std::optional<Kind> kind = kind_of(mode);
+    if (!kind || (edits && (*kind == Kind::Groups || *kind == Kind::Materials || *kind == Kind::Holes))) {
+        d.shared_.diags.error(st.args[0]->loc, std::string(verb) + ": unknown component '" + mode + "' (" + kinds +
+                                                   (edits ? "); nothing modified" : "); no components made"));
+        return std::nullopt;
+    }
+    bool align = true;
+    if (st.args.size() > 1) {
+        const std::string a = d.eval(*st.args[1], cur, f).as_string();
+        if (a == "noAlign") align = false;
+        else if (a != "zUp") {
+            d.shared_.diags.error(st.args[1]->loc, std::string(verb) + ": unknown scope alignment '" + a + "' (zUp or noAlign)");
+            return std::nullopt;
+        }
+    }
+    return std::make_pair(*kind, align);
+}
+
 }  // namespace
 
 StreetFrame street_frame(const Lot& lot) {
@@ -1002,22 +1026,10 @@ Value fns::is_tagged(Deriver&, const Expr&, Shape& s, std::span<const Value> arg
 }
 
 bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    const std::string mode = d.eval(*st.args[0], cur, f).as_string();
-    const std::optional<Kind> kind = kind_of(mode);
-    if (!kind) {
-        d.shared_.diags.error(st.args[0]->loc, "comp: unknown component '" + mode +
-                                                   "' (f, e, fe, v, fv, g, m or h); no components made");
-        return true;
-    }
-    bool align = true;
-    if (st.args.size() > 1) {
-        const std::string a = d.eval(*st.args[1], cur, f).as_string();
-        if (a == "noAlign") align = false;
-        else if (a != "zUp") {
-            d.shared_.diags.error(st.args[1]->loc, "comp: unknown scope alignment '" + a + "' (zUp or noAlign)");
-            return true;
-        }
-    }
+    const auto args = component_args(d, st, cur, f, "comp", "f, e, fe, v, fv, g, m or h", false);
+    if (!args) return true;
+    const std::optional<Kind> kind = args->first;
+    const bool align = args->second;
     if (!cur.geom || cur.geom->empty()) return true;
     const GeometryPtr keep = cur.geom;  // the split geometry stays alive while its components run
     PolyMesh asset_faces;
@@ -1324,22 +1336,10 @@ GeometryPtr recomposed(Recomposition& r) {
 }  // namespace
 
 bool ops::modify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth) {
-    const std::string mode = d.eval(*st.args[0], cur, f).as_string();
-    const std::optional<Kind> kind = kind_of(mode);
-    if (!kind || *kind == Kind::Groups || *kind == Kind::Materials || *kind == Kind::Holes) {
-        d.shared_.diags.error(st.args[0]->loc, "modify: unknown component '" + mode +
-                                                   "' (f, e, fe, v or fv); nothing modified");
-        return false;
-    }
-    bool align = true;
-    if (st.args.size() > 1) {
-        const std::string a = d.eval(*st.args[1], cur, f).as_string();
-        if (a == "noAlign") align = false;
-        else if (a != "zUp") {
-            d.shared_.diags.error(st.args[1]->loc, "modify: unknown scope alignment '" + a + "' (zUp or noAlign)");
-            return false;
-        }
-    }
+    const auto args = component_args(d, st, cur, f, "modify", "f, e, fe, v or fv", true);
+    if (!args) return false;
+    const std::optional<Kind> kind = args->first;
+    const bool align = args->second;
     if (!cur.geom || cur.geom->empty()) return false;
     const GeometryPtr keep = cur.geom;
     PolyMesh asset_faces;
