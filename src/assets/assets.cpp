@@ -589,6 +589,74 @@ std::string AssetLibrary::resolve(const std::string& path) const {
     return (fs::path(root_) / p).lexically_normal().string();
 }
 
+namespace {
+
+/// Is triangle t of `m` numerically degenerate: an edge shorter than `tol`,
+/// or twice its area below 1e-6 of its longest edge squared (a corner angle
+/// of about 1e-6 radians or less)?
+bool degenerate_triangle(const TriMesh& m, std::size_t t, double tol) {
+    const glm::dvec3 a(m.positions[m.indices[3 * t]]), b(m.positions[m.indices[3 * t + 1]]),
+        c(m.positions[m.indices[3 * t + 2]]);
+    const double ab = glm::length(b - a), bc = glm::length(c - b), ca = glm::length(a - c);
+    if (std::min({ab, bc, ca}) < tol) return true;
+    const double longest = std::max({ab, bc, ca});
+    return glm::length(glm::cross(b - a, c - a)) < 1e-6 * longest * longest;
+}
+
+/// The triangles of `m` kept by numericalCleanup, as a flag per triangle;
+/// false when every one is kept.
+bool cleanup_drops(const TriMesh& m, double tol, std::vector<char>& keep) {
+    const std::size_t n = m.indices.size() / 3;
+    keep.assign(n, 1);
+    bool any = false;
+    for (std::size_t t = 0; t < n; ++t)
+        if (degenerate_triangle(m, t, tol)) keep[t] = 0, any = true;
+    return any;
+}
+
+void keep_triangles(TriMesh& m, const std::vector<char>& keep) {
+    std::vector<std::uint32_t> idx;
+    idx.reserve(m.indices.size());
+    for (std::size_t t = 0; t < keep.size(); ++t)
+        if (keep[t]) idx.insert(idx.end(), m.indices.begin() + std::ptrdiff_t(3 * t), m.indices.begin() + std::ptrdiff_t(3 * t + 3));
+    m.indices = std::move(idx);
+}
+
+}  // namespace
+
+std::shared_ptr<const Asset> AssetLibrary::get_cleaned(const std::string& path, SourceLoc loc, Diagnostics& diags) {
+    {
+        std::lock_guard lock(mutex_);
+        auto it = cleaned_.find(path);
+        if (it != cleaned_.end()) return it->second;
+    }
+    std::shared_ptr<const Asset> raw = get(path, loc, diags);
+    std::shared_ptr<const Asset> out = raw;
+    if (raw && !raw->bounds.empty()) {
+        const double tol = 1e-6 * glm::length(glm::dvec3(raw->bounds.size()));
+        std::vector<char> keep;
+        if (cleanup_drops(raw->mesh, tol, keep)) {
+            auto a = std::make_shared<Asset>(*raw);
+            keep_triangles(a->mesh, keep);
+            if (a->groups.of_triangle.size() == keep.size()) {
+                std::vector<std::uint32_t> g;
+                for (std::size_t t = 0; t < keep.size(); ++t)
+                    if (keep[t]) g.push_back(a->groups.of_triangle[t]);
+                a->groups.of_triangle = std::move(g);
+            }
+            for (AssetPart& part : a->parts) {
+                std::vector<char> pk;
+                if (cleanup_drops(part.mesh, tol, pk)) keep_triangles(part.mesh, pk);
+            }
+            // A cleaned asset is other geometry: its levels are cached apart.
+            a->hash = fnv1a64(std::to_string(a->hash) + ":numericalCleanup");
+            out = std::move(a);
+        }
+    }
+    std::lock_guard lock(mutex_);
+    return cleaned_.emplace(path, out).first->second;
+}
+
 std::shared_ptr<const Asset> AssetLibrary::get(const std::string& path, SourceLoc loc, Diagnostics& diags) {
     {
         std::lock_guard lock(mutex_);

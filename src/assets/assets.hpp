@@ -79,6 +79,12 @@ public:
     /// The asset for `path` as written in the rules, or null when it cannot be
     /// read (reported once, as a warning, at `loc`).
     std::shared_ptr<const Asset> get(const std::string& path, SourceLoc loc, Diagnostics& diags);
+    /// The asset of get() as i()'s numericalCleanup (its default) inserts
+    /// it: triangles with an edge shorter than 1e-6 of the asset's diagonal,
+    /// or a corner angle below about 1e-6 radians, are dropped (from its mesh,
+    /// its parts and its groups alike). The very object get() returns when
+    /// nothing is dropped; cached like it.
+    std::shared_ptr<const Asset> get_cleaned(const std::string& path, SourceLoc loc, Diagnostics& diags);
 
     /// Resolves a path as written in the rules to a file path.
     std::string resolve(const std::string& path) const;
@@ -103,6 +109,7 @@ private:
     std::uint64_t max_vertices_ = AssetReadOptions{}.max_vertices;
     std::mutex mutex_;
     std::unordered_map<std::string, std::shared_ptr<const Asset>> cache_;
+    std::unordered_map<std::string, std::shared_ptr<const Asset>> cleaned_;  ///< get_cleaned's, by path
     std::unordered_map<std::string, std::string> texture_files_;  ///< texture_file, by path as written
 };
 

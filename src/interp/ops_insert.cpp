@@ -166,7 +166,7 @@ bool parse_mode(Deriver& d, const Stmt& st, const std::string& text, InsertMode&
 
 /// Places the asset at `path` in the scope (see the file comment).
 void place_asset(Deriver& d, const std::string& path, SourceLoc loc, Shape& cur, bool lod, bool z_up,
-                 InsertMode mode) {
+                 InsertMode mode, bool cleanup = true) {
     if (path.rfind("builtin:cube", 0) == 0) {
         // The builtin cube is ordinary polygon geometry (comp can split it),
         // with the primitive cube's texture coordinates.
@@ -175,7 +175,10 @@ void place_asset(Deriver& d, const std::string& path, SourceLoc loc, Shape& cur,
         place_polygons(cur, std::move(m), mode, kAssetCentred);
         return;
     }
-    auto asset = d.shared_.assets.get(path, loc, d.shared_.diags);
+    // numericalCleanup (the default) drops the asset's degenerate triangles;
+    // noCleanup inserts it as read.
+    auto asset = cleanup ? d.shared_.assets.get_cleaned(path, loc, d.shared_.diags)
+                         : d.shared_.assets.get(path, loc, d.shared_.diags);
     if (!asset) {
         cur.geom = std::make_shared<Geometry>();
         return;
@@ -304,17 +307,17 @@ void insert_call(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, bool lo
         z_up = up == "zUp";
     }
     if (st.args.size() > 2 && !parse_mode(d, st, d.eval(*st.args[2], cur, f).as_string(), mode)) return;
+    bool cleanup = true;
     if (st.args.size() > 3) {
-        // Assets are inserted as read (noCleanup); numericalCleanup (the
-        // default) is marked partial in the built-in table.
-        const std::string cleanup = d.eval(*st.args[3], cur, f).as_string();
-        if (cleanup != "numericalCleanup" && cleanup != "noCleanup") {
-            d.shared_.diags.error(st.args[3]->loc, "cleanup mode '" + cleanup + "' of '" + st.name +
+        const std::string c = d.eval(*st.args[3], cur, f).as_string();
+        if (c != "numericalCleanup" && c != "noCleanup") {
+            d.shared_.diags.error(st.args[3]->loc, "cleanup mode '" + c + "' of '" + st.name +
                                                        "' is not numericalCleanup or noCleanup");
             return;
         }
+        cleanup = c == "numericalCleanup";
     }
-    place_asset(d, path, st.loc, cur, lod, z_up, mode);
+    place_asset(d, path, st.loc, cur, lod, z_up, mode, cleanup);
 }
 
 // ---- primitives ------------------------------------------------------------------
@@ -471,7 +474,7 @@ bool ops::insert_along_uv(Deriver& d, const Stmt& st, Shape& cur, const Frame& f
         cur.geom = std::make_shared<Geometry>();
         return false;
     }
-    auto asset = d.shared_.assets.get(path, st.loc, d.shared_.diags);
+    auto asset = d.shared_.assets.get_cleaned(path, st.loc, d.shared_.diags);
     if (!asset || asset->mesh.indices.empty()) {
         cur.geom = std::make_shared<Geometry>();
         return false;

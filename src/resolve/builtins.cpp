@@ -31,9 +31,7 @@ constexpr QueryInfo unsupported(QueryInfo row, std::string_view note) {
     return marked(row, Support::Unsupported, note);
 }
 
-constexpr std::string_view kInsertNote =
-    "numericalCleanup inserts the asset as read, as noCleanup does (short edges and small angles are not cleaned "
-    "up); OBJ, glTF and GLB assets only";
+constexpr std::string_view kInsertNote = "OBJ, glTF and GLB assets only (not FBX, Collada, 3DS or the other formats CityEngine reads)";
 
 constexpr std::string_view kPerimeterNote = "no setback.* edge tags are made";
 

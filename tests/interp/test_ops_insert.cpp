@@ -114,6 +114,25 @@ TEST_F(InsertOps, AlignSizeAndPositionWithCleanupModesFitsTheScope) {
     }
 }
 
+TEST_F(InsertOps, NumericalCleanupDropsDegenerateTrianglesNoCleanupKeepsThem) {
+    // A unit quad (2 triangles), a triangle with a 1e-9 edge and a needle
+    // whose corner angle is about 1e-8 rad: numericalCleanup (the default)
+    // keeps the quad's 2 triangles, noCleanup all 4.
+    std::ofstream(dir_ / "dirty.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 1.000000001 0\nv 0.5 0.00000001 0\n"
+                                         "f 1 2 3\nf 1 3 4\nf 3 5 4\nf 1 2 6\n";
+    for (const char* rules : {"Lot --> i(\"dirty.obj\") X.", "Lot --> i(\"dirty.obj\", yUp, alignSizeAndPosition, numericalCleanup) X."}) {
+        auto r = run(rules);
+        ASSERT_EQ(r.errors, 0) << r.messages;
+        EXPECT_EQ(r.model.triangle_count(), 2u) << rules;
+    }
+    auto raw = run("Lot --> i(\"dirty.obj\", yUp, alignSizeAndPosition, noCleanup) X.");
+    ASSERT_EQ(raw.errors, 0) << raw.messages;
+    EXPECT_EQ(raw.model.triangle_count(), 4u);
+    // A clean asset is inserted as it is, with either mode.
+    auto box = run("Lot --> i(\"box.obj\") X.");
+    EXPECT_EQ(box.model.triangle_count(), 12u);
+}
+
 TEST_F(InsertOps, ZUpTurnsTheAssetMinus90DegreesAboutX) {
     // (x, y, z) -> (x, z, -y): the box spans x 1..3, y 1..1.5, z -2..-1.
     auto r = run("Lot --> i(\"box.obj\", zUp, keepSizeAndPosition) report(\"sy\", scope.sy) X.");
