@@ -922,6 +922,80 @@ std::optional<std::pair<Kind, bool>> component_args(Deriver& d, const Stmt& st, 
     return std::make_pair(*kind, align);
 }
 
+/// comp's and modify's selection: each part's selector prepared, the lot's
+/// street edges and the faces' borders found when a selector reads them,
+/// and each component's part (-1: none), exclusive, left to right: the
+/// first selector that matches takes it.
+std::vector<int> select_components(Ctx& c, const Stmt& st, std::vector<Sel>& sels) {
+    sels.clear();
+    sels.reserve(st.parts.size());
+    bool streets = false, borders = false;
+    for (const Part& p : st.parts) {
+        sels.push_back(prepare(c, p));
+        streets |= p.key && mentions_street(*p.key);
+        borders |= p.key && mentions_border(*p.key);
+    }
+    if (streets) c.streets = street_frame(c.d.lot_);
+    if (borders && (c.kind == Kind::Faces || c.kind == Kind::Holes)) classify_face_borders(c);
+    const std::size_t n = c.comps.size();
+    std::vector<int> owner(n, -1);
+    for (std::size_t i = 0; i < n && !c.d.aborted_; ++i) {
+        if (c.kind == Kind::Faces && c.comps[i].normal == vec3(0.0)) continue;  // degenerate face
+        Selecting s{c, i, std::nullopt};
+        for (std::size_t j = 0; j < sels.size(); ++j) {
+            const Sel& sel = sels[j];
+            bool m = false;
+            switch (sel.how) {
+            case Sel::All: m = true; break;
+            case Sel::Index: m = (long long)i == sel.index; break;
+            case Sel::Keyword: m = keyword_matches(c, i, sel.word); break;
+            case Sel::Never: m = false; break;
+            case Sel::Test: m = top_test(s, *sel.key); break;
+            }
+            if (m) {
+                owner[i] = int(j);
+                break;
+            }
+        }
+    }
+    return owner;
+}
+
+/// Calls `each(j, which, index, total)` for the shapes part j makes of the
+/// components it took: one per component (':'), one of them all ('='), or
+/// one per connected set ('=:'), in block order.
+template <class Each>
+void for_each_part_shape(Ctx& c, const Stmt& st, const std::vector<int>& owner, Each&& each) {
+    for (std::size_t j = 0; j < st.parts.size() && !c.d.aborted_; ++j) {
+        const Part& part = st.parts[j];
+        std::vector<std::size_t> mine;
+        for (std::size_t i = 0; i < owner.size(); ++i)
+            if (owner[i] == int(j)) mine.push_back(i);
+        if (mine.empty()) continue;
+        if (part.connect) {
+            const auto sets = connect_sets(c, mine);
+            for (std::size_t q = 0; q < sets.size() && !c.d.aborted_; ++q) each(j, sets[q], int(q), int(sets.size()));
+        } else if (part.merge) {
+            each(j, mine, 0, 1);
+        } else {
+            for (std::size_t q = 0; q < mine.size() && !c.d.aborted_; ++q) each(j, {mine[q]}, int(q), int(mine.size()));
+        }
+    }
+}
+
+/// The shape of components `which` (part j's `index`-th of `total`), as a
+/// child of the split shape, without trim planes.
+Shape component_child(Ctx& c, const std::vector<std::size_t>& which, const Sel& sel, int index, int total) {
+    Shape ch = c.d.child_of(c.cur);
+    fill_component(c, which, ch);
+    ch.comp_index = index;
+    ch.comp_total = total;
+    ch.comp_sel = sel.text;
+    ch.trim_source.reset();
+    ch.trim_face = -1;
+    return ch;
+}
+
 }  // namespace
 
 StreetFrame street_frame(const Lot& lot) {
@@ -1039,81 +1113,27 @@ bool ops::comp(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int depth
     c.align = align;
     c.to_object = glm::transpose(d.initial_.rot);
     make_components(c);
-    const std::size_t n = c.comps.size();
     std::vector<Sel> sels;
-    sels.reserve(st.parts.size());
-    bool streets = false;
-    for (const Part& p : st.parts) {
-        sels.push_back(prepare(c, p));
-        streets |= p.key && mentions_street(*p.key);
-    }
-    if (streets) c.streets = street_frame(d.lot_);
-    if (c.kind == Kind::Faces || c.kind == Kind::Holes) {
-        bool borders = false;
-        for (const Part& p : st.parts) borders |= p.key && mentions_border(*p.key);
-        if (borders) classify_face_borders(c);
-    }
-    // Exclusive, left to right: the first selector that matches takes the component.
-    std::vector<int> owner(n, -1);
-    for (std::size_t i = 0; i < n && !d.aborted_; ++i) {
-        const Component& k = c.comps[i];
-        if (c.kind == Kind::Faces && k.normal == vec3(0.0)) continue;  // degenerate face
-        Selecting s{c, i, std::nullopt};
-        for (std::size_t j = 0; j < sels.size(); ++j) {
-            const Sel& sel = sels[j];
-            bool m = false;
-            switch (sel.how) {
-            case Sel::All: m = true; break;
-            case Sel::Index: m = (long long)i == sel.index; break;
-            case Sel::Keyword: m = keyword_matches(c, i, sel.word); break;
-            case Sel::Never: m = false; break;
-            case Sel::Test: m = top_test(s, *sel.key); break;
-            }
-            if (m) {
-                owner[i] = int(j);
-                break;
-            }
-        }
-    }
+    const std::vector<int> owner = select_components(c, st, sels);
     // Trim planes come from the faces of a ':' split (only they have them).
     std::shared_ptr<const TrimSource> trims;
-    for (std::size_t j = 0; j < st.parts.size() && !d.aborted_; ++j) {
+    for_each_part_shape(c, st, owner, [&](std::size_t j, const std::vector<std::size_t>& which, int idx, int tot) {
         const Part& part = st.parts[j];
-        std::vector<std::size_t> mine;
-        for (std::size_t i = 0; i < n; ++i)
-            if (owner[i] == int(j)) mine.push_back(i);
-        if (mine.empty()) continue;
-        auto emit = [&](const std::vector<std::size_t>& which, int idx, int tot) {
-            Shape ch = d.child_of(cur);
-            fill_component(c, which, ch);
-            ch.comp_index = idx;
-            ch.comp_total = tot;
-            ch.comp_sel = sels[j].text;
-            ch.trim_source.reset();
-            ch.trim_face = -1;
-            if (c.kind == Kind::Faces && !part.merge) {
-                if (!trims) {
-                    auto t = std::make_shared<TrimSource>();
-                    t->geom = keep->asset ? make_poly(faces) : keep;
-                    t->to_world = scope_matrix(cur);
-                    t->up = cur.rot[1];
-                    t->per_face = c.align;
-                    trims = std::move(t);
-                }
-                ch.trim_source = trims;
-                ch.trim_face = int(which[0]);
+        Shape ch = component_child(c, which, sels[j], idx, tot);
+        if (c.kind == Kind::Faces && !part.merge) {
+            if (!trims) {
+                auto t = std::make_shared<TrimSource>();
+                t->geom = keep->asset ? make_poly(faces) : keep;
+                t->to_world = scope_matrix(cur);
+                t->up = cur.rot[1];
+                t->per_face = c.align;
+                trims = std::move(t);
             }
-            d.run_part(st, part.seq, ch, f, depth);
-        };
-        if (part.connect) {
-            const auto sets = connect_sets(c, mine);
-            for (std::size_t q = 0; q < sets.size() && !d.aborted_; ++q) emit(sets[q], int(q), int(sets.size()));
-        } else if (part.merge) {
-            emit(mine, 0, 1);
-        } else {
-            for (std::size_t q = 0; q < mine.size() && !d.aborted_; ++q) emit({mine[q]}, int(q), int(mine.size()));
+            ch.trim_source = trims;
+            ch.trim_face = int(which[0]);
         }
-    }
+        d.run_part(st, part.seq, ch, f, depth);
+    });
     return true;
 }
 
@@ -1350,104 +1370,53 @@ bool ops::modify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int dep
     c.to_object = glm::transpose(d.initial_.rot);
     make_components(c);
     c.topology();  // the recomposition welds through it
-    const std::size_t n = c.comps.size();
+    // The selection is comp's.
     std::vector<Sel> sels;
-    bool streets = false, borders = false;
-    for (const Part& p : st.parts) {
-        sels.push_back(prepare(c, p));
-        streets |= p.key && mentions_street(*p.key);
-        borders |= p.key && mentions_border(*p.key);
-    }
-    if (streets) c.streets = street_frame(d.lot_);
-    if (borders && c.kind == Kind::Faces) classify_face_borders(c);
-    // The selection is comp's: exclusive, left to right.
-    std::vector<int> owner(n, -1);
-    for (std::size_t i = 0; i < n && !d.aborted_; ++i) {
-        if (c.kind == Kind::Faces && c.comps[i].normal == vec3(0.0)) continue;
-        Selecting s{c, i, std::nullopt};
-        for (std::size_t j = 0; j < sels.size(); ++j) {
-            bool m = false;
-            switch (sels[j].how) {
-            case Sel::All: m = true; break;
-            case Sel::Index: m = (long long)i == sels[j].index; break;
-            case Sel::Keyword: m = keyword_matches(c, i, sels[j].word); break;
-            case Sel::Never: m = false; break;
-            case Sel::Test: m = top_test(s, *sels[j].key); break;
-            }
-            if (m) {
-                owner[i] = int(j);
-                break;
-            }
-        }
-    }
+    const std::vector<int> owner = select_components(c, st, sels);
     Recomposition r{c, {}, {}, {}, std::vector<char>(faces.faces.size(), 0),
                     std::vector<std::vector<Face>>(faces.faces.size()),
                     std::vector<std::vector<std::vector<std::string>>>(faces.faces.size())};
     bool changed = false;
-    for (std::size_t j = 0; j < st.parts.size() && !d.aborted_; ++j) {
+    for_each_part_shape(c, st, owner, [&](std::size_t j, const std::vector<std::size_t>& which, int idx, int tot) {
         const Part& part = st.parts[j];
-        std::vector<std::size_t> mine;
-        for (std::size_t i = 0; i < n; ++i)
-            if (owner[i] == int(j)) mine.push_back(i);
-        if (mine.empty()) continue;
-        auto run = [&](const std::vector<std::size_t>& which, int idx, int tot) {
-            Shape ch = d.child_of(cur);
-            fill_component(c, which, ch);
-            ch.comp_index = idx;
-            ch.comp_total = tot;
-            ch.comp_sel = sels[j].text;
-            ch.trim_source.reset();
-            ch.trim_face = -1;
-            std::vector<Shape> got;
-            std::vector<Shape>* const saved = d.capture_;
-            d.capture_ = &got;
-            bool produced = true;
-            if (d.shape_finite(ch, st.loc, st.name, "makes")) produced = d.run_seq(part.seq, ch, f, depth);
-            d.capture_ = saved;
-            if (d.aborted_) return;
-            if (!produced) got.push_back(std::move(ch));  // the part ended in the component itself
-            changed = true;
-            if (which.size() == 1) {
-                recompose_component(r, which[0], got, got.empty());
-                return;
-            }
-            // '=' and '=:': the components went as one shape; faces are
-            // replaced by what came back (the first takes it all); edges and
-            // vertices move when the shape came back with them one to one
-            // (as many edges or points, in order: moved, scaled, rotated).
-            if (c.kind != Kind::Faces) {
-                const std::vector<std::vector<vec3>> pts = result_points(cur, got);
-                if (pts.size() != which.size()) return;
-                const bool per_face = c.kind == Kind::FaceEdges || c.kind == Kind::FaceVertices;
-                for (std::size_t q = 0; q < which.size(); ++q) {
-                    const Component& k = c.comps[which[q]];
-                    if (pts[q].size() != k.verts.size()) return;
-                }
-                for (std::size_t q = 0; q < which.size(); ++q) {
-                    const Component& k = c.comps[which[q]];
-                    for (std::size_t v = 0; v < k.verts.size(); ++v)
-                        move_vertex(r, per_face ? k.faces[0] : -1, k.verts[v], pts[q][v]);
-                }
-                return;
+        Shape ch = component_child(c, which, sels[j], idx, tot);
+        std::vector<Shape> got;
+        std::vector<Shape>* const saved = d.capture_;
+        d.capture_ = &got;
+        bool produced = true;
+        if (d.shape_finite(ch, st.loc, st.name, "makes")) produced = d.run_seq(part.seq, ch, f, depth);
+        d.capture_ = saved;
+        if (d.aborted_) return;
+        if (!produced) got.push_back(std::move(ch));  // the part ended in the component itself
+        changed = true;
+        if (which.size() == 1) {
+            recompose_component(r, which[0], got, got.empty());
+            return;
+        }
+        // '=' and '=:': the components went as one shape; faces are
+        // replaced by what came back (the first takes it all); edges and
+        // vertices move when the shape came back with them one to one
+        // (as many edges or points, in order: moved, scaled, rotated).
+        if (c.kind != Kind::Faces) {
+            const std::vector<std::vector<vec3>> pts = result_points(cur, got);
+            if (pts.size() != which.size()) return;
+            const bool per_face = c.kind == Kind::FaceEdges || c.kind == Kind::FaceVertices;
+            for (std::size_t q = 0; q < which.size(); ++q) {
+                const Component& k = c.comps[which[q]];
+                if (pts[q].size() != k.verts.size()) return;
             }
             for (std::size_t q = 0; q < which.size(); ++q) {
-                if (c.kind == Kind::Faces) {
-                    r.replaced[std::size_t(c.comps[which[q]].faces[0])] = 1;
-                    if (q == 0 && !got.empty())
-                        result_faces(cur, got, r.replacement[std::size_t(c.comps[which[0]].faces[0])],
-                                     r.replacement_tags[std::size_t(c.comps[which[0]].faces[0])]);
-                }
+                const Component& k = c.comps[which[q]];
+                for (std::size_t v = 0; v < k.verts.size(); ++v)
+                    move_vertex(r, per_face ? k.faces[0] : -1, k.verts[v], pts[q][v]);
             }
-        };
-        if (part.connect) {
-            const auto sets = connect_sets(c, mine);
-            for (std::size_t q = 0; q < sets.size() && !d.aborted_; ++q) run(sets[q], int(q), int(sets.size()));
-        } else if (part.merge) {
-            run(mine, 0, 1);
-        } else {
-            for (std::size_t q = 0; q < mine.size() && !d.aborted_; ++q) run({mine[q]}, int(q), int(mine.size()));
+            return;
         }
-    }
+        for (std::size_t q = 0; q < which.size(); ++q) r.replaced[std::size_t(c.comps[which[q]].faces[0])] = 1;
+        if (!got.empty())
+            result_faces(cur, got, r.replacement[std::size_t(c.comps[which[0]].faces[0])],
+                         r.replacement_tags[std::size_t(c.comps[which[0]].faces[0])]);
+    });
     if (!changed || d.aborted_) return false;
     cur.geom = recomposed(r);
     cur.trim_source.reset();
