@@ -157,6 +157,36 @@ bool finite_arg(Deriver& d, const ast::Stmt& st, std::size_t i, Shape& s, const 
 
 inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+/// A comp or setback selector expression as a condition on one component
+/// (a face, an edge): a selector keyword (an identifier `is_keyword` accepts)
+/// is `keyword(name)`, isTagged(...) is `tagged(call)`, true and false are
+/// themselves, !, || and && combine, and any other expression is `other(e)`.
+template <class IsKeyword, class Keyword, class Tagged, class Other>
+bool selector_condition(const ast::Expr& e, const IsKeyword& is_keyword, const Keyword& keyword, const Tagged& tagged,
+                        const Other& other) {
+    using ast::BinaryOp;
+    using ast::ExprKind;
+    auto self = [&](const ast::Expr& x) { return selector_condition(x, is_keyword, keyword, tagged, other); };
+    switch (e.kind) {
+    case ExprKind::Ident:
+        if (is_keyword(e)) return keyword(e.text);
+        break;
+    case ExprKind::Bool: return e.boolean;
+    case ExprKind::Unary:
+        if (e.unary_op == ast::UnaryOp::Not) return !self(*e.kids[0]);
+        break;
+    case ExprKind::Binary:
+        if (!e.elementwise && e.binary_op == BinaryOp::Or) return self(*e.kids[0]) || self(*e.kids[1]);
+        if (!e.elementwise && e.binary_op == BinaryOp::And) return self(*e.kids[0]) && self(*e.kids[1]);
+        break;
+    case ExprKind::Call:
+        if (e.text == "isTagged" && e.res_kind == ast::RefKind::Builtin) return tagged(e);
+        break;
+    default: break;
+    }
+    return other(e);
+}
+
 /// The initial shape's street edges for the street.* selectors
 /// (ops_comp.cpp): the outward horizontal normals (world) of the lot's
 /// street edges (Lot::street_edges, else its streetWidth attribute: a list

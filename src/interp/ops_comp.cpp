@@ -682,25 +682,13 @@ bool per_component(const Expr& e) {
 /// A selector expression as a condition on component s.index.
 bool test(Selecting& s, const Expr& e) {
     Ctx& c = s.c;
-    switch (e.kind) {
-    case ExprKind::Ident:
-        if (is_keyword_ident(e)) return keyword_matches(c, s.index, e.text);
-        break;
-    case ExprKind::Bool: return e.boolean;
-    case ExprKind::Unary:
-        if (e.unary_op == UnaryOp::Not) return !test(s, *e.kids[0]);
-        break;
-    case ExprKind::Binary:
-        if (!e.elementwise && e.binary_op == BinaryOp::Or) return test(s, *e.kids[0]) || test(s, *e.kids[1]);
-        if (!e.elementwise && e.binary_op == BinaryOp::And) return test(s, *e.kids[0]) && test(s, *e.kids[1]);
-        break;
-    case ExprKind::Call:
-        if (e.text == "isTagged" && e.res_kind == RefKind::Builtin) return is_tagged(c, s, e);
-        break;
-    default: break;
-    }
-    if (!s.shape) s.shape = component_shape(c, {s.index});
-    return c.d.eval(e, *s.shape, c.f).as_bool();
+    return selector_condition(
+        e, is_keyword_ident, [&](const std::string& word) { return keyword_matches(c, s.index, word); },
+        [&](const Expr& call) { return is_tagged(c, s, call); },
+        [&](const Expr& x) {
+            if (!s.shape) s.shape = component_shape(c, {s.index});
+            return c.d.eval(x, *s.shape, c.f).as_bool();
+        });
 }
 
 /// Whether a value matches component i: a number is its index, a bool

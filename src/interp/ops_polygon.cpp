@@ -251,32 +251,20 @@ std::vector<int> edge_owners(Deriver& d, const Frame& f, const std::vector<EdgeS
     // A logical selector on edge e: keywords classify the edge, isTagged
     // reads the tags of the face the edge bounds, anything else is a
     // condition evaluated on the shape.
-    auto logic = [&](auto&& self, const Expr& x, std::size_t e, const vec3& w) -> bool {
-        switch (x.kind) {
-        case ExprKind::Ident:
-            if (is_keyword_ident(x)) return name_matches(x.text, e, w);
-            break;
-        case ExprKind::Bool: return x.boolean;
-        case ExprKind::Unary:
-            if (x.unary_op == UnaryOp::Not) return !self(self, *x.kids[0], e, w);
-            break;
-        case ExprKind::Binary:
-            if (!x.elementwise && x.binary_op == BinaryOp::Or) return self(self, *x.kids[0], e, w) || self(self, *x.kids[1], e, w);
-            if (!x.elementwise && x.binary_op == BinaryOp::And) return self(self, *x.kids[0], e, w) && self(self, *x.kids[1], e, w);
-            break;
-        case ExprKind::Call:
-            if (x.text == "isTagged" && x.res_kind == RefKind::Builtin && !x.kids.empty()) {
-                if (!cur.geom) return false;
-                const std::string q = d.eval(*x.kids[0], cur, f).as_string();
+    auto logic = [&](const Expr& x, std::size_t e, const vec3& w) {
+        return selector_condition(
+            x, is_keyword_ident, [&](const std::string& name) { return name_matches(name, e, w); },
+            [&](const Expr& call) {
+                if (!cur.geom || call.kids.empty()) return false;
+                const std::string q = d.eval(*call.kids[0], cur, f).as_string();
                 return face_has_tag(*cur.geom, int(planes[edges[e].plane].face), q);
-            }
-            break;
-        default: break;
-        }
-        const Value v = d.eval(x, cur, f);
-        if (v.is_float()) return n > 0 && std::isfinite(v.as_float()) && v.as_float() == double(e);
-        if (v.is_string()) return selector_word(v.as_string()) && name_matches(v.as_string(), e, w);
-        return v.as_bool();
+            },
+            [&](const Expr& y) {
+                const Value v = d.eval(y, cur, f);
+                if (v.is_float()) return n > 0 && std::isfinite(v.as_float()) && v.as_float() == double(e);
+                if (v.is_string()) return selector_word(v.as_string()) && name_matches(v.as_string(), e, w);
+                return v.as_bool();
+            });
     };
     for (std::size_t e = 0; e < edges.size() && !d.aborted_; ++e) {
         const vec3 w = cur.rot * edges[e].out_scope;
@@ -290,7 +278,7 @@ std::vector<int> edge_owners(Deriver& d, const Frame& f, const std::vector<EdgeS
                 // Too large and negative indices wrap (modulo the edge count).
                 case EdgeSelector::Index: m = n > 0 && ((s.index % n) + n) % n == (long long)e; break;
                 case EdgeSelector::Name: m = name_matches(s.name, e, w); break;
-                case EdgeSelector::Logic: m = logic(logic, *s.logic, e, w); break;
+                case EdgeSelector::Logic: m = logic(*s.logic, e, w); break;
             }
             if (m) {
                 owner[e] = int(k);
