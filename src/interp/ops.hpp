@@ -155,6 +155,10 @@ double size_arg(Deriver& d, const ast::Expr& e, Shape& s, const Frame& f, double
 /// infinite. `out` is left alone then.
 bool finite_arg(Deriver& d, const ast::Stmt& st, std::size_t i, Shape& s, const Frame& f, double& out);
 
+/// The warning of an operation that reshapes polygons when the shape is an
+/// inserted asset, which it leaves as it is (ops_cleanup.cpp).
+void warn_asset_kept(Deriver& d, const ast::Stmt& st);
+
 inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 /// A comp or setback selector expression as a condition on one component

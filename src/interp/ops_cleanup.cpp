@@ -23,9 +23,7 @@ namespace {
 bool polygons(Deriver& d, const Stmt& st, const Shape& cur, PolyMesh& out, bool exact_on_assets = false) {
     if (!cur.geom) return false;
     if (cur.geom->asset) {
-        if (!exact_on_assets)
-            d.shared_.diags.warning(st.loc, "'" + st.name +
-                                                "' on an inserted asset is not supported: the asset is left as it is");
+        if (!exact_on_assets) warn_asset_kept(d, st);
         return false;
     }
     if (cur.geom->poly.faces.empty()) return false;
@@ -47,6 +45,10 @@ void set_polygons(Shape& cur, PolyMesh m, std::vector<Geometry::FaceClass> class
 }
 
 }  // namespace
+
+void warn_asset_kept(Deriver& d, const Stmt& st) {
+    d.shared_.diags.warning(st.loc, "'" + st.name + "' on an inserted asset is not supported: the asset is left as it is");
+}
 
 bool ops::convexify(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int) {
     double max_len = 1e300;

@@ -1053,7 +1053,7 @@ bool ops::shape_o(Deriver& d, const Stmt& st, Shape& cur, const Frame& f, int de
 bool ops::reverse_normals(Deriver& d, const Stmt& st, Shape& cur, const Frame&, int) {
     if (!cur.geom) return false;
     if (cur.geom->asset) {  // as the reshaping operations (ops_cleanup.cpp)
-        d.shared_.diags.warning(st.loc, "'reverseNormals' on an inserted asset is not supported: the asset is left as it is");
+        warn_asset_kept(d, st);
         return false;
     }
     auto g = std::make_shared<Geometry>(*cur.geom);

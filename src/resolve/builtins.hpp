@@ -64,8 +64,8 @@ struct OpInfo {
 /// Operation id for a name, or -1: the name's row in the operation table,
 /// not an Op value (several names share an Op: i and insert, setback and
 /// setbackPerEdge); compare op_info(id).op with an Op. Names accepted
-/// without effect map to Op::NoEffect entries (setupProjection, projectUV,
-/// report, print, ...).
+/// without effect map to Op::NoEffect entries, each marked unsupported so
+/// that check warns at every use (setupUV, bakeUV, label, polygon, mirrorUV).
 int find_op(std::string_view name);
 const OpInfo& op_info(int id);
 /// Number of rows of the operation table (ids 0 .. op_count() - 1).
