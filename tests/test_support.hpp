@@ -97,4 +97,15 @@ inline Derived derive_text(const std::string& text, const std::vector<Lot>& lots
     return r;
 }
 
+/// The leaves that rule `name` made, in model order.
+inline std::vector<const Leaf*> leaves_named(const Model& m, const std::string& name) {
+    std::vector<const Leaf*> out;
+    for (const Leaf& l : m.leaves)
+        if (m.names[l.rule] == name) out.push_back(&l);
+    return out;
+}
+
+/// How many leaves rule `name` made.
+inline std::size_t count_named(const Model& m, const std::string& name) { return leaves_named(m, name).size(); }
+
 }  // namespace proclod::test

@@ -35,11 +35,7 @@ protected:
         return test::derive_text(rules, {rectangle_lot(20, 30)}, {}, (dir_ / "r.cga").string());
     }
 
-    std::size_t count(const test::Derived& r, const std::string& name) {
-        std::size_t n = 0;
-        for (const Leaf& l : r.model.leaves) n += r.model.names[l.rule] == name;
-        return n;
-    }
+    std::size_t count(const test::Derived& r, const std::string& name) { return test::count_named(r.model, name); }
 
     fs::path dir_;
 };

@@ -18,11 +18,7 @@ Result run(const std::string& src, std::vector<Lot> lots = {rectangle_lot(20, 30
     return test::derive_text(src, lots, {}, "extrude_edges.cga");
 }
 
-std::size_t count(const Model& m, const std::string& name) {
-    std::size_t n = 0;
-    for (const Leaf& l : m.leaves) n += m.names[l.rule] == name;
-    return n;
-}
+std::size_t count(const Model& m, const std::string& name) { return test::count_named(m, name); }
 
 double area(const Model& m, const std::string& name) {
     double a = 0.0;

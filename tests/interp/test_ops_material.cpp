@@ -23,12 +23,7 @@ std::vector<const Material*> materials_of(const Result& r, const std::string& na
     return out;
 }
 
-std::size_t count(const Result& r, const std::string& name) {
-    std::size_t n = 0;
-    for (const Leaf& l : r.model.leaves)
-        if (r.model.names[l.rule] == name) ++n;
-    return n;
-}
+std::size_t count(const Result& r, const std::string& name) { return test::count_named(r.model, name); }
 
 }  // namespace
 

@@ -18,11 +18,7 @@ Result run(const std::string& src, std::vector<Lot> lots = {rectangle_lot(20, 30
     return test::derive_text(src, lots, {}, "modify.cga");
 }
 
-std::size_t count(const Model& m, const std::string& name) {
-    std::size_t n = 0;
-    for (const Leaf& l : m.leaves) n += m.names[l.rule] == name;
-    return n;
-}
+std::size_t count(const Model& m, const std::string& name) { return test::count_named(m, name); }
 
 /// The mesh of the one leaf named `name`.
 const TriMesh& mesh_of(const Result& r, const std::string& name) {

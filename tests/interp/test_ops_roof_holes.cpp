@@ -16,11 +16,7 @@ using Result = test::Derived;
 
 Result run(const std::string& src, std::vector<Lot> lots) { return test::derive_text(src, lots, {}, "roof_holes.cga"); }
 
-std::size_t count(const Model& m, const std::string& name) {
-    std::size_t n = 0;
-    for (const Leaf& l : m.leaves) n += m.names[l.rule] == name;
-    return n;
-}
+std::size_t count(const Model& m, const std::string& name) { return test::count_named(m, name); }
 
 /// The area of the leaves named `name` (their triangles).
 double area(const Model& m, const std::string& name) {

@@ -19,12 +19,7 @@ Result run(const std::string& src, std::vector<Lot> lots = {rectangle_lot(20, 30
     return test::derive_text(src, lots);
 }
 
-std::vector<const Leaf*> named(const Result& r, const std::string& name) {
-    std::vector<const Leaf*> out;
-    for (const Leaf& l : r.model.leaves)
-        if (r.model.names[l.rule] == name) out.push_back(&l);
-    return out;
-}
+std::vector<const Leaf*> named(const Result& r, const std::string& name) { return test::leaves_named(r.model, name); }
 
 Box3 box_of(const Result& r, const Leaf& l) {
     Box3 b;

@@ -16,12 +16,7 @@ Result run(const std::string& src, std::vector<Lot> lots = {rectangle_lot(20, 30
     return test::derive_text(src, lots);
 }
 
-std::size_t count(const Result& r, const std::string& name) {
-    std::size_t n = 0;
-    for (const Leaf& l : r.model.leaves)
-        if (r.model.names[l.rule] == name) ++n;
-    return n;
-}
+std::size_t count(const Result& r, const std::string& name) { return test::count_named(r.model, name); }
 
 }  // namespace
 
